@@ -1,0 +1,45 @@
+//! # tipoff
+//!
+//! Tip-off dynamics of a vehicle (missile, sounding rocket, sled) leaving an inclined launcher:
+//! an elastic free-free vehicle beam on two rigid-contact shoes, pushed by a prescribed thrust
+//! along a simply-supported elastic guideway, as in Chou, Cheng & Huang, "Dynamic analyses of
+//! a flexible vehicle moving along a flexible guideway considering the tip-off effect", IJSSD
+//! 13(1) 1350009 (2013).
+//!
+//! Two phases: both shoes on the guideway until `t_F`, then rotation about the rear shoe
+//! ("tip-off") until it leaves at `t_R`. The model is the paper's: Lagrangian with assumed
+//! modes, contact multipliers by index reduction, adaptive stiff integration (diffsol). What a
+//! launcher designer reads off is the pitch angle and pitch rate at take-off, the shoe loads,
+//! and how they change with the design ([`Params`]).
+//!
+//! ```
+//! use tipoff::{takeoff, Params};
+//!
+//! // Case 3 of the paper: Table 1, elastic vehicle on an elastic guideway, N = 10 modes.
+//! let s = takeoff(&Params::case3()).expect("Table 1 is a valid launch");
+//! assert!((s.t_r - 0.6876).abs() < 1e-4);
+//! // Published: -2.3622 deg and -27.914 deg/s at t_R.
+//! assert!((s.theta_deg() - -2.3622).abs() < 0.01 * 2.3622);
+//! assert!((s.theta_dot_deg() - -27.914).abs() < 0.01 * 27.914);
+//! println!("theta(t_R) = {:.4} deg, rate {:.3} deg/s", s.theta_deg(), s.theta_dot_deg());
+//! ```
+//!
+//! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
+
+pub mod error;
+pub mod kinematics;
+mod model;
+pub mod modes;
+pub mod output;
+pub mod params;
+pub mod reference;
+mod solve;
+
+pub use error::{ParamError, SolveError};
+pub use kinematics::Kinematics;
+pub use modes::RootChoice;
+pub use output::{Extremum, Phase, Sample, Solution, Stats, Summary};
+pub use params::{
+    Method, Model, Params, PivotTerm, Rigid, SolverOptions, TimeConvention, VehicleForm,
+};
+pub use solve::{simulate, takeoff, MAX_SAMPLES};

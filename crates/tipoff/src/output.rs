@@ -1,0 +1,188 @@
+//! What a launch produces: samples of the response, the take-off summary, integrator
+//! statistics.
+
+use std::fmt;
+
+/// Phase of the launch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Phase {
+    /// Both shoes on the guideway, `0 <= t <= t_F` (Sec. 2.2).
+    TwoShoe,
+    /// Tip-off about the rear shoe, `t_F < t <= t_R` (Sec. 2.3).
+    TipOff,
+}
+
+impl Phase {
+    /// Number of active contact constraints.
+    pub fn contacts(self) -> usize {
+        match self {
+            Phase::TwoShoe => 2,
+            Phase::TipOff => 1,
+        }
+    }
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Phase::TwoShoe => "two-shoe",
+            Phase::TipOff => "tip-off",
+        })
+    }
+}
+
+/// The response at one instant. Angles in rad, rates in rad/s, lengths in m, forces in N.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Phase the sample belongs to (at `t_F` exactly: the two-shoe phase, just before release).
+    pub phase: Phase,
+    /// Rear-shoe position along the guideway `zeta`, m.
+    pub zeta: f64,
+    /// Axial speed `zeta'`, m/s.
+    pub zeta_dot: f64,
+    /// Rigid-body pitch `theta_r` (rad).
+    pub theta_r: f64,
+    /// Rigid-body pitch rate `theta_r'` (rad/s).
+    pub theta_r_dot: f64,
+    /// Pitch angle, vehicle formulation, Eq. 2.27 (rad).
+    pub theta: f64,
+    /// Pitch rate, vehicle formulation as printed, Eq. 2.28 (rad/s): includes
+    /// `zeta' sum (phi_j'(d_F) - phi_j'(d_R)) Y_j / (d cos)`.
+    pub theta_dot: f64,
+    /// Pitch rate as the plain time derivative of Eq. 2.27 (rad/s).
+    pub theta_dot_plain: f64,
+    /// Pitch angle, guideway formulation: chord of the deflected guideway between the contact
+    /// points, `asin((w_g(zeta + d) - w_g(zeta)) / d)` (rad). Defined in the two-shoe phase
+    /// only; `NaN` in tip-off (the paper never defines it there, NOTES).
+    pub theta_guideway: f64,
+    /// Rate of [`Sample::theta_guideway`] (rad/s); `NaN` in tip-off.
+    pub theta_guideway_dot: f64,
+    /// Transverse displacement of the centre of gravity, Eq. 2.25 (m).
+    pub w_cg: f64,
+    /// Transverse velocity of the centre of gravity, Eq. 2.26 (m/s).
+    pub w_cg_dot: f64,
+    /// Rear-shoe normal force `lambda_1` (N); positive pushes the vehicle away from the
+    /// guideway.
+    pub lambda_1: f64,
+    /// Front-shoe normal force `lambda_2` (N); 0 in tip-off.
+    pub lambda_2: f64,
+    /// Constraint residual of the rear shoe `G_1` (Eq. 2.15f), m.
+    pub g_1: f64,
+    /// Constraint residual of the front shoe `G_2` (Eq. 2.15g), m; 0 in tip-off.
+    pub g_2: f64,
+}
+
+/// Integrator statistics of one phase (or their sum).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Local error test failures (rejected steps).
+    pub error_test_failures: usize,
+    /// Newton iterations.
+    pub newton_iterations: usize,
+    /// Newton convergence failures.
+    pub newton_failures: usize,
+    /// Jacobian/LU set-ups.
+    pub linear_setups: usize,
+    /// Right-hand-side evaluations (including those of the finite-difference Jacobian).
+    pub rhs_evals: usize,
+}
+
+impl std::ops::Add for Stats {
+    type Output = Stats;
+    fn add(self, o: Stats) -> Stats {
+        Stats {
+            steps: self.steps + o.steps,
+            error_test_failures: self.error_test_failures + o.error_test_failures,
+            newton_iterations: self.newton_iterations + o.newton_iterations,
+            newton_failures: self.newton_failures + o.newton_failures,
+            linear_setups: self.linear_setups + o.linear_setups,
+            rhs_evals: self.rhs_evals + o.rhs_evals,
+        }
+    }
+}
+
+/// An extreme value and when it occurred.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Extremum {
+    /// The value.
+    pub value: f64,
+    /// Time, s.
+    pub t: f64,
+}
+
+/// The take-off summary of one launch: what a launcher designer looks at.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Summary {
+    /// `t_F`, s.
+    pub t_f: f64,
+    /// `t_R`, s.
+    pub t_r: f64,
+    /// The response at `t_F` (end of the two-shoe phase, before release).
+    pub at_t_f: Sample,
+    /// The response at `t_R` (take-off).
+    pub at_t_r: Sample,
+    /// Largest `|theta|` (vehicle formulation), rad, over the output grid and the switch times.
+    pub max_abs_theta: Extremum,
+    /// Smallest rear-shoe force `lambda_1`, N.
+    pub min_lambda_1: Extremum,
+    /// Largest rear-shoe force `lambda_1`, N.
+    pub max_lambda_1: Extremum,
+    /// Smallest front-shoe force `lambda_2` over the two-shoe phase, N.
+    pub min_lambda_2: Extremum,
+    /// Largest front-shoe force `lambda_2` over the two-shoe phase, N.
+    pub max_lambda_2: Extremum,
+    /// Largest constraint residual `max(|G_1|, |G_2|)` seen, m.
+    pub max_drift: f64,
+    /// Integrator statistics of the two-shoe phase.
+    pub stats_two_shoe: Stats,
+    /// Integrator statistics of the tip-off phase.
+    pub stats_tip_off: Stats,
+}
+
+impl Summary {
+    /// True if a shoe force went negative: the rigid contact pulled the vehicle onto the
+    /// guideway, which a real shoe cannot do (it would lift off). The model stays a bilateral
+    /// contact; this flags where its assumption fails.
+    pub fn contact_pulled(&self) -> bool {
+        self.min_lambda_1.value < 0.0 || self.min_lambda_2.value < 0.0
+    }
+
+    /// Pitch angle at take-off, vehicle formulation (Eq. 2.27), degrees.
+    pub fn theta_deg(&self) -> f64 {
+        self.at_t_r.theta.to_degrees()
+    }
+
+    /// Pitch rate at take-off, vehicle formulation (Eq. 2.28), degrees/s.
+    pub fn theta_dot_deg(&self) -> f64 {
+        self.at_t_r.theta_dot.to_degrees()
+    }
+
+    /// Statistics of both phases together.
+    pub fn stats(&self) -> Stats {
+        self.stats_two_shoe + self.stats_tip_off
+    }
+}
+
+/// A full launch: the summary and the time history on the regular output grid, with `t_F` and
+/// `t_R` inserted exactly.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Solution {
+    /// Take-off summary.
+    pub summary: Summary,
+    /// Samples in time order.
+    pub history: Vec<Sample>,
+}

@@ -1,0 +1,584 @@
+//! Parameters of one launch: Table 1 of the paper, the inputs it leaves unstated, the model
+//! options that select between the printed and the re-derived equations, and the integrator
+//! settings.
+//!
+//! `Params::default()` is Table 1 with the defaults of `shared/paper/NOTES.md`: pitch inertia of
+//! the uniform beam `J = m_v L_v^2 / 12`, symmetric overhang `d_R = (L_v - d)/2`,
+//! `zeta_F = L_g - d - zeta_R`, `g = 9.81 m/s^2` (which reproduces the published
+//! `t_F = 0.5136 s`, `t_R = 0.6876 s`), `N = 10` modes for both beams and the printed forms of
+//! every equation. All quantities are SI.
+
+use crate::error::ParamError;
+use crate::modes::RootChoice;
+
+/// Flexural rigidity the paper uses to make a body "pseudo-rigid" (Sec. 3.1, Table 2), N m^2.
+pub const PSEUDO_RIGID_EI: f64 = 1.2e15;
+
+/// Largest number of modes per beam accepted by [`Params::validate`].
+pub const MAX_MODES: usize = 200;
+
+/// Which switch times `t_F`, `t_R` to use (Eqs. 2.4, 2.5; NOTES "Switch times").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum TimeConvention {
+    /// Eqs. 2.4-2.5 as printed: `zeta(t_F) = zeta_F`, `zeta(t_R) = zeta_F + d`. Reproduces the
+    /// published 0.5136 / 0.6876 s; the front shoe is released `zeta_R` before the guideway end.
+    #[default]
+    Paper,
+    /// The front shoe (then the rear shoe) reaches the guideway end:
+    /// `zeta(t_F) = L_g - d`, `zeta(t_R) = L_g` (0.5192 / 0.6917 s for Table 1).
+    Geometric,
+}
+
+/// Which form of the vehicle's modal equation to use (NOTES "Equations").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum VehicleForm {
+    /// Eq. 2.17a as printed (Galerkin projection of the convected beam equation):
+    /// `Ha Y'' + (2 zeta' Hb + 2 xi w Ha) Y' + (w^2 Ha + L_v zeta'' Hc + zeta'^2 Hc + zeta'' Hb) Y`.
+    #[default]
+    Galerkin,
+    /// Lagrange's equations applied to Eq. 2.13 as written (diagonal terms):
+    /// `Ha Y'' + 2 xi w Ha Y' + (w^2 Ha + zeta'' Hb - (zeta'^2 + P / (rho_v A_v)) C) Y`,
+    /// with `C = int phi'^2`.
+    Lagrangian,
+}
+
+/// The gravity/thrust term of the pitch equation 2.15c / 2.21c (NOTES "Pivot term").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum PivotTerm {
+    /// As printed: `- m_v g r_1 d sin(theta_E) sin(theta)`, from `x_r` in the potential only.
+    #[default]
+    Printed,
+    /// `- P(t) r_1 d sin(theta)`: `x_r = zeta + r_1 d cos(theta)` kept in the kinetic energy as
+    /// well (first order in theta). With rigid bodies this is the Yao & Zhang R.R. model.
+    Full,
+}
+
+/// Time integrator (all from diffsol, adaptive, with error control).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Method {
+    /// Variable-order (1-5) BDF/NDF, the ode15s lineage. Not A-stable above order 2: it loses
+    /// its step on the pseudo-rigid cases (NOTES "Stiffness").
+    Bdf,
+    /// TR-BDF2, L-stable, order 2.
+    TrBdf2,
+    /// ESDIRK34, L-stable, order 3 (default; chosen by measurement, see ARCHITECTURE.md).
+    #[default]
+    Esdirk34,
+}
+
+/// Integrator settings.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct SolverOptions {
+    /// Integration method. Default [`Method::Esdirk34`].
+    pub method: Method,
+    /// Relative tolerance of the local error test (-). Default 1e-7.
+    pub rtol: f64,
+    /// Absolute tolerance of the local error test, in state units (m, rad, m/s, rad/s).
+    /// Default 1e-9.
+    pub atol: f64,
+    /// Step budget per phase; exceeding it is a [`crate::SolveError::StepBudget`]. Default 200 000.
+    pub max_steps: usize,
+    /// Baumgarte stabilisation rate `alpha` (1/s) of the constraints: the index-reduced condition
+    /// `G'' = 0` becomes `G'' + 2 alpha G' + alpha^2 G = 0`. 0 disables it. Default 0 (the drift
+    /// of the unstabilised formulation is measured and reported instead, see
+    /// [`crate::Summary::max_drift`]).
+    pub baumgarte: f64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::default(),
+            rtol: 1e-7,
+            atol: 1e-9,
+            max_steps: 200_000,
+            baumgarte: 0.0,
+        }
+    }
+}
+
+/// Which of the paper's models a parameter set represents (Sec. 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Model {
+    /// E.E.: elastic vehicle on an elastic guideway (Case 3, Table 1).
+    ElasticElastic,
+    /// R.E.: rigid vehicle on an elastic guideway (Case 2).
+    RigidElastic,
+    /// R.R.: rigid vehicle on a rigid guideway (Case 1).
+    RigidRigid,
+    /// The R.R. model of Yao & Zhang: truly rigid bodies with the full pivot term.
+    YaoZhang,
+}
+
+/// How a "rigid" body is represented.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Rigid {
+    /// As the paper does it: the elastic model with `EI = 1.2e15 N m^2`.
+    Pseudo,
+    /// A truly rigid body: no elastic modes at all.
+    True,
+}
+
+/// All inputs of one launch. Field docs give meaning, unit and default (Table 1 unless noted).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct Params {
+    /// `E_v I_v`: flexural rigidity of the vehicle, N m^2. Default 1.2e7.
+    pub e_v_i_v: f64,
+    /// `rho_v A_v`: mass per unit length of the vehicle, kg/m. Default 400.
+    pub rho_v_a_v: f64,
+    /// `xi_v`: modal damping ratio of the vehicle, in [0, 1). Default 0.03.
+    pub xi_v: f64,
+    /// `L_v`: vehicle length, m. Default 4.0.
+    pub l_v: f64,
+    /// `E_g I_g`: flexural rigidity of the guideway, N m^2. Default 1.2e7.
+    pub e_g_i_g: f64,
+    /// `rho_g A_g`: mass per unit length of the guideway, kg/m. Default 150.
+    pub rho_g_a_g: f64,
+    /// `xi_g`: modal damping ratio of the guideway, in [0, 1). Default 0.03.
+    pub xi_g: f64,
+    /// `L_g`: guideway length, m. Default 8.0.
+    pub l_g: f64,
+    /// `theta_E`: inclination of the guideway, rad, in [0, pi/2). Default 0.5.
+    pub theta_e: f64,
+    /// `d`: distance between the shoes, m, `0 < d < L_v`. Default 3.7.
+    pub d: f64,
+    /// `r_1 d`: distance from the rear shoe to the centre of gravity, m, in `[0, d]`.
+    /// Default 2.5.
+    pub r1_d: f64,
+    /// `d_R`: distance from the vehicle's rear end to the rear shoe, m. `None` (default): the
+    /// symmetric overhang `(L_v - d)/2` = 0.15 m (not stated in the paper, NOTES).
+    pub d_r: Option<f64>,
+    /// `J`: pitch moment of inertia of the vehicle about its centre of gravity, kg m^2. `None`
+    /// (default): the uniform beam `m_v L_v^2 / 12` = 2133.33 (not stated in the paper, NOTES).
+    pub j: Option<f64>,
+    /// `zeta_R`: initial distance from the guideway's lower end to the rear shoe, m. Default 0.1.
+    pub zeta_r: f64,
+    /// `zeta_F`: initial distance from the front shoe to the guideway's upper end, m. `None`
+    /// (default): `L_g - d - zeta_R` (4.2 m for Table 1). If given it must equal that value.
+    pub zeta_f: Option<f64>,
+    /// `t_b`: thrust build-up time (linear ramp from 0 to `P_max`), s. Default 0.1.
+    pub t_b: f64,
+    /// `P_max`: plateau thrust, N. Must exceed `m_v g sin(theta_E)`. Default 7.0e4.
+    pub p_max: f64,
+    /// `g`: gravitational acceleration, m/s^2. Default 9.81 (reproduces the published `t_F`).
+    pub g: f64,
+    /// Number of free-free vehicle modes `N_v` (>= 1 unless `rigid_vehicle`). Default 10.
+    pub n_v: usize,
+    /// Number of simply-supported guideway modes `N_g` (>= 1 unless `rigid_guideway`).
+    /// Default 10.
+    pub n_g: usize,
+    /// A truly rigid vehicle: no elastic modes (`n_v` and `e_v_i_v` ignored). Default false.
+    pub rigid_vehicle: bool,
+    /// A truly rigid guideway: no elastic modes (`n_g` and `e_g_i_g` ignored). Default false.
+    pub rigid_guideway: bool,
+    /// Free-free roots `beta_j L_v`. Default [`RootChoice::Paper`] (`(j + 1/2) pi`).
+    pub roots: RootChoice,
+    /// Switch-time convention. Default [`TimeConvention::Paper`].
+    pub times: TimeConvention,
+    /// Form of the vehicle equation. Default [`VehicleForm::Galerkin`] (printed).
+    pub vehicle_form: VehicleForm,
+    /// Pivot term of the pitch equation. Default [`PivotTerm::Printed`].
+    pub pivot: PivotTerm,
+    /// Spacing of the regular output grid of a full time history, s. Default 1e-4 (the
+    /// paper's time increment).
+    pub output_dt: f64,
+    /// Integrator settings.
+    pub solver: SolverOptions,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            e_v_i_v: 1.2e7,
+            rho_v_a_v: 4.0e2,
+            xi_v: 0.03,
+            l_v: 4.0,
+            e_g_i_g: 1.2e7,
+            rho_g_a_g: 1.5e2,
+            xi_g: 0.03,
+            l_g: 8.0,
+            theta_e: 0.5,
+            d: 3.7,
+            r1_d: 2.5,
+            d_r: None,
+            j: None,
+            zeta_r: 0.1,
+            zeta_f: None,
+            t_b: 0.1,
+            p_max: 7.0e4,
+            g: 9.81,
+            n_v: 10,
+            n_g: 10,
+            rigid_vehicle: false,
+            rigid_guideway: false,
+            roots: RootChoice::default(),
+            times: TimeConvention::default(),
+            vehicle_form: VehicleForm::default(),
+            pivot: PivotTerm::default(),
+            output_dt: 1e-4,
+            solver: SolverOptions::default(),
+        }
+    }
+}
+
+impl Params {
+    /// Case 3 of the paper: E.E. with Table 1 (same as `default()`).
+    pub fn case3() -> Self {
+        Self::default()
+    }
+
+    /// Case 2 of the paper: R.E., pseudo-rigid vehicle (`E_v I_v = 1.2e15`), Table 1 otherwise.
+    pub fn case2() -> Self {
+        Self::default().with_model(Model::RigidElastic, Rigid::Pseudo)
+    }
+
+    /// Case 1 of the paper: R.R., both pseudo-rigid (`EI = 1.2e15`), Table 1 otherwise.
+    pub fn case1() -> Self {
+        Self::default().with_model(Model::RigidRigid, Rigid::Pseudo)
+    }
+
+    /// The same launch under another of the paper's models. `rigid` says how the rigid bodies
+    /// of R.E. and R.R. are represented; [`Model::YaoZhang`] is always truly rigid with the full
+    /// pivot term, and [`Model::ElasticElastic`] ignores `rigid`.
+    pub fn with_model(mut self, model: Model, rigid: Rigid) -> Self {
+        let (vehicle_rigid, guideway_rigid) = match model {
+            Model::ElasticElastic => (false, false),
+            Model::RigidElastic => (true, false),
+            Model::RigidRigid | Model::YaoZhang => (true, true),
+        };
+        let rigid = if model == Model::YaoZhang {
+            self.pivot = PivotTerm::Full;
+            Rigid::True
+        } else {
+            rigid
+        };
+        let apply = |is_rigid: bool, ei: &mut f64, flag: &mut bool| {
+            if is_rigid {
+                match rigid {
+                    Rigid::Pseudo => *ei = PSEUDO_RIGID_EI,
+                    Rigid::True => *flag = true,
+                }
+            }
+        };
+        apply(vehicle_rigid, &mut self.e_v_i_v, &mut self.rigid_vehicle);
+        apply(guideway_rigid, &mut self.e_g_i_g, &mut self.rigid_guideway);
+        self
+    }
+
+    /// Vehicle mass `m_v = rho_v A_v L_v`, kg.
+    pub fn m_v(&self) -> f64 {
+        self.rho_v_a_v * self.l_v
+    }
+
+    /// Guideway mass `m_g = rho_g A_g L_g`, kg.
+    pub fn m_g(&self) -> f64 {
+        self.rho_g_a_g * self.l_g
+    }
+
+    /// Rear-shoe position on the vehicle `d_R`, m (resolved default).
+    pub fn d_r(&self) -> f64 {
+        self.d_r.unwrap_or(0.5 * (self.l_v - self.d))
+    }
+
+    /// Pitch inertia `J`, kg m^2 (resolved default).
+    pub fn j(&self) -> f64 {
+        self.j.unwrap_or(self.m_v() * self.l_v * self.l_v / 12.0)
+    }
+
+    /// `zeta_F`, m (resolved default `L_g - d - zeta_R`).
+    pub fn zeta_f(&self) -> f64 {
+        self.zeta_f.unwrap_or(self.l_g - self.d - self.zeta_r)
+    }
+
+    /// Number of vehicle modes actually used (0 for a rigid vehicle).
+    pub fn vehicle_modes(&self) -> usize {
+        if self.rigid_vehicle {
+            0
+        } else {
+            self.n_v
+        }
+    }
+
+    /// Number of guideway modes actually used (0 for a rigid guideway).
+    pub fn guideway_modes(&self) -> usize {
+        if self.rigid_guideway {
+            0
+        } else {
+            self.n_g
+        }
+    }
+
+    /// Mass ratio `M_r = rho_v A_v L_v / (rho_g A_g L_g)` (Sec. 4).
+    pub fn mass_ratio(&self) -> f64 {
+        self.m_v() / self.m_g()
+    }
+
+    /// Rigidity ratio `R_r = E_v I_v / (E_g I_g)` (Sec. 4).
+    pub fn rigidity_ratio(&self) -> f64 {
+        self.e_v_i_v / self.e_g_i_g
+    }
+
+    /// Check every rule of the model; the first broken rule is returned.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let finite: [(&'static str, f64); 14] = [
+            ("e_v_i_v", self.e_v_i_v),
+            ("rho_v_a_v", self.rho_v_a_v),
+            ("xi_v", self.xi_v),
+            ("l_v", self.l_v),
+            ("e_g_i_g", self.e_g_i_g),
+            ("rho_g_a_g", self.rho_g_a_g),
+            ("xi_g", self.xi_g),
+            ("l_g", self.l_g),
+            ("theta_e", self.theta_e),
+            ("d", self.d),
+            ("r1_d", self.r1_d),
+            ("zeta_r", self.zeta_r),
+            ("t_b", self.t_b),
+            ("p_max", self.p_max),
+        ];
+        for (field, v) in finite {
+            if !v.is_finite() {
+                return Err(ParamError::new(field, v, "must be a finite number"));
+            }
+        }
+        let optional: [(&'static str, Option<f64>); 3] =
+            [("d_r", self.d_r), ("j", self.j), ("zeta_f", self.zeta_f)];
+        for (field, v) in optional {
+            if let Some(v) = v {
+                if !v.is_finite() {
+                    return Err(ParamError::new(field, v, "must be a finite number"));
+                }
+            }
+        }
+        for (field, v) in [
+            ("g", self.g),
+            ("output_dt", self.output_dt),
+            ("solver.rtol", self.solver.rtol),
+            ("solver.atol", self.solver.atol),
+            ("solver.baumgarte", self.solver.baumgarte),
+        ] {
+            if !v.is_finite() {
+                return Err(ParamError::new(field, v, "must be a finite number"));
+            }
+        }
+
+        let positive: [(&'static str, f64, &str); 9] = [
+            ("e_v_i_v", self.e_v_i_v, "flexural rigidity"),
+            ("rho_v_a_v", self.rho_v_a_v, "mass per unit length"),
+            ("l_v", self.l_v, "length"),
+            ("e_g_i_g", self.e_g_i_g, "flexural rigidity"),
+            ("rho_g_a_g", self.rho_g_a_g, "mass per unit length"),
+            ("l_g", self.l_g, "length"),
+            ("d", self.d, "shoe spacing"),
+            ("t_b", self.t_b, "thrust build-up time"),
+            ("p_max", self.p_max, "thrust"),
+        ];
+        for (field, v, what) in positive {
+            if v <= 0.0 {
+                return Err(ParamError::new(field, v, format!("a {what} must be > 0")));
+            }
+        }
+        for (field, v) in [("xi_v", self.xi_v), ("xi_g", self.xi_g)] {
+            if !(0.0..1.0).contains(&v) {
+                return Err(ParamError::new(
+                    field,
+                    v,
+                    "a damping ratio must lie in [0, 1) (underdamped modes)",
+                ));
+            }
+        }
+        if !(0.0..std::f64::consts::FRAC_PI_2).contains(&self.theta_e) {
+            return Err(ParamError::new(
+                "theta_e",
+                self.theta_e,
+                "the inclination must lie in [0, pi/2) rad",
+            ));
+        }
+        if self.g < 0.0 {
+            return Err(ParamError::new("g", self.g, "gravity must be >= 0"));
+        }
+        if self.d >= self.l_v {
+            return Err(ParamError::new(
+                "d",
+                self.d,
+                format!("the shoe spacing must be < l_v = {}", self.l_v),
+            ));
+        }
+        let d_r = self.d_r();
+        if d_r < 0.0 {
+            return Err(ParamError::new(
+                "d_r",
+                d_r,
+                "the rear shoe must be on the vehicle (d_r >= 0)",
+            ));
+        }
+        if d_r + self.d > self.l_v {
+            return Err(ParamError::new(
+                "d_r",
+                d_r,
+                format!(
+                    "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {})",
+                    d_r + self.d,
+                    self.l_v
+                ),
+            ));
+        }
+        if !(0.0..=self.d).contains(&self.r1_d) {
+            return Err(ParamError::new(
+                "r1_d",
+                self.r1_d,
+                format!(
+                    "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})",
+                    self.d
+                ),
+            ));
+        }
+        let j = self.j();
+        if j <= 0.0 {
+            return Err(ParamError::new("j", j, "the pitch inertia must be > 0"));
+        }
+        if self.zeta_r < 0.0 {
+            return Err(ParamError::new(
+                "zeta_r",
+                self.zeta_r,
+                "the rear shoe must start on the guideway (zeta_r >= 0)",
+            ));
+        }
+        if self.zeta_r + self.d >= self.l_g {
+            return Err(ParamError::new(
+                "zeta_r",
+                self.zeta_r,
+                format!(
+                    "both shoes must start on the guideway (zeta_r + d = {} must be < l_g = {})",
+                    self.zeta_r + self.d,
+                    self.l_g
+                ),
+            ));
+        }
+        if let Some(zf) = self.zeta_f {
+            let expected = self.l_g - self.d - self.zeta_r;
+            if (zf - expected).abs() > 1e-9 * self.l_g.max(1.0) {
+                return Err(ParamError::new(
+                    "zeta_f",
+                    zf,
+                    format!(
+                        "must equal l_g - d - zeta_r = {expected} (Fig. 1 geometry); leave it unset to derive it"
+                    ),
+                ));
+            }
+        }
+        let weight_along = self.m_v() * self.g * self.theta_e.sin();
+        if self.p_max <= weight_along {
+            return Err(ParamError::new(
+                "p_max",
+                self.p_max,
+                format!(
+                    "the thrust must exceed the weight component along the guideway m_v g sin(theta_e) = {weight_along} N, or the vehicle never leaves"
+                ),
+            ));
+        }
+        for (field, n, rigid, flag) in [
+            ("n_v", self.n_v, self.rigid_vehicle, "rigid_vehicle"),
+            ("n_g", self.n_g, self.rigid_guideway, "rigid_guideway"),
+        ] {
+            if !rigid && n == 0 {
+                return Err(ParamError::new(
+                    field,
+                    n,
+                    format!("an elastic body needs at least 1 mode; for a truly rigid body set {flag} = true"),
+                ));
+            }
+            if !rigid && n > MAX_MODES {
+                return Err(ParamError::new(
+                    field,
+                    n,
+                    format!("at most {MAX_MODES} modes are supported"),
+                ));
+            }
+        }
+        if self.output_dt <= 0.0 {
+            return Err(ParamError::new(
+                "output_dt",
+                self.output_dt,
+                "the output spacing must be > 0",
+            ));
+        }
+        let s = &self.solver;
+        if !(s.rtol > 0.0 && s.rtol < 1.0) {
+            return Err(ParamError::new(
+                "solver.rtol",
+                s.rtol,
+                "the relative tolerance must lie in (0, 1)",
+            ));
+        }
+        if s.rtol < 1e-13 {
+            return Err(ParamError::new(
+                "solver.rtol",
+                s.rtol,
+                "the relative tolerance must be >= 1e-13 (below it round-off dominates)",
+            ));
+        }
+        if s.atol <= 0.0 {
+            return Err(ParamError::new(
+                "solver.atol",
+                s.atol,
+                "the absolute tolerance must be > 0",
+            ));
+        }
+        if s.max_steps == 0 {
+            return Err(ParamError::new(
+                "solver.max_steps",
+                s.max_steps,
+                "the step budget must be >= 1",
+            ));
+        }
+        if s.baumgarte < 0.0 {
+            return Err(ParamError::new(
+                "solver.baumgarte",
+                s.baumgarte,
+                "the stabilisation rate must be >= 0",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,339 @@
+//! Time integration of a launch with diffsol, phase by phase, and the outputs.
+//!
+//! The two-shoe phase runs from the static equilibrium at `t = 0` to `t_F` (a stop time of the
+//! integrator, so `t_F` is hit exactly); the tip-off phase restarts the integrator from the
+//! state at `t_F` (the state is continuous, only the constraint set changes) and runs to `t_R`.
+//! Outputs are taken on the regular grid `t_i = i dt` by the integrator's dense output, plus
+//! `t_F` and `t_R` exactly. In summary mode nothing but the summary is kept.
+//!
+//! The Jacobian the implicit methods need is formed by diffsol from Jacobian-vector products,
+//! which are forward differences of the right-hand side: the equations are affine in every
+//! state but `theta_r`, so the differences are exact up to round-off in those directions.
+
+use std::cell::{Cell, RefCell};
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquationsImplicit, OdeSolverMethod,
+    OdeSolverStopReason, VectorCommon,
+};
+
+use crate::error::SolveError;
+use crate::model::{Scratch, System};
+use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
+use crate::params::{Method, Params};
+
+type M = NalgebraMat<f64>;
+type Ls = NalgebraLU<f64>;
+
+/// Largest number of output samples a full history may hold.
+pub const MAX_SAMPLES: usize = 20_000_000;
+
+/// Run one launch and keep the full time history (on the output grid, plus `t_F`, `t_R`).
+pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
+    params.validate()?;
+    let sys = System::new(params);
+    let n = expected_samples(params, &sys)?;
+    let mut rec = Recorder::new(Some(Vec::with_capacity(n)));
+    let summary = run(params, &sys, &mut rec)?;
+    Ok(Solution {
+        summary,
+        history: rec.history.unwrap_or_default(),
+    })
+}
+
+/// Run one launch and keep only the take-off summary (no time history is built).
+pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
+    params.validate()?;
+    let sys = System::new(params);
+    expected_samples(params, &sys)?;
+    let mut rec = Recorder::new(None);
+    run(params, &sys, &mut rec)
+}
+
+fn expected_samples(params: &Params, sys: &System) -> Result<usize, SolveError> {
+    let n = (sys.kin.t_r() / params.output_dt).ceil() + 3.0;
+    if n > MAX_SAMPLES as f64 {
+        return Err(crate::error::ParamError::new(
+            "output_dt",
+            params.output_dt,
+            format!(
+                "gives {n:.0} samples up to t_R = {} s; at most {MAX_SAMPLES} are allowed",
+                sys.kin.t_r()
+            ),
+        )
+        .into());
+    }
+    Ok(n as usize)
+}
+
+/// Collects samples: the running extrema always, the history if asked for.
+struct Recorder {
+    history: Option<Vec<Sample>>,
+    max_abs_theta: Extremum,
+    min_l1: Extremum,
+    max_l1: Extremum,
+    min_l2: Extremum,
+    max_l2: Extremum,
+    max_drift: f64,
+}
+
+impl Recorder {
+    fn new(history: Option<Vec<Sample>>) -> Self {
+        let lo = Extremum {
+            value: f64::INFINITY,
+            t: f64::NAN,
+        };
+        let hi = Extremum {
+            value: f64::NEG_INFINITY,
+            t: f64::NAN,
+        };
+        Self {
+            history,
+            max_abs_theta: hi,
+            min_l1: lo,
+            max_l1: hi,
+            min_l2: lo,
+            max_l2: hi,
+            max_drift: 0.0,
+        }
+    }
+
+    fn record(&mut self, s: Sample) {
+        let upd_max = |e: &mut Extremum, v: f64| {
+            if v > e.value {
+                *e = Extremum { value: v, t: s.t };
+            }
+        };
+        let upd_min = |e: &mut Extremum, v: f64| {
+            if v < e.value {
+                *e = Extremum { value: v, t: s.t };
+            }
+        };
+        upd_max(&mut self.max_abs_theta, s.theta.abs());
+        upd_min(&mut self.min_l1, s.lambda_1);
+        upd_max(&mut self.max_l1, s.lambda_1);
+        if s.phase == Phase::TwoShoe {
+            upd_min(&mut self.min_l2, s.lambda_2);
+            upd_max(&mut self.max_l2, s.lambda_2);
+        }
+        self.max_drift = self.max_drift.max(s.g_1.abs()).max(s.g_2.abs());
+        if let Some(h) = self.history.as_mut() {
+            h.push(s);
+        }
+    }
+}
+
+/// The integrator-independent part of a phase run.
+struct PhaseRun<'s> {
+    sys: &'s System,
+    phase: Phase,
+    t_end: f64,
+    dt: f64,
+    /// Index of the next output grid point.
+    next: usize,
+    max_steps: usize,
+}
+
+fn sample_or_err(
+    sys: &System,
+    t: f64,
+    z: &[f64],
+    phase: Phase,
+    scratch: &mut Scratch,
+) -> Result<Sample, SolveError> {
+    if !z.iter().all(|x| x.is_finite()) {
+        return Err(SolveError::NonFinite { t, phase });
+    }
+    sys.sample(t, z, phase, scratch)
+        .ok_or(SolveError::SingularContact { t, phase })
+}
+
+fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
+    let (z0, _) = sys
+        .static_equilibrium()
+        .map_err(|(iterations, last_correction)| SolveError::Equilibrium {
+            iterations,
+            last_correction,
+        })?;
+    let mut scratch = sys.scratch();
+    let t_f = sys.kin.t_f();
+    let t_r = sys.kin.t_r();
+    rec.record(sample_or_err(sys, 0.0, &z0, Phase::TwoShoe, &mut scratch)?);
+
+    let mut pr = PhaseRun {
+        sys,
+        phase: Phase::TwoShoe,
+        t_end: t_f,
+        dt: params.output_dt,
+        next: 1,
+        max_steps: params.solver.max_steps,
+    };
+    let (z_f, stats_two_shoe) = integrate(params, &mut pr, 0.0, &z0, rec)?;
+    let at_t_f = sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch)?;
+    rec.record(at_t_f);
+
+    pr.phase = Phase::TipOff;
+    pr.t_end = t_r;
+    let (z_r, stats_tip_off) = integrate(params, &mut pr, t_f, &z_f, rec)?;
+    let at_t_r = sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch)?;
+    rec.record(at_t_r);
+
+    Ok(Summary {
+        t_f,
+        t_r,
+        at_t_f,
+        at_t_r,
+        max_abs_theta: rec.max_abs_theta,
+        min_lambda_1: rec.min_l1,
+        max_lambda_1: rec.max_l1,
+        min_lambda_2: rec.min_l2,
+        max_lambda_2: rec.max_l2,
+        max_drift: rec.max_drift,
+        stats_two_shoe,
+        stats_tip_off,
+    })
+}
+
+/// Integrate one phase from `(t0, z0)` to `pr.t_end`, recording the grid points strictly
+/// inside. Returns the state at `t_end` and the statistics.
+fn integrate(
+    params: &Params,
+    pr: &mut PhaseRun<'_>,
+    t0: f64,
+    z0: &[f64],
+    rec: &mut Recorder,
+) -> Result<(Vec<f64>, Stats), SolveError> {
+    let sys = pr.sys;
+    let phase = pr.phase;
+    let n = sys.nstates();
+    let scratch = RefCell::new((sys.scratch(), vec![0.0; n], vec![0.0; n], vec![0.0; n]));
+    let rhs_evals = Cell::new(0usize);
+    let rhs = |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| {
+        rhs_evals.set(rhs_evals.get() + 1);
+        let mut s = scratch.borrow_mut();
+        sys.rhs(t, x, phase, &mut s.0, y);
+    };
+    // J v by a forward difference; the step is scaled to the state and the direction.
+    let jac = |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
+        rhs_evals.set(rhs_evals.get() + 2);
+        let mut guard = scratch.borrow_mut();
+        let (s, xp, f0, f1) = &mut *guard;
+        let vmax = v.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        if vmax == 0.0 {
+            y.fill(0.0);
+            return;
+        }
+        let xmax = x.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        let h = 1e-7 * (1e-3 + xmax) / vmax;
+        for i in 0..x.len() {
+            xp[i] = x[i] + h * v[i];
+        }
+        sys.rhs(t, x, phase, s, f0);
+        sys.rhs(t, xp, phase, s, f1);
+        for i in 0..y.len() {
+            y[i] = (f1[i] - f0[i]) / h;
+        }
+    };
+    let z0v = z0.to_vec();
+    let init = move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&z0v);
+    let problem = OdeBuilder::<M>::new()
+        .t0(t0)
+        .rtol(params.solver.rtol)
+        .atol([params.solver.atol])
+        .rhs_implicit(rhs, jac)
+        .init(init, n)
+        .build()
+        .map_err(|e| integration_error(t0, 0.0, 0, phase, e.to_string()))?;
+    let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
+    let (z, mut stats) = match params.solver.method {
+        Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
+        Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
+        Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
+    }?;
+    stats.rhs_evals = rhs_evals.get();
+    Ok((z, stats))
+}
+
+fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String) -> SolveError {
+    SolveError::Integration {
+        t,
+        h,
+        steps,
+        phase,
+        reason,
+    }
+}
+
+fn drive<'a, Eqn, S>(
+    mut solver: S,
+    pr: &mut PhaseRun<'_>,
+    rec: &mut Recorder,
+) -> Result<(Vec<f64>, Stats), SolveError>
+where
+    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let sys = pr.sys;
+    let phase = pr.phase;
+    let mut scratch = sys.scratch();
+    let mut buf = solver.state().y.clone();
+    solver.set_stop_time(pr.t_end).map_err(|e| {
+        integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
+    })?;
+    let mut steps = 0usize;
+    loop {
+        let reason = solver.step().map_err(|e| {
+            let st = solver.state();
+            integration_error(st.t, st.h, steps, phase, e.to_string())
+        })?;
+        steps += 1;
+        let t_now = solver.state().t;
+        // Grid points passed by this step, strictly before the phase end (t_F and t_R are
+        // recorded exactly by the caller; a grid point within 1e-12 s of them is the same
+        // instant).
+        loop {
+            let tg = pr.next as f64 * pr.dt;
+            if tg > t_now || tg >= pr.t_end - 1e-12 {
+                break;
+            }
+            solver.interpolate_inplace(tg, &mut buf).map_err(|e| {
+                integration_error(tg, solver.state().h, steps, phase, e.to_string())
+            })?;
+            rec.record(sample_or_err(
+                sys,
+                tg,
+                buf.inner().as_slice(),
+                phase,
+                &mut scratch,
+            )?);
+            pr.next += 1;
+        }
+        if let OdeSolverStopReason::TstopReached = reason {
+            break;
+        }
+        if steps >= pr.max_steps {
+            let st = solver.state();
+            return Err(SolveError::StepBudget {
+                t: st.t,
+                h: st.h,
+                max_steps: pr.max_steps,
+                phase,
+            });
+        }
+    }
+    // Skip grid points that coincide with the phase end.
+    while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
+        pr.next += 1;
+    }
+    let st = solver.get_statistics();
+    let stats = Stats {
+        steps: st.number_of_steps,
+        error_test_failures: st.number_of_error_test_failures,
+        newton_iterations: st.number_of_nonlinear_solver_iterations,
+        newton_failures: st.number_of_nonlinear_solver_fails,
+        linear_setups: st.number_of_linear_solver_setups,
+        rhs_evals: 0,
+    };
+    let z = solver.state().y.inner().as_slice().to_vec();
+    Ok((z, stats))
+}

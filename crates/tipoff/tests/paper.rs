@@ -1,0 +1,279 @@
+//! Acceptance tests against the paper (Chou, Cheng & Huang 2013) and against identities of
+//! the model. Every expected number names its source; every tolerance says why.
+
+use tipoff::reference::{CASE3_EE, CASE3_RR, T_F, T_R};
+use tipoff::{simulate, takeoff, Method, Model, Params, Phase, Rigid, SolverOptions, Summary};
+
+fn rel_diff(got: f64, expected: f64) -> f64 {
+    (got - expected).abs() / expected.abs()
+}
+
+fn assert_rel(got: f64, expected: f64, tol: f64, what: &str) {
+    let r = rel_diff(got, expected);
+    assert!(
+        r <= tol,
+        "{what}: got {got}, expected {expected}, relative difference {r:.3e} > {tol:.1e}"
+    );
+}
+
+fn assert_abs(got: f64, expected: f64, tol: f64, what: &str) {
+    let d = (got - expected).abs();
+    assert!(
+        d <= tol,
+        "{what}: got {got}, expected {expected}, difference {d:.3e} > {tol:.1e}"
+    );
+}
+
+fn run(p: &Params) -> Summary {
+    takeoff(p).unwrap_or_else(|e| panic!("launch failed: {e}"))
+}
+
+/// Sec. 3.3: t_F = 0.5136 s, t_R = 0.6876 s, printed to 1e-4 s (half a unit of rounding).
+#[test]
+fn case3_switch_times() {
+    let s = run(&Params::case3());
+    assert_abs(s.t_f, T_F, 0.5e-4, "t_F");
+    assert_abs(s.t_r, T_R, 0.5e-4, "t_R");
+}
+
+/// Sec. 3.3, E.E. at t_R: -2.3622 deg, -27.914 deg/s. Tolerance 1 %: NOTES "What the published
+/// numbers support" (reproduced to ~0.5 % with the unstated inputs J, d_R at their defaults; a
+/// 0.012 deg angle bias is unexplained).
+#[test]
+fn case3_elastic_elastic_matches_paper() {
+    let s = run(&Params::case3());
+    println!(
+        "E.E.: theta {:.5} deg (paper {}), rate {:.4} deg/s (paper {})",
+        s.theta_deg(),
+        CASE3_EE.theta_deg,
+        s.theta_dot_deg(),
+        CASE3_EE.theta_dot_deg
+    );
+    assert_rel(s.theta_deg(), CASE3_EE.theta_deg, 0.01, "theta(t_R)");
+    assert_rel(
+        s.theta_dot_deg(),
+        CASE3_EE.theta_dot_deg,
+        0.01,
+        "theta'(t_R)",
+    );
+}
+
+/// Sec. 3.3, R.R. at t_R: -2.5546 deg, -30.410 deg/s, the Yao & Zhang rigid model (full pivot
+/// term, truly rigid bodies). Tolerance 0.5 % (the issue's acceptance; NOTES reports ~0.1 %).
+#[test]
+fn yao_zhang_rigid_rigid_matches_paper() {
+    let s = run(&Params::case3().with_model(Model::YaoZhang, Rigid::True));
+    println!(
+        "Yao & Zhang R.R.: theta {:.5} deg (paper {}), rate {:.4} deg/s (paper {})",
+        s.theta_deg(),
+        CASE3_RR.theta_deg,
+        s.theta_dot_deg(),
+        CASE3_RR.theta_dot_deg
+    );
+    assert_rel(s.theta_deg(), CASE3_RR.theta_deg, 0.005, "theta(t_R)");
+    assert_rel(
+        s.theta_dot_deg(),
+        CASE3_RR.theta_dot_deg,
+        0.005,
+        "theta'(t_R)",
+    );
+}
+
+/// The truly rigid R.R. tip-off is a one-degree-of-freedom pivot about the rear shoe. With
+/// `y_r = r_1 d sin(theta)` (rear shoe on a rigid rail) Eqs. 2.21b,c give
+/// `(J + m (r_1 d)^2 cos^2) theta'' = -m g cos(theta_E) r_1 d cos + m (r_1 d)^2 sin cos theta'^2
+///  + T sin` with `T = P r_1 d` (full) or `m g sin(theta_E) r_1 d` (printed). Integrated here
+/// independently with classical RK4 (10^5 steps: truncation error ~ (h/T)^4, far below the
+/// 1e-6 relative tolerance, which is the integrator tolerance scale rtol = 1e-7 times the
+/// growth over the phase).
+#[test]
+fn rigid_rigid_equals_independent_pivot_integration() {
+    for model in [Model::RigidRigid, Model::YaoZhang] {
+        let p = Params::case3().with_model(model, Rigid::True);
+        let s = run(&p);
+        let m = p.m_v();
+        let l = p.r1_d;
+        let j = p.j();
+        let k = tipoff::Kinematics::new(&p);
+        let moment = |t: f64, th: f64| match p.pivot {
+            tipoff::PivotTerm::Full => k.thrust(t) * l * th.sin(),
+            tipoff::PivotTerm::Printed => m * p.g * p.theta_e.sin() * l * th.sin(),
+        };
+        let f = |t: f64, th: f64, w: f64| {
+            let (sn, cs) = th.sin_cos();
+            (-m * p.g * p.theta_e.cos() * l * cs + m * l * l * sn * cs * w * w + moment(t, th))
+                / (j + m * l * l * cs * cs)
+        };
+        let n = 100_000;
+        let h = (k.t_r() - k.t_f()) / n as f64;
+        let (mut t, mut th, mut w) = (k.t_f(), 0.0_f64, 0.0_f64);
+        for _ in 0..n {
+            let k1 = (w, f(t, th, w));
+            let k2 = (
+                w + 0.5 * h * k1.1,
+                f(t + 0.5 * h, th + 0.5 * h * k1.0, w + 0.5 * h * k1.1),
+            );
+            let k3 = (
+                w + 0.5 * h * k2.1,
+                f(t + 0.5 * h, th + 0.5 * h * k2.0, w + 0.5 * h * k2.1),
+            );
+            let k4 = (w + h * k3.1, f(t + h, th + h * k3.0, w + h * k3.1));
+            th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            t += h;
+        }
+        println!(
+            "{model:?}: theta {} vs {}, rate {} vs {}",
+            s.at_t_r.theta, th, s.at_t_r.theta_dot, w
+        );
+        assert_rel(s.at_t_r.theta, th, 1e-6, "theta(t_R)");
+        assert_rel(s.at_t_r.theta_dot, w, 1e-6, "theta'(t_R)");
+        // Two-shoe phase of R.R.: both shoes on a rigid rail, so the pitch is identically zero
+        // (Sec. 3.1); the only deviation is constraint drift, bounded by the integrator error.
+        assert_abs(s.at_t_f.theta, 0.0, 1e-12, "theta(t_F) of R.R.");
+    }
+}
+
+/// Sec. 3.1/3.3: the R.R. two-shoe phase has zero pitch, also with the paper's pseudo-rigid
+/// bodies (EI = 1.2e15): the static sag under 1.6 t is ~1e-12 m, so |theta| < 1e-9 rad.
+#[test]
+fn pseudo_rigid_rigid_two_shoe_pitch_is_zero() {
+    let sol = simulate(&Params::case1()).expect("Case 1 runs");
+    let max_two_shoe = sol
+        .history
+        .iter()
+        .filter(|s| s.phase == Phase::TwoShoe)
+        .fold(0.0_f64, |m, s| m.max(s.theta.abs()));
+    assert!(
+        max_two_shoe < 1e-9,
+        "max |theta| in two-shoe phase = {max_two_shoe:e} rad"
+    );
+}
+
+/// NOTES "Stiffness": truly rigid bodies agree with EI = 1.2e15 to 5e-7 deg. The stiffness
+/// ratio is 1e8, so the static deflections differ by ~1e-8 relative; we allow 1e-5 deg
+/// (1e-5 relative of the take-off angle, well above that physics and the integrator's error).
+#[test]
+fn truly_rigid_agrees_with_pseudo_rigid() {
+    for model in [Model::RigidElastic, Model::RigidRigid] {
+        let pseudo = run(&Params::case3().with_model(model, Rigid::Pseudo));
+        let truly = run(&Params::case3().with_model(model, Rigid::True));
+        println!(
+            "{model:?}: pseudo {} deg / {} deg/s, rigid {} deg / {} deg/s",
+            pseudo.theta_deg(),
+            pseudo.theta_dot_deg(),
+            truly.theta_deg(),
+            truly.theta_dot_deg()
+        );
+        assert_abs(
+            pseudo.theta_deg(),
+            truly.theta_deg(),
+            1e-5,
+            "theta(t_R), deg",
+        );
+        assert_abs(
+            pseudo.theta_dot_deg(),
+            truly.theta_dot_deg(),
+            1e-4,
+            "theta'(t_R), deg/s",
+        );
+    }
+}
+
+/// Fig. 9: N = 10 modes is converged; N = 10 vs N = 50 agree within 0.1 % at t_R.
+#[test]
+fn modes_converged_n10_vs_n50() {
+    let n10 = run(&Params::case3());
+    let n50 = run(&Params {
+        n_v: 50,
+        n_g: 50,
+        ..Params::case3()
+    });
+    println!(
+        "N=10: {} deg {} deg/s; N=50: {} deg {} deg/s",
+        n10.theta_deg(),
+        n10.theta_dot_deg(),
+        n50.theta_deg(),
+        n50.theta_dot_deg()
+    );
+    assert_rel(n10.theta_deg(), n50.theta_deg(), 1e-3, "theta(t_R)");
+    assert_rel(
+        n10.theta_dot_deg(),
+        n50.theta_dot_deg(),
+        1e-3,
+        "theta'(t_R)",
+    );
+}
+
+/// Fig. 10 analogue: the result does not depend on the integrator tolerance. rtol 1e-7
+/// (default) vs 1e-10: the take-off angle and rate agree within 1e-5 relative, i.e. the
+/// default tolerance leaves a numerical error 100x below the paper's 4-digit printing.
+#[test]
+fn tolerance_independent() {
+    let base = run(&Params::case3());
+    let tight = run(&Params {
+        solver: SolverOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..SolverOptions::default()
+        },
+        ..Params::case3()
+    });
+    assert_rel(base.theta_deg(), tight.theta_deg(), 1e-5, "theta(t_R)");
+    assert_rel(
+        base.theta_dot_deg(),
+        tight.theta_dot_deg(),
+        1e-5,
+        "theta'(t_R)",
+    );
+}
+
+/// The three integrators agree (they solve the same equations), each to its error control.
+#[test]
+fn methods_agree() {
+    let base = run(&Params::case3());
+    for method in [Method::Bdf, Method::TrBdf2] {
+        let s = run(&Params {
+            solver: SolverOptions {
+                method,
+                ..SolverOptions::default()
+            },
+            ..Params::case3()
+        });
+        assert_rel(s.theta_deg(), base.theta_deg(), 1e-4, "theta(t_R)");
+        assert_rel(s.theta_dot_deg(), base.theta_dot_deg(), 1e-4, "theta'(t_R)");
+    }
+}
+
+/// Constraint drift: the index-reduced equations only keep G'' = 0, so G drifts with the
+/// integration error. Bound: 1e-7 m, i.e. < 0.1 % of the shoe deflections (~1e-4 m).
+#[test]
+fn constraint_drift_is_small() {
+    for p in [Params::case3(), Params::case1(), Params::case2()] {
+        let s = run(&p);
+        println!("max drift {:e} m", s.max_drift);
+        assert!(s.max_drift < 1e-7, "max |G| = {:e} m", s.max_drift);
+    }
+}
+
+/// The full history holds the regular grid plus t_F and t_R, in time order, and its values
+/// at t_R equal the summary's (the summary does not depend on whether the history is kept).
+#[test]
+fn history_grid_and_summary_consistent() {
+    let p = Params::case3();
+    let sol = simulate(&p).unwrap();
+    let h = &sol.history;
+    assert!(h.windows(2).all(|w| w[0].t < w[1].t), "times increase");
+    assert_eq!(h[0].t, 0.0);
+    let last = h.last().unwrap();
+    assert_eq!(last.t, sol.summary.t_r);
+    assert!(h.iter().any(|s| s.t == sol.summary.t_f));
+    // 0.6876 s / 1e-4 s = 6876 grid points (0 included), plus t_F and t_R.
+    let grid = h
+        .iter()
+        .filter(|s| (s.t / p.output_dt - (s.t / p.output_dt).round()).abs() < 1e-6)
+        .count();
+    assert_eq!(grid, 6877, "grid points");
+    let s = takeoff(&p).unwrap();
+    assert_eq!(s, sol.summary);
+}
