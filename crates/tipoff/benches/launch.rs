@@ -2,6 +2,9 @@
 //!
 //! `cargo bench -p tipoff`; medians are recorded in `crates/tipoff/benches/README.md`.
 
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use tipoff::{takeoff, Method, Model, Params, Rigid, SolverOptions};
 

@@ -190,8 +190,11 @@ mod tests {
             let fd1 = (k.zeta(t + h).0 - k.zeta(t - h).0) / (2.0 * h);
             let fd2 = (k.zeta(t + h).1 - k.zeta(t - h).1) / (2.0 * h);
             close(zd, fd1, 1e-8, "zeta'");
-            // zeta'' jumps nowhere (P is continuous), so central differences hold at t_b too.
-            close(zdd, fd2, 1e-6, "zeta''");
+            // zeta'' is continuous (P is), but the jerk jumps at t_b from P_max/(m t_b) to 0,
+            // so there the central difference of zeta' is off by up to h * jerk / 2
+            // (elsewhere by O(h^2)).
+            let jerk = Params::default().p_max / (Params::default().m_v() * 0.1);
+            close(zdd, fd2, 0.5 * h * jerk + 1e-6, "zeta''");
         }
         // Newton's law along the guideway (Eq. 2.15a): m zeta'' = P - m g sin(theta_E).
         let p = Params::default();

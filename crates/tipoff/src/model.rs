@@ -285,8 +285,8 @@ impl System {
         for (j, m) in self.veh.iter().enumerate() {
             w += self.phi_at(k, j).f * self.phi_at(l, j).f * m.inv_mass;
         }
-        for j in 0..self.ng {
-            w += psi[k][j].f * psi[l][j].f * self.inv_mass_g;
+        for (pk, pl) in psi[k].iter().zip(&psi[l]) {
+            w += pk.f * pl.f * self.inv_mass_g;
         }
         let (_, lk) = self.contact_geometry(k, 0.0);
         let (_, ll) = self.contact_geometry(l, 0.0);
@@ -318,7 +318,7 @@ impl System {
             let w12 = self.coupling(0, 1, psi, cos);
             let w22 = self.coupling(1, 1, psi, cos);
             let det = w11 * w22 - w12 * w12;
-            if !(det.abs() > 1e-14 * w11 * w22) {
+            if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
                 return None;
             }
             [
@@ -414,14 +414,13 @@ impl System {
             }
             // Elastic parts of the constraints: e_k = sum phi Y^v - sum psi Y^g.
             let e: [f64; 2] = std::array::from_fn(|k| {
-                let mut e = 0.0;
-                for j in 0..self.nv {
-                    e += self.phi_at(k, j).f * z[j];
-                }
-                for j in 0..self.ng {
-                    e -= psi[k][j].f * z[self.nv + j];
-                }
-                e
+                let vehicle: f64 = (0..self.nv).map(|j| self.phi_at(k, j).f * z[j]).sum();
+                let guideway: f64 = psi[k]
+                    .iter()
+                    .zip(&z[self.nv..self.nv + self.ng])
+                    .map(|(p, y)| p.f * y)
+                    .sum();
+                vehicle - guideway
             });
             // e_k + y + l_k sin(theta) = 0  =>  sin(theta) = (e_1 - e_2) / (l_2 - l_1).
             let new_th = ((e[0] - e[1]) / (l2 - l1)).clamp(-1.0, 1.0).asin();

@@ -96,10 +96,10 @@ pub enum Method {
 pub struct SolverOptions {
     /// Integration method. Default [`Method::Esdirk34`].
     pub method: Method,
-    /// Relative tolerance of the local error test (-). Default 1e-7.
+    /// Relative tolerance of the local error test (-). Default 1e-6.
     pub rtol: f64,
     /// Absolute tolerance of the local error test, in state units (m, rad, m/s, rad/s).
-    /// Default 1e-9.
+    /// Default 1e-8.
     pub atol: f64,
     /// Step budget per phase; exceeding it is a [`crate::SolveError::StepBudget`]. Default 200 000.
     pub max_steps: usize,
@@ -114,8 +114,8 @@ impl Default for SolverOptions {
     fn default() -> Self {
         Self {
             method: Method::default(),
-            rtol: 1e-7,
-            atol: 1e-9,
+            rtol: 1e-6,
+            atol: 1e-8,
             max_steps: 200_000,
             baumgarte: 0.0,
         }

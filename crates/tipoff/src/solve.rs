@@ -25,6 +25,9 @@ use crate::params::{Method, Params};
 type M = NalgebraMat<f64>;
 type Ls = NalgebraLU<f64>;
 
+/// First trial step of each phase, s.
+const INITIAL_STEP: f64 = 1e-6;
+
 /// Largest number of output samples a full history may hold.
 pub const MAX_SAMPLES: usize = 20_000_000;
 
@@ -236,7 +239,7 @@ fn integrate(
     };
     let z0v = z0.to_vec();
     let init = move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&z0v);
-    let problem = OdeBuilder::<M>::new()
+    let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .rtol(params.solver.rtol)
         .atol([params.solver.atol])
@@ -244,6 +247,7 @@ fn integrate(
         .init(init, n)
         .build()
         .map_err(|e| integration_error(t0, 0.0, 0, phase, e.to_string()))?;
+    problem.ode_options.max_number_timesteps = params.solver.max_steps;
     let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
     let (z, mut stats) = match params.solver.method {
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
@@ -275,6 +279,11 @@ where
 {
     let sys = pr.sys;
     let phase = pr.phase;
+    // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the weighted
+    // state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and atol <= 1e-11
+    // that is ~1e-17 s, below the minimum step. Start every phase from a fixed trial step
+    // instead; the error control shrinks it where needed.
+    *solver.state_mut().h = INITIAL_STEP;
     let mut scratch = sys.scratch();
     let mut buf = solver.state().y.clone();
     solver.set_stop_time(pr.t_end).map_err(|e| {
