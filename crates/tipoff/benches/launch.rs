@@ -1,6 +1,7 @@
 //! Criterion benchmarks of single launches: the cost a sweep pays per point.
 //!
-//! `cargo bench -p tipoff`; medians are recorded in `crates/tipoff/benches/README.md`.
+//! `cargo bench -p tipoff --bench launch`; medians are recorded in
+//! `crates/tipoff/benches/README.md`.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
@@ -18,41 +19,57 @@ fn with_method(p: Params, method: Method) -> Params {
     }
 }
 
+fn bench(c: &mut Criterion, group: &str, samples: usize, cases: Vec<(String, Params)>) {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(samples);
+    for (name, p) in cases {
+        g.bench_function(name, |b| {
+            b.iter(|| takeoff(std::hint::black_box(&p)).expect("launch"))
+        });
+    }
+    g.finish();
+}
+
 fn launches(c: &mut Criterion) {
-    let mut g = c.benchmark_group("launch");
-    g.sample_size(30);
-    let cases = [
-        ("ee_n10", Params::case3()),
-        (
-            "ee_n50",
+    // The three: E.E. N = 10, E.E. N = 50, pseudo-rigid (EI = 1.2e15) -- Case 2 (R.E.)
+    // and Case 1 (R.R.) -- all with the default method; and the truly rigid R.R. for scale.
+    bench(
+        c,
+        "launch",
+        20,
+        vec![
+            ("ee_n10".into(), Params::case3()),
+            ("re_pseudo_rigid_case2".into(), Params::case2()),
+            ("rr_pseudo_rigid_case1".into(), Params::case1()),
+            (
+                "rr_truly_rigid".into(),
+                Params::case3().with_model(Model::RigidRigid, Rigid::True),
+            ),
+        ],
+    );
+    bench(
+        c,
+        "launch_slow",
+        10,
+        vec![(
+            "ee_n50".into(),
             Params {
                 n_v: 50,
                 n_g: 50,
                 ..Params::case3()
             },
-        ),
-        ("rr_pseudo_rigid", Params::case1()),
-        ("re_pseudo_rigid", Params::case2()),
-        (
-            "rr_truly_rigid",
-            Params::case3().with_model(Model::RigidRigid, Rigid::True),
-        ),
-    ];
-    for (name, p) in cases {
-        for method in [Method::Esdirk34, Method::TrBdf2, Method::Bdf] {
-            let p = with_method(p.clone(), method);
-            // A method that cannot do a case (BDF on the pseudo-rigid ones) is skipped, not
-            // benchmarked; the skip is printed.
-            if let Err(e) = takeoff(&p) {
-                eprintln!("skip {name}/{method:?}: {e}");
-                continue;
-            }
-            g.bench_function(format!("{name}/{method:?}"), |b| {
-                b.iter(|| takeoff(std::hint::black_box(&p)).unwrap())
-            });
-        }
+        )],
+    );
+    // Method comparison on E.E. N = 10 and the pseudo-rigid R.R. (the measurement behind the
+    // default; BDF cannot do the pseudo-rigid cases at all, see ARCHITECTURE.md).
+    let mut cases = Vec::new();
+    for method in [Method::Esdirk34, Method::TrBdf2, Method::Bdf] {
+        cases.push((format!("ee_n10/{method:?}"), with_method(Params::case3(), method)));
     }
-    g.finish();
+    for method in [Method::Esdirk34, Method::TrBdf2] {
+        cases.push((format!("rr_pseudo_rigid/{method:?}"), with_method(Params::case1(), method)));
+    }
+    bench(c, "method", 10, cases);
 }
 
 criterion_group!(benches, launches);

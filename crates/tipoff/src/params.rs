@@ -101,7 +101,9 @@ pub struct SolverOptions {
     /// Absolute tolerance of the local error test, in state units (m, rad, m/s, rad/s).
     /// Default 1e-8.
     pub atol: f64,
-    /// Step budget per phase; exceeding it is a [`crate::SolveError::StepBudget`]. Default 200 000.
+    /// Step budget per phase; exceeding it is a [`crate::SolveError::StepBudget`]. It caps the
+    /// work of a launch the method cannot do (BDF on the pseudo-rigid cases stalls at ~6e-9 s
+    /// steps right after `t_F`). Default 50 000 (normal launches take < 6 000).
     pub max_steps: usize,
     /// Baumgarte stabilisation rate `alpha` (1/s) of the constraints: the index-reduced condition
     /// `G'' = 0` becomes `G'' + 2 alpha G' + alpha^2 G = 0`. 0 disables it. Default 0 (the drift
@@ -116,7 +118,7 @@ impl Default for SolverOptions {
             method: Method::default(),
             rtol: 1e-6,
             atol: 1e-8,
-            max_steps: 200_000,
+            max_steps: 50_000,
             baumgarte: 0.0,
         }
     }
