@@ -64,10 +64,16 @@ fn launches(c: &mut Criterion) {
     // default; BDF cannot do the pseudo-rigid cases at all, see ARCHITECTURE.md).
     let mut cases = Vec::new();
     for method in [Method::Esdirk34, Method::TrBdf2, Method::Bdf] {
-        cases.push((format!("ee_n10/{method:?}"), with_method(Params::case3(), method)));
+        cases.push((
+            format!("ee_n10/{method:?}"),
+            with_method(Params::case3(), method),
+        ));
     }
     for method in [Method::Esdirk34, Method::TrBdf2] {
-        cases.push((format!("rr_pseudo_rigid/{method:?}"), with_method(Params::case1(), method)));
+        cases.push((
+            format!("rr_pseudo_rigid/{method:?}"),
+            with_method(Params::case1(), method),
+        ));
     }
     bench(c, "method", 10, cases);
 }

@@ -130,6 +130,19 @@ impl Kinematics {
         }
     }
 
+    /// Smallest `zeta` of the launch, m: the vehicle slides back while the thrust builds up
+    /// and `P(t) < m_v g sin(theta_E)`; the minimum is where `zeta' = 0`.
+    pub fn min_zeta(&self) -> f64 {
+        let t_star = 2.0 * self.t_b * self.m_v * self.g_sin / self.p_max;
+        if t_star <= self.t_b {
+            self.ramp_zeta(t_star)
+        } else {
+            // Still sliding back at t_b (P_max < 2 m_v g sin(theta_E)): the minimum is on the
+            // plateau, zeta' = zeta'(t_b) + a (t - t_b) = 0.
+            self.zeta_b - 0.5 * self.zeta_dot_b * self.zeta_dot_b / self.accel
+        }
+    }
+
     /// `t_F`: the front shoe leaves the guideway (end of the two-shoe phase), s.
     pub fn t_f(&self) -> f64 {
         self.t_f

@@ -416,12 +416,17 @@ impl Params {
             ("p_max", self.p_max, "thrust"),
         ];
         for (field, v, what) in positive {
-            if v <= 0.0 {
+            let ignored = (field == "e_v_i_v" && self.rigid_vehicle)
+                || (field == "e_g_i_g" && self.rigid_guideway);
+            if v <= 0.0 && !ignored {
                 return Err(ParamError::new(field, v, format!("a {what} must be > 0")));
             }
         }
-        for (field, v) in [("xi_v", self.xi_v), ("xi_g", self.xi_g)] {
-            if !(0.0..1.0).contains(&v) {
+        for (field, v, ignored) in [
+            ("xi_v", self.xi_v, self.rigid_vehicle),
+            ("xi_g", self.xi_g, self.rigid_guideway),
+        ] {
+            if !(0.0..1.0).contains(&v) && !ignored {
                 return Err(ParamError::new(
                     field,
                     v,
@@ -509,6 +514,19 @@ impl Params {
                 ));
             }
         }
+        for (field, value, derived) in [
+            ("rho_v_a_v", self.rho_v_a_v, self.m_v()),
+            ("rho_g_a_g", self.rho_g_a_g, self.m_g()),
+            ("j", self.j(), self.j()),
+        ] {
+            if !derived.is_finite() {
+                return Err(ParamError::new(
+                    field,
+                    value,
+                    "the derived mass or inertia overflows (not finite)",
+                ));
+            }
+        }
         let weight_along = self.m_v() * self.g * self.theta_e.sin();
         if self.p_max <= weight_along {
             return Err(ParamError::new(
@@ -516,6 +534,39 @@ impl Params {
                 self.p_max,
                 format!(
                     "the thrust must exceed the weight component along the guideway m_v g sin(theta_e) = {weight_along} N, or the vehicle never leaves"
+                ),
+            ));
+        }
+        if self.times == TimeConvention::Paper && self.zeta_f() <= self.zeta_r {
+            return Err(ParamError::new(
+                "zeta_f",
+                self.zeta_f(),
+                format!(
+                    "with times = paper the release point zeta(t_F) = zeta_f must lie ahead of the start zeta_r = {} (Eq. 2.4)",
+                    self.zeta_r
+                ),
+            ));
+        }
+        // The kinematics must describe a launch that starts and ends on the guideway.
+        let kin = crate::kinematics::Kinematics::new(self);
+        if !(kin.t_f().is_finite() && kin.t_r().is_finite() && kin.t_r() > kin.t_f()) {
+            return Err(ParamError::new(
+                "p_max",
+                self.p_max,
+                format!(
+                    "gives no valid switch times (t_F = {}, t_R = {})",
+                    kin.t_f(),
+                    kin.t_r()
+                ),
+            ));
+        }
+        let slide = self.zeta_r - kin.min_zeta();
+        if kin.min_zeta() < 0.0 {
+            return Err(ParamError::new(
+                "zeta_r",
+                self.zeta_r,
+                format!(
+                    "the vehicle slides back {slide} m while the thrust builds up, off the guideway's lower end; zeta_r must exceed that"
                 ),
             ));
         }

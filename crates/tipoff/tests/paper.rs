@@ -176,6 +176,8 @@ fn truly_rigid_agrees_with_pseudo_rigid() {
         method: Method::TrBdf2,
         rtol: 1e-10,
         atol: 1e-12,
+        // ~60 000 steps at this tolerance; the default budget is sized for default tolerances.
+        max_steps: 1_000_000,
         ..SolverOptions::default()
     };
     for model in [Model::RigidElastic, Model::RigidRigid] {

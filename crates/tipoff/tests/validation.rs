@@ -1,0 +1,498 @@
+//! Parameter validation: every rule of `Params::validate`, broken one at a time from
+//! `Params::default()`, names the offending field and value, and stops `takeoff`/`simulate`
+//! before any work runs; the paper's cases and every model variant validate.
+
+use std::f64::consts::FRAC_PI_2;
+
+use tipoff::params::MAX_MODES;
+use tipoff::{simulate, takeoff, Model, ParamError, Params, Rigid, SolveError};
+
+/// Assert that `p` is rejected on `field`, by `validate` and by the solver entry points (which
+/// must return the same `SolveError::Param` before doing any work). Returns the error.
+fn expect_field(p: Params, field: &str) -> ParamError {
+    let e = match p.validate() {
+        Err(e) => e,
+        Ok(()) => panic!("validate(): got Ok, expected an error on `{field}` for {p:#?}"),
+    };
+    assert_eq!(
+        e.field, field,
+        "validate(): got field `{}`, expected `{field}` (error: {e})",
+        e.field
+    );
+    match takeoff(&p) {
+        Err(SolveError::Param(t)) => assert_eq!(
+            t, e,
+            "takeoff(): got {t}, expected the validate() error {e}"
+        ),
+        Err(other) => panic!("takeoff(): got {other}, expected SolveError::Param on `{field}`"),
+        Ok(s) => panic!(
+            "takeoff(): got Ok (t_R = {}), expected SolveError::Param on `{field}`",
+            s.t_r
+        ),
+    }
+    match simulate(&p) {
+        Err(SolveError::Param(t)) => assert_eq!(
+            t, e,
+            "simulate(): got {t}, expected the validate() error {e}"
+        ),
+        Err(other) => panic!("simulate(): got {other}, expected SolveError::Param on `{field}`"),
+        Ok(_) => panic!("simulate(): got Ok, expected SolveError::Param on `{field}`"),
+    }
+    let msg = e.to_string();
+    assert!(!e.rule.is_empty(), "empty rule in {msg:?}");
+    for part in [field, e.value.as_str(), e.rule.as_str()] {
+        assert!(
+            msg.contains(part),
+            "Display: got {msg:?}, expected it to contain {part:?}"
+        );
+    }
+    e
+}
+
+/// `expect_field`, plus: the error's value shows `value` and its rule contains `rule_part`.
+fn expect_rule(p: Params, field: &str, value: impl ToString, rule_part: &str) -> ParamError {
+    let e = expect_field(p, field);
+    let value = value.to_string();
+    assert!(
+        e.value.contains(&value),
+        "`{field}`: got value {:?}, expected it to contain {value:?} (error: {e})",
+        e.value
+    );
+    assert!(
+        e.rule.contains(rule_part),
+        "`{field}`: got rule {:?}, expected it to contain {rule_part:?}",
+        e.rule
+    );
+    e
+}
+
+fn expect_ok(p: &Params, what: &str) {
+    if let Err(e) = p.validate() {
+        panic!("{what}: got Err({e}), expected Ok");
+    }
+}
+
+type Setter = fn(&mut Params, f64);
+
+/// Every `f64` input (the optional ones as `Some`), with the name `validate` reports.
+const F64_FIELDS: [(&str, Setter); 22] = [
+    ("e_v_i_v", |p, v| p.e_v_i_v = v),
+    ("rho_v_a_v", |p, v| p.rho_v_a_v = v),
+    ("xi_v", |p, v| p.xi_v = v),
+    ("l_v", |p, v| p.l_v = v),
+    ("e_g_i_g", |p, v| p.e_g_i_g = v),
+    ("rho_g_a_g", |p, v| p.rho_g_a_g = v),
+    ("xi_g", |p, v| p.xi_g = v),
+    ("l_g", |p, v| p.l_g = v),
+    ("theta_e", |p, v| p.theta_e = v),
+    ("d", |p, v| p.d = v),
+    ("r1_d", |p, v| p.r1_d = v),
+    ("d_r", |p, v| p.d_r = Some(v)),
+    ("j", |p, v| p.j = Some(v)),
+    ("zeta_r", |p, v| p.zeta_r = v),
+    ("zeta_f", |p, v| p.zeta_f = Some(v)),
+    ("t_b", |p, v| p.t_b = v),
+    ("p_max", |p, v| p.p_max = v),
+    ("g", |p, v| p.g = v),
+    ("output_dt", |p, v| p.output_dt = v),
+    ("solver.rtol", |p, v| p.solver.rtol = v),
+    ("solver.atol", |p, v| p.solver.atol = v),
+    ("solver.baumgarte", |p, v| p.solver.baumgarte = v),
+];
+
+fn with(field: &str, v: f64) -> Params {
+    let (_, set) = F64_FIELDS
+        .iter()
+        .find(|(f, _)| *f == field)
+        .unwrap_or_else(|| panic!("no setter for `{field}`"));
+    let mut p = Params::default();
+    set(&mut p, v);
+    p
+}
+
+#[test]
+fn default_is_valid() {
+    expect_ok(&Params::default(), "Params::default()");
+}
+
+#[test]
+fn paper_cases_are_valid() {
+    expect_ok(&Params::case1(), "case1");
+    expect_ok(&Params::case2(), "case2");
+    expect_ok(&Params::case3(), "case3");
+}
+
+#[test]
+fn every_model_variant_is_valid() {
+    for model in [
+        Model::ElasticElastic,
+        Model::RigidElastic,
+        Model::RigidRigid,
+        Model::YaoZhang,
+    ] {
+        for rigid in [Rigid::Pseudo, Rigid::True] {
+            let p = Params::default().with_model(model, rigid);
+            expect_ok(&p, &format!("with_model({model:?}, {rigid:?})"));
+        }
+    }
+}
+
+#[test]
+fn non_finite_values_are_rejected() {
+    for (field, _) in F64_FIELDS {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            expect_rule(with(field, v), field, v, "finite");
+        }
+    }
+}
+
+#[test]
+fn non_finite_optional_and_nested_values_are_rejected() {
+    // Spelled out for the fields most easily missed: the optional ones and a nested one.
+    for (field, v) in [
+        ("d_r", f64::NAN),
+        ("d_r", f64::INFINITY),
+        ("j", f64::NAN),
+        ("j", f64::INFINITY),
+        ("zeta_f", f64::NAN),
+        ("zeta_f", f64::NEG_INFINITY),
+        ("solver.rtol", f64::NAN),
+        ("solver.rtol", f64::INFINITY),
+    ] {
+        let e = expect_rule(with(field, v), field, v, "must be a finite number");
+        assert!(e.to_string().contains("must"), "{e}");
+    }
+    let p = Params {
+        d_r: Some(f64::NAN),
+        ..Params::default()
+    };
+    expect_rule(p, "d_r", "NaN", "finite");
+}
+
+#[test]
+fn positivity_rules() {
+    for field in [
+        "e_v_i_v",
+        "rho_v_a_v",
+        "l_v",
+        "e_g_i_g",
+        "rho_g_a_g",
+        "l_g",
+        "d",
+        "t_b",
+        "p_max",
+    ] {
+        for v in [0.0, -1.0] {
+            expect_rule(with(field, v), field, v, "must be > 0");
+        }
+    }
+}
+
+#[test]
+fn damping_ratio_must_lie_in_unit_interval() {
+    for field in ["xi_v", "xi_g"] {
+        for v in [-0.1, 1.0, 1.5] {
+            expect_rule(with(field, v), field, v, "[0, 1)");
+        }
+        expect_ok(&with(field, 0.0), &format!("{field} = 0"));
+        expect_ok(&with(field, 0.99), &format!("{field} = 0.99"));
+    }
+}
+
+#[test]
+fn inclination_must_lie_in_zero_to_half_pi() {
+    for v in [-0.1, FRAC_PI_2, 2.0] {
+        expect_rule(with("theta_e", v), "theta_e", v, "[0, pi/2)");
+    }
+    expect_ok(&with("theta_e", 0.0), "theta_e = 0 (horizontal)");
+    expect_ok(&with("theta_e", 1.2), "theta_e = 1.2");
+}
+
+#[test]
+fn gravity_must_be_non_negative() {
+    for v in [-9.81, -1e-12] {
+        expect_rule(with("g", v), "g", v, ">= 0");
+    }
+    expect_ok(&with("g", 0.0), "g = 0");
+}
+
+#[test]
+fn shoe_spacing_must_be_shorter_than_vehicle() {
+    for v in [4.0, 5.0] {
+        expect_rule(with("d", v), "d", v, "< l_v");
+    }
+    // Shortening the vehicle to the shoe spacing breaks the same rule.
+    let p = Params {
+        l_v: 3.7,
+        ..Params::default()
+    };
+    expect_rule(p, "d", 3.7, "< l_v");
+}
+
+#[test]
+fn rear_shoe_must_be_on_vehicle() {
+    expect_rule(with("d_r", -0.1), "d_r", -0.1, "d_r >= 0");
+    expect_ok(&with("d_r", 0.0), "d_r = 0");
+}
+
+#[test]
+fn front_shoe_must_be_on_vehicle() {
+    // d_r + d = 4.01 > l_v = 4.
+    expect_rule(with("d_r", 0.31), "d_r", 0.31, "<= l_v");
+    expect_rule(with("d_r", 1.0), "d_r", 1.0, "<= l_v");
+    expect_ok(&with("d_r", 0.2), "d_r = 0.2");
+}
+
+#[test]
+fn centre_of_gravity_must_lie_between_shoes() {
+    for v in [-0.1, 3.8, 10.0] {
+        expect_rule(with("r1_d", v), "r1_d", v, "0 <= r1_d <= d");
+    }
+    expect_ok(&with("r1_d", 0.0), "r1_d = 0 (at the rear shoe)");
+    expect_ok(&with("r1_d", 3.7), "r1_d = d (at the front shoe)");
+}
+
+#[test]
+fn pitch_inertia_must_be_positive() {
+    for v in [0.0, -5.0] {
+        expect_rule(with("j", v), "j", v, "must be > 0");
+    }
+    expect_ok(&with("j", 1000.0), "j = 1000");
+}
+
+#[test]
+fn rear_shoe_must_start_on_guideway() {
+    for v in [-0.1, -1e-9] {
+        expect_rule(with("zeta_r", v), "zeta_r", v, "zeta_r >= 0");
+    }
+    // zeta_r = 0 breaks the slide-back rule instead: with Table 1 the vehicle first slides
+    // back 0.36 mm (NOTES "Switch times"; Kinematics::min_zeta).
+    expect_rule(with("zeta_r", 0.0), "zeta_r", 0.0, "slides back");
+    expect_ok(
+        &with("zeta_r", 0.001),
+        "zeta_r = 1 mm (> 0.36 mm slide-back)",
+    );
+}
+
+#[test]
+fn release_point_must_lie_ahead_of_the_start() {
+    // Paper convention: zeta(t_F) = zeta_F must exceed zeta_R, else Eq. 2.4 has no forward
+    // root. d = 3.5, zeta_r = 4 gives zeta_f = 8 - 3.5 - 4 = 0.5 < 4 (exact in binary).
+    let p = Params {
+        d: 3.5,
+        zeta_r: 4.0,
+        ..Params::default()
+    };
+    expect_rule(p.clone(), "zeta_f", 0.5, "ahead of the start");
+    // Geometric convention: the release is where the front shoe reaches the end: always ahead.
+    let p = Params {
+        times: tipoff::TimeConvention::Geometric,
+        ..p
+    };
+    expect_ok(&p, "zeta_r = 4, geometric times");
+}
+
+#[test]
+fn both_shoes_must_start_on_guideway() {
+    // zeta_r + d = 8 = l_g, then beyond it.
+    for v in [4.3, 5.0] {
+        expect_rule(with("zeta_r", v), "zeta_r", v, "< l_g");
+    }
+    // A guideway no longer than the shoe spacing.
+    let p = Params {
+        l_g: 3.7,
+        ..Params::default()
+    };
+    expect_rule(p, "zeta_r", 0.1, "< l_g");
+    expect_ok(&with("zeta_r", 2.0), "zeta_r = 2.0");
+}
+
+#[test]
+fn zeta_f_must_match_geometry() {
+    // Expected l_g - d - zeta_r = 4.2.
+    for v in [4.0, 4.3, 0.0, -4.2] {
+        expect_rule(with("zeta_f", v), "zeta_f", v, "l_g - d - zeta_r");
+    }
+    let p = Params::default();
+    let consistent = p.l_g - p.d - p.zeta_r;
+    expect_ok(&with("zeta_f", consistent), "zeta_f = l_g - d - zeta_r");
+    expect_ok(&with("zeta_f", 4.2), "zeta_f = 4.2 (literal)");
+    assert_eq!(with("zeta_f", consistent).zeta_f(), p.zeta_f());
+}
+
+#[test]
+fn thrust_must_exceed_weight_along_guideway() {
+    let p = Params::default();
+    let weight = p.m_v() * p.g * p.theta_e.sin();
+    for v in [weight, 0.5 * weight, 1000.0] {
+        expect_rule(with("p_max", v), "p_max", v, "m_v g sin(theta_e)");
+    }
+    // Just above the weight the plateau acceleration is ~0 and the vehicle, still sliding
+    // back at t_b, slides ~6e6 m before it turns (Kinematics::min_zeta): the slide-back rule
+    // rejects it. At 2.5x the weight it slides back 5 mm during the ramp (closed form
+    // P t^3/(6 t_b m) - g sin t^2/2 at t* = 0.08 s), inside zeta_r = 0.1 m.
+    expect_rule(
+        with("p_max", weight * (1.0 + 1e-9)),
+        "zeta_r",
+        0.1,
+        "slides back",
+    );
+    expect_ok(&with("p_max", 2.5 * weight), "p_max = 2.5 x weight");
+    // Steeper guideway, same thrust: weight component 1600 * 9.81 * sin(1.5) = 15.66 kN.
+    let steep = Params {
+        theta_e: 1.5,
+        p_max: 1.5e4,
+        ..Params::default()
+    };
+    expect_rule(steep, "p_max", 15000, "exceed");
+}
+
+#[test]
+fn zero_modes_need_a_truly_rigid_body() {
+    let p = Params {
+        n_v: 0,
+        ..Params::default()
+    };
+    expect_rule(p, "n_v", 0, "rigid_vehicle");
+    let p = Params {
+        n_v: 0,
+        rigid_vehicle: true,
+        ..Params::default()
+    };
+    expect_ok(&p, "n_v = 0 with rigid_vehicle");
+
+    let p = Params {
+        n_g: 0,
+        ..Params::default()
+    };
+    expect_rule(p, "n_g", 0, "rigid_guideway");
+    let p = Params {
+        n_g: 0,
+        rigid_guideway: true,
+        ..Params::default()
+    };
+    expect_ok(&p, "n_g = 0 with rigid_guideway");
+
+    let p = Params {
+        n_v: 0,
+        n_g: 0,
+        rigid_vehicle: true,
+        rigid_guideway: true,
+        ..Params::default()
+    };
+    expect_ok(&p, "no modes at all, both truly rigid");
+}
+
+#[test]
+fn mode_count_is_bounded() {
+    let p = Params {
+        n_v: MAX_MODES + 1,
+        ..Params::default()
+    };
+    expect_rule(p, "n_v", MAX_MODES + 1, &format!("at most {MAX_MODES}"));
+    let p = Params {
+        n_g: MAX_MODES + 1,
+        ..Params::default()
+    };
+    expect_rule(p, "n_g", MAX_MODES + 1, &format!("at most {MAX_MODES}"));
+    let p = Params {
+        n_v: MAX_MODES,
+        n_g: MAX_MODES,
+        ..Params::default()
+    };
+    expect_ok(&p, "MAX_MODES modes");
+    // The count of a truly rigid body is ignored.
+    let p = Params {
+        n_v: MAX_MODES + 1,
+        rigid_vehicle: true,
+        n_g: MAX_MODES + 1,
+        rigid_guideway: true,
+        ..Params::default()
+    };
+    expect_ok(&p, "too many modes on truly rigid bodies");
+}
+
+#[test]
+fn output_spacing_must_be_positive() {
+    for v in [0.0, -1e-4] {
+        expect_rule(with("output_dt", v), "output_dt", v, "must be > 0");
+    }
+}
+
+#[test]
+fn relative_tolerance_must_lie_in_unit_interval() {
+    for v in [0.0, -1e-6, 1.0, 2.0] {
+        expect_rule(with("solver.rtol", v), "solver.rtol", v, "(0, 1)");
+    }
+}
+
+#[test]
+fn relative_tolerance_must_not_be_below_round_off() {
+    for v in [1e-14, 1e-300] {
+        expect_rule(with("solver.rtol", v), "solver.rtol", v, ">= 1e-13");
+    }
+    expect_ok(&with("solver.rtol", 1e-13), "rtol = 1e-13");
+    expect_ok(&with("solver.rtol", 0.5), "rtol = 0.5");
+}
+
+#[test]
+fn absolute_tolerance_must_be_positive() {
+    for v in [0.0, -1e-8] {
+        expect_rule(with("solver.atol", v), "solver.atol", v, "must be > 0");
+    }
+}
+
+#[test]
+fn step_budget_must_be_at_least_one() {
+    let mut p = Params::default();
+    p.solver.max_steps = 0;
+    expect_rule(p, "solver.max_steps", 0, ">= 1");
+    let mut p = Params::default();
+    p.solver.max_steps = 1;
+    expect_ok(&p, "max_steps = 1");
+}
+
+#[test]
+fn baumgarte_rate_must_be_non_negative() {
+    for v in [-1.0, -1e-12] {
+        expect_rule(with("solver.baumgarte", v), "solver.baumgarte", v, ">= 0");
+    }
+    expect_ok(&with("solver.baumgarte", 50.0), "baumgarte = 50");
+}
+
+#[test]
+fn display_names_field_value_and_rule() {
+    let e = expect_field(with("xi_g", 1.0), "xi_g");
+    let msg = e.to_string();
+    assert_eq!(e.value, "1");
+    assert_eq!(msg, format!("invalid parameter `xi_g` = 1: {}", e.rule));
+    assert!(msg.contains("must"), "{msg}");
+
+    let mut p = Params::default();
+    p.solver.rtol = 1e-14;
+    let msg = expect_field(p, "solver.rtol").to_string();
+    // `Display` of f64 writes no exponent: 1e-14 shows as 0.00000000000001.
+    for part in ["solver.rtol", "0.00000000000001", "must"] {
+        assert!(msg.contains(part), "got {msg:?}, expected {part:?} in it");
+    }
+
+    let msg = expect_field(with("d_r", -0.1), "d_r").to_string();
+    for part in ["`d_r`", "-0.1", "must", "rear shoe"] {
+        assert!(msg.contains(part), "got {msg:?}, expected {part:?} in it");
+    }
+}
+
+#[test]
+fn first_broken_rule_wins_and_fixing_it_reveals_the_next() {
+    let p = Params {
+        e_v_i_v: f64::NAN,
+        l_v: -1.0,
+        ..Params::default()
+    };
+    expect_field(p.clone(), "e_v_i_v");
+    let p = Params {
+        e_v_i_v: 1.2e7,
+        ..p
+    };
+    expect_field(p, "l_v");
+}
