@@ -28,6 +28,7 @@
 
 pub mod error;
 pub mod kinematics;
+mod linsolve;
 mod model;
 pub mod modes;
 pub mod output;

@@ -79,6 +79,8 @@ pub(crate) struct System {
     form: VehicleForm,
     pivot: PivotTerm,
     baumgarte: f64,
+    /// Vehicle part of `W_kl`: `sum_j phi_j(x_k) phi_j(x_l) / (rho_v A_v Ha_j)` (constant).
+    w_vehicle: [[f64; 2]; 2],
 }
 
 /// One active contact, evaluated at a state.
@@ -96,6 +98,10 @@ struct Contact {
 pub(crate) struct Scratch {
     psi: [Vec<ModeValue>; 2],
     acc: Vec<f64>,
+    /// Free accelerations `a_0` (Jacobian only).
+    a0: Vec<f64>,
+    /// Gradients `dr_k/dz`, then `dlambda_k/dz` (Jacobian only).
+    dr: [Vec<f64>; 2],
 }
 
 impl System {
@@ -109,7 +115,7 @@ impl System {
         let d_g = d_r + p.r1_d;
         let modes = FreeFreeModes::new(l_v, nv, p.roots);
         let wv = (p.e_v_i_v / p.rho_v_a_v).sqrt();
-        let veh = (0..nv)
+        let veh: Vec<VehicleMode> = (0..nv)
             .map(|j| {
                 let b = modes.beta(j);
                 let h = modes.integrals(j);
@@ -135,7 +141,19 @@ impl System {
                 b * b * wg
             })
             .collect();
+        let w_vehicle = {
+            let at = |m: &VehicleMode, k: usize| if k == 0 { m.at_r.f } else { m.at_f.f };
+            let veh: &[VehicleMode] = &veh;
+            std::array::from_fn(|k| {
+                std::array::from_fn(|l| {
+                    veh.iter()
+                        .map(|m| at(m, k) * at(m, l) * m.inv_mass)
+                        .sum::<f64>()
+                })
+            })
+        };
         Self {
+            w_vehicle,
             kin: Kinematics::new(p),
             nv,
             ng,
@@ -177,6 +195,8 @@ impl System {
                 vec![ModeValue::default(); self.ng],
             ],
             acc: vec![0.0; self.nq()],
+            a0: vec![0.0; self.nq()],
+            dr: [vec![0.0; self.nstates()], vec![0.0; self.nstates()]],
         }
     }
 
@@ -213,22 +233,7 @@ impl System {
         };
         let thrust = self.kin.thrust(t);
         for (j, m) in self.veh.iter().enumerate() {
-            let (damp, stiff, load) = match self.form {
-                VehicleForm::Galerkin => (
-                    2.0 * zeta_dot * m.hb / m.ha + 2.0 * self.xi_v * m.omega,
-                    m.omega * m.omega
-                        + ((self.l_v * zeta_ddot + zeta_dot * zeta_dot) * m.hc + zeta_ddot * m.hb)
-                            / m.ha,
-                    self.g_cos * m.hd / m.ha,
-                ),
-                VehicleForm::Lagrangian => (
-                    2.0 * self.xi_v * m.omega,
-                    m.omega * m.omega
-                        + (zeta_ddot * m.hb - (zeta_dot * zeta_dot + thrust / self.rho_a_v) * m.c)
-                            / m.ha,
-                    self.g_cos * m.hd / m.ha,
-                ),
-            };
+            let (damp, stiff, load) = self.vehicle_coefficients(m, zeta_dot, zeta_ddot, thrust);
             acc[j] = -(damp * v[j] + stiff * q[j] + load);
         }
         for j in 0..self.ng {
@@ -237,12 +242,43 @@ impl System {
             acc[i] = -(2.0 * self.xi_g * w * v[i] + w * w * q[i]);
         }
         acc[self.iy()] = -self.g_cos;
-        let th = q[self.ith()];
-        let moment = match self.pivot {
-            PivotTerm::Printed => self.m_v * self.g_sin * self.r1_d * th.sin(),
-            PivotTerm::Full => thrust * self.r1_d * th.sin(),
-        };
-        acc[self.ith()] = moment / self.j;
+        acc[self.ith()] = self.pivot_moment(thrust, q[self.ith()].sin()) / self.j;
+    }
+
+    /// Damping, stiffness and load coefficients of a vehicle mode's mass-normalised equation
+    /// `Y'' + damp Y' + stiff Y + load = (multiplier terms)`.
+    fn vehicle_coefficients(
+        &self,
+        m: &VehicleMode,
+        zeta_dot: f64,
+        zeta_ddot: f64,
+        thrust: f64,
+    ) -> (f64, f64, f64) {
+        match self.form {
+            VehicleForm::Galerkin => (
+                2.0 * zeta_dot * m.hb / m.ha + 2.0 * self.xi_v * m.omega,
+                m.omega * m.omega
+                    + ((self.l_v * zeta_ddot + zeta_dot * zeta_dot) * m.hc + zeta_ddot * m.hb)
+                        / m.ha,
+                self.g_cos * m.hd / m.ha,
+            ),
+            VehicleForm::Lagrangian => (
+                2.0 * self.xi_v * m.omega,
+                m.omega * m.omega
+                    + (zeta_ddot * m.hb - (zeta_dot * zeta_dot + thrust / self.rho_a_v) * m.c)
+                        / m.ha,
+                self.g_cos * m.hd / m.ha,
+            ),
+        }
+    }
+
+    /// Pivot moment of 2.15c/2.21c as a multiple of `sin(theta_r)` (pass `sin` = `cos` for
+    /// its derivative).
+    fn pivot_moment(&self, thrust: f64, sin: f64) -> f64 {
+        match self.pivot {
+            PivotTerm::Printed => self.m_v * self.g_sin * self.r1_d * sin,
+            PivotTerm::Full => thrust * self.r1_d * sin,
+        }
     }
 
     /// Evaluate contact `k` at the state: its free part of `G''`, `G`, `G'`. `psi` receives the
@@ -281,10 +317,7 @@ impl System {
 
     /// `dG_k/dq . M^-1 dG_l/dq`.
     fn coupling(&self, k: usize, l: usize, psi: &[Vec<ModeValue>; 2], cos: f64) -> f64 {
-        let mut w = 0.0;
-        for (j, m) in self.veh.iter().enumerate() {
-            w += self.phi_at(k, j).f * self.phi_at(l, j).f * m.inv_mass;
-        }
+        let mut w = self.w_vehicle[k][l];
         for (pk, pl) in psi[k].iter().zip(&psi[l]) {
             w += pk.f * pl.f * self.inv_mass_g;
         }
@@ -302,7 +335,7 @@ impl System {
         phase: Phase,
         scratch: &mut Scratch,
     ) -> Option<([f64; 2], [f64; 2])> {
-        let Scratch { psi, acc } = scratch;
+        let Scratch { psi, acc, .. } = scratch;
         self.free_accelerations(t, z, acc);
         let n = phase.contacts();
         let mut c = [Contact::default(); 2];
@@ -343,6 +376,139 @@ impl System {
             acc[self.ith()] += lam * lever * cos / self.j;
         }
         Some((lambda, [c[0].g, c[1].g]))
+    }
+
+    /// Jacobian `df/dz` of [`System::rhs`], column-major `n x n` into `jac`, derived by hand
+    /// (module docs): `a = a_0 + sum_k lambda_k b_k`, `lambda = W^-1 r`, so
+    /// `da/dz = da_0/dz + sum_k b_k (dlambda_k/dz) + sum_k lambda_k db_k/dz` with
+    /// `dlambda/dz = W^-1 (dr/dz - dW/dz lambda)`; only `theta_r` enters `b_k`, `W` and the
+    /// gradients nonlinearly. Returns false where the right-hand side is undefined.
+    pub(crate) fn jacobian(
+        &self,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+        jac: &mut [f64],
+    ) -> bool {
+        let n = self.nstates();
+        let nq = self.nq();
+        let Some((lambda, _)) = self.solve_contacts(t, z, phase, scratch) else {
+            return false;
+        };
+        let (q, v) = z.split_at(nq);
+        let (_, zd, zdd) = self.kin.zeta(t);
+        let thrust = self.kin.thrust(t);
+        let (iy, it) = (self.iy(), self.ith());
+        let th = q[it];
+        let th_dot = v[it];
+        let (sin, cos) = th.sin_cos();
+        let nv = self.nv;
+        self.free_accelerations(t, z, &mut scratch.a0);
+        let a0_th = scratch.a0[it];
+        // d a0_theta / d theta.
+        let da0_th = self.pivot_moment(thrust, cos) / self.j;
+        let alpha = self.baumgarte;
+        let ncontacts = phase.contacts();
+        // dr_k/dz, r_k = -(free_k + 2 alpha G_k' + alpha^2 G_k).
+        for k in 0..ncontacts {
+            let (_, lever) = self.contact_geometry(k, 0.0);
+            let dr = &mut scratch.dr[k];
+            dr.fill(0.0);
+            for (j, m) in self.veh.iter().enumerate() {
+                let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
+                let phi = self.phi_at(k, j).f;
+                // free: phi a0_j; G: phi q_j; G': phi v_j.
+                dr[j] = -(phi * (-stiff) + alpha * alpha * phi);
+                dr[nq + j] = -(phi * (-damp) + 2.0 * alpha * phi);
+            }
+            for (j, ps) in scratch.psi[k].iter().enumerate() {
+                let i = nv + j;
+                let w = self.omega_g[j];
+                // free: -psi a0_i - 2 s' psi' v_i - (s'' psi' + s'^2 psi'') q_i;
+                // G: -psi q_i; G': -psi v_i - s' psi' q_i.
+                let dfree_q = ps.f * w * w - (zdd * ps.d1 + zd * zd * ps.d2);
+                let dfree_v = ps.f * 2.0 * self.xi_g * w - 2.0 * zd * ps.d1;
+                dr[i] = -(dfree_q + 2.0 * alpha * (-zd * ps.d1) + alpha * alpha * (-ps.f));
+                dr[nq + i] = -(dfree_v + 2.0 * alpha * (-ps.f));
+            }
+            // y_r: free has a0_y (constant); G: q_y; G': v_y.
+            dr[iy] = -(alpha * alpha);
+            dr[nq + iy] = -(2.0 * alpha);
+            // theta_r: free = ... + l (cos a0_th - sin th'^2); G: l sin; G': l cos th'.
+            let dfree_th = lever * (-sin * a0_th + cos * da0_th - cos * th_dot * th_dot);
+            let dfree_thd = lever * (-2.0 * sin * th_dot);
+            dr[it] =
+                -(dfree_th + 2.0 * alpha * (-lever * sin * th_dot) + alpha * alpha * lever * cos);
+            dr[nq + it] = -(dfree_thd + 2.0 * alpha * lever * cos);
+        }
+        // dlambda/dz = W^-1 (dr/dz - dW/dtheta lambda e_theta).
+        let levers = [-self.r1_d, self.r2_d];
+        let dw = |k: usize, l: usize| -2.0 * levers[k] * levers[l] * sin * cos / self.j;
+        if ncontacts == 2 {
+            let psi = &scratch.psi;
+            let w11 = self.coupling(0, 0, psi, cos);
+            let w12 = self.coupling(0, 1, psi, cos);
+            let w22 = self.coupling(1, 1, psi, cos);
+            let det = w11 * w22 - w12 * w12;
+            for k in 0..2 {
+                scratch.dr[k][it] -= dw(k, 0) * lambda[0] + dw(k, 1) * lambda[1];
+            }
+            let [d0, d1] = &mut scratch.dr;
+            for (a, b) in d0.iter_mut().zip(d1.iter_mut()) {
+                let (r0, r1) = (*a, *b);
+                *a = (w22 * r0 - w12 * r1) / det;
+                *b = (w11 * r1 - w12 * r0) / det;
+            }
+        } else {
+            let w11 = self.coupling(0, 0, &scratch.psi, cos);
+            scratch.dr[0][it] -= dw(0, 0) * lambda[0];
+            for a in scratch.dr[0].iter_mut() {
+                *a /= w11;
+            }
+        }
+        // Assemble: rows 0..nq are dq'/dz = [0 I]; rows nq.. are da/dz.
+        jac.fill(0.0);
+        for i in 0..nq {
+            jac[(nq + i) * n + i] = 1.0;
+        }
+        let row = |i: usize| nq + i;
+        // da0/dz.
+        for (j, m) in self.veh.iter().enumerate() {
+            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
+            jac[j * n + row(j)] = -stiff;
+            jac[(nq + j) * n + row(j)] = -damp;
+        }
+        for j in 0..self.ng {
+            let i = nv + j;
+            let w = self.omega_g[j];
+            jac[i * n + row(i)] = -w * w;
+            jac[(nq + i) * n + row(i)] = -2.0 * self.xi_g * w;
+        }
+        jac[it * n + row(it)] += da0_th;
+        // sum_k b_k dlambda_k/dz + lambda_k db_k/dtheta.
+        for k in 0..ncontacts {
+            let dl = &scratch.dr[k];
+            let lever = levers[k];
+            // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J].
+            for col in 0..n {
+                let d = dl[col];
+                if d == 0.0 {
+                    continue;
+                }
+                let c = &mut jac[col * n..(col + 1) * n];
+                for (j, m) in self.veh.iter().enumerate() {
+                    c[row(j)] += d * self.phi_at(k, j).f * m.inv_mass;
+                }
+                for (j, ps) in scratch.psi[k].iter().enumerate() {
+                    c[row(nv + j)] -= d * ps.f * self.inv_mass_g;
+                }
+                c[row(iy)] += d / self.m_v;
+                c[row(it)] += d * lever * cos / self.j;
+            }
+            jac[it * n + row(it)] += lambda[k] * lever * (-sin) / self.j;
+        }
+        true
     }
 
     /// Right-hand side `z' = f(t, z)` of the phase. Returns false if the contact matrix is
@@ -505,5 +671,77 @@ impl System {
             g_1: g[0],
             g_2: if phase == Phase::TwoShoe { g[1] } else { 0.0 },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hand-derived Jacobian equals central differences of the right-hand side at an
+    /// arbitrary state, in both phases, for every option that changes the equations, with and
+    /// without Baumgarte terms. The right-hand side is affine in every state but `theta_r`
+    /// (smooth, O(1) curvature), so central differences with step `h = 1e-4` are exact up to
+    /// `h^2 ~ 1e-8` (relative) plus round-off `eps max|f| / h`; the tolerance is 1e-6 of the
+    /// column's largest entry plus 100 times that round-off.
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let variants = [
+            Params::default(),
+            Params {
+                vehicle_form: VehicleForm::Lagrangian,
+                pivot: PivotTerm::Full,
+                solver: crate::params::SolverOptions {
+                    baumgarte: 50.0,
+                    ..Default::default()
+                },
+                n_v: 3,
+                n_g: 4,
+                ..Params::default()
+            },
+            Params::default().with_model(crate::Model::YaoZhang, crate::Rigid::True),
+        ];
+        for p in variants {
+            let sys = System::new(&p);
+            let n = sys.nstates();
+            let mut scratch = sys.scratch();
+            // A state with every component non-zero: theta_r = 0.03 rad, theta_r' = -0.4.
+            let z: Vec<f64> = (0..n)
+                .map(|i| 1e-3 * ((i as f64 * 0.7).sin() + 0.3))
+                .collect::<Vec<_>>();
+            let mut z = z;
+            z[sys.ith()] = 0.03;
+            z[sys.nq() + sys.ith()] = -0.4;
+            for (phase, t) in [(Phase::TwoShoe, 0.3), (Phase::TipOff, 0.6)] {
+                let mut jac = vec![0.0; n * n];
+                assert!(sys.jacobian(t, &z, phase, &mut scratch, &mut jac));
+                let mut fp = vec![0.0; n];
+                let mut fm = vec![0.0; n];
+                for col in 0..n {
+                    let h = 1e-4 * (1.0 + z[col].abs());
+                    let mut zp = z.clone();
+                    zp[col] += h;
+                    let mut zm = z.clone();
+                    zm[col] -= h;
+                    sys.rhs(t, &zp, phase, &mut scratch, &mut fp);
+                    sys.rhs(t, &zm, phase, &mut scratch, &mut fm);
+                    let fd: Vec<f64> = (0..n).map(|r| (fp[r] - fm[r]) / (2.0 * h)).collect();
+                    let scale = fd
+                        .iter()
+                        .chain(&jac[col * n..(col + 1) * n])
+                        .fold(1e-12_f64, |m, x| m.max(x.abs()));
+                    let fmax = fp.iter().chain(&fm).fold(0.0_f64, |m, x| m.max(x.abs()));
+                    let tol = 1e-6 * scale + 100.0 * f64::EPSILON * fmax / h;
+                    for r in 0..n {
+                        let got = jac[col * n + r];
+                        assert!(
+                            (got - fd[r]).abs() <= tol,
+                            "{phase} d f_{r} / d z_{col}: got {got}, finite difference {}, scale {scale}",
+                            fd[r]
+                        );
+                    }
+                }
+            }
+        }
     }
 }

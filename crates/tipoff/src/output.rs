@@ -94,7 +94,7 @@ pub struct Stats {
     pub newton_failures: usize,
     /// Jacobian/LU set-ups.
     pub linear_setups: usize,
-    /// Right-hand-side evaluations (including those of the finite-difference Jacobian).
+    /// Right-hand-side evaluations (the Jacobian is analytic and not counted here).
     pub rhs_evals: usize,
 }
 

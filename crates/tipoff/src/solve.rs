@@ -6,15 +6,14 @@
 //! Outputs are taken on the regular grid `t_i = i dt` by the integrator's dense output, plus
 //! `t_F` and `t_R` exactly. In summary mode nothing but the summary is kept.
 //!
-//! The Jacobian the implicit methods need is formed by diffsol from Jacobian-vector products,
-//! which are forward differences of the right-hand side: the equations are affine in every
-//! state but `theta_r`, so the differences are exact up to round-off in those directions.
+//! The Jacobian the implicit methods need is derived by hand ([`crate::model`]) and handed to
+//! diffsol column by column through its Jacobian-vector-product interface.
 
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquationsImplicit, OdeSolverMethod,
-    OdeSolverStopReason, VectorCommon,
+    NalgebraMat, OdeBuilder, OdeEquationsImplicit, OdeSolverMethod, OdeSolverStopReason,
+    VectorCommon,
 };
 
 use crate::error::SolveError;
@@ -23,13 +22,23 @@ use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 use crate::params::{Method, Params};
 
 type M = NalgebraMat<f64>;
-type Ls = NalgebraLU<f64>;
+type Ls = crate::linsolve::SecondOrderLu;
 
 /// First trial step of each phase, s.
 const INITIAL_STEP: f64 = 1e-6;
 
 /// Largest number of output samples a full history may hold.
 pub const MAX_SAMPLES: usize = 20_000_000;
+
+/// The Jacobian of the right-hand side at the last `(t, x)` it was asked for.
+struct JacobianCache {
+    t: f64,
+    x: Vec<f64>,
+    /// Column-major `n x n`.
+    jac: Vec<f64>,
+    /// False where the right-hand side is undefined (singular contact matrix).
+    ok: bool,
+}
 
 /// Run one launch and keep the full time history (on the output grid, plus `t_F`, `t_R`).
 pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
@@ -209,32 +218,51 @@ fn integrate(
     let sys = pr.sys;
     let phase = pr.phase;
     let n = sys.nstates();
-    let scratch = RefCell::new((sys.scratch(), vec![0.0; n], vec![0.0; n], vec![0.0; n]));
+    let scratch = RefCell::new(sys.scratch());
     let rhs_evals = Cell::new(0usize);
     let rhs = |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| {
         rhs_evals.set(rhs_evals.get() + 1);
-        let mut s = scratch.borrow_mut();
-        sys.rhs(t, x, phase, &mut s.0, y);
+        sys.rhs(t, x, phase, &mut scratch.borrow_mut(), y);
     };
-    // J v by a forward difference; the step is scaled to the state and the direction.
+    // diffsol forms the Jacobian column by column from products J e_j at one (t, x). The
+    // hand-derived Jacobian (System::jacobian, tested against finite differences) is built
+    // once per (t, x) and its columns are handed out; other vectors get a full product.
+    let cache = RefCell::new(JacobianCache {
+        t: f64::NAN,
+        x: vec![f64::NAN; n],
+        jac: vec![0.0; n * n],
+        ok: false,
+    });
     let jac = |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
-        rhs_evals.set(rhs_evals.get() + 2);
-        let mut guard = scratch.borrow_mut();
-        let (s, xp, f0, f1) = &mut *guard;
-        let vmax = v.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
-        if vmax == 0.0 {
-            y.fill(0.0);
+        let mut c = cache.borrow_mut();
+        if c.t != t || c.x != x {
+            c.t = t;
+            c.x.copy_from_slice(x);
+            let JacobianCache { jac, ok, .. } = &mut *c;
+            *ok = sys.jacobian(t, x, phase, &mut scratch.borrow_mut(), jac);
+        }
+        if !c.ok {
+            y.fill(f64::NAN);
             return;
         }
-        let xmax = x.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
-        let h = 1e-7 * (1e-3 + xmax) / vmax;
-        for i in 0..x.len() {
-            xp[i] = x[i] + h * v[i];
-        }
-        sys.rhs(t, x, phase, s, f0);
-        sys.rhs(t, xp, phase, s, f1);
-        for i in 0..y.len() {
-            y[i] = (f1[i] - f0[i]) / h;
+        let mut nonzero = v.iter().enumerate().filter(|(_, a)| **a != 0.0);
+        match (nonzero.next(), nonzero.next()) {
+            (None, _) => y.fill(0.0),
+            (Some((j, &a)), None) => {
+                for (yi, jv) in y.iter_mut().zip(&c.jac[j * n..(j + 1) * n]) {
+                    *yi = a * jv;
+                }
+            }
+            _ => {
+                y.fill(0.0);
+                for (j, &a) in v.iter().enumerate() {
+                    if a != 0.0 {
+                        for (yi, jv) in y.iter_mut().zip(&c.jac[j * n..(j + 1) * n]) {
+                            *yi += a * jv;
+                        }
+                    }
+                }
+            }
         }
     };
     let z0v = z0.to_vec();
