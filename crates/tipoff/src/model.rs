@@ -744,4 +744,85 @@ mod tests {
             }
         }
     }
+
+    /// Static equilibrium (Sec. 2.2, last paragraph): force balance normal to the guideway
+    /// `lambda_1 + lambda_2 = m_v g cos(theta_E)` (2.15b), moment balance about the CG (2.15c
+    /// with the printed pivot term), both constraints satisfied (2.15f,g) and every modal
+    /// equation in static balance (2.17a,b with zero velocities and accelerations). For truly
+    /// rigid bodies the shoe loads follow the lever rule `lambda_1 = W r_2 / d`,
+    /// `lambda_2 = W r_1 / d` (W = 13 774 N, r_1 d = 2.5 m, r_2 d = 1.2 m: 4 467 N, 9 307 N).
+    /// Tolerances: 1e-9 relative (round-off of sums over 20 modes with 1e6 stiffness ratios).
+    #[test]
+    fn static_equilibrium_balances_forces_and_moments() {
+        for p in [
+            Params::default(),
+            Params::case1(),
+            Params {
+                pivot: PivotTerm::Full,
+                ..Params::default()
+            },
+            Params::default().with_model(crate::Model::RigidRigid, crate::Rigid::True),
+        ] {
+            let sys = System::new(&p);
+            let (z, lambda) = sys.static_equilibrium().expect("converges");
+            let weight = p.m_v() * p.g * p.theta_e.cos();
+            let tol = 1e-9 * weight;
+            assert!(
+                (lambda[0] + lambda[1] - weight).abs() <= tol,
+                "force balance: {} + {} vs {weight}",
+                lambda[0],
+                lambda[1]
+            );
+            let th = z[sys.ith()];
+            let pivot = sys.pivot_moment(0.0, th.sin());
+            let moment = (-p.r1_d * lambda[0] + (p.d - p.r1_d) * lambda[1]) * th.cos() + pivot;
+            assert!(moment.abs() <= tol * p.d, "moment balance: {moment} N m");
+            // Constraints.
+            let zeta = p.zeta_r;
+            let mut psi = [
+                vec![ModeValue::default(); sys.ng],
+                vec![ModeValue::default(); sys.ng],
+            ];
+            for (k, pk) in psi.iter_mut().enumerate() {
+                let (s, lever) = sys.contact_geometry(k, zeta);
+                sys.guide.eval_all(s, pk);
+                let mut g = z[sys.iy()] + lever * th.sin();
+                for j in 0..sys.nv {
+                    g += sys.phi_at(k, j).f * z[j];
+                }
+                for j in 0..sys.ng {
+                    g -= pk[j].f * z[sys.nv + j];
+                }
+                assert!(g.abs() <= 1e-12, "G_{} = {g:e} m", k + 1);
+            }
+            // Modal balance: rho A (w^2 Ha Y + g cos Hd) = sum lambda phi and
+            // (m_g/2) w_g^2 Y = -sum lambda psi.
+            for (j, m) in sys.veh.iter().enumerate() {
+                let lhs = p.rho_v_a_v * (m.omega * m.omega * m.ha * z[j] + sys.g_cos * m.hd);
+                let rhs = lambda[0] * m.at_r.f + lambda[1] * m.at_f.f;
+                assert!(
+                    (lhs - rhs).abs() <= 1e-9 * weight,
+                    "vehicle mode {j}: {lhs} vs {rhs}"
+                );
+            }
+            for j in 0..sys.ng {
+                let w = sys.omega_g[j];
+                let lhs = w * w * z[sys.nv + j] / sys.inv_mass_g;
+                let rhs = -(lambda[0] * psi[0][j].f + lambda[1] * psi[1][j].f);
+                assert!(
+                    (lhs - rhs).abs() <= 1e-9 * weight,
+                    "guideway mode {j}: {lhs} vs {rhs}"
+                );
+            }
+            if p.rigid_vehicle && p.rigid_guideway {
+                let r2 = (p.d - p.r1_d) / p.d;
+                assert!((lambda[0] - weight * r2).abs() <= tol, "lever rule rear");
+                assert!(
+                    (lambda[1] - weight * (1.0 - r2)).abs() <= tol,
+                    "lever rule front"
+                );
+                assert_eq!(th, 0.0, "rigid bodies on a rigid rail do not pitch");
+            }
+        }
+    }
 }
