@@ -787,11 +787,11 @@ mod tests {
                 let (s, lever) = sys.contact_geometry(k, zeta);
                 sys.guide.eval_all(s, pk);
                 let mut g = z[sys.iy()] + lever * th.sin();
-                for j in 0..sys.nv {
-                    g += sys.phi_at(k, j).f * z[j];
+                for (j, y) in z[..sys.nv].iter().enumerate() {
+                    g += sys.phi_at(k, j).f * y;
                 }
-                for j in 0..sys.ng {
-                    g -= pk[j].f * z[sys.nv + j];
+                for (ps, y) in pk.iter().zip(&z[sys.nv..sys.nv + sys.ng]) {
+                    g -= ps.f * y;
                 }
                 assert!(g.abs() <= 1e-12, "G_{} = {g:e} m", k + 1);
             }
