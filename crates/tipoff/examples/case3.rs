@@ -6,8 +6,12 @@
 use tipoff::reference::{self, Published};
 use tipoff::{takeoff, Model, Params, Rigid, Summary};
 
+/// Relative difference in magnitude: negative when ours is smaller in magnitude.
 fn rel(got: f64, published: f64) -> String {
-    format!("{:+.2} %", 100.0 * (got - published) / published.abs())
+    format!(
+        "{:+.2} %",
+        100.0 * (got.abs() - published.abs()) / published.abs()
+    )
 }
 
 fn row(label: &str, s: &Summary, published: Option<&Published>) {
@@ -61,7 +65,8 @@ fn main() -> Result<(), tipoff::SolveError> {
     let yz = takeoff(&Params::case3().with_model(Model::YaoZhang, Rigid::True))?;
     row("R.R. Yao & Zhang (full)", &yz, Some(&reference::CASE3_RR));
     println!(
-        "\nR.E.: the published R.E. numbers use a 'guideway formulation' the paper never defines\n\
+        "\ndiff: (|ours| - |paper|) / |paper|.\n\
+         R.E.: the published R.E. numbers use a 'guideway formulation' the paper never defines\n\
          for the tip-off phase (NOTES); ours are shown beside them, not tuned to them."
     );
     if ee.contact_pulled() {

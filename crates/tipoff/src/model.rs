@@ -47,6 +47,10 @@ struct VehicleMode {
     hc: f64,
     hd: f64,
     c: f64,
+    /// Stiffness of the Lagrangian form, `E_v I_v int phi''^2 / (rho_v A_v Ha)` (1/s^2): from
+    /// the strain energy of 2.6c; equals `omega^2` for exact roots, differs by up to 1.5 %
+    /// (mode 1) for the paper's roots, whose modes are not exact eigenfunctions.
+    k_lagrangian: f64,
     /// phi and derivatives at the rear shoe, front shoe and CG.
     at_r: ModeValue,
     at_f: ModeValue,
@@ -122,6 +126,7 @@ impl System {
                 VehicleMode {
                     inv_mass: 1.0 / (p.rho_v_a_v * h.ha),
                     omega: b * b * wv,
+                    k_lagrangian: p.e_v_i_v * h.d / (p.rho_v_a_v * h.ha),
                     ha: h.ha,
                     hb: h.hb,
                     hc: h.hc,
@@ -264,11 +269,20 @@ impl System {
             ),
             VehicleForm::Lagrangian => (
                 2.0 * self.xi_v * m.omega,
-                m.omega * m.omega
+                m.k_lagrangian
                     + (zeta_ddot * m.hb - (zeta_dot * zeta_dot + thrust / self.rho_a_v) * m.c)
                         / m.ha,
                 self.g_cos * m.hd / m.ha,
             ),
+        }
+    }
+
+    /// The part of a vehicle mode's stiffness coefficient that survives at rest
+    /// (`zeta' = zeta'' = P = 0`), 1/s^2.
+    fn static_stiffness(&self, m: &VehicleMode) -> f64 {
+        match self.form {
+            VehicleForm::Galerkin => m.omega * m.omega,
+            VehicleForm::Lagrangian => m.k_lagrangian,
         }
     }
 
@@ -571,7 +585,7 @@ impl System {
             // Static modal amplitudes.
             for (j, m) in self.veh.iter().enumerate() {
                 let load = lambda[0] * m.at_r.f + lambda[1] * m.at_f.f;
-                z[j] = (load * m.inv_mass - self.g_cos * m.hd / m.ha) / (m.omega * m.omega);
+                z[j] = (load * m.inv_mass - self.g_cos * m.hd / m.ha) / self.static_stiffness(m);
             }
             for j in 0..self.ng {
                 let w = self.omega_g[j];
@@ -759,6 +773,7 @@ mod tests {
             Params::case1(),
             Params {
                 pivot: PivotTerm::Full,
+                vehicle_form: VehicleForm::Lagrangian,
                 ..Params::default()
             },
             Params::default().with_model(crate::Model::RigidRigid, crate::Rigid::True),
@@ -798,7 +813,7 @@ mod tests {
             // Modal balance: rho A (w^2 Ha Y + g cos Hd) = sum lambda phi and
             // (m_g/2) w_g^2 Y = -sum lambda psi.
             for (j, m) in sys.veh.iter().enumerate() {
-                let lhs = p.rho_v_a_v * (m.omega * m.omega * m.ha * z[j] + sys.g_cos * m.hd);
+                let lhs = p.rho_v_a_v * (sys.static_stiffness(m) * m.ha * z[j] + sys.g_cos * m.hd);
                 let rhs = lambda[0] * m.at_r.f + lambda[1] * m.at_f.f;
                 assert!(
                     (lhs - rhs).abs() <= 1e-9 * weight,
@@ -824,5 +839,80 @@ mod tests {
                 assert_eq!(th, 0.0, "rigid bodies on a rigid rail do not pitch");
             }
         }
+    }
+
+    /// The outputs at a constructed state equal Eqs. 2.25-2.28 and the guideway chord written
+    /// out directly from the mode shapes (evaluated here through the public mode types, not
+    /// the System's stored values). Exact formulas: tolerance 1e-12 relative (round-off).
+    #[test]
+    fn sample_outputs_follow_eqs_2_25_to_2_28() {
+        use crate::modes::{FreeFreeModes, SimplySupportedModes};
+        let p = Params {
+            n_v: 4,
+            n_g: 5,
+            ..Params::default()
+        };
+        let sys = System::new(&p);
+        let (nv, ng, nq) = (sys.nv, sys.ng, sys.nq());
+        let mut z: Vec<f64> = (0..2 * nq)
+            .map(|i| 1e-3 * ((i as f64 * 1.3).cos() + 0.2))
+            .collect();
+        z[sys.ith()] = -0.02;
+        z[nq + sys.ith()] = -0.3;
+        let t = 0.4;
+        let (zeta, zd, _) = sys.kin.zeta(t);
+        let veh = FreeFreeModes::new(p.l_v, nv, p.roots);
+        let gw = SimplySupportedModes::new(p.l_g, ng);
+        let (d_r, d) = (p.d_r(), p.d);
+        let (d_f, d_g) = (d_r + d, d_r + p.r1_d);
+        let y = |j: usize| z[j];
+        let yd = |j: usize| z[nq + j];
+        let sum = |f: &dyn Fn(usize) -> f64, n: usize| (0..n).map(f).sum::<f64>();
+        let dphi = |j: usize| veh.eval(j, d_f).f - veh.eval(j, d_r).f;
+        let dphi1 = |j: usize| veh.eval(j, d_f).d1 - veh.eval(j, d_r).d1;
+        let th_r = z[sys.ith()];
+        let th_r_dot = z[nq + sys.ith()];
+        // Eq. 2.27.
+        let rel = sum(&|j| dphi(j) * y(j), nv) / d;
+        let theta = th_r + rel.asin();
+        // Eq. 2.28 and the plain derivative of 2.27.
+        let cos_rel = rel.asin().cos();
+        let theta_dot =
+            th_r_dot + sum(&|j| dphi(j) * yd(j) + zd * dphi1(j) * y(j), nv) / (d * cos_rel);
+        let theta_dot_plain = th_r_dot + sum(&|j| dphi(j) * yd(j), nv) / (d * cos_rel);
+        // Eqs. 2.25, 2.26 at the CG d_G = d_R + r_1 d.
+        let w_cg = z[sys.iy()] + sum(&|j| veh.eval(j, d_g).f * y(j), nv);
+        let w_cg_dot = z[nq + sys.iy()]
+            + sum(
+                &|j| veh.eval(j, d_g).f * yd(j) + zd * veh.eval(j, d_g).d1 * y(j),
+                nv,
+            );
+        // Guideway chord between zeta and zeta + d, and its rate (contact points move at zeta').
+        let dpsi = |j: usize| gw.eval(j, zeta + d).f - gw.eval(j, zeta).f;
+        let dpsi1 = |j: usize| gw.eval(j, zeta + d).d1 - gw.eval(j, zeta).d1;
+        let chord = sum(&|j| dpsi(j) * y(nv + j), ng) / d;
+        let chord_rate = sum(&|j| dpsi(j) * yd(nv + j) + zd * dpsi1(j) * y(nv + j), ng)
+            / (d * (1.0 - chord * chord).sqrt());
+        let mut scratch = sys.scratch();
+        let s = sys.sample(t, &z, Phase::TwoShoe, &mut scratch).unwrap();
+        for (what, got, expected) in [
+            ("theta (2.27)", s.theta, theta),
+            ("theta_dot (2.28)", s.theta_dot, theta_dot),
+            ("theta_dot_plain", s.theta_dot_plain, theta_dot_plain),
+            ("w_cg (2.25)", s.w_cg, w_cg),
+            ("w_cg_dot (2.26)", s.w_cg_dot, w_cg_dot),
+            ("theta_guideway", s.theta_guideway, chord.asin()),
+            ("theta_guideway_dot", s.theta_guideway_dot, chord_rate),
+            ("zeta", s.zeta, zeta),
+        ] {
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected.abs().max(1e-6),
+                "{what}: got {got}, expected {expected}"
+            );
+        }
+        // Tip-off: the guideway formulation is undefined, lambda_2 and G_2 are zero.
+        let s = sys.sample(t, &z, Phase::TipOff, &mut scratch).unwrap();
+        assert!(s.theta_guideway.is_nan() && s.theta_guideway_dot.is_nan());
+        assert_eq!((s.lambda_2, s.g_2), (0.0, 0.0));
     }
 }

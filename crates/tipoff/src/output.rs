@@ -55,7 +55,10 @@ pub struct Sample {
     /// Pitch angle, vehicle formulation, Eq. 2.27 (rad).
     pub theta: f64,
     /// Pitch rate, vehicle formulation as printed, Eq. 2.28 (rad/s): includes
-    /// `zeta' sum (phi_j'(d_F) - phi_j'(d_R)) Y_j / (d cos)`.
+    /// `zeta' sum (phi_j'(d_F) - phi_j'(d_R)) Y_j / (d cos)`, a convective term that only
+    /// makes sense for modes described in a guideway-fixed frame. Kept as the default for
+    /// fidelity to the paper; [`Sample::theta_dot_plain`] is the rate consistent with the shoe
+    /// constraints (material points `d_R`, `d_F`) and lies closer to the published rate.
     pub theta_dot: f64,
     /// Pitch rate as the plain time derivative of Eq. 2.27 (rad/s).
     pub theta_dot_plain: f64,
@@ -123,6 +126,9 @@ pub struct Extremum {
 }
 
 /// The take-off summary of one launch: what a launcher designer looks at.
+///
+/// Values at `t_F` and `t_R` are exact (integrator stop times); the extrema are taken over
+/// the output grid ([`crate::Params::output_dt`]) plus `t_F` and `t_R`.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {

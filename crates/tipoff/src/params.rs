@@ -47,8 +47,9 @@ pub enum VehicleForm {
     #[default]
     Galerkin,
     /// Lagrange's equations applied to Eq. 2.13 as written (diagonal terms):
-    /// `Ha Y'' + 2 xi w Ha Y' + (w^2 Ha + zeta'' Hb - (zeta'^2 + P / (rho_v A_v)) C) Y`,
-    /// with `C = int phi'^2`.
+    /// `Ha Y'' + 2 xi w Ha Y' + (E_v I_v D / (rho_v A_v) + zeta'' Hb - (zeta'^2 + P / (rho_v A_v)) C) Y`,
+    /// with `C = int phi'^2`, `D = int phi''^2` (`E_v I_v D / (rho_v A_v) = w^2 Ha` for exact
+    /// roots; the damping stays the modal `2 xi w`).
     Lagrangian,
 }
 
@@ -106,9 +107,10 @@ pub struct SolverOptions {
     /// steps right after `t_F`). Default 50 000 (normal launches take < 6 000).
     pub max_steps: usize,
     /// Baumgarte stabilisation rate `alpha` (1/s) of the constraints: the index-reduced condition
-    /// `G'' = 0` becomes `G'' + 2 alpha G' + alpha^2 G = 0`. 0 disables it. Default 0 (the drift
-    /// of the unstabilised formulation is measured and reported instead, see
-    /// [`crate::Summary::max_drift`]).
+    /// `G'' = 0` becomes `G'' + 2 alpha G' + alpha^2 G = 0`, which pulls numerical drift of the
+    /// shoe constraints back at rate `alpha` and is inert on the exact solution. 0 disables it.
+    /// Default 200 (measured, ARCHITECTURE.md "Constraint drift": cuts the drift 10-100x and
+    /// the pseudo-rigid R.R. error 80x at no cost in steps).
     pub baumgarte: f64,
 }
 
@@ -119,7 +121,7 @@ impl Default for SolverOptions {
             rtol: 1e-6,
             atol: 1e-8,
             max_steps: 50_000,
-            baumgarte: 0.0,
+            baumgarte: 200.0,
         }
     }
 }
@@ -192,6 +194,9 @@ pub struct Params {
     pub d_r: Option<f64>,
     /// `J`: pitch moment of inertia of the vehicle about its centre of gravity, kg m^2. `None`
     /// (default): the uniform beam `m_v L_v^2 / 12` = 2133.33 (not stated in the paper, NOTES).
+    /// That is the inertia about the beam's midpoint (2.0 m), not about the paper's CG at
+    /// `d_R + r_1 d` = 2.65 m: the paper's data are inconsistent there, and this is the value
+    /// that reproduces its published R.R. numbers (NOTES).
     pub j: Option<f64>,
     /// `zeta_R`: initial distance from the guideway's lower end to the rear shoe, m. Default 0.1.
     pub zeta_r: f64,
@@ -221,8 +226,11 @@ pub struct Params {
     pub vehicle_form: VehicleForm,
     /// Pivot term of the pitch equation. Default [`PivotTerm::Printed`].
     pub pivot: PivotTerm,
-    /// Spacing of the regular output grid of a full time history, s. Default 1e-4 (the
-    /// paper's time increment).
+    /// Spacing of the regular output grid, s. Default 1e-4 (the paper's time increment). It
+    /// spaces the full time history of [`crate::simulate`] and also the samples the summary's
+    /// extrema are taken over (also in [`crate::takeoff`]): a coarse grid can miss a shoe-force
+    /// minimum (1e-4 s agrees with 1e-6 s to 0.6 N on Case 3). It does not affect the
+    /// integration, which is adaptive.
     pub output_dt: f64,
     /// Integrator settings.
     pub solver: SolverOptions,

@@ -277,32 +277,113 @@ fn methods_agree() {
 }
 
 /// Constraint drift: the index-reduced equations only keep G'' = 0, so G drifts with the
-/// integration error. What matters is its effect on the pitch: a drift `G` of one shoe tilts
-/// the vehicle by ~`G / d`. Bound 1e-6 m, i.e. < 2.7e-7 rad, below 1e-5 of the Case 3
-/// take-off angle (0.041 rad) -- the accuracy the tolerance test asks for. Measured at the
-/// default tolerance: 8e-8 m (Case 3), 1.1e-7 m (Case 2). The pseudo-rigid R.R. case drifts
-/// more (its stiff modes carry the integration error: 3e-6 m at the default tolerance), so it
-/// is checked at rtol 1e-9 with TrBdf2 (measured 6e-8 m).
+/// integration error; Baumgarte stabilisation (default alpha = 200 1/s) pulls it back. What
+/// matters is its effect on the pitch: a drift `G` of one shoe tilts the vehicle by ~`G / d`.
+/// Bound 1e-6 m, i.e. < 2.7e-7 rad, below 1e-5 of the Case 3 take-off angle (0.041 rad) --
+/// the accuracy the tolerance test asks for. Measured at the defaults: 1.6e-9 m (Case 3),
+/// 9e-8 m (Case 3, N = 50), 2.5e-7 m (Case 1, pseudo-rigid), 6e-9 m (Case 2).
 #[test]
 fn constraint_drift_is_small() {
-    let tight = Params {
-        solver: SolverOptions {
-            method: Method::TrBdf2,
-            rtol: 1e-9,
-            atol: 1e-11,
-            ..SolverOptions::default()
-        },
-        ..Params::case1()
-    };
     for (name, p) in [
         ("Case 3", Params::case3()),
+        (
+            "Case 3, N = 50",
+            Params {
+                n_v: 50,
+                n_g: 50,
+                ..Params::case3()
+            },
+        ),
         ("Case 2", Params::case2()),
-        ("Case 1 tight", tight),
+        ("Case 1", Params::case1()),
     ] {
         let s = run(&p);
         println!("{name}: max drift {:e} m", s.max_drift);
         assert!(s.max_drift < 1e-6, "{name}: max |G| = {:e} m", s.max_drift);
     }
+}
+
+/// Baumgarte stabilisation vanishes on the exact solution, so switching it off must not
+/// change the result beyond the integration error: 1e-5 relative (the tolerance test's bound).
+#[test]
+fn stabilisation_does_not_change_the_result() {
+    let on = run(&Params::case3());
+    let mut p = Params::case3();
+    p.solver.baumgarte = 0.0;
+    let off = run(&p);
+    assert_rel(off.theta_deg(), on.theta_deg(), 1e-5, "theta(t_R)");
+    assert_rel(off.theta_dot_deg(), on.theta_dot_deg(), 1e-5, "theta'(t_R)");
+}
+
+/// NOTES "Equations": the printed Galerkin form and the Lagrangian form of the vehicle
+/// equation differ by < 0.1 % on Case 3 (measured: 0.012 % angle, 0.038 % rate).
+/// NOTES "Vehicle modes": the root choice moves Case 3 by "at most 0.1 %"; measured here
+/// 0.008 % on the angle but 0.108 % on the rate -- slightly above the note, which we report
+/// rather than hide: the rate bound is 0.2 % (twice the note's figure), the angle's 0.1 %.
+#[test]
+fn equation_form_and_root_choice_effects_are_small() {
+    let base = run(&Params::case3());
+    for (what, p) in [
+        (
+            "Lagrangian form",
+            Params {
+                vehicle_form: tipoff::VehicleForm::Lagrangian,
+                ..Params::case3()
+            },
+        ),
+        (
+            "exact roots",
+            Params {
+                roots: tipoff::RootChoice::Exact,
+                ..Params::case3()
+            },
+        ),
+    ] {
+        let s = run(&p);
+        println!(
+            "{what}: {} deg {} deg/s (printed: {} {})",
+            s.theta_deg(),
+            s.theta_dot_deg(),
+            base.theta_deg(),
+            base.theta_dot_deg()
+        );
+        assert_rel(s.theta_deg(), base.theta_deg(), 1e-3, what);
+        assert_rel(s.theta_dot_deg(), base.theta_dot_deg(), 2e-3, what);
+    }
+}
+
+/// NOTES "Equations": Eq. 2.28 is not the time derivative of 2.27; the plain derivative comes
+/// closer to the published rate (-27.914 deg/s).
+#[test]
+fn plain_derivative_rate_is_closer_to_the_published_rate() {
+    let s = run(&Params::case3());
+    let printed = s.at_t_r.theta_dot.to_degrees();
+    let plain = s.at_t_r.theta_dot_plain.to_degrees();
+    println!("2.28: {printed} deg/s, plain derivative: {plain} deg/s");
+    assert!(
+        (plain - CASE3_EE.theta_dot_deg).abs() < (printed - CASE3_EE.theta_dot_deg).abs(),
+        "plain {plain}, printed {printed}, published {}",
+        CASE3_EE.theta_dot_deg
+    );
+}
+
+/// Geometric switch times end to end: t_F, t_R as in NOTES (0.519196 / 0.691669 s) and the
+/// rear shoe exactly at the guideway end at take-off.
+#[test]
+fn geometric_convention_end_to_end() {
+    let p = Params {
+        times: tipoff::TimeConvention::Geometric,
+        ..Params::case3()
+    };
+    let s = run(&p);
+    assert_abs(s.t_f, tipoff::reference::T_F_GEOMETRIC, 1e-6, "t_F");
+    assert_abs(s.t_r, tipoff::reference::T_R_GEOMETRIC, 1e-6, "t_R");
+    assert_abs(s.at_t_r.zeta, p.l_g, 1e-12, "zeta(t_R)");
+    println!(
+        "geometric: {} deg, {} deg/s",
+        s.theta_deg(),
+        s.theta_dot_deg()
+    );
 }
 
 /// The full history holds the regular grid plus t_F and t_R, in time order, and its values
