@@ -1,0 +1,285 @@
+//! `sweep`: run design studies of the tipoff solver.
+//!
+//! Exit codes: 0 every point ok, 1 some points (or the launch) failed -- the tables are still
+//! complete, 2 bad input (or the run could not proceed); the error chain is printed in full.
+
+use std::num::NonZeroUsize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use sweep::{launch, run, Plan, RunOptions};
+
+const RUN_EXAMPLES: &str = "\
+Examples:
+  sweep run studies/mass_rigidity.toml
+  sweep run studies/guideway_length.toml --jobs 1 --out /tmp/gl
+  sweep run studies/shoe_distance.toml --force     # discard earlier results, start over
+
+Results go to results/<study name>/ (relative to the current directory) unless --out is
+given: points.jsonl (one record per point, appended as points finish), table.csv and
+table.json (grid order, deterministic bytes), <output>.csv contour matrices for two-axis
+studies, run.json (dates, wall times, threads). Rerunning resumes: finished points are
+skipped. Exit codes: 0 all points ok, 1 some points failed (tables complete), 2 bad input.";
+
+const LAUNCH_EXAMPLES: &str = "\
+Examples:
+  sweep launch studies/case3.toml                  # -> results/case3/history.{csv,json}
+  sweep launch studies/case1.toml --out /tmp/c1.csv
+
+The parameter file holds [base]-style overrides of Table 1 at its top level (Params fields,
+`model`, `rigid`). Exit codes: 0 ok, 1 the launch failed, 2 bad input.";
+
+const CHECK_EXAMPLES: &str = "\
+Examples:
+  sweep check studies/mass_rigidity.toml
+  sweep check studies/shoe_distance.toml --list    # every point's axis values";
+
+/// Design-space sweeps of the tipoff launch solver.
+#[derive(Parser)]
+#[command(
+    name = "sweep",
+    version,
+    about,
+    long_about = "Design-space sweeps of the tipoff launch solver (Chou, Cheng & Huang 2013): run \
+study files over grids of launch parameters in parallel and resumably, one launch with its full \
+time history, or check a study without running it. Study files are documented in studies/README.md.",
+    after_help = "Examples:\n  sweep run studies/mass_rigidity.toml\n  sweep launch studies/case3.toml\n  sweep check studies/guideway_length.toml"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a study: check every point, launch the ones not done yet, write the tables.
+    #[command(after_help = RUN_EXAMPLES)]
+    Run {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(short, long)]
+        jobs: Option<NonZeroUsize>,
+        /// Results directory (default: results/<study name>).
+        #[arg(short, long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// No progress bar and no summary lines (errors are still printed).
+        #[arg(short, long)]
+        quiet: bool,
+        /// Discard the results already in the directory and start over.
+        #[arg(long)]
+        force: bool,
+    },
+    /// One launch with its full time history (CSV and JSON).
+    #[command(after_help = LAUNCH_EXAMPLES)]
+    Launch {
+        /// Parameter file (TOML: overrides of Table 1 at the top level).
+        params: PathBuf,
+        /// History CSV file; the JSON goes beside it with extension .json
+        /// (default: results/<file stem>/history.csv).
+        #[arg(short, long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Do not print the summary.
+        #[arg(short, long)]
+        quiet: bool,
+    },
+    /// Check a study and print its plan without running anything.
+    #[command(after_help = CHECK_EXAMPLES)]
+    Check {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// List every point's axis values.
+        #[arg(long)]
+        list: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli.command) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            // The full chain, without a backtrace (RUST_BACKTRACE is for panics).
+            eprintln!("error: {e}");
+            for cause in e.chain().skip(1) {
+                let text = cause.to_string();
+                let mut lines = text.trim_end().lines();
+                eprintln!("  caused by: {}", lines.next().unwrap_or_default());
+                for l in lines {
+                    eprintln!("    {l}");
+                }
+            }
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// `Ok(true)`: everything ok; `Ok(false)`: some points failed.
+fn dispatch(command: Command) -> Result<bool> {
+    match command {
+        Command::Run {
+            study,
+            jobs,
+            out,
+            quiet,
+            force,
+        } => {
+            let plan = Plan::from_file(&study)?;
+            let jobs = jobs
+                .or_else(|| std::thread::available_parallelism().ok())
+                .map_or(1, NonZeroUsize::get);
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+            let report = run(
+                &plan,
+                &RunOptions {
+                    jobs,
+                    out_dir,
+                    force,
+                    progress: !quiet,
+                    verbose: !quiet,
+                },
+            )
+            .with_context(|| format!("study {} did not complete", study.display()))?;
+            if !quiet {
+                let t = &report.totals;
+                let wall = report.wall.as_secs_f64();
+                eprintln!(
+                    "sweep: {}: {} points: {} ok, {} failed, {} invalid; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
+                    plan.name,
+                    t.points,
+                    t.ok,
+                    t.failed,
+                    t.invalid,
+                    report.computed,
+                    report.resumed,
+                    wall,
+                    report.computed as f64 / wall.max(1e-9),
+                    report.jobs,
+                    report.out_dir.display()
+                );
+            }
+            Ok(report.all_ok())
+        }
+        Command::Launch { params, out, quiet } => {
+            let input = launch::load(&params)?;
+            let sol = match tipoff::simulate(&input.params) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {}: the launch failed: {e}", params.display());
+                    return Ok(false);
+                }
+            };
+            let (csv, json) = launch::out_paths(&params, out.as_deref());
+            launch::write(&input, &sol, &csv, &json)
+                .with_context(|| format!("cannot write the history of {}", params.display()))?;
+            if !quiet {
+                println!("{}", params.display());
+                print!("{}", launch::summary_text(&sol));
+                println!(
+                    "wrote {} samples to {} and {}",
+                    sol.history.len(),
+                    csv.display(),
+                    json.display()
+                );
+            }
+            Ok(true)
+        }
+        Command::Check { study, list } => {
+            let plan = Plan::from_file(&study)?;
+            print!("{}", describe(&plan));
+            if list {
+                for p in &plan.points {
+                    let note = p
+                        .invalid
+                        .as_ref()
+                        .map(|e| format!("  INVALID: {e}"))
+                        .unwrap_or_default();
+                    println!("{:>6}  {}{note}", p.index, plan.coords_text(&p.coords));
+                }
+            }
+            Ok(true)
+        }
+    }
+}
+
+/// The plan as `sweep check` prints it.
+fn describe(plan: &Plan) -> String {
+    let mut s = String::new();
+    let mut line = |k: &str, v: String| s.push_str(&format!("{k:<10} {v}\n"));
+    line(
+        "study",
+        format!(
+            "{} ({}, sha256 {})",
+            plan.name,
+            plan.path.display(),
+            &plan.study_sha256[..16]
+        ),
+    );
+    if let Some(d) = &plan.description {
+        line("about", d.replace('\n', " "));
+    }
+    line("points", format!("{} = {}", plan.len(), plan.shape_text()));
+    for a in &plan.axes {
+        let what = match &a.kind {
+            sweep::study::AxisKind::Param(p) if *p == a.name => String::new(),
+            sweep::study::AxisKind::Param(p) => format!(" [{p}]"),
+            sweep::study::AxisKind::MassRatio => " [rho_g_a_g = m_v / (M_r l_g)]".into(),
+            sweep::study::AxisKind::RigidityRatio => " [e_g_i_g = e_v_i_v / R_r]".into(),
+            sweep::study::AxisKind::Sets => String::new(),
+        };
+        line("axis", format!("{}{what}: {}", a.name, a.spec));
+    }
+    line(
+        "couplings",
+        format!(
+            "zeta_f = l_g - d - zeta_r; d_r = {}; r1_d {}",
+            if plan.base.d_r.is_some() {
+                "fixed in [base]"
+            } else {
+                "(l_v - d)/2"
+            },
+            match plan.couplings.r1_d {
+                sweep::study::R1Coupling::Fixed => format!("fixed at {}", plan.base.r1_d),
+                sweep::study::R1Coupling::FollowsD => format!(
+                    "follows d (r1_d / d = {} / {})",
+                    plan.base.r1_d, plan.base.d
+                ),
+            }
+        ),
+    );
+    line(
+        "outputs",
+        plan.columns
+            .iter()
+            .map(|o| o.name)
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    if plan.dims.len() == 2 {
+        line(
+            "matrices",
+            plan.matrices
+                .iter()
+                .map(|o| o.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
+    let invalid = plan.invalid_count();
+    line(
+        "check",
+        if invalid == 0 {
+            format!("all {} points valid", plan.len())
+        } else {
+            format!(
+                "{invalid} of {} points invalid (recorded as rows, on_invalid = \"record\")",
+                plan.len()
+            )
+        },
+    );
+    line("results", format!("results/{}/ (or --out)", plan.name));
+    s
+}

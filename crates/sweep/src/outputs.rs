@@ -1,0 +1,169 @@
+//! The take-off quantities a sweep can tabulate, and their extraction from a
+//! [`tipoff::Summary`].
+//!
+//! Every point record in `points.jsonl` carries all of them; the study's `[outputs]` table
+//! selects which go into `table.csv`/`table.json` and which get contour matrices.
+
+use serde_json::{Map, Value as Json};
+use tipoff::Summary;
+
+/// One tabulated quantity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Output {
+    /// Column name.
+    pub name: &'static str,
+    /// Unit (`-` for dimensionless, empty for flags).
+    pub unit: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Whether the value is a flag (true/false) rather than a number.
+    pub flag: bool,
+}
+
+const fn num(name: &'static str, unit: &'static str, description: &'static str) -> Output {
+    Output {
+        name,
+        unit,
+        description,
+        flag: false,
+    }
+}
+
+/// Every quantity, in record order.
+pub const CATALOG: &[Output] = &[
+    num("t_f", "s", "end of the two-shoe phase t_F"),
+    num("t_r", "s", "take-off time t_R (rear shoe leaves)"),
+    num("theta_deg", "deg", "pitch angle at t_R, vehicle formulation (Eq. 2.27)"),
+    num("theta_dot_deg", "deg/s", "pitch rate at t_R, Eq. 2.28 as printed"),
+    num("theta_dot_plain_deg", "deg/s", "pitch rate at t_R, plain time derivative of Eq. 2.27"),
+    num("theta_r_deg", "deg", "rigid-body pitch theta_r at t_R"),
+    num("theta_r_dot_deg", "deg/s", "rigid-body pitch rate at t_R"),
+    num("theta_t_f_deg", "deg", "pitch angle at t_F, vehicle formulation (Eq. 2.27)"),
+    num("theta_dot_t_f_deg", "deg/s", "pitch rate at t_F, Eq. 2.28"),
+    num(
+        "theta_guideway_t_f_deg",
+        "deg",
+        "pitch angle at t_F, guideway formulation (chord of the guideway between the shoes; undefined in tip-off, so taken at t_F)",
+    ),
+    num("theta_guideway_dot_t_f_deg", "deg/s", "rate of the guideway-formulation pitch angle at t_F"),
+    num("speed_t_f", "m/s", "axial speed zeta' at t_F"),
+    num("speed_t_r", "m/s", "axial speed zeta' at t_R (take-off speed)"),
+    num("w_cg_t_r", "m", "transverse displacement of the centre of gravity at t_R (Eq. 2.25)"),
+    num("w_cg_dot_t_r", "m/s", "transverse velocity of the centre of gravity at t_R (Eq. 2.26)"),
+    num("min_lambda_1", "N", "smallest rear-shoe force (negative: the contact pulled)"),
+    num("max_lambda_1", "N", "largest rear-shoe force"),
+    num("min_lambda_2", "N", "smallest front-shoe force over the two-shoe phase"),
+    num("max_lambda_2", "N", "largest front-shoe force over the two-shoe phase"),
+    Output {
+        name: "contact_pulled",
+        unit: "",
+        description: "a shoe force went negative: the rigid contact pulled, where a real shoe would lift off",
+        flag: true,
+    },
+    num("max_abs_theta_deg", "deg", "largest |pitch angle| over the launch"),
+    num("t_max_abs_theta", "s", "time of the largest |pitch angle|"),
+    num("max_drift", "m", "largest constraint residual max(|G_1|, |G_2|)"),
+    num("steps", "-", "accepted integrator steps, both phases"),
+    num("error_test_failures", "-", "rejected steps, both phases"),
+    num("newton_iterations", "-", "Newton iterations, both phases"),
+    num("newton_failures", "-", "Newton convergence failures, both phases"),
+    num("linear_setups", "-", "Jacobian/LU set-ups, both phases"),
+    num("rhs_evals", "-", "right-hand-side evaluations, both phases"),
+];
+
+/// The default selection of `[outputs] columns`.
+pub const DEFAULT_COLUMNS: &[&str] = &[
+    "t_f",
+    "t_r",
+    "theta_deg",
+    "theta_dot_deg",
+    "theta_dot_plain_deg",
+    "theta_guideway_t_f_deg",
+    "theta_guideway_dot_t_f_deg",
+    "speed_t_r",
+    "w_cg_t_r",
+    "min_lambda_1",
+    "min_lambda_2",
+    "max_abs_theta_deg",
+    "contact_pulled",
+    "steps",
+];
+
+/// Look a quantity up by name.
+pub fn find(name: &str) -> Option<&'static Output> {
+    CATALOG.iter().find(|o| o.name == name)
+}
+
+fn f(v: f64) -> Json {
+    serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number)
+}
+
+/// All quantities of a summary, in catalog order (non-finite numbers become `null`).
+pub fn extract(s: &Summary) -> Map<String, Json> {
+    let st = s.stats();
+    let (a, b) = (&s.at_t_f, &s.at_t_r);
+    let values: [Json; 29] = [
+        f(s.t_f),
+        f(s.t_r),
+        f(b.theta.to_degrees()),
+        f(b.theta_dot.to_degrees()),
+        f(b.theta_dot_plain.to_degrees()),
+        f(b.theta_r.to_degrees()),
+        f(b.theta_r_dot.to_degrees()),
+        f(a.theta.to_degrees()),
+        f(a.theta_dot.to_degrees()),
+        f(a.theta_guideway.to_degrees()),
+        f(a.theta_guideway_dot.to_degrees()),
+        f(a.zeta_dot),
+        f(b.zeta_dot),
+        f(b.w_cg),
+        f(b.w_cg_dot),
+        f(s.min_lambda_1.value),
+        f(s.max_lambda_1.value),
+        f(s.min_lambda_2.value),
+        f(s.max_lambda_2.value),
+        Json::Bool(s.contact_pulled()),
+        f(s.max_abs_theta.value.to_degrees()),
+        f(s.max_abs_theta.t),
+        f(s.max_drift),
+        Json::from(st.steps),
+        Json::from(st.error_test_failures),
+        Json::from(st.newton_iterations),
+        Json::from(st.newton_failures),
+        Json::from(st.linear_setups),
+        Json::from(st.rhs_evals),
+    ];
+    debug_assert_eq!(values.len(), CATALOG.len());
+    CATALOG
+        .iter()
+        .zip(values)
+        .map(|(o, v)| (o.name.to_string(), v))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn catalog_names_unique_and_defaults_known() {
+        for (i, o) in CATALOG.iter().enumerate() {
+            assert!(CATALOG[..i].iter().all(|p| p.name != o.name), "{}", o.name);
+        }
+        for n in DEFAULT_COLUMNS {
+            assert!(find(n).is_some(), "{n}");
+        }
+    }
+
+    #[test]
+    fn extracts_every_quantity() {
+        let p = tipoff::Params::default().with_model(tipoff::Model::YaoZhang, tipoff::Rigid::True);
+        let s = tipoff::takeoff(&p).unwrap();
+        let m = extract(&s);
+        assert_eq!(m.len(), CATALOG.len());
+        assert_eq!(m["theta_deg"], f(s.theta_deg()));
+        assert_eq!(m["theta_dot_deg"], f(s.theta_dot_deg()));
+        assert_eq!(m["t_r"], f(s.t_r));
+        assert_eq!(m["steps"], Json::from(s.stats().steps));
+    }
+}

@@ -1,0 +1,493 @@
+//! Parameter overrides: TOML tables applied to [`tipoff::Params`].
+//!
+//! A study's `[base]` table, each member of a categorical axis, each axis value, and a
+//! `sweep launch` parameter file are override tables: keys are `Params` fields as spelled in
+//! the solver crate (`l_g`, `e_v_i_v`, `solver.max_steps`, ...; nested `solver = { ... }` and
+//! dotted keys both work), plus two preset keys:
+//!
+//! - `model = "elastic_elastic" | "rigid_elastic" | "rigid_rigid" | "yao_zhang"` applies
+//!   `Params::with_model` before the table's other keys,
+//! - `rigid = "pseudo" | "true"` says how that model's rigid bodies are represented (default
+//!   `"pseudo"`, EI = 1.2e15, as the paper does it).
+//!
+//! The table is merged into the JSON form of the current parameters and deserialised back, so
+//! the solver's own serde definitions decide what a field accepts; unknown keys and wrong types
+//! are reported with the dotted key, unknown keys with the nearest valid name.
+
+use std::sync::OnceLock;
+
+use serde_json::{Map, Value as Json};
+use tipoff::{Model, Params, Rigid};
+
+/// Preset key: one of the paper's models.
+pub const MODEL_KEY: &str = "model";
+/// Preset key: how rigid bodies are represented.
+pub const RIGID_KEY: &str = "rigid";
+
+/// A rejected key: the full dotted key and the reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyError {
+    /// Dotted key (`base.l_g`, `axis[2].sets[0].solver.rtol`).
+    pub key: String,
+    /// Why.
+    pub reason: String,
+}
+
+impl KeyError {
+    pub(crate) fn new(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// `prefix.key`, or `key` for an empty prefix.
+pub(crate) fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+/// The JSON object form of a parameter set (field order as in the struct).
+pub fn to_json(p: &Params) -> Json {
+    serde_json::to_value(p).expect("Params serialises to JSON")
+}
+
+/// JSON of `Params::default()`, the reference for key names and types.
+pub(crate) fn default_json() -> &'static Json {
+    static D: OnceLock<Json> = OnceLock::new();
+    D.get_or_init(|| to_json(&Params::default()))
+}
+
+/// The default JSON value at a dotted path (`None`: no such parameter).
+pub(crate) fn default_at(path: &str) -> Option<&'static Json> {
+    let mut v = default_json();
+    for part in path.split('.') {
+        v = v.as_object()?.get(part)?;
+    }
+    Some(v)
+}
+
+/// Every parameter name, dotted (`l_g`, ..., `solver.method`, ...).
+pub(crate) fn parameter_names() -> Vec<String> {
+    fn walk(prefix: &str, v: &Json, out: &mut Vec<String>) {
+        if let Some(o) = v.as_object() {
+            for (k, v) in o {
+                let name = join(prefix, k);
+                if v.is_object() {
+                    walk(&name, v, out);
+                } else {
+                    out.push(name);
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk("", default_json(), &mut out);
+    out
+}
+
+/// The closest of `candidates` to `name`, if reasonably close.
+pub(crate) fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let best = candidates
+        .into_iter()
+        .map(|c| (strsim::damerau_levenshtein(name, c), c))
+        .min();
+    match best {
+        Some((d, c)) if d <= 2 || (d <= 3 && name.len() > 5) => format!(" (did you mean `{c}`?)"),
+        _ => String::new(),
+    }
+}
+
+/// A TOML value as the JSON the solver's deserialisers read.
+pub(crate) fn toml_to_json(v: &toml::Value, key: &str) -> Result<Json, KeyError> {
+    Ok(match v {
+        toml::Value::String(s) => Json::String(s.clone()),
+        toml::Value::Integer(i) => Json::from(*i),
+        toml::Value::Float(f) => match serde_json::Number::from_f64(*f) {
+            Some(n) => Json::Number(n),
+            None => return Err(KeyError::new(key, format!("{f} is not a finite number"))),
+        },
+        toml::Value::Boolean(b) => Json::Bool(*b),
+        toml::Value::Datetime(_) => {
+            return Err(KeyError::new(key, "a date is not a parameter value"))
+        }
+        toml::Value::Array(a) => Json::Array(
+            a.iter()
+                .enumerate()
+                .map(|(i, x)| toml_to_json(x, &format!("{key}[{i}]")))
+                .collect::<Result<_, _>>()?,
+        ),
+        toml::Value::Table(t) => {
+            let mut m = Map::new();
+            for (k, x) in t {
+                m.insert(k.clone(), toml_to_json(x, &join(key, k))?);
+            }
+            Json::Object(m)
+        }
+    })
+}
+
+/// Parse a preset string (`model`, `rigid`) with the solver's own serde names.
+fn preset<T: serde::de::DeserializeOwned>(
+    v: &toml::Value,
+    key: &str,
+    names: &str,
+) -> Result<T, KeyError> {
+    let s = v
+        .as_str()
+        .ok_or_else(|| KeyError::new(key, format!("expected a string, one of {names}")))?;
+    serde_json::from_value(Json::String(s.to_string()))
+        .map_err(|_| KeyError::new(key, format!("unknown value `{s}`, expected one of {names}")))
+}
+
+const MODEL_NAMES: &str = "`elastic_elastic`, `rigid_elastic`, `rigid_rigid`, `yao_zhang`";
+const RIGID_NAMES: &str = "`pseudo` (EI = 1.2e15, as the paper), `true` (no elastic modes)";
+
+/// The `model`/`rigid` presets of a table, if any.
+pub(crate) fn model_preset(
+    table: &toml::Table,
+    prefix: &str,
+) -> Result<Option<(Model, Rigid)>, KeyError> {
+    let rigid = match table.get(RIGID_KEY) {
+        Some(v) => Some(preset::<Rigid>(v, &join(prefix, RIGID_KEY), RIGID_NAMES)?),
+        None => None,
+    };
+    match table.get(MODEL_KEY) {
+        Some(v) => {
+            let m = preset::<Model>(v, &join(prefix, MODEL_KEY), MODEL_NAMES)?;
+            Ok(Some((m, rigid.unwrap_or(Rigid::Pseudo))))
+        }
+        None if rigid.is_some() => Err(KeyError::new(
+            join(prefix, RIGID_KEY),
+            format!("`rigid` says how the rigid bodies of a `model` are represented; give `model` too ({MODEL_NAMES})"),
+        )),
+        None => Ok(None),
+    }
+}
+
+/// Merge a TOML table into a JSON object of parameters, checking every key.
+fn merge(
+    obj: &mut Map<String, Json>,
+    table: &toml::Table,
+    prefix: &str,
+    top: bool,
+) -> Result<(), KeyError> {
+    for (k, v) in table {
+        if top && (k == MODEL_KEY || k == RIGID_KEY) {
+            continue;
+        }
+        let key = join(prefix, k);
+        let Some(slot) = obj.get_mut(k) else {
+            let mut names: Vec<&str> = obj.keys().map(String::as_str).collect();
+            if top {
+                names.extend([MODEL_KEY, RIGID_KEY]);
+            }
+            return Err(KeyError::new(
+                &key,
+                format!("unknown parameter{}", suggest(k, names)),
+            ));
+        };
+        if let Json::Object(inner) = slot {
+            let Some(t) = v.as_table() else {
+                let fields: Vec<&str> = inner.keys().map(String::as_str).collect();
+                return Err(KeyError::new(
+                    &key,
+                    format!("expected a table of {}", fields.join(", ")),
+                ));
+            };
+            merge(inner, t, &key, false)?;
+        } else {
+            if v.is_table() || v.is_array() {
+                return Err(KeyError::new(
+                    &key,
+                    "expected a single value, not a table or array",
+                ));
+            }
+            *slot = toml_to_json(v, &key)?;
+        }
+    }
+    Ok(())
+}
+
+/// Merge an override table without presets into the JSON form of parameters.
+pub(crate) fn merge_table(
+    json: &mut Json,
+    table: &toml::Table,
+    prefix: &str,
+) -> Result<(), KeyError> {
+    let obj = json.as_object_mut().expect("Params is a JSON object");
+    merge(obj, table, prefix, true)
+}
+
+/// Set one dotted parameter in the JSON form of parameters (no presets).
+pub(crate) fn set_path(
+    json: &mut Json,
+    path: &str,
+    value: &toml::Value,
+    key: &str,
+) -> Result<(), KeyError> {
+    let mut slot = json;
+    for part in path.split('.') {
+        slot = slot
+            .as_object_mut()
+            .and_then(|o| o.get_mut(part))
+            .ok_or_else(|| KeyError::new(key, format!("unknown parameter `{path}`")))?;
+    }
+    if slot.is_object() {
+        return Err(KeyError::new(
+            key,
+            format!("`{path}` is a table, not a value"),
+        ));
+    }
+    *slot = toml_to_json(value, key)?;
+    Ok(())
+}
+
+/// Deserialise parameters from JSON, naming the failing key.
+pub(crate) fn from_json(v: Json, prefix: &str) -> Result<Params, KeyError> {
+    serde_path_to_error::deserialize::<_, Params>(v).map_err(|e| {
+        let path = e.path().to_string();
+        KeyError::new(join(prefix, &path), e.into_inner().to_string())
+    })
+}
+
+/// Apply an override table: presets first, then every other key. `prefix` is the table's
+/// dotted location for error messages (`base`, `axis[1].sets[0]`, or empty for a launch file).
+/// `ignore` lists extra keys of the table that are not parameters (e.g. a set's `label`).
+pub fn apply_table(
+    p: &mut Params,
+    table: &toml::Table,
+    prefix: &str,
+    ignore: &[&str],
+) -> Result<(), KeyError> {
+    if let Some((m, r)) = model_preset(table, prefix)? {
+        *p = p.clone().with_model(m, r);
+    }
+    let mut json = to_json(p);
+    let obj = json.as_object_mut().expect("Params is a JSON object");
+    if ignore.is_empty() {
+        merge(obj, table, prefix, true)?;
+    } else {
+        let mut t = table.clone();
+        for k in ignore {
+            t.remove(*k);
+        }
+        merge(obj, &t, prefix, true)?;
+    }
+    *p = from_json(json, prefix)?;
+    Ok(())
+}
+
+/// Set one (dotted) parameter to a value; `model` takes a model name (Pseudo rigid bodies).
+pub fn apply_value(
+    p: &mut Params,
+    path: &str,
+    value: &toml::Value,
+    key: &str,
+) -> Result<(), KeyError> {
+    let mut v = value.clone();
+    for part in path.rsplit('.') {
+        let mut t = toml::Table::new();
+        t.insert(part.to_string(), v);
+        v = toml::Value::Table(t);
+    }
+    let toml::Value::Table(table) = v else {
+        unreachable!("built as a table")
+    };
+    apply_table(p, &table, "", &[]).map_err(|e| KeyError::new(key, e.reason))
+}
+
+/// The dotted fields whose values differ between two parameter sets.
+pub(crate) fn changed_fields(a: &Params, b: &Params) -> Vec<String> {
+    fn walk(prefix: &str, a: &Json, b: &Json, out: &mut Vec<String>) {
+        match (a.as_object(), b.as_object()) {
+            (Some(x), Some(y)) => {
+                for (k, va) in x {
+                    if let Some(vb) = y.get(k) {
+                        walk(&join(prefix, k), va, vb, out);
+                    }
+                }
+            }
+            _ => {
+                if a != b {
+                    out.push(prefix.to_string());
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk("", &to_json(a), &to_json(b), &mut out);
+    out
+}
+
+/// The dotted parameter keys a table sets (presets resolved against the defaults).
+pub(crate) fn fields_set_by(table: &toml::Table, ignore: &[&str]) -> Vec<String> {
+    fn walk(prefix: &str, t: &toml::Table, ignore: &[&str], out: &mut Vec<String>) {
+        for (k, v) in t {
+            if prefix.is_empty()
+                && (k == MODEL_KEY || k == RIGID_KEY || ignore.contains(&k.as_str()))
+            {
+                continue;
+            }
+            match v {
+                toml::Value::Table(inner) => walk(&join(prefix, k), inner, ignore, out),
+                _ => out.push(join(prefix, k)),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk("", table, ignore, &mut out);
+    if let Ok(Some((m, r))) = model_preset(table, "") {
+        let d = Params::default();
+        for f in changed_fields(&d, &d.clone().with_model(m, r)) {
+            if !out.contains(&f) {
+                out.push(f);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(s: &str) -> toml::Table {
+        toml::from_str(s).unwrap()
+    }
+
+    #[test]
+    fn overrides_fields_nested_and_dotted() {
+        let mut p = Params::default();
+        apply_table(
+            &mut p,
+            &table("l_g = 10\nd = 3.0\nsolver.max_steps = 7\nsolver.rtol = 1e-8\n"),
+            "base",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(p.l_g, 10.0);
+        assert_eq!(p.d, 3.0);
+        assert_eq!(p.solver.max_steps, 7);
+        assert_eq!(p.solver.rtol, 1e-8);
+        assert_eq!(p.zeta_f, None);
+        apply_table(&mut p, &table("[solver]\nrtol = 1e-5\n"), "base", &[]).unwrap();
+        assert_eq!((p.solver.rtol, p.solver.max_steps), (1e-5, 7));
+    }
+
+    #[test]
+    fn model_preset_then_fields() {
+        let mut p = Params::default();
+        apply_table(
+            &mut p,
+            &table("model = \"rigid_elastic\"\nn_g = 3"),
+            "",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(
+            p,
+            Params {
+                n_g: 3,
+                ..Params::case2()
+            }
+        );
+        let mut p = Params::default();
+        apply_table(
+            &mut p,
+            &table("model = \"rigid_rigid\"\nrigid = \"true\""),
+            "",
+            &[],
+        )
+        .unwrap();
+        assert!(p.rigid_vehicle && p.rigid_guideway);
+        let mut p = Params::default();
+        apply_table(&mut p, &table("model = \"yao_zhang\""), "", &[]).unwrap();
+        assert_eq!(p.pivot, tipoff::PivotTerm::Full);
+    }
+
+    #[test]
+    fn unknown_key_with_suggestion() {
+        let mut p = Params::default();
+        let e = apply_table(&mut p, &table("l_gg = 1.0"), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.l_gg");
+        assert!(e.reason.contains("unknown parameter"), "{}", e.reason);
+        assert!(e.reason.contains("`l_g`"), "{}", e.reason);
+        let e = apply_table(&mut p, &table("[solver]\nmax_step = 1"), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.solver.max_step");
+        assert!(e.reason.contains("max_steps"), "{}", e.reason);
+    }
+
+    #[test]
+    fn wrong_types_name_the_key() {
+        let mut p = Params::default();
+        let e = apply_table(&mut p, &table("l_g = \"eight\""), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.l_g");
+        assert!(e.reason.contains("invalid type"), "{}", e.reason);
+        let e = apply_table(&mut p, &table("n_v = 2.5"), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.n_v");
+        let e = apply_table(&mut p, &table("times = \"later\""), "x", &[]).unwrap_err();
+        assert_eq!(e.key, "x.times");
+        assert!(e.reason.contains("geometric"), "{}", e.reason);
+        let e = apply_table(&mut p, &table("solver = 3"), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.solver");
+        let e = apply_table(&mut p, &table("l_g = nan"), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.l_g");
+        let e = apply_table(&mut p, &table("model = \"elastic\""), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.model");
+        let e = apply_table(&mut p, &table("rigid = \"true\""), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.rigid");
+    }
+
+    #[test]
+    fn optional_fields_and_integers_as_floats() {
+        let mut p = Params::default();
+        apply_table(
+            &mut p,
+            &table("d_r = 0.2\nj = 2000\np_max = 70000"),
+            "",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(p.d_r, Some(0.2));
+        assert_eq!(p.j, Some(2000.0));
+        assert_eq!(p.p_max, 7.0e4);
+    }
+
+    #[test]
+    fn apply_single_values() {
+        let mut p = Params::default();
+        apply_value(&mut p, "solver.rtol", &toml::Value::Float(1e-7), "axis[0]").unwrap();
+        assert_eq!(p.solver.rtol, 1e-7);
+        apply_value(
+            &mut p,
+            "model",
+            &toml::Value::String("rigid_rigid".into()),
+            "a",
+        )
+        .unwrap();
+        assert_eq!(p.e_g_i_g, tipoff::params::PSEUDO_RIGID_EI);
+        let e =
+            apply_value(&mut p, "n_g", &toml::Value::Float(1.5), "axis[0].values[2]").unwrap_err();
+        assert_eq!(e.key, "axis[0].values[2]");
+    }
+
+    #[test]
+    fn fields_set_by_tables() {
+        let f = fields_set_by(
+            &table("l_g = 1\nsolver.rtol = 1e-3\nlabel = \"x\""),
+            &["label"],
+        );
+        assert_eq!(f, ["l_g", "solver.rtol"]);
+        let f = fields_set_by(&table("model = \"rigid_elastic\""), &[]);
+        assert_eq!(f, ["e_v_i_v"]);
+        assert!(parameter_names().contains(&"solver.max_steps".to_string()));
+        assert_eq!(default_at("solver.max_steps"), Some(&Json::from(50_000)));
+        assert_eq!(default_at("zeta_f"), Some(&Json::Null));
+        assert_eq!(default_at("nope"), None);
+    }
+}

@@ -1,0 +1,291 @@
+//! Point records (`points.jsonl`), resume keys and the solver's identity.
+//!
+//! A record is one JSON object on one line, written and flushed as its launch finishes. The key
+//! of a point is the SHA-256 of the solver's identity and the point's resolved parameters (their
+//! canonical JSON), so a rerun can skip the points already computed by the same solver. The
+//! solver's identity is its crate version and a fingerprint: the hash of the complete summaries
+//! of two cheap reference launches (one truly rigid, one elastic with two modes per beam), which
+//! changes whenever the solver's numbers change, version bump or not.
+//!
+//! Reading tolerates a last line without its newline (a run killed while writing it): that
+//! line is dropped and the file is cut back to the last complete line before appending.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::sync::OnceLock;
+
+use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
+use serde_json::{Map, Value as Json};
+use tipoff::{Model, Params, Rigid};
+
+use crate::error::RunError;
+use crate::study::sha256_hex;
+
+/// Version of the solver crate. `tipoff` and `sweep` share the workspace version
+/// (`version.workspace = true` in both manifests; a test checks it), so this is the solver's.
+pub const SOLVER_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Identity of the solver build that computes the launches.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct SolverId {
+    /// Crate name.
+    pub name: &'static str,
+    /// Crate version.
+    pub version: &'static str,
+    /// First 16 hex digits of the hash of two reference launches' summaries.
+    pub fingerprint: String,
+}
+
+impl SolverId {
+    /// `tipoff 0.1.0 (fingerprint 0123456789abcdef)`.
+    pub fn text(&self) -> String {
+        format!(
+            "{} {} (fingerprint {})",
+            self.name, self.version, self.fingerprint
+        )
+    }
+}
+
+/// The solver's identity, computed once per process (two launches, ~5 ms).
+pub fn solver_id() -> &'static SolverId {
+    static ID: OnceLock<SolverId> = OnceLock::new();
+    ID.get_or_init(|| {
+        let rigid = Params::default().with_model(Model::YaoZhang, Rigid::True);
+        let elastic = Params {
+            n_v: 2,
+            n_g: 2,
+            ..Params::default()
+        };
+        let mut text = String::new();
+        for p in [rigid, elastic] {
+            text.push_str(&format!("{:?}\n", tipoff::takeoff(&p)));
+        }
+        SolverId {
+            name: "tipoff",
+            version: SOLVER_VERSION,
+            fingerprint: sha256_hex(text.as_bytes())[..16].to_string(),
+        }
+    })
+}
+
+/// Resume key of a point: SHA-256 of the solver identity and the SHA-256 of the point's
+/// canonical parameters ([`crate::study::Point::params_sha256`]).
+pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
+    sha256_hex(
+        format!(
+            "{} {} {}\n{params_sha256}",
+            id.name, id.version, id.fingerprint
+        )
+        .as_bytes(),
+    )
+}
+
+/// Outcome of a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The launch was computed.
+    Ok,
+    /// The launch failed (integration failure, step budget, panic); `error` says why.
+    Failed,
+    /// The parameters break a rule of the model (`on_invalid = "record"`); nothing ran.
+    Invalid,
+}
+
+impl Status {
+    /// `ok`, `failed`, `invalid`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+            Status::Invalid => "invalid",
+        }
+    }
+}
+
+/// One line of `points.jsonl`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointRecord {
+    /// Name of the study that wrote it.
+    pub study: String,
+    /// Plan hash of the study that wrote it.
+    pub plan: String,
+    /// Resume key ([`point_key`]).
+    pub key: String,
+    /// Grid index of the (first) point with these parameters.
+    pub index: usize,
+    /// Axis values of that point.
+    pub axes: Map<String, Json>,
+    /// Outcome.
+    pub status: Status,
+    /// Why it failed, if it did.
+    pub error: Option<String>,
+    /// Wall time of the launch, ms (run-specific: never in table.*).
+    pub wall_ms: f64,
+    /// Every quantity of [`crate::outputs::CATALOG`], if the launch succeeded.
+    pub outputs: Option<Map<String, Json>>,
+    /// The resolved parameters (their canonical JSON, kept verbatim).
+    pub params: Box<RawValue>,
+    /// Derived quantities: resolved `d_r`, `j`, `zeta_f`, masses, ratios.
+    pub derived: Map<String, Json>,
+}
+
+/// Derived quantities of a parameter set, as recorded and tabulated.
+pub fn derived(p: &Params) -> Map<String, Json> {
+    let f = |v: f64| serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number);
+    [
+        ("d_r", p.d_r()),
+        ("j", p.j()),
+        ("zeta_f", p.zeta_f()),
+        ("m_v", p.m_v()),
+        ("m_g", p.m_g()),
+        ("mass_ratio", p.mass_ratio()),
+        ("rigidity_ratio", p.rigidity_ratio()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), f(v)))
+    .collect()
+}
+
+/// What `points.jsonl` held.
+#[derive(Debug, Default)]
+pub struct Loaded {
+    /// The complete records, in file order.
+    pub records: Vec<PointRecord>,
+    /// Length in bytes of the complete lines (where to cut a truncated tail).
+    pub valid_len: u64,
+    /// Whether the last line was incomplete (dropped).
+    pub truncated_tail: bool,
+}
+
+/// Read `points.jsonl`; `Ok(None)` if it does not exist.
+pub fn read_points(path: &Path) -> Result<Option<Loaded>, RunError> {
+    let file = match File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(RunError::io("read", path)(e)),
+    };
+    let mut reader = BufReader::new(file);
+    let mut out = Loaded::default();
+    let mut buf = Vec::new();
+    let mut line_no = 0;
+    loop {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', &mut buf)
+            .map_err(RunError::io("read", path))?;
+        if n == 0 {
+            break;
+        }
+        line_no += 1;
+        if buf.last() != Some(&b'\n') {
+            // A run was killed while writing this line: drop it.
+            out.truncated_tail = true;
+            break;
+        }
+        let text = &buf[..buf.len() - 1];
+        if !text.iter().all(u8::is_ascii_whitespace) {
+            let rec: PointRecord =
+                serde_json::from_slice(text).map_err(|source| RunError::Corrupt {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    source,
+                })?;
+            out.records.push(rec);
+        }
+        out.valid_len += n as u64;
+    }
+    Ok(Some(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solver_identity_is_stable_and_versioned() {
+        let a = solver_id();
+        assert_eq!(a.fingerprint.len(), 16);
+        assert_eq!(a.version, SOLVER_VERSION);
+        // The claim behind SOLVER_VERSION: both crates take the workspace version.
+        let manifest =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tipoff/Cargo.toml"))
+                .unwrap();
+        assert!(manifest.contains("version.workspace = true"));
+    }
+
+    #[test]
+    fn keys_depend_on_parameters_and_solver() {
+        let id = solver_id();
+        let p = Params::default();
+        let q = Params {
+            l_g: 8.000000000000002,
+            ..Params::default()
+        };
+        let jp = serde_json::to_string(&p).unwrap();
+        let jq = serde_json::to_string(&q).unwrap();
+        assert_ne!(jp, jq, "the canonical JSON keeps every bit");
+        let (hp, hq) = (sha256_hex(jp.as_bytes()), sha256_hex(jq.as_bytes()));
+        assert_eq!(point_key(id, &hp), point_key(id, &hp));
+        assert_ne!(point_key(id, &hp), point_key(id, &hq));
+        let other = SolverId {
+            fingerprint: "0".repeat(16),
+            ..id.clone()
+        };
+        assert_ne!(point_key(id, &hp), point_key(&other, &hp));
+        // JSON round trip gives back the same parameters, bit for bit.
+        let back: Params = serde_json::from_str(&jq).unwrap();
+        assert_eq!(back, q);
+    }
+
+    fn record(i: usize) -> PointRecord {
+        PointRecord {
+            study: "s".into(),
+            plan: "p".into(),
+            key: format!("k{i}"),
+            index: i,
+            axes: Map::new(),
+            status: Status::Ok,
+            error: None,
+            wall_ms: 1.5,
+            outputs: Some(
+                [("x".to_string(), Json::from(0.1 + 0.2))]
+                    .into_iter()
+                    .collect(),
+            ),
+            params: RawValue::from_string("{\"l_g\":8.0}".into()).unwrap(),
+            derived: Map::new(),
+        }
+    }
+
+    #[test]
+    fn reads_records_and_drops_a_truncated_tail() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("points.jsonl");
+        assert!(read_points(&path).unwrap().is_none());
+        let lines: Vec<String> = (0..3)
+            .map(|i| serde_json::to_string(&record(i)).unwrap())
+            .collect();
+        let full = format!("{}\n{}\n\n{}", lines[0], lines[1], &lines[2][..20]);
+        std::fs::write(&path, &full).unwrap();
+        let l = read_points(&path).unwrap().unwrap();
+        let text = |r: &[PointRecord]| serde_json::to_string(r).unwrap();
+        assert_eq!(text(&l.records), text(&[record(0), record(1)]));
+        assert_eq!(l.records[1].params.get(), "{\"l_g\":8.0}");
+        assert!(l.truncated_tail);
+        assert_eq!(l.valid_len as usize, lines[0].len() + lines[1].len() + 3);
+        // Floats round-trip exactly.
+        assert_eq!(
+            l.records[0].outputs.as_ref().unwrap()["x"].as_f64(),
+            Some(0.1 + 0.2)
+        );
+        std::fs::write(&path, format!("{}\nnot json\n{}\n", lines[0], lines[1])).unwrap();
+        match read_points(&path) {
+            Err(RunError::Corrupt { line, .. }) => assert_eq!(line, 2),
+            other => panic!("{other:?}"),
+        }
+    }
+}

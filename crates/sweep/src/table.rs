@@ -1,0 +1,492 @@
+//! The result tables: `table.csv`, `table.json` and, for two-dimensional studies, the contour
+//! matrices `<output>.csv`.
+//!
+//! They hold only what the study and the solver determine: rows in grid order, numbers in their
+//! shortest round-trip form (the same digits in CSV and JSON), metadata without dates, wall
+//! times or thread counts (those go to `run.json` and `points.jsonl`). So the bytes are the
+//! same for any `--jobs` and for every rerun with the same study file and solver build.
+//!
+//! Columns: `index`, one per axis, one per other quantity that varies across the points
+//! (parameters by their `Params` names, plus the derived `d_r`, `j`, `zeta_f`, `m_v`, `m_g`,
+//! `mass_ratio`, `rigidity_ratio`), `status`, the selected outputs, `error`.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde_json::{json, Map, Value as Json};
+use tipoff::Params;
+
+use crate::error::RunError;
+use crate::outputs::Output;
+use crate::overrides::{join, to_json};
+use crate::record::{self, PointRecord, SolverId, Status};
+use crate::study::{AxisKind, AxisValue, Plan};
+
+/// Counts over the grid points.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Totals {
+    /// Grid points.
+    pub points: usize,
+    /// Computed.
+    pub ok: usize,
+    /// Failed launches.
+    pub failed: usize,
+    /// Invalid parameters (recorded).
+    pub invalid: usize,
+}
+
+/// Units of the parameters and derived quantities.
+fn unit(name: &str) -> &'static str {
+    match name {
+        "e_v_i_v" | "e_g_i_g" => "N m^2",
+        "rho_v_a_v" | "rho_g_a_g" => "kg/m",
+        "l_v" | "l_g" | "d" | "r1_d" | "d_r" | "zeta_r" | "zeta_f" => "m",
+        "theta_e" => "rad",
+        "j" => "kg m^2",
+        "t_b" | "output_dt" => "s",
+        "p_max" => "N",
+        "g" => "m/s^2",
+        "m_v" | "m_g" => "kg",
+        "xi_v" | "xi_g" | "mass_ratio" | "rigidity_ratio" | "n_v" | "n_g" | "solver.rtol" => "-",
+        "solver.baumgarte" => "1/s",
+        _ => "",
+    }
+}
+
+/// Every quantity of a parameter set, flattened: `Params` fields (dotted for `solver.*`) with
+/// the optional `d_r`, `j`, `zeta_f` resolved, then `m_v`, `m_g`, `mass_ratio`, `rigidity_ratio`.
+pub fn quantities(p: &Params) -> Vec<(String, Json)> {
+    fn walk(prefix: &str, v: &Json, d: &Map<String, Json>, out: &mut Vec<(String, Json)>) {
+        for (k, x) in v.as_object().expect("object") {
+            let name = join(prefix, k);
+            if x.is_object() {
+                walk(&name, x, d, out);
+            } else if let Some(r) = d.get(&name) {
+                out.push((name, r.clone()));
+            } else {
+                out.push((name, x.clone()));
+            }
+        }
+    }
+    let d = record::derived(p);
+    let mut out = Vec::new();
+    walk("", &to_json(p), &d, &mut out);
+    for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
+        out.push((k.to_string(), d[k].clone()));
+    }
+    out
+}
+
+/// The values of [`quantities`], without the names (same order).
+fn quantity_values(p: &Params) -> Vec<Json> {
+    fn walk(top: bool, v: &Json, d: &Map<String, Json>, out: &mut Vec<Json>) {
+        for (k, x) in v.as_object().expect("object") {
+            if x.is_object() {
+                walk(false, x, d, out);
+            } else if let Some(r) = d.get(k).filter(|_| top) {
+                out.push(r.clone());
+            } else {
+                out.push(x.clone());
+            }
+        }
+    }
+    let d = record::derived(p);
+    let mut out = Vec::with_capacity(40);
+    walk(true, &to_json(p), &d, &mut out);
+    for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
+        out.push(d[k].clone());
+    }
+    out
+}
+
+/// A CSV cell: numbers in shortest round-trip form, strings as they are, `null` empty.
+pub fn cell(v: &Json) -> String {
+    match v {
+        Json::Null => String::new(),
+        Json::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Write a file atomically (temporary file, then rename).
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
+    let tmp = PathBuf::from(format!("{}.tmp", path.display()));
+    std::fs::write(&tmp, bytes).map_err(RunError::io("write", &tmp))?;
+    std::fs::rename(&tmp, path).map_err(RunError::io("rename into", path))
+}
+
+enum Kind {
+    Index,
+    Axis(usize),
+    Quantity(usize),
+    Status,
+    Output(&'static Output),
+    Error,
+}
+
+struct Column {
+    name: String,
+    kind: Kind,
+}
+
+/// Write `table.csv`, `table.json` and the matrices into `dir`. `keys[i]` is the record key of
+/// grid point `i`. Per-point work runs on the current rayon pool.
+pub fn write_tables(
+    plan: &Plan,
+    keys: &[String],
+    records: &HashMap<String, PointRecord>,
+    dir: &Path,
+    id: &SolverId,
+) -> Result<Totals, RunError> {
+    // Which quantities vary.
+    let first = quantities(&plan.points[0].params);
+    let mut varies = vec![false; first.len()];
+    let all: Vec<Vec<Json>> = plan
+        .points
+        .par_iter()
+        .map(|p| quantity_values(&p.params))
+        .collect();
+    for q in &all[1..] {
+        for (i, v) in q.iter().enumerate() {
+            varies[i] |= *v != first[i].1;
+        }
+    }
+    let axis_param = |name: &str| {
+        plan.axes
+            .iter()
+            .any(|a| a.name == name || matches!(&a.kind, AxisKind::Param(p) if p == name))
+    };
+
+    let mut columns = vec![Column {
+        name: "index".into(),
+        kind: Kind::Index,
+    }];
+    for (a, ax) in plan.axes.iter().enumerate() {
+        columns.push(Column {
+            name: ax.name.clone(),
+            kind: Kind::Axis(a),
+        });
+    }
+    for (i, (name, _)) in first.iter().enumerate() {
+        if varies[i] && !axis_param(name) {
+            columns.push(Column {
+                name: name.clone(),
+                kind: Kind::Quantity(i),
+            });
+        }
+    }
+    columns.push(Column {
+        name: "status".into(),
+        kind: Kind::Status,
+    });
+    for o in &plan.columns {
+        columns.push(Column {
+            name: o.name.to_string(),
+            kind: Kind::Output(o),
+        });
+    }
+    columns.push(Column {
+        name: "error".into(),
+        kind: Kind::Error,
+    });
+
+    // Rows.
+    let mut totals = Totals {
+        points: plan.len(),
+        ..Totals::default()
+    };
+    let mut rows: Vec<Vec<Json>> = Vec::with_capacity(plan.len());
+    for (pt, key) in plan.points.iter().zip(keys) {
+        let rec = records.get(key);
+        let status = rec.map_or(Status::Failed, |r| r.status);
+        match status {
+            Status::Ok => totals.ok += 1,
+            Status::Failed => totals.failed += 1,
+            Status::Invalid => totals.invalid += 1,
+        }
+        let row = columns
+            .iter()
+            .map(|c| match &c.kind {
+                Kind::Index => Json::from(pt.index),
+                Kind::Axis(a) => plan.axes[*a].values[pt.coords[*a]].label(),
+                Kind::Quantity(i) => all[pt.index][*i].clone(),
+                Kind::Status => Json::from(status.as_str()),
+                Kind::Output(o) => rec
+                    .and_then(|r| r.outputs.as_ref())
+                    .and_then(|m| m.get(o.name).cloned())
+                    .unwrap_or(Json::Null),
+                Kind::Error => match rec {
+                    Some(r) => r.error.clone().map_or(Json::Null, Json::String),
+                    None => Json::from("no record"),
+                },
+            })
+            .collect();
+        rows.push(row);
+    }
+
+    // Metadata.
+    let fixed: Map<String, Json> = first
+        .iter()
+        .zip(&varies)
+        .filter(|(_, v)| !**v)
+        .map(|((n, x), _)| (n.clone(), x.clone()))
+        .collect();
+    let model_keys = [
+        "roots",
+        "times",
+        "vehicle_form",
+        "pivot",
+        "rigid_vehicle",
+        "rigid_guideway",
+        "output_dt",
+        "solver.method",
+        "solver.rtol",
+        "solver.atol",
+        "solver.max_steps",
+        "solver.baumgarte",
+    ];
+    let model_options: Map<String, Json> = model_keys
+        .iter()
+        .map(|k| {
+            (
+                k.to_string(),
+                fixed
+                    .get(*k)
+                    .cloned()
+                    .unwrap_or_else(|| Json::from("varies")),
+            )
+        })
+        .collect();
+    let axes_meta: Vec<Json> = plan
+        .axes
+        .iter()
+        .map(|a| {
+            let (kind, param) = match &a.kind {
+                AxisKind::Param(p) => ("parameter", Json::from(p.as_str())),
+                AxisKind::MassRatio => (
+                    "mass_ratio",
+                    Json::from("rho_g_a_g = m_v / (mass_ratio l_g)"),
+                ),
+                AxisKind::RigidityRatio => (
+                    "rigidity_ratio",
+                    Json::from("e_g_i_g = e_v_i_v / rigidity_ratio"),
+                ),
+                AxisKind::Sets => ("sets", Json::Null),
+            };
+            let mut m = Map::new();
+            m.insert("name".into(), Json::from(a.name.as_str()));
+            m.insert("kind".into(), Json::from(kind));
+            m.insert("param".into(), param);
+            m.insert(
+                "values".into(),
+                Json::Array(a.values.iter().map(AxisValue::label).collect()),
+            );
+            if a.kind == AxisKind::Sets {
+                let sets: Map<String, Json> = a
+                    .values
+                    .iter()
+                    .filter_map(|v| match v {
+                        AxisValue::Set { label, table, .. } => Some((
+                            label.clone(),
+                            crate::overrides::toml_to_json(&toml::Value::Table(table.clone()), "")
+                                .unwrap_or(Json::Null),
+                        )),
+                        _ => None,
+                    })
+                    .collect();
+                m.insert("sets".into(), Json::Object(sets));
+            }
+            Json::Object(m)
+        })
+        .collect();
+    let column_meta: Vec<Json> = columns
+        .iter()
+        .map(|c| {
+            let (kind, unit, desc) = match &c.kind {
+                Kind::Index => (
+                    "index",
+                    "",
+                    "grid index (row-major, first axis slowest)".to_string(),
+                ),
+                Kind::Axis(a) => {
+                    let u = match &plan.axes[*a].kind {
+                        AxisKind::Param(p) => unit(p),
+                        AxisKind::MassRatio | AxisKind::RigidityRatio => "-",
+                        AxisKind::Sets => "",
+                    };
+                    ("axis", u, plan.axes[*a].spec.clone())
+                }
+                Kind::Quantity(_) => (
+                    "parameter",
+                    unit(&c.name),
+                    "varies with the axes".to_string(),
+                ),
+                Kind::Status => ("status", "", "ok, failed or invalid".to_string()),
+                Kind::Output(o) => ("output", o.unit, o.description.to_string()),
+                Kind::Error => ("error", "", "why the point failed".to_string()),
+            };
+            json!({ "name": c.name, "kind": kind, "unit": unit, "description": desc })
+        })
+        .collect();
+    let metadata = json!({
+        "study": plan.name,
+        "description": plan.description,
+        "study_file": plan.file_name,
+        "study_sha256": plan.study_sha256,
+        "plan_sha256": plan.plan_sha256,
+        "solver": id,
+        "sweep_version": env!("CARGO_PKG_VERSION"),
+        "grid": plan.shape_text(),
+        "combine": plan.combine,
+        "axes": axes_meta,
+        "couplings": plan.couplings,
+        "model_options": model_options,
+        "fixed": fixed,
+        "totals": totals,
+    });
+
+    // table.csv
+    let mut csv_bytes = Vec::new();
+    {
+        let model_text: Vec<String> = model_options
+            .iter()
+            .map(|(k, v)| format!("{k}={}", cell(v).replace(' ', "_")))
+            .collect();
+        let one_line = |s: &str| s.replace(['\n', '\r'], " ");
+        let mut header = vec![
+            format!(
+                "study: {}{}",
+                plan.name,
+                plan.description
+                    .as_deref()
+                    .map(|d| format!(" -- {}", one_line(d)))
+                    .unwrap_or_default()
+            ),
+            format!(
+                "study_file: {} (sha256 {})",
+                one_line(&plan.file_name),
+                plan.study_sha256
+            ),
+            format!("plan_sha256: {}", plan.plan_sha256),
+            format!("solver: {}; sweep {}", id.text(), env!("CARGO_PKG_VERSION")),
+            format!("grid: {} points = {}", plan.len(), plan.shape_text()),
+            format!("model options: {}", model_text.join(" ")),
+            format!(
+                "totals: {} points, {} ok, {} failed, {} invalid",
+                totals.points, totals.ok, totals.failed, totals.invalid
+            ),
+        ];
+        header.push(
+            "units, descriptions and fixed parameters: table.json (metadata, columns)".into(),
+        );
+        for h in header {
+            writeln!(csv_bytes, "# {h}").expect("write to memory");
+        }
+        let mut w = csv::Writer::from_writer(&mut csv_bytes);
+        w.write_record(columns.iter().map(|c| c.name.as_str()))
+            .expect("write to memory");
+        for row in &rows {
+            w.write_record(row.iter().map(cell))
+                .expect("write to memory");
+        }
+        w.flush().expect("write to memory");
+    }
+    write_atomic(&dir.join("table.csv"), &csv_bytes)?;
+
+    // table.json
+    let json_rows: Vec<Json> = rows
+        .iter()
+        .map(|row| {
+            Json::Object(
+                columns
+                    .iter()
+                    .zip(row)
+                    .map(|(c, v)| (c.name.clone(), v.clone()))
+                    .collect(),
+            )
+        })
+        .collect();
+    let doc = json!({
+        "format": "tipoff-sweep-table/1",
+        "metadata": metadata,
+        "columns": column_meta,
+        "rows": json_rows,
+    });
+    let mut json_bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
+        what: "table.json",
+        source,
+    })?;
+    json_bytes.push(b'\n');
+    write_atomic(&dir.join("table.json"), &json_bytes)?;
+
+    // Contour matrices.
+    if plan.dims.len() == 2 {
+        let (rd, cd) = (&plan.dims[0], &plan.dims[1]);
+        let (ra, ca) = (&plan.axes[rd.axes[0]], &plan.axes[cd.axes[0]]);
+        for o in &plan.matrices {
+            let mut bytes = Vec::new();
+            {
+                let mut w = csv::Writer::from_writer(&mut bytes);
+                let mut head = vec![format!("{}\\{}", ra.name, ca.name)];
+                head.extend(ca.values.iter().map(|v| cell(&v.label())));
+                w.write_record(&head).expect("write to memory");
+                for r in 0..rd.len {
+                    let mut line = vec![cell(&ra.values[r].label())];
+                    for c in 0..cd.len {
+                        let key = &keys[r * cd.len + c];
+                        let v = records
+                            .get(key)
+                            .and_then(|rec| rec.outputs.as_ref())
+                            .and_then(|m| m.get(o.name))
+                            .map(cell)
+                            .unwrap_or_default();
+                        line.push(v);
+                    }
+                    w.write_record(&line).expect("write to memory");
+                }
+                w.flush().expect("write to memory");
+            }
+            write_atomic(&dir.join(format!("{}.csv", o.name)), &bytes)?;
+        }
+    }
+    Ok(totals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_are_shortest_round_trip() {
+        assert_eq!(cell(&Json::from(4.0)), "4.0");
+        assert_eq!(cell(&Json::from(0.1)), "0.1");
+        assert_eq!(cell(&Json::from(1.2e15)), "1200000000000000.0");
+        assert_eq!(cell(&Json::from(1.2e16)), "1.2e+16");
+        assert_eq!(cell(&Json::from(1e-8)), "1e-8");
+        assert_eq!(cell(&Json::from(-2.3505123456789)), "-2.3505123456789");
+        assert_eq!(cell(&Json::from(17u64)), "17");
+        assert_eq!(cell(&Json::Null), "");
+        assert_eq!(cell(&Json::from("EI01")), "EI01");
+        assert_eq!(cell(&Json::Bool(true)), "true");
+    }
+
+    #[test]
+    fn quantities_resolve_derived_defaults() {
+        let q = quantities(&Params::default());
+        let values = quantity_values(&Params::default());
+        assert_eq!(values, q.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>());
+        let get = |n: &str| {
+            q.iter()
+                .find(|(k, _)| k == n)
+                .map(|(_, v)| v.clone())
+                .unwrap()
+        };
+        assert_eq!(get("d_r"), Json::from(0.5 * (4.0 - 3.7)));
+        assert_eq!(get("zeta_f"), Json::from(8.0 - 3.7 - 0.1));
+        assert_eq!(get("solver.max_steps"), Json::from(50_000));
+        assert_eq!(get("mass_ratio"), Json::from(1600.0 / 1200.0));
+        assert_eq!(get("times"), Json::from("paper"));
+    }
+}

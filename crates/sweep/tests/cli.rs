@@ -1,0 +1,742 @@
+//! Integration tests through the real `sweep` binary, on tiny studies (two modes per beam or
+//! truly rigid bodies, a few points each), in temporary directories.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value as Json;
+use tempfile::TempDir;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+
+/// Two modes per beam: ~3 ms a launch in release.
+const SMALL: &str = "[base]\nn_v = 2\nn_g = 2\n";
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the sweep binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn run_study(dir: &Path, study: &Path, out: &str, jobs: &str) -> Output {
+    sweep(
+        dir,
+        &[
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            out,
+            "--jobs",
+            jobs,
+            "--quiet",
+        ],
+    )
+}
+
+fn read(dir: &Path, file: &str) -> String {
+    fs::read_to_string(dir.join(file))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join(file).display()))
+}
+
+fn json(dir: &Path, file: &str) -> Json {
+    serde_json::from_str(&read(dir, file)).unwrap()
+}
+
+/// The data lines of table.csv (without the `#` metadata lines).
+fn csv_rows(dir: &Path) -> Vec<Vec<String>> {
+    let text = read(dir, "table.csv");
+    let body: String = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut r = csv::Reader::from_reader(body.as_bytes());
+    let mut rows = vec![r.headers().unwrap().iter().map(String::from).collect()];
+    for rec in r.records() {
+        rows.push(rec.unwrap().iter().map(String::from).collect());
+    }
+    rows
+}
+
+fn col(rows: &[Vec<String>], name: &str) -> Vec<String> {
+    let i = rows[0]
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}: {:?}", rows[0]));
+    rows[1..].iter().map(|r| r[i].clone()).collect()
+}
+
+fn assert_same_tables(a: &Path, b: &Path, extra: &[&str]) {
+    for f in ["table.csv", "table.json"].iter().chain(extra) {
+        assert_eq!(
+            read(a, f),
+            read(b, f),
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn two_axis_grid_gives_tables_matrices_and_records() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "grid.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 10.0\nsteps = 2\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n"),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), 7);
+    assert_eq!(col(&rows, "index"), ["0", "1", "2", "3", "4", "5"]);
+    assert_eq!(
+        col(&rows, "l_g"),
+        ["6.0", "6.0", "8.0", "8.0", "10.0", "10.0"]
+    );
+    assert_eq!(col(&rows, "d"), ["3.0", "3.5", "3.0", "3.5", "3.0", "3.5"]);
+    assert!(col(&rows, "status").iter().all(|s| s == "ok"));
+    // zeta_f follows l_g and d; d_r follows d.
+    assert_eq!(col(&rows, "zeta_f")[2], (8.0f64 - 3.0 - 0.1).to_string());
+    assert_eq!(col(&rows, "d_r")[1], (0.5 * (4.0f64 - 3.5)).to_string());
+
+    // The numbers are the solver's, bit for bit.
+    let p = tipoff::Params {
+        n_v: 2,
+        n_g: 2,
+        l_g: 8.0,
+        d: 3.5,
+        ..tipoff::Params::default()
+    };
+    let s = tipoff::takeoff(&p).unwrap();
+    let theta: f64 = col(&rows, "theta_deg")[3].parse().unwrap();
+    assert_eq!(theta, s.theta_deg());
+
+    // Contour matrix: l_g down, d across.
+    let m = read(&out, "theta_deg.csv");
+    let lines: Vec<&str> = m.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert_eq!(lines[0], "l_g\\d,3.0,3.5");
+    assert!(lines[2].starts_with("8.0,"));
+    assert_eq!(
+        lines[2].split(',').nth(2).unwrap().parse::<f64>().unwrap(),
+        s.theta_deg()
+    );
+
+    // table.json agrees with table.csv and carries the metadata.
+    let j = json(&out, "table.json");
+    assert_eq!(j["rows"].as_array().unwrap().len(), 6);
+    assert_eq!(j["rows"][3]["theta_deg"].as_f64(), Some(s.theta_deg()));
+    assert_eq!(j["metadata"]["totals"]["ok"], 6);
+    assert_eq!(j["metadata"]["study_file"], "grid.toml");
+    assert_eq!(j["metadata"]["solver"]["name"], "tipoff");
+    assert_eq!(j["metadata"]["model_options"]["solver.method"], "esdirk34");
+    assert!(j["metadata"]["fixed"]["l_v"].is_number());
+    let meta = read(&out, "table.csv");
+    assert!(meta.starts_with("# study: grid\n"));
+
+    // points.jsonl: one record per point; run.json: the run-specific part.
+    let lines: Vec<Json> = read(&out, "points.jsonl")
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 6);
+    assert!(lines
+        .iter()
+        .all(|r| r["status"] == "ok" && r["wall_ms"].is_number() && r["params"]["n_v"] == 2));
+    let run = json(&out, "run.json");
+    assert_eq!(run["jobs"], 2);
+    assert!(run["finished"].is_string() && run["started"].is_string());
+    assert_eq!(run["totals"]["points"], 6);
+    let date = &run["started"].as_str().unwrap()[..10];
+    assert!(
+        !meta.contains(date) && !read(&out, "table.json").contains(date),
+        "no dates in table.*"
+    );
+}
+
+#[test]
+fn categorical_axis_of_table2_sets() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "cat.toml",
+        &format!(
+            "{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 9.0]\n[[axis]]\nname = \"ei\"\nsets = [\n  {{ label = \"EI01\", e_v_i_v = 1.2e6, e_g_i_g = 1.2e7 }},\n  {{ label = \"EI02\", e_v_i_v = 1.2e15, e_g_i_g = 1.2e6 }},\n  {{ label = \"RR\", model = \"rigid_rigid\", rigid = \"true\" }},\n]\n"
+        ),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let rows = csv_rows(&out);
+    assert_eq!(
+        col(&rows, "ei"),
+        ["EI01", "EI02", "RR", "EI01", "EI02", "RR"]
+    );
+    assert_eq!(
+        col(&rows, "e_v_i_v")[..3],
+        ["1200000.0", "1200000000000000.0", "12000000.0"]
+    );
+    assert_eq!(col(&rows, "rigid_vehicle")[..3], ["false", "false", "true"]);
+    let m = read(&out, "theta_dot_deg.csv");
+    assert!(m.starts_with("l_g\\ei,EI01,EI02,RR\n"), "{m}");
+    let j = json(&out, "table.json");
+    assert_eq!(
+        j["metadata"]["axes"][1]["sets"]["EI02"]["e_g_i_g"].as_f64(),
+        Some(1.2e6)
+    );
+}
+
+#[test]
+fn zipped_axes_pair_their_values() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "zip.toml",
+        &format!("[study]\ncombine = \"zip\"\n{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0, 10.0]\n[[axis]]\nparam = \"theta_e\"\nfrom = 0.3\nto = 0.5\nsteps = 2\n"),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let rows = csv_rows(&out);
+    assert_eq!(col(&rows, "l_g"), ["6.0", "8.0", "10.0"]);
+    assert_eq!(col(&rows, "theta_e"), ["0.3", "0.4", "0.5"]);
+    // One dimension: no matrices.
+    assert!(!out.join("theta_deg.csv").exists());
+    // Unequal lengths are refused.
+    let bad = write(
+        t.path(),
+        "zip2.toml",
+        "[study]\ncombine = \"zip\"\n[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0]\n[[axis]]\nparam = \"d\"\nvalues = [3.0]\n",
+    );
+    let o = run_study(t.path(), &bad, "out2", "1");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("study.combine"), "{}", stderr(&o));
+}
+
+#[test]
+fn derived_ratio_axes_set_the_guideway() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "ratios.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"mass_ratio\"\nvalues = [0.5, 2.0]\n[[axis]]\nparam = \"rigidity_ratio\"\nfrom = 0.1\nto = 10.0\nsteps = 2\nscale = \"log\"\n"),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let rows = csv_rows(&out);
+    assert_eq!(
+        col(&rows, "mass_ratio"),
+        ["0.5", "0.5", "0.5", "2.0", "2.0", "2.0"]
+    );
+    assert_eq!(
+        col(&rows, "rigidity_ratio"),
+        ["0.1", "1.0", "10.0", "0.1", "1.0", "10.0"]
+    );
+    // rho_g A_g = m_v / (M_r L_g), E_g I_g = E_v I_v / R_r; the vehicle is untouched.
+    assert_eq!(
+        col(&rows, "rho_g_a_g"),
+        ["400.0", "400.0", "400.0", "100.0", "100.0", "100.0"]
+    );
+    assert_eq!(
+        col(&rows, "e_g_i_g")[..3],
+        ["120000000.0", "12000000.0", "1200000.0"]
+    );
+    assert!(
+        !rows[0].contains(&"e_v_i_v".to_string()) && !rows[0].contains(&"rho_v_a_v".to_string())
+    );
+    for l in read(&out, "points.jsonl").lines() {
+        let r: Json = serde_json::from_str(l).unwrap();
+        let mr = r["axes"]["mass_ratio"].as_f64().unwrap();
+        assert!((r["derived"]["mass_ratio"].as_f64().unwrap() - mr).abs() < 1e-12 * mr);
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_identical_tables() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "det.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 10.0\nsteps = 7\n[[axis]]\nname = \"v\"\nsets = [{{ label = \"soft\", e_v_i_v = 1.2e6 }}, {{ label = \"stiff\", e_v_i_v = 1.2e8 }}, {{ label = \"rigid\", model = \"yao_zhang\" }}]\n[outputs]\ncolumns = \"all\"\n"),
+    );
+    for (dir, jobs) in [("one", "1"), ("two", "2"), ("two_again", "2")] {
+        let o = run_study(t.path(), &study, dir, jobs);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let (one, two) = (t.path().join("one"), t.path().join("two"));
+    assert_same_tables(&one, &two, &["theta_deg.csv", "steps.csv"]);
+    assert_same_tables(&two, &t.path().join("two_again"), &["theta_dot_deg.csv"]);
+    assert_ne!(
+        read(&one, "run.json"),
+        read(&two, "run.json"),
+        "run.json holds the thread count"
+    );
+}
+
+/// Run a study without interruption, for comparison.
+fn reference_run(t: &TempDir, study: &Path) -> PathBuf {
+    let o = run_study(t.path(), study, "reference", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    t.path().join("reference")
+}
+
+#[test]
+fn resume_after_a_truncated_points_file_gives_the_same_tables() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "res.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 10.0\nsteps = 9\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n"),
+    );
+    let reference = reference_run(&t, &study);
+    // A first run, then a "kill" in the middle of writing line 9: cut the file mid-line and
+    // remove the tables it would not have written.
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0));
+    let out = t.path().join("out");
+    let text = read(&out, "points.jsonl");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 20);
+    let keep: String = lines[..8]
+        .iter()
+        .map(|l| format!("{l}\n"))
+        .collect::<String>()
+        + &lines[8][..lines[8].len() / 2];
+    fs::write(out.join("points.jsonl"), &keep).unwrap();
+    for f in ["table.csv", "table.json", "run.json", "theta_deg.csv"] {
+        fs::remove_file(out.join(f)).unwrap();
+    }
+    let o = run_study(t.path(), &study, "out", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_same_tables(&reference, &out, &["theta_deg.csv"]);
+    let run = json(&out, "run.json");
+    assert_eq!(run["resumed"], 8);
+    assert_eq!(run["to_compute"], 12);
+    assert_eq!(run["truncated_tail_dropped"], true);
+    // The file is whole again: 20 complete records.
+    let text = read(&out, "points.jsonl");
+    assert!(text.ends_with('\n'));
+    for l in text.lines() {
+        serde_json::from_str::<Json>(l).unwrap();
+    }
+    assert_eq!(text.lines().count(), 20);
+
+    // A rerun of a finished study computes nothing and writes the same bytes.
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(json(&out, "run.json")["to_compute"], 0);
+    assert_same_tables(&reference, &out, &["theta_deg.csv"]);
+}
+
+#[test]
+fn resume_after_killing_the_process_gives_the_same_tables() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "kill.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nfrom = 5.0\nto = 12.0\nsteps = 99\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5, 3.7]\n"),
+    );
+    let reference = reference_run(&t, &study);
+    let out = t.path().join("out");
+    let mut child = Command::new(BIN)
+        .args([
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--quiet",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        let n = fs::read_to_string(out.join("points.jsonl"))
+            .map(|s| s.lines().count())
+            .unwrap_or(0);
+        if n >= 10 || start.elapsed() > Duration::from_secs(60) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    // Every complete line is a record.
+    let text = read(&out, "points.jsonl");
+    let complete = text.matches('\n').count();
+    assert!(
+        (10..300).contains(&complete),
+        "killed after {complete} points"
+    );
+    for l in text.split_inclusive('\n').filter(|l| l.ends_with('\n')) {
+        serde_json::from_str::<Json>(l).unwrap();
+    }
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run = json(&out, "run.json");
+    assert!(run["resumed"].as_u64().unwrap() >= 10, "{run}");
+    assert!(run["to_compute"].as_u64().unwrap() > 0, "{run}");
+    assert_same_tables(&reference, &out, &["theta_deg.csv", "t_r.csv"]);
+}
+
+#[test]
+fn a_changed_study_is_refused_and_force_starts_over() {
+    let t = TempDir::new().unwrap();
+    let text = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0]\n");
+    let study = write(t.path(), "chg.toml", &text);
+    assert_eq!(
+        run_study(t.path(), &study, "out", "2").status.code(),
+        Some(0)
+    );
+    let out = t.path().join("out");
+    let before = read(&out, "table.csv");
+
+    // Comments and output selection do not change the plan: resumed, nothing recomputed.
+    write(
+        t.path(),
+        "chg.toml",
+        &format!("# tweaked\n{text}[outputs]\ncolumns = [\"theta_deg\"]\n"),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(json(&out, "run.json")["to_compute"], 0);
+    assert_eq!(col(&csv_rows(&out), "theta_deg").len(), 2);
+
+    // A changed value is refused with a clear message...
+    write(
+        t.path(),
+        "chg.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 9.0]\n"),
+    );
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("points.jsonl") && e.contains("study changed") && e.contains("--force"),
+        "{e}"
+    );
+    // ...and --force starts over.
+    let o = sweep(
+        t.path(),
+        &[
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            "out",
+            "--force",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(json(&out, "run.json")["resumed"], 0);
+    assert_eq!(col(&csv_rows(&out), "l_g"), ["6.0", "9.0"]);
+    assert_ne!(read(&out, "table.csv"), before);
+}
+
+#[test]
+fn an_impossible_point_is_a_failed_row_and_exit_1() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "fail.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0]\n[[axis]]\nname = \"budget\"\nsets = [{{ label = \"normal\" }}, {{ label = \"starved\", solver.max_steps = 10 }}]\n"),
+    );
+    let o = sweep(t.path(), &["run", study.to_str().unwrap(), "--out", "out"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("2 ok, 2 failed"), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let rows = csv_rows(&out);
+    assert_eq!(col(&rows, "status"), ["ok", "failed", "ok", "failed"]);
+    let errors = col(&rows, "error");
+    assert!(errors[1].contains("step budget of 10"), "{}", errors[1]);
+    assert!(errors[0].is_empty());
+    assert!(col(&rows, "theta_deg")[1].is_empty());
+    assert_eq!(json(&out, "table.json")["metadata"]["totals"]["failed"], 2);
+    let m = read(&out, "theta_deg.csv");
+    assert!(
+        m.lines().nth(1).unwrap().ends_with(','),
+        "failed cells are empty: {m}"
+    );
+}
+
+#[test]
+fn invalid_points_can_be_recorded_instead_of_refused() {
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [3.5, 8.0]\n");
+    let study = write(t.path(), "inv.toml", &body);
+    let o = run_study(t.path(), &study, "out", "1");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("zeta_r"), "{}", stderr(&o));
+    assert!(
+        !t.path().join("out").exists(),
+        "nothing runs before every point is checked"
+    );
+    let study = write(
+        t.path(),
+        "inv.toml",
+        &format!("[study]\non_invalid = \"record\"\n{body}"),
+    );
+    let o = run_study(t.path(), &study, "out", "1");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let rows = csv_rows(&t.path().join("out"));
+    assert_eq!(col(&rows, "status"), ["invalid", "ok"]);
+    assert!(col(&rows, "error")[0].contains("both shoes must start on the guideway"));
+}
+
+#[test]
+fn every_class_of_bad_input_exits_2_naming_the_key() {
+    let t = TempDir::new().unwrap();
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("unknown_key", "[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 8.0\nstepz = 4\n", &["stepz", "line 5"]),
+        ("unknown_table", "[bsae]\nl_g = 8.0\n", &["bsae"]),
+        ("unknown_param", "[base]\nl_gg = 8.0\n", &["base.l_gg", "did you mean `l_g`"]),
+        ("unknown_axis_param", "[[axis]]\nparam = \"rho\"\nvalues = [1.0]\n", &["axis[0].param", "unknown parameter"]),
+        ("wrong_type", "[base]\nl_g = \"eight\"\n", &["base.l_g", "invalid type"]),
+        ("wrong_type_value", "[[axis]]\nparam = \"n_v\"\nvalues = [2, 2.5]\n", &["axis[0].values[1]"]),
+        ("wrong_type_schema", "[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 8.0\nsteps = \"four\"\n", &["steps"]),
+        ("out_of_domain", "[base]\nxi_v = 1.5\n", &["xi_v", "base.xi_v", "[0, 1)"]),
+        ("invalid_point", "[[axis]]\nparam = \"l_g\"\nvalues = [3.0, 8.0]\n", &["zeta_r", "l_g = 3.0", "1 of 2 points"]),
+        ("bad_range", "[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 8.0\nsteps = 0\n", &["axis[0].steps"]),
+        ("bad_log", "[[axis]]\nparam = \"mass_ratio\"\nfrom = 0.0\nto = 8.0\nsteps = 4\nscale = \"log\"\n", &["axis[0].from", "> 0"]),
+        ("too_large", "[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 10.0\npoints = 300\n[[axis]]\nparam = \"d\"\nfrom = 2.0\nto = 3.0\npoints = 300\n", &["study.max_points", "90000 points"]),
+        ("pinned_zeta_f", "[base]\nzeta_f = 4.2\n", &["base.zeta_f", "derived"]),
+        ("pinned_d_r", "[base]\nd_r = 0.15\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n", &["base.d_r", "follow"]),
+        ("ratio_conflict", "[base]\ne_g_i_g = 1e7\n[[axis]]\nparam = \"rigidity_ratio\"\nvalues = [1.0]\n", &["base.e_g_i_g"]),
+        ("unknown_output", "[outputs]\ncolumns = [\"theta\"]\n", &["outputs.columns[0]", "unknown output"]),
+        ("bad_model", "[base]\nmodel = \"elastic\"\n", &["base.model", "rigid_elastic"]),
+        ("syntax", "[base\nl_g = 8\n", &["line 1"]),
+    ];
+    for (name, text, needles) in cases {
+        let file = format!("{name}.toml");
+        let study = write(t.path(), &file, text);
+        for cmd in ["run", "check"] {
+            let o = sweep(
+                t.path(),
+                &[cmd, study.to_str().unwrap(), "--quiet"][..if cmd == "run" { 3 } else { 2 }],
+            );
+            assert_eq!(o.status.code(), Some(2), "{name} ({cmd}): {}", stderr(&o));
+            let e = stderr(&o);
+            assert!(e.starts_with("error: "), "{name}: {e}");
+            assert!(e.contains(&file), "{name}: the message names the file: {e}");
+            for n in *needles {
+                assert!(e.contains(n), "{name} ({cmd}): `{n}` not in: {e}");
+            }
+            assert!(!e.contains("Stack backtrace"), "{e}");
+        }
+        assert!(
+            !t.path().join("results").exists(),
+            "{name}: nothing may run on bad input"
+        );
+    }
+    let o = sweep(t.path(), &["run", "missing.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("cannot read missing.toml"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sweep(t.path(), &["run", "x.toml", "--jobs", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn launch_writes_the_full_history() {
+    let t = TempDir::new().unwrap();
+    let params = write(
+        t.path(),
+        "yz.toml",
+        "# Yao & Zhang R.R.\nmodel = \"yao_zhang\"\nl_g = 9.0\n",
+    );
+    let o = sweep(t.path(), &["launch", params.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("pitch angle at t_R"), "{stdout}");
+    let dir = t.path().join("results/yz");
+    let csv_text = read(&dir, "history.csv");
+    let header = csv_text.lines().next().unwrap();
+    assert!(header.starts_with("t,phase,zeta,zeta_dot,"), "{header}");
+    let j = json(&dir, "history.json");
+    let n = j["metadata"]["samples"].as_u64().unwrap() as usize;
+    assert_eq!(csv_text.lines().count(), n + 1);
+    assert_eq!(j["history"]["t"].as_array().unwrap().len(), n);
+    assert!(csv_text.contains(",tip_off,") && csv_text.contains(",two_shoe,"));
+    let p = tipoff::Params {
+        l_g: 9.0,
+        ..tipoff::Params::default()
+    }
+    .with_model(tipoff::Model::YaoZhang, tipoff::Rigid::True);
+    let sol = tipoff::simulate(&p).unwrap();
+    assert_eq!(n, sol.history.len());
+    assert_eq!(j["summary"]["t_r"].as_f64(), Some(sol.summary.t_r));
+    assert_eq!(j["params"]["l_g"].as_f64(), Some(9.0));
+    // theta_guideway is NaN in tip-off: "NaN" in CSV, null in JSON.
+    assert!(csv_text.lines().last().unwrap().contains("NaN"));
+    assert!(j["history"]["theta_guideway"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .is_null());
+
+    // --out FILE: the CSV there, the JSON beside it.
+    let o = sweep(
+        t.path(),
+        &[
+            "launch",
+            params.to_str().unwrap(),
+            "--out",
+            "h/yz.csv",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(read(&t.path().join("h"), "yz.csv"), csv_text);
+    assert!(t.path().join("h/yz.json").exists());
+
+    // A launch that fails: exit 1. Bad input: exit 2 naming the key.
+    let starved = write(
+        t.path(),
+        "starved.toml",
+        "n_v = 2\nn_g = 2\nsolver.max_steps = 10\n",
+    );
+    let o = sweep(
+        t.path(),
+        &["launch", starved.to_str().unwrap(), "--out", "s.csv"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("step budget"), "{}", stderr(&o));
+    let bad = write(t.path(), "bad.toml", "n_vv = 2\n");
+    let o = sweep(t.path(), &["launch", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("bad.toml: `n_vv`: unknown parameter"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn check_prints_the_plan_without_running() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "plan.toml",
+        "[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 12.0\nsteps = 80\n[[axis]]\nname = \"ei\"\nsets = [{ label = \"EI01\", e_v_i_v = 1.2e6 }, { label = \"EI02\", e_v_i_v = 1.2e15 }]\n",
+    );
+    let o = sweep(t.path(), &["check", study.to_str().unwrap(), "--list"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("162 = 81 (l_g) x 2 (ei)"), "{s}");
+    assert!(s.contains("all 162 points valid"), "{s}");
+    assert!(s.contains("   161  l_g = 12.0, ei = EI02"), "{s}");
+    assert!(!t.path().join("results").exists());
+}
+
+#[test]
+fn help_shows_examples() {
+    let t = TempDir::new().unwrap();
+    for cmd in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["launch", "--help"],
+        &["check", "--help"],
+    ] {
+        let o = sweep(t.path(), cmd);
+        assert_eq!(o.status.code(), Some(0));
+        let s = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            s.contains("Examples:") && s.contains("sweep "),
+            "{cmd:?}: {s}"
+        );
+    }
+}
+
+#[test]
+fn shipped_studies_and_parameter_files_are_valid() {
+    let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies");
+    let t = TempDir::new().unwrap();
+    for (f, points) in [
+        ("guideway_length", "243 = 81 (l_g) x 3 (ei)"),
+        ("shoe_distance", "120 = 40 (d) x 3 (ei)"),
+        (
+            "mass_rigidity",
+            "1681 = 41 (mass_ratio) x 41 (rigidity_ratio)",
+        ),
+    ] {
+        let o = sweep(
+            t.path(),
+            &["check", studies.join(format!("{f}.toml")).to_str().unwrap()],
+        );
+        assert_eq!(o.status.code(), Some(0), "{f}: {}", stderr(&o));
+        let s = String::from_utf8_lossy(&o.stdout);
+        assert!(s.contains(points) && s.contains("points valid"), "{f}: {s}");
+    }
+    for (f, expected) in [
+        ("case1", tipoff::Params::case1()),
+        ("case2", tipoff::Params::case2()),
+        ("case3", tipoff::Params::case3()),
+    ] {
+        let input = sweep::launch::load(&studies.join(format!("{f}.toml"))).unwrap();
+        assert_eq!(input.params, expected, "{f}");
+    }
+}
+
+#[test]
+fn records_of_another_solver_build_are_ignored_and_recomputed() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "stale.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 7.0, 8.0]\n"),
+    );
+    let reference = reference_run(&t, &study);
+    assert_eq!(
+        run_study(t.path(), &study, "out", "2").status.code(),
+        Some(0)
+    );
+    let out = t.path().join("out");
+    // Pretend point 1 was computed by another solver build: its key no longer matches.
+    let text = read(&out, "points.jsonl");
+    let mut lines: Vec<Json> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let stale = lines.iter_mut().find(|r| r["index"] == 1).unwrap();
+    stale["key"] = Json::from("0".repeat(64));
+    stale["outputs"]["theta_deg"] = Json::from(99.0);
+    let edited: String = lines.iter().map(|r| format!("{r}\n")).collect();
+    fs::write(out.join("points.jsonl"), edited).unwrap();
+    let o = run_study(t.path(), &study, "out", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run = json(&out, "run.json");
+    assert_eq!(
+        (run["stale_ignored"].as_u64(), run["to_compute"].as_u64()),
+        (Some(1), Some(1))
+    );
+    assert_same_tables(&reference, &out, &[]);
+    // Compacted: only this build's records remain.
+    assert_eq!(read(&out, "points.jsonl").lines().count(), 3);
+    assert!(!read(&out, "points.jsonl").contains(&"0".repeat(64)));
+}
