@@ -96,6 +96,17 @@ enum Command {
     },
 }
 
+/// Write to stdout; a closed pipe (`sweep check --list STUDY | head`) is not an error.
+fn write_stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::Error::new(e).context("cannot write to stdout"))
+        }
+        _ => Ok(()),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match dispatch(cli.command) {
@@ -176,20 +187,20 @@ fn dispatch(command: Command) -> Result<bool> {
             launch::write(&input, &sol, &csv, &json)
                 .with_context(|| format!("cannot write the history of {}", params.display()))?;
             if !quiet {
-                println!("{}", params.display());
-                print!("{}", launch::summary_text(&sol));
-                println!(
-                    "wrote {} samples to {} and {}",
+                write_stdout(&format!(
+                    "{}\n{}wrote {} samples to {} and {}\n",
+                    params.display(),
+                    launch::summary_text(&sol),
                     sol.history.len(),
                     csv.display(),
                     json.display()
-                );
+                ))?;
             }
             Ok(true)
         }
         Command::Check { study, list } => {
             let plan = Plan::from_file(&study)?;
-            print!("{}", describe(&plan));
+            let mut text = describe(&plan);
             if list {
                 for p in &plan.points {
                     let note = p
@@ -197,9 +208,14 @@ fn dispatch(command: Command) -> Result<bool> {
                         .as_ref()
                         .map(|e| format!("  INVALID: {e}"))
                         .unwrap_or_default();
-                    println!("{:>6}  {}{note}", p.index, plan.coords_text(&p.coords));
+                    text.push_str(&format!(
+                        "{:>6}  {}{note}\n",
+                        p.index,
+                        plan.coords_text(&p.coords)
+                    ));
                 }
             }
+            write_stdout(&text)?;
             Ok(true)
         }
     }

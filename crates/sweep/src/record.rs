@@ -70,13 +70,17 @@ pub fn solver_id() -> &'static SolverId {
     })
 }
 
-/// Resume key of a point: SHA-256 of the solver identity and the SHA-256 of the point's
+/// Resume key of a point: SHA-256 of the solver identity, the sweep version (a record made
+/// by another sweep build may lack outputs this one tabulates) and the SHA-256 of the point's
 /// canonical parameters ([`crate::study::Point::params_sha256`]).
 pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
     sha256_hex(
         format!(
-            "{} {} {}\n{params_sha256}",
-            id.name, id.version, id.fingerprint
+            "{} {} {}\nsweep {}\n{params_sha256}",
+            id.name,
+            id.version,
+            id.fingerprint,
+            env!("CARGO_PKG_VERSION")
         )
         .as_bytes(),
     )

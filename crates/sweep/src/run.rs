@@ -182,7 +182,7 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
                 return Err(RunError::StudyChanged {
                     path: points_path,
                     study: rec.study,
-                    found: rec.plan[..rec.plan.len().min(16)].to_string(),
+                    found: rec.plan.chars().take(16).collect(),
                     expected: plan.plan_sha256[..16].to_string(),
                 });
             }
@@ -327,7 +327,10 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
                     abort.store(true, Ordering::Relaxed);
                 }
             }
-            times.add(rec.wall_ms);
+            if rec.status != Status::Invalid {
+                // Invalid points never launched: keep them out of the launch count and rate.
+                times.add(rec.wall_ms);
+            }
             if rec.status != Status::Ok {
                 failed += 1;
                 pb.set_message(format!("{failed} failed"));

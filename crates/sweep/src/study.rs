@@ -428,9 +428,14 @@ impl Builder<'_> {
                 .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
             || name.starts_with('.')
         {
+            let origin = if file.study.name.is_some() {
+                "`[study] name`"
+            } else {
+                "the study name (the file stem, unless `[study] name` is set)"
+            };
             return Err(self.err(
                 "study.name",
-                format!("`{name}` must be letters, digits, `_`, `-`, `.` (it names the results directory)"),
+                format!("{origin} `{name}` must be letters, digits, `_`, `-`, `.` (it names the results directory)"),
             ));
         }
 
@@ -528,8 +533,15 @@ impl Builder<'_> {
             return Err(self.err(
                 "study.max_points",
                 format!(
-                    "the grid has {product:.0} points ({}), above the cap of {cap}; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant",
-                    sizes.join(" x ")
+                    "the grid has {product:.0} points ({}), above the cap of {cap}{}",
+                    sizes.join(" x "),
+                    if cap < HARD_MAX_POINTS {
+                        format!(
+                            "; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant"
+                        )
+                    } else {
+                        "; split the study".to_string()
+                    }
                 ),
             ));
         };
