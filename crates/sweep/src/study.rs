@@ -930,7 +930,15 @@ impl Builder<'_> {
                         }
                     }
                 }
-                out.push(AxisValue::Value(v.clone()));
+                // An integer given for a float field (`l_g = [6, 8.5]`) is that float: label it
+                // as one, so a column does not mix `6` and `8.5` formats.
+                let v = match v {
+                    toml::Value::Integer(i) if is_float_field(&base_json, p) => {
+                        toml::Value::Float(*i as f64)
+                    }
+                    _ => v.clone(),
+                };
+                out.push(AxisValue::Value(v));
             }
         }
         match &kind {
@@ -1460,4 +1468,16 @@ mod tests {
         assert_ne!(a.plan_sha256, c.plan_sha256);
         assert_eq!(a.plan_sha256.len(), 64);
     }
+}
+
+/// True if the dotted `path` names a float-valued field in the serde form of the parameters.
+fn is_float_field(params_json: &Json, path: &str) -> bool {
+    let mut node = params_json;
+    for seg in path.split('.') {
+        match node.get(seg) {
+            Some(next) => node = next,
+            None => return false,
+        }
+    }
+    matches!(node, Json::Number(n) if n.is_f64())
 }
