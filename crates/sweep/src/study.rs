@@ -1231,6 +1231,18 @@ fn source_of(
     None
 }
 
+/// True if the dotted `path` names a float-valued field in the serde form of the parameters.
+fn is_float_field(params_json: &Json, path: &str) -> bool {
+    let mut node = params_json;
+    for seg in path.split('.') {
+        match node.get(seg) {
+            Some(next) => node = next,
+            None => return false,
+        }
+    }
+    matches!(node, Json::Number(n) if n.is_f64())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1468,16 +1480,4 @@ mod tests {
         assert_ne!(a.plan_sha256, c.plan_sha256);
         assert_eq!(a.plan_sha256.len(), 64);
     }
-}
-
-/// True if the dotted `path` names a float-valued field in the serde form of the parameters.
-fn is_float_field(params_json: &Json, path: &str) -> bool {
-    let mut node = params_json;
-    for seg in path.split('.') {
-        match node.get(seg) {
-            Some(next) => node = next,
-            None => return false,
-        }
-    }
-    matches!(node, Json::Number(n) if n.is_f64())
 }
