@@ -740,3 +740,39 @@ fn records_of_another_solver_build_are_ignored_and_recomputed() {
     assert_eq!(read(&out, "points.jsonl").lines().count(), 3);
     assert!(!read(&out, "points.jsonl").contains(&"0".repeat(64)));
 }
+
+/// `sweep check --list STUDY | head` closes the pipe early: that is not an error (exit 0, no
+/// panic message), as for any well-behaved command-line tool.
+#[test]
+fn a_closed_stdout_pipe_is_not_a_crash() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut child = Command::new(BIN)
+        .args(["check", "--list", "studies/mass_rigidity.toml"])
+        .current_dir(&root)
+        .env_remove("RUST_BACKTRACE")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the sweep binary runs");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+}
+
+/// Invalid points are recorded but never launched: the run summary counts only the launches
+/// that happened (one of the two points here).
+#[test]
+fn invalid_points_are_not_counted_as_launches() {
+    let t = TempDir::new().unwrap();
+    let body = format!(
+        "[study]\non_invalid = \"record\"\n{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [3.5, 8.0]\n"
+    );
+    let study = write(t.path(), "inv.toml", &body);
+    let o = run_study(t.path(), &study, "out", "1");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(t.path().join("out/run.json")).unwrap()).unwrap();
+    assert_eq!(run["totals"]["invalid"], 1, "{run}");
+    assert_eq!(run["launches"]["computed"], 1, "{run}");
+}
