@@ -37,11 +37,13 @@ pub mod error;
 pub mod launch;
 pub mod outputs;
 pub mod overrides;
+pub mod plot;
 pub mod record;
+pub mod reproduce;
 pub mod run;
 pub mod study;
 pub mod table;
 
-pub use error::{RunError, StudyError};
+pub use error::{ReproduceError, RunError, StudyError};
 pub use run::{run, RunOptions, RunReport};
 pub use study::Plan;

@@ -31,6 +31,18 @@ Examples:
 The parameter file holds [base]-style overrides of Table 1 at its top level (Params fields,
 `model`, `rigid`). Exit codes: 0 ok, 1 the launch failed, 2 bad input.";
 
+const REPRODUCE_EXAMPLES: &str = "\
+Examples:
+  sweep reproduce                 # full run -> results/REPRODUCTION.md, results/figures/
+  sweep reproduce --quick         # coarse grids -> results/quick/
+
+Runs the validation launches of Sec. 3 and the studies guideway_length, shoe_distance and
+mass_rigidity (resumable, as `sweep run`), draws Figs. 5-18, and writes REPRODUCTION.md: every
+published number beside ours with its tolerance, every textual claim of Secs. 3-4 with PASS,
+FAIL or REPORTED and the numbers behind it. Exit codes: 0 every published number within its
+tolerance (claims may fail: they are findings), 1 a published number outside its tolerance,
+2 the reproduction could not run.";
+
 const CHECK_EXAMPLES: &str = "\
 Examples:
   sweep check studies/mass_rigidity.toml
@@ -84,6 +96,28 @@ enum Command {
         /// Do not print the summary.
         #[arg(short, long)]
         quiet: bool,
+    },
+    /// Reproduce the paper: validation cases, Section 4 studies, figures, REPRODUCTION.md.
+    #[command(after_help = REPRODUCE_EXAMPLES)]
+    Reproduce {
+        /// Coarse Section 4 grids (a quarter of the steps): a few minutes at most.
+        #[arg(long)]
+        quick: bool,
+        /// Output directory (default: results, or results/quick with --quick).
+        #[arg(short, long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Directory of the study files.
+        #[arg(long, value_name = "DIR", default_value = "studies")]
+        studies: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(short, long)]
+        jobs: Option<NonZeroUsize>,
+        /// No progress bars and no summary lines.
+        #[arg(short, long)]
+        quiet: bool,
+        /// Discard earlier study results in the output directory and start over.
+        #[arg(long)]
+        force: bool,
     },
     /// Check a study and print its plan without running anything.
     #[command(after_help = CHECK_EXAMPLES)]
@@ -197,6 +231,68 @@ fn dispatch(command: Command) -> Result<bool> {
                 ))?;
             }
             Ok(true)
+        }
+        Command::Reproduce {
+            quick,
+            out,
+            studies,
+            jobs,
+            quiet,
+            force,
+        } => {
+            let jobs = jobs
+                .or_else(|| std::thread::available_parallelism().ok())
+                .map_or(1, NonZeroUsize::get);
+            let out_dir = out.unwrap_or_else(|| {
+                if quick {
+                    PathBuf::from("results").join("quick")
+                } else {
+                    PathBuf::from("results")
+                }
+            });
+            let start = std::time::Instant::now();
+            let outcome = sweep::reproduce::reproduce(&sweep::reproduce::Options {
+                out_dir,
+                studies_dir: studies,
+                quick,
+                jobs,
+                progress: !quiet,
+                force,
+            })
+            .context("the reproduction did not complete")?;
+            if !quiet {
+                use sweep::reproduce::claims::Verdict;
+                let mut text = String::new();
+                for c in &outcome.checks {
+                    text.push_str(&format!(
+                        "{:<8} {}: published {} {}, ours {:.6} ({:+.2} %)\n",
+                        c.verdict().word(),
+                        c.quantity,
+                        c.published,
+                        c.unit,
+                        c.ours,
+                        100.0 * c.relative()
+                    ));
+                }
+                let n = |v: Verdict| outcome.claims.iter().filter(|c| c.verdict == v).count();
+                text.push_str(&format!(
+                    "claims: {} PASS, {} FAIL, {} REPORTED; {} figure files; report {} ({:.1} s)\n",
+                    n(Verdict::Pass),
+                    n(Verdict::Fail),
+                    n(Verdict::Reported),
+                    outcome.figures.len(),
+                    outcome.report.display(),
+                    start.elapsed().as_secs_f64()
+                ));
+                write_stdout(&text)?;
+            }
+            if !outcome.published_ok() {
+                eprintln!(
+                    "error: a published number is outside its tolerance (see {})",
+                    outcome.report.display()
+                );
+            }
+            Ok(outcome.published_ok())
         }
         Command::Check { study, list } => {
             let plan = Plan::from_file(&study)?;

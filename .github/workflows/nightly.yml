@@ -1,0 +1,38 @@
+# Nightly: the full reproduction of the paper (validation cases, the three Section 4 studies on
+# their full grids, Figs. 5-18, results/REPRODUCTION.md), kept as an artifact. It fails when a
+# published number leaves its tolerance (exit 1 of `sweep reproduce`); failing textual claims
+# are findings written into the report, not failures.
+name: nightly reproduction
+
+on:
+  schedule:
+    - cron: "17 3 * * *"   # 03:17 UTC every night
+  workflow_dispatch: {}
+
+permissions:
+  contents: read
+
+jobs:
+  reproduce:
+    runs-on: ubuntu-latest
+    timeout-minutes: 60
+    steps:
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+      - uses: Swatinem/rust-cache@v2
+      - name: Tests (the README's test command)
+        run: cargo test --workspace --release --locked
+      - name: Full reproduction
+        # --force: start the studies over, so the night's tables come from tonight's solver.
+        run: scripts/reproduce.sh --force --quiet
+      - name: Compare with the committed report's verdicts
+        if: always()
+        run: git diff --stat -- results/ || true
+      - uses: actions/upload-artifact@v4
+        if: always()
+        with:
+          name: reproduction-${{ github.run_number }}
+          path: |
+            results/
+            !results/**/points.jsonl
+          retention-days: 30

@@ -1,0 +1,791 @@
+//! `sweep reproduce`: the paper's validation cases and Section 4 studies, its figures, and a
+//! report that checks every published number and textual claim (`results/REPRODUCTION.md`).
+//!
+//! Flow: the validation launches of Sec. 3 (Cases 1-3, modes and tolerance convergence) run
+//! in parallel across launches ([`cases`]); the three Section 4 studies run through the same
+//! [`crate::run()`] as `sweep run` (resumable, deterministic tables; `--quick` coarsens their
+//! grids); the figures are drawn with [`crate::plot`]; [`claims`] turns every published number
+//! and claim into a check with its numbers; [`report`] writes the Markdown.
+//!
+//! A published number outside its tolerance makes [`Outcome::published_ok`] false (the binary
+//! exits 1); a failing textual claim is a finding, reported with what we found, not an error.
+
+pub mod cases;
+pub mod claims;
+pub mod report;
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value as Json;
+
+use crate::error::ReproduceError;
+use crate::plot::{self, ContourMap, LineChart, Marker, Series};
+use crate::{run, Plan, RunOptions};
+use cases::CaseRuns;
+use claims::{Check, Claim, Curves, Grid, Tolerance, Verdict};
+
+/// How to reproduce.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Where the report, figures and study directories go (`results/` for the full run).
+    pub out_dir: PathBuf,
+    /// Where the study files are (`studies/`).
+    pub studies_dir: PathBuf,
+    /// Coarse grids (a quarter of the steps of each numeric axis).
+    pub quick: bool,
+    /// Worker threads.
+    pub jobs: usize,
+    /// Progress bars for the studies.
+    pub progress: bool,
+    /// Discard earlier study results in `out_dir` (as `sweep run --force`).
+    pub force: bool,
+}
+
+/// One Section 4 study of the reproduction.
+#[derive(Clone, Debug)]
+pub struct StudyRun {
+    /// Study name (`guideway_length`, ...).
+    pub name: String,
+    /// Its results directory.
+    pub dir: PathBuf,
+    /// Grid points, ok points.
+    pub points: usize,
+    /// Points that ran ok.
+    pub ok: usize,
+    /// Wall time of the run, s (0 when everything was resumed).
+    pub wall_s: f64,
+}
+
+/// What a reproduction found.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The report written.
+    pub report: PathBuf,
+    /// Every figure file written.
+    pub figures: Vec<PathBuf>,
+    /// Published numbers.
+    pub checks: Vec<Check>,
+    /// Textual claims.
+    pub claims: Vec<Claim>,
+    /// The studies.
+    pub studies: Vec<StudyRun>,
+}
+
+impl Outcome {
+    /// True unless a published number with a tolerance left it.
+    pub fn published_ok(&self) -> bool {
+        self.checks.iter().all(|c| c.verdict() != Verdict::Fail)
+    }
+}
+
+/// The three Section 4 studies, by file stem in `studies/`.
+pub const STUDIES: [&str; 3] = ["guideway_length", "shoe_distance", "mass_rigidity"];
+
+/// Coarsen a study for `--quick`: every numeric axis with `steps` gets a quarter of them
+/// (at least 4), so the same ranges are covered on a coarser grid.
+pub fn coarsen(text: &str) -> Result<String, toml::de::Error> {
+    let mut doc: toml::Table = toml::from_str(text)?;
+    if let Some(toml::Value::Array(axes)) = doc.get_mut("axis") {
+        for axis in axes {
+            if let Some(toml::Value::Integer(steps)) = axis.get_mut("steps") {
+                *steps = (*steps / 4).max(4);
+            }
+        }
+    }
+    Ok(toml::to_string(&doc).expect("a parsed TOML table serializes"))
+}
+
+fn run_study(name: &str, opts: &Options) -> Result<StudyRun, ReproduceError> {
+    let path = opts.studies_dir.join(format!("{name}.toml"));
+    let text = std::fs::read_to_string(&path).map_err(|source| ReproduceError::Io {
+        path: path.clone(),
+        what: "read the study",
+        source,
+    })?;
+    let text = if opts.quick {
+        coarsen(&text).map_err(|source| ReproduceError::Coarsen {
+            path: path.clone(),
+            source,
+        })?
+    } else {
+        text
+    };
+    let plan = Plan::from_str(&text, &path)?;
+    let dir = opts.out_dir.join(name);
+    let report = run(
+        &plan,
+        &RunOptions {
+            jobs: opts.jobs,
+            out_dir: dir.clone(),
+            force: opts.force,
+            progress: opts.progress,
+            verbose: false,
+        },
+    )?;
+    Ok(StudyRun {
+        name: name.to_string(),
+        dir,
+        points: report.totals.points,
+        ok: report.totals.ok,
+        wall_s: if report.computed == 0 {
+            0.0
+        } else {
+            report.wall.as_secs_f64()
+        },
+    })
+}
+
+/// A study's `table.json`, as read back from disk (the tables are the product).
+struct Table {
+    axes: Vec<(String, Vec<Json>)>,
+    rows: Vec<Json>,
+}
+
+fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
+    let path = dir.join("table.json");
+    let bad = |what: &str| ReproduceError::Table {
+        path: path.clone(),
+        what: what.to_string(),
+    };
+    let text = std::fs::read_to_string(&path).map_err(|source| ReproduceError::Io {
+        path: path.clone(),
+        what: "read the table",
+        source,
+    })?;
+    let v: Json = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
+    let axes = v["metadata"]["axes"]
+        .as_array()
+        .ok_or_else(|| bad("no metadata.axes"))?
+        .iter()
+        .map(|a| {
+            let name = a["name"].as_str().unwrap_or_default().to_string();
+            let values = a["values"].as_array().cloned().unwrap_or_default();
+            (name, values)
+        })
+        .collect();
+    let rows = v["rows"]
+        .as_array()
+        .cloned()
+        .ok_or_else(|| bad("no rows"))?;
+    Ok(Table { axes, rows })
+}
+
+fn num(v: &Json) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+impl Table {
+    /// Curves of `output` over axis 0 (numeric), one per value of axis 1 (sets).
+    fn curves(&self, output: &str) -> Curves {
+        let (xa, xs) = &self.axes[0];
+        let (sa, sets) = &self.axes[1];
+        let labels: Vec<String> = sets
+            .iter()
+            .map(|s| s.as_str().unwrap_or_default().to_string())
+            .collect();
+        let mut y = vec![vec![f64::NAN; xs.len()]; labels.len()];
+        for r in &self.rows {
+            let i = xs.iter().position(|x| *x == r[xa]);
+            let k = labels.iter().position(|l| r[sa].as_str() == Some(l));
+            if let (Some(i), Some(k)) = (i, k) {
+                y[k][i] = num(&r[output]);
+            }
+        }
+        Curves {
+            x: xs.iter().map(num).collect(),
+            labels,
+            y,
+        }
+    }
+
+    /// `output` over axis 0 (rows) x axis 1 (columns).
+    fn grid(&self, output: &str) -> Grid {
+        let (ra, rs) = &self.axes[0];
+        let (ca, cs) = &self.axes[1];
+        let mut z = vec![vec![f64::NAN; cs.len()]; rs.len()];
+        for r in &self.rows {
+            let i = rs.iter().position(|x| *x == r[ra]);
+            let j = cs.iter().position(|x| *x == r[ca]);
+            if let (Some(i), Some(j)) = (i, j) {
+                z[i][j] = num(&r[output]);
+            }
+        }
+        Grid {
+            rows: rs.iter().map(num).collect(),
+            cols: cs.iter().map(num).collect(),
+            z,
+        }
+    }
+}
+
+/// Run everything, draw every figure, write the report.
+pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
+    let fig_dir = opts.out_dir.join("figures");
+    std::fs::create_dir_all(&fig_dir).map_err(|source| ReproduceError::Io {
+        path: fig_dir.clone(),
+        what: "create the figures directory",
+        source,
+    })?;
+
+    let runs = cases::run_all(opts.jobs)?;
+    let mut studies = Vec::new();
+    for name in STUDIES {
+        studies.push(run_study(name, opts)?);
+    }
+    let lg = read_table(&studies[0].dir)?;
+    let sd = read_table(&studies[1].dir)?;
+    let mr = read_table(&studies[2].dir)?;
+
+    let checks = published(&runs);
+    let mut claims = section3(&runs);
+    claims.extend(section4(&lg, &sd, &mr));
+
+    let mut figures = Vec::new();
+    let mut captions = Vec::new();
+    let mut draw = |stem: &str,
+                    caption: String,
+                    f: &dyn Fn(&Path) -> Result<Vec<PathBuf>, plot::PlotError>| {
+        let written = f(&fig_dir.join(stem)).map_err(|source| ReproduceError::Plot {
+            figure: stem.to_string(),
+            source,
+        })?;
+        figures.extend(written);
+        captions.push((format!("figures/{stem}.png"), caption));
+        Ok::<(), ReproduceError>(())
+    };
+    for fig in history_figures(&runs) {
+        draw(&fig.0, fig.1.title.clone(), &|p| {
+            plot::line_chart(&fig.1, p)
+        })?;
+    }
+    for fig in study_figures(&lg, &sd) {
+        draw(&fig.0, fig.1.title.clone(), &|p| {
+            plot::line_chart(&fig.1, p)
+        })?;
+    }
+    for fig in contour_figures(&mr) {
+        draw(&fig.0, fig.1.title.clone(), &|p| {
+            plot::contour_map(&fig.1, p)
+        })?;
+    }
+
+    let report_path = opts.out_dir.join("REPRODUCTION.md");
+    let text = report::markdown(&report::Input {
+        quick: opts.quick,
+        checks: &checks,
+        claims: &claims,
+        studies: &studies,
+        figures: &captions,
+        cases: &runs,
+    });
+    std::fs::write(&report_path, text).map_err(|source| ReproduceError::Io {
+        path: report_path.clone(),
+        what: "write the report",
+        source,
+    })?;
+    Ok(Outcome {
+        report: report_path,
+        figures,
+        checks,
+        claims,
+        studies,
+    })
+}
+
+/// The published numbers of Sec. 3.3 beside ours.
+fn published(r: &CaseRuns) -> Vec<Check> {
+    use tipoff::reference as p;
+    let ee = &r.get("c3_ee").summary;
+    let yz = &r.get("yao_zhang").summary;
+    let re = &r.get("c3_re").summary;
+    let re_ps = &r.get("c2_ee").summary;
+    let switch = Tolerance::Absolute(
+        1e-4,
+        "the printed 4 decimals (half a unit 5e-5 s) plus the 1e-4 s grid the paper reads them on",
+    );
+    let one = Tolerance::Relative(
+        0.01,
+        "1 % (NOTES: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained)",
+    );
+    let half = Tolerance::Relative(
+        0.005,
+        "0.5 % (issue 2: truly rigid bodies, full pivot term)",
+    );
+    let (re_dt, re_dr) = max_re_ee_difference(r);
+    vec![
+        Check {
+            quantity: "t_F, Case 3 (paper time convention)".into(),
+            source: "Sec. 3.3",
+            unit: "s",
+            published: p::T_F,
+            ours: ee.t_f,
+            tolerance: Some(switch),
+        },
+        Check {
+            quantity: "t_R, Case 3 (paper time convention)".into(),
+            source: "Sec. 3.3",
+            unit: "s",
+            published: p::T_R,
+            ours: ee.t_r,
+            tolerance: Some(switch),
+        },
+        Check {
+            quantity: "E.E. pitch angle theta(t_R), Case 3, N = 10".into(),
+            source: p::CASE3_EE.source,
+            unit: "deg",
+            published: p::CASE3_EE.theta_deg,
+            ours: ee.theta_deg(),
+            tolerance: Some(one),
+        },
+        Check {
+            quantity: "E.E. pitch rate theta'(t_R), Case 3, N = 10".into(),
+            source: p::CASE3_EE.source,
+            unit: "deg/s",
+            published: p::CASE3_EE.theta_dot_deg,
+            ours: ee.theta_dot_deg(),
+            tolerance: Some(one),
+        },
+        Check {
+            quantity: "R.R. (Yao & Zhang) pitch angle theta(t_R)".into(),
+            source: p::CASE3_RR.source,
+            unit: "deg",
+            published: p::CASE3_RR.theta_deg,
+            ours: yz.theta_deg(),
+            tolerance: Some(half),
+        },
+        Check {
+            quantity: "R.R. (Yao & Zhang) pitch rate theta'(t_R)".into(),
+            source: p::CASE3_RR.source,
+            unit: "deg/s",
+            published: p::CASE3_RR.theta_dot_deg,
+            ours: yz.theta_dot_deg(),
+            tolerance: Some(half),
+        },
+        Check {
+            quantity: "R.E. pitch angle theta(t_R) (ours: truly rigid vehicle)".into(),
+            source: p::CASE3_RE.source,
+            unit: "deg",
+            published: p::CASE3_RE.theta_deg,
+            ours: re.theta_deg(),
+            tolerance: None,
+        },
+        Check {
+            quantity: "R.E. pitch rate theta'(t_R) (ours: truly rigid vehicle)".into(),
+            source: p::CASE3_RE.source,
+            unit: "deg/s",
+            published: p::CASE3_RE.theta_dot_deg,
+            ours: re.theta_dot_deg(),
+            tolerance: None,
+        },
+        Check {
+            quantity: "R.E. pitch angle theta(t_R) (ours: EI_v = 1.2e15)".into(),
+            source: p::CASE3_RE.source,
+            unit: "deg",
+            published: p::CASE3_RE.theta_deg,
+            ours: re_ps.theta_deg(),
+            tolerance: None,
+        },
+        Check {
+            quantity: "largest R.E. - E.E. pitch-angle difference (paper: at t = 0.6350 s)".into(),
+            source: "Sec. 3.3",
+            unit: "deg",
+            published: p::CASE3_MAX_RE_EE_ANGLE_DIFF_DEG,
+            ours: re_dt,
+            tolerance: None,
+        },
+        Check {
+            quantity: "largest R.E. - E.E. pitch-rate difference (paper: at t = 0.6876 s)".into(),
+            source: "Sec. 3.3",
+            unit: "deg/s",
+            published: 10.2670,
+            ours: re_dr,
+            tolerance: None,
+        },
+    ]
+}
+
+/// Largest |R.E. - E.E.| pitch angle and rate over the launch, deg and deg/s.
+fn max_re_ee_difference(r: &CaseRuns) -> (f64, f64) {
+    let ee = &r.get("c3_ee").history;
+    let re = &r.get("c3_re").history;
+    let mut out = (0.0_f64, 0.0_f64);
+    for (a, b) in ee.iter().zip(re) {
+        out.0 = out.0.max((a.theta - b.theta).abs().to_degrees());
+        out.1 = out.1.max((a.theta_dot - b.theta_dot).abs().to_degrees());
+    }
+    out
+}
+
+fn section3(r: &CaseRuns) -> Vec<Claim> {
+    let h = |k: &str| r.get(k).history.as_slice();
+    let at_t_r = |k: &str| r.get(k).summary.at_t_r;
+    vec![
+        claims::rr_zero_in_two_shoe(h("rr_true"), h("c1_pseudo"), &at_t_r("c1_pseudo")),
+        claims::rigid_rate_straight(h("c1_pseudo"), h("yao_zhang")),
+        claims::case2_guideway_agreement(h("c3_re"), h("c2_ee")),
+        claims::case2_tipoff_difference(&at_t_r("c3_re"), &at_t_r("c2_ee")),
+        claims::ten_modes_suffice(h("c3_n1"), h("c3_ee"), h("c3_n50")),
+        claims::time_increment_suffices(
+            &r.tolerance,
+            tipoff::SolverOptions::default().rtol,
+            &r.grid,
+            {
+                let p = tipoff::Params::case3();
+                p.m_v() * p.g * p.theta_e.cos()
+            },
+        ),
+        claims::ee_higher_rate_in_two_shoe(h("c3_ee"), h("c3_re"), h("rr_true")),
+        claims::rr_closer_than_re_in_tipoff(h("c3_ee"), h("c3_re"), h("yao_zhang")),
+        claims::models_differ_at_takeoff(&at_t_r("c3_ee"), &at_t_r("c3_re"), &at_t_r("yao_zhang")),
+    ]
+}
+
+fn section4(lg: &Table, sd: &Table, mr: &Table) -> Vec<Claim> {
+    let (lg_t, lg_r) = (lg.curves("theta_deg"), lg.curves("theta_dot_deg"));
+    let (sd_t, sd_r) = (sd.curves("theta_deg"), sd.curves("theta_dot_deg"));
+    let lg_text = "Both the pitch angle and pitch rate of the vehicle at take-off generally \
+                   decrease as the guideway length increases (Conclusions: increasing the \
+                   length of the guideway reduces them).";
+    let sd_text = "As the distance between the shoes of the vehicle increases, the magnitudes \
+                   of the pitch angle and pitch rate of the vehicle at take-off increase \
+                   (Conclusions: reducing the distance has a similar effect to lengthening the \
+                   guideway).";
+    vec![
+        claims::tipoff_duration(
+            "Sec. 4.1",
+            "Increasing the length of the guideway ... the duration t_R - t_F is reduced.",
+            "L_g",
+            &lg.curves("t_f"),
+            &lg.curves("t_r"),
+            false,
+        ),
+        claims::magnitude_falls(
+            "Sec. 4.1, Fig. 13",
+            lg_text,
+            "the pitch angle",
+            &lg_t,
+            false,
+        ),
+        claims::magnitude_falls("Sec. 4.1, Fig. 14", lg_text, "the pitch rate", &lg_r, false),
+        claims::always_smaller(
+            "Sec. 4.1, Fig. 13",
+            "EI02 always yields a smaller pitch angle and pitch rate of the vehicle than EI03.",
+            "pitch angle",
+            &lg_t,
+            "EI02",
+            "EI03",
+        ),
+        claims::always_smaller(
+            "Sec. 4.1, Fig. 14",
+            "EI02 always yields a smaller pitch angle and pitch rate of the vehicle than EI03.",
+            "pitch rate",
+            &lg_r,
+            "EI02",
+            "EI03",
+        ),
+        claims::ei01_crosses(&lg_t, &lg_r),
+        claims::tipoff_duration(
+            "Sec. 4.2",
+            "The distance between the shoes of the vehicle is a design factor that critically \
+             influences t_R - t_F.",
+            "d",
+            &sd.curves("t_f"),
+            &sd.curves("t_r"),
+            true,
+        ),
+        claims::magnitude_falls("Sec. 4.2, Fig. 15", sd_text, "the pitch angle", &sd_t, true),
+        claims::magnitude_falls("Sec. 4.2, Fig. 16", sd_text, "the pitch rate", &sd_r, true),
+        claims::always_smaller(
+            "Sec. 4.2, Fig. 15",
+            "Again, EI02 always gives a smaller pitch angle and pitch rate for the vehicle than \
+             EI03.",
+            "pitch angle",
+            &sd_t,
+            "EI02",
+            "EI03",
+        ),
+        claims::always_smaller(
+            "Sec. 4.2, Fig. 16",
+            "Again, EI02 always gives a smaller pitch angle and pitch rate for the vehicle than \
+             EI03.",
+            "pitch rate",
+            &sd_r,
+            "EI02",
+            "EI03",
+        ),
+        claims::always_larger(
+            "Sec. 4.2, Fig. 15",
+            "Combination EI01 yields a larger pitch angle than combination EI02.",
+            "pitch angle",
+            &sd_t,
+            "EI01",
+            "EI02",
+        ),
+        claims::angle_rr_not_mr(&mr.grid("theta_deg")),
+        claims::rate_falls_with_both(&mr.grid("theta_dot_deg")),
+        claims::rigidity_ratio_reduces_both(&mr.grid("theta_deg"), &mr.grid("theta_dot_deg")),
+        claims::mass_ratio_reduces_rate(&mr.grid("theta_dot_deg")),
+    ]
+}
+
+fn series(label: &str, h: &[tipoff::Sample], f: impl Fn(&tipoff::Sample) -> f64) -> Series {
+    Series {
+        label: label.to_string(),
+        points: h.iter().map(|s| (s.t, f(s))).collect(),
+        dashed: false,
+    }
+}
+
+fn dashed(mut s: Series) -> Series {
+    s.dashed = true;
+    s
+}
+
+fn markers(r: &CaseRuns, key: &str) -> Vec<Marker> {
+    let s = &r.get(key).summary;
+    vec![
+        Marker {
+            x: s.t_f,
+            label: "t_F".into(),
+        },
+        Marker {
+            x: s.t_r,
+            label: "t_R".into(),
+        },
+    ]
+}
+
+fn chart(title: &str, y_label: &str, series: Vec<Series>, markers: Vec<Marker>) -> LineChart {
+    LineChart {
+        title: title.to_string(),
+        x_label: "time t (s)".into(),
+        y_label: y_label.to_string(),
+        series,
+        markers,
+        log_x: false,
+    }
+}
+
+const ANGLE: &str = "pitch angle theta (deg)";
+const RATE: &str = "pitch rate theta' (deg/s)";
+
+fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
+    let h = |k: &str| r.get(k).history.as_slice();
+    let th = |s: &tipoff::Sample| s.theta.to_degrees();
+    let rate = |s: &tipoff::Sample| s.theta_dot.to_degrees();
+    let thg = |s: &tipoff::Sample| s.theta_guideway.to_degrees();
+    let rateg = |s: &tipoff::Sample| s.theta_guideway_dot.to_degrees();
+    let case1 = |f: &dyn Fn(&tipoff::Sample) -> f64| {
+        vec![
+            series(
+                "E.E., EI_v = EI_g = 1.2e15 (paper's 'present')",
+                h("c1_pseudo"),
+                f,
+            ),
+            series("R.E., rigid vehicle, EI_g = 1.2e15", h("c1_re"), f),
+            dashed(series("R.R., rigid bodies, printed pivot", h("rr_true"), f)),
+            dashed(series("R.R., Yao & Zhang (full pivot)", h("yao_zhang"), f)),
+        ]
+    };
+    let case2 = |f: &dyn Fn(&tipoff::Sample) -> f64, g: &dyn Fn(&tipoff::Sample) -> f64| {
+        vec![
+            series("E.E. (EI_v = 1.2e15), vehicle formulation", h("c2_ee"), f),
+            series("R.E. (rigid vehicle), vehicle formulation", h("c3_re"), f),
+            dashed(series(
+                "E.E. (EI_v = 1.2e15), guideway formulation",
+                h("c2_ee"),
+                g,
+            )),
+            dashed(series(
+                "R.E. (rigid vehicle), guideway formulation",
+                h("c3_re"),
+                g,
+            )),
+        ]
+    };
+    let case3 = |f: &dyn Fn(&tipoff::Sample) -> f64| {
+        vec![
+            series("E.E.", h("c3_ee"), f),
+            series("R.E. (rigid vehicle)", h("c3_re"), f),
+            series("R.E. (EI_v = 1.2e15)", h("c2_ee"), f),
+            dashed(series("R.R. (Yao & Zhang)", h("yao_zhang"), f)),
+            dashed(series("R.R. (rigid, printed pivot)", h("rr_true"), f)),
+        ]
+    };
+    let modes = vec![
+        series("N = 1", h("c3_n1"), th),
+        series("N = 10", h("c3_ee"), th),
+        dashed(series("N = 50", h("c3_n50"), th)),
+    ];
+    let tol = r
+        .tolerance_histories
+        .iter()
+        .map(|(rtol, hist)| series(&format!("rtol = {rtol:.0e}"), hist, th))
+        .collect();
+    let m1 = || markers(r, "c1_pseudo");
+    let m3 = || markers(r, "c3_ee");
+    vec![
+        (
+            "fig05_case1_theta".into(),
+            chart("Fig. 5: Case 1 (rigid vehicle, rigid guideway), pitch angle", ANGLE, case1(&th), m1()),
+        ),
+        (
+            "fig06_case1_theta_dot".into(),
+            chart("Fig. 6: Case 1, pitch rate", RATE, case1(&rate), m1()),
+        ),
+        (
+            "fig07_case2_theta".into(),
+            chart(
+                "Fig. 7: Case 2 (rigid vehicle, elastic guideway), pitch angle; guideway formulation in the two-shoe phase only",
+                ANGLE,
+                case2(&th, &thg),
+                m3(),
+            ),
+        ),
+        (
+            "fig08_case2_theta_dot".into(),
+            chart("Fig. 8: Case 2, pitch rate", RATE, case2(&rate, &rateg), m3()),
+        ),
+        (
+            "fig09_case3_modes".into(),
+            chart("Fig. 9: Case 3 (E.E.), pitch angle with N = 1, 10, 50 modes", ANGLE, modes, m3()),
+        ),
+        (
+            "fig10_case3_tolerance".into(),
+            chart(
+                "Fig. 10: Case 3 (E.E.), pitch angle at integrator tolerances rtol (adaptive steps)",
+                ANGLE,
+                tol,
+                m3(),
+            ),
+        ),
+        (
+            "fig11_case3_theta".into(),
+            chart("Fig. 11: Case 3, pitch angle by model", ANGLE, case3(&th), m3()),
+        ),
+        (
+            "fig12_case3_theta_dot".into(),
+            chart("Fig. 12: Case 3, pitch rate by model", RATE, case3(&rate), m3()),
+        ),
+    ]
+}
+
+fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves) -> LineChart {
+    LineChart {
+        title: title.to_string(),
+        x_label: x_label.to_string(),
+        y_label: y_label.to_string(),
+        series: c
+            .labels
+            .iter()
+            .zip(&c.y)
+            .map(|(l, y)| Series {
+                label: l.clone(),
+                points: c.x.iter().copied().zip(y.iter().copied()).collect(),
+                dashed: false,
+            })
+            .collect(),
+        markers: Vec::new(),
+        log_x: false,
+    }
+}
+
+fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
+    let at = "pitch angle at take-off theta(t_R) (deg)";
+    let rt = "pitch rate at take-off theta'(t_R) (deg/s)";
+    vec![
+        (
+            "fig13_guideway_length_theta".into(),
+            curve_chart(
+                "Fig. 13: take-off pitch angle vs guideway length",
+                "guideway length L_g (m)",
+                at,
+                &lg.curves("theta_deg"),
+            ),
+        ),
+        (
+            "fig14_guideway_length_theta_dot".into(),
+            curve_chart(
+                "Fig. 14: take-off pitch rate vs guideway length",
+                "guideway length L_g (m)",
+                rt,
+                &lg.curves("theta_dot_deg"),
+            ),
+        ),
+        (
+            "fig15_shoe_distance_theta".into(),
+            curve_chart(
+                "Fig. 15: take-off pitch angle vs shoe distance",
+                "distance between the shoes d (m)",
+                at,
+                &sd.curves("theta_deg"),
+            ),
+        ),
+        (
+            "fig16_shoe_distance_theta_dot".into(),
+            curve_chart(
+                "Fig. 16: take-off pitch rate vs shoe distance",
+                "distance between the shoes d (m)",
+                rt,
+                &sd.curves("theta_dot_deg"),
+            ),
+        ),
+    ]
+}
+
+fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
+    let map = |title: &str, z_label: &str, output: &str| {
+        let g = mr.grid(output);
+        ContourMap {
+            title: title.to_string(),
+            x_label: "rigidity ratio R_r = E_v I_v / E_g I_g (-)".into(),
+            y_label: "mass ratio M_r = rho_v A_v L_v / rho_g A_g L_g (-)".into(),
+            z_label: z_label.to_string(),
+            x: g.cols,
+            y: g.rows,
+            z: g.z,
+            log_x: true,
+            log_y: true,
+            levels: None,
+        }
+    };
+    vec![
+        (
+            "fig17_mass_rigidity_theta".into(),
+            map(
+                "Fig. 17: take-off pitch angle over M_r x R_r",
+                "theta(t_R) (deg)",
+                "theta_deg",
+            ),
+        ),
+        (
+            "fig18_mass_rigidity_theta_dot".into(),
+            map(
+                "Fig. 18: take-off pitch rate over M_r x R_r",
+                "theta'(t_R) (deg/s)",
+                "theta_dot_deg",
+            ),
+        ),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coarsen_divides_numeric_steps_and_keeps_sets() {
+        let text = "[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 12.0\nsteps = 80\n\n\
+                    [[axis]]\nname = \"ei\"\nsets = [{ label = \"A\", e_v_i_v = 1.0 }]\n";
+        let out: toml::Table = toml::from_str(&coarsen(text).unwrap()).unwrap();
+        let axes = out["axis"].as_array().unwrap();
+        assert_eq!(axes[0]["steps"].as_integer(), Some(20));
+        assert_eq!(axes[0]["from"].as_float(), Some(4.0));
+        assert!(axes[1].get("steps").is_none());
+        assert_eq!(axes[1]["sets"].as_array().unwrap().len(), 1);
+        // Small grids keep at least 4 steps.
+        let small = coarsen("[[axis]]\nparam = \"d\"\nfrom = 2.0\nto = 3.0\nsteps = 6\n").unwrap();
+        let small: toml::Table = toml::from_str(&small).unwrap();
+        assert_eq!(small["axis"][0]["steps"].as_integer(), Some(4));
+    }
+}

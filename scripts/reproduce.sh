@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Reproduce the paper: the validation cases of Sec. 3, the three Section 4 studies, Figs. 5-18,
+# and results/REPRODUCTION.md (published numbers beside ours, every textual claim with
+# PASS/FAIL and its numbers).
+#
+#   scripts/reproduce.sh            # full run into results/ (about a minute on 2 cores)
+#   scripts/reproduce.sh --quick    # coarse Section 4 grids into results/quick/ (seconds)
+#
+# Extra arguments go to `sweep reproduce` (see `sweep reproduce --help`: --out, --jobs,
+# --force, --quiet). Exit codes: 0 every published number within its tolerance, 1 one is
+# not (the report says which), 2 the reproduction could not run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --locked --bin sweep
+exec target/release/sweep reproduce "$@"
