@@ -95,7 +95,9 @@ pub fn coarsen(text: &str) -> Result<String, toml::de::Error> {
     Ok(toml::to_string(&doc).expect("a parsed TOML table serializes"))
 }
 
-fn run_study(name: &str, opts: &Options) -> Result<StudyRun, ReproduceError> {
+/// Read (and for `--quick` coarsen) a study into its plan: bad input is found before anything
+/// runs.
+fn load_study(name: &str, opts: &Options) -> Result<Plan, ReproduceError> {
     let path = opts.studies_dir.join(format!("{name}.toml"));
     let text = std::fs::read_to_string(&path).map_err(|source| ReproduceError::Io {
         path: path.clone(),
@@ -110,10 +112,13 @@ fn run_study(name: &str, opts: &Options) -> Result<StudyRun, ReproduceError> {
     } else {
         text
     };
-    let plan = Plan::from_str(&text, &path)?;
+    Ok(Plan::from_str(&text, &path)?)
+}
+
+fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, ReproduceError> {
     let dir = opts.out_dir.join(name);
     let report = run(
-        &plan,
+        plan,
         &RunOptions {
             jobs: opts.jobs,
             out_dir: dir.clone(),
@@ -220,17 +225,20 @@ impl Table {
 
 /// Run everything, draw every figure, write the report.
 pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
+    let plans = STUDIES
+        .iter()
+        .map(|name| load_study(name, opts))
+        .collect::<Result<Vec<_>, _>>()?;
     let fig_dir = opts.out_dir.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|source| ReproduceError::Io {
         path: fig_dir.clone(),
         what: "create the figures directory",
         source,
     })?;
-
     let runs = cases::run_all(opts.jobs)?;
     let mut studies = Vec::new();
-    for name in STUDIES {
-        studies.push(run_study(name, opts)?);
+    for (name, plan) in STUDIES.iter().zip(&plans) {
+        studies.push(run_study(name, plan, opts)?);
     }
     let lg = read_table(&studies[0].dir)?;
     let sd = read_table(&studies[1].dir)?;
