@@ -70,7 +70,10 @@ fn quick_reproduction_writes_the_report_figures_and_tables_and_resumes() {
     assert!(claims >= 20, "only {claims} claims");
     assert_eq!(report.matches("*Found:* ").count(), claims);
     for f in FIGURES {
-        assert!(report.contains(&format!("](figures/{f}.png)")), "{f} not inline");
+        assert!(
+            report.contains(&format!("](figures/{f}.png)")),
+            "{f} not inline"
+        );
         for ext in ["svg", "png"] {
             let p = out.join("figures").join(format!("{f}.{ext}"));
             let n = fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
@@ -85,9 +88,15 @@ fn quick_reproduction_writes_the_report_figures_and_tables_and_resumes() {
     // A rerun resumes every study point and writes the same table bytes.
     let o = reproduce(&out, &studies());
     assert!(o.status.success());
-    assert_eq!(fs::read(out.join("mass_rigidity/table.csv")).unwrap(), table);
+    assert_eq!(
+        fs::read(out.join("mass_rigidity/table.csv")).unwrap(),
+        table
+    );
     let report = fs::read_to_string(out.join("REPRODUCTION.md")).unwrap();
-    assert!(report.contains("| 0.0 |"), "resumed studies report wall 0.0");
+    assert!(
+        report.contains("| 0.0 |"),
+        "resumed studies report wall 0.0"
+    );
 }
 
 #[test]

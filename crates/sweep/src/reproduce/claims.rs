@@ -301,6 +301,34 @@ pub fn rigid_rate_straight(present: &[Sample], yao_zhang: &[Sample]) -> Claim {
     }
 }
 
+/// Sec. 3.1: "The results by Yao and Zhang (R.R. model) for the tip-off phase differ
+/// significantly from those based on the other models."
+pub fn yao_zhang_differs(present: &Sample, yao_zhang: &Sample) -> Claim {
+    let ra = ((yao_zhang.theta - present.theta) / present.theta).abs();
+    let rr = ((yao_zhang.theta_dot - present.theta_dot) / present.theta_dot).abs();
+    Claim {
+        source: "Sec. 3.1, Figs. 5-6",
+        text: "The results by Yao and Zhang (R.R. model) for the tip-off phase differ \
+               significantly from those based on the other models.",
+        reading: "Case 1 take-off values: our Yao & Zhang model (truly rigid, full pivot term; \
+                  its published numbers are checked in the table above) against the pseudo-rigid \
+                  E.E. model (printed pivot term) differ by more than 1 % in angle and rate \
+                  (1 %: well above the numerical error, ~1e-5)."
+            .into(),
+        verdict: Verdict::of(ra > 0.01 && rr > 0.01),
+        evidence: format!(
+            "theta(t_R): Yao & Zhang {:.4} deg, pseudo-rigid E.E. {:.4} deg ({:.2} %); \
+             theta'(t_R): {:.3} vs {:.3} deg/s ({:.2} %)",
+            deg(yao_zhang.theta),
+            deg(present.theta),
+            100.0 * ra,
+            deg(yao_zhang.theta_dot),
+            deg(present.theta_dot),
+            100.0 * rr
+        ),
+    }
+}
+
 /// Sec. 3.2: "excellent agreement between the results of the R.E. model and those of the E.E.
 /// model based on the guideway formulation" (Case 2).
 pub fn case2_guideway_agreement(re: &[Sample], ee: &[Sample]) -> Claim {

@@ -430,6 +430,7 @@ fn section3(r: &CaseRuns) -> Vec<Claim> {
     vec![
         claims::rr_zero_in_two_shoe(h("rr_true"), h("c1_pseudo"), &at_t_r("c1_pseudo")),
         claims::rigid_rate_straight(h("c1_pseudo"), h("yao_zhang")),
+        claims::yao_zhang_differs(&at_t_r("c1_pseudo"), &at_t_r("yao_zhang")),
         claims::case2_guideway_agreement(h("c3_re"), h("c2_ee")),
         claims::case2_tipoff_difference(&at_t_r("c3_re"), &at_t_r("c2_ee")),
         claims::ten_modes_suffice(h("c3_n1"), h("c3_ee"), h("c3_n50")),
