@@ -1,14 +1,15 @@
 //! # sweep
 //!
 //! Design-space exploration for the [`tipoff`] solver: thousands of launches over design
-//! grids, in parallel, resumable, with deterministic tables. The `sweep` binary is the user
-//! interface (`sweep run | launch | check`); this library is what it is made of, and what the
+//! grids, in parallel, resumable, with deterministic tables, and their figures. The `sweep`
+//! binary is the user interface (`sweep run | launch | check | plot`); this library is what it is made of, and what the
 //! benchmark and tests drive directly.
 //!
 //! Pipeline: a study file (TOML, `studies/README.md`) is parsed and checked into a
 //! [`Plan`] (every point resolved to `tipoff::Params` and validated before anything runs),
 //! [`run::run`] computes the points not already in `points.jsonl` across a local rayon pool
-//! and writes `table.csv`, `table.json` and the contour matrices.
+//! and writes `table.csv`, `table.json` and the contour matrices; [`plot::plot_dir`] draws them
+//! (and launch histories) as SVG and PNG.
 //!
 //! ```
 //! use std::path::Path;
@@ -37,11 +38,12 @@ pub mod error;
 pub mod launch;
 pub mod outputs;
 pub mod overrides;
+pub mod plot;
 pub mod record;
 pub mod run;
 pub mod study;
 pub mod table;
 
-pub use error::{RunError, StudyError};
+pub use error::{PlotError, RunError, StudyError};
 pub use run::{run, RunOptions, RunReport};
 pub use study::Plan;

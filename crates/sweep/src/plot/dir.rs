@@ -1,0 +1,575 @@
+//! `sweep plot DIR`: find what a results directory holds and draw every chart it supports.
+//!
+//! - A study (`table.json`): for two dimensions, each `<output>.csv` matrix (first dimension
+//!   down, second across, top-left cell `row_axis\column_axis`, empty cell = missing) becomes a
+//!   contour map when both axes are numeric, or a line chart with one curve per set when one
+//!   is a set axis; for one dimension, each numeric output is a line chart against the axis.
+//!   An axis is drawn log when `table.json` describes it as a log range (`(log, ...)` in the
+//!   axis column's description) or, for explicit values, when they are positive and evenly
+//!   spaced in log but not in linear.
+//! - A launch (`history.json`): pitch angle and rate (deg, deg/s) of both formulations and the
+//!   shoe forces against time, with t_F and t_R marked.
+//! - Subdirectories holding `history.json`: pitch angle and rate overlaid, one curve each.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value as Json;
+
+use super::{contour_map, line_chart, ContourMap, LineChart, Marker, Series};
+use crate::error::PlotError;
+
+const NOTHING: &str = "expected table.json (a study's results, `sweep run`), history.json (a launch, `sweep launch`), or subdirectories holding history.json";
+
+pub(crate) fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    if !dir.is_dir() {
+        return Err(PlotError::NothingToPlot {
+            dir: dir.to_path_buf(),
+            expected: "not a directory (expected a results directory)".into(),
+        });
+    }
+    let table = dir.join("table.json");
+    if table.is_file() {
+        return study(dir, &table, out);
+    }
+    let history = dir.join("history.json");
+    if history.is_file() {
+        let l = Launch::load(&history)?;
+        return l.plot(out);
+    }
+    let mut subs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(PlotError::io("read", dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("history.json").is_file())
+        .collect();
+    subs.sort();
+    if subs.is_empty() {
+        return Err(PlotError::NothingToPlot {
+            dir: dir.to_path_buf(),
+            expected: NOTHING.into(),
+        });
+    }
+    overlay(&subs, out)
+}
+
+fn read_json(path: &Path) -> Result<Json, PlotError> {
+    let text = std::fs::read_to_string(path).map_err(PlotError::io("read", path))?;
+    serde_json::from_str(&text).map_err(|e| PlotError::Format {
+        path: path.to_path_buf(),
+        reason: format!("not valid JSON: {e}"),
+    })
+}
+
+/// `name (unit)`, or just the name for dimensionless quantities.
+fn with_unit(name: &str, unit: &str) -> String {
+    match unit {
+        "" | "-" => name.to_string(),
+        u => format!("{name} ({u})"),
+    }
+}
+
+/// Axis labels for the usual axes; others are `name (unit)`.
+fn axis_label(name: &str, unit: &str) -> String {
+    match name {
+        "mass_ratio" => "mass ratio M_r = m_v / m_g (-)".into(),
+        "rigidity_ratio" => "rigidity ratio R_r = E_v I_v / (E_g I_g) (-)".into(),
+        "l_g" => "guideway length L_g (m)".into(),
+        "d" => "shoe distance d (m)".into(),
+        _ => with_unit(name, unit),
+    }
+}
+
+/// A short title: the study and the output's description up to its first parenthesis or
+/// semicolon when it is long.
+fn title(study: &str, description: &str) -> String {
+    let mut d = description.to_string();
+    if d.len() > 50 {
+        if let Some(i) = d.find([';', '(']) {
+            d.truncate(i);
+        }
+    }
+    format!("{study}: {}", d.trim_end().trim_end_matches(','))
+}
+
+struct Column {
+    name: String,
+    kind: String,
+    unit: String,
+    description: String,
+}
+
+fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let doc = read_json(table)?;
+    let bad = |reason: String| PlotError::Format {
+        path: table.to_path_buf(),
+        reason,
+    };
+    if doc["format"].as_str() != Some("tipoff-sweep-table/1") {
+        return Err(bad(format!(
+            "not a sweep table (format {}, expected \"tipoff-sweep-table/1\")",
+            doc["format"]
+        )));
+    }
+    let text = |v: &Json| v.as_str().unwrap_or_default().to_string();
+    let columns: Vec<Column> = doc["columns"]
+        .as_array()
+        .ok_or_else(|| bad("no `columns` array".into()))?
+        .iter()
+        .map(|c| Column {
+            name: text(&c["name"]),
+            kind: text(&c["kind"]),
+            unit: text(&c["unit"]),
+            description: text(&c["description"]),
+        })
+        .collect();
+    let rows = doc["rows"]
+        .as_array()
+        .ok_or_else(|| bad("no `rows` array".into()))?;
+    let meta = &doc["metadata"];
+    let name = meta["study"].as_str().unwrap_or("study").to_string();
+    let grid = meta["grid"].as_str().unwrap_or_default();
+    let dims = if grid.is_empty() || grid == "no axes" {
+        0
+    } else {
+        grid.split(" x ").count()
+    };
+    let column = |n: &str| columns.iter().find(|c| c.name == n);
+    let is_log = |axis: &str, values: &[f64]| -> bool {
+        if column(axis).is_some_and(|c| c.kind == "axis" && c.description.contains("(log,")) {
+            return true;
+        }
+        // Explicit values: positive, evenly spaced in log10, not in linear.
+        let even = |v: &[f64]| {
+            let d: Vec<f64> = v.windows(2).map(|w| w[1] - w[0]).collect();
+            let m = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            m > 0.0 && d.iter().all(|x| (x - d[0]).abs() <= 1e-6 * m)
+        };
+        let logs: Vec<f64> = values.iter().map(|v| v.log10()).collect();
+        values.len() >= 3 && values.iter().all(|&v| v > 0.0) && even(&logs) && !even(values)
+    };
+    let outputs: Vec<&Column> = columns.iter().filter(|c| c.kind == "output").collect();
+    let mut written = Vec::new();
+    match dims {
+        2 => {
+            for o in &outputs {
+                let path = dir.join(format!("{}.csv", o.name));
+                if !path.is_file() {
+                    continue;
+                }
+                let m = Matrix::read(&path)?;
+                let runit = |a: &str| column(a).map(|c| c.unit.clone()).unwrap_or_default();
+                let (rnum, cnum) = (numbers(&m.rows), numbers(&m.cols));
+                let z_label = with_unit(&o.name, &o.unit);
+                let stem = out.join(&o.name);
+                match (rnum, cnum) {
+                    (Some(r), Some(c)) => {
+                        let map = ContourMap {
+                            title: title(&name, &o.description),
+                            x_label: axis_label(&m.col_axis, &runit(&m.col_axis)),
+                            y_label: axis_label(&m.row_axis, &runit(&m.row_axis)),
+                            z_label,
+                            log_x: is_log(&m.col_axis, &c),
+                            log_y: is_log(&m.row_axis, &r),
+                            x: c,
+                            y: r,
+                            z: m.z,
+                            levels: None,
+                        };
+                        written.extend(contour_map(&map, &stem)?);
+                    }
+                    (Some(r), None) => {
+                        // One curve per column (set), against the row axis.
+                        let series = m
+                            .cols
+                            .iter()
+                            .enumerate()
+                            .map(|(j, label)| Series {
+                                label: label.clone(),
+                                points: r.iter().zip(&m.z).map(|(&x, row)| (x, row[j])).collect(),
+                                dashed: false,
+                            })
+                            .collect();
+                        let chart = LineChart {
+                            title: title(&name, &o.description),
+                            x_label: axis_label(&m.row_axis, &runit(&m.row_axis)),
+                            y_label: z_label,
+                            log_x: is_log(&m.row_axis, &r),
+                            series,
+                            markers: Vec::new(),
+                        };
+                        written.extend(line_chart(&chart, &stem)?);
+                    }
+                    (None, Some(c)) => {
+                        let series = m
+                            .rows
+                            .iter()
+                            .zip(&m.z)
+                            .map(|(label, row)| Series {
+                                label: label.clone(),
+                                points: c.iter().copied().zip(row.iter().copied()).collect(),
+                                dashed: false,
+                            })
+                            .collect();
+                        let chart = LineChart {
+                            title: title(&name, &o.description),
+                            x_label: axis_label(&m.col_axis, &runit(&m.col_axis)),
+                            y_label: z_label,
+                            log_x: is_log(&m.col_axis, &c),
+                            series,
+                            markers: Vec::new(),
+                        };
+                        written.extend(line_chart(&chart, &stem)?);
+                    }
+                    (None, None) => {}
+                }
+            }
+            if written.is_empty() {
+                return Err(PlotError::NothingToPlot {
+                    dir: dir.to_path_buf(),
+                    expected: format!(
+                        "a two-dimensional study ({grid}): expected <output>.csv contour matrices with at least one numeric axis (none found)"
+                    ),
+                });
+            }
+        }
+        1 => {
+            // The first numeric axis of the one dimension.
+            let axes: Vec<&Column> = columns.iter().filter(|c| c.kind == "axis").collect();
+            let num = |v: &Json| v.as_f64().unwrap_or(f64::NAN);
+            let axis = axes
+                .iter()
+                .find(|a| rows.iter().all(|r| r[&a.name].is_number()))
+                .ok_or_else(|| PlotError::NothingToPlot {
+                    dir: dir.to_path_buf(),
+                    expected: "a one-dimensional study over sets: expected a numeric axis to plot against".into(),
+                })?;
+            let xs: Vec<f64> = rows.iter().map(|r| num(&r[&axis.name])).collect();
+            let log_x = is_log(&axis.name, &xs);
+            for o in &outputs {
+                if !rows.iter().any(|r| r[&o.name].is_number()) {
+                    continue; // flags, or every point failed
+                }
+                let chart = LineChart {
+                    title: title(&name, &o.description),
+                    x_label: axis_label(&axis.name, &axis.unit),
+                    y_label: with_unit(&o.name, &o.unit),
+                    series: vec![Series {
+                        label: o.name.clone(),
+                        points: xs
+                            .iter()
+                            .zip(rows)
+                            .map(|(&x, r)| (x, num(&r[&o.name])))
+                            .collect(),
+                        dashed: false,
+                    }],
+                    markers: Vec::new(),
+                    log_x,
+                };
+                written.extend(line_chart(&chart, &out.join(&o.name))?);
+            }
+            if written.is_empty() {
+                return Err(PlotError::NothingToPlot {
+                    dir: dir.to_path_buf(),
+                    expected: "a one-dimensional study: expected numeric outputs in table.json (none found)".into(),
+                });
+            }
+        }
+        n => {
+            return Err(PlotError::NothingToPlot {
+                dir: dir.to_path_buf(),
+                expected: format!(
+                    "a study with {n} dimensions ({grid}): figures are drawn for one dimension (a curve per output) or two (from the <output>.csv matrices)"
+                ),
+            })
+        }
+    }
+    Ok(written)
+}
+
+/// All labels as numbers, or `None`.
+fn numbers(labels: &[String]) -> Option<Vec<f64>> {
+    labels
+        .iter()
+        .map(|s| s.trim().parse::<f64>().ok())
+        .collect()
+}
+
+/// A contour matrix file.
+struct Matrix {
+    row_axis: String,
+    col_axis: String,
+    rows: Vec<String>,
+    cols: Vec<String>,
+    /// `z[row][col]`, NaN where the cell is empty.
+    z: Vec<Vec<f64>>,
+}
+
+impl Matrix {
+    fn read(path: &Path) -> Result<Matrix, PlotError> {
+        let bad = |reason: String| PlotError::Format {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let bytes = std::fs::read(path).map_err(PlotError::io("read", path))?;
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(bytes.as_slice());
+        let mut records = r.records();
+        let head = records
+            .next()
+            .ok_or_else(|| bad("empty file".into()))?
+            .map_err(|e| bad(e.to_string()))?;
+        let corner = head.get(0).unwrap_or_default();
+        let (row_axis, col_axis) = corner.split_once('\\').ok_or_else(|| {
+            bad(format!(
+                "the top-left cell is `{corner}`, expected `row_axis\\column_axis`"
+            ))
+        })?;
+        let cols: Vec<String> = head.iter().skip(1).map(String::from).collect();
+        let (mut rows, mut z) = (Vec::new(), Vec::new());
+        for (i, rec) in records.enumerate() {
+            let rec = rec.map_err(|e| bad(e.to_string()))?;
+            if rec.len() != cols.len() + 1 {
+                return Err(bad(format!(
+                    "line {}: {} cells, expected {}",
+                    i + 2,
+                    rec.len(),
+                    cols.len() + 1
+                )));
+            }
+            rows.push(rec[0].to_string());
+            let mut line = Vec::with_capacity(cols.len());
+            for (j, c) in rec.iter().skip(1).enumerate() {
+                let v = if c.trim().is_empty() {
+                    f64::NAN
+                } else {
+                    c.trim().parse::<f64>().map_err(|_| {
+                        bad(format!(
+                            "line {}, column {}: `{c}` is not a number",
+                            i + 2,
+                            j + 2
+                        ))
+                    })?
+                };
+                line.push(v);
+            }
+            z.push(line);
+        }
+        if rows.is_empty() || cols.is_empty() {
+            return Err(bad("no values".into()));
+        }
+        Ok(Matrix {
+            row_axis: row_axis.to_string(),
+            col_axis: col_axis.to_string(),
+            rows,
+            cols,
+            z,
+        })
+    }
+}
+
+/// A launch's history, as `sweep launch` writes it (SI units, angles in rad).
+struct Launch {
+    name: String,
+    t: Vec<f64>,
+    cols: serde_json::Map<String, Json>,
+    t_f: f64,
+    t_r: f64,
+}
+
+impl Launch {
+    fn load(path: &Path) -> Result<Launch, PlotError> {
+        let doc = read_json(path)?;
+        let bad = |reason: &str| PlotError::Format {
+            path: path.to_path_buf(),
+            reason: reason.to_string(),
+        };
+        let cols = doc["history"]
+            .as_object()
+            .cloned()
+            .ok_or_else(|| bad("no `history` object (not a `sweep launch` history)"))?;
+        let series = |k: &str| -> Option<Vec<f64>> {
+            cols.get(k)?
+                .as_array()
+                .map(|a| a.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect())
+        };
+        let t = series("t").ok_or_else(|| bad("no `history.t` array"))?;
+        if t.is_empty() {
+            return Err(bad("the history has no samples"));
+        }
+        // t_F: where the phase switches to tip_off (the last two-shoe sample is at t_F);
+        // t_R: the last sample. The summary has both; it wins when present.
+        let phase_switch = cols.get("phase").and_then(|p| p.as_array()).and_then(|p| {
+            let i = p.iter().position(|s| s.as_str() == Some("tip_off"))?;
+            Some(t[i.saturating_sub(1)])
+        });
+        let t_f = doc["summary"]["t_f"]
+            .as_f64()
+            .or(phase_switch)
+            .unwrap_or(f64::NAN);
+        let t_r = doc["summary"]["t_r"]
+            .as_f64()
+            .unwrap_or(*t.last().expect("non-empty"));
+        let name = doc["metadata"]["params_file"]
+            .as_str()
+            .map(String::from)
+            .or_else(|| {
+                path.parent()
+                    .and_then(|d| d.file_name())
+                    .map(|s| s.to_string_lossy().into_owned())
+            })
+            .unwrap_or_else(|| "launch".into());
+        Ok(Launch {
+            name,
+            t,
+            cols,
+            t_f,
+            t_r,
+        })
+    }
+
+    /// A history column (NaN for null), `scale`d; all NaN when absent.
+    fn column(&self, k: &str, scale: f64) -> Vec<f64> {
+        match self.cols.get(k).and_then(|v| v.as_array()) {
+            Some(a) => a
+                .iter()
+                .map(|v| v.as_f64().map_or(f64::NAN, |x| x * scale))
+                .collect(),
+            None => vec![f64::NAN; self.t.len()],
+        }
+    }
+
+    fn points(&self, k: &str, scale: f64) -> Vec<(f64, f64)> {
+        self.t.iter().copied().zip(self.column(k, scale)).collect()
+    }
+
+    fn markers(&self, suffix: &str) -> Vec<Marker> {
+        vec![
+            Marker {
+                x: self.t_f,
+                label: format!("t_F = {:.4} s{suffix}", self.t_f),
+            },
+            Marker {
+                x: self.t_r,
+                label: format!("t_R = {:.4} s{suffix}", self.t_r),
+            },
+        ]
+    }
+
+    fn plot(&self, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        let deg = 180.0 / std::f64::consts::PI;
+        let with_finite = |s: Series| s.points.iter().any(|p| p.1.is_finite()).then_some(s);
+        let mut written = Vec::new();
+        for (file, what, unit, main, main_label, gw, gw_label) in [
+            (
+                "pitch_angle",
+                "pitch angle",
+                "deg",
+                "theta",
+                "theta, vehicle formulation (Eq. 2.27)",
+                "theta_guideway",
+                "theta_guideway, chord between the shoes",
+            ),
+            (
+                "pitch_rate",
+                "pitch rate",
+                "deg/s",
+                "theta_dot",
+                "theta_dot, Eq. 2.28",
+                "theta_guideway_dot",
+                "theta_guideway_dot, chord between the shoes",
+            ),
+        ] {
+            let series = [
+                Series {
+                    label: main_label.into(),
+                    points: self.points(main, deg),
+                    dashed: false,
+                },
+                Series {
+                    label: gw_label.into(),
+                    points: self.points(gw, deg),
+                    dashed: true,
+                },
+            ]
+            .into_iter()
+            .filter_map(with_finite)
+            .collect();
+            let chart = LineChart {
+                title: format!("{}: {what}", self.name),
+                x_label: "time t (s)".into(),
+                y_label: format!("{what} ({unit})"),
+                series,
+                markers: self.markers(""),
+                log_x: false,
+            };
+            written.extend(line_chart(&chart, &out.join(file))?);
+        }
+        let chart = LineChart {
+            title: format!("{}: shoe forces", self.name),
+            x_label: "time t (s)".into(),
+            y_label: "shoe force (N)".into(),
+            series: vec![
+                Series {
+                    label: "lambda_1, rear shoe".into(),
+                    points: self.points("lambda_1", 1.0),
+                    dashed: false,
+                },
+                Series {
+                    label: "lambda_2, front shoe".into(),
+                    points: self.points("lambda_2", 1.0),
+                    dashed: false,
+                },
+            ],
+            markers: self.markers(""),
+            log_x: false,
+        };
+        written.extend(line_chart(&chart, &out.join("shoe_forces"))?);
+        Ok(written)
+    }
+}
+
+/// Pitch angle and rate of several launches on one chart each.
+fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let launches: Vec<(String, Launch)> = dirs
+        .iter()
+        .map(|d| {
+            let name = d
+                .file_name()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Launch::load(&d.join("history.json")).map(|l| (name, l))
+        })
+        .collect::<Result<_, _>>()?;
+    let deg = 180.0 / std::f64::consts::PI;
+    let names: Vec<&str> = launches.iter().map(|(n, _)| n.as_str()).collect();
+    let first = &launches[0];
+    let suffix = if launches.len() > 1 {
+        format!(" ({})", first.0)
+    } else {
+        String::new()
+    };
+    let mut written = Vec::new();
+    for (file, what, unit, key) in [
+        ("pitch_angle", "pitch angle", "deg", "theta"),
+        ("pitch_rate", "pitch rate", "deg/s", "theta_dot"),
+    ] {
+        let chart = LineChart {
+            title: format!("{what}: {}", names.join(", ")),
+            x_label: "time t (s)".into(),
+            y_label: format!("{what} ({unit})"),
+            series: launches
+                .iter()
+                .map(|(n, l)| Series {
+                    label: n.clone(),
+                    points: l.points(key, deg),
+                    dashed: false,
+                })
+                .collect(),
+            markers: first.1.markers(&suffix),
+            log_x: false,
+        };
+        written.extend(line_chart(&chart, &out.join(file))?);
+    }
+    Ok(written)
+}

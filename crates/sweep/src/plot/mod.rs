@@ -1,0 +1,139 @@
+//! Figures: line charts and filled contour maps as SVG and PNG, and `sweep plot DIR`, which
+//! draws every chart a results directory supports.
+//!
+//! Built on `plotters` (pure Rust). PNG text is rendered with DejaVu Sans embedded in the
+//! binary (`assets/DejaVuSans.ttf`, registered once through `plotters::style::register_font`),
+//! so figures render the same on a machine without any system fonts; SVG text names the
+//! `sans-serif` family and is laid out by the viewer.
+//!
+//! - [`line_chart`]: several series, distinct colours (dashes for [`Series::dashed`]), legend,
+//!   vertical markers (t_F, t_R), optional log x. NaN points split a line (a gap).
+//! - [`contour_map`]: filled bands between levels (sequential viridis colours), iso-lines
+//!   labelled with their level, colour bar, optional log axes; NaN cells are left blank.
+//! - [`isolines`]: marching squares on a rectilinear grid (the iso-lines the map draws).
+//! - [`plot_dir`]: a study's directory (`table.json`, `<output>.csv` matrices), a launch's
+//!   (`history.json`), or a directory of launch directories (overlays).
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use sweep::plot::{line_chart, LineChart, Series};
+//!
+//! let chart = LineChart {
+//!     title: "sine".into(),
+//!     x_label: "t (s)".into(),
+//!     y_label: "y (-)".into(),
+//!     series: vec![Series {
+//!         label: "sin t".into(),
+//!         points: (0..100).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect(),
+//!         dashed: false,
+//!     }],
+//!     ..LineChart::default()
+//! };
+//! let written = line_chart(&chart, Path::new("/tmp/sine"))?; // /tmp/sine.svg, /tmp/sine.png
+//! # Ok::<(), sweep::plot::PlotError>(())
+//! ```
+
+mod contour;
+mod dir;
+mod font;
+mod line;
+mod marching;
+mod render;
+mod ticks;
+
+use std::path::{Path, PathBuf};
+
+pub use crate::error::PlotError;
+pub use marching::isolines;
+
+/// One curve of a [`LineChart`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// `(x, y)` in data units; a point with a NaN (or, on a log axis, a non-positive x) splits
+    /// the line there.
+    pub points: Vec<(f64, f64)>,
+    /// Draw dashed instead of solid.
+    pub dashed: bool,
+}
+
+/// A vertical dashed line across a [`LineChart`] at `x`, labelled (e.g. "t_F", "t_R").
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marker {
+    /// Position in data units.
+    pub x: f64,
+    /// Text written beside the line, at the top.
+    pub label: String,
+}
+
+/// Several series against one x axis.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LineChart {
+    /// Title above the chart.
+    pub title: String,
+    /// X axis label, with its unit (written as given).
+    pub x_label: String,
+    /// Y axis label, with its unit (written as given).
+    pub y_label: String,
+    /// The curves, drawn in order, each in its own colour.
+    pub series: Vec<Series>,
+    /// Vertical markers.
+    pub markers: Vec<Marker>,
+    /// Logarithmic x axis (points with x <= 0 are dropped, splitting the line).
+    pub log_x: bool,
+}
+
+/// A scalar field on a rectilinear grid, drawn as filled contour bands with labelled iso-lines.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ContourMap {
+    /// Title above the map.
+    pub title: String,
+    /// X axis label, with its unit.
+    pub x_label: String,
+    /// Y axis label, with its unit.
+    pub y_label: String,
+    /// Colour bar label: the quantity and its unit.
+    pub z_label: String,
+    /// Grid x values (increasing).
+    pub x: Vec<f64>,
+    /// Grid y values (increasing).
+    pub y: Vec<f64>,
+    /// `z[iy][ix]`; NaN = missing point (failed launch): the cells touching it are left blank.
+    pub z: Vec<Vec<f64>>,
+    /// Logarithmic x axis (the grid is interpolated in log10 x).
+    pub log_x: bool,
+    /// Logarithmic y axis (the grid is interpolated in log10 y).
+    pub log_y: bool,
+    /// Contour levels; `None`: about 10 "nice" levels over the finite range of `z`.
+    pub levels: Option<Vec<f64>>,
+}
+
+/// Draw a line chart: writes `<stem>.svg` and `<stem>.png` (1000 x 700); returns the paths
+/// written.
+pub fn line_chart(chart: &LineChart, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    line::draw(chart, stem)
+}
+
+/// Draw a filled contour map with labelled iso-lines and a colour bar: writes `<stem>.svg`
+/// and `<stem>.png` (1100 x 800); returns the paths written.
+pub fn contour_map(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    contour::draw(map, stem)
+}
+
+/// What `sweep plot DIR` does: draw every chart the directory's contents support into `out`
+/// (created if needed); returns the paths written.
+///
+/// - `dir/table.json` (a study): a contour map per `<output>.csv` matrix of a study whose
+///   two dimensions are numeric (log axes where the axis is log-spaced); a line chart per
+///   matrix, one curve per set, when one dimension is a set axis; for a one-dimensional
+///   study a line chart per numeric output against the axis. Files `<output>.{svg,png}`.
+/// - `dir/history.json` (a launch, `sweep launch`): `pitch_angle`, `pitch_rate` and
+///   `shoe_forces` against time, with t_F and t_R marked.
+/// - subdirectories each holding `history.json`: overlays `pitch_angle` and `pitch_rate`, one
+///   curve per subdirectory (sorted by name), t_F and t_R of the first.
+///
+/// Anything else is [`PlotError::NothingToPlot`], naming the directory.
+pub fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    dir::plot_dir(dir, out)
+}
