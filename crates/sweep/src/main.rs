@@ -9,19 +9,35 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use sweep::{launch, run, Plan, RunOptions};
+use sweep::{launch, plot, run, Plan, RunOptions};
 
 const RUN_EXAMPLES: &str = "\
 Examples:
   sweep run studies/mass_rigidity.toml
   sweep run studies/guideway_length.toml --jobs 1 --out /tmp/gl
   sweep run studies/shoe_distance.toml --force     # discard earlier results, start over
+  sweep run studies/mass_rigidity.toml --plot      # and draw the figures into <out>/figures
 
 Results go to results/<study name>/ (relative to the current directory) unless --out is
 given: points.jsonl (one record per point, appended as points finish), table.csv and
 table.json (grid order, deterministic bytes), <output>.csv contour matrices for two-axis
 studies, run.json (dates, wall times, threads). Rerunning resumes: finished points are
-skipped. Exit codes: 0 all points ok, 1 some points failed (tables complete), 2 bad input.";
+skipped. --plot draws the figures afterwards, as `sweep plot <out>` does. Exit codes: 0 all
+points ok, 1 some points failed (tables complete), 2 bad input.";
+
+const PLOT_EXAMPLES: &str = "\
+Examples:
+  sweep plot results/mass_rigidity                 # contour maps -> results/mass_rigidity/figures/
+  sweep plot results/guideway_length --out /tmp/gl # one curve per EI set
+  sweep plot results/case3                         # a launch's time histories
+  sweep plot results                               # overlay every launch directory in results/
+
+What is drawn depends on what the directory holds: table.json of a two-axis study: one filled
+contour map per <output>.csv matrix (log axes where the axis is log-spaced), or one line chart
+per matrix with a curve per set; a one-axis study: a line chart per output; history.json (a
+launch): pitch angle, pitch rate and shoe forces against time with t_F and t_R marked;
+subdirectories holding history.json: pitch angle and rate overlaid. Each figure is written as
+<name>.svg and <name>.png. Exit codes: 0 ok, 2 nothing to plot or bad input.";
 
 const LAUNCH_EXAMPLES: &str = "\
 Examples:
@@ -44,8 +60,9 @@ Examples:
     about,
     long_about = "Design-space sweeps of the tipoff launch solver (Chou, Cheng & Huang 2013): run \
 study files over grids of launch parameters in parallel and resumably, one launch with its full \
-time history, or check a study without running it. Study files are documented in studies/README.md.",
-    after_help = "Examples:\n  sweep run studies/mass_rigidity.toml\n  sweep launch studies/case3.toml\n  sweep check studies/guideway_length.toml"
+time history, check a study without running it, or plot results as SVG and PNG. Study files are \
+documented in studies/README.md.",
+    after_help = "Examples:\n  sweep run studies/mass_rigidity.toml --plot\n  sweep launch studies/case3.toml\n  sweep check studies/guideway_length.toml\n  sweep plot results/case3"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -71,6 +88,9 @@ enum Command {
         /// Discard the results already in the directory and start over.
         #[arg(long)]
         force: bool,
+        /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
+        #[arg(long)]
+        plot: bool,
     },
     /// One launch with its full time history (CSV and JSON).
     #[command(after_help = LAUNCH_EXAMPLES)]
@@ -82,6 +102,19 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         out: Option<PathBuf>,
         /// Do not print the summary.
+        #[arg(short, long)]
+        quiet: bool,
+    },
+    /// Draw the figures of a results directory (a study's, a launch's, or a directory of
+    /// launches) as SVG and PNG.
+    #[command(after_help = PLOT_EXAMPLES)]
+    Plot {
+        /// Results directory.
+        results: PathBuf,
+        /// Where the figures go (default: RESULTS/figures).
+        #[arg(short, long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Do not print the files written.
         #[arg(short, long)]
         quiet: bool,
     },
@@ -137,6 +170,7 @@ fn dispatch(command: Command) -> Result<bool> {
             out,
             quiet,
             force,
+            plot: draw,
         } => {
             let plan = Plan::from_file(&study)?;
             let jobs = jobs
@@ -172,6 +206,18 @@ fn dispatch(command: Command) -> Result<bool> {
                     report.out_dir.display()
                 );
             }
+            if draw {
+                let figures = report.out_dir.join("figures");
+                let written = plot::plot_dir(&report.out_dir, &figures)
+                    .with_context(|| format!("cannot plot the results of {}", study.display()))?;
+                if !quiet {
+                    eprintln!(
+                        "sweep: {} figure files in {}",
+                        written.len(),
+                        figures.display()
+                    );
+                }
+            }
             Ok(report.all_ok())
         }
         Command::Launch { params, out, quiet } => {
@@ -195,6 +241,23 @@ fn dispatch(command: Command) -> Result<bool> {
                     csv.display(),
                     json.display()
                 ))?;
+            }
+            Ok(true)
+        }
+        Command::Plot {
+            results,
+            out,
+            quiet,
+        } => {
+            let out = out.unwrap_or_else(|| results.join("figures"));
+            let written = plot::plot_dir(&results, &out)
+                .with_context(|| format!("cannot plot {}", results.display()))?;
+            if !quiet {
+                let text: String = written
+                    .iter()
+                    .map(|p| format!("{}\n", p.display()))
+                    .collect();
+                write_stdout(&text)?;
             }
             Ok(true)
         }
