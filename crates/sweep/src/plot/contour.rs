@@ -13,7 +13,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::marching::{band_polygons, isolines};
 use super::render::{self, err, text, viridis, Figure};
-use super::ticks::{multiples, nice_step, Axis, Format};
+use super::ticks::{multiples, nice_step, nice_step_near, Axis, Format};
 use super::ContourMap;
 use crate::error::PlotError;
 
@@ -35,12 +35,13 @@ struct ContourFigure<'a> {
     format: Format,
 }
 
-/// About ten nice levels over `[lo, hi]`.
+/// About ten nice levels over `[lo, hi]` (the nice step giving the count nearest 10), and
+/// their step.
 pub(crate) fn nice_levels(lo: f64, hi: f64) -> (Vec<f64>, f64) {
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return (Vec::new(), 1.0);
     }
-    let step = nice_step(hi - lo, 10);
+    let step = nice_step_near(hi - lo, 10);
     let levels = multiples(lo, hi, step)
         .into_iter()
         .filter(|&l| l > lo && l < hi)
@@ -160,17 +161,14 @@ impl Figure for ContourFigure<'_> {
         let nb = bands.len();
         for (i, polys) in bands.into_iter().enumerate() {
             let colour = Self::band_colour(i, nb);
-            // Pieces of split cells also get an outline in their colour: the rasteriser leaves
-            // the bottom pixel row of a thin polygon empty, and SVG viewers show hairline seams
+            // Every piece also gets an outline in its colour: the rasteriser can leave the
+            // last pixel row of a thin polygon empty, and SVG viewers show hairline seams
             // between anti-aliased neighbours.
             for p in polys {
-                let whole_cell = p.len() == 4;
-                if !whole_cell {
-                    let mut outline = p.clone();
-                    outline.push(p[0]);
-                    ch.draw_series(std::iter::once(PathElement::new(outline, colour)))
-                        .map_err(err)?;
-                }
+                let mut outline = p.clone();
+                outline.push(p[0]);
+                ch.draw_series(std::iter::once(PathElement::new(outline, colour)))
+                    .map_err(err)?;
                 ch.draw_series(std::iter::once(Polygon::new(p, colour.filled())))
                     .map_err(err)?;
             }

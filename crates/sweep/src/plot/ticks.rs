@@ -17,6 +17,27 @@ pub(crate) fn nice_step(span: f64, target: usize) -> f64 {
     nice * mag
 }
 
+/// The nice step (1, 2, 2.5, 5 x 10^k) that cuts `span` into the number of intervals nearest
+/// `target`.
+pub(crate) fn nice_step_near(span: f64, target: usize) -> f64 {
+    let raw = (span / target.max(1) as f64).abs();
+    if !raw.is_finite() || raw == 0.0 {
+        return 1.0;
+    }
+    let k = raw.log10().floor() as i32;
+    let mut best = (f64::INFINITY, 1.0);
+    for e in [k - 1, k, k + 1] {
+        for m in [1.0, 2.0, 2.5, 5.0] {
+            let step = m * 10f64.powi(e);
+            let miss = (span.abs() / step - target as f64).abs();
+            if miss < best.0 - 1e-9 {
+                best = (miss, step);
+            }
+        }
+    }
+    best.1
+}
+
 /// The multiples of `step` in `[lo, hi]` (computed as `k * step`, never by accumulation; values
 /// within 1e-9 step of zero are zero).
 pub(crate) fn multiples(lo: f64, hi: f64, step: f64) -> Vec<f64> {
@@ -232,6 +253,9 @@ mod tests {
         assert_eq!(nice_step(7.0, 7), 1.0);
         assert_eq!(nice_step(0.69, 7), 0.1);
         assert_eq!(nice_step(23.0, 10), 2.5);
+        assert_eq!(nice_step_near(6.0, 10), 0.5);
+        assert_eq!(nice_step_near(2.3, 10), 0.25);
+        assert_eq!(nice_step_near(23_000.0, 10), 2500.0);
         let t = multiples(-0.05, 0.72, 0.1);
         assert_eq!(t.len(), 8);
         assert_eq!(t[0], 0.0);
