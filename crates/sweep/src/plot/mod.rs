@@ -39,6 +39,8 @@ mod font;
 mod line;
 mod marching;
 mod render;
+#[cfg(test)]
+mod tests;
 mod ticks;
 
 use std::path::{Path, PathBuf};

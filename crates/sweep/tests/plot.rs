@@ -1,0 +1,269 @@
+//! `sweep plot` and `sweep run --plot` through the real binary, on tiny studies of truly rigid
+//! launches (about 1 ms each), in temporary directories.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use tempfile::TempDir;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+
+/// Truly rigid bodies: no modes, ~1 ms a launch.
+const RIGID: &str = "[base]\nmodel = \"yao_zhang\"\nrigid = \"true\"\n";
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    if let Some(d) = p.parent() {
+        fs::create_dir_all(d).unwrap();
+    }
+    fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the sweep binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The text elements of an SVG figure.
+fn svg_texts(path: &Path) -> Vec<String> {
+    let svg = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
+/// A PNG of the given size with plenty drawn on it.
+fn assert_png(path: &Path, size: (u32, u32)) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8();
+    assert_eq!(img.dimensions(), size, "{}", path.display());
+    let drawn = img.pixels().filter(|p| p.0 != [255, 255, 255]).count();
+    assert!(drawn > 10_000, "{}: {drawn} pixels drawn", path.display());
+}
+
+fn has(texts: &[String], s: &str) -> bool {
+    texts.iter().any(|t| t == s)
+}
+
+#[test]
+fn run_with_plot_draws_contour_maps_with_log_axes() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "map.toml",
+        &format!("{RIGID}[[axis]]\nparam = \"mass_ratio\"\nfrom = 0.1\nto = 10.0\nsteps = 4\nscale = \"log\"\n[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0, 10.0]\n[outputs]\ncolumns = [\"theta_deg\", \"theta_dot_deg\", \"contact_pulled\"]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", study.to_str().unwrap(), "--out", "out", "--plot"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("figure files in out/figures"),
+        "{}",
+        stderr(&o)
+    );
+    let fig = t.path().join("out/figures");
+    for name in ["theta_deg", "theta_dot_deg"] {
+        assert_png(&fig.join(format!("{name}.png")), (1100, 800));
+        let texts = svg_texts(&fig.join(format!("{name}.svg")));
+        assert!(
+            has(
+                &texts,
+                &format!(
+                    "{name} (deg{})",
+                    if name == "theta_deg" { "" } else { "/s" }
+                )
+            ),
+            "{texts:?}"
+        );
+        assert!(has(&texts, "guideway length L_g (m)"), "{texts:?}");
+        assert!(has(&texts, "mass ratio M_r = m_v / m_g (-)"), "{texts:?}");
+        // mass_ratio is a log range: ticks at 1, 2, 5 x 10^k (a linear axis over 0.1..10
+        // would have none of 0.2 and 0.5).
+        assert!(has(&texts, "0.2") && has(&texts, "0.5"), "{texts:?}");
+    }
+    // Flags get no matrix and no figure.
+    assert!(!fig.join("contact_pulled.png").exists());
+}
+
+#[test]
+fn set_axes_give_one_curve_per_set_and_one_axis_studies_a_curve_per_output() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "sets.toml",
+        &format!("{RIGID}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 7.0, 8.0, 9.0]\n[[axis]]\nname = \"shoes\"\nsets = [{{ label = \"short\", d = 3.0 }}, {{ label = \"long\", d = 3.7 }}]\n[outputs]\ncolumns = [\"theta_deg\"]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", study.to_str().unwrap(), "--out", "sets", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = sweep(t.path(), &["plot", "sets", "--out", "figs"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "figs/theta_deg.svg\nfigs/theta_deg.png\n");
+    let texts = svg_texts(&t.path().join("figs/theta_deg.svg"));
+    for s in [
+        "short",
+        "long",
+        "guideway length L_g (m)",
+        "theta_deg (deg)",
+    ] {
+        assert!(has(&texts, s), "`{s}` not in {texts:?}");
+    }
+    assert_png(&t.path().join("figs/theta_deg.png"), (1000, 700));
+
+    let study = write(
+        t.path(),
+        "one.toml",
+        &format!("{RIGID}[[axis]]\nparam = \"d\"\nfrom = 2.5\nto = 3.7\nsteps = 4\n[outputs]\ncolumns = [\"theta_deg\", \"t_r\", \"contact_pulled\"]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &[
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            "one",
+            "--plot",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let fig = t.path().join("one/figures");
+    let texts = svg_texts(&fig.join("t_r.svg"));
+    assert!(
+        has(&texts, "shoe distance d (m)") && has(&texts, "t_r (s)"),
+        "{texts:?}"
+    );
+    assert!(fig.join("theta_deg.png").exists() && !fig.join("contact_pulled.svg").exists());
+}
+
+#[test]
+fn plot_a_launch_and_an_overlay_of_launches() {
+    let t = TempDir::new().unwrap();
+    for (name, l_g) in [("short", 7.0), ("long", 9.0)] {
+        let params = write(
+            t.path(),
+            &format!("{name}.toml"),
+            &format!("model = \"yao_zhang\"\nrigid = \"true\"\nl_g = {l_g}\n"),
+        );
+        let out = format!("launches/{name}/history.csv");
+        let o = sweep(
+            t.path(),
+            &["launch", params.to_str().unwrap(), "--out", &out, "--quiet"],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &fs::read_to_string(t.path().join("launches/long/history.json")).unwrap(),
+    )
+    .unwrap();
+    let t_r = summary["summary"]["t_r"].as_f64().unwrap();
+
+    // One launch: three charts into <dir>/figures.
+    let o = sweep(t.path(), &["plot", "launches/long"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out_text = stdout(&o);
+    let lines: Vec<&str> = out_text.lines().collect();
+    assert_eq!(lines.len(), 6, "{lines:?}");
+    let fig = t.path().join("launches/long/figures");
+    for name in ["pitch_angle", "pitch_rate", "shoe_forces"] {
+        assert_png(&fig.join(format!("{name}.png")), (1000, 700));
+    }
+    let texts = svg_texts(&fig.join("pitch_angle.svg"));
+    assert!(
+        has(&texts, "long.toml: pitch angle") && has(&texts, "pitch angle (deg)"),
+        "{texts:?}"
+    );
+    assert!(has(&texts, &format!("t_R = {t_r:.4} s")), "{texts:?}");
+    assert!(texts.iter().any(|s| s.starts_with("t_F = ")), "{texts:?}");
+    assert!(
+        has(&texts, "theta_guideway, chord between the shoes"),
+        "{texts:?}"
+    );
+    let texts = svg_texts(&fig.join("shoe_forces.svg"));
+    assert!(
+        has(&texts, "shoe force (N)") && has(&texts, "lambda_1, rear shoe"),
+        "{texts:?}"
+    );
+
+    // The directory of launches: overlays, one curve per subdirectory (sorted), the first's
+    // t_F and t_R. (`figures/` of the launch above holds no history and is not a launch.)
+    let o = sweep(
+        t.path(),
+        &["plot", "launches", "--out", "overlay", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    let texts = svg_texts(&t.path().join("overlay/pitch_rate.svg"));
+    assert!(has(&texts, "pitch rate: long, short"), "{texts:?}");
+    assert!(
+        has(&texts, "long") && has(&texts, "short") && has(&texts, "pitch rate (deg/s)"),
+        "{texts:?}"
+    );
+    assert!(
+        has(&texts, &format!("t_R = {t_r:.4} s (long)")),
+        "{texts:?}"
+    );
+    assert_png(&t.path().join("overlay/pitch_angle.png"), (1000, 700));
+}
+
+#[test]
+fn nothing_to_plot_exits_2_naming_the_directory() {
+    let t = TempDir::new().unwrap();
+    fs::create_dir(t.path().join("empty_dir")).unwrap();
+    let o = sweep(t.path(), &["plot", "empty_dir"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.starts_with("error: cannot plot empty_dir"), "{e}");
+    assert!(
+        e.contains("empty_dir: nothing to plot")
+            && e.contains("table.json")
+            && e.contains("history.json"),
+        "{e}"
+    );
+    assert!(
+        !t.path().join("empty_dir/figures").exists(),
+        "no figures directory for nothing"
+    );
+    let o = sweep(t.path(), &["plot", "missing_dir"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing_dir"), "{}", stderr(&o));
+    // A damaged table: exit 2 naming the file.
+    write(
+        t.path(),
+        "bad/table.json",
+        "{\"format\": \"something else\"}",
+    );
+    let o = sweep(t.path(), &["plot", "bad"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("table.json") && stderr(&o).contains("not a sweep table"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sweep(t.path(), &["plot", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stdout(&o).contains("Examples:") && stdout(&o).contains("sweep plot "));
+}
