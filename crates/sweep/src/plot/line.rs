@@ -126,27 +126,51 @@ pub(crate) fn draw(chart: &LineChart, stem: &Path) -> Result<Vec<PathBuf>, PlotE
 }
 
 impl LineFigure<'_> {
-    /// The legend corner with the fewest data points (and no marker label) under it.
+    /// The legend corner that hides the least: the one whose box (sized from the labels)
+    /// covers the fewest samples of the curves (each segment sampled every 1/400 of the x
+    /// range, so a line crossing the box counts even without a data point in it) and no
+    /// marker label.
     fn legend_position(&self) -> SeriesLabelPosition {
         let n = self.chart.series.len() as f64;
-        let (w, h) = (0.42, (0.075 * n + 0.05).min(0.6));
+        let longest = self
+            .chart
+            .series
+            .iter()
+            .map(|s| s.label.chars().count())
+            .max()
+            .unwrap_or(0) as f64;
+        // Plotting area ~ 830 x 560 px; legend rows ~ 24 px, text ~ 9.5 px a character, plus
+        // the sample line, padding and the 14 px margin.
+        let w = ((longest * 9.5 + 90.0) / 830.0).min(0.9);
+        let h = ((n * 24.0 + 40.0) / 560.0).min(0.9);
         let fx = |x: f64| (x - self.x.lo) / (self.x.hi - self.x.lo);
         let fy = |y: f64| (y - self.y.lo) / (self.y.hi - self.y.lo);
+        let mut samples: Vec<(f64, f64)> = Vec::new();
+        for run in self.runs.iter().flatten() {
+            for seg in run.windows(2) {
+                let (a, b) = ((fx(seg[0].0), fy(seg[0].1)), (fx(seg[1].0), fy(seg[1].1)));
+                let k = (((b.0 - a.0).abs() * 400.0).ceil() as usize).clamp(1, 400);
+                for i in 0..k {
+                    let f = i as f64 / k as f64;
+                    samples.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
+                }
+            }
+            if let Some(&(x, y)) = run.last() {
+                samples.push((fx(x), fy(y)));
+            }
+        }
         let corners = [
             (SeriesLabelPosition::UpperRight, true, true),
             (SeriesLabelPosition::UpperLeft, false, true),
             (SeriesLabelPosition::LowerRight, true, false),
             (SeriesLabelPosition::LowerLeft, false, false),
         ];
-        let in_box = |right: bool, upper: bool, x: f64, y: f64| {
+        let in_box = |right: bool, upper: bool, (x, y): (f64, f64)| {
             (if right { x > 1.0 - w } else { x < w }) && (if upper { y > 1.0 - h } else { y < h })
         };
         let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
         for (pos, right, upper) in corners {
-            let mut count = 0usize;
-            for p in self.runs.iter().flatten().flatten() {
-                count += usize::from(in_box(right, upper, fx(p.0), fy(p.1)));
-            }
+            let mut count = samples.iter().filter(|&&p| in_box(right, upper, p)).count();
             // Marker labels sit at the top, within ~0.15 of their line.
             if upper {
                 for m in &self.markers {
@@ -204,8 +228,11 @@ impl Figure for LineFigure<'_> {
         }
 
         for (i, (s, runs)) in self.chart.series.iter().zip(&self.runs).enumerate() {
+            // Earlier series are drawn wider (up to 4 px), so a curve that another one covers
+            // exactly still shows as a border around it.
             let colour = series_colour(i);
-            let style = colour.stroke_width(2);
+            let n = self.chart.series.len();
+            let style = colour.stroke_width(2 + (n - 1 - i).min(2) as u32);
             let dashed = s.dashed;
             for (k, run) in runs.iter().enumerate() {
                 let anno = if dashed {

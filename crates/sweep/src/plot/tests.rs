@@ -135,8 +135,9 @@ fn line_chart_writes_svg_and_png_with_text_and_colours() {
     ] {
         assert!(texts.iter().any(|t| t == text), "`{text}` not in {texts:?}");
     }
-    // Tick labels are printed with the step's decimals: 0.1-spaced ticks, no float noise.
-    for tick in ["0.0", "0.5", "-0.5", "1.0", "0.2"] {
+    // Tick labels are printed with the step's decimals, no float noise: x (0..1) every 0.1,
+    // y (-1..1 padded by 6 %) every 0.25.
+    for tick in ["0.0", "0.3", "0.7", "1.0", "-0.50", "0.25", "0.00", "1.00"] {
         assert!(
             texts.iter().any(|t| t == tick),
             "tick {tick} not in {texts:?}"

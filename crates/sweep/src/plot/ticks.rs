@@ -194,7 +194,7 @@ impl Axis {
                 format: Format::new(1.0, 1.0),
             }
         } else {
-            let step = nice_step(hi - lo, target);
+            let step = nice_step_near(hi - lo, target);
             Axis {
                 log,
                 lo,
