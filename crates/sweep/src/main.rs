@@ -208,8 +208,13 @@ fn dispatch(command: Command) -> Result<bool> {
             }
             if draw {
                 let figures = report.out_dir.join("figures");
-                let written = plot::plot_dir(&report.out_dir, &figures)
-                    .with_context(|| format!("cannot plot the results of {}", study.display()))?;
+                let written = plot::plot_dir(&report.out_dir, &figures).with_context(|| {
+                    format!(
+                        "study {} ran (tables in {}), but its results cannot be plotted",
+                        study.display(),
+                        report.out_dir.display()
+                    )
+                })?;
                 if !quiet {
                     eprintln!(
                         "sweep: {} figure files in {}",

@@ -122,6 +122,7 @@ fn line_chart_writes_svg_and_png_with_text_and_colours() {
 
     let svg = std::fs::read_to_string(&written[0]).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<text").count(), svg.matches("</text>").count());
     let texts = svg_texts(&svg);
     for text in [
         "Chart title here",
