@@ -244,6 +244,24 @@ impl Figure for ContourFigure<'_> {
             }
         }
 
+        // A frame around the map, and a note when cells are blank.
+        main.draw(&Rectangle::new(
+            [
+                (px_range.start - 1, py_range.start - 1),
+                (px_range.end, py_range.end),
+            ],
+            BLACK.mix(0.8),
+        ))
+        .map_err(err)?;
+        if z.iter().flatten().any(|v| !v.is_finite()) {
+            root.draw(&Text::new(
+                "blank: missing points",
+                (px_range.end - 4, py_range.end + 44),
+                text(15.0).pos(Pos::new(HPos::Right, VPos::Center)),
+            ))
+            .map_err(err)?;
+        }
+
         // Colour bar, aligned with the plotting area: band boundaries proportional to z.
         let (bx0, _) = bar.get_base_pixel();
         let (x0, x1) = (bx0 + 14, bx0 + 44);

@@ -253,6 +253,16 @@ impl Figure for LineFigure<'_> {
             }
         }
 
+        let (px_range, py_range) = ch.plotting_area().get_pixel_range();
+        root.draw(&Rectangle::new(
+            [
+                (px_range.start - 1, py_range.start - 1),
+                (px_range.end, py_range.end),
+            ],
+            BLACK.mix(0.8),
+        ))
+        .map_err(err)?;
+
         // Markers: dashed vertical lines, labels at the top (left of the line near the right
         // edge; staggered down when two are close).
         let marker_style = BLACK.mix(0.75).stroke_width(2);
@@ -265,7 +275,6 @@ impl Figure for LineFigure<'_> {
             ))
             .map_err(err)?;
         }
-        let (px_range, py_range) = ch.plotting_area().get_pixel_range();
         let font = text(19.0);
         let mut placed: Vec<(i32, i32, i32)> = Vec::new(); // (x0, x1, row)
         let mut sorted: Vec<&(f64, &str)> = self.markers.iter().collect();
