@@ -267,3 +267,50 @@ fn nothing_to_plot_exits_2_naming_the_directory() {
     assert_eq!(o.status.code(), Some(0));
     assert!(stdout(&o).contains("Examples:") && stdout(&o).contains("sweep plot "));
 }
+
+/// Failed launches: the run still exits 1 after plotting; their cells are blank and a starved
+/// set has no curve, but the figures are drawn. A study whose every launch failed has nothing
+/// to plot (exit 2).
+#[test]
+fn failed_points_leave_gaps_and_keep_the_run_exit_code() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "fail.toml",
+        &format!("{RIGID}[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 7.0, 8.0]\n[[axis]]\nname = \"budget\"\nsets = [{{ label = \"normal\" }}, {{ label = \"starved\", solver.max_steps = 2 }}]\n[outputs]\ncolumns = [\"theta_deg\"]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", study.to_str().unwrap(), "--out", "out", "--plot"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let texts = svg_texts(&t.path().join("out/figures/theta_deg.svg"));
+    assert!(
+        has(&texts, "normal") && !has(&texts, "starved"),
+        "{texts:?}"
+    );
+
+    let all_fail = write(
+        t.path(),
+        "all_fail.toml",
+        "[base]\nmodel = \"yao_zhang\"\nrigid = \"true\"\nsolver.max_steps = 2\n[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 7.0]\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n[outputs]\ncolumns = [\"theta_deg\"]\n",
+    );
+    let o = sweep(
+        t.path(),
+        &[
+            "run",
+            all_fail.to_str().unwrap(),
+            "--out",
+            "none",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let o = sweep(t.path(), &["plot", "none"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("none: nothing to plot"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -174,7 +174,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             z: m.z,
                             levels: None,
                         };
-                        written.extend(contour_map(&map, &stem)?);
+                        keep(contour_map(&map, &stem), &mut written)?;
                     }
                     (Some(r), None) => {
                         // One curve per column (set), against the row axis.
@@ -196,7 +196,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             series,
                             markers: Vec::new(),
                         };
-                        written.extend(line_chart(&chart, &stem)?);
+                        keep(line_chart(&chart, &stem), &mut written)?;
                     }
                     (None, Some(c)) => {
                         let series = m
@@ -217,7 +217,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             series,
                             markers: Vec::new(),
                         };
-                        written.extend(line_chart(&chart, &stem)?);
+                        keep(line_chart(&chart, &stem), &mut written)?;
                     }
                     (None, None) => {}
                 }
@@ -226,7 +226,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                 return Err(PlotError::NothingToPlot {
                     dir: dir.to_path_buf(),
                     expected: format!(
-                        "a two-dimensional study ({grid}): expected <output>.csv contour matrices with at least one numeric axis (none found)"
+                        "a two-dimensional study ({grid}): expected <output>.csv contour matrices with at least one numeric axis and some values (none found)"
                     ),
                 });
             }
@@ -264,7 +264,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                     markers: Vec::new(),
                     log_x,
                 };
-                written.extend(line_chart(&chart, &out.join(&o.name))?);
+                keep(line_chart(&chart, &out.join(&o.name)), &mut written)?;
             }
             if written.is_empty() {
                 return Err(PlotError::NothingToPlot {
@@ -283,6 +283,20 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
         }
     }
     Ok(written)
+}
+
+/// A study's figure: written, or skipped when every point of it is missing (an output that
+/// no launch produced); other errors stop.
+fn keep(
+    result: Result<Vec<PathBuf>, PlotError>,
+    written: &mut Vec<PathBuf>,
+) -> Result<(), PlotError> {
+    match result {
+        Ok(paths) => written.extend(paths),
+        Err(PlotError::NoData { .. }) => {}
+        Err(e) => return Err(e),
+    }
+    Ok(())
 }
 
 /// All labels as numbers, or `None`.

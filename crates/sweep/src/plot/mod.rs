@@ -135,7 +135,8 @@ pub fn contour_map(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotEr
 /// - subdirectories each holding `history.json`: overlays `pitch_angle` and `pitch_rate`, one
 ///   curve per subdirectory (sorted by name), t_F and t_R of the first.
 ///
-/// Anything else is [`PlotError::NothingToPlot`], naming the directory.
+/// A study's figure whose points are all missing is skipped. Anything else is
+/// [`PlotError::NothingToPlot`], naming the directory.
 pub fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     dir::plot_dir(dir, out)
 }
