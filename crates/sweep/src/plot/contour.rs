@@ -190,8 +190,11 @@ impl Figure for ContourFigure<'_> {
         let (px_range, py_range) = ch.plotting_area().get_pixel_range();
         let font = text(16.0);
         let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
-        for (level, ls) in &lines {
+        for (li, (level, ls)) in lines.iter().enumerate() {
             let label = self.format.text(*level);
+            // Neighbouring levels put their labels at different places along their lines,
+            // so that near-parallel lines do not get a row of labels.
+            let stagger = 0.24 * ((li % 3) as f64 - 1.0);
             let (tw, th) = main.estimate_text_size(&label, &font).map_err(err)?;
             let (tw, th) = (tw as i32 + 6, th as i32 + 4);
             for l in ls {
@@ -205,10 +208,10 @@ impl Figure for ContourFigure<'_> {
                 if len < 2.5 * f64::from(tw) {
                     continue;
                 }
-                // Try positions along the line, middle first.
+                // Try positions along the line, near the (staggered) middle first.
                 let n_labels = if len > 700.0 { 2 } else { 1 };
                 let targets: Vec<f64> = (0..n_labels)
-                    .map(|k| (k as f64 + 0.5) / n_labels as f64)
+                    .map(|k| (k as f64 + 0.5 + stagger) / n_labels as f64)
                     .collect();
                 for t in targets {
                     let candidates = [t, t - 0.15, t + 0.15, t - 0.3, t + 0.3];
