@@ -601,12 +601,12 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
             series("E.E. (EI_v = 1.2e15), vehicle formulation", h("c2_ee"), f),
             series("R.E. (rigid vehicle), vehicle formulation", h("c3_re"), f),
             dashed(series(
-                "E.E. (EI_v = 1.2e15), guideway formulation",
+                "E.E. (EI_v = 1.2e15), guideway formulation (two-shoe phase)",
                 h("c2_ee"),
                 g,
             )),
             dashed(series(
-                "R.E. (rigid vehicle), guideway formulation",
+                "R.E. (rigid vehicle), guideway formulation (two-shoe phase)",
                 h("c3_re"),
                 g,
             )),
@@ -636,7 +636,12 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     vec![
         (
             "fig05_case1_theta".into(),
-            chart("Fig. 5: Case 1 (rigid vehicle, rigid guideway), pitch angle", ANGLE, case1(&th), m1()),
+            chart(
+                "Fig. 5: Case 1 (rigid vehicle, rigid guideway), pitch angle",
+                ANGLE,
+                case1(&th),
+                m1(),
+            ),
         ),
         (
             "fig06_case1_theta_dot".into(),
@@ -645,7 +650,7 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
         (
             "fig07_case2_theta".into(),
             chart(
-                "Fig. 7: Case 2 (rigid vehicle, elastic guideway), pitch angle; guideway formulation in the two-shoe phase only",
+                "Fig. 7: Case 2 (rigid vehicle, elastic guideway), pitch angle",
                 ANGLE,
                 case2(&th, &thg),
                 m3(),
@@ -653,16 +658,26 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
         ),
         (
             "fig08_case2_theta_dot".into(),
-            chart("Fig. 8: Case 2, pitch rate", RATE, case2(&rate, &rateg), m3()),
+            chart(
+                "Fig. 8: Case 2, pitch rate",
+                RATE,
+                case2(&rate, &rateg),
+                m3(),
+            ),
         ),
         (
             "fig09_case3_modes".into(),
-            chart("Fig. 9: Case 3 (E.E.), pitch angle with N = 1, 10, 50 modes", ANGLE, modes, m3()),
+            chart(
+                "Fig. 9: Case 3 (E.E.), pitch angle with N = 1, 10, 50 modes",
+                ANGLE,
+                modes,
+                m3(),
+            ),
         ),
         (
             "fig10_case3_tolerance".into(),
             chart(
-                "Fig. 10: Case 3 (E.E.), pitch angle at integrator tolerances rtol (adaptive steps)",
+                "Fig. 10: Case 3 (E.E.), pitch angle at four integrator tolerances",
                 ANGLE,
                 tol,
                 m3(),
@@ -670,11 +685,21 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
         ),
         (
             "fig11_case3_theta".into(),
-            chart("Fig. 11: Case 3, pitch angle by model", ANGLE, case3(&th), m3()),
+            chart(
+                "Fig. 11: Case 3, pitch angle by model",
+                ANGLE,
+                case3(&th),
+                m3(),
+            ),
         ),
         (
             "fig12_case3_theta_dot".into(),
-            chart("Fig. 12: Case 3, pitch rate by model", RATE, case3(&rate), m3()),
+            chart(
+                "Fig. 12: Case 3, pitch rate by model",
+                RATE,
+                case3(&rate),
+                m3(),
+            ),
         ),
     ]
 }
