@@ -73,11 +73,14 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
         } else {
             0.0
         };
+        // Column-major storage: entry (i, j) at i + n j. The top blocks must be [I, -c I].
+        let av = a.as_slice();
         let structured = n % 2 == 0
             && nq > 0
             && (0..nq).all(|j| {
-                (0..nq).all(|i| {
-                    let (tl, tr) = (a[(i, j)], a[(i, nq + j)]);
+                let left = &av[j * n..j * n + nq];
+                let right = &av[(nq + j) * n..(nq + j) * n + nq];
+                left.iter().zip(right).enumerate().all(|(i, (&tl, &tr))| {
                     if i == j {
                         tl == 1.0 && tr == -c
                     } else {
@@ -86,8 +89,29 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
                 })
             });
         self.factor = Some(if structured {
-            let b21 = a.view((nq, 0), (nq, nq)).clone_owned();
-            let s = a.view((nq, nq), (nq, nq)) + &b21 * c;
+            // B21 = a[nq.., ..nq], S = a[nq.., nq..] + c B21, by plain loops over the columns
+            // (nalgebra's view arithmetic allocated twice and cost ~30 instructions an entry;
+            // the pseudo-rigid R.R. factorises ~5 000 times a launch).
+            let mut b21 = DMatrix::<f64>::zeros(nq, nq);
+            let mut s = DMatrix::<f64>::zeros(nq, nq);
+            for (j, (bcol, scol)) in b21
+                .as_mut_slice()
+                .chunks_exact_mut(nq)
+                .zip(s.as_mut_slice().chunks_exact_mut(nq))
+                .enumerate()
+            {
+                let lower_left = &av[j * n + nq..(j + 1) * n];
+                let lower_right = &av[(nq + j) * n + nq..(nq + j + 1) * n];
+                for (((b, x), &l), &r) in bcol
+                    .iter_mut()
+                    .zip(scol.iter_mut())
+                    .zip(lower_left)
+                    .zip(lower_right)
+                {
+                    *b = l;
+                    *x = r + c * l;
+                }
+            }
             Factor::Reduced {
                 nq,
                 c,
