@@ -45,7 +45,7 @@ fn unit(name: &str) -> &'static str {
         "l_v" | "l_g" | "d" | "r1_d" | "d_r" | "zeta_r" | "zeta_f" => "m",
         "theta_e" => "rad",
         "j" => "kg m^2",
-        "t_b" | "output_dt" => "s",
+        "t_b" | "output_dt" | "solver.damped_mode_horizon" => "s",
         "p_max" => "N",
         "g" => "m/s^2",
         "m_v" | "m_g" => "kg",
@@ -246,6 +246,7 @@ pub fn write_tables(
         "solver.atol",
         "solver.max_steps",
         "solver.baumgarte",
+        "solver.damped_mode_horizon",
     ];
     let model_options: Map<String, Json> = model_keys
         .iter()

@@ -1,13 +1,14 @@
 //! Steps, work and take-off error against a tight reference for the benchmarked cases: the
 //! measurement behind the solver settings (ARCHITECTURE.md "Integrator").
 //!
-//! `cargo run --release --example accuracy` prints the table; `... -- once <case>` runs one
-//! launch of `ee`, `case2`, `case1` or `rigid` (for `valgrind --tool=callgrind`).
+//! `cargo run --release --example accuracy` prints the table (`-- <T>`: with
+//! `damped_mode_horizon = T` s); `... -- once <case> [T]` runs one launch of `ee`, `case2`,
+//! `case1` or `rigid` (for `valgrind --tool=callgrind`).
 
 use tipoff::{takeoff, Method, Model, Params, Rigid, SolverOptions, Summary};
 
-fn cases() -> Vec<(&'static str, Params)> {
-    vec![
+fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
+    let mut cases = vec![
         ("ee", Params::case3()),
         ("case2", Params::case2()),
         ("case1", Params::case1()),
@@ -15,7 +16,11 @@ fn cases() -> Vec<(&'static str, Params)> {
             "rigid",
             Params::case3().with_model(Model::RigidRigid, Rigid::True),
         ),
-    ]
+    ];
+    for (_, p) in &mut cases {
+        p.solver.damped_mode_horizon = horizon;
+    }
+    cases
 }
 
 /// rtol 1e-10, atol 1e-12 (the tolerance test's reference); TR-BDF2 for the pseudo-rigid
@@ -32,6 +37,7 @@ fn reference(p: &Params, name: &str) -> Summary {
             rtol: 1e-10,
             atol: 1e-12,
             max_steps: 2_000_000,
+            damped_mode_horizon: 0.0,
             ..p.solver.clone()
         },
         ..p.clone()
@@ -41,9 +47,10 @@ fn reference(p: &Params, name: &str) -> Summary {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    let horizon = |i: usize| args.get(i).map_or(0.0, |a| a.parse().expect("horizon, s"));
     if args.get(1).map(String::as_str) == Some("once") {
         let name = args.get(2).map(String::as_str).unwrap_or("ee");
-        let (_, p) = cases()
+        let (_, p) = cases(horizon(3))
             .into_iter()
             .find(|(n, _)| *n == name)
             .expect("case: ee, case2, case1 or rigid");
@@ -65,7 +72,7 @@ fn main() {
         "drift"
     );
     let rel = |a: f64, b: f64| (a - b) / b;
-    for (name, p) in cases() {
+    for (name, p) in cases(horizon(1)) {
         let r = reference(&p, name);
         let s = takeoff(&p).expect("launch");
         let st = s.stats();

@@ -183,6 +183,14 @@ impl System {
         }
     }
 
+    /// Modal decay rate `xi w` (1/s) of every generalised coordinate: vehicle modes, guideway
+    /// modes, then 0 for `y_r`, `theta_r`.
+    pub(crate) fn decay_rates(&self) -> Vec<f64> {
+        let vehicle = self.veh.iter().map(|m| self.xi_v * m.omega);
+        let guideway = self.omega_g.iter().map(|w| self.xi_g * w);
+        vehicle.chain(guideway).chain([0.0, 0.0]).collect()
+    }
+
     /// Number of generalised coordinates.
     pub(crate) fn nq(&self) -> usize {
         self.nv + self.ng + 2

@@ -112,6 +112,21 @@ pub struct SolverOptions {
     /// Default 200 (measured, ARCHITECTURE.md "Constraint drift": cuts the drift 10-100x and
     /// the pseudo-rigid R.R. error 80x at no cost in steps).
     pub baumgarte: f64,
+    /// Horizon `T` (s) over which a modal coordinate's error matters, for per-mode absolute
+    /// tolerances; 0 (default) gives every state the same `atol`.
+    ///
+    /// A local error committed in a mode with decay rate `xi w` is forgotten within
+    /// `1 / (xi w)`: the errors of all steps add up at a later instant to about
+    /// `err / (xi w h)`, against `err T / h` for a coordinate that keeps its errors over `T`.
+    /// So a mode may carry `max(1, xi w T)` times the absolute tolerance (displacement and
+    /// velocity) for the same effect on the pitch `T` later, and error control stops
+    /// following the ringing of high modes that has died out by then (see ARCHITECTURE.md
+    /// "Integrator": with `T = t_R - t_F` ~ 0.17 s Case 3 takes half the steps at the same
+    /// take-off error). The cost: quantities that depend on that ringing *while* it rings,
+    /// above all the smallest rear-shoe force right after `t_F` (`Summary::min_lambda_1`),
+    /// are computed less accurately (measured: 3 % instead of 0.2 % with `T` = 0.17 s). Off by
+    /// default for that reason.
+    pub damped_mode_horizon: f64,
 }
 
 impl Default for SolverOptions {
@@ -122,6 +137,7 @@ impl Default for SolverOptions {
             atol: 1e-8,
             max_steps: 50_000,
             baumgarte: 200.0,
+            damped_mode_horizon: 0.0,
         }
     }
 }
@@ -406,6 +422,10 @@ impl Params {
             ("solver.rtol", self.solver.rtol),
             ("solver.atol", self.solver.atol),
             ("solver.baumgarte", self.solver.baumgarte),
+            (
+                "solver.damped_mode_horizon",
+                self.solver.damped_mode_horizon,
+            ),
         ] {
             if !v.is_finite() {
                 return Err(ParamError::new(field, v, "must be a finite number"));
@@ -638,6 +658,13 @@ impl Params {
                 "solver.baumgarte",
                 s.baumgarte,
                 "the stabilisation rate must be >= 0",
+            ));
+        }
+        if s.damped_mode_horizon < 0.0 {
+            return Err(ParamError::new(
+                "solver.damped_mode_horizon",
+                s.damped_mode_horizon,
+                "the horizon must be >= 0 (0 disables per-mode tolerances)",
             ));
         }
         Ok(())

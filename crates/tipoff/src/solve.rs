@@ -27,6 +27,15 @@ type Ls = crate::linsolve::SecondOrderLu;
 /// First trial step of each phase, s.
 const INITIAL_STEP: f64 = 1e-6;
 
+/// Smallest step growth the SDIRK methods act on. diffsol keeps `h` unless its controller asks
+/// for a factor outside [0.9, 2] (the growth bound defaults to 2): a step that could grow by
+/// 1.9 stays put, and the solution that rings after `t_F` is followed with steps up to 2x too
+/// small. Acting from 1.2 on (below diffsol's Jacobian-update threshold, so the Newton matrix
+/// is kept with the old `h`) takes 22 % fewer steps on Case 3 and 10 % fewer instructions
+/// (callgrind; take-off rate error against rtol 1e-10: 1.1e-6 -> 1.8e-6, still 5x inside
+/// the tolerance test). Measured in ARCHITECTURE.md "Integrator"; 1.1 and 1.3 cost more.
+const MIN_STEP_GROWTH: f64 = 1.2;
+
 /// Largest number of output samples a full history may hold.
 pub const MAX_SAMPLES: usize = 20_000_000;
 
@@ -270,12 +279,15 @@ fn integrate(
     let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .rtol(params.solver.rtol)
-        .atol([params.solver.atol])
+        .atol(absolute_tolerances(params, sys))
         .rhs_implicit(rhs, jac)
         .init(init, n)
         .build()
         .map_err(|e| integration_error(t0, 0.0, 0, phase, e.to_string()))?;
     problem.ode_options.max_number_timesteps = params.solver.max_steps;
+    if params.solver.method != Method::Bdf {
+        problem.ode_options.min_timestep_growth = Some(MIN_STEP_GROWTH);
+    }
     let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
     let (z, mut stats) = match params.solver.method {
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
@@ -284,6 +296,20 @@ fn integrate(
     }?;
     stats.rhs_evals = rhs_evals.get();
     Ok((z, stats))
+}
+
+/// Per-state absolute tolerances: `atol`, widened for modal coordinates by
+/// `max(1, xi w T)` with `T` = [`crate::SolverOptions::damped_mode_horizon`] (derivation
+/// there), the same factor for a mode's displacement and velocity.
+fn absolute_tolerances(params: &Params, sys: &System) -> Vec<f64> {
+    let atol = params.solver.atol;
+    let horizon = params.solver.damped_mode_horizon;
+    let per_q: Vec<f64> = sys
+        .decay_rates()
+        .into_iter()
+        .map(|rate| atol * (rate * horizon).max(1.0))
+        .collect();
+    per_q.iter().chain(&per_q).copied().collect()
 }
 
 fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String) -> SolveError {

@@ -259,6 +259,35 @@ fn tolerance_independent() {
     );
 }
 
+/// Per-mode tolerances (`SolverOptions::damped_mode_horizon`, here `t_R - t_F` = 0.174 s)
+/// relax the error control on modes whose ringing has died out before `t_R`; the take-off
+/// values must keep the tolerance test's accuracy: 1e-5 relative against rtol 1e-10 with
+/// uniform tolerances (measured: 3e-9 angle, 5e-6 rate for Case 3; 2e-7, 9e-7 for Case 2).
+#[test]
+fn damped_mode_horizon_keeps_take_off_values() {
+    for p in [Params::case3(), Params::case2()] {
+        let tight = run(&Params {
+            solver: SolverOptions {
+                rtol: 1e-10,
+                atol: 1e-12,
+                ..p.solver.clone()
+            },
+            ..p.clone()
+        });
+        let mut relaxed = p.clone();
+        relaxed.solver.damped_mode_horizon = 0.174;
+        let s = run(&relaxed);
+        assert_rel(s.theta_deg(), tight.theta_deg(), 1e-5, "theta(t_R)");
+        assert_rel(
+            s.theta_dot_deg(),
+            tight.theta_dot_deg(),
+            1e-5,
+            "theta'(t_R)",
+        );
+        assert!(s.stats().steps < run(&p).stats().steps, "fewer steps");
+    }
+}
+
 /// The three integrators agree (they solve the same equations), each to its error control.
 #[test]
 fn methods_agree() {

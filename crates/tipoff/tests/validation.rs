@@ -461,6 +461,19 @@ fn baumgarte_rate_must_be_non_negative() {
 }
 
 #[test]
+fn damped_mode_horizon_must_be_finite_and_non_negative() {
+    for v in [-1.0, -1e-12, f64::NAN, f64::INFINITY] {
+        let mut p = Params::default();
+        p.solver.damped_mode_horizon = v;
+        let rule = if v.is_finite() { ">= 0" } else { "finite" };
+        expect_rule(p, "solver.damped_mode_horizon", v, rule);
+    }
+    let mut p = Params::default();
+    p.solver.damped_mode_horizon = 0.17;
+    expect_ok(&p, "damped_mode_horizon = 0.17");
+}
+
+#[test]
 fn display_names_field_value_and_rule() {
     let e = expect_field(with("xi_g", 1.0), "xi_g");
     let msg = e.to_string();
