@@ -623,6 +623,26 @@ impl System {
         Err((100, last))
     }
 
+    /// What the summary's extrema need at one instant: `(theta, lambda, [G_1, G_2])`, with
+    /// `G_2 = 0` in tip-off; the same values, bit for bit, as [`System::sample`] gives.
+    pub(crate) fn sample_extrema(
+        &self,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+    ) -> Option<(f64, [f64; 2], [f64; 2])> {
+        let (lambda, g) = self.solve_contacts(t, z, phase, scratch)?;
+        let q = &z[..self.nq()];
+        let mut rel = 0.0;
+        for (j, m) in self.veh.iter().enumerate() {
+            rel += (m.at_f.f - m.at_r.f) * q[j];
+        }
+        let theta = q[self.ith()] + (rel / self.d).asin();
+        let g_2 = if phase == Phase::TwoShoe { g[1] } else { 0.0 };
+        Some((theta, lambda, [g[0], g_2]))
+    }
+
     /// Everything the outputs need at one instant.
     pub(crate) fn sample(
         &self,

@@ -120,27 +120,63 @@ impl Recorder {
     }
 
     fn record(&mut self, s: Sample) {
+        self.update(
+            s.t,
+            s.phase,
+            s.theta,
+            [s.lambda_1, s.lambda_2],
+            [s.g_1, s.g_2],
+        );
+        if let Some(h) = self.history.as_mut() {
+            h.push(s);
+        }
+    }
+
+    /// Update the running extrema with the values of one sample.
+    fn update(&mut self, t: f64, phase: Phase, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
         let upd_max = |e: &mut Extremum, v: f64| {
             if v > e.value {
-                *e = Extremum { value: v, t: s.t };
+                *e = Extremum { value: v, t };
             }
         };
         let upd_min = |e: &mut Extremum, v: f64| {
             if v < e.value {
-                *e = Extremum { value: v, t: s.t };
+                *e = Extremum { value: v, t };
             }
         };
-        upd_max(&mut self.max_abs_theta, s.theta.abs());
-        upd_min(&mut self.min_l1, s.lambda_1);
-        upd_max(&mut self.max_l1, s.lambda_1);
-        if s.phase == Phase::TwoShoe {
-            upd_min(&mut self.min_l2, s.lambda_2);
-            upd_max(&mut self.max_l2, s.lambda_2);
+        upd_max(&mut self.max_abs_theta, theta.abs());
+        upd_min(&mut self.min_l1, lambda[0]);
+        upd_max(&mut self.max_l1, lambda[0]);
+        if phase == Phase::TwoShoe {
+            upd_min(&mut self.min_l2, lambda[1]);
+            upd_max(&mut self.max_l2, lambda[1]);
         }
-        self.max_drift = self.max_drift.max(s.g_1.abs()).max(s.g_2.abs());
-        if let Some(h) = self.history.as_mut() {
-            h.push(s);
+        self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
+    }
+
+    /// Record the state `z` at grid time `t`: a full sample when the history is kept, else
+    /// only what the extrema need ([`System::sample_extrema`], the same values; the rest of a
+    /// sample cost ~20 % of the sampling, callgrind).
+    fn record_state(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        if self.history.is_some() {
+            self.record(sample_or_err(sys, t, z, phase, scratch)?);
+            return Ok(());
         }
+        if !z.iter().all(|x| x.is_finite()) {
+            return Err(SolveError::NonFinite { t, phase });
+        }
+        let (theta, lambda, g) = sys
+            .sample_extrema(t, z, phase, scratch)
+            .ok_or(SolveError::SingularContact { t, phase })?;
+        self.update(t, phase, theta, lambda, g);
+        Ok(())
     }
 }
 
@@ -362,13 +398,7 @@ where
             solver.interpolate_inplace(tg, &mut buf).map_err(|e| {
                 integration_error(tg, solver.state().h, steps, phase, e.to_string())
             })?;
-            rec.record(sample_or_err(
-                sys,
-                tg,
-                buf.inner().as_slice(),
-                phase,
-                &mut scratch,
-            )?);
+            rec.record_state(sys, tg, buf.inner().as_slice(), phase, &mut scratch)?;
             pr.next += 1;
         }
         if let OdeSolverStopReason::TstopReached = reason {
