@@ -124,7 +124,7 @@ pub struct SolverOptions {
     /// "Integrator": with `T = t_R - t_F` ~ 0.17 s Case 3 takes half the steps at the same
     /// take-off error). The cost: quantities that depend on that ringing *while* it rings,
     /// above all the smallest rear-shoe force right after `t_F` (`Summary::min_lambda_1`),
-    /// are computed less accurately (measured: 3 % instead of 0.2 % with `T` = 0.17 s). Off by
+    /// are computed less accurately (measured: 3 % instead of 0.3 % with `T` = 0.17 s). Off by
     /// default for that reason.
     pub damped_mode_horizon: f64,
 }

@@ -33,7 +33,8 @@ const INITIAL_STEP: f64 = 1e-6;
 /// small. Acting from 1.2 on (below diffsol's Jacobian-update threshold, so the Newton matrix
 /// is kept with the old `h`) takes 22 % fewer steps on Case 3 and 10 % fewer instructions
 /// (callgrind; take-off rate error against rtol 1e-10: 1.1e-6 -> 1.8e-6, still 5x inside
-/// the tolerance test). Measured in ARCHITECTURE.md "Integrator"; 1.1 and 1.3 cost more.
+/// the tolerance test). Measured in ARCHITECTURE.md "Integrator"; 1.1 and 1.3 are within 2 %,
+/// 1.1 with more rejected steps.
 const MIN_STEP_GROWTH: f64 = 1.2;
 
 /// Largest number of output samples a full history may hold.
