@@ -3,12 +3,11 @@
 //!
 //! `cargo run --release --example accuracy` prints the table (`-- <T>`: with
 //! `damped_mode_horizon = T` s); `... -- once <case> [T]` runs one launch of `ee`, `case2`,
-//! `case1` or `rigid` (for `valgrind --tool=callgrind`). The word `rosw` anywhere selects
-//! `Method::Ros34pw2` for the measured launches (the references stay as they are).
+//! `case1` or `rigid` (for `valgrind --tool=callgrind`).
 
 use tipoff::{takeoff, Method, Model, Params, Rigid, SolverOptions, Summary};
 
-fn cases(horizon: f64, method: Method) -> Vec<(&'static str, Params)> {
+fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
     let mut cases = vec![
         ("ee", Params::case3()),
         ("case2", Params::case2()),
@@ -20,7 +19,6 @@ fn cases(horizon: f64, method: Method) -> Vec<(&'static str, Params)> {
     ];
     for (_, p) in &mut cases {
         p.solver.damped_mode_horizon = horizon;
-        p.solver.method = method;
     }
     cases
 }
@@ -28,14 +26,14 @@ fn cases(horizon: f64, method: Method) -> Vec<(&'static str, Params)> {
 /// rtol 1e-10, atol 1e-12 (the tolerance test's reference); TR-BDF2 for the pseudo-rigid
 /// cases (ESDIRK34 needs too many Newton re-formations there at this tolerance).
 fn reference(p: &Params, name: &str) -> Summary {
-    let ref_method = if name == "case1" || name == "case2" {
+    let method = if name == "case1" || name == "case2" {
         Method::TrBdf2
     } else {
         Method::Esdirk34
     };
     takeoff(&Params {
         solver: SolverOptions {
-            method: ref_method,
+            method,
             rtol: 1e-10,
             atol: 1e-12,
             max_steps: 2_000_000,
@@ -48,18 +46,11 @@ fn reference(p: &Params, name: &str) -> Summary {
 }
 
 fn main() {
-    // `rosw` anywhere on the command line selects Method::Ros34pw2 for the launches measured.
-    let all: Vec<String> = std::env::args().collect();
-    let method = if all.iter().any(|a| a == "rosw") {
-        Method::Ros34pw2
-    } else {
-        Method::Esdirk34
-    };
-    let args: Vec<String> = all.into_iter().filter(|a| a != "rosw").collect();
+    let args: Vec<String> = std::env::args().collect();
     let horizon = |i: usize| args.get(i).map_or(0.0, |a| a.parse().expect("horizon, s"));
     if args.get(1).map(String::as_str) == Some("once") {
         let name = args.get(2).map(String::as_str).unwrap_or("ee");
-        let (_, p) = cases(horizon(3), method)
+        let (_, p) = cases(horizon(3))
             .into_iter()
             .find(|(n, _)| *n == name)
             .expect("case: ee, case2, case1 or rigid");
@@ -81,7 +72,7 @@ fn main() {
         "drift"
     );
     let rel = |a: f64, b: f64| (a - b) / b;
-    for (name, p) in cases(horizon(1), method) {
+    for (name, p) in cases(horizon(1)) {
         let r = reference(&p, name);
         let s = takeoff(&p).expect("launch");
         let st = s.stats();

@@ -34,7 +34,6 @@ pub mod modes;
 pub mod output;
 pub mod params;
 pub mod reference;
-mod rosw;
 mod solve;
 
 pub use error::{ParamError, SolveError};

@@ -85,10 +85,6 @@ pub enum Method {
     /// ESDIRK34, L-stable, order 3 (default; chosen by measurement, see ARCHITECTURE.md).
     #[default]
     Esdirk34,
-    /// ROS34PW2, a Rosenbrock-W method (L-stable, order 3, 4 linear solves a step and no
-    /// Newton iterations), written for this crate because diffsol has none; the Jacobian is
-    /// re-evaluated every few steps. Measured against ESDIRK34 in ARCHITECTURE.md.
-    Ros34pw2,
 }
 
 /// Integrator settings.

@@ -311,11 +311,6 @@ fn integrate(
             }
         }
     };
-    if params.solver.method == Method::Ros34pw2 {
-        let (z, mut stats) = drive_rosw(params, pr, t0, z0, rec, &rhs)?;
-        stats.rhs_evals = rhs_evals.get();
-        return Ok((z, stats));
-    }
     let z0v = z0.to_vec();
     let init = move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&z0v);
     let mut problem = OdeBuilder::<M>::new()
@@ -335,7 +330,6 @@ fn integrate(
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
         Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
         Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
-        Method::Ros34pw2 => unreachable!("handled above"),
     }?;
     stats.rhs_evals = rhs_evals.get();
     Ok((z, stats))
@@ -436,115 +430,4 @@ where
     };
     let z = solver.state().y.inner().as_slice().to_vec();
     Ok((z, stats))
-}
-
-/// Steps between Jacobian evaluations of the Rosenbrock-W method (after a rejected or failed
-/// step it is re-evaluated at once).
-const ROSW_JACOBIAN_EVERY: usize = 10;
-
-/// [`Method::Ros34pw2`] over one phase: the same stop time, grid sampling and statistics as
-/// [`drive`]; step control `h *= clamp(0.9 err^(-1/3), 0.2, 2)`, kept when the factor lies in
-/// [0.8, [`MIN_STEP_GROWTH`]) so the stage matrix is reused.
-fn drive_rosw(
-    params: &Params,
-    pr: &mut PhaseRun<'_>,
-    t0: f64,
-    z0: &[f64],
-    rec: &mut Recorder,
-    rhs: &impl Fn(&[f64], &[f64], f64, &mut [f64]),
-) -> Result<(Vec<f64>, Stats), SolveError> {
-    use crate::rosw::{hermite, Attempt, StageMatrix, Stepper};
-    let sys = pr.sys;
-    let phase = pr.phase;
-    let n = sys.nstates();
-    let atol = absolute_tolerances(params, sys);
-    let rtol = params.solver.rtol;
-    let gamma = 0.435_866_521_508_459;
-    let mut f = |t: f64, y: &[f64], out: &mut [f64]| rhs(y, &[], t, out);
-    let mut scratch = sys.scratch();
-    let mut jac = vec![0.0; n * n];
-    let mut jac_age = usize::MAX;
-    let mut mat: Option<(f64, StageMatrix)> = None;
-    let mut st = Stepper::new(n);
-    let mut stats = Stats::default();
-    let (mut t, mut y) = (t0, z0.to_vec());
-    let mut f0 = vec![0.0; n];
-    f(t, &y, &mut f0);
-    let mut h = INITIAL_STEP;
-    let mut buf = vec![0.0; n];
-    let err = |t: f64, h: f64, steps: usize, why: &str| {
-        integration_error(t, h, steps, phase, format!("ROS34PW2: {why}"))
-    };
-    while t < pr.t_end {
-        if stats.steps >= pr.max_steps {
-            return Err(SolveError::StepBudget {
-                t,
-                h,
-                max_steps: pr.max_steps,
-                phase,
-            });
-        }
-        if h < 1e-14 * t.abs().max(1.0) {
-            return Err(err(t, h, stats.steps, "step size too small"));
-        }
-        let h_try = if t + h >= pr.t_end { pr.t_end - t } else { h };
-        if jac_age >= ROSW_JACOBIAN_EVERY {
-            if !sys.jacobian(t, &y, phase, &mut scratch, &mut jac) {
-                return Err(SolveError::SingularContact { t, phase });
-            }
-            jac_age = 0;
-            mat = None;
-        }
-        if mat.as_ref().is_none_or(|(hm, _)| *hm != h_try) {
-            mat = StageMatrix::new(&jac, n, h_try * gamma).map(|m| (h_try, m));
-            stats.linear_setups += 1;
-        }
-        let attempt = match mat.as_ref() {
-            Some((_, m)) => st.step(&mut f, t, &y, &f0, h_try, m, &atol, rtol),
-            None => Attempt::Failed,
-        };
-        match attempt {
-            Attempt::Done(e) if e <= 1.0 => {
-                let t_new = if h_try == pr.t_end - t {
-                    pr.t_end
-                } else {
-                    t + h_try
-                };
-                loop {
-                    let tg = pr.next as f64 * pr.dt;
-                    if tg > t_new || tg >= pr.t_end - 1e-12 {
-                        break;
-                    }
-                    hermite(t, h_try, &y, &f0, &st.y_new, &st.f_new, tg, &mut buf);
-                    rec.record_state(sys, tg, &buf, phase, &mut scratch)?;
-                    pr.next += 1;
-                }
-                std::mem::swap(&mut y, &mut st.y_new);
-                std::mem::swap(&mut f0, &mut st.f_new);
-                t = t_new;
-                stats.steps += 1;
-                jac_age = jac_age.saturating_add(1);
-                let factor = (0.9 * e.max(1e-10).powf(-1.0 / 3.0)).clamp(0.2, 2.0);
-                if !(0.8..MIN_STEP_GROWTH).contains(&factor) {
-                    h = h_try * factor;
-                } else {
-                    h = h_try;
-                }
-            }
-            Attempt::Done(e) => {
-                stats.error_test_failures += 1;
-                h = h_try * (0.9 * e.powf(-1.0 / 3.0)).clamp(0.2, 0.9);
-                jac_age = usize::MAX;
-            }
-            Attempt::Failed => {
-                stats.newton_failures += 1;
-                h = h_try * 0.25;
-                jac_age = usize::MAX;
-            }
-        }
-    }
-    while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
-        pr.next += 1;
-    }
-    Ok((y, stats))
 }
