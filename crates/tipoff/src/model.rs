@@ -183,6 +183,14 @@ impl System {
         }
     }
 
+    /// Modal decay rate `xi w` (1/s) of every generalised coordinate: vehicle modes, guideway
+    /// modes, then 0 for `y_r`, `theta_r`.
+    pub(crate) fn decay_rates(&self) -> Vec<f64> {
+        let vehicle = self.veh.iter().map(|m| self.xi_v * m.omega);
+        let guideway = self.omega_g.iter().map(|w| self.xi_g * w);
+        vehicle.chain(guideway).chain([0.0, 0.0]).collect()
+    }
+
     /// Number of generalised coordinates.
     pub(crate) fn nq(&self) -> usize {
         self.nv + self.ng + 2
@@ -613,6 +621,26 @@ impl System {
             }
         }
         Err((100, last))
+    }
+
+    /// What the summary's extrema need at one instant: `(theta, lambda, [G_1, G_2])`, with
+    /// `G_2 = 0` in tip-off; the same values, bit for bit, as [`System::sample`] gives.
+    pub(crate) fn sample_extrema(
+        &self,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+    ) -> Option<(f64, [f64; 2], [f64; 2])> {
+        let (lambda, g) = self.solve_contacts(t, z, phase, scratch)?;
+        let q = &z[..self.nq()];
+        let mut rel = 0.0;
+        for (j, m) in self.veh.iter().enumerate() {
+            rel += (m.at_f.f - m.at_r.f) * q[j];
+        }
+        let theta = q[self.ith()] + (rel / self.d).asin();
+        let g_2 = if phase == Phase::TwoShoe { g[1] } else { 0.0 };
+        Some((theta, lambda, [g[0], g_2]))
     }
 
     /// Everything the outputs need at one instant.

@@ -27,6 +27,16 @@ type Ls = crate::linsolve::SecondOrderLu;
 /// First trial step of each phase, s.
 const INITIAL_STEP: f64 = 1e-6;
 
+/// Smallest step growth the SDIRK methods act on. diffsol keeps `h` unless its controller asks
+/// for a factor outside [0.9, 2] (the growth bound defaults to 2): a step that could grow by
+/// 1.9 stays put, and the solution that rings after `t_F` is followed with steps up to 2x too
+/// small. Acting from 1.2 on (below diffsol's Jacobian-update threshold, so the Newton matrix
+/// is kept with the old `h`) takes 22 % fewer steps on Case 3 and 10 % fewer instructions
+/// (callgrind; take-off rate error against rtol 1e-10: 1.1e-6 -> 1.8e-6, still 5x inside
+/// the tolerance test). Measured in ARCHITECTURE.md "Integrator"; 1.1 and 1.3 are within 2 %,
+/// 1.1 with more rejected steps.
+const MIN_STEP_GROWTH: f64 = 1.2;
+
 /// Largest number of output samples a full history may hold.
 pub const MAX_SAMPLES: usize = 20_000_000;
 
@@ -111,27 +121,63 @@ impl Recorder {
     }
 
     fn record(&mut self, s: Sample) {
+        self.update(
+            s.t,
+            s.phase,
+            s.theta,
+            [s.lambda_1, s.lambda_2],
+            [s.g_1, s.g_2],
+        );
+        if let Some(h) = self.history.as_mut() {
+            h.push(s);
+        }
+    }
+
+    /// Update the running extrema with the values of one sample.
+    fn update(&mut self, t: f64, phase: Phase, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
         let upd_max = |e: &mut Extremum, v: f64| {
             if v > e.value {
-                *e = Extremum { value: v, t: s.t };
+                *e = Extremum { value: v, t };
             }
         };
         let upd_min = |e: &mut Extremum, v: f64| {
             if v < e.value {
-                *e = Extremum { value: v, t: s.t };
+                *e = Extremum { value: v, t };
             }
         };
-        upd_max(&mut self.max_abs_theta, s.theta.abs());
-        upd_min(&mut self.min_l1, s.lambda_1);
-        upd_max(&mut self.max_l1, s.lambda_1);
-        if s.phase == Phase::TwoShoe {
-            upd_min(&mut self.min_l2, s.lambda_2);
-            upd_max(&mut self.max_l2, s.lambda_2);
+        upd_max(&mut self.max_abs_theta, theta.abs());
+        upd_min(&mut self.min_l1, lambda[0]);
+        upd_max(&mut self.max_l1, lambda[0]);
+        if phase == Phase::TwoShoe {
+            upd_min(&mut self.min_l2, lambda[1]);
+            upd_max(&mut self.max_l2, lambda[1]);
         }
-        self.max_drift = self.max_drift.max(s.g_1.abs()).max(s.g_2.abs());
-        if let Some(h) = self.history.as_mut() {
-            h.push(s);
+        self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
+    }
+
+    /// Record the state `z` at grid time `t`: a full sample when the history is kept, else
+    /// only what the extrema need ([`System::sample_extrema`], the same values; the rest of a
+    /// sample cost ~20 % of the sampling, callgrind).
+    fn record_state(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        if self.history.is_some() {
+            self.record(sample_or_err(sys, t, z, phase, scratch)?);
+            return Ok(());
         }
+        if !z.iter().all(|x| x.is_finite()) {
+            return Err(SolveError::NonFinite { t, phase });
+        }
+        let (theta, lambda, g) = sys
+            .sample_extrema(t, z, phase, scratch)
+            .ok_or(SolveError::SingularContact { t, phase })?;
+        self.update(t, phase, theta, lambda, g);
+        Ok(())
     }
 }
 
@@ -270,12 +316,15 @@ fn integrate(
     let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .rtol(params.solver.rtol)
-        .atol([params.solver.atol])
+        .atol(absolute_tolerances(params, sys))
         .rhs_implicit(rhs, jac)
         .init(init, n)
         .build()
         .map_err(|e| integration_error(t0, 0.0, 0, phase, e.to_string()))?;
     problem.ode_options.max_number_timesteps = params.solver.max_steps;
+    if params.solver.method != Method::Bdf {
+        problem.ode_options.min_timestep_growth = Some(MIN_STEP_GROWTH);
+    }
     let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
     let (z, mut stats) = match params.solver.method {
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
@@ -284,6 +333,20 @@ fn integrate(
     }?;
     stats.rhs_evals = rhs_evals.get();
     Ok((z, stats))
+}
+
+/// Per-state absolute tolerances: `atol`, widened for modal coordinates by
+/// `max(1, xi w T)` with `T` = [`crate::SolverOptions::damped_mode_horizon`] (derivation
+/// there), the same factor for a mode's displacement and velocity.
+fn absolute_tolerances(params: &Params, sys: &System) -> Vec<f64> {
+    let atol = params.solver.atol;
+    let horizon = params.solver.damped_mode_horizon;
+    let per_q: Vec<f64> = sys
+        .decay_rates()
+        .into_iter()
+        .map(|rate| atol * (rate * horizon).max(1.0))
+        .collect();
+    per_q.iter().chain(&per_q).copied().collect()
 }
 
 fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String) -> SolveError {
@@ -336,13 +399,7 @@ where
             solver.interpolate_inplace(tg, &mut buf).map_err(|e| {
                 integration_error(tg, solver.state().h, steps, phase, e.to_string())
             })?;
-            rec.record(sample_or_err(
-                sys,
-                tg,
-                buf.inner().as_slice(),
-                phase,
-                &mut scratch,
-            )?);
+            rec.record_state(sys, tg, buf.inner().as_slice(), phase, &mut scratch)?;
             pr.next += 1;
         }
         if let OdeSolverStopReason::TstopReached = reason {
