@@ -870,7 +870,10 @@ pub fn rigidity_ratio_reduces_both(angle: &Grid, rate: &Grid) -> Claim {
 pub fn mass_ratio_reduces_rate(rate: &Grid) -> Claim {
     let last = rate.rows.len() - 1;
     let n = rate.cols.len();
+    // A handful of columns, evenly spread, for the report (all of them are counted).
+    let shown = (n - 1).div_ceil(6).max(1);
     let cols: Vec<String> = (0..n)
+        .filter(|j| j % shown == 0 || *j == n - 1)
         .map(|j| {
             format!(
                 "R_r {:.3}: {:.2} -> {:.2}",
@@ -889,7 +892,8 @@ pub fn mass_ratio_reduces_rate(rate: &Grid) -> Claim {
             .into(),
         verdict: Verdict::of(2 * reduced > n),
         evidence: format!(
-            "reduced by > 10 % in {reduced}/{n} columns; theta' (deg/s) from M_r {} to {}: {}",
+            "reduced by > 10 % in {reduced}/{n} columns; theta' (deg/s) from M_r {} to {}, \
+             some columns: {}",
             rate.rows[0],
             rate.rows[last],
             cols.join(", ")

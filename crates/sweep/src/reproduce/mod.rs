@@ -313,7 +313,7 @@ fn published(r: &CaseRuns) -> Vec<Check> {
     );
     let one = Tolerance::Relative(
         0.01,
-        "1 % (NOTES: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained)",
+        "NOTES: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained",
     );
     let half = Tolerance::Relative(
         0.005,
