@@ -25,9 +25,17 @@ jobs:
       - name: Full reproduction
         # --force: start the studies over, so the night's tables come from tonight's solver.
         run: scripts/reproduce.sh --force --quiet
-      - name: Compare with the committed report's verdicts
+      - name: Verdicts that changed against the committed report
         if: always()
-        run: git diff --stat -- results/ || true
+        # The report depends only on the results (no dates), so any change is a change of a
+        # number or a verdict; list the changed verdict and table lines in the job summary.
+        run: |
+          {
+            echo "## Reproduction: changes against the committed results/REPRODUCTION.md"
+            echo '```diff'
+            git diff -U0 -- results/REPRODUCTION.md | grep -E '^[-+](### |\| )' || echo "(no change)"
+            echo '```'
+          } >> "$GITHUB_STEP_SUMMARY"
       - uses: actions/upload-artifact@v4
         if: always()
         with:

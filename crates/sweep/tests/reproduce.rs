@@ -24,14 +24,18 @@ fn reproduce(out: &Path, studies: &Path) -> Output {
 }
 
 /// The figures the report promises (Figs. 5-18 of the paper).
-const FIGURES: [&str; 14] = [
+const FIGURES: [&str; 18] = [
     "fig05_case1_theta",
+    "fig05b_case1_theta_difference",
     "fig06_case1_theta_dot",
     "fig07_case2_theta",
     "fig08_case2_theta_dot",
     "fig09_case3_modes",
-    "fig10_case3_tolerance",
+    "fig09b_case3_modes_difference",
+    "fig10_case3_output_grid",
+    "fig10b_case3_tolerance",
     "fig11_case3_theta",
+    "fig11b_case3_theta_difference",
     "fig12_case3_theta_dot",
     "fig13_guideway_length_theta",
     "fig14_guideway_length_theta_dot",
@@ -85,18 +89,16 @@ fn quick_reproduction_writes_the_report_figures_and_tables_and_resumes() {
     }
     let table = fs::read(out.join("mass_rigidity/table.csv")).unwrap();
 
-    // A rerun resumes every study point and writes the same table bytes.
+    // A rerun resumes every study point and writes the same table and report bytes (the
+    // report depends only on the results, not on dates or wall times).
     let o = reproduce(&out, &studies());
     assert!(o.status.success());
     assert_eq!(
         fs::read(out.join("mass_rigidity/table.csv")).unwrap(),
         table
     );
-    let report = fs::read_to_string(out.join("REPRODUCTION.md")).unwrap();
-    assert!(
-        report.contains("| 0.0 |"),
-        "resumed studies report wall 0.0"
-    );
+    let again = fs::read_to_string(out.join("REPRODUCTION.md")).unwrap();
+    assert!(again == report, "the rerun's report differs");
 }
 
 #[test]

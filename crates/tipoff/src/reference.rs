@@ -54,3 +54,7 @@ pub const CASE3_RR: Published = Published {
 /// NOTES: smaller than the difference of the end values (0.6264 deg), so the paper
 /// contradicts itself; informational only.
 pub const CASE3_MAX_RE_EE_ANGLE_DIFF_DEG: f64 = 0.5780;
+
+/// Largest R.E.-E.E. pitch-rate difference claimed in Sec. 3.3 (deg/s, at t = 0.6876 s);
+/// informational only, as [`CASE3_MAX_RE_EE_ANGLE_DIFF_DEG`].
+pub const CASE3_MAX_RE_EE_RATE_DIFF_DEG_S: f64 = 10.2670;

@@ -3,7 +3,7 @@
 //! across launches (each launch is sequential).
 
 use rayon::prelude::*;
-use tipoff::{simulate, takeoff, Model, Params, Rigid, Sample, Solution};
+use tipoff::{simulate, Model, Params, Rigid, Sample, Solution};
 
 use super::claims::{GridRun, ToleranceRun};
 use crate::error::ReproduceError;
@@ -98,6 +98,8 @@ pub struct CaseRuns {
     pub tolerance_histories: Vec<(f64, Vec<Sample>)>,
     /// Case 3 summaries at each of [`GRIDS`].
     pub grid: Vec<GridRun>,
+    /// The histories of those runs, by output spacing.
+    pub grid_histories: Vec<(f64, Vec<Sample>)>,
 }
 
 impl CaseRuns {
@@ -124,7 +126,7 @@ enum Job {
 enum Done {
     Case(Case, Solution),
     Tol(f64, Solution),
-    Grid(f64, tipoff::Summary),
+    Grid(f64, Solution),
 }
 
 /// Run every launch on `jobs` threads. Results are collected in a fixed order, so they do not
@@ -156,7 +158,7 @@ pub fn run_all(jobs: usize) -> Result<CaseRuns, ReproduceError> {
                         output_dt: dt,
                         ..Params::case3()
                     };
-                    let s = solve(format!("Case 3 on a {dt:e} s grid"), takeoff(&p))?;
+                    let s = solve(format!("Case 3 on a {dt:e} s grid"), simulate(&p))?;
                     Ok(Done::Grid(dt, s))
                 }
             })
@@ -167,6 +169,7 @@ pub fn run_all(jobs: usize) -> Result<CaseRuns, ReproduceError> {
         tolerance: Vec::new(),
         tolerance_histories: Vec::new(),
         grid: Vec::new(),
+        grid_histories: Vec::new(),
     };
     for d in done {
         match d? {
@@ -181,11 +184,14 @@ pub fn run_all(jobs: usize) -> Result<CaseRuns, ReproduceError> {
                 });
                 out.tolerance_histories.push((rtol, s.history));
             }
-            Done::Grid(dt, s) => out.grid.push(GridRun {
-                dt,
-                min_lambda_1: s.min_lambda_1.value,
-                max_abs_theta: s.max_abs_theta.value,
-            }),
+            Done::Grid(dt, s) => {
+                out.grid.push(GridRun {
+                    dt,
+                    min_lambda_1: s.summary.min_lambda_1.value,
+                    max_abs_theta: s.summary.max_abs_theta.value,
+                });
+                out.grid_histories.push((dt, s.history));
+            }
         }
     }
     Ok(out)

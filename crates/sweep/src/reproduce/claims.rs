@@ -215,14 +215,23 @@ fn phase<'a>(h: &'a [Sample], p: Phase) -> impl Iterator<Item = &'a Sample> + 'a
     h.iter().filter(move |s| s.phase == p)
 }
 
-/// Largest `|f(a) - f(b)|` over the samples of phase `p` at common times (same output grid).
-fn max_diff(a: &[Sample], b: &[Sample], p: Phase, f: impl Fn(&Sample) -> f64) -> (f64, f64) {
-    let mut best = (0.0, f64::NAN);
+/// Largest `|f(a) - f(b)|` over the samples of phase `p` at common times, when it occurred, and
+/// how many samples were compared. The histories share the output grid (the switch times do
+/// not depend on the model), so samples pair by index; a pair whose times differ is not
+/// compared, and a comparison of nothing makes the claims that use it fail.
+pub fn max_diff(
+    a: &[Sample],
+    b: &[Sample],
+    p: Phase,
+    f: impl Fn(&Sample) -> f64,
+) -> (f64, f64, usize) {
+    let mut best = (0.0, f64::NAN, 0);
     for (x, y) in a.iter().zip(b) {
         if x.phase == p && y.phase == p && (x.t - y.t).abs() < 1e-12 {
+            best.2 += 1;
             let d = (f(x) - f(y)).abs();
-            if d > best.0 {
-                best = (d, x.t);
+            if d > best.0 || best.1.is_nan() {
+                best = (d.max(best.0), x.t, best.2);
             }
         }
     }
@@ -239,13 +248,22 @@ fn deg(v: f64) -> f64 {
 /// Sec. 3.1 / 3.3: "In the two-shoe contact phase, the pitch angle and pitch rate of the
 /// vehicle in the R.R. model are theoretically zero, while in the R.E. and E.E. models, they
 /// have very small values" (pseudo-rigid bodies, Case 1).
-pub fn rr_zero_in_two_shoe(rr_true: &[Sample], pseudo: &[Sample], pseudo_t_r: &Sample) -> Claim {
-    let rr_max = phase(rr_true, Phase::TwoShoe)
-        .map(|s| s.theta.abs().max(s.theta_dot.abs()))
-        .fold(0.0, f64::max);
-    let ps_max = phase(pseudo, Phase::TwoShoe)
-        .map(|s| s.theta.abs())
-        .fold(0.0, f64::max);
+pub fn rr_zero_in_two_shoe(
+    rr_true: &[Sample],
+    pseudo: &[Sample],
+    re: &[Sample],
+    pseudo_t_r: &Sample,
+) -> Claim {
+    let two_shoe = |h: &[Sample], f: &dyn Fn(&Sample) -> f64| {
+        let v: Vec<f64> = phase(h, Phase::TwoShoe).map(f).collect();
+        (v.iter().copied().fold(0.0, f64::max), v.len())
+    };
+    let (rr_max, n_rr) = two_shoe(rr_true, &|s| s.theta.abs().max(s.theta_dot.abs()));
+    let (ps_max, n_ps) = two_shoe(pseudo, &|s| s.theta.abs());
+    let (ps_rate, _) = two_shoe(pseudo, &|s| s.theta_dot.abs());
+    let (re_max, n_re) = two_shoe(re, &|s| s.theta.abs());
+    let (re_rate, _) = two_shoe(re, &|s| s.theta_dot.abs());
+    let rate_bound = 1e-3 * pseudo_t_r.theta_dot.abs();
     let bound = 1e-3 * pseudo_t_r.theta.abs();
     // Truly rigid bodies have no pitch coordinate in the two-shoe phase: what is left is
     // round-off of the constraint arithmetic (~1e-18 rad measured).
@@ -254,18 +272,31 @@ pub fn rr_zero_in_two_shoe(rr_true: &[Sample], pseudo: &[Sample], pseudo_t_r: &S
         source: "Sec. 3.1, Figs. 5-6",
         text: "In the two-shoe contact phase, the pitch angle and pitch rate of the vehicle in \
                the R.R. model are theoretically zero, while in the R.E. and E.E. models they \
-               have very small values (EI = 1.2e15).",
-        reading: "R.R. with truly rigid bodies: max |theta|, |theta'| over the two-shoe phase \
-                  zero to round-off (below 1e-12 rad, rad/s); pseudo-rigid E.E. (both EI = 1.2e15): max |theta| over the \
-                  two-shoe phase below 0.1 % of its |theta(t_R)|."
+               have very small values.",
+        reading: "Case 1 (EI = 1.2e15). R.R. with truly rigid bodies: max |theta|, |theta'| \
+                  over the two-shoe phase zero to round-off (below 1e-12 rad, rad/s). E.E. \
+                  (both EI = 1.2e15) and R.E. (rigid vehicle, EI_g = 1.2e15): max |theta| and \
+                  max |theta'| over the two-shoe phase below 0.1 % of the E.E. take-off values \
+                  |theta(t_R)|, |theta'(t_R)|."
             .into(),
-        verdict: Verdict::of(rr_max < round_off && ps_max < bound),
+        verdict: Verdict::of(
+            n_rr > 0
+                && n_ps > 0
+                && n_re > 0
+                && rr_max < round_off
+                && ps_max.max(re_max) < bound
+                && ps_rate.max(re_rate) < rate_bound,
+        ),
         evidence: format!(
-            "rigid R.R.: max {rr_max:.1e} (rad, rad/s); pseudo-rigid E.E.: max |theta| = \
-             {:.3e} deg vs bound {:.3e} deg (|theta(t_R)| = {:.4} deg)",
+            "rigid R.R.: max {rr_max:.1e} (rad, rad/s); E.E.: max |theta| {:.2e} deg, max \
+             |theta'| {:.2e} deg/s; R.E.: {:.2e} deg, {:.2e} deg/s; bounds {:.2e} deg, {:.2e} \
+             deg/s",
             deg(ps_max),
+            deg(ps_rate),
+            deg(re_max),
+            deg(re_rate),
             deg(bound),
-            deg(pseudo_t_r.theta.abs())
+            deg(rate_bound)
         ),
     }
 }
@@ -285,13 +316,14 @@ pub fn rigid_rate_straight(present: &[Sample], yao_zhang: &[Sample]) -> Claim {
         source: "Sec. 3.1, Fig. 6",
         text: "A rigid vehicle should maintain its uniform rotational acceleration about its \
                rear shoe ... the slope of the pitch rate should be constant. A nearly straight \
-               line was revealed by the present results.",
+               line was revealed by both the present results and those of Chou et al., \
+               whereas those of Yao and Zhang do not show a straight line.",
         reading: "Pseudo-rigid Case 1 (the paper's 'present' model): the largest residual of a \
-                  least-squares line through theta'(t) over the tip-off phase is below 1 % of \
-                  the change of theta' over the phase. The Yao & Zhang model (full pivot term) \
-                  is reported beside it."
+                  least-squares line through theta'(t) over the tip-off phase below 1 % of the \
+                  change of theta' over the phase; our Yao & Zhang model (truly rigid, full \
+                  pivot term) at or above 1 %."
             .into(),
-        verdict: Verdict::of(ours < 0.01),
+        verdict: Verdict::of(ours < 0.01 && yz >= 0.01),
         evidence: format!(
             "present: max residual {:.3} % of {:.2} deg/s; Yao & Zhang (ours): {:.3} %",
             100.0 * ours,
@@ -332,7 +364,7 @@ pub fn yao_zhang_differs(present: &Sample, yao_zhang: &Sample) -> Claim {
 /// Sec. 3.2: "excellent agreement between the results of the R.E. model and those of the E.E.
 /// model based on the guideway formulation" (Case 2).
 pub fn case2_guideway_agreement(re: &[Sample], ee: &[Sample]) -> Claim {
-    let (d, t) = max_diff(re, ee, Phase::TwoShoe, |s| s.theta_guideway);
+    let (d, t, n) = max_diff(re, ee, Phase::TwoShoe, |s| s.theta_guideway);
     let scale = phase(ee, Phase::TwoShoe)
         .map(|s| s.theta_guideway.abs())
         .fold(0.0, f64::max);
@@ -344,12 +376,14 @@ pub fn case2_guideway_agreement(re: &[Sample], ee: &[Sample]) -> Claim {
         reading: "Guideway-formulation pitch (chord of the guideway between the shoes) of R.E. \
                   (truly rigid vehicle) and E.E. (EI_v = 1.2e15) over the two-shoe phase, where \
                   the formulation is defined: largest difference below 1 % of the largest \
-                  |theta_guideway|. Both stand for a rigid vehicle, so this checks the rigid \
-                  and pseudo-rigid representations against each other."
+                  |theta_guideway|. Both stand for a rigid vehicle, so this is a consistency \
+                  check of the truly rigid and the pseudo-rigid representations, not a \
+                  confirmation of the paper's (E.E. with an elastic vehicle would differ)."
             .into(),
-        verdict: Verdict::of(d < 0.01 * scale),
+        verdict: Verdict::of(n > 0 && d < 0.01 * scale),
         evidence: format!(
-            "max difference {:.3e} deg at t = {t:.4} s; max |theta_guideway| {:.4} deg",
+            "max difference {:.3e} deg at t = {t:.4} s over {n} samples; max |theta_guideway| \
+             {:.4} deg",
             deg(d),
             deg(scale)
         ),
@@ -384,9 +418,11 @@ pub fn case2_tipoff_difference(re_at_t_r: &Sample, ee_at_t_r: &Sample) -> Claim 
 /// Sec. 3.3, Fig. 9: "the solution can be obtained accurately using 10 modes".
 pub fn ten_modes_suffice(n1: &[Sample], n10: &[Sample], n50: &[Sample]) -> Claim {
     let all = |a: &[Sample], b: &[Sample]| {
-        let (d1, t1) = max_diff(a, b, Phase::TwoShoe, |s| s.theta);
-        let (d2, t2) = max_diff(a, b, Phase::TipOff, |s| s.theta);
-        if d1 >= d2 {
+        let (d1, t1, n1) = max_diff(a, b, Phase::TwoShoe, |s| s.theta);
+        let (d2, t2, n2) = max_diff(a, b, Phase::TipOff, |s| s.theta);
+        if n1 == 0 || n2 == 0 {
+            (f64::NAN, f64::NAN)
+        } else if d1 >= d2 {
             (d1, t1)
         } else {
             (d2, t2)
@@ -405,7 +441,7 @@ pub fn ten_modes_suffice(n1: &[Sample], n10: &[Sample], n50: &[Sample]) -> Claim
                   theta_50| over the launch below 0.1 % of max |theta_50| (the issue-2 \
                   criterion); N = 1 reported."
             .into(),
-        verdict: Verdict::of(d10 < 1e-3 * scale),
+        verdict: Verdict::of(d10 < 1e-3 * scale), // NaN (nothing compared) fails
         evidence: format!(
             "N = 10 vs 50: max {:.2e} deg at t = {t10:.4} s ({:.4} % of {:.4} deg); N = 1 vs \
              50: max {:.3} deg ({:.1} %); theta(t_R) N = 1/10/50: {:.4}/{:.4}/{:.4} deg",
@@ -542,7 +578,7 @@ pub fn ee_higher_rate_in_two_shoe(ee: &[Sample], re: &[Sample], rr: &[Sample]) -
         reading: "Largest |theta'| over the two-shoe phase: E.E. above R.E. (truly rigid \
                   vehicle) and above R.R. (truly rigid, zero)."
             .into(),
-        verdict: Verdict::of(e > r && e > q),
+        verdict: Verdict::of(e > r && e > q), // NaN-free: maxima of absolute values
         evidence: format!(
             "max |theta'|: E.E. {:.3} deg/s, R.E. {:.3} deg/s, R.R. {:.3} deg/s",
             deg(e),
@@ -555,57 +591,72 @@ pub fn ee_higher_rate_in_two_shoe(ee: &[Sample], re: &[Sample], rr: &[Sample]) -
 /// Sec. 3.3: "In the tip-off phase, the agreement between the results obtained by the R.R. and
 /// E.E. models is better than that between those obtained by the R.E. and E.E. models."
 pub fn rr_closer_than_re_in_tipoff(ee: &[Sample], re: &[Sample], rr: &[Sample]) -> Claim {
-    let (drr, trr) = max_diff(rr, ee, Phase::TipOff, |s| s.theta);
-    let (dre, tre) = max_diff(re, ee, Phase::TipOff, |s| s.theta);
+    let (drr, trr, _) = max_diff(rr, ee, Phase::TipOff, |s| s.theta);
+    let (dre, tre, _) = max_diff(re, ee, Phase::TipOff, |s| s.theta);
+    let p = |m: &tipoff::reference::Published| m.theta_deg;
+    use tipoff::reference::{CASE3_EE, CASE3_RE, CASE3_RR};
     Claim {
         source: "Sec. 3.3, Figs. 11-12",
         text: "In the tip-off phase, the agreement between the results obtained by the R.R. \
                and E.E. models is better than that between those obtained by the R.E. and E.E. \
                models.",
-        reading: "Largest pitch-angle difference over the tip-off phase: |R.R. - E.E.| below \
-                  |R.E. - E.E.|, with R.R. = Yao & Zhang (the paper's R.R.) and R.E. = ours \
-                  (truly rigid vehicle, vehicle formulation; the paper's R.E. curve cannot be \
-                  rebuilt, NOTES)."
+        reading: "Not testable with this model: the paper's R.E. tip-off curve uses a \
+                  'guideway formulation' it never defines for that phase (NOTES). Reported: the \
+                  largest pitch-angle differences over the tip-off phase with R.R. = Yao & \
+                  Zhang and our R.E. (truly rigid vehicle, vehicle formulation), and the same \
+                  comparison on the paper's own printed take-off values."
             .into(),
-        verdict: Verdict::of(drr < dre),
+        verdict: Verdict::Reported,
         evidence: format!(
-            "max |R.R. - E.E.| = {:.4} deg at t = {trr:.4} s; max |R.E. - E.E.| = {:.4} deg \
-             at t = {tre:.4} s",
+            "ours: max |R.R. - E.E.| = {:.4} deg at t = {trr:.4} s, max |R.E. - E.E.| = {:.4} \
+             deg at t = {tre:.4} s (our R.E. is the closer); paper's take-off values: |R.R. - \
+             E.E.| = {:.4} deg, |R.E. - E.E.| = {:.4} deg (the paper's R.R. is the closer)",
             deg(drr),
-            deg(dre)
+            deg(dre),
+            (p(&CASE3_RR) - p(&CASE3_EE)).abs(),
+            (p(&CASE3_RE) - p(&CASE3_EE)).abs()
         ),
     }
 }
 
 /// Conclusions: E.E., R.E. and R.R. "yield significantly different pitch angle and pitch rate
 /// for the vehicle at take-off".
-pub fn models_differ_at_takeoff(ee: &Sample, re: &Sample, rr: &Sample) -> Claim {
+pub fn models_differ_at_takeoff(
+    ee: &Sample,
+    re: &Sample,
+    rr: &Sample,
+    rr_printed: &Sample,
+) -> Claim {
     let rel = |a: f64, b: f64| ((a - b) / b).abs();
-    let pairs = [
-        ("E.E./R.E.", ee, re),
-        ("E.E./R.R.", ee, rr),
-        ("R.E./R.R.", re, rr),
-    ];
-    let mut ok = true;
-    let mut ev = Vec::new();
-    for (name, a, b) in pairs {
-        let (ra, rr_) = (rel(a.theta, b.theta), rel(a.theta_dot, b.theta_dot));
-        ok &= ra > 0.01 && rr_ > 0.01;
-        ev.push(format!(
+    let text = |name: &str, a: &Sample, b: &Sample| {
+        format!(
             "{name}: angle {:.2} %, rate {:.2} %",
-            100.0 * ra,
-            100.0 * rr_
-        ));
-    }
+            100.0 * rel(a.theta, b.theta),
+            100.0 * rel(a.theta_dot, b.theta_dot)
+        )
+    };
+    let ok = rel(ee.theta, rr.theta) > 0.01 && rel(ee.theta_dot, rr.theta_dot) > 0.01;
+    let ev = [
+        text("E.E./R.R. (Yao & Zhang)", ee, rr),
+        text(
+            "E.E./R.R. (rigid, printed pivot: same equations as E.E.)",
+            ee,
+            rr_printed,
+        ),
+        format!("reported: {}", text("E.E./R.E.", ee, re)),
+        text("R.E./R.R.", re, rr),
+    ];
     Claim {
         source: "Sec. 3.3 and Conclusions",
         text: "The models of elastic vehicle and elastic guideway, rigid vehicle and elastic \
                guideway, and rigid vehicle and rigid guideway yield significantly different \
                pitch angle and pitch rate for the vehicle at take-off.",
-        reading: "Case 3 take-off values (vehicle formulation): every pair of E.E., R.E. (truly \
-                  rigid vehicle) and R.R. (Yao & Zhang) differs by more than 1 % in both angle \
-                  and rate (1 % is the reproduction tolerance of the published E.E. numbers, \
-                  far above the numerical error, ~1e-5)."
+        reading: "Case 3 take-off values (vehicle formulation): E.E. and R.R. (Yao & Zhang, \
+                  the paper's R.R.) differ by more than 1 % in both angle and rate (1 % is the \
+                  reproduction tolerance of the published E.E. numbers, far above the \
+                  numerical error, ~1e-5). The pairs with R.E. are reported, not judged: our \
+                  R.E. is not the paper's (its tip-off formulation is undefined, NOTES); on \
+                  the paper's printed values every pair differs by at least 8 %."
             .into(),
         verdict: Verdict::of(ok),
         evidence: ev.join("; "),
@@ -704,7 +755,9 @@ pub fn always_smaller(
         ),
         verdict: Verdict::of(n > 0 && signed == n),
         evidence: format!(
-            "signed {a} < {b} at {signed}/{n} points; |{a}| < |{b}| at {mag}/{n} points"
+            "signed {a} < {b} at {signed}/{n} points; |{a}| < |{b}| at {mag}/{n} points \
+             (magnitude reading: {})",
+            Verdict::of(n > 0 && mag == n).word()
         ),
     }
 }
@@ -741,7 +794,9 @@ pub fn always_larger(
         ),
         verdict: Verdict::of(n > 0 && signed == n),
         evidence: format!(
-            "signed {a} > {b} at {signed}/{n} points; |{a}| > |{b}| at {mag}/{n} points"
+            "signed {a} > {b} at {signed}/{n} points; |{a}| > |{b}| at {mag}/{n} points \
+             (magnitude reading: {})",
+            Verdict::of(n > 0 && mag == n).word()
         ),
     }
 }
@@ -751,6 +806,7 @@ pub fn always_larger(
 pub fn ei01_crosses(angle: &Curves, rate: &Curves) -> Claim {
     let mut ev = Vec::new();
     let mut ok = true;
+    let mut strict = true;
     for (what, c) in [("angle", angle), ("rate", rate)] {
         let e1 = c.curve("EI01").unwrap_or(&[]);
         let mut crossings = 0;
@@ -759,17 +815,23 @@ pub fn ei01_crosses(angle: &Curves, rate: &Curves) -> Claim {
             let d: Vec<f64> = e1.iter().zip(e).map(|(a, b)| a - b).collect();
             let k = sign_changes(&d);
             crossings += k;
+            strict &= k > 0;
             ev.push(format!("{what}: EI01 - {other} changes sign {k} time(s)"));
         }
         ok &= crossings > 0;
     }
+    ev.push(format!(
+        "strict reading (EI01 crosses both others, in angle and in rate): {}",
+        Verdict::of(strict).word()
+    ));
     Claim {
         source: "Sec. 4.1, Figs. 13-14",
         text: "Combination EI01 yields results that may be larger or smaller than those \
                obtained using the other two combinations, depending on the length of the \
                guideway.",
         reading: "For both the take-off angle and rate, EI01 minus EI02 or EI01 minus EI03 \
-                  changes sign at least once over L_g."
+                  changes sign at least once over L_g (the strict reading, crossing both, is \
+                  reported)."
             .into(),
         verdict: Verdict::of(ok),
         evidence: ev.join("; "),
@@ -781,11 +843,13 @@ pub fn ei01_crosses(angle: &Curves, rate: &Curves) -> Claim {
 pub fn angle_rr_not_mr(g: &Grid) -> Claim {
     // Along R_r (columns) per M_r row: magnitude trend and spread; along M_r per R_r column.
     let mut down = 0;
+    let mut signed_down = 0;
     let mut steps = 0;
     let mut spread_r = Vec::new();
     for row in &g.z {
         let (d, n) = steps_down(&abs(row));
         down += d;
+        signed_down += steps_down(row).0;
         steps += n;
         spread_r.push(range(row.iter().copied()));
     }
@@ -805,8 +869,9 @@ pub fn angle_rr_not_mr(g: &Grid) -> Claim {
             .into(),
         verdict: Verdict::of(ok),
         evidence: format!(
-            "|theta| falls along R_r in {down}/{steps} steps; spread over M_r: median {sm:.3} \
-             deg (largest {max_m:.3} deg); spread over R_r: median {sr:.3} deg ({:.1} %)",
+            "|theta| falls along R_r in {down}/{steps} steps (signed theta falls in \
+             {signed_down}/{steps}: it rises towards zero); spread over M_r: median {sm:.3} deg \
+             (largest {max_m:.3} deg); spread over R_r: median {sr:.3} deg ({:.1} %)",
             100.0 * sm / sr
         ),
     }
@@ -819,6 +884,8 @@ pub fn rate_falls_with_both(g: &Grid) -> Claim {
     let n = g.rows.len().min(g.cols.len());
     let diag: Vec<f64> = (0..n).map(|k| g.z[k][k].abs()).collect();
     let (down, steps) = steps_down(&diag);
+    let signed: Vec<f64> = (0..n).map(|k| g.z[k][k]).collect();
+    let (signed_down, _) = steps_down(&signed);
     let corner0 = g.z[0][0].abs();
     let corner1 = g.z[g.rows.len() - 1][g.cols.len() - 1].abs();
     let ok = corner1 < corner0 && down as f64 >= 0.8 * steps as f64;
@@ -833,7 +900,8 @@ pub fn rate_falls_with_both(g: &Grid) -> Claim {
         verdict: Verdict::of(ok),
         evidence: format!(
             "diagonal: |theta'| falls in {down}/{steps} steps, {corner0:.3} -> {corner1:.3} \
-             deg/s (signed {:.3} -> {:.3})",
+             deg/s; signed theta' falls in {signed_down}/{steps} steps, {:.3} -> {:.3} deg/s \
+             (the far corner is nose-up: the rate changes sign)",
             g.z[0][0],
             g.z[g.rows.len() - 1][g.cols.len() - 1],
         ),
@@ -898,6 +966,31 @@ pub fn mass_ratio_reduces_rate(rate: &Grid) -> Claim {
             rate.rows[last],
             cols.join(", ")
         ),
+    }
+}
+
+/// Sec. 4.1: "Increasing the length of the guideway increases the period for which the two
+/// shoes are in contact with the guideway": `t_F` grows with L_g for every set.
+pub fn two_shoe_period_grows(t_f: &Curves) -> Claim {
+    let mut ok = true;
+    let mut ev = Vec::new();
+    for (label, y) in t_f.labels.iter().zip(&t_f.y) {
+        let neg: Vec<f64> = y.iter().map(|v| -v).collect();
+        let (up, n) = steps_down(&neg);
+        ok &= n > 0 && up == n;
+        ev.push(format!(
+            "{label}: t_F {:.4} s -> {:.4} s, rising in {up}/{n} steps",
+            y.first().copied().unwrap_or(f64::NAN),
+            y.last().copied().unwrap_or(f64::NAN)
+        ));
+    }
+    Claim {
+        source: "Sec. 4.1",
+        text: "Increasing the length of the guideway increases the period for which the two \
+               shoes are in contact with the guideway.",
+        reading: "t_F rises strictly with L_g at every grid point, for every rigidity set.".into(),
+        verdict: Verdict::of(ok),
+        evidence: ev.join("; "),
     }
 }
 

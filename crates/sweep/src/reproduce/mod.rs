@@ -52,8 +52,12 @@ pub struct StudyRun {
     pub points: usize,
     /// Points that ran ok.
     pub ok: usize,
-    /// Wall time of the run, s (0 when everything was resumed).
+    /// Wall time of the run, s (0 when everything was resumed). Printed, not in the report
+    /// (which depends only on the results).
     pub wall_s: f64,
+    /// Points where a shoe force went negative (the rigid contact pulled), per set of the
+    /// second axis (or `("all", ..)`): `(label, pulled, ok points)`.
+    pub pulled: Vec<(String, usize, usize)>,
 }
 
 /// What a reproduction found.
@@ -137,6 +141,7 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
         } else {
             report.wall.as_secs_f64()
         },
+        pulled: Vec::new(),
     })
 }
 
@@ -172,7 +177,20 @@ fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
         .as_array()
         .cloned()
         .ok_or_else(|| bad("no rows"))?;
-    Ok(Table { axes, rows })
+    let table = Table { axes, rows };
+    // Every row must sit on the grid of the axes (curves and grids are indexed by value: a
+    // row that matched nothing would silently become a missing point).
+    for (k, r) in table.rows.iter().enumerate() {
+        for (name, values) in &table.axes {
+            if !values.contains(&r[name]) {
+                return Err(bad(&format!(
+                    "row {k}: {name} = {} is not one of the axis values",
+                    r[name]
+                )));
+            }
+        }
+    }
+    Ok(table)
 }
 
 fn num(v: &Json) -> f64 {
@@ -180,6 +198,34 @@ fn num(v: &Json) -> f64 {
 }
 
 impl Table {
+    /// Points whose shoe force went negative, per set of axis 1 if it is a set axis.
+    fn pulled(&self) -> Vec<(String, usize, usize)> {
+        let by_set = self.axes.len() == 2 && self.axes[1].1.iter().all(Json::is_string);
+        let labels: Vec<String> = if by_set {
+            self.axes[1]
+                .1
+                .iter()
+                .map(|v| v.as_str().unwrap_or_default().to_string())
+                .collect()
+        } else {
+            vec!["all".to_string()]
+        };
+        labels
+            .into_iter()
+            .map(|l| {
+                let rows = self.rows.iter().filter(|r| {
+                    r["status"] == "ok" && (!by_set || r[&self.axes[1].0].as_str() == Some(&l))
+                });
+                let (mut pulled, mut ok) = (0, 0);
+                for r in rows {
+                    ok += 1;
+                    pulled += usize::from(r["contact_pulled"] == Json::Bool(true));
+                }
+                (l, pulled, ok)
+            })
+            .collect()
+    }
+
     /// Curves of `output` over axis 0 (numeric), one per value of axis 1 (sets).
     fn curves(&self, output: &str) -> Curves {
         let (xa, xs) = &self.axes[0];
@@ -243,6 +289,9 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
     let lg = read_table(&studies[0].dir)?;
     let sd = read_table(&studies[1].dir)?;
     let mr = read_table(&studies[2].dir)?;
+    for (st, t) in studies.iter_mut().zip([&lg, &sd, &mr]) {
+        st.pulled = t.pulled();
+    }
 
     let checks = published(&runs);
     let mut claims = section3(&runs);
@@ -315,11 +364,15 @@ fn published(r: &CaseRuns) -> Vec<Check> {
         0.01,
         "NOTES: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained",
     );
+    let one_rate = Tolerance::Relative(
+        0.01,
+        "NOTES: the published E.E. take-off values are reproduced to ~0.5 %",
+    );
     let half = Tolerance::Relative(
         0.005,
-        "0.5 % (issue 2: truly rigid bodies, full pivot term)",
+        "issue 2 acceptance (truly rigid bodies, full pivot term)",
     );
-    let (re_dt, re_dr) = max_re_ee_difference(r);
+    let ((re_dt, re_tt), (re_dr, re_tr)) = max_re_ee_difference(r);
     vec![
         Check {
             quantity: "t_F, Case 3 (paper time convention)".into(),
@@ -351,7 +404,7 @@ fn published(r: &CaseRuns) -> Vec<Check> {
             unit: "deg/s",
             published: p::CASE3_EE.theta_dot_deg,
             ours: ee.theta_dot_deg(),
-            tolerance: Some(one),
+            tolerance: Some(one_rate),
         },
         Check {
             quantity: "R.R. (Yao & Zhang) pitch angle theta(t_R)".into(),
@@ -394,7 +447,18 @@ fn published(r: &CaseRuns) -> Vec<Check> {
             tolerance: None,
         },
         Check {
-            quantity: "largest R.E. - E.E. pitch-angle difference (paper: at t = 0.6350 s)".into(),
+            quantity: "R.E. pitch rate theta'(t_R) (ours: EI_v = 1.2e15)".into(),
+            source: p::CASE3_RE.source,
+            unit: "deg/s",
+            published: p::CASE3_RE.theta_dot_deg,
+            ours: re_ps.theta_dot_deg(),
+            tolerance: None,
+        },
+        Check {
+            quantity: format!(
+                "largest R.E. - E.E. pitch-angle difference (paper: at t = 0.6350 s; ours: at \
+                 t = {re_tt:.4} s)"
+            ),
             source: "Sec. 3.3",
             unit: "deg",
             published: p::CASE3_MAX_RE_EE_ANGLE_DIFF_DEG,
@@ -402,33 +466,44 @@ fn published(r: &CaseRuns) -> Vec<Check> {
             tolerance: None,
         },
         Check {
-            quantity: "largest R.E. - E.E. pitch-rate difference (paper: at t = 0.6876 s)".into(),
+            quantity: format!(
+                "largest R.E. - E.E. pitch-rate difference (paper: at t = 0.6876 s; ours: at \
+                 t = {re_tr:.4} s)"
+            ),
             source: "Sec. 3.3",
             unit: "deg/s",
-            published: 10.2670,
+            published: p::CASE3_MAX_RE_EE_RATE_DIFF_DEG_S,
             ours: re_dr,
             tolerance: None,
         },
     ]
 }
 
-/// Largest |R.E. - E.E.| pitch angle and rate over the launch, deg and deg/s.
-fn max_re_ee_difference(r: &CaseRuns) -> (f64, f64) {
+/// Largest |R.E. - E.E.| pitch angle and rate over the launch (both phases), deg and deg/s,
+/// each with the time it occurs.
+fn max_re_ee_difference(r: &CaseRuns) -> ((f64, f64), (f64, f64)) {
+    use tipoff::Phase;
     let ee = &r.get("c3_ee").history;
     let re = &r.get("c3_re").history;
-    let mut out = (0.0_f64, 0.0_f64);
-    for (a, b) in ee.iter().zip(re) {
-        out.0 = out.0.max((a.theta - b.theta).abs().to_degrees());
-        out.1 = out.1.max((a.theta_dot - b.theta_dot).abs().to_degrees());
-    }
-    out
+    let over = |f: fn(&tipoff::Sample) -> f64| {
+        let (a, ta, _) = claims::max_diff(ee, re, Phase::TwoShoe, f);
+        let (b, tb, _) = claims::max_diff(ee, re, Phase::TipOff, f);
+        let (d, t) = if a >= b { (a, ta) } else { (b, tb) };
+        (d.to_degrees(), t)
+    };
+    (over(|s| s.theta), over(|s| s.theta_dot))
 }
 
 fn section3(r: &CaseRuns) -> Vec<Claim> {
     let h = |k: &str| r.get(k).history.as_slice();
     let at_t_r = |k: &str| r.get(k).summary.at_t_r;
     vec![
-        claims::rr_zero_in_two_shoe(h("rr_true"), h("c1_pseudo"), &at_t_r("c1_pseudo")),
+        claims::rr_zero_in_two_shoe(
+            h("rr_true"),
+            h("c1_pseudo"),
+            h("c1_re"),
+            &at_t_r("c1_pseudo"),
+        ),
         claims::rigid_rate_straight(h("c1_pseudo"), h("yao_zhang")),
         claims::yao_zhang_differs(&at_t_r("c1_pseudo"), &at_t_r("yao_zhang")),
         claims::case2_guideway_agreement(h("c3_re"), h("c2_ee")),
@@ -445,7 +520,12 @@ fn section3(r: &CaseRuns) -> Vec<Claim> {
         ),
         claims::ee_higher_rate_in_two_shoe(h("c3_ee"), h("c3_re"), h("rr_true")),
         claims::rr_closer_than_re_in_tipoff(h("c3_ee"), h("c3_re"), h("yao_zhang")),
-        claims::models_differ_at_takeoff(&at_t_r("c3_ee"), &at_t_r("c3_re"), &at_t_r("yao_zhang")),
+        claims::models_differ_at_takeoff(
+            &at_t_r("c3_ee"),
+            &at_t_r("c3_re"),
+            &at_t_r("yao_zhang"),
+            &at_t_r("rr_true"),
+        ),
     ]
 }
 
@@ -453,13 +533,15 @@ fn section4(lg: &Table, sd: &Table, mr: &Table) -> Vec<Claim> {
     let (lg_t, lg_r) = (lg.curves("theta_deg"), lg.curves("theta_dot_deg"));
     let (sd_t, sd_r) = (sd.curves("theta_deg"), sd.curves("theta_dot_deg"));
     let lg_text = "Both the pitch angle and pitch rate of the vehicle at take-off generally \
-                   decrease as the guideway length increases (Conclusions: increasing the \
-                   length of the guideway reduces them).";
+                   decrease as the guideway length increases. [Conclusions:] Increasing the \
+                   length of the guideway reduces the pitch angle and pitch rate of the \
+                   vehicle at take-off.";
     let sd_text = "As the distance between the shoes of the vehicle increases, the magnitudes \
-                   of the pitch angle and pitch rate of the vehicle at take-off increase \
-                   (Conclusions: reducing the distance has a similar effect to lengthening the \
-                   guideway).";
+                   of the pitch angle and pitch rate of the vehicle at take-off increases. \
+                   [Conclusions:] Reducing the distance between the shoes of the vehicle has a \
+                   similar effect.";
     vec![
+        claims::two_shoe_period_grows(&lg.curves("t_f")),
         claims::tipoff_duration(
             "Sec. 4.1",
             "Increasing the length of the guideway ... the duration t_R - t_F is reduced.",
@@ -469,13 +551,19 @@ fn section4(lg: &Table, sd: &Table, mr: &Table) -> Vec<Claim> {
             false,
         ),
         claims::magnitude_falls(
-            "Sec. 4.1, Fig. 13",
+            "Sec. 4.1, Fig. 13; Conclusions",
             lg_text,
             "the pitch angle",
             &lg_t,
             false,
         ),
-        claims::magnitude_falls("Sec. 4.1, Fig. 14", lg_text, "the pitch rate", &lg_r, false),
+        claims::magnitude_falls(
+            "Sec. 4.1, Fig. 14; Conclusions",
+            lg_text,
+            "the pitch rate",
+            &lg_r,
+            false,
+        ),
         claims::always_smaller(
             "Sec. 4.1, Fig. 13",
             "EI02 always yields a smaller pitch angle and pitch rate of the vehicle than EI03.",
@@ -502,8 +590,20 @@ fn section4(lg: &Table, sd: &Table, mr: &Table) -> Vec<Claim> {
             &sd.curves("t_r"),
             true,
         ),
-        claims::magnitude_falls("Sec. 4.2, Fig. 15", sd_text, "the pitch angle", &sd_t, true),
-        claims::magnitude_falls("Sec. 4.2, Fig. 16", sd_text, "the pitch rate", &sd_r, true),
+        claims::magnitude_falls(
+            "Sec. 4.2, Fig. 15; Conclusions",
+            sd_text,
+            "the pitch angle",
+            &sd_t,
+            true,
+        ),
+        claims::magnitude_falls(
+            "Sec. 4.2, Fig. 16; Conclusions",
+            sd_text,
+            "the pitch rate",
+            &sd_r,
+            true,
+        ),
         claims::always_smaller(
             "Sec. 4.2, Fig. 15",
             "Again, EI02 always gives a smaller pitch angle and pitch rate for the vehicle than \
@@ -616,7 +716,6 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
         vec![
             series("E.E.", h("c3_ee"), f),
             series("R.E. (rigid vehicle)", h("c3_re"), f),
-            series("R.E. (EI_v = 1.2e15)", h("c2_ee"), f),
             dashed(series("R.R. (Yao & Zhang)", h("yao_zhang"), f)),
             dashed(series("R.R. (rigid, printed pivot)", h("rr_true"), f)),
         ]
@@ -631,6 +730,38 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
         .iter()
         .map(|(rtol, hist)| series(&format!("rtol = {rtol:.0e}"), hist, th))
         .collect();
+    let grids = r
+        .grid_histories
+        .iter()
+        .filter(|(dt, _)| *dt >= 1e-4)
+        .map(|(dt, hist)| series(&format!("output grid dt = {dt:.0e} s"), hist, th))
+        .collect();
+    // Differences against a reference history on the common output grid (deg).
+    let diff = |label: &str, a: &str, b: &str| Series {
+        label: label.to_string(),
+        points: h(a)
+            .iter()
+            .zip(h(b))
+            .filter(|(x, y)| (x.t - y.t).abs() < 1e-12)
+            .map(|(x, y)| (x.t, (x.theta - y.theta).to_degrees()))
+            .collect(),
+        dashed: false,
+    };
+    let case1_diff = vec![
+        diff("R.E. (rigid vehicle) - E.E.", "c1_re", "c1_pseudo"),
+        diff("R.R. (rigid, printed pivot) - E.E.", "rr_true", "c1_pseudo"),
+        diff("R.R. (Yao & Zhang) - E.E.", "yao_zhang", "c1_pseudo"),
+    ];
+    let modes_diff = vec![
+        diff("N = 1 minus N = 50", "c3_n1", "c3_n50"),
+        diff("N = 10 minus N = 50", "c3_ee", "c3_n50"),
+    ];
+    let case3_diff = vec![
+        diff("R.E. (rigid vehicle) - E.E.", "c3_re", "c3_ee"),
+        diff("R.R. (Yao & Zhang) - E.E.", "yao_zhang", "c3_ee"),
+        diff("R.R. (rigid, printed pivot) - E.E.", "rr_true", "c3_ee"),
+    ];
+    let dangle = "pitch-angle difference (deg)";
     let m1 = || markers(r, "c1_pseudo");
     let m3 = || markers(r, "c3_ee");
     vec![
@@ -640,6 +771,15 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
                 "Fig. 5: Case 1 (rigid vehicle, rigid guideway), pitch angle",
                 ANGLE,
                 case1(&th),
+                m1(),
+            ),
+        ),
+        (
+            "fig05b_case1_theta_difference".into(),
+            chart(
+                "Fig. 5b: Case 1, pitch angle minus the pseudo-rigid E.E.",
+                dangle,
+                case1_diff,
                 m1(),
             ),
         ),
@@ -675,9 +815,27 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
             ),
         ),
         (
-            "fig10_case3_tolerance".into(),
+            "fig09b_case3_modes_difference".into(),
             chart(
-                "Fig. 10: Case 3 (E.E.), pitch angle at four integrator tolerances",
+                "Fig. 9b: Case 3, pitch angle minus the N = 50 solution",
+                dangle,
+                modes_diff,
+                m3(),
+            ),
+        ),
+        (
+            "fig10_case3_output_grid".into(),
+            chart(
+                "Fig. 10: Case 3 (E.E.), pitch angle sampled on three output grids",
+                ANGLE,
+                grids,
+                m3(),
+            ),
+        ),
+        (
+            "fig10b_case3_tolerance".into(),
+            chart(
+                "Fig. 10b: Case 3 (E.E.), pitch angle at four integrator tolerances",
                 ANGLE,
                 tol,
                 m3(),
@@ -693,6 +851,15 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
             ),
         ),
         (
+            "fig11b_case3_theta_difference".into(),
+            chart(
+                "Fig. 11b: Case 3, pitch angle minus E.E.",
+                dangle,
+                case3_diff,
+                m3(),
+            ),
+        ),
+        (
             "fig12_case3_theta_dot".into(),
             chart(
                 "Fig. 12: Case 3, pitch rate by model",
@@ -704,7 +871,7 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     ]
 }
 
-fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves) -> LineChart {
+fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves, table1: f64) -> LineChart {
     LineChart {
         title: title.to_string(),
         x_label: x_label.to_string(),
@@ -719,7 +886,10 @@ fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves) -> LineCha
                 dashed: false,
             })
             .collect(),
-        markers: Vec::new(),
+        markers: vec![Marker {
+            x: table1,
+            label: "Table 1".into(),
+        }],
         log_x: false,
     }
 }
@@ -727,6 +897,7 @@ fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves) -> LineCha
 fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
     let at = "pitch angle at take-off theta(t_R) (deg)";
     let rt = "pitch rate at take-off theta'(t_R) (deg/s)";
+    let p = tipoff::Params::default();
     vec![
         (
             "fig13_guideway_length_theta".into(),
@@ -735,6 +906,7 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
                 "guideway length L_g (m)",
                 at,
                 &lg.curves("theta_deg"),
+                p.l_g,
             ),
         ),
         (
@@ -744,6 +916,7 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
                 "guideway length L_g (m)",
                 rt,
                 &lg.curves("theta_dot_deg"),
+                p.l_g,
             ),
         ),
         (
@@ -753,6 +926,7 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
                 "distance between the shoes d (m)",
                 at,
                 &sd.curves("theta_deg"),
+                p.d,
             ),
         ),
         (
@@ -762,13 +936,14 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
                 "distance between the shoes d (m)",
                 rt,
                 &sd.curves("theta_dot_deg"),
+                p.d,
             ),
         ),
     ]
 }
 
 fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
-    let map = |title: &str, z_label: &str, output: &str| {
+    let map = |title: &str, z_label: &str, output: &str, levels: Option<Vec<f64>>| {
         let g = mr.grid(output);
         ContourMap {
             title: title.to_string(),
@@ -780,9 +955,13 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
             z: g.z,
             log_x: true,
             log_y: true,
-            levels: None,
+            levels,
         }
     };
+    // The take-off angle is flat (-2.47 .. -2.25 deg) over half the map: finer levels there.
+    let angle_levels = vec![
+        -2.45, -2.4, -2.35, -2.3, -2.25, -2.0, -1.75, -1.5, -1.25, -1.0, -0.75, -0.5, -0.25,
+    ];
     vec![
         (
             "fig17_mass_rigidity_theta".into(),
@@ -790,6 +969,7 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
                 "Fig. 17: take-off pitch angle over M_r x R_r",
                 "theta(t_R) (deg)",
                 "theta_deg",
+                Some(angle_levels),
             ),
         ),
         (
@@ -798,6 +978,7 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
                 "Fig. 18: take-off pitch rate over M_r x R_r",
                 "theta'(t_R) (deg/s)",
                 "theta_dot_deg",
+                None,
             ),
         ),
     ]
