@@ -643,8 +643,11 @@ pub fn models_differ_at_takeoff(
             ee,
             rr_printed,
         ),
-        format!("reported: {}", text("E.E./R.E.", ee, re)),
-        text("R.E./R.R.", re, rr),
+        format!(
+            "reported, with our R.E.: {}, {}",
+            text("E.E./R.E.", ee, re),
+            text("R.E./R.R.", re, rr)
+        ),
     ];
     Claim {
         source: "Sec. 3.3 and Conclusions",
