@@ -85,8 +85,9 @@ pub fn markdown(inp: &Input<'_>) -> String {
          beside the verdict.\n\
          - The shoes are rigid two-sided contacts, as in the paper: a negative shoe force (the \
          guideway holding the shoe down, which a real shoe cannot do) is computed, not \
-         prevented. The table under Runs counts such points per study; they are where EI01 \
-         and EI02 depart most from the paper's claims.\n"
+         prevented. The table under Runs counts such points per study and rigidity set: \
+         read a verdict on a set with many such points as a statement about the two-sided \
+         model, not about a real launcher.\n"
     );
     let _ = writeln!(s, "## Published numbers\n");
     let _ = writeln!(
