@@ -2,8 +2,8 @@
 //! measurement behind the solver settings (ARCHITECTURE.md "Integrator").
 //!
 //! `cargo run --release --example accuracy` prints the table (`-- <T>`: with
-//! `damped_mode_horizon = T` s); `... -- once <case> [T]` runs one launch of `ee`, `case2`,
-//! `case1` or `rigid` (for `valgrind --tool=callgrind`).
+//! `damped_mode_horizon = T` s); `... -- once <case> [T] [full]` runs one launch of `ee`, `case2`,
+//! `case1` or `rigid` (for `valgrind --tool=callgrind`; `full` prints the whole summary).
 
 use tipoff::{takeoff, Method, Model, Params, Rigid, SolverOptions, Summary};
 
@@ -56,6 +56,10 @@ fn main() {
             .expect("case: ee, case2, case1 or rigid");
         let s = takeoff(&p).expect("launch");
         println!("{name}: {} deg, {} deg/s", s.theta_deg(), s.theta_dot_deg());
+        if args.get(4).map(String::as_str) == Some("full") {
+            // Every summary value, to compare builds bit for bit.
+            println!("{s:?}");
+        }
         return;
     }
     println!(

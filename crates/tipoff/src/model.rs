@@ -67,6 +67,13 @@ pub(crate) struct System {
     guide: SimplySupportedModes,
     /// Guideway circular frequencies `w_gj`, rad/s.
     omega_g: Vec<f64>,
+    /// `2 xi_g w_gj` and `w_gj^2`.
+    damp_g: Vec<f64>,
+    /// Vehicle modes at the rear and front shoes (`phi_j(d_R)`, `phi_j(d_F)`) and their
+    /// `1 / (rho_v A_v Ha_j)`, contiguous for the hot loops.
+    phi: [Vec<f64>; 2],
+    inv_mass_v: Vec<f64>,
+    stiff_g: Vec<f64>,
     /// `2 / m_g`.
     inv_mass_g: f64,
     xi_v: f64,
@@ -106,6 +113,29 @@ pub(crate) struct Scratch {
     a0: Vec<f64>,
     /// Gradients `dr_k/dz`, then `dlambda_k/dz` (Jacobian only).
     dr: [Vec<f64>; 2],
+    /// The terms of one evaluation that depend on `t` only (reused across Newton iterations).
+    tt: TimeTerms,
+}
+
+/// Everything in a right-hand side that depends on `t` (and the number of contacts) but not
+/// on the state, kept from the last evaluation: Newton iterations evaluate several states at
+/// one stage time. The cached values are computed by the same expressions as before, so a hit
+/// gives bit-identical results.
+#[derive(Clone, Debug)]
+struct TimeTerms {
+    /// Key: `t` and the number of contacts (NaN: empty).
+    t: f64,
+    contacts: usize,
+    zeta: f64,
+    thrust: f64,
+    /// Per vehicle mode: damping, stiffness, load ([`System::vehicle_coefficients`]).
+    veh: Vec<(f64, f64, f64)>,
+    /// Per contact and guideway mode: `2 s' psi'`, `s'' psi' + s'^2 psi''`, `s' psi'`.
+    gv: [Vec<f64>; 2],
+    gq: [Vec<f64>; 2],
+    gd: [Vec<f64>; 2],
+    /// `W_kl` without its rigid-body terms (vehicle + guideway modes).
+    w_modes: [[f64; 2]; 2],
 }
 
 impl System {
@@ -140,12 +170,14 @@ impl System {
             .collect();
         let guide = SimplySupportedModes::new(p.l_g, ng);
         let wg = (p.e_g_i_g / p.rho_g_a_g).sqrt();
-        let omega_g = (0..ng)
+        let omega_g: Vec<f64> = (0..ng)
             .map(|j| {
                 let b = guide.beta(j);
                 b * b * wg
             })
             .collect();
+        let damp_g = omega_g.iter().map(|w| 2.0 * p.xi_g * w).collect();
+        let stiff_g = omega_g.iter().map(|w| w * w).collect();
         let w_vehicle = {
             let at = |m: &VehicleMode, k: usize| if k == 0 { m.at_r.f } else { m.at_f.f };
             let veh: &[VehicleMode] = &veh;
@@ -157,7 +189,14 @@ impl System {
                 })
             })
         };
+        let phi = [
+            veh.iter().map(|m| m.at_r.f).collect(),
+            veh.iter().map(|m| m.at_f.f).collect(),
+        ];
+        let inv_mass_v = veh.iter().map(|m| m.inv_mass).collect();
         Self {
+            phi,
+            inv_mass_v,
             w_vehicle,
             kin: Kinematics::new(p),
             nv,
@@ -165,6 +204,8 @@ impl System {
             veh,
             guide,
             omega_g,
+            damp_g,
+            stiff_g,
             inv_mass_g: 2.0 / p.m_g(),
             xi_v: p.xi_v,
             xi_g: p.xi_g,
@@ -210,6 +251,17 @@ impl System {
             acc: vec![0.0; self.nq()],
             a0: vec![0.0; self.nq()],
             dr: [vec![0.0; self.nstates()], vec![0.0; self.nstates()]],
+            tt: TimeTerms {
+                t: f64::NAN,
+                contacts: 0,
+                zeta: 0.0,
+                thrust: 0.0,
+                veh: vec![(0.0, 0.0, 0.0); self.nv],
+                gv: [vec![0.0; self.ng], vec![0.0; self.ng]],
+                gq: [vec![0.0; self.ng], vec![0.0; self.ng]],
+                gd: [vec![0.0; self.ng], vec![0.0; self.ng]],
+                w_modes: [[0.0; 2]; 2],
+            },
         }
     }
 
@@ -236,6 +288,65 @@ impl System {
         }
     }
 
+    /// Bring the time-only terms up to date for `(t, contacts)`; `psi` receives the guideway
+    /// modes at the contact points (left as they are on a hit: they were computed at `t`).
+    fn time_terms(&self, t: f64, n: usize, tt: &mut TimeTerms, psi: &mut [Vec<ModeValue>; 2]) {
+        if tt.t.to_bits() == t.to_bits() && tt.contacts == n {
+            return;
+        }
+        let (zeta, zd, zdd) = self.kin.zeta(t);
+        let thrust = self.kin.thrust(t);
+        tt.zeta = zeta;
+        tt.thrust = thrust;
+        for (c, m) in tt.veh.iter_mut().zip(&self.veh) {
+            *c = self.vehicle_coefficients(m, zd, zdd, thrust);
+        }
+        for (k, pk) in psi.iter_mut().enumerate().take(n) {
+            let (s, _) = self.contact_geometry(k, zeta);
+            self.guide.eval_all(s, pk);
+            for (j, ps) in pk.iter().enumerate() {
+                tt.gv[k][j] = 2.0 * zd * ps.d1;
+                tt.gq[k][j] = zdd * ps.d1 + zd * zd * ps.d2;
+                tt.gd[k][j] = zd * ps.d1;
+            }
+        }
+        for k in 0..n {
+            for l in 0..n {
+                let mut w = self.w_vehicle[k][l];
+                for (pk, pl) in psi[k].iter().zip(&psi[l]) {
+                    w += pk.f * pl.f * self.inv_mass_g;
+                }
+                tt.w_modes[k][l] = w;
+            }
+        }
+        tt.t = t;
+        tt.contacts = n;
+    }
+
+    /// [`System::free_accelerations`] from up-to-date time terms.
+    /// `sin` is `sin(theta_r)`.
+    fn free_accelerations_at(&self, tt: &TimeTerms, z: &[f64], sin: f64, acc: &mut [f64]) {
+        let (nv, nq) = (self.nv, self.nq());
+        let (q, v) = z.split_at(nq);
+        let (acc_v, acc_g) = acc[..nq - 2].split_at_mut(nv);
+        for (((a, &(damp, stiff, load)), &qj), &vj) in
+            acc_v.iter_mut().zip(&tt.veh).zip(&q[..nv]).zip(&v[..nv])
+        {
+            *a = -(damp * vj + stiff * qj + load);
+        }
+        for ((((a, &dg), &sg), &qi), &vi) in acc_g
+            .iter_mut()
+            .zip(&self.damp_g)
+            .zip(&self.stiff_g)
+            .zip(&q[nv..nq - 2])
+            .zip(&v[nv..nq - 2])
+        {
+            *a = -(dg * vi + sg * qi);
+        }
+        acc[self.iy()] = -self.g_cos;
+        acc[self.ith()] = self.pivot_moment(tt.thrust, sin) / self.j;
+    }
+
     /// Free accelerations `a_0` (all lambdas zero) into `acc`.
     fn free_accelerations(&self, t: f64, z: &[f64], acc: &mut [f64]) {
         let nq = self.nq();
@@ -251,8 +362,7 @@ impl System {
         }
         for j in 0..self.ng {
             let i = self.nv + j;
-            let w = self.omega_g[j];
-            acc[i] = -(2.0 * self.xi_g * w * v[i] + w * w * q[i]);
+            acc[i] = -(self.damp_g[j] * v[i] + self.stiff_g[j] * q[i]);
         }
         acc[self.iy()] = -self.g_cos;
         acc[self.ith()] = self.pivot_moment(thrust, q[self.ith()].sin()) / self.j;
@@ -305,29 +415,46 @@ impl System {
 
     /// Evaluate contact `k` at the state: its free part of `G''`, `G`, `G'`. `psi` receives the
     /// guideway modes at the contact point.
-    fn contact(&self, k: usize, t: f64, z: &[f64], acc: &[f64], psi: &mut [ModeValue]) -> Contact {
-        let nq = self.nq();
+    /// `(sin, cos)` of `theta_r`.
+    #[allow(clippy::too_many_arguments)]
+    fn contact(
+        &self,
+        k: usize,
+        tt: &TimeTerms,
+        z: &[f64],
+        acc: &[f64],
+        psi: &[ModeValue],
+        (sin, cos): (f64, f64),
+    ) -> Contact {
+        let (nv, nq) = (self.nv, self.nq());
         let (q, v) = z.split_at(nq);
-        let (zeta, zd, zdd) = self.kin.zeta(t);
-        let (s, lever) = self.contact_geometry(k, zeta);
-        self.guide.eval_all(s, psi);
-        let th = q[self.ith()];
-        let (sin, cos) = th.sin_cos();
+        let (_, lever) = self.contact_geometry(k, tt.zeta);
+        let (gv, gq, gd) = (&tt.gv[k], &tt.gq[k], &tt.gd[k]);
         let mut free = 0.0;
         let mut g = 0.0;
         let mut g_dot = 0.0;
-        for j in 0..self.nv {
-            let phi = self.phi_at(k, j).f;
-            free += phi * acc[j];
-            g += phi * q[j];
-            g_dot += phi * v[j];
+        for (((&phi, &a), &qj), &vj) in self.phi[k]
+            .iter()
+            .zip(&acc[..nv])
+            .zip(&q[..nv])
+            .zip(&v[..nv])
+        {
+            free += phi * a;
+            g += phi * qj;
+            g_dot += phi * vj;
         }
-        for (j, ps) in psi.iter().enumerate() {
-            let i = self.nv + j;
-            free -=
-                ps.f * acc[i] + 2.0 * zd * ps.d1 * v[i] + (zdd * ps.d1 + zd * zd * ps.d2) * q[i];
-            g -= ps.f * q[i];
-            g_dot -= ps.f * v[i] + zd * ps.d1 * q[i];
+        let guide = nv..nq - 2;
+        for (((((ps, &a), &qi), &vi), &gvj), (&gqj, &gdj)) in psi
+            .iter()
+            .zip(&acc[guide.clone()])
+            .zip(&q[guide.clone()])
+            .zip(&v[guide])
+            .zip(gv)
+            .zip(gq.iter().zip(gd))
+        {
+            free -= ps.f * a + gvj * vi + gqj * qi;
+            g -= ps.f * qi;
+            g_dot -= ps.f * vi + gdj * qi;
         }
         let iy = self.iy();
         let it = self.ith();
@@ -338,11 +465,9 @@ impl System {
     }
 
     /// `dG_k/dq . M^-1 dG_l/dq`.
-    fn coupling(&self, k: usize, l: usize, psi: &[Vec<ModeValue>; 2], cos: f64) -> f64 {
-        let mut w = self.w_vehicle[k][l];
-        for (pk, pl) in psi[k].iter().zip(&psi[l]) {
-            w += pk.f * pl.f * self.inv_mass_g;
-        }
+    /// `tt` must be up to date ([`System::time_terms`]).
+    fn coupling(&self, k: usize, l: usize, tt: &TimeTerms, cos: f64) -> f64 {
+        let w = tt.w_modes[k][l];
         let (_, lk) = self.contact_geometry(k, 0.0);
         let (_, ll) = self.contact_geometry(l, 0.0);
         w + 1.0 / self.m_v + lk * ll * cos * cos / self.j
@@ -357,21 +482,36 @@ impl System {
         phase: Phase,
         scratch: &mut Scratch,
     ) -> Option<([f64; 2], [f64; 2])> {
-        let Scratch { psi, acc, .. } = scratch;
-        self.free_accelerations(t, z, acc);
+        self.contact_forces(t, z, phase, scratch, true)
+    }
+
+    /// [`System::solve_contacts`]; with `accelerations == false` the multipliers and `G`
+    /// only (`scratch.acc` then holds the free accelerations `a_0`).
+    fn contact_forces(
+        &self,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        scratch: &mut Scratch,
+        accelerations: bool,
+    ) -> Option<([f64; 2], [f64; 2])> {
+        let Scratch { psi, acc, tt, .. } = scratch;
         let n = phase.contacts();
+        self.time_terms(t, n, tt, psi);
+        let sin_cos = z[self.ith()].sin_cos();
+        let cos = sin_cos.1;
+        self.free_accelerations_at(tt, z, sin_cos.0, acc);
         let mut c = [Contact::default(); 2];
         for (k, ck) in c.iter_mut().enumerate().take(n) {
-            *ck = self.contact(k, t, z, acc, &mut psi[k]);
+            *ck = self.contact(k, tt, z, acc, &psi[k], sin_cos);
         }
         let a = self.baumgarte;
         let rhs: [f64; 2] =
             std::array::from_fn(|k| -(c[k].free + 2.0 * a * c[k].g_dot + a * a * c[k].g));
-        let cos = z[self.ith()].cos();
         let lambda = if n == 2 {
-            let w11 = self.coupling(0, 0, psi, cos);
-            let w12 = self.coupling(0, 1, psi, cos);
-            let w22 = self.coupling(1, 1, psi, cos);
+            let w11 = self.coupling(0, 0, tt, cos);
+            let w12 = self.coupling(0, 1, tt, cos);
+            let w22 = self.coupling(1, 1, tt, cos);
             let det = w11 * w22 - w12 * w12;
             if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
                 return None;
@@ -381,17 +521,22 @@ impl System {
                 (w11 * rhs[1] - w12 * rhs[0]) / det,
             ]
         } else {
-            let w11 = self.coupling(0, 0, psi, cos);
+            let w11 = self.coupling(0, 0, tt, cos);
             [rhs[0] / w11, 0.0]
         };
+        if !accelerations {
+            return Some((lambda, [c[0].g, c[1].g]));
+        }
         // q'' = a_0 + sum_k lambda_k M^-1 dG_k/dq.
+        let (nv, nq) = (self.nv, self.nq());
         for k in 0..n {
             let lam = lambda[k];
-            for (j, m) in self.veh.iter().enumerate() {
-                acc[j] += lam * self.phi_at(k, j).f * m.inv_mass;
+            let (acc_v, acc_g) = acc[..nq - 2].split_at_mut(nv);
+            for ((a, &phi), &inv_mass) in acc_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v) {
+                *a += lam * phi * inv_mass;
             }
-            for j in 0..self.ng {
-                acc[self.nv + j] -= lam * psi[k][j].f * self.inv_mass_g;
+            for (a, ps) in acc_g.iter_mut().zip(&psi[k]) {
+                *a -= lam * ps.f * self.inv_mass_g;
             }
             let (_, lever) = self.contact_geometry(k, 0.0);
             acc[self.iy()] += lam / self.m_v;
@@ -468,10 +613,10 @@ impl System {
         let levers = [-self.r1_d, self.r2_d];
         let dw = |k: usize, l: usize| -2.0 * levers[k] * levers[l] * sin * cos / self.j;
         if ncontacts == 2 {
-            let psi = &scratch.psi;
-            let w11 = self.coupling(0, 0, psi, cos);
-            let w12 = self.coupling(0, 1, psi, cos);
-            let w22 = self.coupling(1, 1, psi, cos);
+            let tt = &scratch.tt;
+            let w11 = self.coupling(0, 0, tt, cos);
+            let w12 = self.coupling(0, 1, tt, cos);
+            let w22 = self.coupling(1, 1, tt, cos);
             let det = w11 * w22 - w12 * w12;
             for k in 0..2 {
                 scratch.dr[k][it] -= dw(k, 0) * lambda[0] + dw(k, 1) * lambda[1];
@@ -483,7 +628,7 @@ impl System {
                 *b = (w11 * r1 - w12 * r0) / det;
             }
         } else {
-            let w11 = self.coupling(0, 0, &scratch.psi, cos);
+            let w11 = self.coupling(0, 0, &scratch.tt, cos);
             scratch.dr[0][it] -= dw(0, 0) * lambda[0];
             for a in scratch.dr[0].iter_mut() {
                 *a /= w11;
@@ -632,7 +777,7 @@ impl System {
         phase: Phase,
         scratch: &mut Scratch,
     ) -> Option<(f64, [f64; 2], [f64; 2])> {
-        let (lambda, g) = self.solve_contacts(t, z, phase, scratch)?;
+        let (lambda, g) = self.contact_forces(t, z, phase, scratch, false)?;
         let q = &z[..self.nq()];
         let mut rel = 0.0;
         for (j, m) in self.veh.iter().enumerate() {
