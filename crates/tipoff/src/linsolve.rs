@@ -13,6 +13,19 @@
 //! `B21 = -c A_q`, `B22 = I - c A_v`: one `n/2` LU instead of an `n` LU (8x fewer flops to
 //! factorise, ~2.5x fewer per solve). The structure is checked exactly on every factorisation;
 //! a matrix without it falls back to a full LU, so the solver is correct for any matrix.
+//!
+//! # Diagonal plus low rank
+//! The contact multipliers make `A = [A_q, A_v] = [D_q, D_v] + sum_k b_k l_k^T`: diagonal (every
+//! modal equation is per-mode) plus one rank-one term per active contact (`b_k = M^-1 dG_k/dq`,
+//! `l_k = dlambda_k/dz`; `System::jacobian` documents the derivation). The model publishes
+//! these factors with each Jacobian ([`publish_low_rank`], per thread); when they reproduce the
+//! Newton matrix (checked entry by entry to 1e-10 of each row's largest entry), the Schur
+//! complement `S = D_s - B W^T` (`D_s = I - c D_v - c^2 D_q`, `W = c L_v + c^2 L_q`) is solved
+//! by the Woodbury identity `S^-1 r = u + E K^-1 W^T u`, `u = D_s^-1 r`, `E = D_s^-1 B`,
+//! `K = I - W^T E` (r x r, r <= 2): O(r n) per solve instead of the O(n^2) of the LU. Otherwise
+//! (other factors, a near-singular `D_s` or `K`) the reduced LU above is used.
+
+use std::cell::RefCell;
 
 use diffsol_la::{
     LaError, LinearOp, LinearSolver, Matrix, MatrixCommon, NalgebraContext, NalgebraMat,
@@ -20,12 +33,211 @@ use diffsol_la::{
 };
 use nalgebra::{DMatrix, Dyn, LU};
 
+/// `A = [diag(dq), diag(dv)] + sum_k b[k] l[k]^T` for `k < rank` (module docs); `l[k]` has `2 nq`
+/// entries (`dlambda_k/dq`, then `dlambda_k/dv`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LowRank {
+    pub(crate) rank: usize,
+    pub(crate) dq: Vec<f64>,
+    pub(crate) dv: Vec<f64>,
+    pub(crate) b: [Vec<f64>; 2],
+    pub(crate) l: [Vec<f64>; 2],
+}
+
+thread_local! {
+    /// The last published factors and their generation (bumped on every publication).
+    static LOW_RANK: RefCell<(u64, LowRank)> = RefCell::new((0, LowRank::default()));
+}
+
+/// Publish the factors of the Jacobian just formed, or `None` when it could not be formed
+/// (this thread's next factorisations check them against their matrix).
+pub(crate) fn publish_low_rank(f: Option<&LowRank>) {
+    LOW_RANK.with(|cell| {
+        let mut g = cell.borrow_mut();
+        g.0 += 1;
+        match f {
+            Some(f) => g.1.clone_from(f),
+            None => g.1.rank = usize::MAX,
+        }
+    });
+}
+
+/// `|x| > bound`, false for NaN.
+fn exceeds(x: f64, bound: f64) -> bool {
+    x.abs() > bound
+}
+
+/// Woodbury factors of the Schur complement (module docs); buffers reused between
+/// factorisations.
+#[derive(Default)]
+struct Woodbury {
+    rank: usize,
+    /// `c dq` (for `c A_q a`), `L_q`, `B`.
+    c_dq: Vec<f64>,
+    lq: [Vec<f64>; 2],
+    b: [Vec<f64>; 2],
+    inv_ds: Vec<f64>,
+    e: [Vec<f64>; 2],
+    w: [Vec<f64>; 2],
+    k_inv: [[f64; 2]; 2],
+    row_max: Vec<f64>,
+}
+
+impl Woodbury {
+    /// Factors for the Newton matrix `av` (column-major, `n = 2 nq`, top blocks already
+    /// checked) with step coefficient `c`. With `full_check` every entry of the lower blocks
+    /// must match `f` to 1e-10 of its row's largest entry; without (the same published
+    /// Jacobian already matched, only `c` may differ) the diagonals of both lower blocks.
+    /// Returns false if `f` does not reproduce the matrix or `D_s` or `K` is near singular.
+    #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
+    fn factor(&mut self, f: &LowRank, av: &[f64], nq: usize, c: f64, full_check: bool) -> bool {
+        let n = 2 * nq;
+        let r = f.rank;
+        if r > 2
+            || f.dq.len() != nq
+            || f.dv.len() != nq
+            || f.b[..r].iter().any(|b| b.len() != nq)
+            || f.l[..r].iter().any(|l| l.len() != n)
+        {
+            return false;
+        }
+        // Lower blocks: a[nq + i, j] = [j == nq + i] - c A[i, j].
+        self.row_max.clear();
+        self.row_max.resize(nq, 0.0);
+        for col in av.chunks_exact(n) {
+            for (m, x) in self.row_max.iter_mut().zip(&col[nq..]) {
+                *m = m.max(x.abs());
+            }
+        }
+        let entry = |i: usize, j: usize| {
+            let mut a = 0.0;
+            for k in 0..r {
+                a += f.b[k][i] * f.l[k][j];
+            }
+            if j == i {
+                a += f.dq[i];
+            } else if j == nq + i {
+                a += f.dv[i];
+            }
+            if j == nq + i {
+                1.0 - c * a
+            } else {
+                -c * a
+            }
+        };
+        let matches = |i: usize, j: usize| {
+            let tol = 1e-10 * self.row_max[i].max(f64::MIN_POSITIVE);
+            (av[nq + i + n * j] - entry(i, j)).abs() <= tol
+        };
+        let ok = if full_check {
+            (0..n).all(|j| (0..nq).all(|i| matches(i, j)))
+        } else {
+            (0..nq).all(|i| matches(i, i) && matches(i, nq + i))
+        };
+        if !ok {
+            return false;
+        }
+        self.inv_ds.clear();
+        for i in 0..nq {
+            let ds = 1.0 - c * f.dv[i] - c * c * f.dq[i];
+            if !exceeds(ds, 1e-8) {
+                return false;
+            }
+            self.inv_ds.push(1.0 / ds);
+        }
+        for k in 0..r {
+            let (e, w, lq, b) = (
+                &mut self.e[k],
+                &mut self.w[k],
+                &mut self.lq[k],
+                &mut self.b[k],
+            );
+            e.clear();
+            e.extend(f.b[k].iter().zip(&self.inv_ds).map(|(b, d)| b * d));
+            w.clear();
+            w.extend((0..nq).map(|i| c * f.l[k][nq + i] + c * c * f.l[k][i]));
+            lq.clear();
+            lq.extend_from_slice(&f.l[k][..nq]);
+            b.clone_from(&f.b[k]);
+        }
+        // K = I - W^T E.
+        let mut kk = [[0.0; 2]; 2];
+        for (a, row) in kk.iter_mut().enumerate().take(r) {
+            for (b, x) in row.iter_mut().enumerate().take(r) {
+                let dot: f64 = self.w[a].iter().zip(&self.e[b]).map(|(p, q)| p * q).sum();
+                *x = if a == b { 1.0 } else { 0.0 } - dot;
+            }
+        }
+        self.k_inv = match r {
+            0 => [[0.0; 2]; 2],
+            1 => {
+                if !exceeds(kk[0][0], 1e-10) {
+                    return false;
+                }
+                [[1.0 / kk[0][0], 0.0], [0.0, 0.0]]
+            }
+            _ => {
+                let det = kk[0][0] * kk[1][1] - kk[0][1] * kk[1][0];
+                let scale = (kk[0][0] * kk[1][1]).abs() + (kk[0][1] * kk[1][0]).abs();
+                if !exceeds(det, 1e-10 * scale) {
+                    return false;
+                }
+                [
+                    [kk[1][1] / det, -kk[0][1] / det],
+                    [-kk[1][0] / det, kk[0][0] / det],
+                ]
+            }
+        };
+        self.c_dq.clear();
+        self.c_dq.extend(f.dq.iter().map(|d| c * d));
+        self.rank = r;
+        true
+    }
+
+    /// `bottom <- S^-1 (bottom - B21 top)` (module docs).
+    #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
+    fn solve(&self, c: f64, top: &[f64], bottom: &mut [f64]) {
+        let r = self.rank;
+        // r = b + c A_q a = b + c dq a + c B (L_q^T a).
+        let mut proj = [0.0; 2];
+        for k in 0..r {
+            proj[k] = c * self.lq[k].iter().zip(top).map(|(l, a)| l * a).sum::<f64>();
+        }
+        for (i, (y, &a)) in bottom.iter_mut().zip(top).enumerate() {
+            let mut x = *y + self.c_dq[i] * a;
+            for k in 0..r {
+                x += self.b[k][i] * proj[k];
+            }
+            *y = x * self.inv_ds[i];
+        }
+        // y = u + E K^-1 W^T u.
+        let mut wu = [0.0; 2];
+        for k in 0..r {
+            wu[k] = self.w[k]
+                .iter()
+                .zip(bottom.iter())
+                .map(|(w, u)| w * u)
+                .sum();
+        }
+        let coef: [f64; 2] =
+            std::array::from_fn(|a| (0..r).map(|b| self.k_inv[a][b] * wu[b]).sum::<f64>());
+        for k in 0..r {
+            for (y, e) in bottom.iter_mut().zip(&self.e[k]) {
+                *y += e * coef[k];
+            }
+        }
+    }
+}
+
 /// See the module docs.
 #[derive(Default)]
 pub struct SecondOrderLu {
     /// Buffer the Newton matrix is written into.
     matrix: Option<NalgebraMat<f64>>,
     factor: Option<Factor>,
+    woodbury: Woodbury,
+    /// Generation of the published factors that last reproduced this solver's matrix.
+    verified: Option<u64>,
 }
 
 enum Factor {
@@ -38,6 +250,8 @@ enum Factor {
     },
     /// A full LU (the matrix lacked the structure).
     Full(LU<f64, Dyn, Dyn>),
+    /// The Schur complement as diagonal plus low rank (module docs).
+    LowRank { c: f64 },
 }
 
 fn failed() -> LaError {
@@ -88,6 +302,21 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
                     }
                 })
             });
+        if structured {
+            let woodbury = &mut self.woodbury;
+            let verified = &mut self.verified;
+            let ok = LOW_RANK.with(|cell| {
+                let g = cell.borrow();
+                let full_check = *verified != Some(g.0);
+                let ok = woodbury.factor(&g.1, av, nq, c, full_check);
+                *verified = ok.then_some(g.0);
+                ok
+            });
+            if ok {
+                self.factor = Some(Factor::LowRank { c });
+                return;
+            }
+        }
         self.factor = Some(if structured {
             // B21 = a[nq.., ..nq], S = a[nq.., nq..] + c B21, by plain loops over the columns
             // (nalgebra's view arithmetic allocated twice and cost ~30 instructions an entry;
@@ -139,6 +368,15 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
                 if !lu.solve_mut(&mut y) {
                     return Err(failed());
                 }
+                for (x, yi) in top.iter_mut().zip(bottom.iter()) {
+                    *x += c * yi;
+                }
+                Ok(())
+            }
+            Factor::LowRank { c } => {
+                let nq = b.len() / 2;
+                let (top, bottom) = b.split_at_mut(nq);
+                self.woodbury.solve(*c, top, bottom);
                 for (x, yi) in top.iter_mut().zip(bottom.iter()) {
                     *x += c * yi;
                 }
@@ -239,6 +477,96 @@ mod tests {
             ls.solve_in_place(&mut x).unwrap();
             let r = residual(&m, &x, &b);
             assert!(r < 1e-12, "residual {r:e} (reduced = {reduced})");
+        }
+    }
+
+    /// A `Fixed` op of the Newton matrix `I - c J` for `J = [[0, I], [A_q, A_v]]`, `A` from
+    /// low-rank factors.
+    fn newton_matrix(f: &LowRank, nq: usize, c: f64) -> (DMatrix<f64>, Fixed) {
+        let n = 2 * nq;
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        for i in 0..nq {
+            m[(i, i)] = 1.0;
+            m[(i, nq + i)] = -c;
+            for j in 0..n {
+                let mut a: f64 = (0..f.rank).map(|k| f.b[k][i] * f.l[k][j]).sum();
+                if j == i {
+                    a += f.dq[i];
+                }
+                if j == nq + i {
+                    a += f.dv[i];
+                }
+                m[(nq + i, j)] = if j == nq + i { 1.0 } else { 0.0 } - c * a;
+            }
+        }
+        let ctx = NalgebraContext::default();
+        let mut mat = NalgebraMat::zeros(n, n, ctx);
+        for j in 0..n {
+            for i in 0..n {
+                mat.set_index(i, j, m[(i, j)]);
+            }
+        }
+        (m, Fixed(mat))
+    }
+
+    /// The diagonal-plus-low-rank path: published factors that reproduce the matrix are used,
+    /// also at a second step coefficient with the same publication (diagonal check only), and
+    /// solve to a residual below 1e-12 (O(1) well-conditioned matrices); factors that do not
+    /// reproduce it (one entry of `B` off by 0.1) fall back to the reduced LU, as does a
+    /// publication of `None` (no Jacobian).
+    #[test]
+    fn low_rank_path_solves_and_falls_back() {
+        let nq = 6;
+        let n = 2 * nq;
+        let ctx = NalgebraContext::default();
+        for rank in [0, 1, 2] {
+            let f = LowRank {
+                rank,
+                dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
+                dv: (0..nq).map(|i| -0.1 * i as f64).collect(),
+                b: [
+                    (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
+                    (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
+                ],
+                l: [
+                    (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
+                    (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
+                ],
+            };
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).ln()).collect();
+            let mut ls = SecondOrderLu::default();
+            publish_low_rank(Some(&f));
+            for c in [0.37, 0.05] {
+                let (m, op) = newton_matrix(&f, nq, c);
+                ls.set_sparsity(&op);
+                ls.set_linearisation(&op);
+                assert!(
+                    matches!(ls.factor, Some(Factor::LowRank { .. })),
+                    "rank {rank}, c {c}: low-rank path"
+                );
+                let mut x = NalgebraVec::from_slice(&b, ctx);
+                ls.solve_in_place(&mut x).unwrap();
+                let r = residual(&m, &x, &b);
+                assert!(r < 1e-12, "rank {rank}, c {c}: residual {r:e}");
+            }
+            if rank == 0 {
+                continue;
+            }
+            let (m, op) = newton_matrix(&f, nq, 0.2);
+            let mut wrong = f.clone();
+            wrong.b[0][2] += 0.1;
+            for published in [Some(&wrong), None] {
+                publish_low_rank(published);
+                ls.set_linearisation(&op);
+                assert!(
+                    matches!(ls.factor, Some(Factor::Reduced { .. })),
+                    "rank {rank}: fallback"
+                );
+                let mut x = NalgebraVec::from_slice(&b, ctx);
+                ls.solve_in_place(&mut x).unwrap();
+                let r = residual(&m, &x, &b);
+                assert!(r < 1e-12, "rank {rank}: fallback residual {r:e}");
+            }
         }
     }
 }

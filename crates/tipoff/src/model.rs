@@ -32,6 +32,7 @@
 //! `W lambda = r`, `W_kl = dG_k/dq . M^-1 dG_l/dq`, solved at every right-hand-side evaluation.
 
 use crate::kinematics::Kinematics;
+use crate::linsolve::LowRank;
 use crate::modes::{FreeFreeModes, ModeValue, SimplySupportedModes};
 use crate::output::{Phase, Sample};
 use crate::params::{Params, PivotTerm, VehicleForm};
@@ -115,6 +116,15 @@ pub(crate) struct Scratch {
     dr: [Vec<f64>; 2],
     /// The terms of one evaluation that depend on `t` only (reused across Newton iterations).
     tt: TimeTerms,
+    /// The last Jacobian's acceleration rows as diagonal plus low rank (Jacobian only).
+    low_rank: LowRank,
+}
+
+impl Scratch {
+    /// The factors of the last [`System::jacobian`] (`da/dz = diag + sum_k b_k l_k^T`).
+    pub(crate) fn low_rank(&self) -> &LowRank {
+        &self.low_rank
+    }
 }
 
 /// Everything in a right-hand side that depends on `t` (and the number of contacts) but not
@@ -262,6 +272,7 @@ impl System {
                 gd: [vec![0.0; self.ng], vec![0.0; self.ng]],
                 w_modes: [[0.0; 2]; 2],
             },
+            low_rank: LowRank::default(),
         }
     }
 
@@ -675,6 +686,35 @@ impl System {
             }
             jac[it * n + row(it)] += lambda[k] * lever * (-sin) / self.j;
         }
+        // The same matrix as diagonal plus one rank-one term per contact (linsolve.rs).
+        let lr = &mut scratch.low_rank;
+        lr.rank = ncontacts;
+        lr.dq.clear();
+        lr.dv.clear();
+        for m in &self.veh {
+            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
+            lr.dq.push(-stiff);
+            lr.dv.push(-damp);
+        }
+        for j in 0..self.ng {
+            let w = self.omega_g[j];
+            lr.dq.push(-w * w);
+            lr.dv.push(-2.0 * self.xi_g * w);
+        }
+        let mut d_th = da0_th;
+        for k in 0..ncontacts {
+            d_th += lambda[k] * levers[k] * (-sin) / self.j;
+        }
+        lr.dq.extend([0.0, d_th]);
+        lr.dv.extend([0.0, 0.0]);
+        for (k, lever) in levers.iter().enumerate().take(ncontacts) {
+            let b = &mut lr.b[k];
+            b.clear();
+            b.extend(self.phi[k].iter().zip(&self.inv_mass_v).map(|(p, m)| p * m));
+            b.extend(scratch.psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
+            b.extend([1.0 / self.m_v, lever * cos / self.j]);
+            lr.l[k].clone_from(&scratch.dr[k]);
+        }
         true
     }
 
@@ -902,6 +942,29 @@ mod tests {
             for (phase, t) in [(Phase::TwoShoe, 0.3), (Phase::TipOff, 0.6)] {
                 let mut jac = vec![0.0; n * n];
                 assert!(sys.jacobian(t, &z, phase, &mut scratch, &mut jac));
+                // The low-rank factors handed to the linear solver reproduce the acceleration
+                // rows (round-off: 1e-12 of the column's largest entry).
+                let lr = scratch.low_rank();
+                let nq = sys.nq();
+                assert_eq!(lr.rank, phase.contacts());
+                for col in 0..n {
+                    let column = &jac[col * n..(col + 1) * n];
+                    let scale = column.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+                    for i in 0..nq {
+                        let mut a: f64 = (0..lr.rank).map(|k| lr.b[k][i] * lr.l[k][col]).sum();
+                        if col == i {
+                            a += lr.dq[i];
+                        }
+                        if col == nq + i {
+                            a += lr.dv[i];
+                        }
+                        assert!(
+                            (column[nq + i] - a).abs() <= 1e-12 * scale,
+                            "{phase} low rank: d a_{i} / d z_{col}: {} vs {a}",
+                            column[nq + i]
+                        );
+                    }
+                }
                 let mut fp = vec![0.0; n];
                 let mut fm = vec![0.0; n];
                 for col in 0..n {

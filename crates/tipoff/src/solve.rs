@@ -285,7 +285,9 @@ fn integrate(
             c.t = t;
             c.x.copy_from_slice(x);
             let JacobianCache { jac, ok, .. } = &mut *c;
-            *ok = sys.jacobian(t, x, phase, &mut scratch.borrow_mut(), jac);
+            let mut s = scratch.borrow_mut();
+            *ok = sys.jacobian(t, x, phase, &mut s, jac);
+            crate::linsolve::publish_low_rank(ok.then(|| s.low_rank()));
         }
         if !c.ok {
             y.fill(f64::NAN);
