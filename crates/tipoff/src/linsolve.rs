@@ -80,7 +80,9 @@ struct Woodbury {
     e: [Vec<f64>; 2],
     w: [Vec<f64>; 2],
     k_inv: [[f64; 2]; 2],
+    /// Per row: largest entry, then the check's tolerance; a predicted column.
     row_max: Vec<f64>,
+    pred: Vec<f64>,
 }
 
 impl Woodbury {
@@ -109,33 +111,60 @@ impl Woodbury {
                 *m = m.max(x.abs());
             }
         }
-        let entry = |i: usize, j: usize| {
-            let mut a = 0.0;
-            for k in 0..r {
-                a += f.b[k][i] * f.l[k][j];
+        // Tolerances per row, then each column's prediction against the matrix (a plain
+        // loop without early exit, so it vectorises; NaN entries fail the comparison).
+        for m in self.row_max.iter_mut() {
+            *m = 1e-10 * m.max(f64::MIN_POSITIVE);
+        }
+        let tol = &self.row_max;
+        let zero = [0.0; 0];
+        let bk = |k: usize| if k < r { &f.b[k][..] } else { &zero[..] };
+        let (b0, b1) = (bk(0), bk(1));
+        self.pred.resize(nq, 0.0);
+        for j in 0..if full_check { n } else { 0 } {
+            let pred = &mut self.pred;
+            let l0 = if r > 0 { f.l[0][j] } else { 0.0 };
+            let l1 = if r > 1 { f.l[1][j] } else { 0.0 };
+            pred.fill(0.0);
+            for (p, &b) in pred.iter_mut().zip(b0) {
+                *p += b * l0;
             }
-            if j == i {
-                a += f.dq[i];
-            } else if j == nq + i {
-                a += f.dv[i];
+            for (p, &b) in pred.iter_mut().zip(b1) {
+                *p += b * l1;
             }
-            if j == nq + i {
-                1.0 - c * a
+            // The diagonal entry of this column (left or right block) is row `d`.
+            let d = if j < nq { j } else { j - nq };
+            let raw = pred[d];
+            for p in pred.iter_mut() {
+                *p *= -c;
+            }
+            pred[d] = if j < nq {
+                -c * (raw + f.dq[d])
             } else {
-                -c * a
+                1.0 - c * (raw + f.dv[d])
+            };
+            let col = &av[n * j + nq..n * (j + 1)];
+            let mut good = true;
+            for ((&x, &p), &t) in col.iter().zip(pred.iter()).zip(tol) {
+                good &= (x - p).abs() <= t;
             }
-        };
-        let matches = |i: usize, j: usize| {
-            let tol = 1e-10 * self.row_max[i].max(f64::MIN_POSITIVE);
-            (av[nq + i + n * j] - entry(i, j)).abs() <= tol
-        };
-        let ok = if full_check {
-            (0..n).all(|j| (0..nq).all(|i| matches(i, j)))
-        } else {
-            (0..nq).all(|i| matches(i, i) && matches(i, nq + i))
-        };
-        if !ok {
-            return false;
+            if !good {
+                return false;
+            }
+        }
+        if !full_check {
+            // Diagonals of both lower blocks.
+            for i in 0..nq {
+                let low = |j: usize| (0..r).map(|k| f.b[k][i] * f.l[k][j]).sum::<f64>();
+                let left = -c * (low(i) + f.dq[i]);
+                let right = 1.0 - c * (low(nq + i) + f.dv[i]);
+                let t = tol[i];
+                if !((av[nq + i + n * i] - left).abs() <= t
+                    && (av[nq + i + n * (nq + i)] - right).abs() <= t)
+                {
+                    return false;
+                }
+            }
         }
         self.inv_ds.clear();
         for i in 0..nq {
