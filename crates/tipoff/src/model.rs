@@ -44,14 +44,19 @@ struct VehicleMode {
     inv_mass: f64,
     omega: f64,
     ha: f64,
-    hb: f64,
-    hc: f64,
     hd: f64,
-    c: f64,
     /// Stiffness of the Lagrangian form, `E_v I_v int phi''^2 / (rho_v A_v Ha)` (1/s^2): from
     /// the strain energy of 2.6c; equals `omega^2` for exact roots, differs by up to 1.5 %
     /// (mode 1) for the paper's roots, whose modes are not exact eigenfunctions.
     k_lagrangian: f64,
+    /// Per-mode constants of the coefficients ([`System::vehicle_coefficients`]):
+    /// `2 xi_v omega`, `omega^2`, `Hb/Ha`, `Hc/Ha`, `C/Ha`, `g cos(theta_E) Hd/Ha`.
+    damp0: f64,
+    omega2: f64,
+    hb_ha: f64,
+    hc_ha: f64,
+    c_ha: f64,
+    load: f64,
     /// phi and derivatives at the rear shoe, front shoe and CG.
     at_r: ModeValue,
     at_f: ModeValue,
@@ -163,15 +168,19 @@ impl System {
             .map(|j| {
                 let b = modes.beta(j);
                 let h = modes.integrals(j);
+                let omega = b * b * wv;
                 VehicleMode {
                     inv_mass: 1.0 / (p.rho_v_a_v * h.ha),
-                    omega: b * b * wv,
+                    omega,
+                    damp0: 2.0 * p.xi_v * omega,
+                    omega2: omega * omega,
+                    hb_ha: h.hb / h.ha,
+                    hc_ha: h.hc / h.ha,
+                    c_ha: h.c / h.ha,
+                    load: p.g * p.theta_e.cos() * h.hd / h.ha,
                     k_lagrangian: p.e_v_i_v * h.d / (p.rho_v_a_v * h.ha),
                     ha: h.ha,
-                    hb: h.hb,
-                    hc: h.hc,
                     hd: h.hd,
-                    c: h.c,
                     at_r: modes.eval(j, d_r),
                     at_f: modes.eval(j, d_f),
                     at_g: modes.eval(j, d_g),
@@ -390,18 +399,17 @@ impl System {
     ) -> (f64, f64, f64) {
         match self.form {
             VehicleForm::Galerkin => (
-                2.0 * zeta_dot * m.hb / m.ha + 2.0 * self.xi_v * m.omega,
-                m.omega * m.omega
-                    + ((self.l_v * zeta_ddot + zeta_dot * zeta_dot) * m.hc + zeta_ddot * m.hb)
-                        / m.ha,
-                self.g_cos * m.hd / m.ha,
+                2.0 * zeta_dot * m.hb_ha + m.damp0,
+                m.omega2
+                    + (self.l_v * zeta_ddot + zeta_dot * zeta_dot) * m.hc_ha
+                    + zeta_ddot * m.hb_ha,
+                m.load,
             ),
             VehicleForm::Lagrangian => (
-                2.0 * self.xi_v * m.omega,
-                m.k_lagrangian
-                    + (zeta_ddot * m.hb - (zeta_dot * zeta_dot + thrust / self.rho_a_v) * m.c)
-                        / m.ha,
-                self.g_cos * m.hd / m.ha,
+                m.damp0,
+                m.k_lagrangian + zeta_ddot * m.hb_ha
+                    - (zeta_dot * zeta_dot + thrust / self.rho_a_v) * m.c_ha,
+                m.load,
             ),
         }
     }
