@@ -89,7 +89,8 @@ impl Woodbury {
     /// Factors for the Newton matrix `av` (column-major, `n = 2 nq`, top blocks already
     /// checked) with step coefficient `c`. With `full_check` every entry of the lower blocks
     /// must match `f` to 1e-10 of its row's largest entry; without (the same published
-    /// Jacobian already matched, only `c` may differ) the diagonals of both lower blocks.
+    /// Jacobian already matched, only `c` may differ) the diagonals of both lower blocks, to
+    /// 1e-10 of the larger of the two diagonal entries.
     /// Returns false if `f` does not reproduce the matrix or `D_s` or `K` is near singular.
     #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
     fn factor(&mut self, f: &LowRank, av: &[f64], nq: usize, c: f64, full_check: bool) -> bool {
@@ -106,7 +107,7 @@ impl Woodbury {
         // Lower blocks: a[nq + i, j] = [j == nq + i] - c A[i, j].
         self.row_max.clear();
         self.row_max.resize(nq, 0.0);
-        for col in av.chunks_exact(n) {
+        for col in av.chunks_exact(n).take(if full_check { n } else { 0 }) {
             for (m, x) in self.row_max.iter_mut().zip(&col[nq..]) {
                 *m = m.max(x.abs());
             }
@@ -158,7 +159,8 @@ impl Woodbury {
                 let low = |j: usize| (0..r).map(|k| f.b[k][i] * f.l[k][j]).sum::<f64>();
                 let left = -c * (low(i) + f.dq[i]);
                 let right = 1.0 - c * (low(nq + i) + f.dv[i]);
-                let t = tol[i];
+                let (a_left, a_right) = (av[nq + i + n * i], av[nq + i + n * (nq + i)]);
+                let t = 1e-10 * a_left.abs().max(a_right.abs()).max(f64::MIN_POSITIVE);
                 if !((av[nq + i + n * i] - left).abs() <= t
                     && (av[nq + i + n * (nq + i)] - right).abs() <= t)
                 {
