@@ -3,7 +3,7 @@
 # and results/REPRODUCTION.md (published numbers beside ours, every textual claim with
 # PASS/FAIL and its numbers).
 #
-#   scripts/reproduce.sh            # full run into results/ (about a minute on 2 cores)
+#   scripts/reproduce.sh            # full run into results/ (under 20 s on 2 cores after the build)
 #   scripts/reproduce.sh --quick    # coarse Section 4 grids into results/quick/ (seconds)
 #
 # Extra arguments go to `sweep reproduce` (see `sweep reproduce --help`: --out, --jobs,
