@@ -6,15 +6,16 @@
 //! Outputs are taken on the regular grid `t_i = i dt` by the integrator's dense output, plus
 //! `t_F` and `t_R` exactly. In summary mode nothing but the summary is kept.
 //!
-//! The Jacobian the implicit methods need is derived by hand ([`crate::model`]) and handed to
-//! diffsol column by column through its Jacobian-vector-product interface.
+//! The Jacobian the implicit methods need is derived by hand ([`crate::model`]) and written
+//! straight into diffsol's matrix by our own equations type ([`Equations`]).
 
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    NalgebraMat, OdeBuilder, OdeEquationsImplicit, OdeSolverMethod, OdeSolverStopReason,
-    VectorCommon,
+    ConstantOp, NalgebraMat, NonLinearOp, NonLinearOpJacobian, OdeBuilder, OdeEquations,
+    OdeEquationsImplicit, OdeEquationsRef, OdeSolverMethod, OdeSolverStopReason, Op, VectorCommon,
 };
+use diffsol_la::{Matrix, Vector};
 
 use crate::error::SolveError;
 use crate::model::{Scratch, System};
@@ -48,6 +49,179 @@ struct JacobianCache {
     jac: Vec<f64>,
     /// False where the right-hand side is undefined (singular contact matrix).
     ok: bool,
+}
+
+/// The equations of one phase as diffsol sees them: the right-hand side, its Jacobian formed
+/// directly by [`System::jacobian`] into diffsol's matrix (diffsol's default builds it from
+/// one Jacobian-vector product per column), and the initial state.
+struct Equations<'s> {
+    sys: &'s System,
+    phase: Phase,
+    scratch: RefCell<Scratch>,
+    rhs_evals: Cell<usize>,
+    /// For Jacobian-vector products with vectors other than columns (not used by the SDIRK
+    /// and BDF methods as configured here, kept for completeness).
+    cache: RefCell<JacobianCache>,
+    z0: Vec<f64>,
+    /// No parameters.
+    p: diffsol::NalgebraVec<f64>,
+    ctx: diffsol::NalgebraContext,
+}
+
+/// The right-hand side operator of [`Equations`].
+struct RhsOp<'a, 's> {
+    eqn: &'a Equations<'s>,
+}
+
+/// The initial-state operator of [`Equations`].
+struct InitOp<'a, 's> {
+    eqn: &'a Equations<'s>,
+}
+
+macro_rules! impl_op {
+    ($t:ty, $e:ident) => {
+        impl Op for $t {
+            type M = M;
+            type V = diffsol::NalgebraVec<f64>;
+            type T = f64;
+            type C = diffsol::NalgebraContext;
+            fn nstates(&self) -> usize {
+                self.$e().sys.nstates()
+            }
+            fn nout(&self) -> usize {
+                self.$e().sys.nstates()
+            }
+            fn nparams(&self) -> usize {
+                0
+            }
+            fn context(&self) -> &Self::C {
+                &self.$e().ctx
+            }
+        }
+    };
+}
+
+impl<'s> Equations<'s> {
+    fn eqn(&self) -> &Self {
+        self
+    }
+
+    /// The Jacobian at `(t, x)` into `jac` (column-major), its low-rank factors published
+    /// for the linear solver; NaN everywhere where the right-hand side is undefined.
+    fn jacobian_into(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        let mut s = self.scratch.borrow_mut();
+        let ok = self.sys.jacobian(t, x, self.phase, &mut s, jac);
+        crate::linsolve::publish_low_rank(ok.then(|| s.low_rank()));
+        if !ok {
+            jac.fill(f64::NAN);
+        }
+        ok
+    }
+}
+
+impl<'a, 's> RhsOp<'a, 's> {
+    fn eqn(&self) -> &Equations<'s> {
+        self.eqn
+    }
+}
+
+impl<'a, 's> InitOp<'a, 's> {
+    fn eqn(&self) -> &Equations<'s> {
+        self.eqn
+    }
+}
+
+impl_op!(Equations<'_>, eqn);
+impl_op!(RhsOp<'_, '_>, eqn);
+impl_op!(InitOp<'_, '_>, eqn);
+
+impl NonLinearOp for RhsOp<'_, '_> {
+    fn call_inplace(&self, x: &Self::V, t: f64, y: &mut Self::V) {
+        let e = self.eqn;
+        e.rhs_evals.set(e.rhs_evals.get() + 1);
+        e.sys.rhs(
+            t,
+            x.inner().as_slice(),
+            e.phase,
+            &mut e.scratch.borrow_mut(),
+            y.inner_mut().as_mut_slice(),
+        );
+    }
+}
+
+impl NonLinearOpJacobian for RhsOp<'_, '_> {
+    fn jac_mul_inplace(&self, x: &Self::V, t: f64, v: &Self::V, y: &mut Self::V) {
+        let e = self.eqn;
+        let (x, v) = (x.inner().as_slice(), v.inner().as_slice());
+        let y = y.inner_mut().as_mut_slice();
+        let n = x.len();
+        let mut c = e.cache.borrow_mut();
+        if c.t.to_bits() != t.to_bits() || c.x != x {
+            c.t = t;
+            c.x.copy_from_slice(x);
+            let JacobianCache { jac, ok, .. } = &mut *c;
+            *ok = e.jacobian_into(t, x, jac);
+        }
+        if !c.ok {
+            y.fill(f64::NAN);
+            return;
+        }
+        y.fill(0.0);
+        for (j, &a) in v.iter().enumerate() {
+            if a != 0.0 {
+                for (yi, jv) in y.iter_mut().zip(&c.jac[j * n..(j + 1) * n]) {
+                    *yi += a * jv;
+                }
+            }
+        }
+    }
+
+    fn jacobian_inplace(&self, x: &Self::V, t: f64, y: &mut Self::M) {
+        let e = self.eqn;
+        // A product after this must not use the cache of an older point's Jacobian while
+        // the published factors are this one's: the cache is rebuilt on its next use.
+        e.cache.borrow_mut().t = f64::NAN;
+        e.jacobian_into(t, x.inner().as_slice(), y.inner_mut().as_mut_slice());
+    }
+}
+
+impl ConstantOp for InitOp<'_, '_> {
+    fn call_inplace(&self, _t: f64, y: &mut Self::V) {
+        y.inner_mut().as_mut_slice().copy_from_slice(&self.eqn.z0);
+    }
+}
+
+impl<'a, 's> OdeEquationsRef<'a> for Equations<'s> {
+    type Rhs = RhsOp<'a, 's>;
+    type Init = InitOp<'a, 's>;
+    type Mass = diffsol::ParameterisedOp<'a, diffsol::UnitCallable<M>>;
+    type Root = diffsol::ParameterisedOp<'a, diffsol::UnitCallable<M>>;
+    type Out = diffsol::ParameterisedOp<'a, diffsol::UnitCallable<M>>;
+    type Reset = diffsol::ParameterisedOp<'a, diffsol::UnitCallable<M>>;
+}
+
+impl<'s> OdeEquations for Equations<'s> {
+    fn rhs(&self) -> RhsOp<'_, 's> {
+        RhsOp { eqn: self }
+    }
+    fn init(&self) -> InitOp<'_, 's> {
+        InitOp { eqn: self }
+    }
+    fn mass(&self) -> Option<<Self as OdeEquationsRef<'_>>::Mass> {
+        None
+    }
+    fn root(&self) -> Option<<Self as OdeEquationsRef<'_>>::Root> {
+        None
+    }
+    fn out(&self) -> Option<<Self as OdeEquationsRef<'_>>::Out> {
+        None
+    }
+    fn set_params(&mut self, p: &Self::V) {
+        self.p.copy_from(p);
+    }
+    fn get_params(&self, p: &mut Self::V) {
+        p.copy_from(&self.p);
+    }
 }
 
 /// Run one launch and keep the full time history (on the output grid, plus `t_F`, `t_R`).
@@ -264,64 +438,26 @@ fn integrate(
     let sys = pr.sys;
     let phase = pr.phase;
     let n = sys.nstates();
-    let scratch = RefCell::new(sys.scratch());
-    let rhs_evals = Cell::new(0usize);
-    let rhs = |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| {
-        rhs_evals.set(rhs_evals.get() + 1);
-        sys.rhs(t, x, phase, &mut scratch.borrow_mut(), y);
+    let eqn = Equations {
+        sys,
+        phase,
+        scratch: RefCell::new(sys.scratch()),
+        rhs_evals: Cell::new(0),
+        cache: RefCell::new(JacobianCache {
+            t: f64::NAN,
+            x: vec![f64::NAN; n],
+            jac: vec![0.0; n * n],
+            ok: false,
+        }),
+        z0: z0.to_vec(),
+        p: diffsol::NalgebraVec::zeros(0, Default::default()),
+        ctx: Default::default(),
     };
-    // diffsol forms the Jacobian column by column from products J e_j at one (t, x). The
-    // hand-derived Jacobian (System::jacobian, tested against finite differences) is built
-    // once per (t, x) and its columns are handed out; other vectors get a full product.
-    let cache = RefCell::new(JacobianCache {
-        t: f64::NAN,
-        x: vec![f64::NAN; n],
-        jac: vec![0.0; n * n],
-        ok: false,
-    });
-    let jac = |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
-        let mut c = cache.borrow_mut();
-        if c.t != t || c.x != x {
-            c.t = t;
-            c.x.copy_from_slice(x);
-            let JacobianCache { jac, ok, .. } = &mut *c;
-            let mut s = scratch.borrow_mut();
-            *ok = sys.jacobian(t, x, phase, &mut s, jac);
-            crate::linsolve::publish_low_rank(ok.then(|| s.low_rank()));
-        }
-        if !c.ok {
-            y.fill(f64::NAN);
-            return;
-        }
-        let mut nonzero = v.iter().enumerate().filter(|(_, a)| **a != 0.0);
-        match (nonzero.next(), nonzero.next()) {
-            (None, _) => y.fill(0.0),
-            (Some((j, &a)), None) => {
-                for (yi, jv) in y.iter_mut().zip(&c.jac[j * n..(j + 1) * n]) {
-                    *yi = a * jv;
-                }
-            }
-            _ => {
-                y.fill(0.0);
-                for (j, &a) in v.iter().enumerate() {
-                    if a != 0.0 {
-                        for (yi, jv) in y.iter_mut().zip(&c.jac[j * n..(j + 1) * n]) {
-                            *yi += a * jv;
-                        }
-                    }
-                }
-            }
-        }
-    };
-    let z0v = z0.to_vec();
-    let init = move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&z0v);
     let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .rtol(params.solver.rtol)
         .atol(absolute_tolerances(params, sys))
-        .rhs_implicit(rhs, jac)
-        .init(init, n)
-        .build()
+        .build_from_eqn(eqn)
         .map_err(|e| integration_error(t0, 0.0, 0, phase, e.to_string()))?;
     problem.ode_options.max_number_timesteps = params.solver.max_steps;
     if params.solver.method != Method::Bdf {
@@ -333,7 +469,7 @@ fn integrate(
         Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
         Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
     }?;
-    stats.rhs_evals = rhs_evals.get();
+    stats.rhs_evals = problem.eqn.rhs_evals.get();
     Ok((z, stats))
 }
 
