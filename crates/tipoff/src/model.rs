@@ -676,21 +676,24 @@ impl System {
         for k in 0..ncontacts {
             let dl = &scratch.dr[k];
             let lever = levers[k];
-            // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J].
-            for col in 0..n {
-                let d = dl[col];
+            // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J], added to the lower half of
+            // each column by contiguous zipped loops (the same expressions per entry).
+            for (col, &d) in jac.chunks_exact_mut(n).zip(dl) {
                 if d == 0.0 {
                     continue;
                 }
-                let c = &mut jac[col * n..(col + 1) * n];
-                for (j, m) in self.veh.iter().enumerate() {
-                    c[row(j)] += d * self.phi_at(k, j).f * m.inv_mass;
+                let (lower_v, rest) = col[nq..].split_at_mut(nv);
+                let (lower_g, rigid) = rest.split_at_mut(self.ng);
+                for ((x, &phi), &inv_mass) in
+                    lower_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v)
+                {
+                    *x += d * phi * inv_mass;
                 }
-                for (j, ps) in scratch.psi[k].iter().enumerate() {
-                    c[row(nv + j)] -= d * ps.f * self.inv_mass_g;
+                for (x, ps) in lower_g.iter_mut().zip(&scratch.psi[k]) {
+                    *x -= d * ps.f * self.inv_mass_g;
                 }
-                c[row(iy)] += d / self.m_v;
-                c[row(it)] += d * lever * cos / self.j;
+                rigid[0] += d / self.m_v;
+                rigid[1] += d * lever * cos / self.j;
             }
             jac[it * n + row(it)] += lambda[k] * lever * (-sin) / self.j;
         }
