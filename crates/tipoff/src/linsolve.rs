@@ -320,18 +320,17 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
         };
         // Column-major storage: entry (i, j) at i + n j. The top blocks must be [I, -c I].
         let av = a.as_slice();
+        // Off-diagonal entries by branch-free folds (they vectorise), then the diagonals.
+        let off_zero = |col: &[f64], j: usize| {
+            let nonzero = |part: &[f64]| part.iter().fold(false, |a, &x| a | (x != 0.0));
+            !(nonzero(&col[..j]) | nonzero(&col[j + 1..]))
+        };
         let structured = n % 2 == 0
             && nq > 0
             && (0..nq).all(|j| {
                 let left = &av[j * n..j * n + nq];
                 let right = &av[(nq + j) * n..(nq + j) * n + nq];
-                left.iter().zip(right).enumerate().all(|(i, (&tl, &tr))| {
-                    if i == j {
-                        tl == 1.0 && tr == -c
-                    } else {
-                        tl == 0.0 && tr == 0.0
-                    }
-                })
+                left[j] == 1.0 && right[j] == -c && off_zero(left, j) && off_zero(right, j)
             });
         if structured {
             let woodbury = &mut self.woodbury;
