@@ -59,8 +59,9 @@ struct Equations<'s> {
     phase: Phase,
     scratch: RefCell<Scratch>,
     rhs_evals: Cell<usize>,
-    /// For Jacobian-vector products with vectors other than columns (not used by the SDIRK
-    /// and BDF methods as configured here, kept for completeness).
+    /// The Jacobian at the last point a Jacobian-vector product was asked for (ESDIRK34
+    /// asks for none in the measured launches: it forms whole matrices; kept so that any
+    /// other caller gets correct products).
     cache: RefCell<JacobianCache>,
     z0: Vec<f64>,
     /// No parameters.
