@@ -734,35 +734,7 @@ pub fn always_smaller(
     a: &str,
     b: &str,
 ) -> Claim {
-    let (ya, yb) = match (curves.curve(a), curves.curve(b)) {
-        (Some(ya), Some(yb)) => (ya, yb),
-        _ => {
-            return Claim {
-                source,
-                text,
-                reading: format!("curves {a} and {b} needed"),
-                verdict: Verdict::Fail,
-                evidence: "missing curve".into(),
-            }
-        }
-    };
-    let (signed, n) = count_less(ya, yb);
-    let (mag, _) = count_less(&abs(ya), &abs(yb));
-    Claim {
-        source,
-        text,
-        reading: format!(
-            "Signed {what} at take-off (NOTES: 'smaller' reads as signed, nose-down negative): \
-             {a} < {b} at every grid point; the magnitude reading |{a}| < |{b}| is reported \
-             beside it."
-        ),
-        verdict: Verdict::of(n > 0 && signed == n),
-        evidence: format!(
-            "signed {a} < {b} at {signed}/{n} points; |{a}| < |{b}| at {mag}/{n} points \
-             (magnitude reading: {})",
-            Verdict::of(n > 0 && mag == n).word()
-        ),
-    }
+    always_ordered(source, text, what, curves, a, b, '<')
 }
 
 /// "Set `a` yields a larger `what` than set `b`" (signed, every point; magnitude reported).
@@ -773,6 +745,19 @@ pub fn always_larger(
     curves: &Curves,
     a: &str,
     b: &str,
+) -> Claim {
+    always_ordered(source, text, what, curves, a, b, '>')
+}
+
+/// `a op b` at every grid point, `op` being `<` or `>`: signed verdict, magnitude reported.
+fn always_ordered(
+    source: &'static str,
+    text: &'static str,
+    what: &str,
+    curves: &Curves,
+    a: &str,
+    b: &str,
+    op: char,
 ) -> Claim {
     let (ya, yb) = match (curves.curve(a), curves.curve(b)) {
         (Some(ya), Some(yb)) => (ya, yb),
@@ -786,18 +771,22 @@ pub fn always_larger(
             }
         }
     };
-    let (signed, n) = count_less(yb, ya);
-    let (mag, _) = count_less(&abs(yb), &abs(ya));
+    // `a > b` is `b < a`.
+    let (lo, hi) = if op == '<' { (ya, yb) } else { (yb, ya) };
+    let (signed, n) = count_less(lo, hi);
+    let (mag, _) = count_less(&abs(lo), &abs(hi));
+    let word = if op == '<' { "smaller" } else { "larger" };
     Claim {
         source,
         text,
         reading: format!(
-            "Signed {what} at take-off: {a} > {b} at every grid point (NOTES reading); the \
-             magnitude reading |{a}| > |{b}| is reported beside it."
+            "Signed {what} at take-off (NOTES: '{word}' reads as signed, nose-down negative): \
+             {a} {op} {b} at every grid point; the magnitude reading |{a}| {op} |{b}| is \
+             reported beside it."
         ),
         verdict: Verdict::of(n > 0 && signed == n),
         evidence: format!(
-            "signed {a} > {b} at {signed}/{n} points; |{a}| > |{b}| at {mag}/{n} points \
+            "signed {a} {op} {b} at {signed}/{n} points; |{a}| {op} |{b}| at {mag}/{n} points \
              (magnitude reading: {})",
             Verdict::of(n > 0 && mag == n).word()
         ),
