@@ -17,7 +17,19 @@ fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
             Params::case3().with_model(Model::RigidRigid, Rigid::True),
         ),
     ];
+    let m = match std::env::var("METHOD").as_deref() {
+        Ok("436") => Method::Esdirk436,
+        Ok("547") => Method::Esdirk547,
+        Ok("trbdf2") => Method::TrBdf2,
+        _ => Method::Esdirk34,
+    };
     for (_, p) in &mut cases {
+        p.solver.method = m;
+        if let Ok(f) = std::env::var("TOLSCALE") {
+            let f: f64 = f.parse().unwrap();
+            p.solver.rtol *= f;
+            p.solver.atol *= f;
+        }
         p.solver.damped_mode_horizon = horizon;
     }
     cases

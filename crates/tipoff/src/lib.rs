@@ -35,6 +35,7 @@ pub mod output;
 pub mod params;
 pub mod reference;
 mod solve;
+mod tableaus;
 
 pub use error::{ParamError, SolveError};
 pub use kinematics::Kinematics;

@@ -82,9 +82,15 @@ pub enum Method {
     Bdf,
     /// TR-BDF2, L-stable, order 2.
     TrBdf2,
-    /// ESDIRK34, L-stable, order 3 (default; chosen by measurement, see ARCHITECTURE.md).
-    #[default]
+    /// ESDIRK34, L-stable, order 3.
     Esdirk34,
+    /// ESDIRK4(3)6L[2]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 4
+    /// (6 stages, embedded order 3). Default: chosen by measurement, see ARCHITECTURE.md.
+    #[default]
+    Esdirk436,
+    /// ESDIRK5(4)7L[2]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 5
+    /// (7 stages, embedded order 4).
+    Esdirk547,
 }
 
 /// Integrator settings.
@@ -95,7 +101,7 @@ pub enum Method {
     serde(default, deny_unknown_fields)
 )]
 pub struct SolverOptions {
-    /// Integration method. Default [`Method::Esdirk34`].
+    /// Integration method. Default [`Method::Esdirk436`].
     pub method: Method,
     /// Relative tolerance of the local error test (-). Default 1e-6.
     pub rtol: f64,

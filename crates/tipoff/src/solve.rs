@@ -21,6 +21,7 @@ use crate::error::SolveError;
 use crate::model::{Scratch, System};
 use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 use crate::params::{Method, Params};
+use crate::tableaus;
 
 type M = NalgebraMat<f64>;
 type Ls = crate::linsolve::SecondOrderLu;
@@ -469,6 +470,15 @@ fn integrate(
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
         Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
         Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
+        Method::Esdirk436 | Method::Esdirk547 => {
+            let tab = tableaus::tableau(params.solver.method).expect("a tableau of ours");
+            let state = problem.rk_state(&tab).map_err(map)?;
+            drive(
+                problem.sdirk_solver::<Ls, _>(state, tab).map_err(map)?,
+                pr,
+                rec,
+            )
+        }
     }?;
     stats.rhs_evals = problem.eqn.rhs_evals.get();
     Ok((z, stats))
