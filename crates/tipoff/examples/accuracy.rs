@@ -18,10 +18,10 @@ fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
         ),
     ];
     let m = match std::env::var("METHOD").as_deref() {
-        Ok("436") => Method::Esdirk436,
+        Ok("34") => Method::Esdirk34,
         Ok("547") => Method::Esdirk547,
         Ok("trbdf2") => Method::TrBdf2,
-        _ => Method::Esdirk34,
+        _ => Method::default(),
     };
     for (_, p) in &mut cases {
         p.solver.method = m;

@@ -27,6 +27,7 @@
 //! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
 
 pub mod error;
+mod grid;
 pub mod kinematics;
 mod linsolve;
 mod model;

@@ -261,6 +261,16 @@ impl System {
         2 * self.nq()
     }
 
+    /// A buffer of guideway mode values at the two contact points, for
+    /// [`System::theta_and_g`] (kept apart from [`Scratch`], whose copy is a cache of
+    /// [`System::rhs`]).
+    pub(crate) fn psi_buffer(&self) -> [Vec<ModeValue>; 2] {
+        [
+            vec![ModeValue::default(); self.ng],
+            vec![ModeValue::default(); self.ng],
+        ]
+    }
+
     pub(crate) fn scratch(&self) -> Scratch {
         Scratch {
             psi: [
@@ -819,6 +829,49 @@ impl System {
         Err((100, last))
     }
 
+    /// The pitch angle (Eq. 2.27) and the constraint values `[G_1, G_2]` (`G_2 = 0` in
+    /// tip-off) from the coordinates `q` alone: the same values, bit for bit, as
+    /// [`System::sample_extrema`] gives, at a fraction of the cost (no accelerations, no
+    /// multipliers). `psi` is scratch for the guideway modes at the contact points.
+    pub(crate) fn theta_and_g(
+        &self,
+        t: f64,
+        q: &[f64],
+        phase: Phase,
+        psi: &mut [Vec<ModeValue>; 2],
+    ) -> (f64, [f64; 2]) {
+        let nv = self.nv;
+        let nq = self.nq();
+        let (zeta, _, _) = self.kin.zeta(t);
+        let sin = q[self.ith()].sin();
+        let mut g = [0.0; 2];
+        for (k, gk) in g.iter_mut().enumerate().take(phase.contacts()) {
+            let (s, lever) = self.contact_geometry(k, zeta);
+            let pk = &mut psi[k];
+            self.guide.eval_all(s, pk);
+            // The order of `System::contact`'s sums.
+            let mut acc = 0.0;
+            for (&phi, &qj) in self.phi[k].iter().zip(&q[..nv]) {
+                acc += phi * qj;
+            }
+            for (ps, &qi) in pk.iter().zip(&q[nv..nq - 2]) {
+                acc -= ps.f * qi;
+            }
+            acc += q[self.iy()] + lever * sin;
+            *gk = acc;
+        }
+        (self.pitch(q), g)
+    }
+
+    /// Eq. 2.27: `theta_r + asin((w_f - w_r) / d)`.
+    fn pitch(&self, q: &[f64]) -> f64 {
+        let mut rel = 0.0;
+        for (j, m) in self.veh.iter().enumerate() {
+            rel += (m.at_f.f - m.at_r.f) * q[j];
+        }
+        q[self.ith()] + (rel / self.d).asin()
+    }
+
     /// What the summary's extrema need at one instant: `(theta, lambda, [G_1, G_2])`, with
     /// `G_2 = 0` in tip-off; the same values, bit for bit, as [`System::sample`] gives.
     pub(crate) fn sample_extrema(
@@ -829,12 +882,7 @@ impl System {
         scratch: &mut Scratch,
     ) -> Option<(f64, [f64; 2], [f64; 2])> {
         let (lambda, g) = self.contact_forces(t, z, phase, scratch, false)?;
-        let q = &z[..self.nq()];
-        let mut rel = 0.0;
-        for (j, m) in self.veh.iter().enumerate() {
-            rel += (m.at_f.f - m.at_r.f) * q[j];
-        }
-        let theta = q[self.ith()] + (rel / self.d).asin();
+        let theta = self.pitch(&z[..self.nq()]);
         let g_2 = if phase == Phase::TwoShoe { g[1] } else { 0.0 };
         Some((theta, lambda, [g[0], g_2]))
     }

@@ -84,11 +84,11 @@ pub enum Method {
     TrBdf2,
     /// ESDIRK34, L-stable, order 3.
     Esdirk34,
-    /// ESDIRK4(3)6L[2]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 4
+    /// ESDIRK4(3)6L\[2\]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 4
     /// (6 stages, embedded order 3). Default: chosen by measurement, see ARCHITECTURE.md.
     #[default]
     Esdirk436,
-    /// ESDIRK5(4)7L[2]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 5
+    /// ESDIRK5(4)7L\[2\]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 5
     /// (7 stages, embedded order 4).
     Esdirk547,
 }

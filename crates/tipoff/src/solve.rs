@@ -18,7 +18,9 @@ use diffsol::{
 use diffsol_la::{Matrix, Vector};
 
 use crate::error::SolveError;
+use crate::grid::{self, Forces, Hermite, Screen};
 use crate::model::{Scratch, System};
+use crate::modes::ModeValue;
 use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 use crate::params::{Method, Params};
 use crate::tableaus;
@@ -231,7 +233,7 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
     params.validate()?;
     let sys = System::new(params);
     let n = expected_samples(params, &sys)?;
-    let mut rec = Recorder::new(Some(Vec::with_capacity(n)));
+    let mut rec = Recorder::new(Some(Vec::with_capacity(n)), None);
     let summary = run(params, &sys, &mut rec)?;
     Ok(Solution {
         summary,
@@ -244,8 +246,21 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     params.validate()?;
     let sys = System::new(params);
     expected_samples(params, &sys)?;
-    let mut rec = Recorder::new(None);
+    // Screening needs the step's dense output after the integrator has moved on: ours
+    // (module `grid`) for the methods that interpolate by Hermite, diffsol's own (TR-BDF2's
+    // continuous extension, BDF's Nordsieck polynomial) and no screening for the others.
+    let screen = hermite_dense(params.solver.method).then(|| Screen::new(sys.nstates()));
+    let mut rec = Recorder::new(None, screen);
     run(params, &sys, &mut rec)
+}
+
+/// True for the methods whose dense output is diffsol's cubic Hermite (no continuous
+/// extension in the tableau), which module `grid` reproduces.
+fn hermite_dense(method: Method) -> bool {
+    match method {
+        Method::Esdirk34 | Method::Esdirk436 | Method::Esdirk547 => true,
+        Method::Bdf | Method::TrBdf2 => false,
+    }
 }
 
 fn expected_samples(params: &Params, sys: &System) -> Result<usize, SolveError> {
@@ -267,6 +282,9 @@ fn expected_samples(params: &Params, sys: &System) -> Result<usize, SolveError> 
 /// Collects samples: the running extrema always, the history if asked for.
 struct Recorder {
     history: Option<Vec<Sample>>,
+    /// Summary-only launches: the shoe-force screening (module `grid`); the shoe-force
+    /// extrema below are filled from it at the end (`Recorder::finish`).
+    screen: Option<Screen>,
     max_abs_theta: Extremum,
     min_l1: Extremum,
     max_l1: Extremum,
@@ -276,7 +294,7 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn new(history: Option<Vec<Sample>>) -> Self {
+    fn new(history: Option<Vec<Sample>>, screen: Option<Screen>) -> Self {
         let lo = Extremum {
             value: f64::INFINITY,
             t: f64::NAN,
@@ -287,6 +305,7 @@ impl Recorder {
         };
         Self {
             history,
+            screen,
             max_abs_theta: hi,
             min_l1: lo,
             max_l1: hi,
@@ -297,6 +316,15 @@ impl Recorder {
     }
 
     fn record(&mut self, s: Sample) {
+        if let Some(screen) = self.screen.as_mut() {
+            screen.push_exact(Forces {
+                t: s.t,
+                phase: s.phase,
+                lambda: [s.lambda_1, s.lambda_2],
+            });
+            self.update_theta_g(s.t, s.theta, [s.g_1, s.g_2]);
+            return;
+        }
         self.update(
             s.t,
             s.phase,
@@ -309,8 +337,24 @@ impl Recorder {
         }
     }
 
-    /// Update the running extrema with the values of one sample.
+    /// Update the running extrema with the values of one sample (samples in time order: the
+    /// first instant of an extreme value is the one kept).
     fn update(&mut self, t: f64, phase: Phase, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
+        self.update_theta_g(t, theta, g);
+        self.update_lambda(t, phase, lambda);
+    }
+
+    fn update_theta_g(&mut self, t: f64, theta: f64, g: [f64; 2]) {
+        if theta.abs() > self.max_abs_theta.value {
+            self.max_abs_theta = Extremum {
+                value: theta.abs(),
+                t,
+            };
+        }
+        self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
+    }
+
+    fn update_lambda(&mut self, t: f64, phase: Phase, lambda: [f64; 2]) {
         let upd_max = |e: &mut Extremum, v: f64| {
             if v > e.value {
                 *e = Extremum { value: v, t };
@@ -321,14 +365,12 @@ impl Recorder {
                 *e = Extremum { value: v, t };
             }
         };
-        upd_max(&mut self.max_abs_theta, theta.abs());
         upd_min(&mut self.min_l1, lambda[0]);
         upd_max(&mut self.max_l1, lambda[0]);
         if phase == Phase::TwoShoe {
             upd_min(&mut self.min_l2, lambda[1]);
             upd_max(&mut self.max_l2, lambda[1]);
         }
-        self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
     }
 
     /// Record the state `z` at grid time `t`: a full sample when the history is kept, else
@@ -346,15 +388,65 @@ impl Recorder {
             self.record(sample_or_err(sys, t, z, phase, scratch)?);
             return Ok(());
         }
-        if !z.iter().all(|x| x.is_finite()) {
-            return Err(SolveError::NonFinite { t, phase });
+        let (theta, lambda, g) = extrema_or_err(sys, t, z, phase, scratch)?;
+        match self.screen.as_mut() {
+            Some(screen) => {
+                screen.push_exact(Forces { t, phase, lambda });
+                self.update_theta_g(t, theta, g);
+            }
+            None => self.update(t, phase, theta, lambda, g),
         }
-        let (theta, lambda, g) = sys
-            .sample_extrema(t, z, phase, scratch)
-            .ok_or(SolveError::SingularContact { t, phase })?;
-        self.update(t, phase, theta, lambda, g);
         Ok(())
     }
+
+    /// Record the pitch and the constraint values at grid time `t` of a screened step from
+    /// the coordinates `q` ([`System::theta_and_g`]: the same values as a full sample).
+    fn record_theta_g(
+        &mut self,
+        sys: &System,
+        t: f64,
+        q: &[f64],
+        phase: Phase,
+        psi: &mut [Vec<ModeValue>; 2],
+    ) -> Result<(), SolveError> {
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(SolveError::NonFinite { t, phase });
+        }
+        let (theta, g) = sys.theta_and_g(t, q, phase, psi);
+        self.update_theta_g(t, theta, g);
+        Ok(())
+    }
+
+    /// Summary-only launches: evaluate the screened steps that may hold a shoe-force extremum
+    /// and take those extrema over every exact value, in time order (module `grid`).
+    fn finish(&mut self, sys: &System, dt: f64) -> Result<(), SolveError> {
+        let Some(screen) = self.screen.take() else {
+            return Ok(());
+        };
+        let mut scratch = sys.scratch();
+        let (forces, _stats) = screen.finish(dt, |t, phase, z| {
+            extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
+        })?;
+        for f in forces {
+            self.update_lambda(f.t, f.phase, f.lambda);
+        }
+        Ok(())
+    }
+}
+
+/// [`System::sample_extrema`], or the error that names the instant.
+fn extrema_or_err(
+    sys: &System,
+    t: f64,
+    z: &[f64],
+    phase: Phase,
+    scratch: &mut Scratch,
+) -> Result<(f64, [f64; 2], [f64; 2]), SolveError> {
+    if !z.iter().all(|x| x.is_finite()) {
+        return Err(SolveError::NonFinite { t, phase });
+    }
+    sys.sample_extrema(t, z, phase, scratch)
+        .ok_or(SolveError::SingularContact { t, phase })
 }
 
 /// The integrator-independent part of a phase run.
@@ -366,6 +458,8 @@ struct PhaseRun<'s> {
     /// Index of the next output grid point.
     next: usize,
     max_steps: usize,
+    /// Interpolate with our copy of diffsol's Hermite dense output ([`hermite_dense`]).
+    own_dense: bool,
 }
 
 fn sample_or_err(
@@ -401,6 +495,7 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         dt: params.output_dt,
         next: 1,
         max_steps: params.solver.max_steps,
+        own_dense: hermite_dense(params.solver.method),
     };
     let (z_f, stats_two_shoe) = integrate(params, &mut pr, 0.0, &z0, rec)?;
     let at_t_f = sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch)?;
@@ -411,6 +506,7 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     let (z_r, stats_tip_off) = integrate(params, &mut pr, t_f, &z_f, rec)?;
     let at_t_r = sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch)?;
     rec.record(at_t_r);
+    rec.finish(sys, params.output_dt)?;
 
     Ok(Summary {
         t_f,
@@ -498,6 +594,35 @@ fn absolute_tolerances(params: &Params, sys: &System) -> Vec<f64> {
     per_q.iter().chain(&per_q).copied().collect()
 }
 
+/// Our Hermite interpolant of the step just taken against diffsol's dense output, at three
+/// instants inside it (unit tests only: every launch of the test suite checks it).
+#[cfg(test)]
+fn check_dense_output<'a, Eqn, S>(solver: &S, step: &Hermite<'_>)
+where
+    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let n = step.data.len() / 4;
+    let mut ours = vec![0.0; n];
+    let mut theirs = solver.state().y.clone();
+    for s in [0.1, 0.5, 0.9] {
+        let t = step.t0 + s * (step.t1 - step.t0);
+        step.eval(t, &mut ours);
+        solver.interpolate_inplace(t, &mut theirs).unwrap();
+        let scale = step.data[..2 * n]
+            .iter()
+            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (i, (a, b)) in ours.iter().zip(theirs.inner().as_slice()).enumerate() {
+            // Same formula, different order of operations: round-off of a few terms of the
+            // size of the largest state component (displacements ~1e-2 m, rates ~1e1).
+            assert!(
+                (a - b).abs() <= 1e-13 * scale.max(1.0),
+                "dense output at t = {t}, component {i}: ours {a}, diffsol {b}"
+            );
+        }
+    }
+}
+
 fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String) -> SolveError {
     SolveError::Integration {
         t,
@@ -525,7 +650,16 @@ where
     // instead; the error control shrinks it where needed.
     *solver.state_mut().h = INITIAL_STEP;
     let mut scratch = sys.scratch();
-    let mut buf = solver.state().y.clone();
+    let n = sys.nstates();
+    let nq = n / 2;
+    let mut buf = vec![0.0; n];
+    let mut dense = solver.state().y.clone();
+    let mut psi = sys.psi_buffer();
+    // The step's Hermite data [u0, u1, h y0', h y1'] (module `grid`) and y0'.
+    let mut hermite = vec![0.0; 4 * n];
+    let mut dy0 = solver.state().dy.inner().as_slice().to_vec();
+    let mut t0 = solver.state().t;
+    hermite[..n].copy_from_slice(solver.state().y.inner().as_slice());
     solver.set_stop_time(pr.t_end).map_err(|e| {
         integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
     })?;
@@ -536,21 +670,73 @@ where
             integration_error(st.t, st.h, steps, phase, e.to_string())
         })?;
         steps += 1;
-        let t_now = solver.state().t;
+        let (t1, y1, dy1) = {
+            let st = solver.state();
+            (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
+        };
+        let h = t1 - t0;
+        {
+            let (_, rest) = hermite.split_at_mut(n);
+            let (u1, rest) = rest.split_at_mut(n);
+            let (f0, f1) = rest.split_at_mut(n);
+            u1.copy_from_slice(y1);
+            for (f, d) in f0.iter_mut().zip(&dy0) {
+                *f = h * d;
+            }
+            for (f, d) in f1.iter_mut().zip(dy1) {
+                *f = h * d;
+            }
+        }
         // Grid points passed by this step, strictly before the phase end (t_F and t_R are
         // recorded exactly by the caller; a grid point within 1e-12 s of them is the same
         // instant).
-        loop {
+        let first = pr.next;
+        while {
             let tg = pr.next as f64 * pr.dt;
-            if tg > t_now || tg >= pr.t_end - 1e-12 {
-                break;
-            }
-            solver.interpolate_inplace(tg, &mut buf).map_err(|e| {
-                integration_error(tg, solver.state().h, steps, phase, e.to_string())
-            })?;
-            rec.record_state(sys, tg, buf.inner().as_slice(), phase, &mut scratch)?;
+            tg <= t1 && tg < pr.t_end - 1e-12
+        } {
             pr.next += 1;
         }
+        let count = pr.next - first;
+        let step = Hermite {
+            t0,
+            t1,
+            data: &hermite,
+        };
+        #[cfg(test)]
+        if pr.own_dense {
+            check_dense_output(&solver, &step);
+        }
+        match rec.screen.as_mut() {
+            Some(screen) if count >= grid::NODES => {
+                screen.screen_step(&step, phase, first, count, pr.dt, &mut buf, |t, z| {
+                    extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
+                })?;
+                for i in first..pr.next {
+                    let tg = i as f64 * pr.dt;
+                    step.eval(tg, &mut buf[..nq]);
+                    rec.record_theta_g(sys, tg, &buf[..nq], phase, &mut psi)?;
+                }
+            }
+            _ => {
+                for i in first..pr.next {
+                    let tg = i as f64 * pr.dt;
+                    if pr.own_dense {
+                        step.eval(tg, &mut buf);
+                    } else {
+                        solver.interpolate_inplace(tg, &mut dense).map_err(|e| {
+                            integration_error(tg, solver.state().h, steps, phase, e.to_string())
+                        })?;
+                        buf.copy_from_slice(dense.inner().as_slice());
+                    }
+                    rec.record_state(sys, tg, &buf, phase, &mut scratch)?;
+                }
+            }
+        }
+        // The end of this step starts the next.
+        t0 = t1;
+        hermite.copy_within(n..2 * n, 0);
+        dy0.copy_from_slice(solver.state().dy.inner().as_slice());
         if let OdeSolverStopReason::TstopReached = reason {
             break;
         }
@@ -579,4 +765,29 @@ where
     };
     let z = solver.state().y.inner().as_slice().to_vec();
     Ok((z, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{Model, Rigid};
+
+    /// Every step of these launches compares our Hermite dense output with diffsol's
+    /// (`check_dense_output`, compiled into the unit tests): elastic, pseudo-rigid and truly
+    /// rigid bodies, each Hermite method, both paths.
+    #[test]
+    fn our_dense_output_is_diffsols() {
+        for method in [Method::Esdirk34, Method::Esdirk436, Method::Esdirk547] {
+            for base in [
+                Params::case3(),
+                Params::case1(),
+                Params::case3().with_model(Model::RigidRigid, Rigid::True),
+            ] {
+                let mut p = base;
+                p.solver.method = method;
+                takeoff(&p).unwrap();
+            }
+        }
+        simulate(&Params::case2()).unwrap();
+    }
 }

@@ -2,7 +2,10 @@
 //! the model. Every expected number names its source; every tolerance says why.
 
 use tipoff::reference::{CASE3_EE, CASE3_RR, T_F, T_R};
-use tipoff::{simulate, takeoff, Method, Model, Params, Phase, Rigid, SolverOptions, Summary};
+use tipoff::{
+    simulate, takeoff, Method, Model, Params, Phase, PivotTerm, Rigid, SolverOptions, Summary,
+    TimeConvention,
+};
 
 fn rel_diff(got: f64, expected: f64) -> f64 {
     (got - expected).abs() / expected.abs()
@@ -436,4 +439,85 @@ fn history_grid_and_summary_consistent() {
     // NaN (the guideway formulation in tip-off) is not == NaN: compare the printed forms.
     let s = takeoff(&p).unwrap();
     assert_eq!(format!("{s:?}"), format!("{:?}", sol.summary));
+}
+
+/// The summary-only path screens the shoe forces (module `grid`: exact values at 5 nodes per
+/// step, interpolated to the grid, exact evaluation only of the steps that may hold an
+/// extremum); the full history evaluates every grid point. The screening's guarantee is that
+/// both give the same extrema, so the summaries must agree bit for bit: for elastic,
+/// pseudo-rigid and truly rigid bodies, N = 50, a pulling contact (EI02 on a long guideway),
+/// the geometric convention, coarse and fine output grids and the other integrators.
+#[test]
+fn screened_summary_equals_full_grid_summary() {
+    let mut cases = vec![
+        ("case3", Params::case3()),
+        ("case2", Params::case2()),
+        ("case1", Params::case1()),
+        (
+            "truly rigid",
+            Params::case3().with_model(Model::RigidRigid, Rigid::True),
+        ),
+        (
+            "yao-zhang",
+            Params {
+                pivot: PivotTerm::Full,
+                ..Params::case3().with_model(Model::RigidRigid, Rigid::True)
+            },
+        ),
+        (
+            "N = 50",
+            Params {
+                n_v: 50,
+                n_g: 50,
+                ..Params::case3()
+            },
+        ),
+        (
+            "EI02, L_g = 20 m (pulls)",
+            Params {
+                l_g: 20.0,
+                e_g_i_g: 1.2e6,
+                ..Params::case3().with_model(Model::RigidElastic, Rigid::Pseudo)
+            },
+        ),
+        (
+            "geometric",
+            Params {
+                times: TimeConvention::Geometric,
+                ..Params::case3()
+            },
+        ),
+        (
+            "dt 1e-3",
+            Params {
+                output_dt: 1e-3,
+                ..Params::case3()
+            },
+        ),
+        (
+            "dt 1e-5",
+            Params {
+                output_dt: 1e-5,
+                ..Params::case3()
+            },
+        ),
+    ];
+    for method in [Method::Esdirk34, Method::Esdirk547, Method::TrBdf2] {
+        let mut p = Params::case3();
+        p.solver.method = method;
+        cases.push(("method", p));
+    }
+    for (name, p) in cases {
+        let full = simulate(&p)
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .summary;
+        let screened = takeoff(&p).unwrap();
+        // NaN != NaN: compare the printed forms, which hold every bit that matters.
+        assert_eq!(
+            format!("{screened:?}"),
+            format!("{full:?}"),
+            "{name} ({:?}): screened vs full-grid summary",
+            p.solver.method
+        );
+    }
 }
