@@ -261,14 +261,9 @@ impl System {
         2 * self.nq()
     }
 
-    /// A buffer of guideway mode values at the two contact points, for
-    /// [`System::theta_and_g`] (kept apart from [`Scratch`], whose copy is a cache of
-    /// [`System::rhs`]).
-    pub(crate) fn psi_buffer(&self) -> [Vec<ModeValue>; 2] {
-        [
-            vec![ModeValue::default(); self.ng],
-            vec![ModeValue::default(); self.ng],
-        ]
+    /// A buffer of guideway mode values for [`System::theta_and_g`].
+    pub(crate) fn psi_buffer(&self) -> Vec<f64> {
+        vec![0.0; self.ng]
     }
 
     pub(crate) fn scratch(&self) -> Scratch {
@@ -832,13 +827,13 @@ impl System {
     /// The pitch angle (Eq. 2.27) and the constraint values `[G_1, G_2]` (`G_2 = 0` in
     /// tip-off) from the coordinates `q` alone: the same values, bit for bit, as
     /// [`System::sample_extrema`] gives, at a fraction of the cost (no accelerations, no
-    /// multipliers). `psi` is scratch for the guideway modes at the contact points.
+    /// multipliers). `psi` is scratch for the guideway mode values ([`System::psi_buffer`]).
     pub(crate) fn theta_and_g(
         &self,
         t: f64,
         q: &[f64],
         phase: Phase,
-        psi: &mut [Vec<ModeValue>; 2],
+        psi: &mut [f64],
     ) -> (f64, [f64; 2]) {
         let nv = self.nv;
         let nq = self.nq();
@@ -847,15 +842,14 @@ impl System {
         let mut g = [0.0; 2];
         for (k, gk) in g.iter_mut().enumerate().take(phase.contacts()) {
             let (s, lever) = self.contact_geometry(k, zeta);
-            let pk = &mut psi[k];
-            self.guide.eval_all(s, pk);
+            self.guide.eval_all_values(s, psi);
             // The order of `System::contact`'s sums.
             let mut acc = 0.0;
             for (&phi, &qj) in self.phi[k].iter().zip(&q[..nv]) {
                 acc += phi * qj;
             }
-            for (ps, &qi) in pk.iter().zip(&q[nv..nq - 2]) {
-                acc -= ps.f * qi;
+            for (&ps, &qi) in psi.iter().zip(&q[nv..nq - 2]) {
+                acc -= ps * qi;
             }
             acc += q[self.iy()] + lever * sin;
             *gk = acc;

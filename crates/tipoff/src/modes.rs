@@ -480,6 +480,33 @@ impl SimplySupportedModes {
         }
     }
 
+    /// The mode values `psi_j(x)` alone into `out[j]`: the `f` of [`Self::eval_all`], bit for
+    /// bit (the same recurrence), without the derivatives.
+    ///
+    /// # Panics
+    /// If `out.len() < len()`.
+    pub fn eval_all_values(&self, x: f64, out: &mut [f64]) {
+        assert!(
+            out.len() >= self.n,
+            "eval_all_values: output holds {} entries, need {}",
+            out.len(),
+            self.n
+        );
+        let out = &mut out[..self.n];
+        if x < 0.0 || x > self.l {
+            out.fill(0.0);
+            return;
+        }
+        let (s1, c1) = (self.k * x).sin_cos();
+        let (mut sj, mut cj) = (s1, c1);
+        for o in out.iter_mut() {
+            *o = sj;
+            let sn = sj * c1 + cj * s1;
+            cj = cj * c1 - sj * s1;
+            sj = sn;
+        }
+    }
+
     /// int_0^l psi_j^2 = l/2
     pub fn mass_integral(&self) -> f64 {
         0.5 * self.l
@@ -1212,6 +1239,20 @@ mod tests {
                 let got = quad(lg, 16, |x| g.eval(i, x).f * g.eval(j, x).f);
                 let exp = if i == j { g.mass_integral() } else { 0.0 };
                 check(&format!("<psi_{i}, psi_{j}>"), got, exp, 1e-13 * lg);
+            }
+        }
+    }
+
+    #[test]
+    fn guideway_values_equal_eval_all_bit_for_bit() {
+        let g = SimplySupportedModes::new(7.9, 50);
+        let mut full = vec![ModeValue::default(); 50];
+        let mut values = vec![0.0_f64; 50];
+        for &x in &[-0.1, 0.0, 0.37, 4.2, 7.9, 8.0] {
+            g.eval_all(x, &mut full);
+            g.eval_all_values(x, &mut values);
+            for (j, (f, v)) in full.iter().zip(&values).enumerate() {
+                assert_eq!(f.f.to_bits(), v.to_bits(), "x {x}, mode {j}");
             }
         }
     }

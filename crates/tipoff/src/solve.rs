@@ -20,7 +20,6 @@ use diffsol_la::{Matrix, Vector};
 use crate::error::SolveError;
 use crate::grid::{self, Forces, Hermite, Screen};
 use crate::model::{Scratch, System};
-use crate::modes::ModeValue;
 use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 use crate::params::{Method, Params};
 use crate::tableaus;
@@ -407,7 +406,7 @@ impl Recorder {
         t: f64,
         q: &[f64],
         phase: Phase,
-        psi: &mut [Vec<ModeValue>; 2],
+        psi: &mut [f64],
     ) -> Result<(), SolveError> {
         if !q.iter().all(|x| x.is_finite()) {
             return Err(SolveError::NonFinite { t, phase });
