@@ -63,13 +63,24 @@ fn launches(c: &mut Criterion) {
     // Method comparison on E.E. N = 10 and the pseudo-rigid R.R. (the measurement behind the
     // default; BDF cannot do the pseudo-rigid cases at all, see ARCHITECTURE.md).
     let mut cases = Vec::new();
-    for method in [Method::Esdirk34, Method::TrBdf2, Method::Bdf] {
+    for method in [
+        Method::Esdirk436,
+        Method::Esdirk547,
+        Method::Esdirk34,
+        Method::TrBdf2,
+        Method::Bdf,
+    ] {
         cases.push((
             format!("ee_n10/{method:?}"),
             with_method(Params::case3(), method),
         ));
     }
-    for method in [Method::Esdirk34, Method::TrBdf2] {
+    for method in [
+        Method::Esdirk436,
+        Method::Esdirk547,
+        Method::Esdirk34,
+        Method::TrBdf2,
+    ] {
         cases.push((
             format!("rr_pseudo_rigid/{method:?}"),
             with_method(Params::case1(), method),
