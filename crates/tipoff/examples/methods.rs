@@ -28,7 +28,13 @@ fn main() {
         "case", "method", "ms/launch", "steps", "rhs", "rejects", "theta deg", "rate deg/s"
     );
     for (name, p) in &cases {
-        for method in [Method::Esdirk34, Method::TrBdf2, Method::Bdf] {
+        for method in [
+            Method::Esdirk436,
+            Method::Esdirk547,
+            Method::Esdirk34,
+            Method::TrBdf2,
+            Method::Bdf,
+        ] {
             let p = Params {
                 solver: SolverOptions {
                     method,

@@ -248,7 +248,10 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     // Screening needs the step's dense output after the integrator has moved on: ours
     // (module `grid`) for the methods that interpolate by Hermite, diffsol's own (TR-BDF2's
     // continuous extension, BDF's Nordsieck polynomial) and no screening for the others.
-    let screen = hermite_dense(params.solver.method).then(|| Screen::new(sys.nstates()));
+    // Without elastic modes (4 states) an exact evaluation costs about what screening a
+    // point does (truly rigid R.R.: 11.5 M instructions without, 13.0 M with, callgrind).
+    let screen = (hermite_dense(params.solver.method) && sys.nstates() > 4)
+        .then(|| Screen::new(sys.nstates()));
     let mut rec = Recorder::new(None, screen);
     run(params, &sys, &mut rec)
 }
