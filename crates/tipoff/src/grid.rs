@@ -12,35 +12,49 @@
 //! `lambda_1`, `lambda_2`) are taken over the output grid, and evaluating the contact forces
 //! at each of a launch's ~7 000 grid points was a third of its work. The pitch and the
 //! constraint values need only the coordinates and stay exact at every grid point
-//! (`System::theta_and_g`); the shoe forces of a step with [`NODES`] or more grid points are
-//! screened instead: evaluated exactly at the [`NODES`] equispaced instants
-//! `s = 0, 1/4, .., 1` of the step and interpolated (degree 4) to its grid points. Along the
-//! dense output they are smooth functions of `s` (the state is cubic in `s`, the multipliers
-//! affine in the state with coefficients that vary slowly with `t` and `theta_r`), so the
-//! interpolant is close, not exact. It only decides where to look: let `a` be a quantity on
-//! the grid (`lambda_k` or `-lambda_k`), `a~` its interpolant, `|a - a~| <= eps` everywhere,
-//! `E = max a`, and `E~` the largest of all interpolated and exact values. The grid point where
-//! `a = E` has `a~ >= E - eps >= E~ - 2 eps`, so every step whose interpolated maximum is
-//! within `margin >= 2 eps` of `E~` is evaluated exactly at all of its grid points, and the
-//! extremum over the exact values is the grid extremum: the same number at the same instant as
-//! evaluating everywhere. The margin is [`MARGIN`] times the quantity's largest magnitude. The
-//! bound is checked, not assumed: the interpolation error is measured at every point evaluated
-//! exactly in a screened step, and if it exceeds a quarter of the margin anywhere, every
-//! screened step is evaluated exactly ([`Screen::finish`]). Measured on the benchmark cases:
-//! at most 2e-7 of the scale (truly rigid bodies, whose steps span hundreds of grid points),
-//! 2e-9 on Case 3. Where a force is flat to within the margin (the two-shoe phase of rigid
-//! bodies), most steps are evaluated: the extremum there is decided by round-off, and is still
-//! found exactly. Tests: the screened summaries equal the full-grid ones bit for bit
-//! (`tests/paper.rs`), the fallback on a quantity the interpolant cannot follow (below).
+//! (`System::theta_and_g`; the drift is a small difference of large terms, which no
+//! interpolant follows to its own size). The shoe forces of a step with [`NODES`] or more grid
+//! points are screened instead: evaluated exactly at the [`NODES`] equispaced instants
+//! `s = 0, 1/4, .., 1` of the step and interpolated (degree 4) to its grid points.
+//!
+//! *The bound.* For each screened step and force we take an error estimate `e`: how far each
+//! interior node lies from the cubic through the other four, the error of a degree-3
+//! interpolant there. Where the force is smooth on the step the degree-4 interpolant is better
+//! than that, so `w = e + MARGIN * scale` is taken as a bound of `|a - a~|` on the step's grid
+//! points (`a` the exact force or its negative, `a~` the interpolant). Then every step holds
+//! its grid maximum within `[max a~ - w, max a~ + w]`; `L`, the largest of the exact values and
+//! of the steps' lower ends, is at most the grid maximum `E`; and the step that holds `E` has
+//! `max a~ + w >= E >= L`. So evaluating exactly every step whose upper end reaches `L`, and
+//! taking the extremum over the exact values, gives the grid extremum itself: the same number
+//! at the same instant as evaluating everywhere.
+//!
+//! *What it rests on, and how that is checked.* The forces must be smooth within a step: the
+//! state is a cubic in `s` (Hermite), the forces are affine in it with coefficients that vary
+//! smoothly with `t` and `theta_r` -- except at the end of the thrust ramp `t_b`, where the
+//! thrust's slope jumps, so the integrator stops there (`solve.rs`) and no step straddles it.
+//! At every point evaluated exactly in a screened step the error is measured against `w`, and
+//! if it exceeds it anywhere, every screened step is evaluated exactly ([`Screen::finish`]).
+//! A feature narrower than the node spacing that leaves no trace at the nodes (impossible for
+//! a cubic state, possible in principle for a kink other than `t_b`) would escape both. The
+//! unit tests audit the bound at every grid point of every screened step on the benchmark
+//! cases (`solve.rs`, `screening_bound_holds_on_the_benchmark_cases`): the largest error is
+//! 0.18 of `w` (Case 1 with ESDIRK34), 1e-3 of `w` on Case 3. Without the stop at `t_b` the
+//! errors in the step over it reached 7x a fixed margin (found in review).
+//!
+//! Where a force is flat to within `w` (the two-shoe phase of pseudo-rigid bodies), most
+//! steps are evaluated and the extremum, decided by round-off and stiff jitter, is still found
+//! exactly. Tests: the screened summaries equal the full-history ones bit for bit on eleven
+//! cases (`tests/paper.rs`); here, a near-tie only the error estimate resolves, the fallback on
+//! a quantity the interpolant cannot follow, and the interpolation itself.
 
 use crate::output::Phase;
 
 /// Exact evaluations per screened step (the end points and three interior instants).
 pub(crate) const NODES: usize = 5;
 
-/// Screening margin, relative to a quantity's scale (its largest magnitude on the grid): 50x
-/// the largest interpolation error measured (2e-7, module docs), and the check falls back at a
-/// quarter of it.
+/// Floor of a step's half-width, relative to a force's scale (its largest magnitude): covers
+/// round-off where the error estimate vanishes (a force that is exactly a low-degree
+/// polynomial on the step).
 pub(crate) const MARGIN: f64 = 1e-5;
 
 /// Cubic Hermite interpolant of one step `[t0, t1]`: `u0`, `u1` the states, `f0`, `f1` the
@@ -106,13 +120,15 @@ struct Screened {
     count: usize,
     /// Interpolated maxima over its grid points.
     max: [f64; Q],
+    /// Estimated interpolation error of `lambda_1`, `lambda_2` in this step (module docs).
+    err: [f64; 2],
     /// Offset of the interpolated `lambda` at its grid points (`2 * count` values) in
     /// `Screen::interp`, for the error check.
     interp: usize,
 }
 
 /// What [`Screen::finish`] did, for the record and the tests.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct ScreenStats {
     /// Exact multiplier evaluations: nodes, unscreened and marked grid points.
     pub evaluations: usize,
@@ -121,6 +137,12 @@ pub(crate) struct ScreenStats {
     pub marked: usize,
     /// True if the error check failed and every screened step was evaluated exactly.
     pub fell_back: bool,
+    /// Largest measured interpolation error over the assumed bound (the step's half-width),
+    /// over the points evaluated exactly in screened steps; the check needs it <= 1.
+    pub worst_ratio: f64,
+    /// The same ratio over every grid point of every screened step (unit tests only: it
+    /// evaluates everything; the guarantee needs it <= 1).
+    pub audit_ratio: f64,
 }
 
 /// Screened steps of a summary-only launch, and the exact shoe forces evaluated so far.
@@ -131,9 +153,9 @@ pub(crate) struct Screen {
     interp: Vec<f64>,
     steps: Vec<Screened>,
     exact: Vec<Forces>,
-    /// Largest interpolated or exact value of each quantity, and its scale (largest
-    /// magnitude).
-    best: [f64; Q],
+    /// Largest exact value of each quantity, and its scale (largest magnitude of exact and
+    /// interpolated values).
+    best_exact: [f64; Q],
     scale: [f64; Q],
     evaluations: usize,
 }
@@ -142,21 +164,23 @@ impl Screen {
     pub fn new(n: usize) -> Self {
         Self {
             n,
-            best: [f64::NEG_INFINITY; Q],
+            best_exact: [f64::NEG_INFINITY; Q],
             ..Self::default()
         }
     }
 
     /// Record exact shoe forces.
     pub fn push_exact(&mut self, f: Forces) {
-        self.note(f.phase, f.lambda);
+        let m = as_maxima(f.phase, f.lambda);
+        for (best, m) in self.best_exact.iter_mut().zip(m) {
+            *best = best.max(m);
+        }
+        self.note_scale(m);
         self.exact.push(f);
     }
 
-    fn note(&mut self, phase: Phase, lambda: [f64; 2]) {
-        let m = as_maxima(phase, lambda);
-        for ((best, scale), m) in self.best.iter_mut().zip(&mut self.scale).zip(m) {
-            *best = best.max(m);
+    fn note_scale(&mut self, m: [f64; Q]) {
+        for (scale, m) in self.scale.iter_mut().zip(m) {
             if m.is_finite() {
                 *scale = scale.max(m.abs());
             }
@@ -192,6 +216,17 @@ impl Screen {
             *v = eval(t, buf)?;
             self.evaluations += 1;
         }
+        // Error estimate: how far each interior node lies from the cubic through the other
+        // four, the error of a degree-3 interpolant on this step; the degree-4 one is better
+        // than that wherever the forces are smooth on the step (module docs).
+        let mut err = [0.0; 2];
+        for (j, e) in err.iter_mut().enumerate() {
+            let [v0, v1, v2, v3, v4] = [node[0][j], node[1][j], node[2][j], node[3][j], node[4][j]];
+            let r1 = 0.25 * v0 + 1.5 * v2 - v3 + 0.25 * v4 - v1;
+            let r2 = -v0 / 6.0 + 2.0 / 3.0 * (v1 + v3) - v4 / 6.0 - v2;
+            let r3 = 0.25 * v0 - v1 + 1.5 * v2 + 0.25 * v4 - v3;
+            *e = r1.abs().max(r2.abs()).max(r3.abs());
+        }
         let interp = self.interp.len();
         let mut max = [f64::NEG_INFINITY; Q];
         for i in 0..count {
@@ -205,10 +240,10 @@ impl Screen {
             }
             self.interp.extend_from_slice(&v);
             let m = as_maxima(phase, v);
-            for q in 0..Q {
-                max[q] = max[q].max(m[q]);
+            for (mx, m) in max.iter_mut().zip(m) {
+                *mx = mx.max(m);
             }
-            self.note(phase, v);
+            self.note_scale(m);
         }
         let offset = self.hermite.len();
         self.hermite.extend_from_slice(h.data);
@@ -220,6 +255,7 @@ impl Screen {
             first,
             count,
             max,
+            err,
             interp,
         });
         Ok(())
@@ -233,30 +269,45 @@ impl Screen {
         E: FnMut(f64, Phase, &[f64]) -> Result<[f64; 2], R>,
     {
         let margin: [f64; Q] = std::array::from_fn(|q| MARGIN * self.scale[q]);
+        // Half-width of a step's interval for quantity q: its error estimate plus the margin.
+        let width = |s: &Screened, q: usize| s.err[q / 2] + margin[q];
+        // A lower bound of each grid maximum: the best exact value, or the best interpolated
+        // maximum less its half-width.
+        let mut lower = self.best_exact;
+        for s in &self.steps {
+            for (q, lo) in lower.iter_mut().enumerate() {
+                if s.max[q].is_finite() {
+                    *lo = lo.max(s.max[q] - width(s, q));
+                }
+            }
+        }
+        // A step may hold a maximum if its interval reaches that bound.
         let marked: Vec<bool> = self
             .steps
             .iter()
-            .map(|s| (0..Q).any(|q| s.max[q].is_finite() && s.max[q] >= self.best[q] - margin[q]))
+            .map(|s| (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + width(s, q) >= lower[q]))
             .collect();
         let mut stats = ScreenStats {
             evaluations: self.evaluations,
             screened: self.steps.len(),
             marked: marked.iter().filter(|&&m| m).count(),
             fell_back: false,
+            worst_ratio: 0.0,
+            audit_ratio: f64::NAN,
         };
         let mut buf = vec![0.0; self.n];
         let mut out = std::mem::take(&mut self.exact);
         let n = self.n;
         let (hermite, interp) = (&self.hermite, &self.interp);
-        // Evaluate one step's grid points exactly; with `check`, say whether the
-        // interpolated values were within a quarter of the margin everywhere.
-        let mut evaluate = |s: &Screened, out: &mut Vec<Forces>, check: bool| -> Result<bool, R> {
+        // Evaluate one step's grid points exactly; with `check`, return the largest ratio of
+        // the interpolation error to the step's half-width (the check needs it <= 1).
+        let mut evaluate = |s: &Screened, out: &mut Vec<Forces>, check: bool| -> Result<f64, R> {
             let h = Hermite {
                 t0: s.t0,
                 t1: s.t1,
                 data: &hermite[s.offset..s.offset + 4 * n],
             };
-            let mut ok = true;
+            let mut worst = 0.0_f64;
             for i in 0..s.count {
                 let t = (s.first + i) as f64 * dt;
                 h.eval(t, &mut buf);
@@ -265,8 +316,15 @@ impl Screen {
                     let v = [interp[s.interp + 2 * i], interp[s.interp + 2 * i + 1]];
                     let (exact, approx) = (as_maxima(s.phase, lambda), as_maxima(s.phase, v));
                     for q in 0..Q {
-                        ok &= !exact[q].is_finite()
-                            || (exact[q] - approx[q]).abs() <= 0.25 * margin[q];
+                        if exact[q].is_finite() {
+                            let r = (exact[q] - approx[q]).abs() / width(s, q);
+                            // A NaN interpolant fails the check.
+                            worst = if r.is_nan() {
+                                f64::INFINITY
+                            } else {
+                                worst.max(r)
+                            };
+                        }
                     }
                 }
                 out.push(Forces {
@@ -275,16 +333,25 @@ impl Screen {
                     lambda,
                 });
             }
-            Ok(ok)
+            Ok(worst)
         };
-        let mut all_ok = true;
+        #[cfg(test)]
+        {
+            let mut scratch_out = Vec::new();
+            let mut audit = 0.0_f64;
+            for s in &self.steps {
+                audit = audit.max(evaluate(s, &mut scratch_out, true)?);
+            }
+            stats.audit_ratio = audit;
+        }
         for (s, &m) in self.steps.iter().zip(&marked) {
             if m {
-                all_ok &= evaluate(s, &mut out, true)?;
+                let worst = evaluate(s, &mut out, true)?;
+                stats.worst_ratio = stats.worst_ratio.max(worst);
                 stats.evaluations += s.count;
             }
         }
-        if !all_ok {
+        if stats.worst_ratio > 1.0 {
             stats.fell_back = true;
             for (s, &m) in self.steps.iter().zip(&marked) {
                 if !m {
@@ -417,5 +484,47 @@ mod tests {
         assert_eq!(forces.len(), brute.len());
         let got = extrema(forces.iter().map(|f| (f.t, f.lambda[0])));
         assert_eq!(got, extrema(brute.into_iter()));
+    }
+
+    #[test]
+    fn screening_keeps_a_step_whose_interpolant_underestimates_the_maximum() {
+        // Two near-equal peaks in the steps [1, 2] and [3, 4]: in the first, the true maximum
+        // 1 at z = 1.37 (a grid point) is underestimated by the degree-4 interpolant by 1e-3
+        // (the function is not a quartic); in the second, a parabola interpolated exactly,
+        // topping at 0.9995. The interpolated maximum is the second step's, 50x the margin
+        // above the first's; only the first step's error estimate keeps it in play.
+        let f = |z: f64| {
+            if z < 2.5 {
+                let u = z - 1.37;
+                1.0 - 5.0 * u.powi(4) * (1.0 + u * u)
+            } else {
+                0.9995 - (z - 3.5).powi(2)
+            }
+        };
+        let dt = 0.01;
+        let mut screen = Screen::new(1);
+        let mut buf = [0.0];
+        let mut brute = Vec::new();
+        let eval = |_t: f64, z: &[f64]| -> Result<[f64; 2], ()> { Ok([f(z[0]), 0.0]) };
+        for k in [1_usize, 3] {
+            let (t0, t1) = (k as f64, (k + 1) as f64);
+            let data = [t0, t1, 1.0, 1.0];
+            let h = Hermite {
+                t0,
+                t1,
+                data: &data,
+            };
+            let first = 100 * k + 1;
+            screen
+                .screen_step(&h, Phase::TipOff, first, 99, dt, &mut buf, eval)
+                .unwrap();
+            brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
+        }
+        let (forces, stats) = screen.finish(dt, |t, _phase, z| eval(t, z)).unwrap();
+        let got = extrema(forces.iter().map(|f| (f.t, f.lambda[0])));
+        let want = extrema(brute.into_iter());
+        assert_eq!(want.1, (1.37, 1.0), "the true maximum is the first step's");
+        assert_eq!(got.1, want.1, "{stats:?}");
+        assert!(!stats.fell_back, "{stats:?}");
     }
 }

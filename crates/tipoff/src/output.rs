@@ -128,7 +128,9 @@ pub struct Extremum {
 /// The take-off summary of one launch: what a launcher designer looks at.
 ///
 /// Values at `t_F` and `t_R` are exact (integrator stop times); the extrema are taken over
-/// the output grid ([`crate::Params::output_dt`]) plus `t_F` and `t_R`.
+/// the output grid ([`crate::Params::output_dt`]) plus `t_F` and `t_R`, the same values
+/// whether the history is kept ([`crate::simulate`]) or not ([`crate::takeoff`], which finds
+/// the shoe-force extrema without evaluating every grid point; ARCHITECTURE.md).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {
@@ -143,6 +145,11 @@ pub struct Summary {
     /// Largest `|theta|` (vehicle formulation), rad, over the output grid and the switch times.
     pub max_abs_theta: Extremum,
     /// Smallest rear-shoe force `lambda_1`, N.
+    ///
+    /// With pseudo-rigid bodies (EI = 1.2e15) this is often set by a transient of the stiff
+    /// modes in the first tens of microseconds after release, which the default tolerance
+    /// does not resolve (ARCHITECTURE.md, "Integrator": 2 050 N at rtol 1e-6 against a
+    /// converged 756 N in one case); use truly rigid bodies or rtol <= 1e-8 for it.
     pub min_lambda_1: Extremum,
     /// Largest rear-shoe force `lambda_1`, N.
     pub max_lambda_1: Extremum,

@@ -115,8 +115,9 @@ pub struct SolverOptions {
     /// Baumgarte stabilisation rate `alpha` (1/s) of the constraints: the index-reduced condition
     /// `G'' = 0` becomes `G'' + 2 alpha G' + alpha^2 G = 0`, which pulls numerical drift of the
     /// shoe constraints back at rate `alpha` and is inert on the exact solution. 0 disables it.
-    /// Default 200 (measured, ARCHITECTURE.md "Constraint drift": cuts the drift 10-100x and
-    /// the pseudo-rigid R.R. error 80x at no cost in steps).
+    /// Default 200 (measured, ARCHITECTURE.md "Constraint drift": with ESDIRK436 it cuts the
+    /// drift 130-390x on the elastic cases, little on the pseudo-rigid R.R.; with ESDIRK34 it
+    /// cut that case's take-off error 80x, at no cost in steps).
     pub baumgarte: f64,
     /// Horizon `T` (s) over which a modal coordinate's error matters, for per-mode absolute
     /// tolerances; 0 (default) gives every state the same `atol`.
@@ -126,12 +127,12 @@ pub struct SolverOptions {
     /// `err / (xi w h)`, against `err T / h` for a coordinate that keeps its errors over `T`.
     /// So a mode may carry `max(1, xi w T)` times the absolute tolerance (displacement and
     /// velocity) for the same effect on the pitch `T` later, and error control stops
-    /// following the ringing of high modes that has died out by then (see ARCHITECTURE.md
-    /// "Integrator": with `T = t_R - t_F` ~ 0.17 s Case 3 takes half the steps at the same
-    /// take-off error). The cost: quantities that depend on that ringing *while* it rings,
-    /// above all the smallest rear-shoe force right after `t_F` (`Summary::min_lambda_1`),
-    /// are computed less accurately (measured: 3 % instead of 0.3 % with `T` = 0.17 s). Off by
-    /// default for that reason.
+    /// following the ringing of high modes that has died out by then (measured with
+    /// `T = t_R - t_F` = 0.174 s on Case 3, `crates/tipoff/benches/README.md`: ESDIRK436
+    /// takes 390 instead of 568 steps, 0.85x the work, at the same take-off error). The cost:
+    /// quantities that depend on that ringing *while* it rings, above all the smallest
+    /// rear-shoe force right after `t_F` (`Summary::min_lambda_1`), are computed less
+    /// accurately (measured: 3.8 % instead of 0.2 % off). Off by default for that reason.
     pub damped_mode_horizon: f64,
 }
 

@@ -426,9 +426,13 @@ impl Recorder {
             return Ok(());
         };
         let mut scratch = sys.scratch();
-        let (forces, _stats) = screen.finish(dt, |t, phase, z| {
+        let (forces, stats) = screen.finish(dt, |t, phase, z| {
             extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
         })?;
+        #[cfg(test)]
+        LAST_SCREEN.with(|c| c.set(Some(stats)));
+        #[cfg(not(test))]
+        let _ = stats;
         for f in forces {
             self.update_lambda(f.t, f.phase, f.lambda);
         }
@@ -596,8 +600,17 @@ fn absolute_tolerances(params: &Params, sys: &System) -> Vec<f64> {
     per_q.iter().chain(&per_q).copied().collect()
 }
 
+#[cfg(test)]
+thread_local! {
+    /// What the last summary-only launch's screening did (unit tests only).
+    static LAST_SCREEN: Cell<Option<grid::ScreenStats>> = const { Cell::new(None) };
+}
+
 /// Our Hermite interpolant of the step just taken against diffsol's dense output, at three
-/// instants inside it (unit tests only: every launch of the test suite checks it).
+/// instants inside it (compiled into the library's unit tests only, so every launch of those
+/// tests checks it). The two differ by round-off, and by our `h = t1 - t0` against diffsol's
+/// own step size, which can differ in the last bits of `t` (measured: up to 6.5e-11 relative
+/// on the shortest steps right after `t_F`).
 #[cfg(test)]
 fn check_dense_output<'a, Eqn, S>(solver: &S, step: &Hermite<'_>)
 where
@@ -611,14 +624,13 @@ where
         let t = step.t0 + s * (step.t1 - step.t0);
         step.eval(t, &mut ours);
         solver.interpolate_inplace(t, &mut theirs).unwrap();
-        let scale = step.data[..2 * n]
-            .iter()
-            .fold(0.0_f64, |m, x| m.max(x.abs()));
         for (i, (a, b)) in ours.iter().zip(theirs.inner().as_slice()).enumerate() {
-            // Same formula, different order of operations: round-off of a few terms of the
-            // size of the largest state component (displacements ~1e-2 m, rates ~1e1).
+            // Per component: 1e-9 of the largest of its four Hermite data (end values and
+            // h times the end slopes; 15x the largest difference measured, 6.5e-11), plus an absolute
+            // 1e-18 for components that are zero throughout.
+            let scale = (0..4).fold(0.0_f64, |m, k| m.max(step.data[k * n + i].abs()));
             assert!(
-                (a - b).abs() <= 1e-13 * scale.max(1.0),
+                (a - b).abs() <= 1e-9 * scale + 1e-18,
                 "dense output at t = {t}, component {i}: ours {a}, diffsol {b}"
             );
         }
@@ -662,7 +674,16 @@ where
     let mut dy0 = solver.state().dy.inner().as_slice().to_vec();
     let mut t0 = solver.state().t;
     hermite[..n].copy_from_slice(solver.state().y.inner().as_slice());
-    solver.set_stop_time(pr.t_end).map_err(|e| {
+    // Stop at the end of the thrust ramp if it falls inside the phase: the right-hand side
+    // has a kink in `t` there, which a step should not straddle (the error control would
+    // shrink the step around it anyway, and a screened step must be smooth; module `grid`).
+    let t_b = sys.kin.t_b();
+    let mut stop = if t0 < t_b && t_b < pr.t_end - 1e-12 {
+        t_b
+    } else {
+        pr.t_end
+    };
+    solver.set_stop_time(stop).map_err(|e| {
         integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
     })?;
     let mut steps = 0usize;
@@ -710,14 +731,23 @@ where
             check_dense_output(&solver, &step);
         }
         match rec.screen.as_mut() {
+            // A step whose nodes cannot be evaluated (a non-finite state, a singular contact
+            // matrix) is sampled exactly instead (below), which fails where `simulate` would.
             Some(screen) if count >= grid::NODES => {
-                screen.screen_step(&step, phase, first, count, pr.dt, &mut buf, |t, z| {
-                    extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
-                })?;
+                let screened = screen
+                    .screen_step(&step, phase, first, count, pr.dt, &mut buf, |t, z| {
+                        extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
+                    })
+                    .is_ok();
                 for i in first..pr.next {
                     let tg = i as f64 * pr.dt;
-                    step.eval(tg, &mut buf[..nq]);
-                    rec.record_theta_g(sys, tg, &buf[..nq], phase, &mut psi)?;
+                    if screened {
+                        step.eval(tg, &mut buf[..nq]);
+                        rec.record_theta_g(sys, tg, &buf[..nq], phase, &mut psi)?;
+                    } else {
+                        step.eval(tg, &mut buf);
+                        rec.record_state(sys, tg, &buf, phase, &mut scratch)?;
+                    }
                 }
             }
             _ => {
@@ -740,7 +770,19 @@ where
         hermite.copy_within(n..2 * n, 0);
         dy0.copy_from_slice(solver.state().dy.inner().as_slice());
         if let OdeSolverStopReason::TstopReached = reason {
-            break;
+            if stop == pr.t_end {
+                break;
+            }
+            stop = pr.t_end;
+            solver.set_stop_time(stop).map_err(|e| {
+                integration_error(
+                    solver.state().t,
+                    solver.state().h,
+                    steps,
+                    phase,
+                    e.to_string(),
+                )
+            })?;
         }
         if steps >= pr.max_steps {
             let st = solver.state();
@@ -791,5 +833,51 @@ mod tests {
             }
         }
         simulate(&Params::case2()).unwrap();
+    }
+
+    /// The screening's precondition on real launches: the interpolation error at every grid
+    /// point of every screened step within the step's half-width (`audit_ratio <= 1`, which
+    /// evaluates everything), so the check never needs its fallback; and it evaluates few
+    /// points.
+    #[test]
+    fn screening_bound_holds_on_the_benchmark_cases() {
+        let cases = [
+            ("case3", Params::case3()),
+            ("case2", Params::case2()),
+            ("case1", Params::case1()),
+            (
+                "truly rigid R.E.",
+                Params::case3().with_model(Model::RigidElastic, Rigid::True),
+            ),
+            (
+                "N = 50",
+                Params {
+                    n_v: 50,
+                    n_g: 50,
+                    ..Params::case3()
+                },
+            ),
+            (
+                "dt 1e-3",
+                Params {
+                    output_dt: 1e-3,
+                    ..Params::case3()
+                },
+            ),
+        ];
+        for (name, p) in cases {
+            for method in [Method::Esdirk436, Method::Esdirk34, Method::Esdirk547] {
+                let mut p = p.clone();
+                p.solver.method = method;
+                LAST_SCREEN.with(|c| c.set(None));
+                takeoff(&p).unwrap();
+                let st = LAST_SCREEN.with(|c| c.get()).expect("screened");
+                println!("{name} {method:?}: {st:?}");
+                assert!(
+                    st.audit_ratio <= 1.0 && !st.fell_back,
+                    "{name} {method:?}: {st:?}"
+                );
+            }
+        }
     }
 }

@@ -311,6 +311,10 @@ mod tests {
             assert!(r < 1e-6, "{name}: |R(-1e8)| = {r}");
             let r = stability(&co, 0.0, 1e8);
             assert!(r < 1e-6, "{name}: |R(1e8 i)| = {r}");
+            // ... and keeps falling as C / |z| (measured C: 9.5 for 436, 15.6 for 547), so
+            // R(inf) = 0 rather than a small constant.
+            let r = stability(&co, -1e12, 0.0);
+            assert!(r < 1e-10, "{name}: |R(-1e12)| = {r}");
         }
     }
 }
