@@ -234,12 +234,28 @@ impl Woodbury {
         for k in 0..r {
             proj[k] = c * self.lq[k].iter().zip(top).map(|(l, a)| l * a).sum::<f64>();
         }
-        for (i, (y, &a)) in bottom.iter_mut().zip(top).enumerate() {
-            let mut x = *y + self.c_dq[i] * a;
-            for k in 0..r {
-                x += self.b[k][i] * proj[k];
+        // One zipped loop per rank (no bounds checks); per entry the same operations in the
+        // same order as `x = y + c dq a; x += b_k proj_k (k < r); y = x / D_s`.
+        let diag = self.c_dq.iter().zip(&self.inv_ds);
+        let rows = bottom.iter_mut().zip(top).zip(diag);
+        match r {
+            0 => {
+                for ((y, &a), (&cd, &id)) in rows {
+                    *y = (*y + cd * a) * id;
+                }
             }
-            *y = x * self.inv_ds[i];
+            1 => {
+                for (((y, &a), (&cd, &id)), &b0) in rows.zip(&self.b[0]) {
+                    *y = (*y + cd * a + b0 * proj[0]) * id;
+                }
+            }
+            _ => {
+                for (((y, &a), (&cd, &id)), (&b0, &b1)) in
+                    rows.zip(self.b[0].iter().zip(&self.b[1]))
+                {
+                    *y = (*y + cd * a + b0 * proj[0] + b1 * proj[1]) * id;
+                }
+            }
         }
         // y = u + E K^-1 W^T u.
         let mut wu = [0.0; 2];
@@ -252,9 +268,17 @@ impl Woodbury {
         }
         let coef: [f64; 2] =
             std::array::from_fn(|a| (0..r).map(|b| self.k_inv[a][b] * wu[b]).sum::<f64>());
-        for k in 0..r {
-            for (y, e) in bottom.iter_mut().zip(&self.e[k]) {
-                *y += e * coef[k];
+        match r {
+            0 => {}
+            1 => {
+                for (y, e) in bottom.iter_mut().zip(&self.e[0]) {
+                    *y += e * coef[0];
+                }
+            }
+            _ => {
+                for (y, (e0, e1)) in bottom.iter_mut().zip(self.e[0].iter().zip(&self.e[1])) {
+                    *y = *y + e0 * coef[0] + e1 * coef[1];
+                }
             }
         }
     }
