@@ -67,6 +67,40 @@ fn exceeds(x: f64, bound: f64) -> bool {
     x.abs() > bound
 }
 
+/// Whether rows `rows` of a lower column `col` of the Newton matrix match the low-rank
+/// prediction off the diagonal, `-c (0 + sum_k b_k l_k)` (`k < b.len()`), to `tol`: one
+/// branch-free zipped pass per rank.
+fn off_diagonal_match(
+    col: &[f64],
+    tol: &[f64],
+    b: &[Vec<f64>],
+    [l0, l1]: [f64; 2],
+    c: f64,
+    rows: std::ops::Range<usize>,
+) -> bool {
+    let (col, tol) = (&col[rows.clone()], &tol[rows.clone()]);
+    let mut good = true;
+    match b {
+        [] => {
+            for (&x, &t) in col.iter().zip(tol) {
+                good &= (x - 0.0 * -c).abs() <= t;
+            }
+        }
+        [b0] => {
+            for ((&x, &t), &b0) in col.iter().zip(tol).zip(&b0[rows]) {
+                good &= (x - (0.0 + b0 * l0) * -c).abs() <= t;
+            }
+        }
+        [b0, b1, ..] => {
+            let bs = b0[rows.clone()].iter().zip(&b1[rows]);
+            for ((&x, &t), (&b0, &b1)) in col.iter().zip(tol).zip(bs) {
+                good &= (x - (0.0 + b0 * l0 + b1 * l1) * -c).abs() <= t;
+            }
+        }
+    }
+    good
+}
+
 /// Woodbury factors of the Schur complement (module docs); buffers reused between
 /// factorisations.
 #[derive(Default)]
@@ -80,9 +114,8 @@ struct Woodbury {
     e: [Vec<f64>; 2],
     w: [Vec<f64>; 2],
     k_inv: [[f64; 2]; 2],
-    /// Per row: largest entry, then the check's tolerance; a predicted column.
+    /// Per row: largest entry, then the check's tolerance.
     row_max: Vec<f64>,
-    pred: Vec<f64>,
 }
 
 impl Woodbury {
@@ -112,43 +145,31 @@ impl Woodbury {
                 *m = m.max(x.abs());
             }
         }
-        // Tolerances per row, then each column's prediction against the matrix (a plain
-        // loop without early exit, so it vectorises; NaN entries fail the comparison).
+        // Tolerances per row, then each column's prediction against the matrix, fused into
+        // one branch-free pass per column (it vectorises; NaN entries fail the comparison).
         for m in self.row_max.iter_mut() {
             *m = 1e-10 * m.max(f64::MIN_POSITIVE);
         }
         let tol = &self.row_max;
-        let zero = [0.0; 0];
-        let bk = |k: usize| if k < r { &f.b[k][..] } else { &zero[..] };
-        let (b0, b1) = (bk(0), bk(1));
-        self.pred.resize(nq, 0.0);
         for j in 0..if full_check { n } else { 0 } {
-            let pred = &mut self.pred;
             let l0 = if r > 0 { f.l[0][j] } else { 0.0 };
             let l1 = if r > 1 { f.l[1][j] } else { 0.0 };
-            pred.fill(0.0);
-            for (p, &b) in pred.iter_mut().zip(b0) {
-                *p += b * l0;
-            }
-            for (p, &b) in pred.iter_mut().zip(b1) {
-                *p += b * l1;
-            }
+            let col = &av[n * j + nq..n * (j + 1)];
             // The diagonal entry of this column (left or right block) is row `d`.
             let d = if j < nq { j } else { j - nq };
-            let raw = pred[d];
-            for p in pred.iter_mut() {
-                *p *= -c;
-            }
-            pred[d] = if j < nq {
+            let raw = match r {
+                0 => 0.0,
+                1 => 0.0 + f.b[0][d] * l0,
+                _ => 0.0 + f.b[0][d] * l0 + f.b[1][d] * l1,
+            };
+            let diag = if j < nq {
                 -c * (raw + f.dq[d])
             } else {
                 1.0 - c * (raw + f.dv[d])
             };
-            let col = &av[n * j + nq..n * (j + 1)];
-            let mut good = true;
-            for ((&x, &p), &t) in col.iter().zip(pred.iter()).zip(tol) {
-                good &= (x - p).abs() <= t;
-            }
+            let good = (col[d] - diag).abs() <= tol[d]
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, 0..d)
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, d + 1..nq);
             if !good {
                 return false;
             }
