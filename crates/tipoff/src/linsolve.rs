@@ -141,8 +141,10 @@ impl Woodbury {
         self.row_max.clear();
         self.row_max.resize(nq, 0.0);
         for col in av.chunks_exact(n).take(if full_check { n } else { 0 }) {
+            // `m.max(|x|)` as a compare-select (it vectorises): the same value, NaN ignored.
             for (m, x) in self.row_max.iter_mut().zip(&col[nq..]) {
-                *m = m.max(x.abs());
+                let a = x.abs();
+                *m = if a > *m { a } else { *m };
             }
         }
         // Tolerances per row, then each column's prediction against the matrix, fused into
