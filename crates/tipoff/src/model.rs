@@ -335,14 +335,21 @@ impl System {
                 tt.gd[k][j] = zd * ps.d1;
             }
         }
-        for k in 0..n {
-            for l in 0..n {
-                let mut w = self.w_vehicle[k][l];
-                for (pk, pl) in psi[k].iter().zip(&psi[l]) {
-                    w += pk.f * pl.f * self.inv_mass_g;
-                }
-                tt.w_modes[k][l] = w;
+        // Symmetric: each pair once (`W_lk` has the same bits, its products commute exactly).
+        let w = |k: usize, l: usize| {
+            let mut w = self.w_vehicle[k][l];
+            for (pk, pl) in psi[k].iter().zip(&psi[l]) {
+                w += pk.f * pl.f * self.inv_mass_g;
             }
+            w
+        };
+        match n {
+            2 => {
+                let w01 = w(0, 1);
+                tt.w_modes = [[w(0, 0), w01], [w01, w(1, 1)]];
+            }
+            1 => tt.w_modes[0][0] = w(0, 0),
+            _ => {}
         }
         tt.t = t;
         tt.contacts = n;
