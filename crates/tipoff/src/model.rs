@@ -665,52 +665,12 @@ impl System {
                 *a /= w11;
             }
         }
-        // Assemble: rows 0..nq are dq'/dz = [0 I]; rows nq.. are da/dz.
-        jac.fill(0.0);
-        for i in 0..nq {
-            jac[(nq + i) * n + i] = 1.0;
-        }
-        let row = |i: usize| nq + i;
-        // da0/dz.
-        for (j, m) in self.veh.iter().enumerate() {
-            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
-            jac[j * n + row(j)] = -stiff;
-            jac[(nq + j) * n + row(j)] = -damp;
-        }
-        for j in 0..self.ng {
-            let i = nv + j;
-            let w = self.omega_g[j];
-            jac[i * n + row(i)] = -w * w;
-            jac[(nq + i) * n + row(i)] = -2.0 * self.xi_g * w;
-        }
-        jac[it * n + row(it)] += da0_th;
-        // sum_k b_k dlambda_k/dz + lambda_k db_k/dtheta.
-        for k in 0..ncontacts {
-            let dl = &scratch.dr[k];
-            let lever = levers[k];
-            // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J], added to the lower half of
-            // each column by contiguous zipped loops (the same expressions per entry).
-            for (col, &d) in jac.chunks_exact_mut(n).zip(dl) {
-                if d == 0.0 {
-                    continue;
-                }
-                let (lower_v, rest) = col[nq..].split_at_mut(nv);
-                let (lower_g, rigid) = rest.split_at_mut(self.ng);
-                for ((x, &phi), &inv_mass) in
-                    lower_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v)
-                {
-                    *x += d * phi * inv_mass;
-                }
-                for (x, ps) in lower_g.iter_mut().zip(&scratch.psi[k]) {
-                    *x -= d * ps.f * self.inv_mass_g;
-                }
-                rigid[0] += d / self.m_v;
-                rigid[1] += d * lever * cos / self.j;
-            }
-            jac[it * n + row(it)] += lambda[k] * lever * (-sin) / self.j;
-        }
-        // The same matrix as diagonal plus one rank-one term per contact (linsolve.rs).
-        let lr = &mut scratch.low_rank;
+        // The same matrix as diagonal plus one rank-one term per contact (linsolve.rs); its
+        // diagonal is also the diagonal of da0/dz below (except the theta_r entries).
+        let Scratch {
+            dr, psi, low_rank, ..
+        } = scratch;
+        let lr = low_rank;
         lr.rank = ncontacts;
         lr.dq.clear();
         lr.dv.clear();
@@ -724,19 +684,94 @@ impl System {
             lr.dq.push(-w * w);
             lr.dv.push(-2.0 * self.xi_g * w);
         }
+        lr.dq.extend([0.0, 0.0]);
+        lr.dv.extend([0.0, 0.0]);
+        // Assemble column by column, every entry written once where it can be: rows 0..nq are
+        // dq'/dz = [0 I]; rows nq.. are da/dz = da0/dz (diagonal) + sum_k b_k dlambda_k/dz +
+        // lambda_k db_k/dtheta. Each entry gets the operations of "zero, set the diagonal, add
+        // the contact terms in order" (`0 + x` where the first term lands on a zero).
+        // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J].
+        let ng = self.ng;
+        for (j, col) in jac.chunks_exact_mut(n).enumerate() {
+            let (upper, lower) = col.split_at_mut(nq);
+            upper.fill(0.0);
+            let r = if j < nq { j } else { j - nq };
+            if j >= nq {
+                upper[r] = 1.0;
+            }
+            let diag = if j == it {
+                0.0 + da0_th
+            } else if j < nq {
+                lr.dq[r]
+            } else {
+                lr.dv[r]
+            };
+            // Column theta_r also takes the lambda_k db_k/dtheta terms: the plain order.
+            let mut written = j == it;
+            if written {
+                lower.fill(0.0);
+                lower[r] = diag;
+            }
+            for k in 0..ncontacts {
+                let d = dr[k][j];
+                let lever = levers[k];
+                if d != 0.0 {
+                    let (lower_v, rest) = lower.split_at_mut(nv);
+                    let (lower_g, rigid) = rest.split_at_mut(ng);
+                    let vehicle = lower_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v);
+                    let guideway = lower_g.iter_mut().zip(&psi[k]);
+                    if written {
+                        for ((x, &phi), &inv_mass) in vehicle {
+                            *x += d * phi * inv_mass;
+                        }
+                        for (x, ps) in guideway {
+                            *x -= d * ps.f * self.inv_mass_g;
+                        }
+                        rigid[0] += d / self.m_v;
+                        rigid[1] += d * lever * cos / self.j;
+                    } else {
+                        for ((x, &phi), &inv_mass) in vehicle {
+                            *x = 0.0 + d * phi * inv_mass;
+                        }
+                        for (x, ps) in guideway {
+                            *x = 0.0 - d * ps.f * self.inv_mass_g;
+                        }
+                        rigid[0] = 0.0 + d / self.m_v;
+                        rigid[1] = 0.0 + d * lever * cos / self.j;
+                        // The diagonal entry: its value first, then this term.
+                        lower[r] = if r < nv {
+                            diag + d * self.phi[k][r] * self.inv_mass_v[r]
+                        } else if r < nv + ng {
+                            diag - d * psi[k][r - nv].f * self.inv_mass_g
+                        } else if r == iy {
+                            diag + d / self.m_v
+                        } else {
+                            diag + d * lever * cos / self.j
+                        };
+                        written = true;
+                    }
+                }
+                if j == it {
+                    lower[r] += lambda[k] * lever * (-sin) / self.j;
+                }
+            }
+            if !written {
+                lower.fill(0.0);
+                lower[r] = diag;
+            }
+        }
         let mut d_th = da0_th;
         for k in 0..ncontacts {
             d_th += lambda[k] * levers[k] * (-sin) / self.j;
         }
-        lr.dq.extend([0.0, d_th]);
-        lr.dv.extend([0.0, 0.0]);
+        lr.dq[it] = d_th;
         for (k, lever) in levers.iter().enumerate().take(ncontacts) {
             let b = &mut lr.b[k];
             b.clear();
             b.extend(self.phi[k].iter().zip(&self.inv_mass_v).map(|(p, m)| p * m));
-            b.extend(scratch.psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
+            b.extend(psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
             b.extend([1.0 / self.m_v, lever * cos / self.j]);
-            lr.l[k].clone_from(&scratch.dr[k]);
+            lr.l[k].clone_from(&dr[k]);
         }
         true
     }
