@@ -79,6 +79,8 @@ pub(crate) struct System {
     /// `1 / (rho_v A_v Ha_j)`, contiguous for the hot loops.
     phi: [Vec<f64>; 2],
     inv_mass_v: Vec<f64>,
+    /// `phi_j(d_F) - phi_j(d_R)` (the pitch, Eq. 2.27).
+    phi_diff: Vec<f64>,
     stiff_g: Vec<f64>,
     /// `2 / m_g`.
     inv_mass_g: f64,
@@ -213,8 +215,10 @@ impl System {
             veh.iter().map(|m| m.at_f.f).collect(),
         ];
         let inv_mass_v = veh.iter().map(|m| m.inv_mass).collect();
+        let phi_diff = veh.iter().map(|m| m.at_f.f - m.at_r.f).collect();
         Self {
             phi,
+            phi_diff,
             inv_mass_v,
             w_vehicle,
             kin: Kinematics::new(p),
@@ -902,8 +906,8 @@ impl System {
     /// Eq. 2.27: `theta_r + asin((w_f - w_r) / d)`.
     fn pitch(&self, q: &[f64]) -> f64 {
         let mut rel = 0.0;
-        for (j, m) in self.veh.iter().enumerate() {
-            rel += (m.at_f.f - m.at_r.f) * q[j];
+        for (j, &diff) in self.phi_diff.iter().enumerate() {
+            rel += diff * q[j];
         }
         q[self.ith()] + (rel / self.d).asin()
     }
