@@ -56,6 +56,7 @@ impl Hermite<'_> {
     /// `interpolate_hermite`): `p = (1 - s) u0 + s u1 + s (s - 1) Q`,
     /// `Q = (1 - 2 s)(u1 - u0) + (s - 1) f0 + s f1`, `s = (t - t0) / (t1 - t0)`.
     /// `out` may be shorter than the state: its leading components are interpolated.
+    #[inline]
     pub fn eval(&self, t: f64, out: &mut [f64]) {
         let n = self.data.len() / 4;
         let s = (t - self.t0) / (self.t1 - self.t0);

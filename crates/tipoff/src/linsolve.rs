@@ -248,59 +248,70 @@ impl Woodbury {
         true
     }
 
-    /// `bottom <- S^-1 (bottom - B21 top)` (module docs).
-    #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
-    fn solve(&self, c: f64, top: &[f64], bottom: &mut [f64]) {
+    /// `bottom <- S^-1 (bottom - B21 top)`, then `top += c bottom` (module docs): the
+    /// solution of the Newton system in place.
+    ///
+    /// One zipped pass per stage and rank (no bounds checks), the dot products accumulated in
+    /// the passes that produce their operands; every entry and every sum gets the operations
+    /// of the plain form (`x = y + c dq a; x += b_k proj_k (k < r); y = x / D_s`, sums from
+    /// `-0.0` in index order like `Iterator::sum`).
+    fn solve(&self, c: f64, top: &mut [f64], bottom: &mut [f64]) {
         let r = self.rank;
-        // r = b + c A_q a = b + c dq a + c B (L_q^T a).
-        let mut proj = [0.0; 2];
-        for k in 0..r {
-            proj[k] = c * self.lq[k].iter().zip(top).map(|(l, a)| l * a).sum::<f64>();
-        }
-        // One zipped loop per rank (no bounds checks); per entry the same operations in the
-        // same order as `x = y + c dq a; x += b_k proj_k (k < r); y = x / D_s`.
         let diag = self.c_dq.iter().zip(&self.inv_ds);
-        let rows = bottom.iter_mut().zip(top).zip(diag);
         match r {
             0 => {
-                for ((y, &a), (&cd, &id)) in rows {
-                    *y = (*y + cd * a) * id;
+                for ((y, x), (&cd, &id)) in bottom.iter_mut().zip(top.iter_mut()).zip(diag) {
+                    *y = (*y + cd * *x) * id;
+                    *x += c * *y;
                 }
             }
             1 => {
-                for (((y, &a), (&cd, &id)), &b0) in rows.zip(&self.b[0]) {
-                    *y = (*y + cd * a + b0 * proj[0]) * id;
+                // r = b + c A_q a = b + c dq a + c B (L_q^T a).
+                let mut p0 = -0.0;
+                for (&l0, &a) in self.lq[0].iter().zip(top.iter()) {
+                    p0 += l0 * a;
+                }
+                let proj0 = c * p0;
+                // u = D_s^-1 r and W^T u.
+                let mut u0 = -0.0;
+                let rows = bottom.iter_mut().zip(top.iter()).zip(diag);
+                for ((((y, &a), (&cd, &id)), &b0), &w0) in rows.zip(&self.b[0]).zip(&self.w[0]) {
+                    *y = (*y + cd * a + b0 * proj0) * id;
+                    u0 += w0 * *y;
+                }
+                // y = u + E K^-1 W^T u.
+                let coef0 = -0.0 + self.k_inv[0][0] * u0;
+                for ((y, x), &e0) in bottom.iter_mut().zip(top.iter_mut()).zip(&self.e[0]) {
+                    *y += e0 * coef0;
+                    *x += c * *y;
                 }
             }
             _ => {
-                for (((y, &a), (&cd, &id)), (&b0, &b1)) in
-                    rows.zip(self.b[0].iter().zip(&self.b[1]))
-                {
-                    *y = (*y + cd * a + b0 * proj[0] + b1 * proj[1]) * id;
+                let (mut p0, mut p1) = (-0.0, -0.0);
+                let lq = self.lq[0].iter().zip(&self.lq[1]);
+                for ((&l0, &l1), &a) in lq.zip(top.iter()) {
+                    p0 += l0 * a;
+                    p1 += l1 * a;
                 }
-            }
-        }
-        // y = u + E K^-1 W^T u.
-        let mut wu = [0.0; 2];
-        for k in 0..r {
-            wu[k] = self.w[k]
-                .iter()
-                .zip(bottom.iter())
-                .map(|(w, u)| w * u)
-                .sum();
-        }
-        let coef: [f64; 2] =
-            std::array::from_fn(|a| (0..r).map(|b| self.k_inv[a][b] * wu[b]).sum::<f64>());
-        match r {
-            0 => {}
-            1 => {
-                for (y, e) in bottom.iter_mut().zip(&self.e[0]) {
-                    *y += e * coef[0];
+                let (proj0, proj1) = (c * p0, c * p1);
+                let (mut u0, mut u1) = (-0.0, -0.0);
+                let rows = bottom.iter_mut().zip(top.iter()).zip(diag);
+                let bw = self.b[0]
+                    .iter()
+                    .zip(&self.b[1])
+                    .zip(self.w[0].iter().zip(&self.w[1]));
+                for (((y, &a), (&cd, &id)), ((&b0, &b1), (&w0, &w1))) in rows.zip(bw) {
+                    *y = (*y + cd * a + b0 * proj0 + b1 * proj1) * id;
+                    u0 += w0 * *y;
+                    u1 += w1 * *y;
                 }
-            }
-            _ => {
-                for (y, (e0, e1)) in bottom.iter_mut().zip(self.e[0].iter().zip(&self.e[1])) {
-                    *y = *y + e0 * coef[0] + e1 * coef[1];
+                let k = &self.k_inv;
+                let coef0 = -0.0 + k[0][0] * u0 + k[0][1] * u1;
+                let coef1 = -0.0 + k[1][0] * u0 + k[1][1] * u1;
+                let es = self.e[0].iter().zip(&self.e[1]);
+                for ((y, x), (&e0, &e1)) in bottom.iter_mut().zip(top.iter_mut()).zip(es) {
+                    *y = *y + e0 * coef0 + e1 * coef1;
+                    *x += c * *y;
                 }
             }
         }
@@ -454,9 +465,6 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
                 let nq = b.len() / 2;
                 let (top, bottom) = b.split_at_mut(nq);
                 self.woodbury.solve(*c, top, bottom);
-                for (x, yi) in top.iter_mut().zip(bottom.iter()) {
-                    *x += c * yi;
-                }
                 Ok(())
             }
             Factor::Full(lu) => {
