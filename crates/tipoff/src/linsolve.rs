@@ -67,6 +67,40 @@ fn exceeds(x: f64, bound: f64) -> bool {
     x.abs() > bound
 }
 
+/// Whether rows `rows` of a lower column `col` of the Newton matrix match the low-rank
+/// prediction off the diagonal, `-c (0 + sum_k b_k l_k)` (`k < b.len()`), to `tol`: one
+/// branch-free zipped pass per rank.
+fn off_diagonal_match(
+    col: &[f64],
+    tol: &[f64],
+    b: &[Vec<f64>],
+    [l0, l1]: [f64; 2],
+    c: f64,
+    rows: std::ops::Range<usize>,
+) -> bool {
+    let (col, tol) = (&col[rows.clone()], &tol[rows.clone()]);
+    let mut good = true;
+    match b {
+        [] => {
+            for (&x, &t) in col.iter().zip(tol) {
+                good &= (x - 0.0 * -c).abs() <= t;
+            }
+        }
+        [b0] => {
+            for ((&x, &t), &b0) in col.iter().zip(tol).zip(&b0[rows]) {
+                good &= (x - (0.0 + b0 * l0) * -c).abs() <= t;
+            }
+        }
+        [b0, b1, ..] => {
+            let bs = b0[rows.clone()].iter().zip(&b1[rows]);
+            for ((&x, &t), (&b0, &b1)) in col.iter().zip(tol).zip(bs) {
+                good &= (x - (0.0 + b0 * l0 + b1 * l1) * -c).abs() <= t;
+            }
+        }
+    }
+    good
+}
+
 /// Woodbury factors of the Schur complement (module docs); buffers reused between
 /// factorisations.
 #[derive(Default)]
@@ -80,9 +114,8 @@ struct Woodbury {
     e: [Vec<f64>; 2],
     w: [Vec<f64>; 2],
     k_inv: [[f64; 2]; 2],
-    /// Per row: largest entry, then the check's tolerance; a predicted column.
+    /// Per row: largest entry, then the check's tolerance.
     row_max: Vec<f64>,
-    pred: Vec<f64>,
 }
 
 impl Woodbury {
@@ -108,47 +141,37 @@ impl Woodbury {
         self.row_max.clear();
         self.row_max.resize(nq, 0.0);
         for col in av.chunks_exact(n).take(if full_check { n } else { 0 }) {
+            // `m.max(|x|)` as a compare-select (it vectorises): the same value, NaN ignored.
             for (m, x) in self.row_max.iter_mut().zip(&col[nq..]) {
-                *m = m.max(x.abs());
+                let a = x.abs();
+                *m = if a > *m { a } else { *m };
             }
         }
-        // Tolerances per row, then each column's prediction against the matrix (a plain
-        // loop without early exit, so it vectorises; NaN entries fail the comparison).
+        // Tolerances per row, then each column's prediction against the matrix, fused into
+        // one branch-free pass per column (it vectorises; NaN entries fail the comparison).
         for m in self.row_max.iter_mut() {
             *m = 1e-10 * m.max(f64::MIN_POSITIVE);
         }
         let tol = &self.row_max;
-        let zero = [0.0; 0];
-        let bk = |k: usize| if k < r { &f.b[k][..] } else { &zero[..] };
-        let (b0, b1) = (bk(0), bk(1));
-        self.pred.resize(nq, 0.0);
         for j in 0..if full_check { n } else { 0 } {
-            let pred = &mut self.pred;
             let l0 = if r > 0 { f.l[0][j] } else { 0.0 };
             let l1 = if r > 1 { f.l[1][j] } else { 0.0 };
-            pred.fill(0.0);
-            for (p, &b) in pred.iter_mut().zip(b0) {
-                *p += b * l0;
-            }
-            for (p, &b) in pred.iter_mut().zip(b1) {
-                *p += b * l1;
-            }
+            let col = &av[n * j + nq..n * (j + 1)];
             // The diagonal entry of this column (left or right block) is row `d`.
             let d = if j < nq { j } else { j - nq };
-            let raw = pred[d];
-            for p in pred.iter_mut() {
-                *p *= -c;
-            }
-            pred[d] = if j < nq {
+            let raw = match r {
+                0 => 0.0,
+                1 => 0.0 + f.b[0][d] * l0,
+                _ => 0.0 + f.b[0][d] * l0 + f.b[1][d] * l1,
+            };
+            let diag = if j < nq {
                 -c * (raw + f.dq[d])
             } else {
                 1.0 - c * (raw + f.dv[d])
             };
-            let col = &av[n * j + nq..n * (j + 1)];
-            let mut good = true;
-            for ((&x, &p), &t) in col.iter().zip(pred.iter()).zip(tol) {
-                good &= (x - p).abs() <= t;
-            }
+            let good = (col[d] - diag).abs() <= tol[d]
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, 0..d)
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, d + 1..nq);
             if !good {
                 return false;
             }
@@ -225,36 +248,71 @@ impl Woodbury {
         true
     }
 
-    /// `bottom <- S^-1 (bottom - B21 top)` (module docs).
-    #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
-    fn solve(&self, c: f64, top: &[f64], bottom: &mut [f64]) {
+    /// `bottom <- S^-1 (bottom - B21 top)`, then `top += c bottom` (module docs): the
+    /// solution of the Newton system in place.
+    ///
+    /// One zipped pass per stage and rank (no bounds checks), the dot products accumulated in
+    /// the passes that produce their operands; every entry and every sum gets the operations
+    /// of the plain form (`x = y + c dq a; x += b_k proj_k (k < r); y = x / D_s`, sums from
+    /// `-0.0` in index order like `Iterator::sum`).
+    fn solve(&self, c: f64, top: &mut [f64], bottom: &mut [f64]) {
         let r = self.rank;
-        // r = b + c A_q a = b + c dq a + c B (L_q^T a).
-        let mut proj = [0.0; 2];
-        for k in 0..r {
-            proj[k] = c * self.lq[k].iter().zip(top).map(|(l, a)| l * a).sum::<f64>();
-        }
-        for (i, (y, &a)) in bottom.iter_mut().zip(top).enumerate() {
-            let mut x = *y + self.c_dq[i] * a;
-            for k in 0..r {
-                x += self.b[k][i] * proj[k];
+        let diag = self.c_dq.iter().zip(&self.inv_ds);
+        match r {
+            0 => {
+                for ((y, x), (&cd, &id)) in bottom.iter_mut().zip(top.iter_mut()).zip(diag) {
+                    *y = (*y + cd * *x) * id;
+                    *x += c * *y;
+                }
             }
-            *y = x * self.inv_ds[i];
-        }
-        // y = u + E K^-1 W^T u.
-        let mut wu = [0.0; 2];
-        for k in 0..r {
-            wu[k] = self.w[k]
-                .iter()
-                .zip(bottom.iter())
-                .map(|(w, u)| w * u)
-                .sum();
-        }
-        let coef: [f64; 2] =
-            std::array::from_fn(|a| (0..r).map(|b| self.k_inv[a][b] * wu[b]).sum::<f64>());
-        for k in 0..r {
-            for (y, e) in bottom.iter_mut().zip(&self.e[k]) {
-                *y += e * coef[k];
+            1 => {
+                // r = b + c A_q a = b + c dq a + c B (L_q^T a).
+                let mut p0 = -0.0;
+                for (&l0, &a) in self.lq[0].iter().zip(top.iter()) {
+                    p0 += l0 * a;
+                }
+                let proj0 = c * p0;
+                // u = D_s^-1 r and W^T u.
+                let mut u0 = -0.0;
+                let rows = bottom.iter_mut().zip(top.iter()).zip(diag);
+                for ((((y, &a), (&cd, &id)), &b0), &w0) in rows.zip(&self.b[0]).zip(&self.w[0]) {
+                    *y = (*y + cd * a + b0 * proj0) * id;
+                    u0 += w0 * *y;
+                }
+                // y = u + E K^-1 W^T u.
+                let coef0 = -0.0 + self.k_inv[0][0] * u0;
+                for ((y, x), &e0) in bottom.iter_mut().zip(top.iter_mut()).zip(&self.e[0]) {
+                    *y += e0 * coef0;
+                    *x += c * *y;
+                }
+            }
+            _ => {
+                let (mut p0, mut p1) = (-0.0, -0.0);
+                let lq = self.lq[0].iter().zip(&self.lq[1]);
+                for ((&l0, &l1), &a) in lq.zip(top.iter()) {
+                    p0 += l0 * a;
+                    p1 += l1 * a;
+                }
+                let (proj0, proj1) = (c * p0, c * p1);
+                let (mut u0, mut u1) = (-0.0, -0.0);
+                let rows = bottom.iter_mut().zip(top.iter()).zip(diag);
+                let bw = self.b[0]
+                    .iter()
+                    .zip(&self.b[1])
+                    .zip(self.w[0].iter().zip(&self.w[1]));
+                for (((y, &a), (&cd, &id)), ((&b0, &b1), (&w0, &w1))) in rows.zip(bw) {
+                    *y = (*y + cd * a + b0 * proj0 + b1 * proj1) * id;
+                    u0 += w0 * *y;
+                    u1 += w1 * *y;
+                }
+                let k = &self.k_inv;
+                let coef0 = -0.0 + k[0][0] * u0 + k[0][1] * u1;
+                let coef1 = -0.0 + k[1][0] * u0 + k[1][1] * u1;
+                let es = self.e[0].iter().zip(&self.e[1]);
+                for ((y, x), (&e0, &e1)) in bottom.iter_mut().zip(top.iter_mut()).zip(es) {
+                    *y = *y + e0 * coef0 + e1 * coef1;
+                    *x += c * *y;
+                }
             }
         }
     }
@@ -407,9 +465,6 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
                 let nq = b.len() / 2;
                 let (top, bottom) = b.split_at_mut(nq);
                 self.woodbury.solve(*c, top, bottom);
-                for (x, yi) in top.iter_mut().zip(bottom.iter()) {
-                    *x += c * yi;
-                }
                 Ok(())
             }
             Factor::Full(lu) => {
