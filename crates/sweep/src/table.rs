@@ -9,6 +9,11 @@
 //! Columns: `index`, one per axis, one per other quantity that varies across the points
 //! (parameters by their `Params` names, plus the derived `d_r`, `j`, `zeta_f`, `m_v`, `m_g`,
 //! `mass_ratio`, `rigidity_ratio`), `status`, the selected outputs, `error`.
+//!
+//! `table.json`'s `metadata.matrices` lists the outputs written as matrices. Before writing, a
+//! matrix the previous `table.json` listed and this run does not write is deleted, so a name
+//! dropped from `[outputs] matrices` leaves no stale `<output>.csv` behind; only files listed
+//! there are ever deleted.
 
 use std::collections::HashMap;
 use std::io::Write;
@@ -131,7 +136,41 @@ struct Column {
     kind: Kind,
 }
 
-/// Write `table.csv`, `table.json` and the matrices into `dir`. `keys[i]` is the record key of
+/// The outputs the previous `dir/table.json` lists in `metadata.matrices`: `None` when the
+/// file is missing, unreadable or not JSON, or has no such list (written before the field).
+/// Only names of the output catalogue are returned, so the list can never name another file.
+fn previous_matrices(dir: &Path) -> Option<Vec<&'static str>> {
+    let text = std::fs::read_to_string(dir.join("table.json")).ok()?;
+    let doc: Json = serde_json::from_str(&text).ok()?;
+    let list = doc.get("metadata")?.get("matrices")?.as_array()?;
+    Some(
+        list.iter()
+            .filter_map(|v| v.as_str().and_then(crate::outputs::find))
+            .map(|o| o.name)
+            .collect(),
+    )
+}
+
+/// Delete `dir/<name>.csv` for every matrix the previous `table.json` listed that is not in
+/// `current`. A missing or unreadable previous table means no cleanup; a listed file that is
+/// already gone is fine; failing to delete one that exists is an error.
+fn remove_stale_matrices(dir: &Path, current: &[&str]) -> Result<(), RunError> {
+    let Some(previous) = previous_matrices(dir) else {
+        return Ok(());
+    };
+    for name in previous.iter().filter(|n| !current.contains(n)) {
+        let path = dir.join(format!("{name}.csv"));
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(RunError::io("remove", &path)(e)),
+        }
+    }
+    Ok(())
+}
+
+/// Write `table.csv`, `table.json` and the matrices into `dir`, first deleting the matrices the
+/// previous `table.json` listed that this run no longer writes. `keys[i]` is the record key of
 /// grid point `i`. Per-point work runs on the current rayon pool.
 pub fn write_tables(
     plan: &Plan,
@@ -225,6 +264,15 @@ pub fn write_tables(
             .collect();
         rows.push(row);
     }
+
+    // Matrices this run writes (two-dimensional studies only); drop the stale ones.
+    let matrices: &[&'static Output] = if plan.dims.len() == 2 {
+        &plan.matrices
+    } else {
+        &[]
+    };
+    let matrix_names: Vec<&str> = matrices.iter().map(|o| o.name).collect();
+    remove_stale_matrices(dir, &matrix_names)?;
 
     // Metadata.
     let fixed: Map<String, Json> = first
@@ -346,6 +394,7 @@ pub fn write_tables(
         "model_options": model_options,
         "fixed": fixed,
         "totals": totals,
+        "matrices": matrix_names,
     });
 
     // table.csv
@@ -426,7 +475,7 @@ pub fn write_tables(
     if plan.dims.len() == 2 {
         let (rd, cd) = (&plan.dims[0], &plan.dims[1]);
         let (ra, ca) = (&plan.axes[rd.axes[0]], &plan.axes[cd.axes[0]]);
-        for o in &plan.matrices {
+        for o in matrices {
             let mut bytes = Vec::new();
             {
                 let mut w = csv::Writer::from_writer(&mut bytes);
@@ -471,6 +520,43 @@ mod tests {
         assert_eq!(cell(&Json::Null), "");
         assert_eq!(cell(&Json::from("EI01")), "EI01");
         assert_eq!(cell(&Json::Bool(true)), "true");
+    }
+
+    #[test]
+    fn stale_matrices_are_only_the_listed_ones() {
+        let t = tempfile::TempDir::new().unwrap();
+        let dir = t.path();
+        for f in [
+            "theta_deg.csv",
+            "t_r.csv",
+            "theta_dot_deg.csv",
+            "notes.csv",
+            "x.csv",
+        ] {
+            std::fs::write(dir.join(f), "old\n").unwrap();
+        }
+        let exists = |f: &str| dir.join(f).exists();
+        // No table.json, or one without `metadata.matrices`, or not JSON: nothing is deleted.
+        remove_stale_matrices(dir, &[]).unwrap();
+        std::fs::write(dir.join("table.json"), r#"{"metadata": {"study": "s"}}"#).unwrap();
+        remove_stale_matrices(dir, &[]).unwrap();
+        std::fs::write(dir.join("table.json"), "{ not json").unwrap();
+        remove_stale_matrices(dir, &[]).unwrap();
+        assert!(exists("theta_deg.csv") && exists("t_r.csv") && exists("theta_dot_deg.csv"));
+        // Listed and no longer written: deleted; names outside the catalogue are ignored; a
+        // listed file already gone is fine.
+        std::fs::write(
+            dir.join("table.json"),
+            r#"{"metadata": {"matrices": ["theta_deg", "t_r", "x", "../notes", "w_cg_t_r"]}}"#,
+        )
+        .unwrap();
+        remove_stale_matrices(dir, &["theta_deg"]).unwrap();
+        assert!(exists("theta_deg.csv") && !exists("t_r.csv"));
+        assert!(exists("theta_dot_deg.csv") && exists("notes.csv") && exists("x.csv"));
+        // A listed file that cannot be deleted (here: a directory) is an error naming it.
+        std::fs::create_dir(dir.join("t_r.csv")).unwrap();
+        let e = remove_stale_matrices(dir, &[]).unwrap_err();
+        assert!(e.to_string().contains("t_r.csv"), "{e}");
     }
 
     #[test]
