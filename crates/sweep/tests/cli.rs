@@ -172,6 +172,52 @@ fn two_axis_grid_gives_tables_matrices_and_records() {
     );
 }
 
+/// Dropping a name from `[outputs] matrices` and rerunning (a resume: the plan is the same)
+/// deletes that matrix, which the previous `table.json` listed, and nothing else; `sweep plot`
+/// draws only the matrices `table.json` lists.
+#[test]
+fn rerun_without_a_matrix_removes_it_and_plot_skips_it() {
+    let t = TempDir::new().unwrap();
+    let grid = |matrices: &str| {
+        format!("[base]\nmodel = \"yao_zhang\"\nrigid = \"true\"\n[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0]\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n[outputs]\ncolumns = [\"theta_deg\", \"t_r\"]\nmatrices = [{matrices}]\n")
+    };
+    let study = write(t.path(), "grid.toml", &grid("\"theta_deg\", \"t_r\""));
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    assert!(out.join("theta_deg.csv").is_file() && out.join("t_r.csv").is_file());
+    assert_eq!(
+        json(&out, "table.json")["metadata"]["matrices"],
+        serde_json::json!(["theta_deg", "t_r"])
+    );
+    let theta = read(&out, "theta_deg.csv");
+    fs::write(out.join("notes.csv"), "mine\n").unwrap();
+
+    write(t.path(), "grid.toml", &grid("\"theta_deg\""));
+    let o = run_study(t.path(), &study, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        !out.join("t_r.csv").exists(),
+        "the dropped matrix is deleted"
+    );
+    assert_eq!(read(&out, "theta_deg.csv"), theta);
+    assert_eq!(read(&out, "notes.csv"), "mine\n");
+    assert_eq!(
+        json(&out, "table.json")["metadata"]["matrices"],
+        serde_json::json!(["theta_deg"])
+    );
+    // The rerun resumed: no point was computed again.
+    assert_eq!(json(&out, "run.json")["resumed"], 4);
+
+    // A `t_r.csv` that table.json does not list (say, a stale one) gets no figure.
+    fs::write(out.join("t_r.csv"), &theta).unwrap();
+    let o = sweep(t.path(), &["plot", "out", "--out", "figs", "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let figs = t.path().join("figs");
+    assert!(figs.join("theta_deg.svg").is_file() && figs.join("theta_deg.png").is_file());
+    assert!(!figs.join("t_r.svg").exists() && !figs.join("t_r.png").exists());
+}
+
 #[test]
 fn categorical_axis_of_table2_sets() {
     let t = TempDir::new().unwrap();

@@ -3,7 +3,8 @@
 //! - A study (`table.json`): for two dimensions, each `<output>.csv` matrix (first dimension
 //!   down, second across, top-left cell `row_axis\column_axis`, empty cell = missing) becomes a
 //!   contour map when both axes are numeric, or a line chart with one curve per set when one
-//!   is a set axis; for one dimension, each numeric output is a line chart against the axis.
+//!   is a set axis; only the matrices `metadata.matrices` lists when it is there (tables
+//!   written before that field: every output whose `<output>.csv` exists); for one dimension, each numeric output is a line chart against the axis.
 //!   An axis is drawn log when `table.json` describes it as a log range (`(log, ...)` in the
 //!   axis column's description) or, for explicit values, when they are positive and evenly
 //!   spaced in log but not in linear.
@@ -150,7 +151,14 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
     let mut written = Vec::new();
     match dims {
         2 => {
+            // The matrices the run wrote; older tables do not say: every `<output>.csv` there.
+            let listed: Option<Vec<&str>> = meta["matrices"]
+                .as_array()
+                .map(|a| a.iter().filter_map(Json::as_str).collect());
             for o in &outputs {
+                if listed.as_ref().is_some_and(|l| !l.contains(&o.name.as_str())) {
+                    continue;
+                }
                 let path = dir.join(format!("{}.csv", o.name));
                 if !path.is_file() {
                     continue;
