@@ -423,7 +423,7 @@ mod tests {
     /// `lambda_1` (tip-off: `lambda_2` ignored); returns the screening's exact values and its
     /// statistics, and the brute-force list.
     fn screen_unit_steps(
-        steps: usize,
+        steps: impl IntoIterator<Item = usize>,
         f: impl Fn(f64) -> f64,
     ) -> (Vec<Forces>, ScreenStats, Vec<(f64, f64)>) {
         let dt = 0.01;
@@ -431,7 +431,7 @@ mod tests {
         let mut buf = [0.0];
         let mut brute = Vec::new();
         let eval = |_t: f64, z: &[f64]| -> Result<[f64; 2], ()> { Ok([f(z[0]), 0.0]) };
-        for k in 0..steps {
+        for k in steps {
             let (t0, t1) = (k as f64, (k + 1) as f64);
             // u0, u1, h u0', h u1' of z = t: the Hermite interpolant is exact.
             let data = [t0, t1, 1.0, 1.0];
@@ -466,7 +466,7 @@ mod tests {
     fn screening_finds_the_grid_extrema_and_evaluates_few_steps() {
         // A smooth quantity with its minimum inside step 3 and its maximum at the far end.
         let f = |z: f64| (z - 3.456).powi(2) + 0.1 * (0.7 * z).sin();
-        let (forces, stats, brute) = screen_unit_steps(8, f);
+        let (forces, stats, brute) = screen_unit_steps(0..8, f);
         assert!(!stats.fell_back);
         assert_eq!(stats.screened, 8);
         assert!(stats.marked <= 2, "marked {} of 8", stats.marked);
@@ -480,7 +480,7 @@ mod tests {
         // Oscillating 6 times per step: degree-4 interpolation through 5 nodes cannot follow
         // it, the check sees errors far above the margin and every step is evaluated.
         let f = |z: f64| (2.0 * std::f64::consts::PI * 6.0 * z + 0.3).sin() + 0.01 * z;
-        let (forces, stats, brute) = screen_unit_steps(5, f);
+        let (forces, stats, brute) = screen_unit_steps(0..5, f);
         assert!(stats.fell_back);
         assert_eq!(forces.len(), brute.len());
         let got = extrema(forces.iter().map(|f| (f.t, f.lambda[0])));
@@ -502,26 +502,7 @@ mod tests {
                 0.9995 - (z - 3.5).powi(2)
             }
         };
-        let dt = 0.01;
-        let mut screen = Screen::new(1);
-        let mut buf = [0.0];
-        let mut brute = Vec::new();
-        let eval = |_t: f64, z: &[f64]| -> Result<[f64; 2], ()> { Ok([f(z[0]), 0.0]) };
-        for k in [1_usize, 3] {
-            let (t0, t1) = (k as f64, (k + 1) as f64);
-            let data = [t0, t1, 1.0, 1.0];
-            let h = Hermite {
-                t0,
-                t1,
-                data: &data,
-            };
-            let first = 100 * k + 1;
-            screen
-                .screen_step(&h, Phase::TipOff, first, 99, dt, &mut buf, eval)
-                .unwrap();
-            brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
-        }
-        let (forces, stats) = screen.finish(dt, |t, _phase, z| eval(t, z)).unwrap();
+        let (forces, stats, brute) = screen_unit_steps([1, 3], f);
         let got = extrema(forces.iter().map(|f| (f.t, f.lambda[0])));
         let want = extrema(brute.into_iter());
         assert_eq!(want.1, (1.37, 1.0), "the true maximum is the first step's");
