@@ -3,7 +3,8 @@
 //! Every variant carries the numbers a user needs to act on it: the offending field and value
 //! and the rule it breaks, or the time, step size and phase where the integrator gave up.
 
-use crate::output::Phase;
+use crate::output::{Phase, Sample, Summary};
+use crate::regime::Violation;
 
 /// A parameter set that breaks a rule of the model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -89,4 +90,44 @@ pub enum SolveError {
         /// Phase of the launch.
         phase: Phase,
     },
+
+    /// The launch left the model's validity regime ([`crate::Regime`]): whatever it computed
+    /// is not a result. The values computed anyway are inside, for a look.
+    #[error("{0}")]
+    OutOfRegime(Box<OutOfRegime>),
+}
+
+impl SolveError {
+    /// The regime violation, if the launch left the model's validity regime.
+    pub fn out_of_regime(&self) -> Option<&OutOfRegime> {
+        match self {
+            SolveError::OutOfRegime(o) => Some(o),
+            _ => None,
+        }
+    }
+}
+
+/// A launch outside the model's validity regime: the first limit it broke and what it
+/// computed anyway (never to be used as a result).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutOfRegime {
+    /// The first (earliest) violation; among simultaneous ones, the largest excess.
+    pub violation: Violation,
+    /// The summary, if the launch went on to `t_R` after leaving the regime; `None` if it
+    /// stopped first (a static equilibrium outside the regime is not integrated) or failed.
+    pub summary: Option<Summary>,
+    /// The samples [`crate::simulate`] recorded (empty from [`crate::takeoff`]).
+    pub history: Vec<Sample>,
+    /// The error that ended the launch after it left the regime, if one did.
+    pub then: Option<Box<SolveError>>,
+}
+
+impl std::fmt::Display for OutOfRegime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "out of regime: {}", self.violation)?;
+        if let Some(e) = &self.then {
+            write!(f, "; the launch then failed: {e}")?;
+        }
+        Ok(())
+    }
 }

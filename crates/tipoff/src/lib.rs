@@ -35,14 +35,16 @@ pub mod modes;
 pub mod output;
 pub mod params;
 pub mod reference;
+pub mod regime;
 mod solve;
 mod tableaus;
 
-pub use error::{ParamError, SolveError};
+pub use error::{OutOfRegime, ParamError, SolveError};
 pub use kinematics::Kinematics;
 pub use modes::RootChoice;
 pub use output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 pub use params::{
     Method, Model, Params, PivotTerm, Rigid, SolverOptions, TimeConvention, VehicleForm,
 };
+pub use regime::{Regime, Violation};
 pub use solve::{simulate, takeoff, MAX_SAMPLES};

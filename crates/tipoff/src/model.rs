@@ -36,6 +36,7 @@ use crate::linsolve::LowRank;
 use crate::modes::{FreeFreeModes, ModeValue, SimplySupportedModes};
 use crate::output::{Phase, Sample};
 use crate::params::{Params, PivotTerm, VehicleForm};
+use crate::regime::{Check, Instant, Monitor, Violation};
 
 /// Per-mode constants of the vehicle.
 #[derive(Clone, Debug)]
@@ -100,6 +101,19 @@ pub(crate) struct System {
     baumgarte: f64,
     /// Vehicle part of `W_kl`: `sum_j phi_j(x_k) phi_j(x_l) / (rho_v A_v Ha_j)` (constant).
     w_vehicle: [[f64; 2]; 2],
+    /// The validity-regime checks ([`crate::regime`]).
+    pub(crate) monitor: Monitor,
+}
+
+/// Why the static equilibrium was not found: the iterations and last correction, the first
+/// iterate (the balance at `theta_r = 0`: lever-rule shoe loads, the static sag) and the
+/// last, with the `sin(theta_r)` each asked for (beyond +-1: no equilibrium).
+#[derive(Clone, Debug)]
+pub(crate) struct EquilibriumFailure {
+    pub(crate) iterations: usize,
+    pub(crate) last_correction: f64,
+    pub(crate) first: (Vec<f64>, f64),
+    pub(crate) last: (Vec<f64>, f64),
 }
 
 /// One active contact, evaluated at a state.
@@ -190,6 +204,7 @@ impl System {
             })
             .collect();
         let guide = SimplySupportedModes::new(p.l_g, ng);
+        let monitor = Monitor::new(&p.regime, &modes, &guide);
         let wg = (p.e_g_i_g / p.rho_g_a_g).sqrt();
         let omega_g: Vec<f64> = (0..ng)
             .map(|j| {
@@ -244,6 +259,7 @@ impl System {
             form: p.vehicle_form,
             pivot: p.pivot,
             baumgarte: p.solver.baumgarte,
+            monitor,
         }
     }
 
@@ -808,7 +824,7 @@ impl System {
     /// give the shoe forces; the modal equations then give the static modal amplitudes and the
     /// two constraints fix `y_r` and `theta_r`. The pitch enters only through `sin`/`cos`
     /// (weakly), so a fixed-point iteration on it converges to round-off in a few steps.
-    pub(crate) fn static_equilibrium(&self) -> Result<(Vec<f64>, [f64; 2]), (usize, f64)> {
+    pub(crate) fn static_equilibrium(&self) -> Result<(Vec<f64>, [f64; 2]), EquilibriumFailure> {
         let nq = self.nq();
         let mut z = vec![0.0; 2 * nq];
         let zeta = self.kin.zeta(0.0).0;
@@ -824,6 +840,8 @@ impl System {
         let mut th = 0.0_f64;
         let mut lambda;
         let mut last = f64::INFINITY;
+        let mut last_sine = 0.0_f64;
+        let mut first = None;
         for it in 0..100 {
             let (sin, cos) = th.sin_cos();
             // lambda_1 + lambda_2 = m g cos(theta_E);
@@ -858,16 +876,76 @@ impl System {
                 vehicle - guideway
             });
             // e_k + y + l_k sin(theta) = 0  =>  sin(theta) = (e_1 - e_2) / (l_2 - l_1).
-            let new_th = ((e[0] - e[1]) / (l2 - l1)).clamp(-1.0, 1.0).asin();
+            let sine = (e[0] - e[1]) / (l2 - l1);
+            last_sine = sine;
+            if it == 0 {
+                first = Some((z.clone(), sine));
+            }
+            let new_th = sine.clamp(-1.0, 1.0).asin();
             z[self.iy()] = -e[0] - l1 * new_th.sin();
             z[self.ith()] = new_th;
             last = (new_th - th).abs();
             th = new_th;
-            if last <= 1e-15 * (1.0 + th.abs()) && it > 0 {
+            if last <= 1e-15 * (1.0 + th.abs()) && it > 0 && sine.abs() <= 1.0 {
                 return Ok((z, lambda));
             }
         }
-        Err((100, last))
+        Err(EquilibriumFailure {
+            iterations: 100,
+            last_correction: last,
+            first: first.expect("at least one iteration"),
+            last: (z, last_sine),
+        })
+    }
+
+    /// The regime checks at one instant from the coordinates `q` ([`crate::regime`]): both
+    /// beams' deflection and slope, the arcsine arguments of the pitch (Eq. 2.27) and of the
+    /// guideway chord between the shoes (two-shoe phase), and `|theta|`. The largest excess
+    /// over its limit is returned. `psi` is scratch ([`System::psi_buffer`]).
+    pub(crate) fn regime_check(
+        &self,
+        t: f64,
+        q: &[f64],
+        phase: Phase,
+        at: Instant,
+        psi: &mut [f64],
+    ) -> Option<Violation> {
+        let m = &self.monitor;
+        let r = &m.regime;
+        let (nv, ng) = (self.nv, self.ng);
+        let mut found: Vec<Violation> = Vec::new();
+        found.extend(m.check_beams(&q[..nv], &q[nv..nv + ng], at));
+        let mut rel = 0.0;
+        for (j, &diff) in self.phi_diff.iter().enumerate() {
+            rel += diff * q[j];
+        }
+        let arg = rel / self.d;
+        found.extend(m.check_scalar(Check::PitchArcsine, arg, r.max_asin_argument, at));
+        if phase == Phase::TwoShoe && ng > 0 {
+            let zeta = self.kin.zeta(t).0;
+            let mut chord = 0.0;
+            for (k, sign) in [(0, -1.0), (1, 1.0)] {
+                let (s, _) = self.contact_geometry(k, zeta);
+                self.guide.eval_all_values(s, psi);
+                for (&p, &y) in psi.iter().zip(&q[nv..nv + ng]) {
+                    chord += sign * p * y;
+                }
+            }
+            found.extend(m.check_scalar(
+                Check::GuidewayArcsine,
+                chord / self.d,
+                r.max_asin_argument,
+                at,
+            ));
+        }
+        // The pitch of Eq. 2.27 where the arcsine is defined (otherwise that check failed).
+        if arg.abs() <= 1.0 {
+            let theta = q[self.ith()] + arg.asin();
+            found.extend(m.check_scalar(Check::Pitch, theta, r.max_abs_theta, at));
+        }
+        found
+            .into_iter()
+            .max_by(|a, b| (a.value / a.limit).total_cmp(&(b.value / b.limit)))
     }
 
     /// The pitch angle (Eq. 2.27) and the constraint values `[G_1, G_2]` (`G_2 = 0` in

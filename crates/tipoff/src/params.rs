@@ -10,6 +10,7 @@
 
 use crate::error::ParamError;
 use crate::modes::RootChoice;
+use crate::regime::Regime;
 
 /// Flexural rigidity the paper uses to make a body "pseudo-rigid" (Sec. 3.1, Table 2), N m^2.
 pub const PSEUDO_RIGID_EI: f64 = 1.2e15;
@@ -257,6 +258,10 @@ pub struct Params {
     pub output_dt: f64,
     /// Integrator settings.
     pub solver: SolverOptions,
+    /// Limits of the model's validity ([`crate::regime`]): a launch that leaves them is
+    /// [`crate::SolveError::OutOfRegime`]. Default [`Regime::default`] (deflection 0.05 L,
+    /// slope 0.15 rad, arcsine argument 0.15, |theta| 15 deg).
+    pub regime: Regime,
 }
 
 impl Default for Params {
@@ -290,6 +295,7 @@ impl Default for Params {
             pivot: PivotTerm::default(),
             output_dt: 1e-4,
             solver: SolverOptions::default(),
+            regime: Regime::default(),
         }
     }
 }
@@ -674,6 +680,7 @@ impl Params {
                 "the horizon must be >= 0 (0 disables per-mode tolerances)",
             ));
         }
+        self.regime.validate()?;
         Ok(())
     }
 }

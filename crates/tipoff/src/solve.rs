@@ -17,11 +17,12 @@ use diffsol::{
 };
 use diffsol_la::{Matrix, Vector};
 
-use crate::error::SolveError;
+use crate::error::{OutOfRegime, SolveError};
 use crate::grid::{self, Forces, Hermite, Screen};
 use crate::model::{Scratch, System};
 use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 use crate::params::{Method, Params};
+use crate::regime::{Check, Detail, Instant, Violation};
 use crate::tableaus;
 
 type M = NalgebraMat<f64>;
@@ -233,11 +234,17 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
     let sys = System::new(params);
     let n = expected_samples(params, &sys)?;
     let mut rec = Recorder::new(Some(Vec::with_capacity(n)), None);
-    let summary = run(params, &sys, &mut rec)?;
-    Ok(Solution {
-        summary,
-        history: rec.history.unwrap_or_default(),
-    })
+    match run(params, &sys, &mut rec) {
+        Ok(summary) => Ok(Solution {
+            summary,
+            history: rec.history.unwrap_or_default(),
+        }),
+        Err(SolveError::OutOfRegime(mut o)) => {
+            o.history = rec.history.unwrap_or_default();
+            Err(SolveError::OutOfRegime(o))
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// Run one launch and keep only the take-off summary (no time history is built).
@@ -473,6 +480,8 @@ struct PhaseRun<'s> {
     max_steps: usize,
     /// Interpolate with our copy of diffsol's Hermite dense output ([`hermite_dense`]).
     own_dense: bool,
+    /// The first regime violation seen at a step end (the launch goes on, for a look).
+    violation: Option<Violation>,
 }
 
 fn sample_or_err(
@@ -490,12 +499,7 @@ fn sample_or_err(
 }
 
 fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
-    let (z0, _) = sys
-        .static_equilibrium()
-        .map_err(|(iterations, last_correction)| SolveError::Equilibrium {
-            iterations,
-            last_correction,
-        })?;
+    let z0 = static_start(sys)?;
     let mut scratch = sys.scratch();
     let t_f = sys.kin.t_f();
     let t_r = sys.kin.t_r();
@@ -509,19 +513,30 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         next: 1,
         max_steps: params.solver.max_steps,
         own_dense: hermite_dense(params.solver.method),
+        violation: None,
     };
-    let (z_f, stats_two_shoe) = integrate(params, &mut pr, 0.0, &z0, rec)?;
-    let at_t_f = sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch)?;
+    // An error after the launch left the regime is explained by that: out of regime.
+    let after = |pr: &PhaseRun<'_>, e: SolveError| match &pr.violation {
+        Some(v) => out_of_regime(v.clone(), None, Some(e)),
+        None => e,
+    };
+    let (z_f, stats_two_shoe) =
+        integrate(params, &mut pr, 0.0, &z0, rec).map_err(|e| after(&pr, e))?;
+    let at_t_f =
+        sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch).map_err(|e| after(&pr, e))?;
     rec.record(at_t_f);
 
     pr.phase = Phase::TipOff;
     pr.t_end = t_r;
-    let (z_r, stats_tip_off) = integrate(params, &mut pr, t_f, &z_f, rec)?;
-    let at_t_r = sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch)?;
+    let (z_r, stats_tip_off) =
+        integrate(params, &mut pr, t_f, &z_f, rec).map_err(|e| after(&pr, e))?;
+    let at_t_r =
+        sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch).map_err(|e| after(&pr, e))?;
     rec.record(at_t_r);
-    rec.finish(sys, params.output_dt)?;
+    rec.finish(sys, params.output_dt)
+        .map_err(|e| after(&pr, e))?;
 
-    Ok(Summary {
+    let summary = Summary {
         t_f,
         t_r,
         at_t_f,
@@ -534,7 +549,134 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         max_drift: rec.max_drift,
         stats_two_shoe,
         stats_tip_off,
-    })
+    };
+    match pr.violation.or_else(|| summary_violation(sys, &summary)) {
+        Some(v) => Err(out_of_regime(v, Some(summary), None)),
+        None => Ok(summary),
+    }
+}
+
+/// The static initial equilibrium `z(0)`, checked against the regime before any integration:
+/// a launch that starts outside it is not integrated. A failed equilibrium whose last
+/// iterate lies outside the regime (or that needs `|sin(theta_r)| > 1`) is out of regime too:
+/// the small-deflection balance it solves has no meaningful solution there.
+fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
+    let nq = sys.nq();
+    let mut psi = sys.psi_buffer();
+    let at = Instant::StaticEquilibrium;
+    match sys.static_equilibrium() {
+        Ok((z0, _)) => match sys.regime_check(0.0, &z0[..nq], Phase::TwoShoe, at, &mut psi) {
+            Some(v) => Err(out_of_regime(v, None, None)),
+            None => Ok(z0),
+        },
+        Err(fail) => {
+            let error = SolveError::Equilibrium {
+                iterations: fail.iterations,
+                last_correction: fail.last_correction,
+            };
+            let static_pitch = |sine: f64| {
+                (sine.abs() > 1.0).then_some(Violation {
+                    check: Check::StaticPitch,
+                    value: sine.abs(),
+                    limit: 1.0,
+                    at,
+                    x: None,
+                    detail: Detail::None,
+                })
+            };
+            let mut check = |(z, sine): &(Vec<f64>, f64)| {
+                sys.regime_check(0.0, &z[..nq], Phase::TwoShoe, at, &mut psi)
+                    .or_else(|| static_pitch(*sine))
+            };
+            // The first iterate is the static sag under the lever-rule loads; the last is
+            // where the iteration gave up (diverged, or oscillating).
+            let violation = check(&fail.first).or_else(|| check(&fail.last));
+            Err(match violation {
+                Some(v) => out_of_regime(v, None, Some(error)),
+                None => error,
+            })
+        }
+    }
+}
+
+/// The checks only a finished summary allows: the largest `|theta|` over the output grid
+/// (the step ends were checked during the launch) and every output finite.
+fn summary_violation(sys: &System, s: &Summary) -> Option<Violation> {
+    let limit = sys.monitor.regime.max_abs_theta;
+    if let Some(v) = sys.monitor.check_scalar(
+        Check::Pitch,
+        s.max_abs_theta.value,
+        limit,
+        Instant::Step {
+            t: s.max_abs_theta.t,
+            phase: if s.max_abs_theta.t > s.t_f {
+                Phase::TipOff
+            } else {
+                Phase::TwoShoe
+            },
+        },
+    ) {
+        return Some(v);
+    }
+    let non_finite = |name: &'static str| Violation {
+        check: Check::NonFinite,
+        value: f64::NAN,
+        limit: f64::NAN,
+        at: Instant::Summary,
+        x: None,
+        detail: Detail::Output(name.to_string()),
+    };
+    summary_values(s)
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(name, _)| non_finite(name))
+}
+
+/// Every number of a summary that must be finite, by name (the guideway-formulation pitch is
+/// undefined in tip-off by design, NaN at `t_R`, and not among them).
+fn summary_values(s: &Summary) -> [(&'static str, f64); 30] {
+    let (a, b) = (&s.at_t_f, &s.at_t_r);
+    [
+        ("theta at t_F", a.theta),
+        ("theta_dot at t_F", a.theta_dot),
+        ("theta_dot_plain at t_F", a.theta_dot_plain),
+        ("theta_r at t_F", a.theta_r),
+        ("theta_r_dot at t_F", a.theta_r_dot),
+        ("w_cg at t_F", a.w_cg),
+        ("w_cg_dot at t_F", a.w_cg_dot),
+        ("lambda_1 at t_F", a.lambda_1),
+        ("lambda_2 at t_F", a.lambda_2),
+        ("zeta_dot at t_F", a.zeta_dot),
+        ("theta_guideway at t_F", a.theta_guideway),
+        ("theta_guideway_dot at t_F", a.theta_guideway_dot),
+        ("theta at t_R", b.theta),
+        ("theta_dot at t_R", b.theta_dot),
+        ("theta_dot_plain at t_R", b.theta_dot_plain),
+        ("theta_r at t_R", b.theta_r),
+        ("theta_r_dot at t_R", b.theta_r_dot),
+        ("w_cg at t_R", b.w_cg),
+        ("w_cg_dot at t_R", b.w_cg_dot),
+        ("lambda_1 at t_R", b.lambda_1),
+        ("lambda_2 at t_R", b.lambda_2),
+        ("zeta_dot at t_R", b.zeta_dot),
+        ("t_F", s.t_f),
+        ("t_R", s.t_r),
+        ("max |theta|", s.max_abs_theta.value),
+        ("min lambda_1", s.min_lambda_1.value),
+        ("max lambda_1", s.max_lambda_1.value),
+        ("min lambda_2", s.min_lambda_2.value),
+        ("max lambda_2", s.max_lambda_2.value),
+        ("max drift", s.max_drift),
+    ]
+}
+
+fn out_of_regime(v: Violation, summary: Option<Summary>, then: Option<SolveError>) -> SolveError {
+    SolveError::OutOfRegime(Box::new(OutOfRegime {
+        violation: v,
+        summary,
+        history: Vec::new(),
+        then: then.map(Box::new),
+    }))
 }
 
 /// Integrate one phase from `(t0, z0)` to `pr.t_end`, recording the grid points strictly
@@ -705,6 +847,10 @@ where
             (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
         };
         let h = t1 - t0;
+        if pr.violation.is_none() {
+            let at = Instant::Step { t: t1, phase };
+            pr.violation = sys.regime_check(t1, &y1[..nq], phase, at, &mut psi);
+        }
         {
             let (_, rest) = hermite.split_at_mut(n);
             let (u1, rest) = rest.split_at_mut(n);

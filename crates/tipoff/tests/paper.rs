@@ -473,10 +473,13 @@ fn screened_summary_equals_full_grid_summary() {
             },
         ),
         (
+            // Outside the regime (static guideway slope 0.157 rad > 0.15): the screening is
+            // about the numbers, so the regime is reduced to the arcsine's domain.
             "EI02, L_g = 20 m (pulls)",
             Params {
                 l_g: 20.0,
                 e_g_i_g: 1.2e6,
+                regime: tipoff::Regime::unchecked(),
                 ..Params::case3().with_model(Model::RigidElastic, Rigid::Pseudo)
             },
         ),
