@@ -94,16 +94,21 @@ pub enum Status {
     Ok,
     /// The launch failed (integration failure, step budget, panic); `error` says why.
     Failed,
+    /// The launch left the model's validity regime (`tipoff::Regime`): `error` says which
+    /// check failed and by how much; `outputs` holds the values computed anyway (never
+    /// tabulated as results).
+    OutOfRegime,
     /// The parameters break a rule of the model (`on_invalid = "record"`); nothing ran.
     Invalid,
 }
 
 impl Status {
-    /// `ok`, `failed`, `invalid`.
+    /// `ok`, `failed`, `out_of_regime`, `invalid`.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Failed => "failed",
+            Status::OutOfRegime => "out_of_regime",
             Status::Invalid => "invalid",
         }
     }
@@ -129,7 +134,8 @@ pub struct PointRecord {
     pub error: Option<String>,
     /// Wall time of the launch, ms (run-specific: never in table.*).
     pub wall_ms: f64,
-    /// Every quantity of [`crate::outputs::CATALOG`], if the launch succeeded.
+    /// Every quantity of [`crate::outputs::CATALOG`], if the launch succeeded; for a launch
+    /// out of regime, the values it computed anyway (to look at, not results).
     pub outputs: Option<Map<String, Json>>,
     /// The resolved parameters (their canonical JSON, kept verbatim).
     pub params: Box<RawValue>,

@@ -88,6 +88,11 @@ pub fn compute(plan: &Plan, pt: &Point, key: &str) -> PointRecord {
         Some(e) => (Status::Invalid, Some(e.to_string()), None),
         None => match catch_unwind(AssertUnwindSafe(|| tipoff::takeoff(&pt.params))) {
             Ok(Ok(s)) => (Status::Ok, None, Some(outputs::extract(&s))),
+            Ok(Err(tipoff::SolveError::OutOfRegime(o))) => (
+                Status::OutOfRegime,
+                Some(o.to_string()),
+                o.summary.as_ref().map(outputs::extract),
+            ),
             Ok(Err(e)) => (Status::Failed, Some(e.to_string()), None),
             Err(payload) => {
                 let msg = payload
