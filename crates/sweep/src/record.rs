@@ -99,12 +99,25 @@ pub enum Status {
 }
 
 impl Status {
+    /// Every status, in the order totals are listed (`table.csv`, `table.json`, `run.json`).
+    pub const ALL: [Status; 3] = [Status::Ok, Status::Failed, Status::Invalid];
+
     /// `ok`, `failed`, `invalid`.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Failed => "failed",
             Status::Invalid => "invalid",
+        }
+    }
+
+    /// `ok, failed or invalid`: the names of [`Status::ALL`], as the `status` column's
+    /// description.
+    pub fn choices_text() -> String {
+        let names: Vec<&str> = Status::ALL.iter().map(|s| s.as_str()).collect();
+        match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => names.join(""),
         }
     }
 }
@@ -243,6 +256,19 @@ mod tests {
         // JSON round trip gives back the same parameters, bit for bit.
         let back: Params = serde_json::from_str(&jq).unwrap();
         assert_eq!(back, q);
+    }
+
+    #[test]
+    fn every_status_is_listed_once_under_its_serde_name() {
+        let names: Vec<&str> = Status::ALL.iter().map(|s| s.as_str()).collect();
+        assert_eq!(names, ["ok", "failed", "invalid"]);
+        for s in Status::ALL {
+            assert_eq!(
+                serde_json::to_string(&s).unwrap(),
+                format!("\"{}\"", s.as_str())
+            );
+        }
+        assert_eq!(Status::choices_text(), "ok, failed or invalid");
     }
 
     fn record(i: usize) -> PointRecord {

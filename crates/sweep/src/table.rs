@@ -27,9 +27,10 @@ use crate::error::RunError;
 use crate::outputs::Output;
 use crate::overrides::{join, to_json};
 use crate::record::{self, PointRecord, SolverId, Status};
-use crate::study::{AxisKind, AxisValue, Plan};
+use crate::study::{Axis, AxisKind, AxisValue, Plan};
 
-/// Counts over the grid points.
+/// Counts over the grid points, one field per [`Status`] (serialised in this order into
+/// `table.json` and `run.json`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Totals {
     /// Grid points.
@@ -40,6 +41,44 @@ pub struct Totals {
     pub failed: usize,
     /// Invalid parameters (recorded).
     pub invalid: usize,
+}
+
+impl Totals {
+    /// The counter of `status`: the one place a status is mapped to its field, so a new status
+    /// is a field above and an arm here.
+    fn counter(&mut self, status: Status) -> &mut usize {
+        match status {
+            Status::Ok => &mut self.ok,
+            Status::Failed => &mut self.failed,
+            Status::Invalid => &mut self.invalid,
+        }
+    }
+
+    /// Count one more point, of `status`.
+    pub fn add(&mut self, status: Status) {
+        self.points += 1;
+        *self.counter(status) += 1;
+    }
+
+    /// The number of points of `status`.
+    pub fn get(&self, status: Status) -> usize {
+        let mut copy = *self;
+        *copy.counter(status)
+    }
+
+    /// Every status with its count, in [`Status::ALL`] order.
+    pub fn counts(&self) -> impl Iterator<Item = (Status, usize)> + '_ {
+        Status::ALL.into_iter().map(|s| (s, self.get(s)))
+    }
+
+    /// `3 ok, 1 failed, 0 invalid`: every status, in [`Status::ALL`] order.
+    pub fn counts_text(&self) -> String {
+        let parts: Vec<String> = self
+            .counts()
+            .map(|(s, n)| format!("{n} {}", s.as_str()))
+            .collect();
+        parts.join(", ")
+    }
 }
 
 /// Units of the parameters and derived quantities.
@@ -172,6 +211,10 @@ fn remove_stale_matrices(dir: &Path, current: &[&str]) -> Result<(), RunError> {
 /// Write `table.csv`, `table.json` and the matrices into `dir`, first deleting the matrices the
 /// previous `table.json` listed that this run no longer writes. `keys[i]` is the record key of
 /// grid point `i`. Per-point work runs on the current rayon pool.
+///
+/// The steps: find which quantities vary ([`Quantities`]), choose the columns, build the rows
+/// (counting the statuses), drop the stale matrices, then write `table.csv`, `table.json` and
+/// the matrices, each from the same rows.
 pub fn write_tables(
     plan: &Plan,
     keys: &[String],
@@ -179,78 +222,120 @@ pub fn write_tables(
     dir: &Path,
     id: &SolverId,
 ) -> Result<Totals, RunError> {
-    // Which quantities vary.
-    let first = quantities(&plan.points[0].params);
-    let mut varies = vec![false; first.len()];
-    let all: Vec<Vec<Json>> = plan
-        .points
-        .par_iter()
-        .map(|p| quantity_values(&p.params))
-        .collect();
-    for q in &all[1..] {
-        for (i, v) in q.iter().enumerate() {
-            varies[i] |= *v != first[i].1;
+    let quantities = Quantities::of(plan);
+    let columns = columns(plan, &quantities);
+    let (rows, totals) = rows(plan, keys, records, &columns, &quantities);
+    let matrices = matrices(plan);
+    let matrix_names: Vec<&str> = matrices.iter().map(|o| o.name).collect();
+    remove_stale_matrices(dir, &matrix_names)?;
+
+    let model_options = model_options(&quantities.fixed());
+    let csv = table_csv(plan, id, &model_options, &totals, &columns, &rows);
+    write_atomic(&dir.join("table.csv"), &csv)?;
+    let metadata = metadata(plan, id, &quantities, model_options, &totals, &matrix_names);
+    let json = table_json(metadata, plan, &columns, &rows)?;
+    write_atomic(&dir.join("table.json"), &json)?;
+    for o in matrices {
+        write_atomic(
+            &dir.join(format!("{}.csv", o.name)),
+            &matrix_csv(plan, keys, records, o),
+        )?;
+    }
+    Ok(totals)
+}
+
+/// Every quantity of every point ([`quantities`]), and which of them vary across the grid.
+struct Quantities {
+    /// Names and values at the first point.
+    first: Vec<(String, Json)>,
+    /// Values at each point, by grid index (same order as `first`).
+    values: Vec<Vec<Json>>,
+    /// Whether quantity `i` differs from the first point's at some point.
+    varies: Vec<bool>,
+}
+
+impl Quantities {
+    fn of(plan: &Plan) -> Self {
+        let first = quantities(&plan.points[0].params);
+        let values: Vec<Vec<Json>> = plan
+            .points
+            .par_iter()
+            .map(|p| quantity_values(&p.params))
+            .collect();
+        let mut varies = vec![false; first.len()];
+        for q in &values[1..] {
+            for (i, v) in q.iter().enumerate() {
+                varies[i] |= *v != first[i].1;
+            }
+        }
+        Quantities {
+            first,
+            values,
+            varies,
         }
     }
+
+    /// The quantities that are the same at every point, by name.
+    fn fixed(&self) -> Map<String, Json> {
+        self.first
+            .iter()
+            .zip(&self.varies)
+            .filter(|(_, v)| !**v)
+            .map(|((n, x), _)| (n.clone(), x.clone()))
+            .collect()
+    }
+}
+
+/// The columns: `index`, the axes, the varying quantities no axis sets, `status`, the selected
+/// outputs, `error`.
+fn columns(plan: &Plan, quantities: &Quantities) -> Vec<Column> {
     let axis_param = |name: &str| {
         plan.axes
             .iter()
             .any(|a| a.name == name || matches!(&a.kind, AxisKind::Param(p) if p == name))
     };
-
-    let mut columns = vec![Column {
-        name: "index".into(),
-        kind: Kind::Index,
-    }];
+    let column = |name: &str, kind| Column {
+        name: name.to_string(),
+        kind,
+    };
+    let mut columns = vec![column("index", Kind::Index)];
     for (a, ax) in plan.axes.iter().enumerate() {
-        columns.push(Column {
-            name: ax.name.clone(),
-            kind: Kind::Axis(a),
-        });
+        columns.push(column(&ax.name, Kind::Axis(a)));
     }
-    for (i, (name, _)) in first.iter().enumerate() {
-        if varies[i] && !axis_param(name) {
-            columns.push(Column {
-                name: name.clone(),
-                kind: Kind::Quantity(i),
-            });
+    for (i, (name, _)) in quantities.first.iter().enumerate() {
+        if quantities.varies[i] && !axis_param(name) {
+            columns.push(column(name, Kind::Quantity(i)));
         }
     }
-    columns.push(Column {
-        name: "status".into(),
-        kind: Kind::Status,
-    });
+    columns.push(column("status", Kind::Status));
     for o in &plan.columns {
-        columns.push(Column {
-            name: o.name.to_string(),
-            kind: Kind::Output(o),
-        });
+        columns.push(column(o.name, Kind::Output(o)));
     }
-    columns.push(Column {
-        name: "error".into(),
-        kind: Kind::Error,
-    });
+    columns.push(column("error", Kind::Error));
+    columns
+}
 
-    // Rows.
-    let mut totals = Totals {
-        points: plan.len(),
-        ..Totals::default()
-    };
+/// One row per grid point, in grid order, and the counts of their statuses. A point without a
+/// record is a failed row with the error `no record`.
+fn rows(
+    plan: &Plan,
+    keys: &[String],
+    records: &HashMap<String, PointRecord>,
+    columns: &[Column],
+    quantities: &Quantities,
+) -> (Vec<Vec<Json>>, Totals) {
+    let mut totals = Totals::default();
     let mut rows: Vec<Vec<Json>> = Vec::with_capacity(plan.len());
     for (pt, key) in plan.points.iter().zip(keys) {
         let rec = records.get(key);
         let status = rec.map_or(Status::Failed, |r| r.status);
-        match status {
-            Status::Ok => totals.ok += 1,
-            Status::Failed => totals.failed += 1,
-            Status::Invalid => totals.invalid += 1,
-        }
+        totals.add(status);
         let row = columns
             .iter()
             .map(|c| match &c.kind {
                 Kind::Index => Json::from(pt.index),
                 Kind::Axis(a) => plan.axes[*a].values[pt.coords[*a]].label(),
-                Kind::Quantity(i) => all[pt.index][*i].clone(),
+                Kind::Quantity(i) => quantities.values[pt.index][*i].clone(),
                 Kind::Status => Json::from(status.as_str()),
                 Kind::Output(o) => rec
                     .and_then(|r| r.outputs.as_ref())
@@ -264,24 +349,22 @@ pub fn write_tables(
             .collect();
         rows.push(row);
     }
+    (rows, totals)
+}
 
-    // Matrices this run writes (two-dimensional studies only); drop the stale ones.
-    let matrices: &[&'static Output] = if plan.dims.len() == 2 {
+/// The outputs written as contour matrices: those of `[outputs] matrices` for a
+/// two-dimensional study, none otherwise.
+fn matrices(plan: &Plan) -> &[&'static Output] {
+    if plan.dims.len() == 2 {
         &plan.matrices
     } else {
         &[]
-    };
-    let matrix_names: Vec<&str> = matrices.iter().map(|o| o.name).collect();
-    remove_stale_matrices(dir, &matrix_names)?;
+    }
+}
 
-    // Metadata.
-    let fixed: Map<String, Json> = first
-        .iter()
-        .zip(&varies)
-        .filter(|(_, v)| !**v)
-        .map(|((n, x), _)| (n.clone(), x.clone()))
-        .collect();
-    let model_keys = [
+/// The model options (formulation, integrator settings), each its fixed value or `varies`.
+fn model_options(fixed: &Map<String, Json>) -> Map<String, Json> {
+    const MODEL_KEYS: [&str; 13] = [
         "roots",
         "times",
         "vehicle_form",
@@ -296,7 +379,7 @@ pub fn write_tables(
         "solver.baumgarte",
         "solver.damped_mode_horizon",
     ];
-    let model_options: Map<String, Json> = model_keys
+    MODEL_KEYS
         .iter()
         .map(|k| {
             (
@@ -307,79 +390,20 @@ pub fn write_tables(
                     .unwrap_or_else(|| Json::from("varies")),
             )
         })
-        .collect();
-    let axes_meta: Vec<Json> = plan
-        .axes
-        .iter()
-        .map(|a| {
-            let (kind, param) = match &a.kind {
-                AxisKind::Param(p) => ("parameter", Json::from(p.as_str())),
-                AxisKind::MassRatio => (
-                    "mass_ratio",
-                    Json::from("rho_g_a_g = m_v / (mass_ratio l_g)"),
-                ),
-                AxisKind::RigidityRatio => (
-                    "rigidity_ratio",
-                    Json::from("e_g_i_g = e_v_i_v / rigidity_ratio"),
-                ),
-                AxisKind::Sets => ("sets", Json::Null),
-            };
-            let mut m = Map::new();
-            m.insert("name".into(), Json::from(a.name.as_str()));
-            m.insert("kind".into(), Json::from(kind));
-            m.insert("param".into(), param);
-            m.insert(
-                "values".into(),
-                Json::Array(a.values.iter().map(AxisValue::label).collect()),
-            );
-            if a.kind == AxisKind::Sets {
-                let sets: Map<String, Json> = a
-                    .values
-                    .iter()
-                    .filter_map(|v| match v {
-                        AxisValue::Set { label, table, .. } => Some((
-                            label.clone(),
-                            crate::overrides::toml_to_json(&toml::Value::Table(table.clone()), "")
-                                .unwrap_or(Json::Null),
-                        )),
-                        _ => None,
-                    })
-                    .collect();
-                m.insert("sets".into(), Json::Object(sets));
-            }
-            Json::Object(m)
-        })
-        .collect();
-    let column_meta: Vec<Json> = columns
-        .iter()
-        .map(|c| {
-            let (kind, unit, desc) = match &c.kind {
-                Kind::Index => (
-                    "index",
-                    "",
-                    "grid index (row-major, first axis slowest)".to_string(),
-                ),
-                Kind::Axis(a) => {
-                    let u = match &plan.axes[*a].kind {
-                        AxisKind::Param(p) => unit(p),
-                        AxisKind::MassRatio | AxisKind::RigidityRatio => "-",
-                        AxisKind::Sets => "",
-                    };
-                    ("axis", u, plan.axes[*a].spec.clone())
-                }
-                Kind::Quantity(_) => (
-                    "parameter",
-                    unit(&c.name),
-                    "varies with the axes".to_string(),
-                ),
-                Kind::Status => ("status", "", "ok, failed or invalid".to_string()),
-                Kind::Output(o) => ("output", o.unit, o.description.to_string()),
-                Kind::Error => ("error", "", "why the point failed".to_string()),
-            };
-            json!({ "name": c.name, "kind": kind, "unit": unit, "description": desc })
-        })
-        .collect();
-    let metadata = json!({
+        .collect()
+}
+
+/// `table.json`'s `metadata`: the study, the solver, the grid and its axes, the model options,
+/// the fixed quantities, the totals and the matrices written.
+fn metadata(
+    plan: &Plan,
+    id: &SolverId,
+    quantities: &Quantities,
+    model_options: Map<String, Json>,
+    totals: &Totals,
+    matrix_names: &[&str],
+) -> Json {
+    json!({
         "study": plan.name,
         "description": plan.description,
         "study_file": plan.file_name,
@@ -389,63 +413,143 @@ pub fn write_tables(
         "sweep_version": env!("CARGO_PKG_VERSION"),
         "grid": plan.shape_text(),
         "combine": plan.combine,
-        "axes": axes_meta,
+        "axes": plan.axes.iter().map(axis_metadata).collect::<Vec<_>>(),
         "couplings": plan.couplings,
         "model_options": model_options,
-        "fixed": fixed,
+        "fixed": quantities.fixed(),
         "totals": totals,
         "matrices": matrix_names,
-    });
+    })
+}
 
-    // table.csv
-    let mut csv_bytes = Vec::new();
-    {
-        let model_text: Vec<String> = model_options
+/// One entry of `metadata.axes`: name, kind, what it sets, its values (and a set axis's
+/// override tables).
+fn axis_metadata(a: &Axis) -> Json {
+    let (kind, param) = match &a.kind {
+        AxisKind::Param(p) => ("parameter", Json::from(p.as_str())),
+        AxisKind::MassRatio => (
+            "mass_ratio",
+            Json::from("rho_g_a_g = m_v / (mass_ratio l_g)"),
+        ),
+        AxisKind::RigidityRatio => (
+            "rigidity_ratio",
+            Json::from("e_g_i_g = e_v_i_v / rigidity_ratio"),
+        ),
+        AxisKind::Sets => ("sets", Json::Null),
+    };
+    let mut m = Map::new();
+    m.insert("name".into(), Json::from(a.name.as_str()));
+    m.insert("kind".into(), Json::from(kind));
+    m.insert("param".into(), param);
+    m.insert(
+        "values".into(),
+        Json::Array(a.values.iter().map(AxisValue::label).collect()),
+    );
+    if a.kind == AxisKind::Sets {
+        let sets: Map<String, Json> = a
+            .values
             .iter()
-            .map(|(k, v)| format!("{k}={}", cell(v).replace(' ', "_")))
+            .filter_map(|v| match v {
+                AxisValue::Set { label, table, .. } => Some((
+                    label.clone(),
+                    crate::overrides::toml_to_json(&toml::Value::Table(table.clone()), "")
+                        .unwrap_or(Json::Null),
+                )),
+                _ => None,
+            })
             .collect();
-        let one_line = |s: &str| s.replace(['\n', '\r'], " ");
-        let mut header = vec![
-            format!(
-                "study: {}{}",
-                plan.name,
-                plan.description
-                    .as_deref()
-                    .map(|d| format!(" -- {}", one_line(d)))
-                    .unwrap_or_default()
-            ),
-            format!(
-                "study_file: {} (sha256 {})",
-                one_line(&plan.file_name),
-                plan.study_sha256
-            ),
-            format!("plan_sha256: {}", plan.plan_sha256),
-            format!("solver: {}; sweep {}", id.text(), env!("CARGO_PKG_VERSION")),
-            format!("grid: {} points = {}", plan.len(), plan.shape_text()),
-            format!("model options: {}", model_text.join(" ")),
-            format!(
-                "totals: {} points, {} ok, {} failed, {} invalid",
-                totals.points, totals.ok, totals.failed, totals.invalid
-            ),
-        ];
-        header.push(
-            "units, descriptions and fixed parameters: table.json (metadata, columns)".into(),
-        );
-        for h in header {
-            writeln!(csv_bytes, "# {h}").expect("write to memory");
-        }
-        let mut w = csv::Writer::from_writer(&mut csv_bytes);
-        w.write_record(columns.iter().map(|c| c.name.as_str()))
-            .expect("write to memory");
-        for row in &rows {
-            w.write_record(row.iter().map(cell))
-                .expect("write to memory");
-        }
-        w.flush().expect("write to memory");
+        m.insert("sets".into(), Json::Object(sets));
     }
-    write_atomic(&dir.join("table.csv"), &csv_bytes)?;
+    Json::Object(m)
+}
 
-    // table.json
+/// One entry of `table.json`'s `columns`: name, kind, unit, description.
+fn column_metadata(plan: &Plan, c: &Column) -> Json {
+    let (kind, unit, desc) = match &c.kind {
+        Kind::Index => (
+            "index",
+            "",
+            "grid index (row-major, first axis slowest)".to_string(),
+        ),
+        Kind::Axis(a) => {
+            let u = match &plan.axes[*a].kind {
+                AxisKind::Param(p) => unit(p),
+                AxisKind::MassRatio | AxisKind::RigidityRatio => "-",
+                AxisKind::Sets => "",
+            };
+            ("axis", u, plan.axes[*a].spec.clone())
+        }
+        Kind::Quantity(_) => (
+            "parameter",
+            unit(&c.name),
+            "varies with the axes".to_string(),
+        ),
+        Kind::Status => ("status", "", Status::choices_text()),
+        Kind::Output(o) => ("output", o.unit, o.description.to_string()),
+        Kind::Error => ("error", "", "why the point failed".to_string()),
+    };
+    json!({ "name": c.name, "kind": kind, "unit": unit, "description": desc })
+}
+
+/// `table.csv`: `#` lines (study, solver, grid, model options, totals), then the header and
+/// the rows.
+fn table_csv(
+    plan: &Plan,
+    id: &SolverId,
+    model_options: &Map<String, Json>,
+    totals: &Totals,
+    columns: &[Column],
+    rows: &[Vec<Json>],
+) -> Vec<u8> {
+    let model_text: Vec<String> = model_options
+        .iter()
+        .map(|(k, v)| format!("{k}={}", cell(v).replace(' ', "_")))
+        .collect();
+    let one_line = |s: &str| s.replace(['\n', '\r'], " ");
+    let header = [
+        format!(
+            "study: {}{}",
+            plan.name,
+            plan.description
+                .as_deref()
+                .map(|d| format!(" -- {}", one_line(d)))
+                .unwrap_or_default()
+        ),
+        format!(
+            "study_file: {} (sha256 {})",
+            one_line(&plan.file_name),
+            plan.study_sha256
+        ),
+        format!("plan_sha256: {}", plan.plan_sha256),
+        format!("solver: {}; sweep {}", id.text(), env!("CARGO_PKG_VERSION")),
+        format!("grid: {} points = {}", plan.len(), plan.shape_text()),
+        format!("model options: {}", model_text.join(" ")),
+        format!("totals: {} points, {}", totals.points, totals.counts_text()),
+        "units, descriptions and fixed parameters: table.json (metadata, columns)".into(),
+    ];
+    let mut bytes = Vec::new();
+    for h in header {
+        writeln!(bytes, "# {h}").expect("write to memory");
+    }
+    let mut w = csv::Writer::from_writer(&mut bytes);
+    w.write_record(columns.iter().map(|c| c.name.as_str()))
+        .expect("write to memory");
+    for row in rows {
+        w.write_record(row.iter().map(cell))
+            .expect("write to memory");
+    }
+    w.flush().expect("write to memory");
+    drop(w);
+    bytes
+}
+
+/// `table.json`: format, metadata, column descriptions, and the rows as objects.
+fn table_json(
+    metadata: Json,
+    plan: &Plan,
+    columns: &[Column],
+    rows: &[Vec<Json>],
+) -> Result<Vec<u8>, RunError> {
     let json_rows: Vec<Json> = rows
         .iter()
         .map(|row| {
@@ -461,47 +565,49 @@ pub fn write_tables(
     let doc = json!({
         "format": "tipoff-sweep-table/1",
         "metadata": metadata,
-        "columns": column_meta,
+        "columns": columns.iter().map(|c| column_metadata(plan, c)).collect::<Vec<_>>(),
         "rows": json_rows,
     });
-    let mut json_bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
+    let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
         what: "table.json",
         source,
     })?;
-    json_bytes.push(b'\n');
-    write_atomic(&dir.join("table.json"), &json_bytes)?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
 
-    // Contour matrices.
-    if plan.dims.len() == 2 {
-        let (rd, cd) = (&plan.dims[0], &plan.dims[1]);
-        let (ra, ca) = (&plan.axes[rd.axes[0]], &plan.axes[cd.axes[0]]);
-        for o in matrices {
-            let mut bytes = Vec::new();
-            {
-                let mut w = csv::Writer::from_writer(&mut bytes);
-                let mut head = vec![format!("{}\\{}", ra.name, ca.name)];
-                head.extend(ca.values.iter().map(|v| cell(&v.label())));
-                w.write_record(&head).expect("write to memory");
-                for r in 0..rd.len {
-                    let mut line = vec![cell(&ra.values[r].label())];
-                    for c in 0..cd.len {
-                        let key = &keys[r * cd.len + c];
-                        let v = records
-                            .get(key)
-                            .and_then(|rec| rec.outputs.as_ref())
-                            .and_then(|m| m.get(o.name))
-                            .map(cell)
-                            .unwrap_or_default();
-                        line.push(v);
-                    }
-                    w.write_record(&line).expect("write to memory");
-                }
-                w.flush().expect("write to memory");
-            }
-            write_atomic(&dir.join(format!("{}.csv", o.name)), &bytes)?;
+/// The contour matrix of output `o` of a two-dimensional study: first axis down, second
+/// across, an empty cell where the point has no value.
+fn matrix_csv(
+    plan: &Plan,
+    keys: &[String],
+    records: &HashMap<String, PointRecord>,
+    o: &Output,
+) -> Vec<u8> {
+    let (rd, cd) = (&plan.dims[0], &plan.dims[1]);
+    let (ra, ca) = (&plan.axes[rd.axes[0]], &plan.axes[cd.axes[0]]);
+    let mut bytes = Vec::new();
+    let mut w = csv::Writer::from_writer(&mut bytes);
+    let mut head = vec![format!("{}\\{}", ra.name, ca.name)];
+    head.extend(ca.values.iter().map(|v| cell(&v.label())));
+    w.write_record(&head).expect("write to memory");
+    for r in 0..rd.len {
+        let mut line = vec![cell(&ra.values[r].label())];
+        for c in 0..cd.len {
+            let key = &keys[r * cd.len + c];
+            let v = records
+                .get(key)
+                .and_then(|rec| rec.outputs.as_ref())
+                .and_then(|m| m.get(o.name))
+                .map(cell)
+                .unwrap_or_default();
+            line.push(v);
         }
+        w.write_record(&line).expect("write to memory");
     }
-    Ok(totals)
+    w.flush().expect("write to memory");
+    drop(w);
+    bytes
 }
 
 #[cfg(test)]
@@ -520,6 +626,36 @@ mod tests {
         assert_eq!(cell(&Json::Null), "");
         assert_eq!(cell(&Json::from("EI01")), "EI01");
         assert_eq!(cell(&Json::Bool(true)), "true");
+    }
+
+    #[test]
+    fn totals_count_each_status_and_list_them_in_order() {
+        let mut t = Totals::default();
+        for s in [
+            Status::Ok,
+            Status::Invalid,
+            Status::Ok,
+            Status::Failed,
+            Status::Ok,
+        ] {
+            t.add(s);
+        }
+        assert_eq!(
+            t,
+            Totals {
+                points: 5,
+                ok: 3,
+                failed: 1,
+                invalid: 1
+            }
+        );
+        assert_eq!(t.get(Status::Ok), 3);
+        assert_eq!(t.counts_text(), "3 ok, 1 failed, 1 invalid");
+        // The serialised order is the one table.json and run.json have always had.
+        assert_eq!(
+            serde_json::to_string(&t).unwrap(),
+            r#"{"points":5,"ok":3,"failed":1,"invalid":1}"#
+        );
     }
 
     #[test]
