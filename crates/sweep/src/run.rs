@@ -21,7 +21,7 @@ use serde_json::{json, Map, Value as Json};
 
 use crate::error::RunError;
 use crate::outputs;
-use crate::record::{self, point_key, solver_id, PointRecord, Status};
+use crate::record::{self, point_key, solver_id, PointRecord, SolverId, Status};
 use crate::study::{Plan, Point};
 use crate::table::{self, write_atomic, Totals};
 
@@ -133,6 +133,18 @@ fn remove_if_exists(path: &Path) -> Result<(), RunError> {
     }
 }
 
+/// `--force`: delete the records, the run metadata, the tables and every matrix the output
+/// catalogue can name.
+fn discard_results(dir: &Path) -> Result<(), RunError> {
+    for f in [POINTS_FILE, RUN_FILE, "table.csv", "table.json"] {
+        remove_if_exists(&dir.join(f))?;
+    }
+    for o in outputs::CATALOG {
+        remove_if_exists(&dir.join(format!("{}.csv", o.name)))?;
+    }
+    Ok(())
+}
+
 fn progress_bar(len: usize, show: bool, name: &str) -> ProgressBar {
     if !show || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -146,26 +158,35 @@ fn progress_bar(len: usize, show: bool, name: &str) -> ProgressBar {
             });
     pb.set_style(style);
     pb.set_prefix(name.to_string());
-    pb.set_message("0 failed");
+    pb.set_message(not_ok_text(&Totals::default()));
     pb
 }
 
+/// The progress bar's message: the count of every status but `ok` (`2 failed, 0 invalid`).
+fn not_ok_text(totals: &Totals) -> String {
+    let parts: Vec<String> = totals
+        .counts()
+        .filter(|(s, _)| *s != Status::Ok)
+        .map(|(s, n)| format!("{n} {}", s.as_str()))
+        .collect();
+    parts.join(", ")
+}
+
 /// Run a plan into `opts.out_dir`, resuming what an earlier run of the same plan left there.
+///
+/// The steps: resume (read `points.jsonl`, keep this plan's records of this solver build),
+/// launch the points still to do (appending each record as it finishes), write the tables and
+/// `run.json`.
 pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
     let t0 = Instant::now();
     let started = now_text();
     let id = solver_id();
     let dir = &opts.out_dir;
     std::fs::create_dir_all(dir).map_err(RunError::io("create", dir))?;
-    let points_path = dir.join(POINTS_FILE);
     if opts.force {
-        for f in [POINTS_FILE, RUN_FILE, "table.csv", "table.json"] {
-            remove_if_exists(&dir.join(f))?;
-        }
-        for o in outputs::CATALOG {
-            remove_if_exists(&dir.join(format!("{}.csv", o.name)))?;
-        }
+        discard_results(dir)?;
     }
+    let points_path = dir.join(POINTS_FILE);
 
     // Resume.
     let keys: Vec<String> = plan
@@ -173,38 +194,108 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
         .iter()
         .map(|p| point_key(id, &p.params_sha256))
         .collect();
+    let Resumed {
+        mut records,
+        stale,
+        truncated_tail,
+    } = resume(plan, &keys, &points_path)?;
+    let resumed = records.len();
+    let (todo, unique) = to_do(&keys, &records);
+    let meta = RunMeta {
+        plan,
+        opts,
+        id,
+        started,
+        unique,
+        resumed,
+        to_compute: todo.len(),
+        stale,
+        truncated_tail,
+    };
+    if opts.verbose {
+        eprintln!("{}", meta.announcement());
+    }
+    write_atomic(&dir.join(RUN_FILE), &meta.to_bytes(None))?;
+
+    // Launch.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs)
+        .build()?;
+    let times = launch(plan, &keys, &todo, &pool, &points_path, opts, &mut records)?;
+
+    // Write.
+    let totals = pool.install(|| table::write_tables(plan, &keys, &records, dir, id))?;
+    let wall = t0.elapsed();
+    let finished = Finished {
+        date: now_text(),
+        totals: &totals,
+        wall_s: wall.as_secs_f64(),
+        times: &times,
+    };
+    write_atomic(&dir.join(RUN_FILE), &meta.to_bytes(Some(finished)))?;
+    Ok(RunReport {
+        out_dir: dir.clone(),
+        points: plan.len(),
+        unique,
+        resumed,
+        computed: times.count,
+        stale,
+        truncated_tail,
+        totals,
+        wall,
+        jobs: opts.jobs,
+    })
+}
+
+/// What an earlier run left in `points.jsonl` that this run can use.
+struct Resumed {
+    /// The records of this plan and solver build, by key (the first of each key).
+    records: HashMap<String, PointRecord>,
+    /// Records of another solver build, dropped from the file.
+    stale: usize,
+    /// Whether an incomplete last line was cut off.
+    truncated_tail: bool,
+}
+
+/// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones, cut off
+/// an incomplete last line, and rewrite the file without the records of another solver build.
+fn resume(plan: &Plan, keys: &[String], points_path: &Path) -> Result<Resumed, RunError> {
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
-    let mut records: HashMap<String, PointRecord> = HashMap::new();
-    let (mut stale, mut truncated_tail) = (0, false);
-    if let Some(loaded) = record::read_points(&points_path)? {
-        for rec in loaded.records {
-            if rec.plan != plan.plan_sha256 {
-                return Err(RunError::StudyChanged {
-                    path: points_path,
-                    study: rec.study,
-                    found: rec.plan.chars().take(16).collect(),
-                    expected: plan.plan_sha256[..16].to_string(),
-                });
-            }
-            if wanted.contains(rec.key.as_str()) {
-                records.entry(rec.key.clone()).or_insert(rec);
-            } else {
-                stale += 1;
-            }
+    let mut out = Resumed {
+        records: HashMap::new(),
+        stale: 0,
+        truncated_tail: false,
+    };
+    let Some(loaded) = record::read_points(points_path)? else {
+        return Ok(out);
+    };
+    for rec in loaded.records {
+        if rec.plan != plan.plan_sha256 {
+            return Err(RunError::StudyChanged {
+                path: points_path.to_path_buf(),
+                study: rec.study,
+                found: rec.plan.chars().take(16).collect(),
+                expected: plan.plan_sha256[..16].to_string(),
+            });
         }
-        if loaded.truncated_tail {
-            truncated_tail = true;
-            let f = OpenOptions::new()
-                .write(true)
-                .open(&points_path)
-                .map_err(RunError::io("open", &points_path))?;
-            f.set_len(loaded.valid_len)
-                .map_err(RunError::io("truncate", &points_path))?;
+        if wanted.contains(rec.key.as_str()) {
+            out.records.entry(rec.key.clone()).or_insert(rec);
+        } else {
+            out.stale += 1;
         }
     }
-    if stale > 0 {
+    if loaded.truncated_tail {
+        out.truncated_tail = true;
+        let f = OpenOptions::new()
+            .write(true)
+            .open(points_path)
+            .map_err(RunError::io("open", points_path))?;
+        f.set_len(loaded.valid_len)
+            .map_err(RunError::io("truncate", points_path))?;
+    }
+    if out.stale > 0 {
         // Keep only the records of this solver build.
-        let mut kept: Vec<&PointRecord> = records.values().collect();
+        let mut kept: Vec<&PointRecord> = out.records.values().collect();
         kept.sort_by_key(|r| r.index);
         let mut bytes = Vec::new();
         for r in kept {
@@ -214,87 +305,47 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
             })?;
             bytes.push(b'\n');
         }
-        write_atomic(&points_path, &bytes)?;
+        write_atomic(points_path, &bytes)?;
     }
-    let resumed = records.len();
+    Ok(out)
+}
+
+/// The grid indices to launch (the first point of each key without a record), and the number
+/// of distinct keys.
+fn to_do(keys: &[String], records: &HashMap<String, PointRecord>) -> (Vec<usize>, usize) {
     let mut seen = HashSet::new();
-    let todo: Vec<usize> = (0..plan.len())
+    let todo: Vec<usize> = (0..keys.len())
         .filter(|&i| seen.insert(keys[i].as_str()) && !records.contains_key(&keys[i]))
         .collect();
-    let unique = seen.len();
+    (todo, seen.len())
+}
 
-    if opts.verbose {
-        let mut notes = String::new();
-        if truncated_tail {
-            notes.push_str("; dropped the incomplete last line of an interrupted run");
-        }
-        if stale > 0 {
-            notes.push_str(&format!("; ignored {stale} points of another solver build"));
-        }
-        eprintln!(
-            "sweep: {}: {} points ({}); {resumed} already done, {} to run on {} thread(s) -> {}{notes}",
-            plan.name,
-            plan.len(),
-            plan.shape_text(),
-            todo.len(),
-            opts.jobs,
-            dir.display()
-        );
-    }
-
-    let run_meta = |finished: Option<(&str, &Totals, f64, &LaunchTimes)>| {
-        let mut m = json!({
-            "study": plan.name,
-            "study_file": plan.path.display().to_string(),
-            "study_sha256": plan.study_sha256,
-            "plan_sha256": plan.plan_sha256,
-            "solver": id,
-            "sweep_version": env!("CARGO_PKG_VERSION"),
-            "started": started,
-            "jobs": opts.jobs,
-            "points": plan.len(),
-            "unique": unique,
-            "resumed": resumed,
-            "to_compute": todo.len(),
-            "stale_ignored": stale,
-            "truncated_tail_dropped": truncated_tail,
-            "finished": null,
-        });
-        if let Some((date, totals, wall, times)) = finished {
-            m["finished"] = json!(date);
-            m["wall_s"] = json!((wall * 1e3).round() / 1e3);
-            m["totals"] = json!(totals);
-            m["launches"] = json!({
-                "computed": times.count,
-                "wall_ms_sum": (times.sum * 1e3).round() / 1e3,
-                "wall_ms_max": times.max,
-                "launches_per_s": if wall > 0.0 { ((times.count as f64 / wall) * 10.0).round() / 10.0 } else { 0.0 },
-            });
-        }
-        let mut bytes = serde_json::to_vec_pretty(&m).expect("metadata serialises");
-        bytes.push(b'\n');
-        bytes
-    };
-    write_atomic(&dir.join(RUN_FILE), &run_meta(None))?;
-
-    // Launches.
+/// Launch the points `todo` on `pool`, appending each record to `points_path` as it arrives
+/// and adding it to `records`. The first write error stops the launching of further points
+/// and is returned once the points in flight are done.
+fn launch(
+    plan: &Plan,
+    keys: &[String],
+    todo: &[usize],
+    pool: &rayon::ThreadPool,
+    points_path: &Path,
+    opts: &RunOptions,
+    records: &mut HashMap<String, PointRecord>,
+) -> Result<LaunchTimes, RunError> {
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
-        .open(&points_path)
-        .map_err(RunError::io("open", &points_path))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs)
-        .build()?;
+        .open(points_path)
+        .map_err(RunError::io("open", points_path))?;
     let pb = progress_bar(todo.len(), opts.progress, &plan.name);
     let abort = AtomicBool::new(false);
     let mut write_error: Option<RunError> = None;
     let mut times = LaunchTimes::default();
-    let mut failed = 0usize;
+    let mut launched = Totals::default();
     std::thread::scope(|s| {
         // Workers compute and serialise; this thread only appends lines.
         let (tx, rx) = mpsc::channel::<(Result<String, serde_json::Error>, PointRecord)>();
-        let (todo, keys, abort, pool) = (&todo, &keys, &abort, &pool);
+        let abort = &abort;
         s.spawn(move || {
             pool.install(|| {
                 todo.par_iter().with_max_len(1).for_each_with(tx, |tx, &i| {
@@ -320,7 +371,7 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
                     .and_then(|line| {
                         file.write_all(line.as_bytes())
                             .and_then(|_| file.flush())
-                            .map_err(RunError::io("append to", &points_path))
+                            .map_err(RunError::io("append to", points_path))
                     });
                 if let Err(e) = result {
                     write_error = Some(e);
@@ -331,41 +382,106 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
                 // Invalid points never launched: keep them out of the launch count and rate.
                 times.add(rec.wall_ms);
             }
+            launched.add(rec.status);
             if rec.status != Status::Ok {
-                failed += 1;
-                pb.set_message(format!("{failed} failed"));
+                pb.set_message(not_ok_text(&launched));
             }
             pb.inc(1);
             records.insert(rec.key.clone(), rec);
         }
     });
     pb.finish_and_clear();
-    if let Some(e) = write_error {
-        return Err(e);
+    match write_error {
+        Some(e) => Err(e),
+        None => Ok(times),
     }
-    let computed = times.count;
-
-    // Tables.
-    let totals = pool.install(|| table::write_tables(plan, &keys, &records, dir, id))?;
-    let wall = t0.elapsed();
-    write_atomic(
-        &dir.join(RUN_FILE),
-        &run_meta(Some((&now_text(), &totals, wall.as_secs_f64(), &times))),
-    )?;
-    Ok(RunReport {
-        out_dir: dir.clone(),
-        points: plan.len(),
-        unique,
-        resumed,
-        computed,
-        stale,
-        truncated_tail,
-        totals,
-        wall,
-        jobs: opts.jobs,
-    })
 }
 
+/// The contents of `run.json`: what this run found and, once it is done, what it did.
+struct RunMeta<'a> {
+    plan: &'a Plan,
+    opts: &'a RunOptions,
+    id: &'a SolverId,
+    started: String,
+    unique: usize,
+    resumed: usize,
+    to_compute: usize,
+    stale: usize,
+    truncated_tail: bool,
+}
+
+/// The end of a run, for `run.json`.
+struct Finished<'a> {
+    date: String,
+    totals: &'a Totals,
+    wall_s: f64,
+    times: &'a LaunchTimes,
+}
+
+impl RunMeta<'_> {
+    /// The `--verbose` line: the plan, what is already done and what will run where.
+    fn announcement(&self) -> String {
+        let mut notes = String::new();
+        if self.truncated_tail {
+            notes.push_str("; dropped the incomplete last line of an interrupted run");
+        }
+        if self.stale > 0 {
+            notes.push_str(&format!(
+                "; ignored {} points of another solver build",
+                self.stale
+            ));
+        }
+        format!(
+            "sweep: {}: {} points ({}); {} already done, {} to run on {} thread(s) -> {}{notes}",
+            self.plan.name,
+            self.plan.len(),
+            self.plan.shape_text(),
+            self.resumed,
+            self.to_compute,
+            self.opts.jobs,
+            self.opts.out_dir.display()
+        )
+    }
+
+    /// `run.json`'s bytes: `finished` is null until the run is done.
+    fn to_bytes(&self, finished: Option<Finished>) -> Vec<u8> {
+        let plan = self.plan;
+        let mut m = json!({
+            "study": plan.name,
+            "study_file": plan.path.display().to_string(),
+            "study_sha256": plan.study_sha256,
+            "plan_sha256": plan.plan_sha256,
+            "solver": self.id,
+            "sweep_version": env!("CARGO_PKG_VERSION"),
+            "started": self.started,
+            "jobs": self.opts.jobs,
+            "points": plan.len(),
+            "unique": self.unique,
+            "resumed": self.resumed,
+            "to_compute": self.to_compute,
+            "stale_ignored": self.stale,
+            "truncated_tail_dropped": self.truncated_tail,
+            "finished": null,
+        });
+        if let Some(f) = finished {
+            let (wall, times) = (f.wall_s, f.times);
+            m["finished"] = json!(f.date);
+            m["wall_s"] = json!((wall * 1e3).round() / 1e3);
+            m["totals"] = json!(f.totals);
+            m["launches"] = json!({
+                "computed": times.count,
+                "wall_ms_sum": (times.sum * 1e3).round() / 1e3,
+                "wall_ms_max": times.max,
+                "launches_per_s": if wall > 0.0 { ((times.count as f64 / wall) * 10.0).round() / 10.0 } else { 0.0 },
+            });
+        }
+        let mut bytes = serde_json::to_vec_pretty(&m).expect("metadata serialises");
+        bytes.push(b'\n');
+        bytes
+    }
+}
+
+/// Wall times of the launches of this run (invalid points excluded: they never launch).
 #[derive(Default)]
 struct LaunchTimes {
     count: usize,
