@@ -17,7 +17,7 @@
 
 use std::collections::HashMap;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
 use serde_json::{json, Map, Value as Json};
@@ -154,11 +154,49 @@ pub fn cell(v: &Json) -> String {
     }
 }
 
-/// Write a file atomically (temporary file, then rename).
+/// How the temporary files of [`write_atomic`] begin: `.sweep-<file name>.<random>.tmp`.
+pub const TEMP_PREFIX: &str = ".sweep-";
+/// How they end.
+pub const TEMP_SUFFIX: &str = ".tmp";
+
+/// Write a file atomically: into a temporary file of its own beside it (a unique name per
+/// call, so concurrent writers never share one), flushed to disk, then renamed over `path`.
+/// On every error the temporary file is removed and `path` is left as it was.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
-    let tmp = PathBuf::from(format!("{}.tmp", path.display()));
-    std::fs::write(&tmp, bytes).map_err(RunError::io("write", &tmp))?;
-    std::fs::rename(&tmp, path).map_err(RunError::io("rename into", path))
+    write_atomic_with(path, |f| f.write_all(bytes))
+}
+
+/// [`write_atomic`] with the contents written by `write` (a test can make it fail).
+fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), RunError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+    let prefix = format!("{TEMP_PREFIX}{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(TEMP_SUFFIX);
+    #[cfg(unix)]
+    {
+        // The permissions `std::fs::write` gives (0666 less the umask), not tempfile's 0600.
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    // Dropping `tmp` on any error below deletes the temporary file.
+    let mut tmp = builder
+        .tempfile_in(dir)
+        .map_err(RunError::io("create a temporary file in", dir))?;
+    write(tmp.as_file_mut())
+        .and_then(|()| tmp.as_file().sync_all())
+        .map_err(RunError::io("write", path))?;
+    tmp.persist(path)
+        .map_err(|e| RunError::io("rename a temporary file into", path)(e.error))?;
+    Ok(())
 }
 
 enum Kind {
@@ -656,6 +694,89 @@ mod tests {
             serde_json::to_string(&t).unwrap(),
             r#"{"points":5,"ok":3,"failed":1,"invalid":1}"#
         );
+    }
+
+    /// The files of `dir`, sorted.
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn atomic_writes_leave_no_temporary_file_whatever_fails() {
+        let t = tempfile::TempDir::new().unwrap();
+        let path = t.path().join("table.csv");
+        write_atomic(&path, b"first\n").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"first\n");
+        assert_eq!(listing(t.path()), ["table.csv"]);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&path).unwrap().permissions().mode();
+            assert_ne!(
+                mode & 0o044,
+                0,
+                "readable beyond the owner, as before: {mode:o}"
+            );
+        }
+
+        // A disk that fills up half way through: the old file stays, the temporary goes.
+        let e = write_atomic_with(&path, |f| {
+            f.write_all(&[b'x'; 200_000])?;
+            assert_eq!(
+                listing(t.path()).len(),
+                2,
+                "the temporary exists while writing"
+            );
+            Err(std::io::Error::from_raw_os_error(28)) // ENOSPC
+        })
+        .unwrap_err();
+        let msg = format!("{e}: {}", std::error::Error::source(&e).unwrap());
+        assert!(
+            msg.contains("cannot write") && msg.contains("table.csv"),
+            "{msg}"
+        );
+        assert_eq!(std::fs::read(&path).unwrap(), b"first\n");
+        assert_eq!(listing(t.path()), ["table.csv"]);
+
+        // The rename fails (the target is a directory): the temporary goes too.
+        let target = t.path().join("table.json");
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("keep"), "x").unwrap();
+        let e = write_atomic(&target, b"{}").unwrap_err();
+        assert!(
+            e.to_string().contains("rename a temporary file into"),
+            "{e}"
+        );
+        assert_eq!(listing(t.path()), ["table.csv", "table.json"]);
+
+        // The directory is gone: the error names it.
+        let gone = t.path().join("gone").join("x.csv");
+        let e = write_atomic(&gone, b"x").unwrap_err();
+        assert!(e.to_string().contains("gone"), "{e}");
+    }
+
+    #[test]
+    fn concurrent_atomic_writes_of_one_file_never_collide() {
+        let t = tempfile::TempDir::new().unwrap();
+        let path = t.path().join("run.json");
+        std::thread::scope(|s| {
+            for i in 0..8 {
+                let path = &path;
+                s.spawn(move || {
+                    for _ in 0..50 {
+                        write_atomic(path, format!("{i}\n").as_bytes()).unwrap();
+                    }
+                });
+            }
+        });
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.trim().parse::<u32>().unwrap() < 8, "{text}");
+        assert_eq!(listing(t.path()), ["run.json"]);
     }
 
     #[test]
