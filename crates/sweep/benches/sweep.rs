@@ -47,6 +47,7 @@ fn sweep_1000(c: &mut Criterion) {
                 force: true,
                 progress: false,
                 verbose: false,
+                wait: false,
             };
             g.bench_function(format!("{name}/jobs_{jobs}"), |b| {
                 b.iter(|| {

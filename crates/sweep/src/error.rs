@@ -86,8 +86,8 @@ impl StudyError {
     }
 }
 
-/// A run that cannot proceed: results cannot be written, or the results directory holds the
-/// points of another study.
+/// A run that cannot proceed: results cannot be written, the results directory holds the
+/// points of another study, or another run is writing into it.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// Reading or writing a results file failed.
@@ -125,6 +125,17 @@ pub enum RunError {
         found: String,
         /// Plan hash of the study as it is now.
         expected: String,
+    },
+
+    /// Another process holds the results directory's lock: a run is writing into it.
+    #[error("{} is in use by another sweep run ({holder}); wait for it to finish, or rerun with --wait to start when it does (lock file {})", dir.display(), lock.display())]
+    Locked {
+        /// The results directory.
+        dir: PathBuf,
+        /// Its lock file.
+        lock: PathBuf,
+        /// Who holds it, as its lock file says (pid, host, start, study, command line).
+        holder: String,
     },
 
     /// The thread pool could not be built.

@@ -103,6 +103,10 @@ enum Command {
         /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
         #[arg(long)]
         plot: bool,
+        /// If another run is writing into the results directory, wait for it to finish and
+        /// resume from its results (default: refuse at once, exit 2).
+        #[arg(long)]
+        wait: bool,
     },
     /// One launch with its full time history (CSV and JSON).
     #[command(after_help = LAUNCH_EXAMPLES)]
@@ -205,6 +209,7 @@ fn dispatch(command: Command) -> Result<bool> {
             quiet,
             force,
             plot: draw,
+            wait,
         } => {
             let plan = Plan::from_file(&study)?;
             let jobs = jobs
@@ -219,6 +224,7 @@ fn dispatch(command: Command) -> Result<bool> {
                     force,
                     progress: !quiet,
                     verbose: !quiet,
+                    wait,
                 },
             )
             .with_context(|| format!("study {} did not complete", study.display()))?;
@@ -226,12 +232,10 @@ fn dispatch(command: Command) -> Result<bool> {
                 let t = &report.totals;
                 let wall = report.wall.as_secs_f64();
                 eprintln!(
-                    "sweep: {}: {} points: {} ok, {} failed, {} invalid; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
+                    "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
                     plan.name,
                     t.points,
-                    t.ok,
-                    t.failed,
-                    t.invalid,
+                    t.counts_text(),
                     report.computed,
                     report.resumed,
                     wall,

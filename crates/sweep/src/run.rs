@@ -5,6 +5,14 @@
 //! send finished records over a channel to the calling thread, which appends each as one line
 //! to `points.jsonl` and flushes it, so a killed run loses only the launches in flight. When
 //! all are done, the tables are written from the records in grid order.
+//!
+//! A run holds the results directory's lock ([`lock`]) from start to end: a second run into
+//! the same directory refuses at once, naming the holder (or, with [`RunOptions::wait`], waits
+//! for it and then resumes from what it wrote). Holding it, the run first deletes the temporary
+//! files a killed run may have left (`.sweep-*.tmp`, and the older `<file>.tmp`): no other
+//! process can be writing them.
+
+pub mod lock;
 
 use std::collections::{HashMap, HashSet};
 use std::fs::OpenOptions;
@@ -23,7 +31,8 @@ use crate::error::RunError;
 use crate::outputs;
 use crate::record::{self, point_key, solver_id, PointRecord, SolverId, Status};
 use crate::study::{Plan, Point};
-use crate::table::{self, write_atomic, Totals};
+use crate::table::{self, write_atomic, Totals, TEMP_PREFIX, TEMP_SUFFIX};
+use lock::DirLock;
 
 /// The record file.
 pub const POINTS_FILE: &str = "points.jsonl";
@@ -43,6 +52,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Print what is about to run to stderr.
     pub verbose: bool,
+    /// If another run holds the results directory, wait for it to finish (and then resume
+    /// what it wrote) instead of refusing.
+    pub wait: bool,
 }
 
 /// What a run did.
@@ -133,14 +145,39 @@ fn remove_if_exists(path: &Path) -> Result<(), RunError> {
     }
 }
 
-/// `--force`: delete the records, the run metadata, the tables and every matrix the output
+/// The files a run writes: records, run metadata, tables and every matrix the output
 /// catalogue can name.
+fn results_files() -> impl Iterator<Item = String> {
+    [POINTS_FILE, RUN_FILE, "table.csv", "table.json"]
+        .into_iter()
+        .map(String::from)
+        .chain(outputs::CATALOG.iter().map(|o| format!("{}.csv", o.name)))
+}
+
+/// `--force`: delete every file a run writes.
 fn discard_results(dir: &Path) -> Result<(), RunError> {
-    for f in [POINTS_FILE, RUN_FILE, "table.csv", "table.json"] {
+    for f in results_files() {
         remove_if_exists(&dir.join(f))?;
     }
-    for o in outputs::CATALOG {
-        remove_if_exists(&dir.join(format!("{}.csv", o.name)))?;
+    Ok(())
+}
+
+/// Delete the temporary files of atomic writes that a killed run left in `dir`: every
+/// `.sweep-*.tmp` file, and the `<file>.tmp` of each results file (the name used before they
+/// were unique). Only call it holding the directory's lock.
+fn remove_leftover_temporaries(dir: &Path) -> Result<(), RunError> {
+    let entries = std::fs::read_dir(dir).map_err(RunError::io("list", dir))?;
+    for entry in entries {
+        let entry = entry.map_err(RunError::io("list", dir))?;
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+        if is_file && name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX) {
+            remove_if_exists(&entry.path())?;
+        }
+    }
+    for f in results_files() {
+        remove_if_exists(&dir.join(format!("{f}.tmp")))?;
     }
     Ok(())
 }
@@ -174,15 +211,26 @@ fn not_ok_text(totals: &Totals) -> String {
 
 /// Run a plan into `opts.out_dir`, resuming what an earlier run of the same plan left there.
 ///
-/// The steps: resume (read `points.jsonl`, keep this plan's records of this solver build),
-/// launch the points still to do (appending each record as it finishes), write the tables and
-/// `run.json`.
+/// The steps: lock the directory (refuse, or wait, if another run holds it), resume (read
+/// `points.jsonl`, keep this plan's records of this solver build), launch the points still to
+/// do (appending each record as it finishes), write the tables and `run.json`.
 pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
+    let dir = &opts.out_dir;
+    std::fs::create_dir_all(dir).map_err(RunError::io("create", dir))?;
+    // Held until this function returns, on every path. The run (its wall time, `started`)
+    // begins once it is held.
+    let _lock = DirLock::acquire(dir, &plan.name, opts.wait, |holder| {
+        if opts.verbose {
+            eprintln!(
+                "sweep: {} is in use by another sweep run ({holder}); waiting for it to finish",
+                dir.display()
+            );
+        }
+    })?;
     let t0 = Instant::now();
     let started = now_text();
     let id = solver_id();
-    let dir = &opts.out_dir;
-    std::fs::create_dir_all(dir).map_err(RunError::io("create", dir))?;
+    remove_leftover_temporaries(dir)?;
     if opts.force {
         discard_results(dir)?;
     }

@@ -129,6 +129,7 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
             force: opts.force,
             progress: opts.progress,
             verbose: false,
+            wait: false,
         },
     )?;
     Ok(StudyRun {

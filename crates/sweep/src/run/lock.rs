@@ -1,0 +1,244 @@
+//! The lock of a results directory: one run at a time writes into it.
+//!
+//! A run holds an exclusive advisory lock on `<dir>/.sweep.lock` from before it reads
+//! `points.jsonl` until after it writes `run.json` (`flock(2)` on Unix, `LockFileEx` on
+//! Windows, through the `fs4` crate). The operating system is the truth: the lock belongs to
+//! the open file, so it goes when the process does, however it ends (`kill -9` included), and
+//! a lock file left behind never blocks anyone.
+//!
+//! Once it holds the lock, a run writes who it is into the file (pid, host, start time,
+//! command line, study) so that a second run can name the holder when it refuses, or says
+//! whom it waits for. That text is only read while another process holds the lock, and it is
+//! cleared when the lock is released. The file itself is never deleted: a process blocked on
+//! the old file would then get "the" lock while a third one locked a new file of that name.
+
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use fs4::{FileExt, TryLockError};
+use serde::{Deserialize, Serialize};
+
+use crate::error::RunError;
+
+/// The lock file of a results directory.
+pub const LOCK_FILE: &str = ".sweep.lock";
+
+/// Who holds a results directory: the contents of its lock file.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Holder {
+    /// Process id.
+    pub pid: u32,
+    /// Host name (`unknown host` where it cannot be found).
+    pub host: String,
+    /// When it took the lock (RFC 3339, seconds).
+    pub since: String,
+    /// Its command line.
+    pub command: String,
+    /// The study it runs.
+    pub study: String,
+}
+
+impl Holder {
+    /// This process, running `study`.
+    fn this_process(study: &str) -> Holder {
+        Holder {
+            pid: std::process::id(),
+            host: host_name(),
+            since: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+            study: study.to_string(),
+        }
+    }
+
+    /// `pid 4242 on host h since 2026-05-01T12:00:00Z, study s: sweep run s.toml`.
+    pub fn text(&self) -> String {
+        format!(
+            "pid {} on host {} since {}, study {}: {}",
+            self.pid, self.host, self.since, self.study, self.command
+        )
+    }
+}
+
+/// The host name, from the kernel where it tells (Linux), else from the environment.
+fn host_name() -> String {
+    ["/proc/sys/kernel/hostname", "/etc/hostname"]
+        .iter()
+        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .chain(
+            ["HOSTNAME", "COMPUTERNAME"]
+                .iter()
+                .filter_map(|v| std::env::var(v).ok()),
+        )
+        .map(|h| h.trim().to_string())
+        .find(|h| !h.is_empty())
+        .unwrap_or_else(|| "unknown host".into())
+}
+
+/// An exclusive lock on a results directory, released when dropped (or when the process
+/// ends).
+#[derive(Debug)]
+pub struct DirLock {
+    file: File,
+    path: PathBuf,
+}
+
+impl DirLock {
+    /// Lock `dir` (which must exist) for a run of `study`. If another process holds it:
+    /// without `wait`, refuse with [`RunError::Locked`] naming the holder; with `wait`, call
+    /// `waiting` with the holder's text and block until it is released.
+    pub fn acquire(
+        dir: &Path,
+        study: &str,
+        wait: bool,
+        waiting: impl FnOnce(&str),
+    ) -> Result<DirLock, RunError> {
+        let path = dir.join(LOCK_FILE);
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(RunError::io("open the lock file", &path))?;
+        // Called through the trait: std's inherent `File::try_lock` (Rust 1.89) is newer than
+        // the workspace's rust-version.
+        match FileExt::try_lock(&file) {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                let holder = holder_text(&path);
+                if !wait {
+                    return Err(RunError::Locked {
+                        dir: dir.to_path_buf(),
+                        lock: path,
+                        holder,
+                    });
+                }
+                waiting(&holder);
+                FileExt::lock(&file).map_err(RunError::io("lock", &path))?;
+            }
+            Err(TryLockError::Error(e)) => return Err(RunError::io("lock", &path)(e)),
+        }
+        let mut lock = DirLock { file, path };
+        lock.record(&Holder::this_process(study))?;
+        Ok(lock)
+    }
+
+    /// The lock file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Replace the lock file's text by `holder`.
+    fn record(&mut self, holder: &Holder) -> Result<(), RunError> {
+        let mut text = serde_json::to_string(holder).expect("holder serialises");
+        text.push('\n');
+        self.file
+            .set_len(0)
+            .and_then(|()| self.file.seek(SeekFrom::Start(0)))
+            .and_then(|_| self.file.write_all(text.as_bytes()))
+            .map_err(RunError::io("write the lock file", &self.path))
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        // Clear the holder's text while still holding the lock; closing the file releases it.
+        let _ = self.file.set_len(0);
+    }
+}
+
+/// The holder's text from the lock file another process holds. It writes it just after
+/// taking the lock, so an empty or partial file is read again a few times before giving up.
+fn holder_text(path: &Path) -> String {
+    for attempt in 0..20 {
+        let mut text = String::new();
+        let read = File::open(path).and_then(|mut f| f.read_to_string(&mut text));
+        if read.is_ok() {
+            if let Ok(h) = serde_json::from_str::<Holder>(text.trim()) {
+                return h.text();
+            }
+        }
+        if attempt < 19 {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+    "a process that has not said who it is".into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::mpsc;
+    use std::time::Instant;
+
+    #[test]
+    fn a_second_lock_is_refused_naming_the_holder_until_the_first_is_dropped() {
+        let t = tempfile::tempdir().unwrap();
+        let first = DirLock::acquire(t.path(), "s1", false, |_| panic!("no wait")).unwrap();
+        let text = std::fs::read_to_string(first.path()).unwrap();
+        let holder: Holder = serde_json::from_str(text.trim()).unwrap();
+        assert_eq!(holder.pid, std::process::id());
+        assert_eq!(holder.study, "s1");
+        // flock locks belong to the open file, so a second open in this process conflicts.
+        match DirLock::acquire(t.path(), "s2", false, |_| panic!("no wait")) {
+            Err(RunError::Locked { dir, holder, .. }) => {
+                assert_eq!(dir, t.path());
+                assert!(
+                    holder.contains(&format!("pid {} on host", std::process::id())),
+                    "{holder}"
+                );
+                assert!(holder.contains("study s1"), "{holder}");
+            }
+            other => panic!("{other:?}"),
+        }
+        drop(first);
+        // Released: the text is cleared, the file stays, the next run gets the lock.
+        assert_eq!(
+            std::fs::read_to_string(t.path().join(LOCK_FILE)).unwrap(),
+            ""
+        );
+        let again = DirLock::acquire(t.path(), "s2", false, |_| panic!("no wait")).unwrap();
+        let text = std::fs::read_to_string(again.path()).unwrap();
+        assert!(text.contains("\"study\":\"s2\""), "{text}");
+    }
+
+    #[test]
+    fn waiting_blocks_until_the_holder_releases() {
+        let t = tempfile::tempdir().unwrap();
+        let first = DirLock::acquire(t.path(), "s1", false, |_| ()).unwrap();
+        let (tx, rx) = mpsc::channel();
+        let dir = t.path().to_path_buf();
+        let waiter = std::thread::spawn(move || {
+            let mut told = String::new();
+            let lock = DirLock::acquire(&dir, "s2", true, |h| told = h.to_string()).unwrap();
+            tx.send(Instant::now()).unwrap();
+            drop(lock);
+            told
+        });
+        // Still waiting after a while.
+        assert!(rx.recv_timeout(Duration::from_millis(300)).is_err());
+        let released = Instant::now();
+        drop(first);
+        let got = rx.recv_timeout(Duration::from_secs(10)).unwrap();
+        assert!(got >= released);
+        let told = waiter.join().unwrap();
+        assert!(told.contains("study s1"), "{told}");
+    }
+
+    #[test]
+    fn an_unreadable_holder_text_still_refuses() {
+        let t = tempfile::tempdir().unwrap();
+        let first = DirLock::acquire(t.path(), "s1", false, |_| ()).unwrap();
+        std::fs::write(first.path(), "garbage").unwrap();
+        match DirLock::acquire(t.path(), "s2", false, |_| ()) {
+            Err(e @ RunError::Locked { .. }) => {
+                let msg = e.to_string();
+                assert!(msg.contains("has not said who it is"), "{msg}");
+                assert!(msg.contains(LOCK_FILE), "{msg}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
