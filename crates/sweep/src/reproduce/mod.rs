@@ -58,6 +58,9 @@ pub struct StudyRun {
     /// Points where a shoe force went negative (the rigid contact pulled), per set of the
     /// second axis (or `("all", ..)`): `(label, pulled, ok points)`.
     pub pulled: Vec<(String, usize, usize)>,
+    /// Points outside the model's validity regime, by reason (the check, from the record's
+    /// error): `(reason, points, largest excess over the limit)`.
+    pub out_of_regime: Vec<(String, usize, f64)>,
 }
 
 /// What a reproduction found.
@@ -143,6 +146,7 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
             report.wall.as_secs_f64()
         },
         pulled: Vec::new(),
+        out_of_regime: Vec::new(),
     })
 }
 
@@ -227,6 +231,35 @@ impl Table {
             .collect()
     }
 
+    /// Points out of regime by reason: the error's text up to its first ` = ` or ` |`
+    /// (`out of regime: guideway elastic slope`), with the largest `(<r>x the limit)`, in
+    /// order of first appearance.
+    fn out_of_regime(&self) -> Vec<(String, usize, f64)> {
+        let mut out: Vec<(String, usize, f64)> = Vec::new();
+        for r in self.rows.iter().filter(|r| r["status"] == "out_of_regime") {
+            let text = r["error"].as_str().unwrap_or_default();
+            let reason = text
+                .trim_start_matches("out of regime: ")
+                .split([' '])
+                .take_while(|w| !w.starts_with('|') && *w != "=" && *w != "exceeds")
+                .collect::<Vec<_>>()
+                .join(" ");
+            let ratio = text
+                .split_once(" (")
+                .and_then(|(_, rest)| rest.split_once("x the limit)"))
+                .and_then(|(r, _)| r.parse::<f64>().ok())
+                .unwrap_or(f64::NAN);
+            match out.iter_mut().find(|(n, _, _)| *n == reason) {
+                Some(e) => {
+                    e.1 += 1;
+                    e.2 = e.2.max(ratio);
+                }
+                None => out.push((reason, 1, ratio)),
+            }
+        }
+        out
+    }
+
     /// Curves of `output` over axis 0 (numeric), one per value of axis 1 (sets).
     fn curves(&self, output: &str) -> Curves {
         let (xa, xs) = &self.axes[0];
@@ -292,6 +325,7 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
     let mr = read_table(&studies[2].dir)?;
     for (st, t) in studies.iter_mut().zip([&lg, &sd, &mr]) {
         st.pulled = t.pulled();
+        st.out_of_regime = t.out_of_regime();
     }
 
     let checks = published(&runs);

@@ -179,7 +179,7 @@ pub fn markdown(inp: &Input<'_>) -> String {
     );
     let _ = writeln!(
         s,
-        "| study | points | ok | points where a shoe force went negative (contact pulled), per set |\n|---|---:|---:|---|"
+        "| study | points | ok | out of regime | points where a shoe force went negative (contact pulled), per set |\n|---|---:|---:|---:|---|"
     );
     for st in inp.studies {
         let pulled = st
@@ -188,13 +188,35 @@ pub fn markdown(inp: &Input<'_>) -> String {
             .map(|(l, p, n)| format!("{l}: {p}/{n}"))
             .collect::<Vec<_>>()
             .join(", ");
+        let oor: usize = st.out_of_regime.iter().map(|(_, n, _)| n).sum();
         let _ = writeln!(
             s,
-            "| [`{0}`]({0}/table.csv) | {1} | {2} | {pulled} |",
+            "| [`{0}`]({0}/table.csv) | {1} | {2} | {oor} | {pulled} |",
             st.name, st.points, st.ok
         );
     }
     let _ = writeln!(s);
+    let oor: Vec<String> = inp
+        .studies
+        .iter()
+        .flat_map(|st| {
+            st.out_of_regime.iter().map(move |(why, n, ratio)| {
+                format!(
+                    "`{}`: {n} points, {why} (up to {ratio}x its limit)",
+                    st.name
+                )
+            })
+        })
+        .collect();
+    if !oor.is_empty() {
+        let _ = writeln!(
+            s,
+            "Points out of the model's validity regime (`tipoff::Regime`, defaults derived in \
+             `crates/tipoff/src/regime.rs`) are not results: their cells are empty in the tables \
+             and gaps in the figures, and the claims above are read over the ok points only. {}.\n",
+            oor.join("; ")
+        );
+    }
 
     let _ = writeln!(s, "## Figures\n");
     let _ = writeln!(
