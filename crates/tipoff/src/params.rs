@@ -8,8 +8,23 @@
 //! `t_F = 0.5136 s`, `t_R = 0.6876 s`), `N = 10` modes for both beams and the printed forms of
 //! every equation. All quantities are SI.
 
+use std::f64::consts::FRAC_PI_2;
+
 use crate::error::ParamError;
+use crate::kinematics::Kinematics;
 use crate::modes::RootChoice;
+
+/// `rule!(holds, field, value, "rule", format arguments...)`: unless `holds`, return from the
+/// enclosing function the [`ParamError`] of `field` = `value` breaking the rule (the message is
+/// formatted only then). One rule of [`Params::validate`] per invocation.
+macro_rules! rule {
+    ($holds:expr, $field:expr, $value:expr, $($rule:tt)+) => {{
+        let holds: bool = $holds;
+        if !holds {
+            return Err(ParamError::new($field, $value, format!($($rule)+)));
+        }
+    }};
+}
 
 /// Flexural rigidity the paper uses to make a body "pseudo-rigid" (Sec. 3.1, Table 2), N m^2.
 pub const PSEUDO_RIGID_EI: f64 = 1.2e15;
@@ -392,288 +407,193 @@ impl Params {
     }
 
     /// Check every rule of the model; the first broken rule is returned.
+    ///
+    /// The rules come in steps, each assuming the ones before it hold (the geometry rules
+    /// compare finite numbers, the axial motion needs a thrust above the weight): finite
+    /// numbers, single-field ranges, the vehicle, the start on the guideway, the derived masses,
+    /// the axial motion, the discretisation, the solver options. [`crate::takeoff`] and
+    /// [`crate::simulate`] start by calling it.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let finite: [(&'static str, f64); 14] = [
-            ("e_v_i_v", self.e_v_i_v),
-            ("rho_v_a_v", self.rho_v_a_v),
-            ("xi_v", self.xi_v),
-            ("l_v", self.l_v),
-            ("e_g_i_g", self.e_g_i_g),
-            ("rho_g_a_g", self.rho_g_a_g),
-            ("xi_g", self.xi_g),
-            ("l_g", self.l_g),
-            ("theta_e", self.theta_e),
-            ("d", self.d),
-            ("r1_d", self.r1_d),
-            ("zeta_r", self.zeta_r),
-            ("t_b", self.t_b),
-            ("p_max", self.p_max),
-        ];
-        for (field, v) in finite {
-            if !v.is_finite() {
-                return Err(ParamError::new(field, v, "must be a finite number"));
-            }
-        }
-        let optional: [(&'static str, Option<f64>); 3] =
-            [("d_r", self.d_r), ("j", self.j), ("zeta_f", self.zeta_f)];
-        for (field, v) in optional {
-            if let Some(v) = v {
-                if !v.is_finite() {
-                    return Err(ParamError::new(field, v, "must be a finite number"));
-                }
-            }
-        }
-        for (field, v) in [
-            ("g", self.g),
-            ("output_dt", self.output_dt),
-            ("solver.rtol", self.solver.rtol),
-            ("solver.atol", self.solver.atol),
-            ("solver.baumgarte", self.solver.baumgarte),
-            (
-                "solver.damped_mode_horizon",
-                self.solver.damped_mode_horizon,
-            ),
-        ] {
-            if !v.is_finite() {
-                return Err(ParamError::new(field, v, "must be a finite number"));
-            }
-        }
+        self.check_finite()?;
+        self.check_single_fields()?;
+        self.check_vehicle()?;
+        self.check_start_on_guideway()?;
+        self.check_derived_masses()?;
+        self.check_axial_motion()?;
+        self.check_discretisation()?;
+        self.check_solver()?;
+        Ok(())
+    }
 
-        let positive: [(&'static str, f64, &str); 9] = [
-            ("e_v_i_v", self.e_v_i_v, "flexural rigidity"),
-            ("rho_v_a_v", self.rho_v_a_v, "mass per unit length"),
-            ("l_v", self.l_v, "length"),
-            ("e_g_i_g", self.e_g_i_g, "flexural rigidity"),
-            ("rho_g_a_g", self.rho_g_a_g, "mass per unit length"),
-            ("l_g", self.l_g, "length"),
-            ("d", self.d, "shoe spacing"),
-            ("t_b", self.t_b, "thrust build-up time"),
-            ("p_max", self.p_max, "thrust"),
-        ];
-        for (field, v, what) in positive {
-            let ignored = (field == "e_v_i_v" && self.rigid_vehicle)
-                || (field == "e_g_i_g" && self.rigid_guideway);
-            if v <= 0.0 && !ignored {
-                return Err(ParamError::new(field, v, format!("a {what} must be > 0")));
-            }
-        }
-        for (field, v, ignored) in [
-            ("xi_v", self.xi_v, self.rigid_vehicle),
-            ("xi_g", self.xi_g, self.rigid_guideway),
+    /// Every `f64` input is a finite number (the optional ones when given).
+    fn check_finite(&self) -> Result<(), ParamError> {
+        let s = &self.solver;
+        for (field, value) in [
+            ("e_v_i_v", Some(self.e_v_i_v)),
+            ("rho_v_a_v", Some(self.rho_v_a_v)),
+            ("xi_v", Some(self.xi_v)),
+            ("l_v", Some(self.l_v)),
+            ("e_g_i_g", Some(self.e_g_i_g)),
+            ("rho_g_a_g", Some(self.rho_g_a_g)),
+            ("xi_g", Some(self.xi_g)),
+            ("l_g", Some(self.l_g)),
+            ("theta_e", Some(self.theta_e)),
+            ("d", Some(self.d)),
+            ("r1_d", Some(self.r1_d)),
+            ("zeta_r", Some(self.zeta_r)),
+            ("t_b", Some(self.t_b)),
+            ("p_max", Some(self.p_max)),
+            ("d_r", self.d_r),
+            ("j", self.j),
+            ("zeta_f", self.zeta_f),
+            ("g", Some(self.g)),
+            ("output_dt", Some(self.output_dt)),
+            ("solver.rtol", Some(s.rtol)),
+            ("solver.atol", Some(s.atol)),
+            ("solver.baumgarte", Some(s.baumgarte)),
+            ("solver.damped_mode_horizon", Some(s.damped_mode_horizon)),
         ] {
-            if !(0.0..1.0).contains(&v) && !ignored {
-                return Err(ParamError::new(
-                    field,
-                    v,
-                    "a damping ratio must lie in [0, 1) (underdamped modes)",
-                ));
+            if let Some(v) = value {
+                rule!(v.is_finite(), field, v, "must be a finite number");
             }
         }
-        if !(0.0..std::f64::consts::FRAC_PI_2).contains(&self.theta_e) {
-            return Err(ParamError::new(
-                "theta_e",
-                self.theta_e,
-                "the inclination must lie in [0, pi/2) rad",
-            ));
+        Ok(())
+    }
+
+    /// The rules of one field each: positive quantities, damping ratios, inclination, gravity.
+    /// The rigidity and damping of a truly rigid body are ignored.
+    #[rustfmt::skip]
+    fn check_single_fields(&self) -> Result<(), ParamError> {
+        let (rigid_v, rigid_g) = (self.rigid_vehicle, self.rigid_guideway);
+        for (field, v, ignored, what) in [
+            ("e_v_i_v", self.e_v_i_v, rigid_v, "flexural rigidity"),
+            ("rho_v_a_v", self.rho_v_a_v, false, "mass per unit length"),
+            ("l_v", self.l_v, false, "length"),
+            ("e_g_i_g", self.e_g_i_g, rigid_g, "flexural rigidity"),
+            ("rho_g_a_g", self.rho_g_a_g, false, "mass per unit length"),
+            ("l_g", self.l_g, false, "length"),
+            ("d", self.d, false, "shoe spacing"),
+            ("t_b", self.t_b, false, "thrust build-up time"),
+            ("p_max", self.p_max, false, "thrust"),
+        ] {
+            rule!(ignored || v > 0.0, field, v, "a {what} must be > 0");
         }
-        if self.g < 0.0 {
-            return Err(ParamError::new("g", self.g, "gravity must be >= 0"));
+        for (field, v, ignored) in [("xi_v", self.xi_v, rigid_v), ("xi_g", self.xi_g, rigid_g)] {
+            rule!(ignored || (0.0..1.0).contains(&v), field, v,
+                  "a damping ratio must lie in [0, 1) (underdamped modes)");
         }
-        if self.d >= self.l_v {
-            return Err(ParamError::new(
-                "d",
-                self.d,
-                format!("the shoe spacing must be < l_v = {}", self.l_v),
-            ));
+        let (theta_e, g) = (self.theta_e, self.g);
+        rule!((0.0..FRAC_PI_2).contains(&theta_e), "theta_e", theta_e,
+              "the inclination must lie in [0, pi/2) rad");
+        rule!(g >= 0.0, "g", g, "gravity must be >= 0");
+        Ok(())
+    }
+
+    /// The vehicle: both shoes on it, the centre of gravity between them, a positive pitch
+    /// inertia.
+    #[rustfmt::skip]
+    fn check_vehicle(&self) -> Result<(), ParamError> {
+        let (l_v, d, d_r, r1_d, j) = (self.l_v, self.d, self.d_r(), self.r1_d, self.j());
+        rule!(d < l_v, "d", d, "the shoe spacing must be < l_v = {}", l_v);
+        rule!(d_r >= 0.0, "d_r", d_r, "the rear shoe must be on the vehicle (d_r >= 0)");
+        rule!(d_r + d <= l_v, "d_r", d_r,
+              "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {})",
+              d_r + d, l_v);
+        rule!((0.0..=d).contains(&r1_d), "r1_d", r1_d,
+              "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})", d);
+        rule!(j > 0.0, "j", j, "the pitch inertia must be > 0");
+        Ok(())
+    }
+
+    /// The start: both shoes on the guideway, `zeta_F` (if given) as the geometry gives it.
+    #[rustfmt::skip]
+    fn check_start_on_guideway(&self) -> Result<(), ParamError> {
+        let (zeta_r, d, l_g) = (self.zeta_r, self.d, self.l_g);
+        rule!(zeta_r >= 0.0, "zeta_r", zeta_r,
+              "the rear shoe must start on the guideway (zeta_r >= 0)");
+        rule!(zeta_r + d < l_g, "zeta_r", zeta_r,
+              "both shoes must start on the guideway (zeta_r + d = {} must be < l_g = {})",
+              zeta_r + d, l_g);
+        if let Some(zeta_f) = self.zeta_f {
+            let expected = l_g - d - zeta_r;
+            rule!((zeta_f - expected).abs() <= 1e-9 * l_g.max(1.0), "zeta_f", zeta_f,
+                  "must equal l_g - d - zeta_r = {} (Fig. 1 geometry); leave it unset to derive \
+                   it", expected);
         }
-        let d_r = self.d_r();
-        if d_r < 0.0 {
-            return Err(ParamError::new(
-                "d_r",
-                d_r,
-                "the rear shoe must be on the vehicle (d_r >= 0)",
-            ));
-        }
-        if d_r + self.d > self.l_v {
-            return Err(ParamError::new(
-                "d_r",
-                d_r,
-                format!(
-                    "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {})",
-                    d_r + self.d,
-                    self.l_v
-                ),
-            ));
-        }
-        if !(0.0..=self.d).contains(&self.r1_d) {
-            return Err(ParamError::new(
-                "r1_d",
-                self.r1_d,
-                format!(
-                    "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})",
-                    self.d
-                ),
-            ));
-        }
-        let j = self.j();
-        if j <= 0.0 {
-            return Err(ParamError::new("j", j, "the pitch inertia must be > 0"));
-        }
-        if self.zeta_r < 0.0 {
-            return Err(ParamError::new(
-                "zeta_r",
-                self.zeta_r,
-                "the rear shoe must start on the guideway (zeta_r >= 0)",
-            ));
-        }
-        if self.zeta_r + self.d >= self.l_g {
-            return Err(ParamError::new(
-                "zeta_r",
-                self.zeta_r,
-                format!(
-                    "both shoes must start on the guideway (zeta_r + d = {} must be < l_g = {})",
-                    self.zeta_r + self.d,
-                    self.l_g
-                ),
-            ));
-        }
-        if let Some(zf) = self.zeta_f {
-            let expected = self.l_g - self.d - self.zeta_r;
-            if (zf - expected).abs() > 1e-9 * self.l_g.max(1.0) {
-                return Err(ParamError::new(
-                    "zeta_f",
-                    zf,
-                    format!(
-                        "must equal l_g - d - zeta_r = {expected} (Fig. 1 geometry); leave it unset to derive it"
-                    ),
-                ));
-            }
-        }
+        Ok(())
+    }
+
+    /// The masses and the pitch inertia derived from the inputs are finite.
+    #[rustfmt::skip]
+    fn check_derived_masses(&self) -> Result<(), ParamError> {
         for (field, value, derived) in [
             ("rho_v_a_v", self.rho_v_a_v, self.m_v()),
             ("rho_g_a_g", self.rho_g_a_g, self.m_g()),
             ("j", self.j(), self.j()),
         ] {
-            if !derived.is_finite() {
-                return Err(ParamError::new(
-                    field,
-                    value,
-                    "the derived mass or inertia overflows (not finite)",
-                ));
-            }
+            rule!(derived.is_finite(), field, value,
+                  "the derived mass or inertia overflows (not finite)");
         }
+        Ok(())
+    }
+
+    /// The axial motion (module [`crate::kinematics`]): the thrust lifts the vehicle off, the
+    /// release point lies ahead of the start, the switch times exist, the vehicle does not
+    /// slide off the guideway's lower end while the thrust builds up.
+    #[rustfmt::skip]
+    fn check_axial_motion(&self) -> Result<(), ParamError> {
+        let (p_max, zeta_r, zeta_f) = (self.p_max, self.zeta_r, self.zeta_f());
         let weight_along = self.m_v() * self.g * self.theta_e.sin();
-        if self.p_max <= weight_along {
-            return Err(ParamError::new(
-                "p_max",
-                self.p_max,
-                format!(
-                    "the thrust must exceed the weight component along the guideway m_v g sin(theta_e) = {weight_along} N, or the vehicle never leaves"
-                ),
-            ));
-        }
-        if self.times == TimeConvention::Paper && self.zeta_f() <= self.zeta_r {
-            return Err(ParamError::new(
-                "zeta_f",
-                self.zeta_f(),
-                format!(
-                    "with times = paper the release point zeta(t_F) = zeta_f must lie ahead of the start zeta_r = {} (Eq. 2.4)",
-                    self.zeta_r
-                ),
-            ));
-        }
-        // The kinematics must describe a launch that starts and ends on the guideway.
-        let kin = crate::kinematics::Kinematics::new(self);
-        if !(kin.t_f().is_finite() && kin.t_r().is_finite() && kin.t_r() > kin.t_f()) {
-            return Err(ParamError::new(
-                "p_max",
-                self.p_max,
-                format!(
-                    "gives no valid switch times (t_F = {}, t_R = {})",
-                    kin.t_f(),
-                    kin.t_r()
-                ),
-            ));
-        }
-        let slide = self.zeta_r - kin.min_zeta();
-        if kin.min_zeta() < 0.0 {
-            return Err(ParamError::new(
-                "zeta_r",
-                self.zeta_r,
-                format!(
-                    "the vehicle slides back {slide} m while the thrust builds up, off the guideway's lower end; zeta_r must exceed that"
-                ),
-            ));
-        }
+        // Not `p_max > weight_along`: a NaN weight (m_v g overflowing, times sin 0) passes.
+        let too_weak = p_max <= weight_along;
+        rule!(!too_weak, "p_max", p_max,
+              "the thrust must exceed the weight component along the guideway m_v g \
+               sin(theta_e) = {} N, or the vehicle never leaves", weight_along);
+        rule!(self.times != TimeConvention::Paper || zeta_f > zeta_r, "zeta_f", zeta_f,
+              "with times = paper the release point zeta(t_F) = zeta_f must lie ahead of the \
+               start zeta_r = {} (Eq. 2.4)", zeta_r);
+        let kin = Kinematics::new(self);
+        let (t_f, t_r, min_zeta) = (kin.t_f(), kin.t_r(), kin.min_zeta());
+        rule!(t_f.is_finite() && t_r.is_finite() && t_r > t_f, "p_max", p_max,
+              "gives no valid switch times (t_F = {}, t_R = {})", t_f, t_r);
+        let slid_off = min_zeta < 0.0; // (a NaN min_zeta passes, as it always has)
+        rule!(!slid_off, "zeta_r", zeta_r,
+              "the vehicle slides back {} m while the thrust builds up, off the guideway's \
+               lower end; zeta_r must exceed that", zeta_r - min_zeta);
+        Ok(())
+    }
+
+    /// The discretisation: the mode counts, the output grid.
+    #[rustfmt::skip]
+    fn check_discretisation(&self) -> Result<(), ParamError> {
         for (field, n, rigid, flag) in [
             ("n_v", self.n_v, self.rigid_vehicle, "rigid_vehicle"),
             ("n_g", self.n_g, self.rigid_guideway, "rigid_guideway"),
         ] {
-            if !rigid && n == 0 {
-                return Err(ParamError::new(
-                    field,
-                    n,
-                    format!("an elastic body needs at least 1 mode; for a truly rigid body set {flag} = true"),
-                ));
-            }
-            if !rigid && n > MAX_MODES {
-                return Err(ParamError::new(
-                    field,
-                    n,
-                    format!("at most {MAX_MODES} modes are supported"),
-                ));
-            }
+            rule!(rigid || n >= 1, field, n,
+                  "an elastic body needs at least 1 mode; for a truly rigid body set {flag} = \
+                   true");
+            rule!(rigid || n <= MAX_MODES, field, n, "at most {MAX_MODES} modes are supported");
         }
-        if self.output_dt <= 0.0 {
-            return Err(ParamError::new(
-                "output_dt",
-                self.output_dt,
-                "the output spacing must be > 0",
-            ));
-        }
+        let dt = self.output_dt;
+        rule!(dt > 0.0, "output_dt", dt, "the output spacing must be > 0");
+        Ok(())
+    }
+
+    /// The integrator settings ([`SolverOptions`]).
+    #[rustfmt::skip]
+    fn check_solver(&self) -> Result<(), ParamError> {
         let s = &self.solver;
-        if !(s.rtol > 0.0 && s.rtol < 1.0) {
-            return Err(ParamError::new(
-                "solver.rtol",
-                s.rtol,
-                "the relative tolerance must lie in (0, 1)",
-            ));
-        }
-        if s.rtol < 1e-13 {
-            return Err(ParamError::new(
-                "solver.rtol",
-                s.rtol,
-                "the relative tolerance must be >= 1e-13 (below it round-off dominates)",
-            ));
-        }
-        if s.atol <= 0.0 {
-            return Err(ParamError::new(
-                "solver.atol",
-                s.atol,
-                "the absolute tolerance must be > 0",
-            ));
-        }
-        if s.max_steps == 0 {
-            return Err(ParamError::new(
-                "solver.max_steps",
-                s.max_steps,
-                "the step budget must be >= 1",
-            ));
-        }
-        if s.baumgarte < 0.0 {
-            return Err(ParamError::new(
-                "solver.baumgarte",
-                s.baumgarte,
-                "the stabilisation rate must be >= 0",
-            ));
-        }
-        if s.damped_mode_horizon < 0.0 {
-            return Err(ParamError::new(
-                "solver.damped_mode_horizon",
-                s.damped_mode_horizon,
-                "the horizon must be >= 0 (0 disables per-mode tolerances)",
-            ));
-        }
+        let (rtol, atol, rate, horizon) = (s.rtol, s.atol, s.baumgarte, s.damped_mode_horizon);
+        rule!(rtol > 0.0 && rtol < 1.0, "solver.rtol", rtol,
+              "the relative tolerance must lie in (0, 1)");
+        rule!(rtol >= 1e-13, "solver.rtol", rtol,
+              "the relative tolerance must be >= 1e-13 (below it round-off dominates)");
+        rule!(atol > 0.0, "solver.atol", atol, "the absolute tolerance must be > 0");
+        rule!(s.max_steps >= 1, "solver.max_steps", s.max_steps, "the step budget must be >= 1");
+        rule!(rate >= 0.0, "solver.baumgarte", rate, "the stabilisation rate must be >= 0");
+        rule!(horizon >= 0.0, "solver.damped_mode_horizon", horizon,
+              "the horizon must be >= 0 (0 disables per-mode tolerances)");
         Ok(())
     }
 }
