@@ -10,7 +10,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::error::ParamError;
+use crate::error::{Num, ParamError};
 use crate::kinematics::Kinematics;
 use crate::modes::RootChoice;
 
@@ -494,13 +494,13 @@ impl Params {
     #[rustfmt::skip]
     fn check_vehicle(&self) -> Result<(), ParamError> {
         let (l_v, d, d_r, r1_d, j) = (self.l_v, self.d, self.d_r(), self.r1_d, self.j());
-        rule!(d < l_v, "d", d, "the shoe spacing must be < l_v = {}", l_v);
+        rule!(d < l_v, "d", d, "the shoe spacing must be < l_v = {}", Num(l_v));
         rule!(d_r >= 0.0, "d_r", d_r, "the rear shoe must be on the vehicle (d_r >= 0)");
         rule!(d_r + d <= l_v, "d_r", d_r,
               "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {})",
-              d_r + d, l_v);
+              Num(d_r + d), Num(l_v));
         rule!((0.0..=d).contains(&r1_d), "r1_d", r1_d,
-              "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})", d);
+              "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})", Num(d));
         rule!(j > 0.0, "j", j, "the pitch inertia must be > 0");
         Ok(())
     }
@@ -513,12 +513,12 @@ impl Params {
               "the rear shoe must start on the guideway (zeta_r >= 0)");
         rule!(zeta_r + d < l_g, "zeta_r", zeta_r,
               "both shoes must start on the guideway (zeta_r + d = {} must be < l_g = {})",
-              zeta_r + d, l_g);
+              Num(zeta_r + d), Num(l_g));
         if let Some(zeta_f) = self.zeta_f {
             let expected = l_g - d - zeta_r;
             rule!((zeta_f - expected).abs() <= 1e-9 * l_g.max(1.0), "zeta_f", zeta_f,
                   "must equal l_g - d - zeta_r = {} (Fig. 1 geometry); leave it unset to derive \
-                   it", expected);
+                   it", Num(expected));
         }
         Ok(())
     }
@@ -548,18 +548,18 @@ impl Params {
         let too_weak = p_max <= weight_along;
         rule!(!too_weak, "p_max", p_max,
               "the thrust must exceed the weight component along the guideway m_v g \
-               sin(theta_e) = {} N, or the vehicle never leaves", weight_along);
+               sin(theta_e) = {} N, or the vehicle never leaves", Num(weight_along));
         rule!(self.times != TimeConvention::Paper || zeta_f > zeta_r, "zeta_f", zeta_f,
               "with times = paper the release point zeta(t_F) = zeta_f must lie ahead of the \
-               start zeta_r = {} (Eq. 2.4)", zeta_r);
+               start zeta_r = {} (Eq. 2.4)", Num(zeta_r));
         let kin = Kinematics::new(self);
         let (t_f, t_r, min_zeta) = (kin.t_f(), kin.t_r(), kin.min_zeta());
         rule!(t_f.is_finite() && t_r.is_finite() && t_r > t_f, "p_max", p_max,
-              "gives no valid switch times (t_F = {}, t_R = {})", t_f, t_r);
+              "gives no valid switch times (t_F = {}, t_R = {})", Num(t_f), Num(t_r));
         let slid_off = min_zeta < 0.0; // (a NaN min_zeta passes, as it always has)
         rule!(!slid_off, "zeta_r", zeta_r,
               "the vehicle slides back {} m while the thrust builds up, off the guideway's \
-               lower end; zeta_r must exceed that", zeta_r - min_zeta);
+               lower end; zeta_r must exceed that", Num(zeta_r - min_zeta));
         Ok(())
     }
 

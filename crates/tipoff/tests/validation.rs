@@ -50,12 +50,19 @@ fn expect_field(p: Params, field: &str) -> ParamError {
 }
 
 /// `expect_field`, plus: the error's value shows `value` and its rule contains `rule_part`.
+/// A number shows as itself: the error's value parses back to exactly `value` (the error
+/// writes shortest round-trip digits, `1e-14`, where `to_string()` writes `0.00000000000001`);
+/// anything else must appear in the error's value as `to_string()` writes it.
 fn expect_rule(p: Params, field: &str, value: impl ToString, rule_part: &str) -> ParamError {
     let e = expect_field(p, field);
     let value = value.to_string();
+    let same = match (e.value.parse::<f64>(), value.parse::<f64>()) {
+        (Ok(got), Ok(want)) => got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+        _ => e.value.contains(&value),
+    };
     assert!(
-        e.value.contains(&value),
-        "`{field}`: got value {:?}, expected it to contain {value:?} (error: {e})",
+        same,
+        "`{field}`: got value {:?}, expected {value:?} (error: {e})",
         e.value
     );
     assert!(
@@ -484,8 +491,9 @@ fn display_names_field_value_and_rule() {
     let mut p = Params::default();
     p.solver.rtol = 1e-14;
     let msg = expect_field(p, "solver.rtol").to_string();
-    // `Display` of f64 writes no exponent: 1e-14 shows as 0.00000000000001.
-    for part in ["solver.rtol", "0.00000000000001", "must"] {
+    // Shortest round-trip form: 1e-14, not `Display`'s 0.00000000000001.
+    assert!(!msg.contains("0.00000000000001"), "{msg}");
+    for part in ["`solver.rtol` = 1e-14", "must"] {
         assert!(msg.contains(part), "got {msg:?}, expected {part:?} in it");
     }
 
@@ -508,4 +516,47 @@ fn first_broken_rule_wins_and_fixing_it_reveals_the_next() {
         ..p
     };
     expect_field(p, "l_v");
+}
+
+#[test]
+fn numbers_in_errors_are_short() {
+    // Extreme values in every f64 field: whatever rule they break, the message writes each
+    // number in shortest round-trip form, so no run of digits is longer than 21 (17
+    // significant digits after the 4 zeros of 0.0000ddd, the longest plain form); Display
+    // would write 1e308 with 309 digits and 5e-324 with 323 zeros.
+    let longest_digit_run = |s: &str| {
+        s.split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0)
+    };
+    let mut refused = 0;
+    for (field, _) in F64_FIELDS {
+        for v in [
+            1e308,
+            -1e308,
+            f64::MAX,
+            5e-324,
+            -5e-324,
+            1.2345678901234567e-300,
+        ] {
+            let Err(e) = with(field, v).validate() else {
+                continue;
+            };
+            refused += 1;
+            let msg = e.to_string();
+            assert!(longest_digit_run(&msg) <= 21, "{field} = {v:e}: {msg}");
+        }
+    }
+    // 93 of the 132 combinations break a rule (counted when this test was written); the
+    // others are valid sets (huge rigidities, a tiny positive d_r, j, g or atol, ...).
+    assert!(refused >= 93, "only {refused} refused");
+    // The value itself, and a number inside the rule.
+    let e = expect_field(with("xi_v", 1e308), "xi_v");
+    assert_eq!(e.value, "1e308");
+    let e = expect_field(with("zeta_r", 1e300), "zeta_r");
+    assert!(
+        e.rule.contains("zeta_r + d = 1e300 must be < l_g = 8"),
+        "{e}"
+    );
 }
