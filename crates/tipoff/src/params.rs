@@ -13,6 +13,7 @@ use std::f64::consts::FRAC_PI_2;
 use crate::error::{Num, ParamError};
 use crate::kinematics::Kinematics;
 use crate::modes::RootChoice;
+use crate::solve::MAX_SAMPLES;
 
 /// `rule!(holds, field, value, "rule", format arguments...)`: unless `holds`, return from the
 /// enclosing function the [`ParamError`] of `field` = `value` breaking the rule (the message is
@@ -268,7 +269,8 @@ pub struct Params {
     /// spaces the full time history of [`crate::simulate`] and also the samples the summary's
     /// extrema are taken over (also in [`crate::takeoff`]): a coarse grid can miss a shoe-force
     /// minimum (1e-4 s agrees with 1e-6 s to 0.6 N on Case 3). It does not affect the
-    /// integration, which is adaptive.
+    /// integration, which is adaptive. It must give at most [`crate::MAX_SAMPLES`] samples up
+    /// to `t_R`.
     pub output_dt: f64,
     /// Integrator settings.
     pub solver: SolverOptions,
@@ -411,7 +413,8 @@ impl Params {
     /// The rules come in steps, each assuming the ones before it hold (the geometry rules
     /// compare finite numbers, the axial motion needs a thrust above the weight): finite
     /// numbers, single-field ranges, the vehicle, the start on the guideway, the derived masses,
-    /// the axial motion, the discretisation, the solver options. [`crate::takeoff`] and
+    /// the axial motion (which gives `t_R`), the discretisation, the solver options. What a
+    /// launch refuses before it integrates, this refuses: [`crate::takeoff`] and
     /// [`crate::simulate`] start by calling it.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_finite()?;
@@ -419,8 +422,8 @@ impl Params {
         self.check_vehicle()?;
         self.check_start_on_guideway()?;
         self.check_derived_masses()?;
-        self.check_axial_motion()?;
-        self.check_discretisation()?;
+        let kin = self.check_axial_motion()?;
+        self.check_discretisation(&kin)?;
         self.check_solver()?;
         Ok(())
     }
@@ -539,9 +542,9 @@ impl Params {
 
     /// The axial motion (module [`crate::kinematics`]): the thrust lifts the vehicle off, the
     /// release point lies ahead of the start, the switch times exist, the vehicle does not
-    /// slide off the guideway's lower end while the thrust builds up.
+    /// slide off the guideway's lower end while the thrust builds up. Returns the kinematics.
     #[rustfmt::skip]
-    fn check_axial_motion(&self) -> Result<(), ParamError> {
+    fn check_axial_motion(&self) -> Result<Kinematics, ParamError> {
         let (p_max, zeta_r, zeta_f) = (self.p_max, self.zeta_r, self.zeta_f());
         let weight_along = self.m_v() * self.g * self.theta_e.sin();
         // Not `p_max > weight_along`: a NaN weight (m_v g overflowing, times sin 0) passes.
@@ -560,12 +563,12 @@ impl Params {
         rule!(!slid_off, "zeta_r", zeta_r,
               "the vehicle slides back {} m while the thrust builds up, off the guideway's \
                lower end; zeta_r must exceed that", Num(zeta_r - min_zeta));
-        Ok(())
+        Ok(kin)
     }
 
-    /// The discretisation: the mode counts, the output grid.
+    /// The discretisation: the mode counts, the output grid up to `t_R` (of `kin`).
     #[rustfmt::skip]
-    fn check_discretisation(&self) -> Result<(), ParamError> {
+    fn check_discretisation(&self, kin: &Kinematics) -> Result<(), ParamError> {
         for (field, n, rigid, flag) in [
             ("n_v", self.n_v, self.rigid_vehicle, "rigid_vehicle"),
             ("n_g", self.n_g, self.rigid_guideway, "rigid_guideway"),
@@ -575,8 +578,13 @@ impl Params {
                    true");
             rule!(rigid || n <= MAX_MODES, field, n, "at most {MAX_MODES} modes are supported");
         }
-        let dt = self.output_dt;
+        let (dt, t_r) = (self.output_dt, kin.t_r());
+        // The grid t_i = i dt up to t_R plus t_F and t_R: what `simulate` reserves room for.
+        let samples = (t_r / dt).ceil() + 3.0;
         rule!(dt > 0.0, "output_dt", dt, "the output spacing must be > 0");
+        rule!(samples <= MAX_SAMPLES as f64, "output_dt", dt,
+              "gives {} samples up to t_R = {} s; at most {MAX_SAMPLES} are allowed",
+              Num(samples), Num(t_r));
         Ok(())
     }
 

@@ -427,6 +427,25 @@ fn output_spacing_must_be_positive() {
 }
 
 #[test]
+fn output_grid_must_fit_the_sample_limit() {
+    // t_R = 0.6876 s for Table 1 (published, Sec. 3.3; Kinematics); the grid holds
+    // ceil(t_R / dt) + 3 samples (t_F and t_R added), at most MAX_SAMPLES = 2e7: dt = 1e-7 gives
+    // 6.9e6 (accepted), 1e-8 gives 6.9e7 and 5e-324 (the smallest positive f64) inf (refused
+    // by validate, as by takeoff and simulate before any work, which expect_rule checks).
+    expect_ok(&with("output_dt", 1e-7), "output_dt = 1e-7");
+    for dt in [1e-8, 1e-300, 5e-324] {
+        let e = expect_rule(with("output_dt", dt), "output_dt", dt, "at most 20000000");
+        assert!(e.rule.contains("up to t_R = 0.6876"), "{e}");
+    }
+    let e = expect_field(with("output_dt", 5e-324), "output_dt");
+    assert_eq!(e.value, "5e-324");
+    assert!(e.rule.starts_with("gives inf samples"), "{e}");
+    // t_R = 0.687626691478104 s (Kinematics, Table 1): ceil(t_R / 1e-8) + 3 = 68762670 + 3.
+    let e = expect_field(with("output_dt", 1e-8), "output_dt");
+    assert!(e.rule.starts_with("gives 68762673 samples"), "{e}");
+}
+
+#[test]
 fn relative_tolerance_must_lie_in_unit_interval() {
     for v in [0.0, -1e-6, 1.0, 2.0] {
         expect_rule(with("solver.rtol", v), "solver.rtol", v, "(0, 1)");
@@ -548,9 +567,9 @@ fn numbers_in_errors_are_short() {
             assert!(longest_digit_run(&msg) <= 21, "{field} = {v:e}: {msg}");
         }
     }
-    // 93 of the 132 combinations break a rule (counted when this test was written); the
+    // 95 of the 132 combinations break a rule (counted with the rules as they are); the
     // others are valid sets (huge rigidities, a tiny positive d_r, j, g or atol, ...).
-    assert!(refused >= 93, "only {refused} refused");
+    assert!(refused >= 95, "only {refused} refused");
     // The value itself, and a number inside the rule.
     let e = expect_field(with("xi_v", 1e308), "xi_v");
     assert_eq!(e.value, "1e308");
