@@ -33,6 +33,18 @@ pub const PSEUDO_RIGID_EI: f64 = 1.2e15;
 /// Largest number of modes per beam accepted by [`Params::validate`].
 pub const MAX_MODES: usize = 200;
 
+/// How far, relative to `L_v`, the front shoe `d_R + d` may lie beyond the vehicle's front end
+/// and still count as on it: round-off only, `2 eps` (`2^-51` = 4.4e-16; 1.8e-15 m for `L_v` =
+/// 4 m). Inputs given as decimals that add up to `L_v` (`d_r = 0.1`, `d = 0.2`, `l_v = 0.3`) are
+/// each the nearest `f64` (relative error `eps/2`), and their sum rounds once more: `d_R + d`
+/// comes out at most `1.5 eps L_v` above `L_v`. Over that distance the shoe is where the end
+/// is (the mode shapes are evaluated by the same formula, `|phi_j'| 2 eps L_v` away from their
+/// end values). Larger excesses are refused; `d` itself gets no slack (`d <= L_v`: equal
+/// decimals give equal `f64`). The default `d_R = (L_v - d)/2` never needs the slack: for
+/// `L_v/2 <= d <= L_v`, `L_v - d` is exact and `d_R + d = (L_v + d)/2 <= L_v` rounds to at most
+/// `L_v` (`d_R = 0` at `d = L_v`); for smaller `d` the sum stays far below `L_v`.
+pub const FRONT_SHOE_SLACK: f64 = 2.0 * f64::EPSILON;
+
 /// Which switch times `t_F`, `t_R` to use (Eqs. 2.4, 2.5; NOTES "Switch times").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(
@@ -223,13 +235,18 @@ pub struct Params {
     pub l_g: f64,
     /// `theta_E`: inclination of the guideway, rad, in [0, pi/2). Default 0.5.
     pub theta_e: f64,
-    /// `d`: distance between the shoes, m, `0 < d < L_v`. Default 3.7.
+    /// `d`: distance between the shoes, m, `0 < d <= L_v`. `d = L_v` puts the shoes at the
+    /// vehicle's two ends (with the default `d_R = 0`), the upper end of the paper's d study
+    /// (Sec. 4.2, 2 to 4 m with `L_v` = 4 m). Default 3.7.
     pub d: f64,
     /// `r_1 d`: distance from the rear shoe to the centre of gravity, m, in `[0, d]`.
     /// Default 2.5.
     pub r1_d: f64,
     /// `d_R`: distance from the vehicle's rear end to the rear shoe, m. `None` (default): the
-    /// symmetric overhang `(L_v - d)/2` = 0.15 m (not stated in the paper, NOTES).
+    /// symmetric overhang `(L_v - d)/2` = 0.15 m (not stated in the paper, NOTES). Both shoes
+    /// must be on the vehicle: `d_R >= 0` and `d_R + d <= L_v`, the latter up to round-off
+    /// (an excess of at most `2 eps L_v`, which decimal inputs adding up to `L_v` can leave, is
+    /// accepted and the shoe taken as at the end, [`FRONT_SHOE_SLACK`]).
     pub d_r: Option<f64>,
     /// `J`: pitch moment of inertia of the vehicle about its centre of gravity, kg m^2. `None`
     /// (default): the uniform beam `m_v L_v^2 / 12` = 2133.33 (not stated in the paper, NOTES).
@@ -492,16 +509,17 @@ impl Params {
         Ok(())
     }
 
-    /// The vehicle: both shoes on it, the centre of gravity between them, a positive pitch
-    /// inertia.
+    /// The vehicle: both shoes on it (at its ends at most, [`FRONT_SHOE_SLACK`]), the centre of
+    /// gravity between them, a positive pitch inertia.
     #[rustfmt::skip]
     fn check_vehicle(&self) -> Result<(), ParamError> {
         let (l_v, d, d_r, r1_d, j) = (self.l_v, self.d, self.d_r(), self.r1_d, self.j());
-        rule!(d < l_v, "d", d, "the shoe spacing must be < l_v = {}", Num(l_v));
+        let (d_f, slack) = (d_r + d, FRONT_SHOE_SLACK * l_v);
+        rule!(d <= l_v, "d", d, "the shoe spacing must be <= l_v = {}", Num(l_v));
         rule!(d_r >= 0.0, "d_r", d_r, "the rear shoe must be on the vehicle (d_r >= 0)");
-        rule!(d_r + d <= l_v, "d_r", d_r,
-              "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {})",
-              Num(d_r + d), Num(l_v));
+        rule!(d_f - l_v <= slack, "d_r", d_r,
+              "the front shoe must be on the vehicle (d_r + d = {} must be <= l_v = {}, up to \
+               round-off 2 eps l_v = {})", Num(d_f), Num(l_v), Num(slack));
         rule!((0.0..=d).contains(&r1_d), "r1_d", r1_d,
               "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})", Num(d));
         rule!(j > 0.0, "j", j, "the pitch inertia must be > 0");

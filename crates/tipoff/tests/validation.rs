@@ -224,16 +224,90 @@ fn gravity_must_be_non_negative() {
 }
 
 #[test]
-fn shoe_spacing_must_be_shorter_than_vehicle() {
-    for v in [4.0, 5.0] {
-        expect_rule(with("d", v), "d", v, "< l_v");
+fn shoe_spacing_must_not_exceed_vehicle() {
+    // The next f64 above l_v = 4 (4 + 8.9e-16: no slack on d itself, two equal decimals give
+    // the same f64), then well beyond.
+    for v in [f64::from_bits(4.0_f64.to_bits() + 1), 4.5, 5.0] {
+        expect_rule(with("d", v), "d", v, "<= l_v");
     }
-    // Shortening the vehicle to the shoe spacing breaks the same rule.
+    // Shoes at both ends of the vehicle (Sec. 4.2 runs d up to L_v = 4 m).
+    expect_ok(&with("d", 4.0), "d = l_v = 4");
     let p = Params {
         l_v: 3.7,
         ..Params::default()
     };
-    expect_rule(p, "d", 3.7, "< l_v");
+    expect_ok(&p, "l_v = d = 3.7");
+    let p = Params {
+        l_v: 3.6,
+        ..Params::default()
+    };
+    expect_rule(p, "d", 3.7, "<= l_v = 3.6");
+}
+
+#[test]
+fn shoes_at_the_vehicle_ends_by_default() {
+    // The default d_R = (L_v - d)/2 is exactly 0 at d = L_v, and for d just below L_v it puts
+    // both shoes on the vehicle with no round-off slack needed (params::FRONT_SHOE_SLACK):
+    // checked for the 1000 f64 below L_v and a spread of d, for several L_v.
+    for l_v in [4.0, 0.3, 1.0, 4.1, 7.7, 1e3] {
+        let at = |d: f64| Params {
+            l_v,
+            d,
+            r1_d: 0.5 * d,
+            ..Params::default()
+        };
+        assert_eq!(at(l_v).d_r(), 0.0, "d_R at d = l_v = {l_v}");
+        let below = (1..=1000).map(|k| f64::from_bits(l_v.to_bits() - k));
+        let spread = (1..=1000).map(|i| l_v * i as f64 / 1000.0);
+        for d in below.chain(spread) {
+            let p = at(d);
+            let d_r = p.d_r();
+            assert!(
+                d_r >= 0.0 && d_r + d <= l_v,
+                "l_v = {l_v}, d = {d:e}: d_R = {d_r:e}, d_R + d = {:e}",
+                d_r + d
+            );
+            if let Err(e) = p.validate() {
+                // A short guideway may refuse a long vehicle; never the shoes' position.
+                assert!(
+                    !["d", "d_r"].contains(&e.field),
+                    "l_v = {l_v}, d = {d:e}: {e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn front_shoe_round_off_slack() {
+    // Decimals that add up to l_v, whose f64 sum exceeds it by round-off: 0.1 + 0.2 =
+    // 0.30000000000000004 > 0.3 (by 0.83 eps relative), 0.041 + 4.059 = 4.1000000000000005 >
+    // 4.1 (0.98 eps; found by a search over three-decimal splits). Accepted, within 2 eps l_v.
+    for (l_v, d_r, d) in [(0.3, 0.1, 0.2), (4.1, 0.041, 4.059)] {
+        assert!(d_r + d > l_v, "{d_r} + {d} should exceed {l_v} in f64");
+        let p = Params {
+            l_v,
+            d,
+            d_r: Some(d_r),
+            r1_d: 0.5 * d,
+            ..Params::default()
+        };
+        expect_ok(&p, &format!("d_r = {d_r}, d = {d}, l_v = {l_v}"));
+    }
+    // With l_v = d = 4 (ulp 8.9e-16, slack 2 eps * 4 = 1.8e-15): d_r = 8.9e-16 puts the front
+    // shoe 1 ulp beyond the end (accepted), d_r = 3e-15 3 ulps (2.7e-15, refused), 1e-12 and
+    // 0.01 far beyond it (refused).
+    let at = |d_r: f64| Params {
+        d: 4.0,
+        d_r: Some(d_r),
+        ..Params::default()
+    };
+    assert_eq!(8.9e-16 + 4.0, f64::from_bits(4.0_f64.to_bits() + 1));
+    expect_ok(&at(8.9e-16), "front shoe 1 ulp beyond l_v = 4");
+    for d_r in [3e-15, 1e-12, 0.01] {
+        let e = expect_rule(at(d_r), "d_r", d_r, "front shoe must be on the vehicle");
+        assert!(e.rule.contains("round-off"), "{e}");
+    }
 }
 
 #[test]
@@ -578,4 +652,82 @@ fn numbers_in_errors_are_short() {
         e.rule.contains("zeta_r + d = 1e300 must be < l_g = 8"),
         "{e}"
     );
+}
+
+/// The take-off values compared between launches, with names for the messages.
+fn takeoff_values(p: &Params) -> [(&'static str, f64); 7] {
+    let s = takeoff(p).unwrap_or_else(|e| panic!("d = {}: {e}", p.d));
+    [
+        ("theta_deg", s.theta_deg()),
+        ("theta_dot_deg", s.theta_dot_deg()),
+        ("w_cg(t_R)", s.at_t_r.w_cg),
+        ("t_F", s.t_f),
+        ("t_R", s.t_r),
+        ("min lambda_1", s.min_lambda_1.value),
+        ("max lambda_2", s.max_lambda_2.value),
+    ]
+}
+
+#[test]
+fn shoes_at_the_vehicle_ends_launch() {
+    // d = L_v = 4 m, d_R = 0: the shoes at x = 0 and x = L_v of the free-free modes. Every
+    // model runs and gives finite take-off values.
+    let ends = Params {
+        d: 4.0,
+        ..Params::default()
+    };
+    for model in [
+        Model::ElasticElastic,
+        Model::RigidElastic,
+        Model::RigidRigid,
+        Model::YaoZhang,
+    ] {
+        for rigid in [Rigid::Pseudo, Rigid::True] {
+            let p = ends.clone().with_model(model, rigid);
+            for (what, v) in takeoff_values(&p) {
+                assert!(v.is_finite(), "{model:?} {rigid:?}: {what} = {v}");
+            }
+        }
+    }
+    let sol = simulate(&ends).expect("d = l_v launches");
+    assert!(sol
+        .history
+        .iter()
+        .all(|s| s.theta.is_finite() && s.lambda_1.is_finite()));
+
+    // Continuity at the end: moving both shoes 0.5e-9 m inwards (d = L_v - 1e-9, d_R =
+    // 0.5e-9) changes the take-off values by what their slope in d gives, ~1.3e-9 deg in
+    // theta (the slope is ~1.3 deg/m, measured from d = L_v - 1e-3; the integrator takes the
+    // same 689 steps for both). Measured relative changes: 6.5e-10 (theta), 3.0e-10 (rate),
+    // 3.8e-9 (min lambda_1, the most sensitive). Tolerance 1e-8 relative: above those, and
+    // 100x below the integration tolerance rtol = 1e-6, so that anything special about
+    // evaluating the modes exactly at the ends would show.
+    let inside = Params {
+        d: 4.0 - 1e-9,
+        ..Params::default()
+    };
+    // 4 - 1e-9 is rounded to the f64 grid of 8.9e-16 there.
+    assert!(
+        (inside.d_r() - 0.5e-9).abs() < 1e-15,
+        "d_R = {:e}",
+        inside.d_r()
+    );
+    // And the round-off slack (front_shoe_round_off_slack): both shoes moved 8.9e-16 m
+    // forwards, the front one 1 ulp beyond the end, gives the same values (same tolerance;
+    // measured: at most 5.8e-12 relative).
+    let beyond = Params {
+        d: 4.0,
+        d_r: Some(8.9e-16),
+        ..Params::default()
+    };
+    let at_ends = takeoff_values(&ends);
+    for (other, how) in [(&inside, "d = l_v - 1e-9"), (&beyond, "d_r = 8.9e-16")] {
+        for ((what, v), (_, near)) in at_ends.into_iter().zip(takeoff_values(other)) {
+            let tol = 1e-8 * v.abs();
+            assert!(
+                (v - near).abs() <= tol,
+                "{what}: {v} at d = l_v, {near} at {how} (tol {tol:e})"
+            );
+        }
+    }
 }
