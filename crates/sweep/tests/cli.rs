@@ -725,7 +725,7 @@ fn shipped_studies_and_parameter_files_are_valid() {
     let t = TempDir::new().unwrap();
     for (f, points) in [
         ("guideway_length", "243 = 81 (l_g) x 3 (ei)"),
-        ("shoe_distance", "120 = 40 (d) x 3 (ei)"),
+        ("shoe_distance", "123 = 41 (d) x 3 (ei)"),
         (
             "mass_rigidity",
             "1681 = 41 (mass_ratio) x 41 (rigidity_ratio)",

@@ -75,9 +75,9 @@ pub fn markdown(inp: &Input<'_>) -> String {
          take-off values; switch times use the paper's convention (t_F = 0.5136 s, t_R = \
          0.6876 s for Table 1).\n\
          - Section 4: when L_g or d changes, zeta_R stays 0.1 m and zeta_F = L_g - d - \
-         zeta_R; in the d study r_1 = 2.5/3.7 and d_R = (L_v - d)/2 (d runs to 3.95 m: d = \
-         L_v = 4 m is not a vehicle); M_r and R_r vary the guideway only (rho_g A_g = m_v / \
-         (M_r L_g), E_g I_g = E_v I_v / R_r).\n\
+         zeta_R; in the d study r_1 = 2.5/3.7 and d_R = (L_v - d)/2 (d runs to L_v = 4 m, \
+         where d_R = 0: the shoes at the vehicle's ends); M_r and R_r vary the guideway only \
+         (rho_g A_g = m_v / (M_r L_g), E_g I_g = E_v I_v / R_r).\n\
          - Readings: a trend word (\"decrease\", \"reduce\", \"increase\" with a design \
          variable) is tested on magnitudes, the paper's own explanation being a weaker or \
          stronger tip-off; a comparison (\"EI02 smaller than EI03\") is tested signed, \
