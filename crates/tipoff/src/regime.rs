@@ -239,13 +239,9 @@ pub enum Detail {
     Output(String),
 }
 
-/// Shortest round-trip text of a number (`{}` for moderate magnitudes, else `{:e}`).
-pub(crate) fn num(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
+/// Shortest round-trip text of a number ([`crate::error::Num`], as every message writes them).
+fn num(v: f64) -> String {
+    crate::error::Num(v).to_string()
 }
 
 /// A value with 4 significant digits (messages only).
