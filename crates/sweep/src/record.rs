@@ -272,7 +272,7 @@ mod tests {
     #[test]
     fn every_status_is_listed_once_under_its_serde_name() {
         let names: Vec<&str> = Status::ALL.iter().map(|s| s.as_str()).collect();
-        assert_eq!(names, ["ok", "failed", "invalid"]);
+        assert_eq!(names, ["ok", "failed", "out_of_regime", "invalid"]);
         for s in Status::ALL {
             assert_eq!(
                 serde_json::to_string(&s).unwrap(),

@@ -685,6 +685,7 @@ mod tests {
             Status::Invalid,
             Status::Ok,
             Status::Failed,
+            Status::OutOfRegime,
             Status::Ok,
         ] {
             t.add(s);
@@ -692,18 +693,23 @@ mod tests {
         assert_eq!(
             t,
             Totals {
-                points: 5,
+                points: 6,
                 ok: 3,
                 failed: 1,
+                out_of_regime: 1,
                 invalid: 1
             }
         );
         assert_eq!(t.get(Status::Ok), 3);
-        assert_eq!(t.counts_text(), "3 ok, 1 failed, 1 invalid");
-        // The serialised order is the one table.json and run.json have always had.
+        assert_eq!(t.get(Status::OutOfRegime), 1);
+        assert_eq!(
+            t.counts_text(),
+            "3 ok, 1 failed, 1 out_of_regime, 1 invalid"
+        );
+        // The serialised order: points, then Status::ALL.
         assert_eq!(
             serde_json::to_string(&t).unwrap(),
-            r#"{"points":5,"ok":3,"failed":1,"invalid":1}"#
+            r#"{"points":6,"ok":3,"failed":1,"out_of_regime":1,"invalid":1}"#
         );
     }
 

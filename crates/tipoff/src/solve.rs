@@ -232,7 +232,7 @@ impl<'s> OdeEquations for Equations<'s> {
 pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
     params.validate()?;
     let sys = System::new(params);
-    let n = expected_samples(params, &sys)?;
+    let n = expected_samples(params, &sys);
     let mut rec = Recorder::new(Some(Vec::with_capacity(n)), None);
     match run(params, &sys, &mut rec) {
         Ok(summary) => Ok(Solution {
@@ -258,7 +258,6 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
 pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     params.validate()?;
     let sys = System::new(params);
-    expected_samples(params, &sys)?;
     // Screening needs the step's dense output after the integrator has moved on: ours
     // (module `grid`) for the methods that interpolate by Hermite, diffsol's own (TR-BDF2's
     // continuous extension, BDF's Nordsieck polynomial) and no screening for the others.
@@ -279,20 +278,10 @@ fn hermite_dense(method: Method) -> bool {
     }
 }
 
-fn expected_samples(params: &Params, sys: &System) -> Result<usize, SolveError> {
-    let n = (sys.kin.t_r() / params.output_dt).ceil() + 3.0;
-    if n > MAX_SAMPLES as f64 {
-        return Err(crate::error::ParamError::new(
-            "output_dt",
-            params.output_dt,
-            format!(
-                "gives {n:.0} samples up to t_R = {} s; at most {MAX_SAMPLES} are allowed",
-                sys.kin.t_r()
-            ),
-        )
-        .into());
-    }
-    Ok(n as usize)
+/// Samples of a full history on the output grid (at most [`MAX_SAMPLES`]:
+/// [`Params::validate`] refuses a finer grid).
+fn expected_samples(params: &Params, sys: &System) -> usize {
+    ((sys.kin.t_r() / params.output_dt).ceil() + 3.0) as usize
 }
 
 /// Collects samples: the running extrema always, the history if asked for.
