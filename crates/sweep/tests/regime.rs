@@ -1,0 +1,119 @@
+//! Launches outside the model's validity regime through the real `sweep` binary: status
+//! `out_of_regime` in `points.jsonl` (with the values computed anyway) and in the tables
+//! (without them), counted apart from `failed` in `run.json` and the summary, exit code 1;
+//! `sweep launch` exits 1 saying `out of regime` and why, and prints no NaN.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value as Json;
+use tempfile::TempDir;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+
+fn sweep(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the sweep binary runs")
+}
+
+/// Three guideway rigidities, two modes per beam (measured with `sweep launch`):
+/// - 1.2e7 (Table 1): inside the regime;
+/// - 3e5: the guideway slope reaches 0.1504 rad > 0.15 at its upper support at t = 0.345 s,
+///   in the two-shoe phase: out of regime during the launch, which goes on to t_R;
+/// - 1e5: the static sag alone gives a slope of 0.46 rad at the lower support (the
+///   simply supported beam under its central-load estimate `P L^2 / (16 E I)` = 0.55 rad
+///   for the whole weight at mid-span): out of regime before any integration.
+const STUDY: &str =
+    "[base]\nn_v = 2\nn_g = 2\n\n[[axis]]\nparam = \"e_g_i_g\"\nvalues = [1.2e7, 3e5, 1e5]\n";
+
+#[test]
+fn out_of_regime_points_are_counted_apart_and_never_tabulated() {
+    let tmp = TempDir::new().unwrap();
+    let dir = tmp.path();
+    fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "2"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("1 ok, 0 failed, 2 out_of_regime, 0 invalid"),
+        "{err}"
+    );
+
+    let recs: Vec<Json> = fs::read_to_string(dir.join("r/points.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let by_index = |i: u64| recs.iter().find(|r| r["index"] == i).unwrap();
+    assert_eq!(by_index(0)["status"], "ok");
+    let dynamic = by_index(1);
+    assert_eq!(dynamic["status"], "out_of_regime");
+    let e = dynamic["error"].as_str().unwrap();
+    assert!(
+        e.starts_with("out of regime: guideway elastic slope") && e.contains("two-shoe phase"),
+        "{e}"
+    );
+    // The launch went on to t_R: its values are in the record, to look at.
+    assert!(dynamic["outputs"]["theta_deg"].is_f64(), "{dynamic}");
+    let stat = by_index(2);
+    assert_eq!(stat["status"], "out_of_regime");
+    let e = stat["error"].as_str().unwrap();
+    assert!(e.contains("in the static equilibrium"), "{e}");
+    assert!(stat["outputs"].is_null(), "not integrated: {stat}");
+
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(dir.join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(run["totals"]["out_of_regime"], 2, "{run}");
+    assert_eq!(run["totals"]["failed"], 0, "{run}");
+
+    // Tables: the status, the reason, and no values.
+    let table: Json =
+        serde_json::from_str(&fs::read_to_string(dir.join("r/table.json")).unwrap()).unwrap();
+    let rows = table["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["status"], "ok");
+    assert!(rows[0]["theta_deg"].is_f64());
+    for r in &rows[1..] {
+        assert_eq!(r["status"], "out_of_regime", "{r}");
+        assert!(
+            r["theta_deg"].is_null() && r["theta_dot_deg"].is_null(),
+            "{r}"
+        );
+        assert!(
+            r["error"].as_str().unwrap().starts_with("out of regime: "),
+            "{r}"
+        );
+    }
+    let csv = fs::read_to_string(dir.join("r/table.csv")).unwrap();
+    assert!(csv.contains("2 out_of_regime"), "{csv}");
+    assert!(!csv.contains("NaN"), "{csv}");
+}
+
+/// The NaN reproducer of issue 9 (guideway deflection -21 m on a 13 m span): `sweep launch`
+/// exits 1 with the reason, writes no history, prints no NaN.
+#[test]
+fn launch_out_of_regime_exits_1_with_the_reason() {
+    let tmp = TempDir::new().unwrap();
+    let dir = tmp.path();
+    fs::write(
+        dir.join("p.toml"),
+        "e_v_i_v = 121392\ne_g_i_g = 372190\nrho_v_a_v = 937.136\nrho_g_a_g = 24.1069\n\
+         xi_v = 0.0191771\nxi_g = 0.015569\nl_g = 13.1137\nd = 2.38007\nr1_d = 1.0598\n\
+         theta_e = 0.510845\nt_b = 0.0762325\np_max = 170091\nn_v = 16\nn_g = 18\n",
+    )
+    .unwrap();
+    let o = sweep(dir, &["launch", "p.toml", "--out", "h.csv"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("out of regime: guideway elastic slope"),
+        "{err}"
+    );
+    assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}{out}");
+    assert!(!dir.join("h.csv").exists());
+}
