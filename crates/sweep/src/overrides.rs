@@ -19,6 +19,8 @@ use std::sync::OnceLock;
 use serde_json::{Map, Value as Json};
 use tipoff::{Model, Params, Rigid};
 
+use crate::error::num;
+
 /// Preset key: one of the paper's models.
 pub const MODEL_KEY: &str = "model";
 /// Preset key: how rigid bodies are represented.
@@ -109,7 +111,12 @@ pub(crate) fn toml_to_json(v: &toml::Value, key: &str) -> Result<Json, KeyError>
         toml::Value::Integer(i) => Json::from(*i),
         toml::Value::Float(f) => match serde_json::Number::from_f64(*f) {
             Some(n) => Json::Number(n),
-            None => return Err(KeyError::new(key, format!("{f} is not a finite number"))),
+            None => {
+                return Err(KeyError::new(
+                    key,
+                    format!("{} is not a finite number", num(*f)),
+                ))
+            }
         },
         toml::Value::Boolean(b) => Json::Bool(*b),
         toml::Value::Datetime(_) => {

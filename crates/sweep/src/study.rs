@@ -47,7 +47,7 @@ use sha2::{Digest, Sha256};
 use tipoff::{ParamError, Params};
 
 use crate::axis::{self, Scale};
-use crate::error::StudyError;
+use crate::error::{excerpt, num, toml_text, StudyError};
 use crate::outputs::{self, Output};
 use crate::overrides::{self, join, KeyError};
 
@@ -364,22 +364,72 @@ impl Plan {
 
     /// `81 (l_g) x 3 (ei)`.
     pub fn shape_text(&self) -> String {
-        if self.dims.is_empty() {
-            return "no axes".into();
-        }
-        self.dims
-            .iter()
-            .map(|d| {
-                let names: Vec<&str> = d.axes.iter().map(|&a| self.axes[a].name.as_str()).collect();
-                if names.len() == 1 {
-                    format!("{} ({})", d.len, names[0])
-                } else {
-                    format!("{} ({} zipped)", d.len, names.join(", "))
-                }
-            })
-            .collect::<Vec<_>>()
-            .join(" x ")
+        shape_text(&self.axes, &self.dims)
     }
+}
+
+/// The rule a study name breaks, if any. The name names the results directory
+/// (`results/<name>`), so it must be one visible, portable file name.
+pub fn name_rule_broken(name: &str) -> Option<String> {
+    let portable = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.';
+    let why = "it names the results directory";
+    #[rustfmt::skip]
+    let rules = [
+        (name.is_empty(), format!("must not be empty ({why})")),
+        (!name.chars().all(portable), format!("must be letters, digits, `_`, `-`, `.` ({why})")),
+        (name.starts_with('.'), format!("must not start with `.` ({why}: `.`, `..` or hidden)")),
+    ];
+    rules
+        .into_iter()
+        .find_map(|(broken, rule)| broken.then_some(rule))
+}
+
+/// `81 (l_g) x 3 (ei)`: each dimension's length and axes.
+fn shape_text(axes: &[Axis], dims: &[Dim]) -> String {
+    if dims.is_empty() {
+        return "no axes".into();
+    }
+    dims.iter()
+        .map(|d| {
+            let names: Vec<&str> = d.axes.iter().map(|&a| axes[a].name.as_str()).collect();
+            if names.len() == 1 {
+                format!("{} ({})", d.len, names[0])
+            } else {
+                format!("{} ({} zipped)", d.len, names.join(", "))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" x ")
+}
+
+/// The value index of every axis at grid point `index` (row-major, first dimension slowest).
+fn grid_coords(index: usize, dims: &[Dim], coords: &mut [usize]) {
+    let mut rem = index;
+    for d in dims.iter().rev() {
+        let i = rem % d.len;
+        rem /= d.len;
+        for &a in &d.axes {
+            coords[a] = i;
+        }
+    }
+}
+
+/// Whether `fields` holds `field`.
+fn has(fields: &[String], field: &str) -> bool {
+    fields.iter().any(|f| f == field)
+}
+
+/// An axis's values as `sweep check` and the tables describe them: all of them up to 8, else
+/// the first 4, `...` and the last 2.
+fn values_text(values: &[AxisValue]) -> String {
+    let mut labels: Vec<String> = values.iter().map(|v| json_text(&v.label())).collect();
+    if labels.len() > 8 {
+        let tail = labels.split_off(labels.len() - 2);
+        labels.truncate(4);
+        labels.push("...".into());
+        labels.extend(tail);
+    }
+    labels.join(", ")
 }
 
 /// `name = value, ...` of axis values.
@@ -406,6 +456,14 @@ struct Builder<'a> {
     path: &'a Path,
 }
 
+/// Where the values of a parameter axis come from.
+enum Source {
+    /// `values = [...]`.
+    List(Vec<toml::Value>),
+    /// A range, given at `key`: `axis[a]` (its own keys) or `axis[a].values` (inline table).
+    Range { key: String, range: RangeSpec },
+}
+
 impl Builder<'_> {
     fn err(&self, key: impl Into<String>, reason: impl Into<String>) -> StudyError {
         StudyError::key(self.path, key, reason)
@@ -415,200 +473,41 @@ impl Builder<'_> {
         self.err(e.key, e.reason)
     }
 
+    /// A table of rules `(broken, key, reason)`, checked in order: the first rule broken is
+    /// the error.
+    fn refuse_first<R: AsRef<str>>(&self, rules: &[(bool, String, R)]) -> Result<(), StudyError> {
+        match rules.iter().find(|(broken, ..)| *broken) {
+            Some((_, key, reason)) => Err(self.err(key.clone(), reason.as_ref())),
+            None => Ok(()),
+        }
+    }
+
+    /// Check and expand a parsed study, in the order the errors are reported.
     fn build(&self, file: StudyFile, text: &str) -> Result<Plan, StudyError> {
-        let path = self.path;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "study".into());
-        let name = file.study.name.clone().unwrap_or(stem);
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
-            || name.starts_with('.')
-        {
-            let origin = if file.study.name.is_some() {
-                "`[study] name`"
-            } else {
-                "the study name (the file stem, unless `[study] name` is set)"
-            };
-            return Err(self.err(
-                "study.name",
-                format!("{origin} `{name}` must be letters, digits, `_`, `-`, `.` (it names the results directory)"),
-            ));
-        }
-
-        // [base]
-        let mut base = Params::default();
-        overrides::apply_table(&mut base, &file.base, "base", &[]).map_err(|e| self.key_err(e))?;
-        let base_fields = overrides::fields_set_by(&file.base, &[]);
-        if base_fields.iter().any(|f| f == "zeta_f") {
-            return Err(self.err("base.zeta_f", ZETA_F_DERIVED));
-        }
-
-        // Axes.
-        let mut axes = Vec::new();
-        for (a, spec) in file.axis.iter().enumerate() {
-            axes.push(self.axis(a, spec, &base)?);
-        }
-        for (a, ax) in axes.iter().enumerate() {
-            if RESERVED.contains(&ax.name.as_str()) || outputs::find(&ax.name).is_some() {
-                return Err(self.err(
-                    format!("axis[{a}].name"),
-                    format!("`{}` is a column name the table reserves for an output or its own use; name the axis otherwise", ax.name),
-                ));
-            }
-            if axes[..a].iter().any(|b| b.name == ax.name) {
-                return Err(self.err(
-                    format!("axis[{a}].name"),
-                    format!("two axes are named `{}`; give one a `name`", ax.name),
-                ));
-            }
-        }
-
-        // Dimensions.
-        let combine = file.study.combine;
-        let mut dims: Vec<(Option<String>, Dim)> = Vec::new();
-        for (a, spec) in file.axis.iter().enumerate() {
-            let group = match (combine, &spec.group) {
-                (Combine::Zip, Some(_)) => {
-                    return Err(self.err(
-                        format!("axis[{a}].group"),
-                        "with combine = \"zip\" every axis is zipped already; remove `group` or use combine = \"product\"",
-                    ))
-                }
-                (Combine::Zip, None) => Some(String::new()),
-                (Combine::Product, g) => g.clone(),
-            };
-            let len = axes[a].values.len();
-            match dims.iter_mut().find(|(g, _)| g.is_some() && *g == group) {
-                Some((g, d)) => {
-                    if d.len != len {
-                        let other = d.axes[0];
-                        let key = if combine == Combine::Zip {
-                            "study.combine".to_string()
-                        } else {
-                            format!("axis[{a}].group")
-                        };
-                        return Err(self.err(
-                            key,
-                            format!(
-                                "zipped axes need equal lengths: `{}` has {} values, `{}` has {len}{}",
-                                axes[other].name,
-                                d.len,
-                                axes[a].name,
-                                g.as_deref()
-                                    .filter(|g| !g.is_empty())
-                                    .map(|g| format!(" (group `{g}`)"))
-                                    .unwrap_or_default()
-                            ),
-                        ));
-                    }
-                    d.axes.push(a);
-                }
-                None => dims.push((group, Dim { axes: vec![a], len })),
-            }
-        }
-        let dims: Vec<Dim> = dims.into_iter().map(|(_, d)| d).collect();
-
-        // Size cap, before anything is expanded.
-        let cap = match file.study.max_points {
-            Some(m) if m == 0 || m > HARD_MAX_POINTS => {
-                return Err(self.err(
-                    "study.max_points",
-                    format!("must lie in 1..={HARD_MAX_POINTS}"),
-                ))
-            }
-            Some(m) => m,
-            None => DEFAULT_MAX_POINTS,
-        };
-        let total = dims
+        let name = self.study_name(&file.study)?;
+        let (base, base_fields) = self.base(&file.base)?;
+        let axes = file
+            .axis
             .iter()
-            .try_fold(1usize, |acc, d| acc.checked_mul(d.len))
-            .filter(|&t| t <= cap);
-        let Some(total) = total else {
-            let sizes: Vec<String> = dims.iter().map(|d| d.len.to_string()).collect();
-            let product: f64 = dims.iter().map(|d| d.len as f64).product();
-            return Err(self.err(
-                "study.max_points",
-                format!(
-                    "the grid has {product:.0} points ({}), above the cap of {cap}{}",
-                    sizes.join(" x "),
-                    if cap < HARD_MAX_POINTS {
-                        format!(
-                            "; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant"
-                        )
-                    } else {
-                        "; split the study".to_string()
-                    }
-                ),
-            ));
-        };
-
-        // Couplings and conflicts.
+            .enumerate()
+            .map(|(a, spec)| self.axis(a, spec, &base))
+            .collect::<Result<Vec<_>, _>>()?;
+        self.axis_names(&axes)?;
+        let combine = file.study.combine;
+        let dims = self.dims(&file.axis, &axes, combine)?;
+        let total = self.grid_size(&axes, &dims, file.study.max_points)?;
         self.conflicts(&axes, &base_fields, file.couplings)?;
-
-        // Outputs.
         let columns = self.output_list("outputs.columns", file.outputs.columns.as_ref(), None)?;
         let matrices = self.output_list(
             "outputs.matrices",
             file.outputs.matrices.as_ref(),
             Some(&columns),
         )?;
-
-        // Expansion.
-        let mut points = Vec::with_capacity(total);
-        let mut invalid: Vec<(usize, ParamError)> = Vec::new();
-        let mut coords = vec![0usize; axes.len()];
-        let base_json = overrides::to_json(&base);
-        let mut plan_hasher = Sha256::new();
-        plan_hasher.update(b"sweep plan v1\n");
-        for index in 0..total {
-            let mut rem = index;
-            for d in dims.iter().rev() {
-                let i = rem % d.len;
-                rem /= d.len;
-                for &a in &d.axes {
-                    coords[a] = i;
-                }
-            }
-            let params = self.resolve(&base, &base_json, &axes, &coords, file.couplings)?;
-            let params_json = serde_json::to_string(&params).expect("Params serialises");
-            let params_sha256 = sha256_hex(params_json.as_bytes());
-            plan_hasher.update(params_sha256.as_bytes());
-            let bad = params.validate().err();
-            if let Some(e) = &bad {
-                invalid.push((index, e.clone()));
-            }
-            points.push(Point {
-                index,
-                coords: coords.clone(),
-                params,
-                params_json,
-                params_sha256,
-                invalid: bad,
-            });
-        }
+        let (points, plan_sha256) = self.expand(&base, &axes, &dims, total, file.couplings)?;
         if file.study.on_invalid == OnInvalid::Error {
-            if let Some((index, e)) = invalid.first() {
-                let p = &points[*index];
-                let set_by = source_of(e.field, &axes, &p.coords, &base_fields, file.couplings)
-                    .map(|s| format!(" (`{}` set by {s})", e.field))
-                    .unwrap_or_default();
-                return Err(StudyError::InvalidPoint {
-                    path: path.to_path_buf(),
-                    index: *index,
-                    coords: coords_text(&axes, &p.coords),
-                    set_by,
-                    count: invalid.len(),
-                    total,
-                    source: Box::new(e.clone()),
-                });
-            }
+            self.refuse_invalid(&points, &axes, &base_fields, file.couplings)?;
         }
-        let plan_sha256 = hex(&plan_hasher.finalize());
-
+        let path = self.path;
         Ok(Plan {
             path: path.to_path_buf(),
             file_name: path
@@ -631,9 +530,210 @@ impl Builder<'_> {
         })
     }
 
-    fn axis(&self, a: usize, spec: &AxisSpec, base: &Params) -> Result<Axis, StudyError> {
+    /// `[study] name`, or the file stem; it must pass [`name_rule_broken`].
+    fn study_name(&self, study: &StudySection) -> Result<String, StudyError> {
+        let stem = self
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "study".into());
+        let name = study.name.clone().unwrap_or(stem);
+        let Some(rule) = name_rule_broken(&name) else {
+            return Ok(name);
+        };
+        let origin = if study.name.is_some() {
+            "`[study] name`"
+        } else {
+            "the study name (the file stem, unless `[study] name` is set)"
+        };
+        Err(self.err(
+            "study.name",
+            format!("{origin} `{}` {rule}", excerpt(&name)),
+        ))
+    }
+
+    /// `[base]` applied to the defaults, and the fields it sets.
+    fn base(&self, table: &toml::Table) -> Result<(Params, Vec<String>), StudyError> {
+        let mut base = Params::default();
+        overrides::apply_table(&mut base, table, "base", &[]).map_err(|e| self.key_err(e))?;
+        let fields = overrides::fields_set_by(table, &[]);
+        if fields.iter().any(|f| f == "zeta_f") {
+            return Err(self.err("base.zeta_f", ZETA_F_DERIVED));
+        }
+        Ok((base, fields))
+    }
+
+    /// Axis names are table columns: none reserved, none twice.
+    fn axis_names(&self, axes: &[Axis]) -> Result<(), StudyError> {
+        for (a, ax) in axes.iter().enumerate() {
+            let name = excerpt(&ax.name);
+            let reserved = format!("`{name}` is a column name the table reserves for an output or its own use; name the axis otherwise");
+            let twin = axes[..a].iter().position(|b| b.name == ax.name);
+            let twice = format!(
+                "axis[{}] is named `{name}` too; give one a `name`",
+                twin.unwrap_or_default()
+            );
+            let key = format!("axis[{a}].name");
+            let taken = RESERVED.contains(&ax.name.as_str()) || outputs::find(&ax.name).is_some();
+            self.refuse_first(&[(taken, key.clone(), reserved), (twin.is_some(), key, twice)])?;
+        }
+        Ok(())
+    }
+
+    /// The grid's dimensions: each ungrouped axis is one; the axes of a `group` (with
+    /// `combine = "zip"`: all axes) are one, zipped, and need equal lengths.
+    fn dims(
+        &self,
+        specs: &[AxisSpec],
+        axes: &[Axis],
+        combine: Combine,
+    ) -> Result<Vec<Dim>, StudyError> {
+        let mut dims: Vec<(Option<String>, Dim)> = Vec::new();
+        for (a, spec) in specs.iter().enumerate() {
+            let group = match (combine, &spec.group) {
+                (Combine::Zip, Some(_)) => {
+                    return Err(self.err(
+                        format!("axis[{a}].group"),
+                        "with combine = \"zip\" every axis is zipped already; remove `group` or use combine = \"product\"",
+                    ))
+                }
+                (Combine::Zip, None) => Some(String::new()),
+                (Combine::Product, g) => g.clone(),
+            };
+            let len = axes[a].values.len();
+            match dims.iter_mut().find(|(g, _)| g.is_some() && *g == group) {
+                Some((g, d)) if d.len != len => {
+                    let key = match combine {
+                        Combine::Zip => "study.combine".to_string(),
+                        Combine::Product => format!("axis[{a}].group"),
+                    };
+                    let group = g
+                        .as_deref()
+                        .filter(|g| !g.is_empty())
+                        .map(|g| format!(" (group `{}`)", excerpt(g)))
+                        .unwrap_or_default();
+                    return Err(self.err(
+                        key,
+                        format!(
+                            "zipped axes need equal lengths: `{}` has {} values, `{}` has {len}{group}",
+                            axes[d.axes[0]].name, d.len, axes[a].name,
+                        ),
+                    ));
+                }
+                Some((_, d)) => d.axes.push(a),
+                None => dims.push((group, Dim { axes: vec![a], len })),
+            }
+        }
+        Ok(dims.into_iter().map(|(_, d)| d).collect())
+    }
+
+    /// The number of points, counted in integers before anything is expanded: refused above
+    /// the cap (`[study] max_points`) and when the count overflows.
+    fn grid_size(
+        &self,
+        axes: &[Axis],
+        dims: &[Dim],
+        max_points: Option<usize>,
+    ) -> Result<usize, StudyError> {
+        let cap = match max_points {
+            Some(m) if m == 0 || m > HARD_MAX_POINTS => {
+                return Err(self.err(
+                    "study.max_points",
+                    format!("must lie in 1..={HARD_MAX_POINTS}, not {m}"),
+                ))
+            }
+            Some(m) => m,
+            None => DEFAULT_MAX_POINTS,
+        };
+        let count = dims
+            .iter()
+            .try_fold(1usize, |acc, d| acc.checked_mul(d.len));
+        let shape = shape_text(axes, dims);
+        let raise =
+            format!("; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant");
+        let reason = match count {
+            Some(n) if n <= cap => return Ok(n),
+            Some(n) if cap < HARD_MAX_POINTS => {
+                format!("the grid has {n} points ({shape}), above the cap of {cap}{raise}")
+            }
+            Some(n) => {
+                format!("the grid has {n} points ({shape}), above the cap of {cap}; split the study")
+            }
+            None => format!(
+                "the grid's number of points ({shape}) overflows a {}-bit count (it exceeds {}), far above the cap of {cap}; split the study",
+                usize::BITS,
+                usize::MAX
+            ),
+        };
+        Err(self.err("study.max_points", reason))
+    }
+
+    /// Every point in grid order, resolved and validated (`Params::validate`), and the plan
+    /// hash over their resolved parameters.
+    fn expand(
+        &self,
+        base: &Params,
+        axes: &[Axis],
+        dims: &[Dim],
+        total: usize,
+        couplings: Couplings,
+    ) -> Result<(Vec<Point>, String), StudyError> {
         let base_json = overrides::to_json(base);
-        let at = |k: &str| format!("axis[{a}].{k}");
+        let mut plan_hasher = Sha256::new();
+        plan_hasher.update(b"sweep plan v1\n");
+        let mut points = Vec::with_capacity(total);
+        let mut coords = vec![0usize; axes.len()];
+        for index in 0..total {
+            grid_coords(index, dims, &mut coords);
+            let params = self.resolve(base, &base_json, axes, &coords, couplings)?;
+            let params_json = serde_json::to_string(&params).expect("Params serialises");
+            let params_sha256 = sha256_hex(params_json.as_bytes());
+            plan_hasher.update(params_sha256.as_bytes());
+            let invalid = params.validate().err();
+            points.push(Point {
+                index,
+                coords: coords.clone(),
+                params,
+                params_json,
+                params_sha256,
+                invalid,
+            });
+        }
+        Ok((points, hex(&plan_hasher.finalize())))
+    }
+
+    /// With `on_invalid = "error"`: refuse the study at its first invalid point, saying where
+    /// the offending field was set and how many points are invalid.
+    fn refuse_invalid(
+        &self,
+        points: &[Point],
+        axes: &[Axis],
+        base_fields: &[String],
+        couplings: Couplings,
+    ) -> Result<(), StudyError> {
+        let mut invalid = points
+            .iter()
+            .filter_map(|p| p.invalid.as_ref().map(|e| (p, e)));
+        let Some((p, e)) = invalid.next() else {
+            return Ok(());
+        };
+        let set_by = source_of(e.field, axes, &p.coords, base_fields, couplings)
+            .map(|s| format!(" (`{}` set by {s})", e.field))
+            .unwrap_or_default();
+        Err(StudyError::InvalidPoint {
+            path: self.path.to_path_buf(),
+            index: p.index,
+            coords: coords_text(axes, &p.coords),
+            set_by,
+            count: 1 + invalid.count(),
+            total: points.len(),
+            source: Box::new(e.clone()),
+        })
+    }
+
+    /// One `[[axis]]`: a categorical axis of sets, or a parameter axis (a field, `model` or a
+    /// derived ratio) with its values listed or as a range.
+    fn axis(&self, a: usize, spec: &AxisSpec, base: &Params) -> Result<Axis, StudyError> {
         let is_range = spec.from.is_some()
             || spec.to.is_some()
             || spec.steps.is_some()
@@ -648,118 +748,173 @@ impl Builder<'_> {
                 "give exactly one of `values = [...]`, a range (`from`, `to`, `steps` or `points`), or `sets = [...]`",
             ));
         }
-
-        if let Some(sets) = &spec.sets {
-            if spec.param.is_some() {
-                return Err(self.err(
-                    at("param"),
-                    "a categorical axis (`sets`) sets its own parameters; remove `param`",
-                ));
-            }
-            if spec.scale.is_some() {
-                return Err(self.err(at("scale"), "`scale` applies to ranges only"));
-            }
-            let name = spec.name.clone().ok_or_else(|| {
-                self.err(at("name"), "a categorical axis needs a `name` (its column)")
-            })?;
-            if sets.is_empty() {
-                return Err(self.err(at("sets"), "needs at least one set"));
-            }
-            let mut values = Vec::new();
-            let mut fields = Vec::new();
-            for (i, t) in sets.iter().enumerate() {
-                let key = format!("axis[{a}].sets[{i}]");
-                let label = match t.get("label") {
-                    Some(toml::Value::String(s)) if !s.is_empty() => s.clone(),
-                    Some(_) => {
-                        return Err(self.err(join(&key, "label"), "must be a non-empty string"))
-                    }
-                    None => {
-                        return Err(
-                            self.err(key, "every set needs a `label` (its name in the table)")
-                        )
-                    }
-                };
-                if values
-                    .iter()
-                    .any(|v| matches!(v, AxisValue::Set { label: l, .. } if *l == label))
-                {
-                    return Err(self.err(
-                        join(&key, "label"),
-                        format!("two sets are labelled `{label}`"),
-                    ));
-                }
-                let mut check = base.clone();
-                overrides::apply_table(&mut check, t, &key, &["label"])
-                    .map_err(|e| self.key_err(e))?;
-                let set_fields = overrides::fields_set_by(t, &["label"]);
-                for f in &set_fields {
-                    if f == "zeta_f" {
-                        return Err(self.err(join(&key, "zeta_f"), ZETA_F_DERIVED));
-                    }
-                    if !fields.contains(f) {
-                        fields.push(f.clone());
-                    }
-                }
-                let mut table = t.clone();
-                table.remove("label");
-                values.push(AxisValue::Set {
-                    label,
-                    table,
-                    fields: set_fields,
-                });
-            }
-            let labels: Vec<String> = values.iter().map(|v| json_text(&v.label())).collect();
-            return Ok(Axis {
-                name,
-                kind: AxisKind::Sets,
-                spec: format!("{} sets: {}", values.len(), labels.join(", ")),
-                values,
-                fields,
-            });
+        match &spec.sets {
+            Some(sets) => self.sets_axis(a, spec, sets, base),
+            None => self.param_axis(a, spec, base),
         }
+    }
 
+    /// A categorical axis: named parameter sets, each checked on `[base]`.
+    fn sets_axis(
+        &self,
+        a: usize,
+        spec: &AxisSpec,
+        sets: &[toml::Table],
+        base: &Params,
+    ) -> Result<Axis, StudyError> {
+        let at = |k: &str| format!("axis[{a}].{k}");
+        #[rustfmt::skip]
+        let rules = [
+            (spec.param.is_some(), at("param"), "a categorical axis (`sets`) sets its own parameters; remove `param`"),
+            (spec.scale.is_some(), at("scale"), "`scale` applies to ranges only"),
+            (spec.name.is_none(), at("name"), "a categorical axis needs a `name` (its column)"),
+            (sets.is_empty(), at("sets"), "needs at least one set"),
+        ];
+        self.refuse_first(&rules)?;
+        let mut values = Vec::with_capacity(sets.len());
+        let mut fields: Vec<String> = Vec::new();
+        for (i, t) in sets.iter().enumerate() {
+            let set = self.set_member(&format!("axis[{a}].sets[{i}]"), t, base, &values)?;
+            if let AxisValue::Set { fields: f, .. } = &set {
+                for x in f {
+                    if !fields.contains(x) {
+                        fields.push(x.clone());
+                    }
+                }
+            }
+            values.push(set);
+        }
+        let labels: Vec<String> = values.iter().map(|v| json_text(&v.label())).collect();
+        Ok(Axis {
+            name: spec.name.clone().expect("checked above"),
+            kind: AxisKind::Sets,
+            spec: format!("{} sets: {}", values.len(), labels.join(", ")),
+            values,
+            fields,
+        })
+    }
+
+    /// One set of a categorical axis, at `key`: its label (unique among `earlier`), its
+    /// overrides (checked on `base`) and the fields it sets.
+    fn set_member(
+        &self,
+        key: &str,
+        t: &toml::Table,
+        base: &Params,
+        earlier: &[AxisValue],
+    ) -> Result<AxisValue, StudyError> {
+        let label = match t.get("label") {
+            Some(toml::Value::String(s)) if !s.is_empty() => s.clone(),
+            Some(v) => {
+                return Err(self.err(
+                    join(key, "label"),
+                    format!("must be a non-empty string, not {}", toml_text(v)),
+                ))
+            }
+            None => return Err(self.err(key, "every set needs a `label` (its name in the table)")),
+        };
+        let twice = earlier
+            .iter()
+            .any(|v| matches!(v, AxisValue::Set { label: l, .. } if *l == label));
+        if twice {
+            return Err(self.err(
+                join(key, "label"),
+                format!("two sets are labelled `{}`", excerpt(&label)),
+            ));
+        }
+        let mut check = base.clone();
+        overrides::apply_table(&mut check, t, key, &["label"]).map_err(|e| self.key_err(e))?;
+        let fields = overrides::fields_set_by(t, &["label"]);
+        if fields.iter().any(|f| f == "zeta_f") {
+            return Err(self.err(join(key, "zeta_f"), ZETA_F_DERIVED));
+        }
+        let mut table = t.clone();
+        table.remove("label");
+        Ok(AxisValue::Set {
+            label,
+            table,
+            fields,
+        })
+    }
+
+    /// An axis of one parameter, of the `model` preset or of a derived ratio.
+    fn param_axis(&self, a: usize, spec: &AxisSpec, base: &Params) -> Result<Axis, StudyError> {
         let param = spec.param.clone().ok_or_else(|| {
             self.err(
-                at("param"),
+                format!("axis[{a}].param"),
                 "an axis needs `param` (a parameter, `mass_ratio` or `rigidity_ratio`) or `sets`",
             )
         })?;
-        let kind = match param.as_str() {
-            MASS_RATIO => AxisKind::MassRatio,
-            RIGIDITY_RATIO => AxisKind::RigidityRatio,
-            "zeta_f" => return Err(self.err(at("param"), ZETA_F_DERIVED)),
-            overrides::RIGID_KEY => {
-                return Err(self.err(
-                    at("param"),
-                    "`rigid` goes with `model`; vary the model with a categorical axis (`sets = [{ label = ..., model = ..., rigid = ... }]`)",
-                ))
-            }
-            overrides::MODEL_KEY => AxisKind::Param(param.clone()),
-            p => match overrides::default_at(p) {
-                Some(v) if !v.is_object() => AxisKind::Param(param.clone()),
-                _ => {
-                    let names = overrides::parameter_names();
-                    let mut all: Vec<&str> = names.iter().map(String::as_str).collect();
-                    all.extend([MASS_RATIO, RIGIDITY_RATIO, overrides::MODEL_KEY]);
-                    return Err(self.err(
-                        at("param"),
-                        format!("unknown parameter `{p}`{}", overrides::suggest(p, all)),
-                    ));
-                }
-            },
-        };
-        let derived = matches!(kind, AxisKind::MassRatio | AxisKind::RigidityRatio);
+        let kind = self.axis_kind(a, &param)?;
         let name = spec.name.clone().unwrap_or_else(|| param.clone());
         if name.is_empty() {
-            return Err(self.err(at("name"), "must not be empty"));
+            return Err(self.err(format!("axis[{a}].name"), "must not be empty"));
         }
+        let (values, how) = match self.value_source(a, spec)? {
+            Source::List(values) => {
+                let how = format!("{} values", values.len());
+                (values, how)
+            }
+            Source::Range { key, range } => self.range(&key, &range, a, &kind, &param)?,
+        };
+        let (values, fields) = self.axis_values(a, &kind, &param, &values, base)?;
+        Ok(Axis {
+            name,
+            kind,
+            spec: format!("{how}: {}", values_text(&values)),
+            values,
+            fields,
+        })
+    }
 
-        // Range given inline as `values = { from, to, steps }`?
-        let (raw_values, range) = match &spec.values {
-            Some(toml::Value::Array(v)) => (Some(v.clone()), None),
+    /// What a parameter axis varies: a `Params` field that is not a table, the `model` preset,
+    /// or a derived ratio.
+    fn axis_kind(&self, a: usize, param: &str) -> Result<AxisKind, StudyError> {
+        let key = format!("axis[{a}].param");
+        match param {
+            MASS_RATIO => Ok(AxisKind::MassRatio),
+            RIGIDITY_RATIO => Ok(AxisKind::RigidityRatio),
+            "zeta_f" => Err(self.err(key, ZETA_F_DERIVED)),
+            overrides::RIGID_KEY => Err(self.err(
+                key,
+                "`rigid` goes with `model`; vary the model with a categorical axis (`sets = [{ label = ..., model = ..., rigid = ... }]`)",
+            )),
+            overrides::MODEL_KEY => Ok(AxisKind::Param(param.to_string())),
+            p if overrides::default_at(p).is_some_and(|v| !v.is_object()) => {
+                Ok(AxisKind::Param(p.to_string()))
+            }
+            p => {
+                let names = overrides::parameter_names();
+                let mut all: Vec<&str> = names.iter().map(String::as_str).collect();
+                all.extend([MASS_RATIO, RIGIDITY_RATIO, overrides::MODEL_KEY]);
+                Err(self.err(
+                    key,
+                    format!(
+                        "unknown parameter `{}`{}",
+                        excerpt(p),
+                        overrides::suggest(p, all)
+                    ),
+                ))
+            }
+        }
+    }
+
+    /// Where a parameter axis's values come from: `values = [...]`, an inline range table
+    /// `values = { from, to, ... }`, or the axis's own range keys.
+    fn value_source(&self, a: usize, spec: &AxisSpec) -> Result<Source, StudyError> {
+        let at = |k: &str| format!("axis[{a}].{k}");
+        match &spec.values {
+            Some(toml::Value::Array(v)) => {
+                #[rustfmt::skip]
+                let rules = [
+                    (spec.scale.is_some(), at("scale"), "`scale` applies to ranges only"),
+                    (v.is_empty(), at("values"), "needs at least one value"),
+                ];
+                self.refuse_first(&rules)?;
+                Ok(Source::List(v.clone()))
+            }
             Some(t @ toml::Value::Table(_)) => {
-                let r: RangeSpec = t.clone().try_into().map_err(|e: toml::de::Error| {
+                let range: RangeSpec = t.clone().try_into().map_err(|e: toml::de::Error| {
                     self.err(at("values"), e.message().to_string())
                 })?;
                 if spec.scale.is_some() {
@@ -767,161 +922,157 @@ impl Builder<'_> {
                         self.err(at("scale"), "give `scale` inside the `values` range table")
                     );
                 }
-                (None, Some(r))
+                Ok(Source::Range {
+                    key: at("values"),
+                    range,
+                })
             }
-            Some(_) => {
-                return Err(self.err(
-                    at("values"),
-                    "expected an array of values or a range table { from, to, steps }",
-                ))
-            }
-            None => (
-                None,
-                Some(RangeSpec {
+            Some(other) => Err(self.err(
+                at("values"),
+                format!(
+                    "expected an array of values or a range table {{ from, to, steps }}, not {}",
+                    toml_text(other)
+                ),
+            )),
+            None => Ok(Source::Range {
+                key: format!("axis[{a}]"),
+                range: RangeSpec {
                     from: spec.from,
                     to: spec.to,
                     steps: spec.steps,
                     points: spec.points,
                     scale: spec.scale,
-                }),
-            ),
-        };
+                },
+            }),
+        }
+    }
 
-        let (values, spec_text): (Vec<toml::Value>, String) = if let Some(vals) = raw_values {
-            if spec.scale.is_some() {
-                return Err(self.err(at("scale"), "`scale` applies to ranges only"));
+    /// The values of a range given at `key` (see [`axis::range`]) and how they were given:
+    /// `n` intervals from `from` to `to`, whole numbers for an integer parameter.
+    fn range(
+        &self,
+        key: &str,
+        r: &RangeSpec,
+        a: usize,
+        kind: &AxisKind,
+        param: &str,
+    ) -> Result<(Vec<toml::Value>, String), StudyError> {
+        let k = |f: &str| join(key, f);
+        let (Some(from), Some(to)) = (r.from, r.to) else {
+            let missing = if r.from.is_none() { "from" } else { "to" };
+            return Err(self.err(k(missing), format!("a range needs `{missing}`")));
+        };
+        let (f, t) = (num(from), num(to));
+        #[rustfmt::skip]
+        let ends = [
+            (!from.is_finite(), k("from"), format!("must be a finite number, not {f}")),
+            (!to.is_finite(), k("to"), format!("must be a finite number, not {t}")),
+        ];
+        self.refuse_first(&ends)?;
+        let n = self.intervals(key, r)?;
+        let scale = r.scale.unwrap_or_default();
+        let log = scale == Scale::Log;
+        let count = n as u128 + 1;
+        let numeric = match kind {
+            AxisKind::Param(p) => {
+                overrides::default_at(p).is_some_and(|v| v.is_number() || v.is_null())
             }
-            if vals.is_empty() {
-                return Err(self.err(at("values"), "needs at least one value"));
-            }
-            (vals.clone(), format!("{} values", vals.len()))
-        } else {
-            let r = range.expect("a range");
-            let key_base = if spec.values.is_some() {
-                at("values")
-            } else {
-                format!("axis[{a}]")
-            };
-            let k = |f: &str| join(&key_base, f);
-            let from = r
-                .from
-                .ok_or_else(|| self.err(k("from"), "a range needs `from`"))?;
-            let to =
-                r.to.ok_or_else(|| self.err(k("to"), "a range needs `to`"))?;
-            for (f, v) in [("from", from), ("to", to)] {
-                if !v.is_finite() {
-                    return Err(self.err(k(f), "must be a finite number"));
-                }
-            }
-            let n = match (r.steps, r.points) {
-                (Some(_), Some(_)) => {
-                    return Err(self.err(
-                        k("points"),
-                        "give `steps` (intervals) or `points` (values), not both",
-                    ))
-                }
-                (Some(s), None) if s >= 1 => s,
-                (Some(_), None) => {
-                    return Err(self.err(k("steps"), "must be >= 1 (the number of intervals)"))
-                }
-                (None, Some(p)) if p >= 2 => p - 1,
-                (None, Some(_)) => {
-                    return Err(self.err(
-                        k("points"),
-                        "must be >= 2 (the number of values, ends included)",
-                    ))
-                }
-                (None, None) => {
-                    return Err(self.err(
-                        k("steps"),
-                        "a range needs `steps` (intervals) or `points` (values)",
-                    ))
-                }
-            };
-            if from == to {
-                return Err(self.err(k("to"), "must differ from `from`"));
-            }
-            let scale = r.scale.unwrap_or_default();
-            if scale == Scale::Log && (from <= 0.0 || to <= 0.0) {
-                let f = if from <= 0.0 { "from" } else { "to" };
-                return Err(self.err(k(f), "a log range needs both ends > 0"));
-            }
-            if n > HARD_MAX_POINTS {
-                return Err(self.err(
+            _ => true,
+        };
+        #[rustfmt::skip]
+        let rules = [
+            (from == to, k("to"), format!("must differ from `from` (both are {f})")),
+            (log && from <= 0.0, k("from"), format!("a log range needs both ends > 0, not {f}")),
+            (log && to <= 0.0, k("to"), format!("a log range needs both ends > 0, not {t}")),
+            (n >= HARD_MAX_POINTS, k("steps"), format!("at most {HARD_MAX_POINTS} values per axis, not {count}")),
+            (!numeric, format!("axis[{a}].param"), format!("`{param}` is not a number; list its values with `values = [...]`")),
+        ];
+        self.refuse_first(&rules)?;
+        let integer = matches!(kind, AxisKind::Param(p) if overrides::default_at(p).is_some_and(|v| v.is_u64() || v.is_i64()));
+        let values = axis::range(from, to, n, scale)
+            .into_iter()
+            .enumerate()
+            .map(|(i, x)| match integer {
+                true if x.fract() != 0.0 => Err(self.err(
                     k("steps"),
-                    format!("at most {HARD_MAX_POINTS} values per axis"),
-                ));
-            }
-            let xs = axis::range(from, to, n, scale);
-            let integer = matches!(&kind, AxisKind::Param(p) if overrides::default_at(p).is_some_and(|v| v.is_u64() || v.is_i64()));
-            if let AxisKind::Param(p) = &kind {
-                match overrides::default_at(p) {
-                    Some(v) if v.is_number() || v.is_null() => {}
-                    _ => {
-                        return Err(self.err(
-                            format!("axis[{a}].param"),
-                            format!("`{p}` is not a number; list its values with `values = [...]`"),
-                        ))
-                    }
-                }
-            }
-            let mut vals = Vec::with_capacity(xs.len());
-            for (i, x) in xs.iter().enumerate() {
-                if integer {
-                    if x.fract() != 0.0 {
-                        return Err(self.err(
-                            k("steps"),
-                            format!(
-                                "`{param}` takes whole numbers, but value {i} of the range is {x}"
-                            ),
-                        ));
-                    }
-                    vals.push(toml::Value::Integer(*x as i64));
-                } else {
-                    vals.push(toml::Value::Float(*x));
-                }
-            }
-            let scale_text = match scale {
-                Scale::Linear => "linear",
-                Scale::Log => "log",
-            };
-            (
-                vals,
-                format!(
-                    "{} values, {from} .. {to} ({scale_text}, {n} intervals)",
-                    n + 1
-                ),
-            )
+                    format!(
+                        "`{param}` takes whole numbers, but value {i} of the range is {}",
+                        num(x)
+                    ),
+                )),
+                true => Ok(toml::Value::Integer(x as i64)),
+                false => Ok(toml::Value::Float(x)),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let scale_text = match scale {
+            Scale::Linear => "linear",
+            Scale::Log => "log",
         };
+        let how = format!("{count} values, {f} .. {t} ({scale_text}, {n} intervals)");
+        Ok((values, how))
+    }
 
+    /// The number of intervals of a range at `key`: `steps`, or `points - 1`.
+    fn intervals(&self, key: &str, r: &RangeSpec) -> Result<usize, StudyError> {
+        let k = |f: &str| join(key, f);
+        match (r.steps, r.points) {
+            (Some(_), Some(_)) => Err(self.err(
+                k("points"),
+                "give `steps` (intervals) or `points` (values), not both",
+            )),
+            (Some(s), None) if s >= 1 => Ok(s),
+            (Some(s), None) => Err(self.err(
+                k("steps"),
+                format!("must be >= 1 (the number of intervals), not {s}"),
+            )),
+            (None, Some(p)) if p >= 2 => Ok(p - 1),
+            (None, Some(p)) => Err(self.err(
+                k("points"),
+                format!("must be >= 2 (the number of values, ends included), not {p}"),
+            )),
+            (None, None) => Err(self.err(
+                k("steps"),
+                "a range needs `steps` (intervals) or `points` (values)",
+            )),
+        }
+    }
+
+    /// A parameter axis's values, each checked (against the parameter's type; a ratio: a
+    /// number > 0), and the fields the axis sets.
+    fn axis_values(
+        &self,
+        a: usize,
+        kind: &AxisKind,
+        param: &str,
+        values: &[toml::Value],
+        base: &Params,
+    ) -> Result<(Vec<AxisValue>, Vec<String>), StudyError> {
+        let base_json = overrides::to_json(base);
         let mut out = Vec::with_capacity(values.len());
         let mut fields: Vec<String> = Vec::new();
         for (i, v) in values.iter().enumerate() {
             let key = format!("axis[{a}].values[{i}]");
             if v.is_table() || v.is_array() {
-                return Err(self.err(key, "expected a single value"));
+                return Err(self.err(
+                    key,
+                    format!("expected a single value, not {}", toml_text(v)),
+                ));
             }
-            if derived {
-                let r = v
-                    .as_float()
-                    .or_else(|| v.as_integer().map(|i| i as f64))
-                    .filter(|r| r.is_finite() && *r > 0.0)
-                    .ok_or_else(|| self.err(&key, format!("a {param} must be a number > 0")))?;
-                out.push(AxisValue::Ratio(r));
-            } else {
-                let AxisKind::Param(p) = &kind else {
-                    unreachable!()
-                };
-                if p != overrides::MODEL_KEY {
-                    // Type check on the JSON form (cheap); the full path only on error.
-                    let mut j = base_json.clone();
-                    overrides::set_path(&mut j, p, v, &key).map_err(|e| self.key_err(e))?;
-                    if Params::deserialize(&j).is_err() {
-                        let mut check = base.clone();
-                        overrides::apply_value(&mut check, p, v, &key)
-                            .map_err(|e| self.key_err(e))?;
-                    }
-                } else {
+            out.push(match kind {
+                AxisKind::MassRatio | AxisKind::RigidityRatio => {
+                    let r = v
+                        .as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .filter(|r| r.is_finite() && *r > 0.0);
+                    let r = r.ok_or_else(|| {
+                        self.err(
+                            &key,
+                            format!("a {param} must be a number > 0, not {}", toml_text(v)),
+                        )
+                    })?;
+                    AxisValue::Ratio(r)
+                }
+                AxisKind::Param(p) if p == overrides::MODEL_KEY => {
                     let mut check = base.clone();
                     overrides::apply_value(&mut check, p, v, &key).map_err(|e| self.key_err(e))?;
                     for f in overrides::changed_fields(base, &check) {
@@ -929,37 +1080,45 @@ impl Builder<'_> {
                             fields.push(f);
                         }
                     }
+                    AxisValue::Value(v.clone())
                 }
-                // An integer given for a float field (`l_g = [6, 8.5]`) is that float: label it
-                // as one, so a column does not mix `6` and `8.5` formats.
-                let v = match v {
-                    toml::Value::Integer(i) if is_float_field(&base_json, p) => {
-                        toml::Value::Float(*i as f64)
-                    }
-                    _ => v.clone(),
-                };
-                out.push(AxisValue::Value(v));
-            }
+                AxisKind::Param(p) => {
+                    AxisValue::Value(self.param_value(&key, p, v, base, &base_json)?)
+                }
+                AxisKind::Sets => unreachable!("a parameter axis"),
+            });
         }
-        match &kind {
+        match kind {
             AxisKind::Param(p) if p != overrides::MODEL_KEY => fields.push(p.clone()),
             AxisKind::MassRatio => fields.push("rho_g_a_g".into()),
             AxisKind::RigidityRatio => fields.push("e_g_i_g".into()),
             _ => {}
         }
-        let mut labels: Vec<String> = out.iter().map(|v| json_text(&v.label())).collect();
-        if labels.len() > 8 {
-            let tail = labels.split_off(labels.len() - 2);
-            labels.truncate(4);
-            labels.push("...".into());
-            labels.extend(tail);
+        Ok((out, fields))
+    }
+
+    /// One value of field `p` at `key`, type-checked on `base`: on its JSON form (cheap), the
+    /// full path only on error. An integer given for a float field (`l_g = [6, 8.5]`) is that
+    /// float, labelled as one, so that a column does not mix `6` and `8.5` formats.
+    fn param_value(
+        &self,
+        key: &str,
+        p: &str,
+        v: &toml::Value,
+        base: &Params,
+        base_json: &Json,
+    ) -> Result<toml::Value, StudyError> {
+        let mut j = base_json.clone();
+        overrides::set_path(&mut j, p, v, key).map_err(|e| self.key_err(e))?;
+        if Params::deserialize(&j).is_err() {
+            let mut check = base.clone();
+            overrides::apply_value(&mut check, p, v, key).map_err(|e| self.key_err(e))?;
         }
-        Ok(Axis {
-            name,
-            kind,
-            values: out,
-            spec: format!("{spec_text}: {}", labels.join(", ")),
-            fields,
+        Ok(match v {
+            toml::Value::Integer(i) if is_float_field(base_json, p) => {
+                toml::Value::Float(*i as f64)
+            }
+            _ => v.clone(),
         })
     }
 
@@ -970,8 +1129,18 @@ impl Builder<'_> {
         base_fields: &[String],
         couplings: Couplings,
     ) -> Result<(), StudyError> {
-        let has = |fields: &[String], f: &str| fields.iter().any(|x| x == f);
-        // Derived ratio axes own their guideway field.
+        self.ratio_axes_own_their_fields(axes, base_fields)?;
+        self.r1_d_follows_d_alone(axes, couplings)?;
+        self.followers_not_pinned(axes, base_fields)
+    }
+
+    /// A derived ratio axis owns its guideway field: one such axis, and neither `[base]` nor
+    /// another axis sets the field.
+    fn ratio_axes_own_their_fields(
+        &self,
+        axes: &[Axis],
+        base_fields: &[String],
+    ) -> Result<(), StudyError> {
         for (kind, field, what) in [
             (
                 AxisKind::MassRatio,
@@ -1007,18 +1176,30 @@ impl Builder<'_> {
                 }
             }
         }
-        // r1_d follows d: no axis may also set it.
-        if couplings.r1_d == R1Coupling::FollowsD {
-            for (a, ax) in axes.iter().enumerate() {
-                if has(&ax.fields, "r1_d") {
-                    return Err(self.err(
-                        self.field_key(a, ax, "r1_d"),
-                        "[couplings] r1_d = \"follows_d\" sets r1_d from d; remove it here (set the ratio through r1_d and d in [base])",
-                    ));
-                }
-            }
+        Ok(())
+    }
+
+    /// `[couplings] r1_d = "follows_d"` sets `r1_d` from `d`: no axis may also set it.
+    fn r1_d_follows_d_alone(&self, axes: &[Axis], couplings: Couplings) -> Result<(), StudyError> {
+        if couplings.r1_d != R1Coupling::FollowsD {
+            return Ok(());
         }
-        // Defaults that follow other fields must not be pinned while those vary.
+        match axes.iter().enumerate().find(|(_, ax)| has(&ax.fields, "r1_d")) {
+            Some((a, ax)) => Err(self.err(
+                self.field_key(a, ax, "r1_d"),
+                "[couplings] r1_d = \"follows_d\" sets r1_d from d; remove it here (set the ratio through r1_d and d in [base])",
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Defaults that follow other fields (`d_r`, `j`) must not be pinned in `[base]` or a set
+    /// while an axis varies what they follow.
+    fn followers_not_pinned(
+        &self,
+        axes: &[Axis],
+        base_fields: &[String],
+    ) -> Result<(), StudyError> {
         for (field, follows, rule) in [
             ("d_r", ["d", "l_v"], "d_r = (l_v - d)/2 (NOTES, Section 4)"),
             ("j", ["rho_v_a_v", "l_v"], "j = m_v l_v^2 / 12"),
@@ -1432,6 +1613,38 @@ mod tests {
     }
 
     #[test]
+    fn numbers_in_messages_are_short() {
+        let p = plan("[study]\non_invalid = \"record\"\n[[axis]]\nparam = \"p_max\"\nfrom = 1e300\nto = 1e308\nsteps = 2\n").unwrap();
+        assert!(
+            p.axes[0]
+                .spec
+                .starts_with("3 values, 1e300 .. 1e308 (linear, 2 intervals)"),
+            "{}",
+            p.axes[0].spec
+        );
+        let p = plan("[[axis]]\nparam = \"l_g\"\nfrom = 4.0\nto = 12.0\nsteps = 80\n").unwrap();
+        assert!(
+            p.axes[0]
+                .spec
+                .starts_with("81 values, 4 .. 12 (linear, 80 intervals): 4.0, 4.1"),
+            "{}",
+            p.axes[0].spec
+        );
+        let cases = [
+            ("[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", "axis[0].from", "a log range needs both ends > 0, not -1e308"),
+            ("[[axis]]\nparam = \"l_g\"\nfrom = 5e-324\nto = 5e-324\nsteps = 2\n", "axis[0].to", "must differ from `from` (both are 5e-324)"),
+            ("[[axis]]\nparam = \"n_v\"\nfrom = 0\nto = 1e-7\nsteps = 2\n", "axis[0].steps", "`n_v` takes whole numbers, but value 1 of the range is 5e-8"),
+            ("[[axis]]\nparam = \"mass_ratio\"\nvalues = [1, -1e-320]\n", "axis[0].values[1]", "a mass_ratio must be a number > 0, not -1e-320"),
+            ("[[axis]]\nparam = \"l_g\"\nfrom = 1.0\nto = inf\nsteps = 2\n", "axis[0].to", "must be a finite number, not inf"),
+            ("[[axis]]\nparam = \"l_g\"\nfrom = 1.0\nto = 2.0\nsteps = 200000\n", "axis[0].steps", "at most 200000 values per axis, not 200001"),
+        ];
+        for (text, key, reason) in cases {
+            let (k, r) = key_of(plan(text).unwrap_err());
+            assert_eq!((k.as_str(), r.contains(reason)), (key, true), "{text}: {r}");
+        }
+    }
+
+    #[test]
     fn cap_is_checked_before_expansion() {
         let e = plan(
             "[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 10.0\npoints = 1000\n[[axis]]\nparam = \"d\"\nfrom = 3.0\nto = 3.5\npoints = 1000\n",
@@ -1439,7 +1652,36 @@ mod tests {
         .unwrap_err();
         let (k, r) = key_of(e);
         assert_eq!(k, "study.max_points");
-        assert!(r.contains("1000000 points (1000 x 1000)"), "{r}");
+        assert!(r.contains("1000000 points (1000 (l_g) x 1000 (d))"), "{r}");
+        assert!(r.contains("above the cap of 20000"), "{r}");
+    }
+
+    #[test]
+    fn a_grid_count_that_overflows_is_refused_naming_the_axes() {
+        // 65 axes of two (empty) sets: 2^65 points, more than a 64-bit count holds.
+        let two_sets = |name: String| {
+            format!(
+                "[[axis]]\nname = \"{name}\"\nsets = [{{ label = \"x\" }}, {{ label = \"y\" }}]\n"
+            )
+        };
+        let axes: String = (0..65).map(|i| two_sets(format!("a{i}"))).collect();
+        let (k, r) = key_of(plan(&axes).unwrap_err());
+        assert_eq!(k, "study.max_points");
+        assert!(r.contains("overflows a 64-bit count"), "{r}");
+        assert!(r.contains("(2 (a0) x 2 (a1) x "), "{r}");
+        assert!(r.contains(" x 2 (a64))"), "{r}");
+        assert!(!r.contains("e+") && !r.contains("000000000000"), "{r}");
+        // Below the overflow, the count is exact: 2^40 points.
+        let axes: String = (0..40).map(|i| two_sets(format!("z{i}"))).collect();
+        let (_, r) = key_of(plan(&format!("[study]\nmax_points = 200000\n{axes}")).unwrap_err());
+        assert!(
+            r.contains("the grid has 1099511627776 points (2 (z0) x "),
+            "{r}"
+        );
+        assert!(
+            r.contains("above the cap of 200000; split the study"),
+            "{r}"
+        );
     }
 
     #[test]

@@ -573,6 +573,7 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
         ("unknown_output", "[outputs]\ncolumns = [\"theta\"]\n", &["outputs.columns[0]", "unknown output"]),
         ("bad_model", "[base]\nmodel = \"elastic\"\n", &["base.model", "rigid_elastic"]),
         ("syntax", "[base\nl_g = 8\n", &["line 1"]),
+        ("huge_number", "[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", &["`axis[0].from`: a log range needs both ends > 0, not -1e308"]),
     ];
     for (name, text, needles) in cases {
         let file = format!("{name}.toml");
@@ -590,6 +591,7 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
                 assert!(e.contains(n), "{name} ({cmd}): `{n}` not in: {e}");
             }
             assert!(!e.contains("Stack backtrace"), "{e}");
+            assert!(e.len() < 2000, "{name}: a short message: {e}");
         }
         assert!(
             !t.path().join("results").exists(),
