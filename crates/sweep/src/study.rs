@@ -36,7 +36,8 @@
 //! `m_v`, `L_g`, `E_v I_v`). `zeta_F` and `d_R` are never pinned by a study unless it says so
 //! explicitly: `zeta_f` is rejected everywhere (the solver derives `L_g - d - zeta_R`), and
 //! `d_r`/`j` may not be fixed in `[base]` or a set while an axis varies what their defaults
-//! follow (`d`, `l_v`; `rho_v_a_v`, `l_v`).
+//! follow (`d`, `l_v`; `rho_v_a_v`, `l_v`). No field is set by two axes (a set's fields count
+//! as its axis's).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -492,11 +493,11 @@ impl Builder<'_> {
             .enumerate()
             .map(|(a, spec)| self.axis(a, spec, &base))
             .collect::<Result<Vec<_>, _>>()?;
+        self.conflicts(&axes, &base_fields, file.couplings)?;
         self.axis_names(&axes)?;
         let combine = file.study.combine;
         let dims = self.dims(&file.axis, &axes, combine)?;
         let total = self.grid_size(&axes, &dims, file.study.max_points)?;
-        self.conflicts(&axes, &base_fields, file.couplings)?;
         let columns = self.output_list("outputs.columns", file.outputs.columns.as_ref(), None)?;
         let matrices = self.output_list(
             "outputs.matrices",
@@ -1130,6 +1131,7 @@ impl Builder<'_> {
         couplings: Couplings,
     ) -> Result<(), StudyError> {
         self.ratio_axes_own_their_fields(axes, base_fields)?;
+        self.one_axis_per_field(axes)?;
         self.r1_d_follows_d_alone(axes, couplings)?;
         self.followers_not_pinned(axes, base_fields)
     }
@@ -1174,6 +1176,25 @@ impl Builder<'_> {
                 if a != owner && has(&ax.fields, field) {
                     return Err(self.err(self.field_key(a, ax, field), reason));
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// No field is set by two axes: the later would override the earlier at every point, and
+    /// the earlier's column would show values that no launch uses. The fields of a
+    /// categorical axis (any set's, a `model` preset's included) count as that axis's.
+    fn one_axis_per_field(&self, axes: &[Axis]) -> Result<(), StudyError> {
+        for (b, bx) in axes.iter().enumerate() {
+            for field in &bx.fields {
+                let Some(a) = axes[..b].iter().position(|ax| has(&ax.fields, field)) else {
+                    continue;
+                };
+                let (first, second) = (excerpt(&axes[a].name), excerpt(&bx.name));
+                return Err(self.err(
+                    self.field_key(b, bx, field),
+                    format!("`{field}` is set by two axes, axis[{a}] `{first}` and axis[{b}] `{second}`: every launch would take axis[{b}]'s value while the column `{first}` shows axis[{a}]'s; vary `{field}` on one axis only (to pair its values with another axis's, give both the same `group`)"),
+                ));
             }
         }
         Ok(())
@@ -1598,7 +1619,8 @@ mod tests {
             ("[[axis]]\nname = \"s\"\nsets = [{n_v = 2}]\n", "axis[0].sets[0]"),
             ("[[axis]]\nname = \"s\"\nsets = [{label = \"a\", n_vv = 2}]\n", "axis[0].sets[0].n_vv"),
             ("[[axis]]\nname = \"s\"\nsets = [{label = \"a\"}, {label = \"a\"}]\n", "axis[0].sets[1].label"),
-            ("[[axis]]\nparam = \"l_g\"\nvalues = [8.0]\n[[axis]]\nparam = \"l_g\"\nvalues = [9.0]\n", "axis[1].name"),
+            ("[[axis]]\nparam = \"l_g\"\nvalues = [8.0]\n[[axis]]\nparam = \"l_g\"\nvalues = [9.0]\n", "axis[1].param"),
+            ("[[axis]]\nparam = \"l_g\"\nvalues = [8.0]\n[[axis]]\nparam = \"d\"\nname = \"l_g\"\nvalues = [3.0]\n", "axis[1].name"),
             ("[[axis]]\nparam = \"l_g\"\nname = \"theta_deg\"\nvalues = [8.0]\n", "axis[0].name"),
             ("[outputs]\ncolumns = [\"theta\"]\n", "outputs.columns[0]"),
             ("[outputs]\nmatrices = [\"t_max_abs_theta\"]\n", "outputs.matrices[0]"),
@@ -1610,6 +1632,35 @@ mod tests {
             let e = plan(text).unwrap_err();
             assert_eq!(key_of(e).0, key, "{text}");
         }
+    }
+
+    #[test]
+    fn one_field_is_set_by_one_axis_only() {
+        // Issue 9, part 3: column `a` would show 6/7 while every launch used 8/9.
+        let (k, r) = key_of(plan("[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n").unwrap_err());
+        assert_eq!(k, "axis[1].param");
+        assert!(
+            r.starts_with("`l_g` is set by two axes, axis[0] `a` and axis[1] `b`"),
+            "{r}"
+        );
+        // Zipped is no different.
+        let e = plan("[study]\ncombine = \"zip\"\n[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[1].param");
+        // A set's field counts as its axis's, whichever axis comes first.
+        let l_g = "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n";
+        let sets =
+            "[[axis]]\nname = \"s\"\nsets = [{ label = \"x\" }, { label = \"y\", l_g = 9 }]\n";
+        let (k, r) = key_of(plan(&format!("{l_g}{sets}")).unwrap_err());
+        assert_eq!(k, "axis[1].sets[1].l_g");
+        assert!(r.contains("axis[0] `l_g` and axis[1] `s`"), "{r}");
+        let (k, r) = key_of(plan(&format!("{sets}{l_g}")).unwrap_err());
+        assert_eq!(k, "axis[1].param");
+        assert!(r.contains("axis[0] `s` and axis[1] `l_g`"), "{r}");
+        // So do the fields of a `model` preset.
+        let e = plan("[[axis]]\nparam = \"model\"\nvalues = [\"elastic_elastic\", \"rigid_elastic\"]\n[[axis]]\nname = \"ei\"\nsets = [{ label = \"soft\", e_v_i_v = 1.2e6 }]\n").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[1].sets[0].e_v_i_v");
+        // Different fields, or [base] and an axis, are fine.
+        assert!(plan(&format!("[base]\nl_g = 10.0\n{l_g}[[axis]]\nname = \"s\"\nsets = [{{ label = \"x\", d = 3.0 }}]\n")).is_ok());
     }
 
     #[test]

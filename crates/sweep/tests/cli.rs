@@ -573,6 +573,8 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
         ("unknown_output", "[outputs]\ncolumns = [\"theta\"]\n", &["outputs.columns[0]", "unknown output"]),
         ("bad_model", "[base]\nmodel = \"elastic\"\n", &["base.model", "rigid_elastic"]),
         ("syntax", "[base\nl_g = 8\n", &["line 1"]),
+        ("two_axes_one_param", "[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n", &["`axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"]),
+        ("set_and_axis_one_field", "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"long\", l_g = 9 }]\n", &["`axis[1].sets[0].l_g`: `l_g` is set by two axes, axis[0] `l_g` and axis[1] `s`"]),
         ("huge_number", "[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", &["`axis[0].from`: a log range needs both ends > 0, not -1e308"]),
     ];
     for (name, text, needles) in cases {
@@ -607,6 +609,40 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
     );
     let o = sweep(t.path(), &["run", "x.toml", "--jobs", "0"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// `sweep check` refuses what `sweep run` refuses before launching, with the same message:
+/// both build the plan with the same function, and the plan's checks include the rules of the
+/// results directory that the study name gives (`results/<name>`).
+fn assert_check_refuses_as_run_does(dir: &Path, study: &Path, needles: &[&str]) {
+    let check = sweep(dir, &["check", study.to_str().unwrap()]);
+    let run = sweep(dir, &["run", study.to_str().unwrap(), "--quiet"]);
+    for (cmd, o) in [("check", &check), ("run", &run)] {
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {}", stderr(o));
+        for n in needles {
+            assert!(stderr(o).contains(n), "{cmd}: `{n}` not in {}", stderr(o));
+        }
+    }
+    assert_eq!(stderr(&check), stderr(&run));
+    assert!(
+        !dir.join("results").exists(),
+        "nothing may run on bad input"
+    );
+}
+
+#[test]
+fn check_refuses_two_axes_on_one_parameter_as_run_does() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "twice.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n"),
+    );
+    assert_check_refuses_as_run_does(
+        t.path(),
+        &study,
+        &["twice.toml: `axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"],
+    );
 }
 
 #[test]
