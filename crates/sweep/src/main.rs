@@ -210,7 +210,7 @@ fn dispatch(command: Command) -> Result<bool> {
             let jobs = jobs
                 .or_else(|| std::thread::available_parallelism().ok())
                 .map_or(1, NonZeroUsize::get);
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+            let out_dir = out.unwrap_or_else(|| plan.results_dir());
             let report = run(
                 &plan,
                 &RunOptions {
@@ -460,6 +460,9 @@ fn describe(plan: &Plan) -> String {
             )
         },
     );
-    line("results", format!("results/{}/ (or --out)", plan.name));
+    line(
+        "results",
+        format!("{}/ (or --out)", plan.results_dir().display()),
+    );
     s
 }

@@ -37,7 +37,7 @@
 //! explicitly: `zeta_f` is rejected everywhere (the solver derives `L_g - d - zeta_R`), and
 //! `d_r`/`j` may not be fixed in `[base]` or a set while an axis varies what their defaults
 //! follow (`d`, `l_v`; `rho_v_a_v`, `l_v`). No field is set by two axes (a set's fields count
-//! as its axis's).
+//! as its axis's), and the name must name a results directory ([`name_rule_broken`]).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -367,10 +367,19 @@ impl Plan {
     pub fn shape_text(&self) -> String {
         shape_text(&self.axes, &self.dims)
     }
+
+    /// Where `sweep run` writes when `--out` is not given: [`results_dir`] of the name.
+    pub fn results_dir(&self) -> PathBuf {
+        results_dir(&self.name)
+    }
 }
 
+/// Most bytes of a study name: it names the results directory, and file systems allow 255
+/// bytes a file name (`NAME_MAX`).
+pub const MAX_NAME_BYTES: usize = 255;
+
 /// The rule a study name breaks, if any. The name names the results directory
-/// (`results/<name>`), so it must be one visible, portable file name.
+/// ([`results_dir`]), so it must be one visible, portable file name.
 pub fn name_rule_broken(name: &str) -> Option<String> {
     let portable = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.';
     let why = "it names the results directory";
@@ -379,10 +388,17 @@ pub fn name_rule_broken(name: &str) -> Option<String> {
         (name.is_empty(), format!("must not be empty ({why})")),
         (!name.chars().all(portable), format!("must be letters, digits, `_`, `-`, `.` ({why})")),
         (name.starts_with('.'), format!("must not start with `.` ({why}: `.`, `..` or hidden)")),
+        (name.len() > MAX_NAME_BYTES, format!("has {} bytes, at most {MAX_NAME_BYTES} are allowed ({why}, and a file name has at most {MAX_NAME_BYTES} bytes)", name.len())),
     ];
     rules
         .into_iter()
         .find_map(|(broken, rule)| broken.then_some(rule))
+}
+
+/// The results directory of a study named `name` when `sweep run` is given no `--out`:
+/// `results/<name>`, relative to the current directory. `sweep check` shows the same.
+pub fn results_dir(name: &str) -> PathBuf {
+    Path::new("results").join(name)
 }
 
 /// `81 (l_g) x 3 (ei)`: each dimension's length and axes.
@@ -1661,6 +1677,34 @@ mod tests {
         assert_eq!(key_of(e).0, "axis[1].sets[0].e_v_i_v");
         // Different fields, or [base] and an axis, are fine.
         assert!(plan(&format!("[base]\nl_g = 10.0\n{l_g}[[axis]]\nname = \"s\"\nsets = [{{ label = \"x\", d = 3.0 }}]\n")).is_ok());
+    }
+
+    #[test]
+    fn a_study_name_must_fit_a_file_name() {
+        let named = |n: &str| plan(&format!("[study]\nname = \"{n}\"\n"));
+        assert_eq!(named(&"a".repeat(MAX_NAME_BYTES)).unwrap().name.len(), 255);
+        let (k, r) = key_of(named(&"a".repeat(10 << 20)).unwrap_err());
+        assert_eq!(k, "study.name");
+        assert!(
+            r.contains("has 10485760 bytes, at most 255 are allowed"),
+            "{r}"
+        );
+        assert!(
+            r.len() < 400,
+            "the name is not repeated in full: {} bytes",
+            r.len()
+        );
+        for (n, rule) in [
+            ("", "must not be empty"),
+            ("a/b", "must be letters, digits"),
+            ("..", "must not start with `.`"),
+        ] {
+            let (k, r) = key_of(named(n).unwrap_err());
+            assert_eq!(k, "study.name");
+            assert!(r.contains(rule), "{n}: {r}");
+        }
+        let p = named("my_study").unwrap();
+        assert_eq!(p.results_dir(), Path::new("results/my_study"));
     }
 
     #[test]

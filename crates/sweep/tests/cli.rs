@@ -576,6 +576,7 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
         ("two_axes_one_param", "[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n", &["`axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"]),
         ("set_and_axis_one_field", "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"long\", l_g = 9 }]\n", &["`axis[1].sets[0].l_g`: `l_g` is set by two axes, axis[0] `l_g` and axis[1] `s`"]),
         ("huge_number", "[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", &["`axis[0].from`: a log range needs both ends > 0, not -1e308"]),
+        ("bad_name", "[study]\nname = \"a/b\"\n", &["`study.name`", "`a/b` must be letters, digits"]),
     ];
     for (name, text, needles) in cases {
         let file = format!("{name}.toml");
@@ -631,6 +632,52 @@ fn assert_check_refuses_as_run_does(dir: &Path, study: &Path, needles: &[&str]) 
 }
 
 #[test]
+fn check_refuses_a_study_name_that_cannot_name_the_results_directory() {
+    let t = TempDir::new().unwrap();
+    // A 10 MB name: `run` used to fail creating results/<name> ("File name too long").
+    let study = write(
+        t.path(),
+        "long.toml",
+        &format!("[study]\nname = \"{}\"\n{SMALL}", "n".repeat(10 << 20)),
+    );
+    assert_check_refuses_as_run_does(
+        t.path(),
+        &study,
+        &[
+            "long.toml: `study.name`: `[study] name` `nnnn",
+            "... (10485760 bytes)` has 10485760 bytes, at most 255 are allowed",
+        ],
+    );
+    let check = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert!(
+        stderr(&check).len() < 1000,
+        "the name is not repeated in full"
+    );
+    // 255 bytes is a file name: check shows the directory, run creates it.
+    let name = "n".repeat(255);
+    let study = write(
+        t.path(),
+        "longest.toml",
+        &format!("[study]\nname = \"{name}\"\n{SMALL}"),
+    );
+    let check = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let stdout = String::from_utf8_lossy(&check.stdout);
+    assert!(
+        stdout.contains(&format!("results    results/{name}/ (or --out)")),
+        "{stdout}"
+    );
+    let run = sweep(t.path(), &["run", study.to_str().unwrap(), "--quiet"]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(t
+        .path()
+        .join("results")
+        .join(&name)
+        .join("table.csv")
+        .exists());
+}
+
+#[test]
 fn check_refuses_two_axes_on_one_parameter_as_run_does() {
     let t = TempDir::new().unwrap();
     let study = write(
@@ -643,6 +690,18 @@ fn check_refuses_two_axes_on_one_parameter_as_run_does() {
         &study,
         &["twice.toml: `axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"],
     );
+}
+
+/// The output-sample cap (at most 20,000,000 samples up to t_R) moves from the launch into
+/// `tipoff::Params::validate` (issue 9, the solver's part); `check` validates every point with
+/// it, so once that lands `check` refuses this study as `run` does. Until then `run` records
+/// the point as failed (exit 1) and `check` passes it: run with `--ignored` after the merge.
+#[test]
+#[ignore = "needs the solver's part of issue 9: the output_dt sample cap in tipoff::Params::validate"]
+fn check_refuses_an_output_step_that_gives_too_many_samples() {
+    let t = TempDir::new().unwrap();
+    let study = write(t.path(), "dt.toml", &format!("{SMALL}output_dt = 5e-324\n"));
+    assert_check_refuses_as_run_does(t.path(), &study, &["dt.toml", "output_dt", "5e-324"]);
 }
 
 #[test]
