@@ -8,7 +8,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use sweep::study::{AxisKind, R1Coupling};
 use sweep::{launch, plot, run, Plan, RunOptions};
 
 const RUN_EXAMPLES: &str = "\
@@ -85,82 +86,102 @@ struct Cli {
 enum Command {
     /// Run a study: check every point, launch the ones not done yet, write the tables.
     #[command(after_help = RUN_EXAMPLES)]
-    Run {
-        /// Study file (TOML).
-        study: PathBuf,
-        /// Worker threads (default: all cores).
-        #[arg(short, long)]
-        jobs: Option<NonZeroUsize>,
-        /// Results directory (default: results/<study name>).
-        #[arg(short, long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// No progress bar and no summary lines (errors are still printed).
-        #[arg(short, long)]
-        quiet: bool,
-        /// Discard the results already in the directory and start over.
-        #[arg(long)]
-        force: bool,
-        /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
-        #[arg(long)]
-        plot: bool,
-    },
+    Run(RunArgs),
     /// One launch with its full time history (CSV and JSON).
     #[command(after_help = LAUNCH_EXAMPLES)]
-    Launch {
-        /// Parameter file (TOML: overrides of Table 1 at the top level).
-        params: PathBuf,
-        /// History CSV file; the JSON goes beside it with extension .json
-        /// (default: results/<file stem>/history.csv).
-        #[arg(short, long, value_name = "FILE")]
-        out: Option<PathBuf>,
-        /// Do not print the summary.
-        #[arg(short, long)]
-        quiet: bool,
-    },
+    Launch(LaunchArgs),
     /// Reproduce the paper: validation cases, Section 4 studies, figures, REPRODUCTION.md.
     #[command(after_help = REPRODUCE_EXAMPLES)]
-    Reproduce {
-        /// Coarse Section 4 grids (a quarter of the steps): a few minutes at most.
-        #[arg(long)]
-        quick: bool,
-        /// Output directory (default: results, or results/quick with --quick).
-        #[arg(short, long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Directory of the study files.
-        #[arg(long, value_name = "DIR", default_value = "studies")]
-        studies: PathBuf,
-        /// Worker threads (default: all cores).
-        #[arg(short, long)]
-        jobs: Option<NonZeroUsize>,
-        /// No progress bars and no summary lines.
-        #[arg(short, long)]
-        quiet: bool,
-        /// Discard earlier study results in the output directory and start over.
-        #[arg(long)]
-        force: bool,
-    },
+    Reproduce(ReproduceArgs),
     /// Draw the figures of a results directory (a study's, a launch's, or a directory of
     /// launches) as SVG and PNG.
     #[command(after_help = PLOT_EXAMPLES)]
-    Plot {
-        /// Results directory.
-        results: PathBuf,
-        /// Where the figures go (default: RESULTS/figures).
-        #[arg(short, long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Do not print the files written.
-        #[arg(short, long)]
-        quiet: bool,
-    },
+    Plot(PlotArgs),
     /// Check a study and print its plan without running anything.
     #[command(after_help = CHECK_EXAMPLES)]
-    Check {
-        /// Study file (TOML).
-        study: PathBuf,
-        /// List every point's axis values.
-        #[arg(long)]
-        list: bool,
-    },
+    Check(CheckArgs),
+}
+
+// `sweep run`.
+#[derive(Args)]
+struct RunArgs {
+    /// Study file (TOML).
+    study: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(short, long)]
+    jobs: Option<NonZeroUsize>,
+    /// Results directory (default: results/<study name>).
+    #[arg(short, long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// No progress bar and no summary lines (errors are still printed).
+    #[arg(short, long)]
+    quiet: bool,
+    /// Discard the results already in the directory and start over.
+    #[arg(long)]
+    force: bool,
+    /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
+    #[arg(long)]
+    plot: bool,
+}
+
+// `sweep launch`.
+#[derive(Args)]
+struct LaunchArgs {
+    /// Parameter file (TOML: overrides of Table 1 at the top level).
+    params: PathBuf,
+    /// History CSV file; the JSON goes beside it with extension .json
+    /// (default: results/<file stem>/history.csv).
+    #[arg(short, long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Do not print the summary.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+// `sweep reproduce`.
+#[derive(Args)]
+struct ReproduceArgs {
+    /// Coarse Section 4 grids (a quarter of the steps): a few minutes at most.
+    #[arg(long)]
+    quick: bool,
+    /// Output directory (default: results, or results/quick with --quick).
+    #[arg(short, long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Directory of the study files.
+    #[arg(long, value_name = "DIR", default_value = "studies")]
+    studies: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(short, long)]
+    jobs: Option<NonZeroUsize>,
+    /// No progress bars and no summary lines.
+    #[arg(short, long)]
+    quiet: bool,
+    /// Discard earlier study results in the output directory and start over.
+    #[arg(long)]
+    force: bool,
+}
+
+// `sweep plot`.
+#[derive(Args)]
+struct PlotArgs {
+    /// Results directory.
+    results: PathBuf,
+    /// Where the figures go (default: RESULTS/figures).
+    #[arg(short, long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Do not print the files written.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+// `sweep check`.
+#[derive(Args)]
+struct CheckArgs {
+    /// Study file (TOML).
+    study: PathBuf,
+    /// List every point's axis values.
+    #[arg(long)]
+    list: bool,
 }
 
 /// Write to stdout; a closed pipe (`sweep check --list STUDY | head`) is not an error.
@@ -195,194 +216,216 @@ fn main() -> ExitCode {
     }
 }
 
-/// `Ok(true)`: everything ok; `Ok(false)`: some points failed.
+/// `Ok(true)`: everything ok; `Ok(false)`: some points (or the launch) failed.
 fn dispatch(command: Command) -> Result<bool> {
     match command {
-        Command::Run {
-            study,
-            jobs,
-            out,
-            quiet,
+        Command::Run(args) => run_study(args),
+        Command::Launch(args) => launch_one(args),
+        Command::Reproduce(args) => reproduce(args),
+        Command::Plot(args) => plot_results(args),
+        Command::Check(args) => check_study(args),
+    }
+}
+
+/// `--jobs`, or every core.
+fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
+    jobs.or_else(|| std::thread::available_parallelism().ok())
+        .map_or(1, NonZeroUsize::get)
+}
+
+/// `sweep run`: check the study, run it into `--out` or its results directory, summarise,
+/// and with `--plot` draw the figures.
+fn run_study(args: RunArgs) -> Result<bool> {
+    let RunArgs {
+        study,
+        jobs,
+        out,
+        quiet,
+        force,
+        plot: draw,
+    } = args;
+    let plan = Plan::from_file(&study)?;
+    let report = run(
+        &plan,
+        &RunOptions {
+            jobs: jobs_or_all(jobs),
+            out_dir: out.unwrap_or_else(|| plan.results_dir()),
             force,
-            plot: draw,
-        } => {
-            let plan = Plan::from_file(&study)?;
-            let jobs = jobs
-                .or_else(|| std::thread::available_parallelism().ok())
-                .map_or(1, NonZeroUsize::get);
-            let out_dir = out.unwrap_or_else(|| plan.results_dir());
-            let report = run(
-                &plan,
-                &RunOptions {
-                    jobs,
-                    out_dir,
-                    force,
-                    progress: !quiet,
-                    verbose: !quiet,
-                },
+            progress: !quiet,
+            verbose: !quiet,
+        },
+    )
+    .with_context(|| format!("study {} did not complete", study.display()))?;
+    if !quiet {
+        let t = &report.totals;
+        let wall = report.wall.as_secs_f64();
+        eprintln!(
+            "sweep: {}: {} points: {} ok, {} failed, {} invalid; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
+            plan.name,
+            t.points,
+            t.ok,
+            t.failed,
+            t.invalid,
+            report.computed,
+            report.resumed,
+            wall,
+            report.computed as f64 / wall.max(1e-9),
+            report.jobs,
+            report.out_dir.display()
+        );
+    }
+    if draw {
+        let figures = report.out_dir.join("figures");
+        let written = plot::plot_dir(&report.out_dir, &figures).with_context(|| {
+            format!(
+                "study {} ran (tables in {}), but its results cannot be plotted",
+                study.display(),
+                report.out_dir.display()
             )
-            .with_context(|| format!("study {} did not complete", study.display()))?;
-            if !quiet {
-                let t = &report.totals;
-                let wall = report.wall.as_secs_f64();
-                eprintln!(
-                    "sweep: {}: {} points: {} ok, {} failed, {} invalid; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
-                    plan.name,
-                    t.points,
-                    t.ok,
-                    t.failed,
-                    t.invalid,
-                    report.computed,
-                    report.resumed,
-                    wall,
-                    report.computed as f64 / wall.max(1e-9),
-                    report.jobs,
-                    report.out_dir.display()
-                );
-            }
-            if draw {
-                let figures = report.out_dir.join("figures");
-                let written = plot::plot_dir(&report.out_dir, &figures).with_context(|| {
-                    format!(
-                        "study {} ran (tables in {}), but its results cannot be plotted",
-                        study.display(),
-                        report.out_dir.display()
-                    )
-                })?;
-                if !quiet {
-                    eprintln!(
-                        "sweep: {} figure files in {}",
-                        written.len(),
-                        figures.display()
-                    );
-                }
-            }
-            Ok(report.all_ok())
-        }
-        Command::Launch { params, out, quiet } => {
-            let input = launch::load(&params)?;
-            let sol = match tipoff::simulate(&input.params) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {}: the launch failed: {e}", params.display());
-                    return Ok(false);
-                }
-            };
-            let (csv, json) = launch::out_paths(&params, out.as_deref());
-            launch::write(&input, &sol, &csv, &json)
-                .with_context(|| format!("cannot write the history of {}", params.display()))?;
-            if !quiet {
-                write_stdout(&format!(
-                    "{}\n{}wrote {} samples to {} and {}\n",
-                    params.display(),
-                    launch::summary_text(&sol),
-                    sol.history.len(),
-                    csv.display(),
-                    json.display()
-                ))?;
-            }
-            Ok(true)
-        }
-        Command::Reproduce {
-            quick,
-            out,
-            studies,
-            jobs,
-            quiet,
-            force,
-        } => {
-            let jobs = jobs
-                .or_else(|| std::thread::available_parallelism().ok())
-                .map_or(1, NonZeroUsize::get);
-            let out_dir = out.unwrap_or_else(|| {
-                if quick {
-                    PathBuf::from("results").join("quick")
-                } else {
-                    PathBuf::from("results")
-                }
-            });
-            let start = std::time::Instant::now();
-            let outcome = sweep::reproduce::reproduce(&sweep::reproduce::Options {
-                out_dir,
-                studies_dir: studies,
-                quick,
-                jobs,
-                progress: !quiet,
-                force,
-            })
-            .context("the reproduction did not complete")?;
-            if !quiet {
-                use sweep::reproduce::claims::Verdict;
-                let mut text = String::new();
-                for c in &outcome.checks {
-                    text.push_str(&format!(
-                        "{:<8} {}: published {} {}, ours {:.6} ({:+.2} %)\n",
-                        c.verdict().word(),
-                        c.quantity,
-                        c.published,
-                        c.unit,
-                        c.ours,
-                        100.0 * c.relative()
-                    ));
-                }
-                let n = |v: Verdict| outcome.claims.iter().filter(|c| c.verdict == v).count();
-                text.push_str(&format!(
-                    "claims: {} PASS, {} FAIL, {} REPORTED; {} figure files; report {} ({:.1} s)\n",
-                    n(Verdict::Pass),
-                    n(Verdict::Fail),
-                    n(Verdict::Reported),
-                    outcome.figures.len(),
-                    outcome.report.display(),
-                    start.elapsed().as_secs_f64()
-                ));
-                write_stdout(&text)?;
-            }
-            if !outcome.published_ok() {
-                eprintln!(
-                    "error: a published number is outside its tolerance (see {})",
-                    outcome.report.display()
-                );
-            }
-            Ok(outcome.published_ok())
-        }
-        Command::Plot {
-            results,
-            out,
-            quiet,
-        } => {
-            let out = out.unwrap_or_else(|| results.join("figures"));
-            let written = plot::plot_dir(&results, &out)
-                .with_context(|| format!("cannot plot {}", results.display()))?;
-            if !quiet {
-                let text: String = written
-                    .iter()
-                    .map(|p| format!("{}\n", p.display()))
-                    .collect();
-                write_stdout(&text)?;
-            }
-            Ok(true)
-        }
-        Command::Check { study, list } => {
-            let plan = Plan::from_file(&study)?;
-            let mut text = describe(&plan);
-            if list {
-                for p in &plan.points {
-                    let note = p
-                        .invalid
-                        .as_ref()
-                        .map(|e| format!("  INVALID: {e}"))
-                        .unwrap_or_default();
-                    text.push_str(&format!(
-                        "{:>6}  {}{note}\n",
-                        p.index,
-                        plan.coords_text(&p.coords)
-                    ));
-                }
-            }
-            write_stdout(&text)?;
-            Ok(true)
+        })?;
+        if !quiet {
+            eprintln!(
+                "sweep: {} figure files in {}",
+                written.len(),
+                figures.display()
+            );
         }
     }
+    Ok(report.all_ok())
+}
+
+/// `sweep launch`: one launch with its full history; a failed launch is exit 1.
+fn launch_one(args: LaunchArgs) -> Result<bool> {
+    let LaunchArgs { params, out, quiet } = args;
+    let input = launch::load(&params)?;
+    let sol = match tipoff::simulate(&input.params) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {}: the launch failed: {e}", params.display());
+            return Ok(false);
+        }
+    };
+    let (csv, json) = launch::out_paths(&params, out.as_deref());
+    launch::write(&input, &sol, &csv, &json)
+        .with_context(|| format!("cannot write the history of {}", params.display()))?;
+    if !quiet {
+        write_stdout(&format!(
+            "{}\n{}wrote {} samples to {} and {}\n",
+            params.display(),
+            launch::summary_text(&sol),
+            sol.history.len(),
+            csv.display(),
+            json.display()
+        ))?;
+    }
+    Ok(true)
+}
+
+/// `sweep reproduce`: the validation launches, the Section 4 studies, the figures and the
+/// report; a published number outside its tolerance is exit 1.
+fn reproduce(args: ReproduceArgs) -> Result<bool> {
+    let ReproduceArgs {
+        quick,
+        out,
+        studies,
+        jobs,
+        quiet,
+        force,
+    } = args;
+    let out_dir = out.unwrap_or_else(|| {
+        if quick {
+            PathBuf::from("results").join("quick")
+        } else {
+            PathBuf::from("results")
+        }
+    });
+    let start = std::time::Instant::now();
+    let outcome = sweep::reproduce::reproduce(&sweep::reproduce::Options {
+        out_dir,
+        studies_dir: studies,
+        quick,
+        jobs: jobs_or_all(jobs),
+        progress: !quiet,
+        force,
+    })
+    .context("the reproduction did not complete")?;
+    if !quiet {
+        use sweep::reproduce::claims::Verdict;
+        let mut text = String::new();
+        for c in &outcome.checks {
+            text.push_str(&format!(
+                "{:<8} {}: published {} {}, ours {:.6} ({:+.2} %)\n",
+                c.verdict().word(),
+                c.quantity,
+                c.published,
+                c.unit,
+                c.ours,
+                100.0 * c.relative()
+            ));
+        }
+        let n = |v: Verdict| outcome.claims.iter().filter(|c| c.verdict == v).count();
+        text.push_str(&format!(
+            "claims: {} PASS, {} FAIL, {} REPORTED; {} figure files; report {} ({:.1} s)\n",
+            n(Verdict::Pass),
+            n(Verdict::Fail),
+            n(Verdict::Reported),
+            outcome.figures.len(),
+            outcome.report.display(),
+            start.elapsed().as_secs_f64()
+        ));
+        write_stdout(&text)?;
+    }
+    if !outcome.published_ok() {
+        eprintln!(
+            "error: a published number is outside its tolerance (see {})",
+            outcome.report.display()
+        );
+    }
+    Ok(outcome.published_ok())
+}
+
+/// `sweep plot`: the figures of a results directory.
+fn plot_results(args: PlotArgs) -> Result<bool> {
+    let PlotArgs {
+        results,
+        out,
+        quiet,
+    } = args;
+    let out = out.unwrap_or_else(|| results.join("figures"));
+    let written = plot::plot_dir(&results, &out)
+        .with_context(|| format!("cannot plot {}", results.display()))?;
+    if !quiet {
+        let text: String = written
+            .iter()
+            .map(|p| format!("{}\n", p.display()))
+            .collect();
+        write_stdout(&text)?;
+    }
+    Ok(true)
+}
+
+/// `sweep check`: the plan as [`describe`] prints it, with `--list` every point's axis values.
+/// The plan is the one `sweep run` builds (`Plan::from_file`), so check refuses what run does.
+fn check_study(args: CheckArgs) -> Result<bool> {
+    let CheckArgs { study, list } = args;
+    let plan = Plan::from_file(&study)?;
+    let mut text = describe(&plan);
+    if list {
+        for p in &plan.points {
+            let note = p
+                .invalid
+                .as_ref()
+                .map(|e| format!("  INVALID: {e}"))
+                .unwrap_or_default();
+            text.push_str(&format!(
+                "{:>6}  {}{note}\n",
+                p.index,
+                plan.coords_text(&p.coords)
+            ));
+        }
+    }
+    write_stdout(&text)?;
+    Ok(true)
 }
 
 /// The plan as `sweep check` prints it.
@@ -404,11 +447,11 @@ fn describe(plan: &Plan) -> String {
     line("points", format!("{} = {}", plan.len(), plan.shape_text()));
     for a in &plan.axes {
         let what = match &a.kind {
-            sweep::study::AxisKind::Param(p) if *p == a.name => String::new(),
-            sweep::study::AxisKind::Param(p) => format!(" [{p}]"),
-            sweep::study::AxisKind::MassRatio => " [rho_g_a_g = m_v / (M_r l_g)]".into(),
-            sweep::study::AxisKind::RigidityRatio => " [e_g_i_g = e_v_i_v / R_r]".into(),
-            sweep::study::AxisKind::Sets => String::new(),
+            AxisKind::Param(p) if *p == a.name => String::new(),
+            AxisKind::Param(p) => format!(" [{p}]"),
+            AxisKind::MassRatio => " [rho_g_a_g = m_v / (M_r l_g)]".into(),
+            AxisKind::RigidityRatio => " [e_g_i_g = e_v_i_v / R_r]".into(),
+            AxisKind::Sets => String::new(),
         };
         line("axis", format!("{}{what}: {}", a.name, a.spec));
     }
@@ -422,8 +465,8 @@ fn describe(plan: &Plan) -> String {
                 "(l_v - d)/2"
             },
             match plan.couplings.r1_d {
-                sweep::study::R1Coupling::Fixed => format!("fixed at {}", plan.base.r1_d),
-                sweep::study::R1Coupling::FollowsD => format!(
+                R1Coupling::Fixed => format!("fixed at {}", plan.base.r1_d),
+                R1Coupling::FollowsD => format!(
                     "follows d (r1_d / d = {} / {})",
                     plan.base.r1_d, plan.base.d
                 ),
