@@ -9,7 +9,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use sweep::study::{AxisKind, R1Coupling};
+use sweep::error::num;
+use sweep::study::{AxisKind, AxisValue, R1Coupling};
 use sweep::{launch, plot, run, Plan, RunOptions};
 
 const RUN_EXAMPLES: &str = "\
@@ -455,22 +456,24 @@ fn describe(plan: &Plan) -> String {
         };
         line("axis", format!("{}{what}: {}", a.name, a.spec));
     }
+    let d_r = match plan.base.d_r {
+        Some(v) => format!("fixed at {} in [base]", num(v)),
+        None => "= (l_v - d)/2".into(),
+    };
+    let r1_d = match plan.couplings.r1_d {
+        R1Coupling::Fixed => format!("fixed at {}", num(plan.base.r1_d)),
+        R1Coupling::FollowsD => format!(
+            "follows d (r1_d / d = {} / {})",
+            num(plan.base.r1_d),
+            num(plan.base.d)
+        ),
+    };
     line(
         "couplings",
         format!(
-            "zeta_f = l_g - d - zeta_r; d_r = {}; r1_d {}",
-            if plan.base.d_r.is_some() {
-                "fixed in [base]"
-            } else {
-                "(l_v - d)/2"
-            },
-            match plan.couplings.r1_d {
-                R1Coupling::Fixed => format!("fixed at {}", plan.base.r1_d),
-                R1Coupling::FollowsD => format!(
-                    "follows d (r1_d / d = {} / {})",
-                    plan.base.r1_d, plan.base.d
-                ),
-            }
+            "zeta_f = l_g - d - zeta_r; d_r {}; r1_d {}",
+            field_source(plan, "d_r", d_r),
+            field_source(plan, "r1_d", r1_d)
         ),
     );
     line(
@@ -508,4 +511,21 @@ fn describe(plan: &Plan) -> String {
         format!("{}/ (or --out)", plan.results_dir().display()),
     );
     s
+}
+
+/// Where a field of the plan comes from, as [`describe`] says it: the axis that sets it (at
+/// most one does), else `otherwise` (`= (l_v - d)/2`, `fixed at 2.5`).
+fn field_source(plan: &Plan, field: &str, otherwise: String) -> String {
+    let Some(ax) = plan.axis_setting(field) else {
+        return otherwise;
+    };
+    let some_sets_only = ax
+        .values
+        .iter()
+        .any(|v| matches!(v, AxisValue::Set { fields, .. } if !fields.iter().any(|f| f == field)));
+    if some_sets_only {
+        format!("set by axis `{}` in some sets, else {otherwise}", ax.name)
+    } else {
+        format!("set by axis `{}`", ax.name)
+    }
 }

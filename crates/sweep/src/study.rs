@@ -372,6 +372,11 @@ impl Plan {
     pub fn results_dir(&self) -> PathBuf {
         results_dir(&self.name)
     }
+
+    /// The axis that sets a dotted field (at most one does), if any.
+    pub fn axis_setting(&self, field: &str) -> Option<&Axis> {
+        self.axes.iter().find(|a| has(&a.fields, field))
+    }
 }
 
 /// Most bytes of a study name: it names the results directory, and file systems allow 255

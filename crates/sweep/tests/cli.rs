@@ -794,7 +794,25 @@ fn check_prints_the_plan_without_running() {
     assert!(s.contains("162 = 81 (l_g) x 2 (ei)"), "{s}");
     assert!(s.contains("all 162 points valid"), "{s}");
     assert!(s.contains("   161  l_g = 12.0, ei = EI02"), "{s}");
+    assert!(
+        s.contains("couplings  zeta_f = l_g - d - zeta_r; d_r = (l_v - d)/2; r1_d fixed at 2.5\n"),
+        "{s}"
+    );
     assert!(!t.path().join("results").exists());
+
+    // An axis (or a set) that sets r1_d or d_r: check says so, not "fixed at".
+    let study = write(
+        t.path(),
+        "r1.toml",
+        "[base]\nd_r = 0.2\n[[axis]]\nparam = \"r1_d\"\nvalues = [2.0, 2.5]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"a\" }, { label = \"b\", d_r = 0.1 }]\n",
+    );
+    let o = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        s.contains("d_r set by axis `s` in some sets, else fixed at 0.2 in [base]; r1_d set by axis `r1_d`\n"),
+        "{s}"
+    );
 }
 
 #[test]
