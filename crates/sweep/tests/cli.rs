@@ -573,6 +573,10 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
         ("unknown_output", "[outputs]\ncolumns = [\"theta\"]\n", &["outputs.columns[0]", "unknown output"]),
         ("bad_model", "[base]\nmodel = \"elastic\"\n", &["base.model", "rigid_elastic"]),
         ("syntax", "[base\nl_g = 8\n", &["line 1"]),
+        ("two_axes_one_param", "[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n", &["`axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"]),
+        ("set_and_axis_one_field", "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"long\", l_g = 9 }]\n", &["`axis[1].sets[0].l_g`: `l_g` is set by two axes, axis[0] `l_g` and axis[1] `s`"]),
+        ("huge_number", "[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", &["`axis[0].from`: a log range needs both ends > 0, not -1e308"]),
+        ("bad_name", "[study]\nname = \"a/b\"\n", &["`study.name`", "`a/b` must be letters, digits"]),
     ];
     for (name, text, needles) in cases {
         let file = format!("{name}.toml");
@@ -590,6 +594,7 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
                 assert!(e.contains(n), "{name} ({cmd}): `{n}` not in: {e}");
             }
             assert!(!e.contains("Stack backtrace"), "{e}");
+            assert!(e.len() < 2000, "{name}: a short message: {e}");
         }
         assert!(
             !t.path().join("results").exists(),
@@ -605,6 +610,96 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
     );
     let o = sweep(t.path(), &["run", "x.toml", "--jobs", "0"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// `sweep check` refuses what `sweep run` refuses before launching, with the same message:
+/// both build the plan with the same function, and the plan's checks include the rules of the
+/// results directory that the study name gives (`results/<name>`).
+fn assert_check_refuses_as_run_does(dir: &Path, study: &Path, needles: &[&str]) {
+    let check = sweep(dir, &["check", study.to_str().unwrap()]);
+    let run = sweep(dir, &["run", study.to_str().unwrap(), "--quiet"]);
+    for (cmd, o) in [("check", &check), ("run", &run)] {
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {}", stderr(o));
+        for n in needles {
+            assert!(stderr(o).contains(n), "{cmd}: `{n}` not in {}", stderr(o));
+        }
+    }
+    assert_eq!(stderr(&check), stderr(&run));
+    assert!(
+        !dir.join("results").exists(),
+        "nothing may run on bad input"
+    );
+}
+
+#[test]
+fn check_refuses_a_study_name_that_cannot_name_the_results_directory() {
+    let t = TempDir::new().unwrap();
+    // A 10 MB name: `run` used to fail creating results/<name> ("File name too long").
+    let study = write(
+        t.path(),
+        "long.toml",
+        &format!("[study]\nname = \"{}\"\n{SMALL}", "n".repeat(10 << 20)),
+    );
+    assert_check_refuses_as_run_does(
+        t.path(),
+        &study,
+        &[
+            "long.toml: `study.name`: `[study] name` `nnnn",
+            "... (10485760 bytes)` has 10485760 bytes, at most 255 are allowed",
+        ],
+    );
+    let check = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert!(
+        stderr(&check).len() < 1000,
+        "the name is not repeated in full"
+    );
+    // 255 bytes is a file name: check shows the directory, run creates it.
+    let name = "n".repeat(255);
+    let study = write(
+        t.path(),
+        "longest.toml",
+        &format!("[study]\nname = \"{name}\"\n{SMALL}"),
+    );
+    let check = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let stdout = String::from_utf8_lossy(&check.stdout);
+    assert!(
+        stdout.contains(&format!("results    results/{name}/ (or --out)")),
+        "{stdout}"
+    );
+    let run = sweep(t.path(), &["run", study.to_str().unwrap(), "--quiet"]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(t
+        .path()
+        .join("results")
+        .join(&name)
+        .join("table.csv")
+        .exists());
+}
+
+#[test]
+fn check_refuses_two_axes_on_one_parameter_as_run_does() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "twice.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n"),
+    );
+    assert_check_refuses_as_run_does(
+        t.path(),
+        &study,
+        &["twice.toml: `axis[1].param`: `l_g` is set by two axes, axis[0] `a` and axis[1] `b`"],
+    );
+}
+
+/// The output-sample cap (at most 20,000,000 samples up to t_R) is a rule of
+/// `tipoff::Params::validate`, which `check` applies to every point: `check` refuses the study
+/// as `run` does (before issue 9, `run` recorded the point as failed and `check` passed it).
+#[test]
+fn check_refuses_an_output_step_that_gives_too_many_samples() {
+    let t = TempDir::new().unwrap();
+    let study = write(t.path(), "dt.toml", &format!("{SMALL}output_dt = 5e-324\n"));
+    assert_check_refuses_as_run_does(t.path(), &study, &["dt.toml", "output_dt", "5e-324"]);
 }
 
 #[test]
@@ -697,7 +792,25 @@ fn check_prints_the_plan_without_running() {
     assert!(s.contains("162 = 81 (l_g) x 2 (ei)"), "{s}");
     assert!(s.contains("all 162 points valid"), "{s}");
     assert!(s.contains("   161  l_g = 12.0, ei = EI02"), "{s}");
+    assert!(
+        s.contains("couplings  zeta_f = l_g - d - zeta_r; d_r = (l_v - d)/2; r1_d fixed at 2.5\n"),
+        "{s}"
+    );
     assert!(!t.path().join("results").exists());
+
+    // An axis (or a set) that sets r1_d or d_r: check says so, not "fixed at".
+    let study = write(
+        t.path(),
+        "r1.toml",
+        "[base]\nd_r = 0.2\n[[axis]]\nparam = \"r1_d\"\nvalues = [2.0, 2.5]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"a\" }, { label = \"b\", d_r = 0.1 }]\n",
+    );
+    let o = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        s.contains("d_r set by axis `s` in some sets, else fixed at 0.2 in [base]; r1_d set by axis `r1_d`\n"),
+        "{s}"
+    );
 }
 
 #[test]
