@@ -961,6 +961,23 @@ pub fn mass_ratio_reduces_rate(rate: &Grid) -> Claim {
     }
 }
 
+/// The first finite value of a curve (points that are not ok are NaN gaps), or NaN.
+fn first_finite(y: &[f64]) -> f64 {
+    y.iter()
+        .copied()
+        .find(|v| v.is_finite())
+        .unwrap_or(f64::NAN)
+}
+
+/// The last finite value of a curve, or NaN.
+fn last_finite(y: &[f64]) -> f64 {
+    y.iter()
+        .rev()
+        .copied()
+        .find(|v| v.is_finite())
+        .unwrap_or(f64::NAN)
+}
+
 /// Sec. 4.1: "Increasing the length of the guideway increases the period for which the two
 /// shoes are in contact with the guideway": `t_F` grows with L_g for every set.
 pub fn two_shoe_period_grows(t_f: &Curves) -> Claim {
@@ -972,8 +989,8 @@ pub fn two_shoe_period_grows(t_f: &Curves) -> Claim {
         ok &= n > 0 && up == n;
         ev.push(format!(
             "{label}: t_F {:.4} s -> {:.4} s, rising in {up}/{n} steps",
-            y.first().copied().unwrap_or(f64::NAN),
-            y.last().copied().unwrap_or(f64::NAN)
+            first_finite(y),
+            last_finite(y)
         ));
     }
     Claim {
@@ -1005,8 +1022,8 @@ pub fn tipoff_duration(
         ok &= n > 0 && down == n;
         ev.push(format!(
             "{label}: {:.4} s -> {:.4} s, monotone in {down}/{n} steps",
-            dur.first().copied().unwrap_or(f64::NAN),
-            dur.last().copied().unwrap_or(f64::NAN)
+            first_finite(&dur),
+            last_finite(&dur)
         ));
     }
     Claim {
