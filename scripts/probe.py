@@ -88,8 +88,7 @@ def reason_class(status, error):
     text = text.split(";")[0]
     if status == "out_of_regime":
         text = re.sub(r"^out of regime: ", "", text)
-        m = re.match(r"([^=|(]*?)(\s*\|| =| exceeds|\s*\()", text)
-        what = (m.group(1) if m else text).strip()
+        what = text.split(" = ")[0].split(" exceeds")[0].strip()
         when = "static equilibrium" if "static equilibrium" in text else (
             "tip-off" if "tip-off phase" in text else "two-shoe" if "two-shoe phase" in text
             else "summary")
@@ -127,7 +126,8 @@ def report(results):
     print("|---|---|---|---|")
     for (s, why), n in sorted(reasons.items(), key=lambda kv: (kv[0][0], -kv[1])):
         share = "" if s == "invalid" else f"{100.0 * n / valid:.2f} %"
-        print(f"| {s} | {why or '-'} | {n} | {share} |")
+        cell = (why or "-").replace("|", "\\|")
+        print(f"| {s} | {cell} | {n} | {share} |")
     print()
     print(f"ok rows with a non-finite or empty output: {len(bad_ok)}")
     for b in bad_ok[:10]:

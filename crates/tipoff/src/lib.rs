@@ -24,6 +24,26 @@
 //! println!("theta(t_R) = {:.4} deg, rate {:.3} deg/s", s.theta_deg(), s.theta_dot_deg());
 //! ```
 //!
+//! A design outside the linear model's validity ([`regime`]: small deflections and slopes, a
+//! moderate pitch) is an error, never a result. A guideway 120x softer than Table 1's sags
+//! under the vehicle beyond the slope limit before the launch starts:
+//!
+//! ```
+//! use tipoff::regime::{Beam, Check, Instant};
+//! use tipoff::{takeoff, Params, SolveError};
+//!
+//! let soft = Params { e_g_i_g: 1e5, ..Params::default() };
+//! match takeoff(&soft) {
+//!     Err(SolveError::OutOfRegime(o)) => {
+//!         assert_eq!(o.violation.check, Check::Slope(Beam::Guideway));
+//!         assert_eq!(o.violation.at, Instant::StaticEquilibrium);
+//!         assert!(o.violation.value > o.violation.limit);
+//!         println!("{o}"); // out of regime: guideway elastic slope |dw/dx| = ... rad exceeds ...
+//!     }
+//!     other => panic!("expected out of regime, got {other:?}"),
+//! }
+//! ```
+//!
 //! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
 
 pub mod error;
