@@ -516,7 +516,11 @@ fn an_impossible_point_is_a_failed_row_and_exit_1() {
     let rows = csv_rows(&out);
     assert_eq!(col(&rows, "status"), ["ok", "failed", "ok", "failed"]);
     let errors = col(&rows, "error");
-    assert!(errors[1].contains("step budget of 10"), "{}", errors[1]);
+    assert!(
+        errors[1].contains("step budget solver.max_steps = 10 exhausted"),
+        "{}",
+        errors[1]
+    );
     assert!(errors[0].is_empty());
     assert!(col(&rows, "theta_deg")[1].is_empty());
     assert_eq!(json(&out, "table.json")["metadata"]["totals"]["failed"], 2);

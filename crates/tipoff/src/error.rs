@@ -111,7 +111,7 @@ pub enum SolveError {
     },
 
     /// The step budget of a phase ran out before the phase ended.
-    #[error("step budget of {max_steps} exhausted at t = {t} s (step size {h:e} s) in the {phase} phase; the problem is stiffer than the chosen method handles (see SolverOptions::method)")]
+    #[error("step budget solver.max_steps = {max_steps} exhausted at t = {t} s in the {phase} phase, which ends at t = {t_end} s; the last step was {h:e} s, so about {remaining:.0} more steps of that size were needed{hint}", remaining = (t_end - t) / h, hint = budget_hint(*h, *t_end, *t))]
     StepBudget {
         /// Time reached (s).
         t: f64,
@@ -121,6 +121,8 @@ pub enum SolveError {
         max_steps: usize,
         /// Phase of the launch.
         phase: Phase,
+        /// End of the phase (s): `t_F` or `t_R`.
+        t_end: f64,
     },
 
     /// The state became non-finite.
@@ -136,6 +138,19 @@ pub enum SolveError {
     /// is not a result. The values computed anyway are inside, for a look.
     #[error("{0}")]
     OutOfRegime(Box<OutOfRegime>),
+}
+
+/// What a step budget running out says: a budget too small for a normal launch, or a step
+/// size that collapsed (the integrator cannot follow the problem at that tolerance).
+fn budget_hint(h: f64, t_end: f64, t: f64) -> &'static str {
+    // A normal launch covers its phase in well under 10 000 steps (< 6 000 measured,
+    // SolverOptions::max_steps): more than a million at the last step size is a collapse.
+    if (t_end - t) / h > 1e6 {
+        " (the step size collapsed: the integrator cannot follow the problem at this \
+         tolerance; see SolverOptions::method)"
+    } else {
+        " (raise solver.max_steps; the default 50000 covers every normal launch)"
+    }
 }
 
 impl SolveError {

@@ -933,6 +933,7 @@ where
                 h: st.h,
                 max_steps: pr.max_steps,
                 phase,
+                t_end: pr.t_end,
             });
         }
     }

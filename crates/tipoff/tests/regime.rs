@@ -217,3 +217,24 @@ fn the_paper_cases_are_inside_the_regime() {
         takeoff(&p).unwrap();
     }
 }
+
+/// Issue 9, part 2: a step budget exhausted by a small `solver.max_steps` says so (it used to
+/// blame the problem's stiffness). Case 3 takes ~570 steps; 5 run out at t ~ 5e-6 s with steps
+/// near the 1e-6 s start, so ~1e5 more steps of that size are "needed": not a collapse.
+#[test]
+fn a_small_step_budget_is_named_as_such() {
+    let mut p = Params::case3();
+    p.solver.max_steps = 5;
+    let e = takeoff(&p).unwrap_err();
+    assert!(
+        matches!(e, SolveError::StepBudget { max_steps: 5, .. }),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.starts_with("step budget solver.max_steps = 5 exhausted at t = ")
+            && text.contains("raise solver.max_steps")
+            && !text.contains("stiffer"),
+        "{text}"
+    );
+}
