@@ -221,6 +221,24 @@ fn main() -> ExitCode {
     }
 }
 
+/// The validity limits the points are checked against (docs/REGIME.md): those of the first
+/// point, or "varies" when an axis changes them.
+fn regime_text(plan: &Plan) -> String {
+    let r = &plan.points[0].params.regime;
+    if plan.points.iter().any(|p| p.params.regime != *r) {
+        return "varies across the points (docs/REGIME.md)".into();
+    }
+    let n = sweep::error::num;
+    format!(
+        "|w|/L <= {}, |dw/dx| <= {} rad, arcsine arguments <= {}, |theta| <= {} rad{} (docs/REGIME.md)",
+        n(r.max_deflection_ratio),
+        n(r.max_slope),
+        n(r.max_asin_argument),
+        n(r.max_abs_theta),
+        if *r == tipoff::Regime::default() { ", the defaults" } else { "" }
+    )
+}
+
 /// `Ok(true)`: everything ok; `Ok(false)`: some points (or the launch) failed.
 fn dispatch(command: Command) -> Result<bool> {
     match command {
@@ -503,6 +521,7 @@ fn describe(plan: &Plan) -> String {
                 .join(", "),
         );
     }
+    line("regime", regime_text(plan));
     let invalid = plan.invalid_count();
     line(
         "check",

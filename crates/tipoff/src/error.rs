@@ -181,8 +181,10 @@ pub struct OutOfRegime {
 impl std::fmt::Display for OutOfRegime {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "out of regime: {}", self.violation)?;
-        if let Some(e) = &self.then {
-            write!(f, "; the launch then failed: {e}")?;
+        match (&self.then, self.violation.at) {
+            (Some(e), crate::regime::Instant::StaticEquilibrium) => write!(f, "; {e}")?,
+            (Some(e), _) => write!(f, "; the launch then failed: {e}")?,
+            (None, _) => {}
         }
         Ok(())
     }

@@ -18,8 +18,8 @@
 //!   `1 - (1 + w'^2)^{-3/2}` = 3.3 % at 0.15 (and the arc length by `w'^2 / 2` = 1.1 %).
 //! - Deflection `|w| / L <= 0.05` of either beam: the deflection at which a simply supported
 //!   beam under a central load reaches that slope at its supports (`w' = 3 w_max / L` for
-//!   that load: `P L^2 / (16 E I)` against `P L^3 / (48 E I)`). A measured check of both
-//!   limits against the exact elastica is the unit test `elastica_error_at_the_limits`: the
+//!   that load: `P L^2 / (16 E I)` against `P L^3 / (48 E I)`). A measured check of the slope
+//!   limit against the exact elastica is the unit test `elastica_error_at_the_limits`: the
 //!   linear tip deflection of a cantilever under the end load whose linear tip slope is
 //!   0.15 rad is 1.02 % above the elastica's (well inside the 3.5 % target).
 //! - Arcsine arguments `<= 0.15` (Eq. 2.27's `(w_F - w_R) / d` and the guideway chord
@@ -35,9 +35,10 @@
 //! of each beam at stations along it (8 per half-wave of its highest mode, so a sampled
 //! peak is at most ~2 % below the continuous one, `1 - cos(pi / 16)`), the two arcsine
 //! arguments and the pitch exactly. The station sums are skipped when the triangle bound
-//! `sum_j |Y_j| max_s |phi_j(x_s)|` already lies within the limit (nearly always). After the
-//! launch, the summary's largest `|theta|` on the output grid and the finiteness of every
-//! output are checked too. The first violation in time is the one reported.
+//! `sum_j |Y_j| max_s |phi_j(x_s)|` already lies within the limit (nearly always). As the
+//! launch goes, every output-grid sample's `|theta|` is checked too (a NaN pitch there is a
+//! violation), and at the end every number of the summary must be finite. The first
+//! violation in time is the one reported (among simultaneous ones, the largest excess).
 
 use std::fmt;
 
@@ -315,7 +316,7 @@ impl fmt::Display for Violation {
             (Check::Pitch, _) => {
                 write!(
                     f,
-                    "|theta| = {} deg exceeds {field} = {} rad ({} deg)",
+                    "|theta| = {} deg exceeds {field} = {} rad = {} deg",
                     sig(self.value.to_degrees()),
                     num(self.limit),
                     sig(self.limit.to_degrees())
@@ -324,7 +325,7 @@ impl fmt::Display for Violation {
             }
             (Check::StaticPitch, _) => write!(
                 f,
-                "the static equilibrium needs |sin(theta_r)| = {} > 1: the static deflections at the two shoes differ by more than the shoe spacing",
+                "the shoes' static deflections differ by more than the shoe spacing: the balance needs |sin(theta_r)| = {} > 1",
                 sig(self.value)
             )?,
             (Check::NonFinite, detail) => {
@@ -441,7 +442,7 @@ impl Stations {
 }
 
 /// `value <= limit`, false for NaN (a NaN is never within a limit).
-fn within(value: f64, limit: f64) -> bool {
+pub(crate) fn within(value: f64, limit: f64) -> bool {
     value <= limit
 }
 

@@ -233,7 +233,11 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
     params.validate()?;
     let sys = System::new(params);
     let n = expected_samples(params, &sys);
-    let mut rec = Recorder::new(Some(Vec::with_capacity(n)), None);
+    let mut rec = Recorder::new(
+        Some(Vec::with_capacity(n)),
+        None,
+        params.regime.max_abs_theta,
+    );
     match run(params, &sys, &mut rec) {
         Ok(summary) => Ok(Solution {
             summary,
@@ -265,7 +269,7 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     // point does (truly rigid R.R.: 11.5 M instructions without, 13.0 M with, callgrind).
     let screen = (hermite_dense(params.solver.method) && sys.nstates() > 4)
         .then(|| Screen::new(sys.nstates()));
-    let mut rec = Recorder::new(None, screen);
+    let mut rec = Recorder::new(None, screen, params.regime.max_abs_theta);
     run(params, &sys, &mut rec)
 }
 
@@ -296,10 +300,14 @@ struct Recorder {
     min_l2: Extremum,
     max_l2: Extremum,
     max_drift: f64,
+    /// [`crate::Regime::max_abs_theta`], and the first grid sample whose `|theta|` is beyond
+    /// it or NaN (time, phase, `|theta|`): the grid part of the regime's pitch check.
+    theta_limit: f64,
+    theta_out: Option<(f64, Phase, f64)>,
 }
 
 impl Recorder {
-    fn new(history: Option<Vec<Sample>>, screen: Option<Screen>) -> Self {
+    fn new(history: Option<Vec<Sample>>, screen: Option<Screen>, theta_limit: f64) -> Self {
         let lo = Extremum {
             value: f64::INFINITY,
             t: f64::NAN,
@@ -317,6 +325,8 @@ impl Recorder {
             min_l2: lo,
             max_l2: hi,
             max_drift: 0.0,
+            theta_limit,
+            theta_out: None,
         }
     }
 
@@ -327,7 +337,7 @@ impl Recorder {
                 phase: s.phase,
                 lambda: [s.lambda_1, s.lambda_2],
             });
-            self.update_theta_g(s.t, s.theta, [s.g_1, s.g_2]);
+            self.update_theta_g(s.t, s.phase, s.theta, [s.g_1, s.g_2]);
             return;
         }
         self.update(
@@ -345,11 +355,15 @@ impl Recorder {
     /// Update the running extrema with the values of one sample (samples in time order: the
     /// first instant of an extreme value is the one kept).
     fn update(&mut self, t: f64, phase: Phase, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
-        self.update_theta_g(t, theta, g);
+        self.update_theta_g(t, phase, theta, g);
         self.update_lambda(t, phase, lambda);
     }
 
-    fn update_theta_g(&mut self, t: f64, theta: f64, g: [f64; 2]) {
+    fn update_theta_g(&mut self, t: f64, phase: Phase, theta: f64, g: [f64; 2]) {
+        // A NaN pitch is out too (it is never an extremum below).
+        if self.theta_out.is_none() && !crate::regime::within(theta.abs(), self.theta_limit) {
+            self.theta_out = Some((t, phase, theta.abs()));
+        }
         if theta.abs() > self.max_abs_theta.value {
             self.max_abs_theta = Extremum {
                 value: theta.abs(),
@@ -397,7 +411,7 @@ impl Recorder {
         match self.screen.as_mut() {
             Some(screen) => {
                 screen.push_exact(Forces { t, phase, lambda });
-                self.update_theta_g(t, theta, g);
+                self.update_theta_g(t, phase, theta, g);
             }
             None => self.update(t, phase, theta, lambda, g),
         }
@@ -418,7 +432,7 @@ impl Recorder {
             return Err(SolveError::NonFinite { t, phase });
         }
         let (theta, g) = sys.theta_and_g(t, q, phase, psi);
-        self.update_theta_g(t, theta, g);
+        self.update_theta_g(t, phase, theta, g);
         Ok(())
     }
 
@@ -504,26 +518,33 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         own_dense: hermite_dense(params.solver.method),
         violation: None,
     };
-    // An error after the launch left the regime is explained by that: out of regime.
-    let after = |pr: &PhaseRun<'_>, e: SolveError| match &pr.violation {
-        Some(v) => out_of_regime(v.clone(), None, Some(e)),
-        None => e,
+    // An error at or after the instant the launch left the regime is explained by that: out
+    // of regime. (`takeoff` evaluates some two-shoe grid points only after the tip-off phase:
+    // an error there is dated by its own time, as `simulate` meets it.)
+    let after = |pr: &PhaseRun<'_>, rec: &Recorder, e: SolveError| match first_violation(
+        pr.violation.clone(),
+        grid_violation(rec),
+    ) {
+        Some(v) if error_time(&e).is_none_or(|t| violation_time(&v) <= t) => {
+            out_of_regime(v, None, Some(e))
+        }
+        _ => e,
     };
     let (z_f, stats_two_shoe) =
-        integrate(params, &mut pr, 0.0, &z0, rec).map_err(|e| after(&pr, e))?;
-    let at_t_f =
-        sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch).map_err(|e| after(&pr, e))?;
+        integrate(params, &mut pr, 0.0, &z0, rec).map_err(|e| after(&pr, rec, e))?;
+    let at_t_f = sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch)
+        .map_err(|e| after(&pr, rec, e))?;
     rec.record(at_t_f);
 
     pr.phase = Phase::TipOff;
     pr.t_end = t_r;
     let (z_r, stats_tip_off) =
-        integrate(params, &mut pr, t_f, &z_f, rec).map_err(|e| after(&pr, e))?;
-    let at_t_r =
-        sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch).map_err(|e| after(&pr, e))?;
+        integrate(params, &mut pr, t_f, &z_f, rec).map_err(|e| after(&pr, rec, e))?;
+    let at_t_r = sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch)
+        .map_err(|e| after(&pr, rec, e))?;
     rec.record(at_t_r);
     rec.finish(sys, params.output_dt)
-        .map_err(|e| after(&pr, e))?;
+        .map_err(|e| after(&pr, rec, e))?;
 
     let summary = Summary {
         t_f,
@@ -539,9 +560,68 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         stats_two_shoe,
         stats_tip_off,
     };
-    match pr.violation.or_else(|| summary_violation(sys, &summary)) {
+    let first = first_violation(pr.violation, grid_violation(rec));
+    match first.or_else(|| summary_violation(&summary)) {
         Some(v) => Err(out_of_regime(v, Some(summary), None)),
         None => Ok(summary),
+    }
+}
+
+/// The grid part of the pitch check: the first output sample with `|theta|` beyond the limit
+/// (or NaN: the arcsine of Eq. 2.27 left its domain between two step ends).
+fn grid_violation(rec: &Recorder) -> Option<Violation> {
+    let (t, phase, value) = rec.theta_out?;
+    let at = Instant::Step { t, phase };
+    Some(if value.is_nan() {
+        Violation {
+            check: Check::NonFinite,
+            value,
+            limit: f64::NAN,
+            at,
+            x: None,
+            detail: Detail::Output("theta (Eq. 2.27) on the output grid".into()),
+        }
+    } else {
+        Violation {
+            check: Check::Pitch,
+            value,
+            limit: rec.theta_limit,
+            at,
+            x: None,
+            detail: Detail::None,
+        }
+    })
+}
+
+/// The earlier of two violations (the first argument on a tie).
+fn first_violation(a: Option<Violation>, b: Option<Violation>) -> Option<Violation> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if violation_time(&b) < violation_time(&a) {
+            b
+        } else {
+            a
+        }),
+        (a, b) => a.or(b),
+    }
+}
+
+/// When a violation was seen, s (the static equilibrium is `t = 0`, before every step).
+fn violation_time(v: &Violation) -> f64 {
+    match v.at {
+        Instant::StaticEquilibrium => f64::NEG_INFINITY,
+        Instant::Step { t, .. } => t,
+        Instant::Summary => f64::INFINITY,
+    }
+}
+
+/// The time an error names, if it names one.
+fn error_time(e: &SolveError) -> Option<f64> {
+    match e {
+        SolveError::SingularContact { t, .. }
+        | SolveError::Integration { t, .. }
+        | SolveError::StepBudget { t, .. }
+        | SolveError::NonFinite { t, .. } => Some(*t),
+        SolveError::Param(_) | SolveError::Equilibrium { .. } | SolveError::OutOfRegime(_) => None,
     }
 }
 
@@ -573,9 +653,11 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
                     detail: Detail::None,
                 })
             };
+            // A balance that needs |sin(theta_r)| > 1 says so first: its iterate's pitch was
+            // clamped to +-90 deg, which the pitch check would report instead.
             let mut check = |(z, sine): &(Vec<f64>, f64)| {
-                sys.regime_check(0.0, &z[..nq], Phase::TwoShoe, at, &mut psi)
-                    .or_else(|| static_pitch(*sine))
+                static_pitch(*sine)
+                    .or_else(|| sys.regime_check(0.0, &z[..nq], Phase::TwoShoe, at, &mut psi))
             };
             // The first iterate is the static sag under the lever-rule loads; the last is
             // where the iteration gave up (diverged, or oscillating).
@@ -588,37 +670,20 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
     }
 }
 
-/// The checks only a finished summary allows: the largest `|theta|` over the output grid
-/// (the step ends were checked during the launch) and every output finite.
-fn summary_violation(sys: &System, s: &Summary) -> Option<Violation> {
-    let limit = sys.monitor.regime.max_abs_theta;
-    if let Some(v) = sys.monitor.check_scalar(
-        Check::Pitch,
-        s.max_abs_theta.value,
-        limit,
-        Instant::Step {
-            t: s.max_abs_theta.t,
-            phase: if s.max_abs_theta.t > s.t_f {
-                Phase::TipOff
-            } else {
-                Phase::TwoShoe
-            },
-        },
-    ) {
-        return Some(v);
-    }
-    let non_finite = |name: &'static str| Violation {
-        check: Check::NonFinite,
-        value: f64::NAN,
-        limit: f64::NAN,
-        at: Instant::Summary,
-        x: None,
-        detail: Detail::Output(name.to_string()),
-    };
+/// The check only a finished summary allows: every number of it finite (the pitch on the
+/// output grid and at every step end was checked as the launch went).
+fn summary_violation(s: &Summary) -> Option<Violation> {
     summary_values(s)
         .into_iter()
         .find(|(_, v)| !v.is_finite())
-        .map(|(name, _)| non_finite(name))
+        .map(|(name, _)| Violation {
+            check: Check::NonFinite,
+            value: f64::NAN,
+            limit: f64::NAN,
+            at: Instant::Summary,
+            x: None,
+            detail: Detail::Output(name.to_string()),
+        })
 }
 
 /// Every number of a summary that must be finite, by name (the guideway-formulation pitch is
@@ -958,6 +1023,55 @@ where
 mod tests {
     use super::*;
     use crate::params::{Model, Rigid};
+
+    /// The grid part of the pitch check: a NaN pitch on the output grid (an arcsine argument
+    /// beyond 1 between two step ends, which no extremum update sees) and the first crossing
+    /// of the limit are violations, dated by their own sample; the earlier of a grid and a
+    /// step violation is reported.
+    #[test]
+    fn grid_pitch_violations_are_kept_and_dated() {
+        let limit = 0.25;
+        let mut rec = Recorder::new(None, None, limit);
+        rec.update_theta_g(0.1, Phase::TwoShoe, 0.2, [0.0; 2]);
+        assert!(grid_violation(&rec).is_none());
+        rec.update_theta_g(0.2, Phase::TwoShoe, f64::NAN, [0.0; 2]);
+        rec.update_theta_g(0.3, Phase::TipOff, 0.3, [0.0; 2]);
+        let v = grid_violation(&rec).expect("the NaN sample");
+        assert_eq!(v.check, Check::NonFinite);
+        assert_eq!(
+            v.at,
+            Instant::Step {
+                t: 0.2,
+                phase: Phase::TwoShoe
+            }
+        );
+        // The NaN is no extremum: max |theta| is the 0.3 sample.
+        assert_eq!(rec.max_abs_theta.value, 0.3);
+
+        let mut rec = Recorder::new(None, None, limit);
+        rec.update_theta_g(0.4, Phase::TipOff, -0.26, [0.0; 2]);
+        rec.update_theta_g(0.5, Phase::TipOff, -0.3, [0.0; 2]);
+        let grid = grid_violation(&rec).unwrap();
+        assert_eq!((grid.check, grid.value), (Check::Pitch, 0.26));
+        let step = |t: f64| Violation {
+            check: Check::Slope(crate::regime::Beam::Guideway),
+            value: 0.2,
+            limit: 0.15,
+            at: Instant::Step {
+                t,
+                phase: Phase::TipOff,
+            },
+            x: Some(0.0),
+            detail: Detail::None,
+        };
+        let first = |t| {
+            first_violation(Some(step(t)), Some(grid.clone()))
+                .unwrap()
+                .check
+        };
+        assert_eq!(first(0.45), Check::Pitch);
+        assert_eq!(first(0.35), Check::Slope(crate::regime::Beam::Guideway));
+    }
 
     /// Every step of these launches compares our Hermite dense output with diffsol's
     /// (`check_dense_output`, compiled into the unit tests): elastic, pseudo-rigid and truly

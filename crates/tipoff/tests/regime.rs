@@ -205,7 +205,7 @@ fn a_pitch_beyond_the_limit_in_tip_off_keeps_the_values() {
     assert_eq!(format!("{s:?}"), format!("{ok:?}"));
     let text = v.to_string();
     assert!(
-        text.contains("exceeds regime.max_abs_theta = 0.17453292519943295 rad (10.00 deg)"),
+        text.contains("exceeds regime.max_abs_theta = 0.17453292519943295 rad = 10.00 deg"),
         "{text}"
     );
 }
