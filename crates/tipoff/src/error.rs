@@ -7,8 +7,9 @@ use crate::output::Phase;
 
 /// A parameter set that breaks a rule of the model.
 ///
-/// Numbers, in `value` and in `rule`, are written in shortest round-trip form ([`Num`]):
-/// `1e308`, not its 309 digits.
+/// Numbers, in `value` and in `rule`, are written in shortest round-trip form (the fewest
+/// digits that parse back to the same `f64`; plain for `1e-5 <= |x| < 1e16`, else with an
+/// exponent): `1e308`, not its 309 digits.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid parameter `{field}` = {value}: {rule}")]
 pub struct ParamError {
