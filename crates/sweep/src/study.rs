@@ -1243,7 +1243,7 @@ impl Builder<'_> {
         base_fields: &[String],
     ) -> Result<(), StudyError> {
         for (field, follows, rule) in [
-            ("d_r", ["d", "l_v"], "d_r = (l_v - d)/2 (NOTES, Section 4)"),
+            ("d_r", ["d", "l_v"], "d_r = (l_v - d)/2 (docs/MODEL.md, Section 4)"),
             ("j", ["rho_v_a_v", "l_v"], "j = m_v l_v^2 / 12"),
         ] {
             let varies = |except: Option<usize>| {
@@ -1423,7 +1423,7 @@ impl Builder<'_> {
     }
 }
 
-const ZETA_F_DERIVED: &str = "zeta_f is always derived as l_g - d - zeta_r (Fig. 1 geometry, NOTES Section 4); remove it so that it follows l_g and d";
+const ZETA_F_DERIVED: &str = "zeta_f is always derived as l_g - d - zeta_r (Fig. 1 geometry, docs/MODEL.md Section 4); remove it so that it follows l_g and d";
 
 /// Where a field of a point was last set: an axis, the couplings, or `[base]`.
 fn source_of(

@@ -67,7 +67,7 @@ fn main() -> Result<(), tipoff::SolveError> {
     println!(
         "\ndiff: (|ours| - |paper|) / |paper|.\n\
          R.E.: the published R.E. numbers use a 'guideway formulation' the paper never defines\n\
-         for the tip-off phase (NOTES); ours are shown beside them, not tuned to them."
+         for the tip-off phase (docs/MODEL.md); ours are shown beside them, not tuned to them."
     );
     if ee.contact_pulled() {
         println!("note: a shoe force went negative in E.E. (the rigid contact pulled).");

@@ -178,7 +178,7 @@ mod tests {
         close(k.t_r(), 0.6876, 0.5e-4, "t_R");
     }
 
-    /// Geometric times (NOTES "Switch times"): 0.519196 / 0.691669 s.
+    /// Geometric times (docs/MODEL.md): 0.519196 / 0.691669 s.
     #[test]
     fn geometric_switch_times() {
         let p = Params {
@@ -218,7 +218,7 @@ mod tests {
         }
     }
 
-    /// NOTES: the vehicle first slides back; minimum zeta - zeta_R = -0.36 mm at t = 0.0215 s.
+    /// docs/MODEL.md: the vehicle first slides back; minimum zeta - zeta_R = -0.36 mm at t = 0.0215 s.
     /// Closed form: zeta' = 0 at t* = 2 t_b m g sin(theta_E) / P_max.
     #[test]
     fn initial_slide_back() {

@@ -27,8 +27,9 @@
 //! `c_k = -sum [2 s' psi_j'(s_k) Y^g_j' + (s'' psi_j'(s_k) + s'^2 psi_j''(s_k)) Y^g_j]
 //!        - l_k sin(theta_r) theta_r'^2`
 //! (the shoe points move along the guideway: `s' = zeta'`, `s'' = zeta''`). Setting
-//! `G'' + 2 alpha G' + alpha^2 G = 0` (Baumgarte, `alpha = 0` by default) gives the 2x2
-//! (two-shoe, Eq. 2.18) or 1x1 (tip-off, Eq. 2.22) symmetric positive-definite system
+//! `G'' + 2 alpha G' + alpha^2 G = 0` (Baumgarte, `alpha` = `SolverOptions::baumgarte`,
+//! default 200 1/s) gives the 2x2 (two-shoe, Eq. 2.18) or 1x1 (tip-off, Eq. 2.22) symmetric
+//! positive-definite system
 //! `W lambda = r`, `W_kl = dG_k/dq . M^-1 dG_l/dq`, solved at every right-hand-side evaluation.
 
 use crate::kinematics::Kinematics;

@@ -64,7 +64,7 @@ pub struct Sample {
     pub theta_dot_plain: f64,
     /// Pitch angle, guideway formulation: chord of the deflected guideway between the contact
     /// points, `asin((w_g(zeta + d) - w_g(zeta)) / d)` (rad). Defined in the two-shoe phase
-    /// only; `NaN` in tip-off (the paper never defines it there, NOTES).
+    /// only; `NaN` in tip-off (the paper never defines it there, docs/MODEL.md).
     pub theta_guideway: f64,
     /// Rate of [`Sample::theta_guideway`] (rad/s); `NaN` in tip-off.
     pub theta_guideway_dot: f64,

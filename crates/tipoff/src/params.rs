@@ -2,7 +2,7 @@
 //! options that select between the printed and the re-derived equations, and the integrator
 //! settings.
 //!
-//! `Params::default()` is Table 1 with the defaults of `shared/paper/NOTES.md`: pitch inertia of
+//! `Params::default()` is Table 1 with the defaults of `docs/MODEL.md`: pitch inertia of
 //! the uniform beam `J = m_v L_v^2 / 12`, symmetric overhang `d_R = (L_v - d)/2`,
 //! `zeta_F = L_g - d - zeta_R`, `g = 9.81 m/s^2` (which reproduces the published
 //! `t_F = 0.5136 s`, `t_R = 0.6876 s`), `N = 10` modes for both beams and the printed forms of
@@ -46,7 +46,7 @@ pub const MAX_MODES: usize = 200;
 /// `L_v` (`d_R = 0` at `d = L_v`); for smaller `d` the sum stays far below `L_v`.
 pub const FRONT_SHOE_SLACK: f64 = 2.0 * f64::EPSILON;
 
-/// Which switch times `t_F`, `t_R` to use (Eqs. 2.4, 2.5; NOTES "Switch times").
+/// Which switch times `t_F`, `t_R` to use (Eqs. 2.4, 2.5; docs/MODEL.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(
     feature = "serde",
@@ -63,7 +63,7 @@ pub enum TimeConvention {
     Geometric,
 }
 
-/// Which form of the vehicle's modal equation to use (NOTES "Equations").
+/// Which form of the vehicle's modal equation to use (docs/MODEL.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(
     feature = "serde",
@@ -82,7 +82,7 @@ pub enum VehicleForm {
     Lagrangian,
 }
 
-/// The gravity/thrust term of the pitch equation 2.15c / 2.21c (NOTES "Pivot term").
+/// The gravity/thrust term of the pitch equation 2.15c / 2.21c (docs/MODEL.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(
     feature = "serde",
@@ -107,7 +107,7 @@ pub enum PivotTerm {
 )]
 pub enum Method {
     /// Variable-order (1-5) BDF/NDF, the ode15s lineage. Not A-stable above order 2: it loses
-    /// its step on the pseudo-rigid cases (NOTES "Stiffness").
+    /// its step on the pseudo-rigid cases (docs/MODEL.md).
     Bdf,
     /// TR-BDF2, L-stable, order 2.
     TrBdf2,
@@ -244,16 +244,16 @@ pub struct Params {
     /// Default 2.5.
     pub r1_d: f64,
     /// `d_R`: distance from the vehicle's rear end to the rear shoe, m. `None` (default): the
-    /// symmetric overhang `(L_v - d)/2` = 0.15 m (not stated in the paper, NOTES). Both shoes
+    /// symmetric overhang `(L_v - d)/2` = 0.15 m (not stated in the paper, docs/MODEL.md). Both shoes
     /// must be on the vehicle: `d_R >= 0` and `d_R + d <= L_v`, the latter up to round-off
     /// (an excess of at most `2 eps L_v`, which decimal inputs adding up to `L_v` can leave, is
     /// accepted and the shoe taken as at the end, [`FRONT_SHOE_SLACK`]).
     pub d_r: Option<f64>,
     /// `J`: pitch moment of inertia of the vehicle about its centre of gravity, kg m^2. `None`
-    /// (default): the uniform beam `m_v L_v^2 / 12` = 2133.33 (not stated in the paper, NOTES).
+    /// (default): the uniform beam `m_v L_v^2 / 12` = 2133.33 (not stated in the paper, docs/MODEL.md).
     /// That is the inertia about the beam's midpoint (2.0 m), not about the paper's CG at
     /// `d_R + r_1 d` = 2.65 m: the paper's data are inconsistent there, and this is the value
-    /// that reproduces its published R.R. numbers (NOTES).
+    /// that reproduces its published R.R. numbers (docs/MODEL.md).
     pub j: Option<f64>,
     /// `zeta_R`: initial distance from the guideway's lower end to the rear shoe, m. Default 0.1.
     pub zeta_r: f64,

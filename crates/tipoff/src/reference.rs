@@ -19,7 +19,7 @@ pub struct Published {
 pub const T_F: f64 = 0.5136;
 /// `t_R` of Case 3, s (Sec. 3.3: "and ends at t_R = 0.6876 s").
 pub const T_R: f64 = 0.6876;
-/// Geometric-convention switch times for Table 1, s (NOTES "Switch times", closed form of
+/// Geometric-convention switch times for Table 1, s (docs/MODEL.md, closed form of
 /// Eqs. 2.1-2.3 with `zeta(t_F) = L_g - d`, `zeta(t_R) = L_g`).
 pub const T_F_GEOMETRIC: f64 = 0.519196;
 /// See [`T_F_GEOMETRIC`].
@@ -33,7 +33,7 @@ pub const CASE3_EE: Published = Published {
     source: "Sec. 3.3, end-of-tip-off values",
 };
 
-/// Case 3 R.E. at `t_R` (Sec. 3.3). Not reproducible from the paper's equations (NOTES: the
+/// Case 3 R.E. at `t_R` (Sec. 3.3). Not reproducible from the paper's equations (docs/MODEL.md: the
 /// "guideway formulation" is never defined for the tip-off phase); reported, not asserted.
 pub const CASE3_RE: Published = Published {
     model: "R.E.",
@@ -51,7 +51,7 @@ pub const CASE3_RR: Published = Published {
 };
 
 /// Largest R.E.-E.E. pitch-angle difference claimed in Sec. 3.3 (deg, at t = 0.6350 s).
-/// NOTES: smaller than the difference of the end values (0.6264 deg), so the paper
+/// docs/MODEL.md: smaller than the difference of the end values (0.6264 deg), so the paper
 /// contradicts itself; informational only.
 pub const CASE3_MAX_RE_EE_ANGLE_DIFF_DEG: f64 = 0.5780;
 

@@ -39,8 +39,7 @@ fn case3_switch_times() {
     assert_abs(s.t_r, T_R, 0.5e-4, "t_R");
 }
 
-/// Sec. 3.3, E.E. at t_R: -2.3622 deg, -27.914 deg/s. Tolerance 1 %: NOTES "What the published
-/// numbers support" (reproduced to ~0.5 % with the unstated inputs J, d_R at their defaults; a
+/// Sec. 3.3, E.E. at t_R: -2.3622 deg, -27.914 deg/s. Tolerance 1 %: docs/MODEL.md (reproduced to ~0.5 % with the unstated inputs J, d_R at their defaults; a
 /// 0.012 deg angle bias is unexplained).
 #[test]
 fn case3_elastic_elastic_matches_paper() {
@@ -62,7 +61,7 @@ fn case3_elastic_elastic_matches_paper() {
 }
 
 /// Sec. 3.3, R.R. at t_R: -2.5546 deg, -30.410 deg/s, the Yao & Zhang rigid model (full pivot
-/// term, truly rigid bodies). Tolerance 0.5 % (the issue's acceptance; NOTES reports ~0.1 %).
+/// term, truly rigid bodies). Tolerance 0.5 % (the issue's acceptance; docs/MODEL.md reports ~0.1 %).
 #[test]
 fn yao_zhang_rigid_rigid_matches_paper() {
     let s = run(&Params::case3().with_model(Model::YaoZhang, Rigid::True));
@@ -167,7 +166,7 @@ fn pseudo_rigid_rigid_two_shoe_pitch_is_zero() {
     );
 }
 
-/// NOTES "Stiffness": truly rigid bodies agree with EI = 1.2e15 to 5e-7 deg. Physically the
+/// docs/MODEL.md: truly rigid bodies agree with EI = 1.2e15 to 5e-7 deg. Physically the
 /// stiffness ratio is 1e8, so the static deflections differ by ~1e-8 relative; we allow
 /// 1e-5 deg (4e-6 of the take-off angle) and 1e-4 deg/s. This tests the model, so the
 /// pseudo-rigid integration error must sit below that bound: at the default tolerance it does
@@ -347,9 +346,9 @@ fn stabilisation_does_not_change_the_result() {
     assert_rel(off.theta_dot_deg(), on.theta_dot_deg(), 1e-5, "theta'(t_R)");
 }
 
-/// NOTES "Equations": the printed Galerkin form and the Lagrangian form of the vehicle
+/// docs/MODEL.md: the printed Galerkin form and the Lagrangian form of the vehicle
 /// equation differ by < 0.1 % on Case 3 (measured: 0.012 % angle, 0.038 % rate).
-/// NOTES "Vehicle modes": the root choice moves Case 3 by "at most 0.1 %"; measured here
+/// docs/MODEL.md: the root choice moves Case 3 by "at most 0.1 %"; measured here
 /// 0.008 % on the angle but 0.108 % on the rate -- slightly above the note, which we report
 /// rather than hide: the rate bound is 0.2 % (twice the note's figure), the angle's 0.1 %.
 #[test]
@@ -384,7 +383,7 @@ fn equation_form_and_root_choice_effects_are_small() {
     }
 }
 
-/// NOTES "Equations": Eq. 2.28 is not the time derivative of 2.27; the plain derivative comes
+/// docs/MODEL.md: Eq. 2.28 is not the time derivative of 2.27; the plain derivative comes
 /// closer to the published rate (-27.914 deg/s).
 #[test]
 fn plain_derivative_rate_is_closer_to_the_published_rate() {
@@ -399,7 +398,7 @@ fn plain_derivative_rate_is_closer_to_the_published_rate() {
     );
 }
 
-/// Geometric switch times end to end: t_F, t_R as in NOTES (0.519196 / 0.691669 s) and the
+/// Geometric switch times end to end: t_F, t_R as in docs/MODEL.md (0.519196 / 0.691669 s) and the
 /// rear shoe exactly at the guideway end at take-off.
 #[test]
 fn geometric_convention_end_to_end() {

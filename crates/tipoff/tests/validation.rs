@@ -347,7 +347,7 @@ fn rear_shoe_must_start_on_guideway() {
         expect_rule(with("zeta_r", v), "zeta_r", v, "zeta_r >= 0");
     }
     // zeta_r = 0 breaks the slide-back rule instead: with Table 1 the vehicle first slides
-    // back 0.36 mm (NOTES "Switch times"; Kinematics::min_zeta).
+    // back 0.36 mm (docs/MODEL.md; Kinematics::min_zeta).
     expect_rule(with("zeta_r", 0.0), "zeta_r", 0.0, "slides back");
     expect_ok(
         &with("zeta_r", 0.001),

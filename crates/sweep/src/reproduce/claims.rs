@@ -15,7 +15,7 @@ pub enum Verdict {
     Pass,
     /// The claim does not hold under the stated reading.
     Fail,
-    /// Reported, not judged: the paper gives no definition we can test against (NOTES).
+    /// Reported, not judged: the paper gives no definition we can test against (docs/MODEL.md).
     Reported,
 }
 
@@ -399,7 +399,7 @@ pub fn case2_tipoff_difference(re_at_t_r: &Sample, ee_at_t_r: &Sample) -> Claim 
                R.E. model and those of the E.E. model based on the 'vehicle formulation' \
                indicate the importance of the present approach.",
         reading: "Not testable as stated: the paper's R.E. tip-off curve uses a 'guideway \
-                  formulation' it never defines for the tip-off phase (NOTES). Reported: the \
+                  formulation' it never defines for the tip-off phase (docs/MODEL.md). Reported: the \
                   vehicle-formulation take-off values of our R.E. (truly rigid vehicle) and \
                   E.E. (EI_v = 1.2e15)."
             .into(),
@@ -601,7 +601,7 @@ pub fn rr_closer_than_re_in_tipoff(ee: &[Sample], re: &[Sample], rr: &[Sample]) 
                and E.E. models is better than that between those obtained by the R.E. and E.E. \
                models.",
         reading: "Not testable with this model: the paper's R.E. tip-off curve uses a \
-                  'guideway formulation' it never defines for that phase (NOTES). Reported: the \
+                  'guideway formulation' it never defines for that phase (docs/MODEL.md). Reported: the \
                   largest pitch-angle differences over the tip-off phase with R.R. = Yao & \
                   Zhang and our R.E. (truly rigid vehicle, vehicle formulation), and the same \
                   comparison on the paper's own printed take-off values."
@@ -658,7 +658,7 @@ pub fn models_differ_at_takeoff(
                   the paper's R.R.) differ by more than 1 % in both angle and rate (1 % is the \
                   reproduction tolerance of the published E.E. numbers, far above the \
                   numerical error, ~1e-5). The pairs with R.E. are reported, not judged: our \
-                  R.E. is not the paper's (its tip-off formulation is undefined, NOTES); on \
+                  R.E. is not the paper's (its tip-off formulation is undefined, docs/MODEL.md); on \
                   the paper's printed values every pair differs by at least 8 %."
             .into(),
         verdict: Verdict::of(ok),
@@ -724,7 +724,7 @@ pub fn magnitude_falls(
     }
 }
 
-/// "Set `a` always yields a smaller `what` than set `b`": signed (NOTES: nose-down negative),
+/// "Set `a` always yields a smaller `what` than set `b`": signed (docs/MODEL.md: nose-down negative),
 /// at every grid point; the magnitude reading is reported beside it.
 pub fn always_smaller(
     source: &'static str,
@@ -780,7 +780,7 @@ fn always_ordered(
         source,
         text,
         reading: format!(
-            "Signed {what} at take-off (NOTES: '{word}' reads as signed, nose-down negative): \
+            "Signed {what} at take-off (docs/MODEL.md: '{word}' reads as signed, nose-down negative): \
              {a} {op} {b} at every grid point; the magnitude reading |{a}| {op} |{b}| is \
              reported beside it."
         ),

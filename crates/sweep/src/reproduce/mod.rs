@@ -397,11 +397,11 @@ fn published(r: &CaseRuns) -> Vec<Check> {
     );
     let one = Tolerance::Relative(
         0.01,
-        "NOTES: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained",
+        "docs/MODEL.md: reproduced to ~0.5 %; a 0.012 deg angle bias is unexplained",
     );
     let one_rate = Tolerance::Relative(
         0.01,
-        "NOTES: the published E.E. take-off values are reproduced to ~0.5 %",
+        "docs/MODEL.md: the published E.E. take-off values are reproduced to ~0.5 %",
     );
     let half = Tolerance::Relative(
         0.005,

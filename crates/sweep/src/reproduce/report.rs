@@ -67,8 +67,7 @@ pub fn markdown(inp: &Input<'_>) -> String {
     let _ = writeln!(s, "## Conventions\n");
     let _ = writeln!(
         s,
-        "These are the project's reading notes on the paper (NOTES.md, kept beside the \
-         paper, outside this repository), as far as the verdicts rely on them:\n\n\
+        "These are the project's reading notes on the paper (docs/MODEL.md), as far as the verdicts rely on them:\n\n\
          - Models: E.E. is Table 1 with N = 10 modes per beam and the printed equations; \
          the paper's pseudo-rigid bodies are EI = 1.2e15 N m^2; R.R. in Sec. 3.3 is Yao & \
          Zhang's model (truly rigid bodies, full pivot term), which reproduces their published \
@@ -81,7 +80,7 @@ pub fn markdown(inp: &Input<'_>) -> String {
          - Readings: a trend word (\"decrease\", \"reduce\", \"increase\" with a design \
          variable) is tested on magnitudes, the paper's own explanation being a weaker or \
          stronger tip-off; a comparison (\"EI02 smaller than EI03\") is tested signed, \
-         nose-down negative, as NOTES reads Section 4; the other reading is always reported \
+         nose-down negative, as docs/MODEL.md reads Section 4; the other reading is always reported \
          beside the verdict.\n\
          - The shoes are rigid two-sided contacts, as in the paper: a negative shoe force (the \
          guideway holding the shoe down, which a real shoe cannot do) is computed, not \
@@ -118,7 +117,7 @@ pub fn markdown(inp: &Input<'_>) -> String {
     let _ = writeln!(
         s,
         "\nR.E.: the paper computes its R.E. tip-off angle with a 'guideway formulation' it \
-         never defines for the tip-off phase (NOTES), so its R.E. numbers and the largest \
+         never defines for the tip-off phase (docs/MODEL.md), so its R.E. numbers and the largest \
          R.E.-E.E. differences are reported beside ours, not asserted. The paper contradicts \
          itself there too: its largest angle difference (0.5780 deg) is smaller than the \
          difference of its own end values (|-2.9886 - -2.3622| = 0.6264 deg).\n"
@@ -134,7 +133,7 @@ pub fn markdown(inp: &Input<'_>) -> String {
          claims that contrast R.E. with E.E. are claims about a different R.E. (2) Table 2's \
          EI02 puts a pseudo-rigid vehicle on a guideway ten times softer than Table 1 \
          (E_g I_g = 1.2e6 N m^2): it sags 0.1-0.3 m under the vehicle, and on long guideways \
-         or short shoe spacings the vehicle leaves nose-up (positive theta; NOTES, Figs. \
+         or short shoe spacings the vehicle leaves nose-up (positive theta; docs/MODEL.md, Figs. \
          13-16), so orderings of EI02 against EI01/EI03 differ between the signed and the \
          magnitude reading, and both are given.\n"
     );
