@@ -108,8 +108,8 @@ enum Command {
 struct RunArgs {
     /// Study file (TOML).
     study: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(short, long)]
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
     jobs: Option<NonZeroUsize>,
     /// Results directory (default: results/<study name>).
     #[arg(short, long, value_name = "DIR")]
@@ -155,8 +155,8 @@ struct ReproduceArgs {
     /// Directory of the study files.
     #[arg(long, value_name = "DIR", default_value = "studies")]
     studies: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(short, long)]
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
     jobs: Option<NonZeroUsize>,
     /// No progress bars and no summary lines.
     #[arg(short, long)]
@@ -250,10 +250,29 @@ fn dispatch(command: Command) -> Result<bool> {
     }
 }
 
-/// `--jobs`, or every core.
+/// `--jobs N`: a positive thread count (clap's own message for 0 is about Rust types).
+fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("expected a number of threads, at least 1, not `{s}`"))?;
+    NonZeroUsize::new(n).ok_or_else(|| "must be at least 1".to_string())
+}
+
+/// `--jobs`, or every core; more than the available parallelism is capped there, with a
+/// warning (the launches are CPU-bound: extra threads only cost time and memory).
 fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
-    jobs.or_else(|| std::thread::available_parallelism().ok())
-        .map_or(1, NonZeroUsize::get)
+    let cores = std::thread::available_parallelism().ok();
+    match (jobs, cores) {
+        (Some(j), Some(c)) if j > c => {
+            eprintln!(
+                "sweep: warning: --jobs {j} capped at {c}, the available parallelism: the \
+                 launches are CPU-bound, so more threads than cores only slow the run and cost memory"
+            );
+            c.get()
+        }
+        (Some(j), _) => j.get(),
+        (None, c) => c.map_or(1, NonZeroUsize::get),
+    }
 }
 
 /// `sweep run`: check the study, run it into `--out` or its results directory, summarise,

@@ -939,3 +939,66 @@ fn invalid_points_are_not_counted_as_launches() {
     assert_eq!(run["totals"]["invalid"], 1, "{run}");
     assert_eq!(run["launches"]["computed"], 1, "{run}");
 }
+
+/// `--jobs` beyond the available parallelism is capped there, with a warning that says so,
+/// for `run` and `reproduce` alike.
+#[test]
+fn too_many_jobs_are_capped_at_the_available_parallelism() {
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "many.toml", &body);
+    let o = run_study(t.path(), &study, "out", "1000");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let expected = format!("warning: --jobs 1000 capped at {cores}, the available parallelism");
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    let run = json(&t.path().join("out"), "run.json");
+    assert!(
+        run.to_string().contains(&format!("\"jobs\":{cores}")),
+        "{run}"
+    );
+    // reproduce caps before it starts: a missing studies directory still fails (exit 2),
+    // after the warning.
+    let o = sweep(
+        t.path(),
+        &[
+            "reproduce",
+            "--quick",
+            "--studies",
+            "nosuch",
+            "--jobs",
+            "1000",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    // Within the cores: no warning.
+    let o = run_study(t.path(), &study, "out2", "1");
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+#[test]
+fn zero_jobs_must_be_at_least_one() {
+    let t = TempDir::new().unwrap();
+    for cmd in [
+        &["run", "s.toml", "--jobs", "0"][..],
+        &["reproduce", "-j", "0"],
+    ] {
+        let o = sweep(t.path(), cmd);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("invalid value '0' for '--jobs <JOBS>': must be at least 1"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("non-zero type"), "{}", stderr(&o));
+    }
+    let o = sweep(t.path(), &["run", "s.toml", "--jobs", "many"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("at least 1, not `many`"),
+        "{}",
+        stderr(&o)
+    );
+}
