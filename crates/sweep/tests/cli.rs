@@ -1002,3 +1002,19 @@ fn zero_jobs_must_be_at_least_one() {
         stderr(&o)
     );
 }
+
+#[test]
+fn plot_of_a_missing_path_says_it_does_not_exist() {
+    let t = TempDir::new().unwrap();
+    let o = sweep(t.path(), &["plot", "nosuchdir"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("nosuchdir: nothing to plot: does not exist"),
+        "{}",
+        stderr(&o)
+    );
+    write(t.path(), "file.txt", "");
+    let o = sweep(t.path(), &["plot", "file.txt"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a directory"), "{}", stderr(&o));
+}

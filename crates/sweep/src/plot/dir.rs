@@ -23,9 +23,14 @@ const NOTHING: &str = "expected table.json (a study's results, `sweep run`), his
 
 pub(crate) fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     if !dir.is_dir() {
+        let what = if dir.exists() {
+            "not a directory"
+        } else {
+            "does not exist"
+        };
         return Err(PlotError::NothingToPlot {
             dir: dir.to_path_buf(),
-            expected: "not a directory (expected a results directory)".into(),
+            expected: format!("{what} (expected a results directory)"),
         });
     }
     let table = dir.join("table.json");
