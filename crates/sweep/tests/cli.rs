@@ -1018,3 +1018,17 @@ fn plot_of_a_missing_path_says_it_does_not_exist() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("not a directory"), "{}", stderr(&o));
 }
+
+#[test]
+fn an_unknown_axis_param_gets_a_suggestion() {
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_gg\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "typo.toml", &body);
+    let o = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("`axis[0].param`: unknown parameter `l_gg` (did you mean `l_g`?)"),
+        "{}",
+        stderr(&o)
+    );
+}
