@@ -275,6 +275,22 @@ fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
     }
 }
 
+/// The rate part of the run summary: launches per second and threads, or why there is none.
+fn rate_text(report: &sweep::RunReport) -> String {
+    if report.computed > 0 {
+        let wall = report.wall.as_secs_f64();
+        format!(
+            "{:.1} launches/s, {} thread(s)",
+            report.computed as f64 / wall.max(1e-9),
+            report.jobs
+        )
+    } else if report.resumed > 0 {
+        "all resumed, nothing launched".into()
+    } else {
+        "nothing launched".into()
+    }
+}
+
 /// `sweep run`: check the study, run it into `--out` or its results directory, summarise,
 /// and with `--plot` draw the figures.
 fn run_study(args: RunArgs) -> Result<bool> {
@@ -302,17 +318,15 @@ fn run_study(args: RunArgs) -> Result<bool> {
     .with_context(|| format!("study {} did not complete", study.display()))?;
     if !quiet {
         let t = &report.totals;
-        let wall = report.wall.as_secs_f64();
         eprintln!(
-            "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
+            "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({}); tables in {}",
             plan.name,
             t.points,
             t.counts_text(),
             report.computed,
             report.resumed,
-            wall,
-            report.computed as f64 / wall.max(1e-9),
-            report.jobs,
+            report.wall.as_secs_f64(),
+            rate_text(&report),
             report.out_dir.display()
         );
     }

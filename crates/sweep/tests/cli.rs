@@ -1032,3 +1032,32 @@ fn an_unknown_axis_param_gets_a_suggestion() {
         stderr(&o)
     );
 }
+
+/// A rerun with every point already done launches nothing: no "0.0 launches/s".
+#[test]
+fn a_fully_resumed_run_reports_no_rate() {
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "again.toml", &body);
+    let args = [
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        "out",
+        "--jobs",
+        "1",
+    ];
+    let first = sweep(t.path(), &args);
+    assert_eq!(first.status.code(), Some(0), "{}", stderr(&first));
+    assert!(
+        stderr(&first).contains("launches/s, 1 thread(s)"),
+        "{}",
+        stderr(&first)
+    );
+    let again = sweep(t.path(), &args);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    let e = stderr(&again);
+    assert!(e.contains("0 launched, 2 resumed"), "{e}");
+    assert!(e.contains("(all resumed, nothing launched)"), "{e}");
+    assert!(!e.contains("launches/s"), "{e}");
+}
