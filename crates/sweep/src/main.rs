@@ -66,11 +66,14 @@ Examples:
   sweep check studies/mass_rigidity.toml
   sweep check studies/shoe_distance.toml --list    # every point's axis values";
 
+/// `sweep --version`: `0.1.0 (abc1234 2026-12-16)`, the commit as build.rs found it.
+const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("SWEEP_COMMIT"), ")");
+
 /// Design-space sweeps of the tipoff launch solver.
 #[derive(Parser)]
 #[command(
     name = "sweep",
-    version,
+    version = VERSION,
     about,
     long_about = "Design-space sweeps of the tipoff launch solver (Chou, Cheng & Huang 2013): run \
 study files over grids of launch parameters in parallel and resumably, one launch with its full \

@@ -1061,3 +1061,29 @@ fn a_fully_resumed_run_reports_no_rate() {
     assert!(e.contains("(all resumed, nothing launched)"), "{e}");
     assert!(!e.contains("launches/s"), "{e}");
 }
+
+/// `sweep --version`: the package version and the commit it was built from, as cargo does.
+#[test]
+fn version_names_the_commit() {
+    let o = sweep(Path::new("."), &["--version"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    let prefix = format!("sweep {} (", env!("CARGO_PKG_VERSION"));
+    let inner = out
+        .strip_prefix(&prefix)
+        .and_then(|r| r.strip_suffix(')'))
+        .unwrap_or_else(|| panic!("{out}"));
+    if inner != "unknown commit" {
+        let (hash, date) = inner.split_once(' ').unwrap_or_else(|| panic!("{out}"));
+        let hash = hash.strip_suffix("-dirty").unwrap_or(hash);
+        assert!(
+            hash.len() >= 7 && hash.chars().all(|c| c.is_ascii_hexdigit()),
+            "{out}"
+        );
+        let d: Vec<&str> = date.split('-').collect();
+        assert!(
+            d.len() == 3 && d.iter().all(|p| p.chars().all(|c| c.is_ascii_digit())),
+            "{out}"
+        );
+    }
+}
