@@ -66,11 +66,14 @@ Examples:
   sweep check studies/mass_rigidity.toml
   sweep check studies/shoe_distance.toml --list    # every point's axis values";
 
+/// `sweep --version`: `0.1.0 (abc1234 2026-12-16)`, the commit as build.rs found it.
+const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("SWEEP_COMMIT"), ")");
+
 /// Design-space sweeps of the tipoff launch solver.
 #[derive(Parser)]
 #[command(
     name = "sweep",
-    version,
+    version = VERSION,
     about,
     long_about = "Design-space sweeps of the tipoff launch solver (Chou, Cheng & Huang 2013): run \
 study files over grids of launch parameters in parallel and resumably, one launch with its full \
@@ -108,8 +111,8 @@ enum Command {
 struct RunArgs {
     /// Study file (TOML).
     study: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(short, long)]
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
     jobs: Option<NonZeroUsize>,
     /// Results directory (default: results/<study name>).
     #[arg(short, long, value_name = "DIR")]
@@ -155,8 +158,8 @@ struct ReproduceArgs {
     /// Directory of the study files.
     #[arg(long, value_name = "DIR", default_value = "studies")]
     studies: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(short, long)]
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
     jobs: Option<NonZeroUsize>,
     /// No progress bars and no summary lines.
     #[arg(short, long)]
@@ -250,10 +253,45 @@ fn dispatch(command: Command) -> Result<bool> {
     }
 }
 
-/// `--jobs`, or every core.
+/// `--jobs N`: a positive thread count (clap's own message for 0 is about Rust types).
+fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("expected a number of threads, at least 1, not `{s}`"))?;
+    NonZeroUsize::new(n).ok_or_else(|| "must be at least 1".to_string())
+}
+
+/// `--jobs`, or every core; more than the available parallelism is capped there, with a
+/// warning (the launches are CPU-bound: extra threads only cost time and memory).
 fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
-    jobs.or_else(|| std::thread::available_parallelism().ok())
-        .map_or(1, NonZeroUsize::get)
+    let cores = std::thread::available_parallelism().ok();
+    match (jobs, cores) {
+        (Some(j), Some(c)) if j > c => {
+            eprintln!(
+                "sweep: warning: --jobs {j} capped at {c}, the available parallelism: the \
+                 launches are CPU-bound, so more threads than cores only slow the run and cost memory"
+            );
+            c.get()
+        }
+        (Some(j), _) => j.get(),
+        (None, c) => c.map_or(1, NonZeroUsize::get),
+    }
+}
+
+/// The rate part of the run summary: launches per second and threads, or why there is none.
+fn rate_text(report: &sweep::RunReport) -> String {
+    if report.computed > 0 {
+        let wall = report.wall.as_secs_f64();
+        format!(
+            "{:.1} launches/s, {} thread(s)",
+            report.computed as f64 / wall.max(1e-9),
+            report.jobs
+        )
+    } else if report.resumed > 0 {
+        "all resumed, nothing launched".into()
+    } else {
+        "nothing launched".into()
+    }
 }
 
 /// `sweep run`: check the study, run it into `--out` or its results directory, summarise,
@@ -283,17 +321,15 @@ fn run_study(args: RunArgs) -> Result<bool> {
     .with_context(|| format!("study {} did not complete", study.display()))?;
     if !quiet {
         let t = &report.totals;
-        let wall = report.wall.as_secs_f64();
         eprintln!(
-            "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({:.1} launches/s, {} thread(s)); tables in {}",
+            "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({}); tables in {}",
             plan.name,
             t.points,
             t.counts_text(),
             report.computed,
             report.resumed,
-            wall,
-            report.computed as f64 / wall.max(1e-9),
-            report.jobs,
+            report.wall.as_secs_f64(),
+            rate_text(&report),
             report.out_dir.display()
         );
     }

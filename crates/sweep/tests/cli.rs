@@ -939,3 +939,151 @@ fn invalid_points_are_not_counted_as_launches() {
     assert_eq!(run["totals"]["invalid"], 1, "{run}");
     assert_eq!(run["launches"]["computed"], 1, "{run}");
 }
+
+/// `--jobs` beyond the available parallelism is capped there, with a warning that says so,
+/// for `run` and `reproduce` alike.
+#[test]
+fn too_many_jobs_are_capped_at_the_available_parallelism() {
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "many.toml", &body);
+    let o = run_study(t.path(), &study, "out", "1000");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let expected = format!("warning: --jobs 1000 capped at {cores}, the available parallelism");
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    let run = json(&t.path().join("out"), "run.json");
+    assert!(
+        run.to_string().contains(&format!("\"jobs\":{cores}")),
+        "{run}"
+    );
+    // reproduce caps before it starts: a missing studies directory still fails (exit 2),
+    // after the warning.
+    let o = sweep(
+        t.path(),
+        &[
+            "reproduce",
+            "--quick",
+            "--studies",
+            "nosuch",
+            "--jobs",
+            "1000",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    // Within the cores: no warning.
+    let o = run_study(t.path(), &study, "out2", "1");
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+#[test]
+fn zero_jobs_must_be_at_least_one() {
+    let t = TempDir::new().unwrap();
+    for cmd in [
+        &["run", "s.toml", "--jobs", "0"][..],
+        &["reproduce", "-j", "0"],
+    ] {
+        let o = sweep(t.path(), cmd);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("invalid value '0' for '--jobs <JOBS>': must be at least 1"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("non-zero type"), "{}", stderr(&o));
+    }
+    let o = sweep(t.path(), &["run", "s.toml", "--jobs", "many"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("at least 1, not `many`"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn plot_of_a_missing_path_says_it_does_not_exist() {
+    let t = TempDir::new().unwrap();
+    let o = sweep(t.path(), &["plot", "nosuchdir"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("nosuchdir: nothing to plot: does not exist"),
+        "{}",
+        stderr(&o)
+    );
+    write(t.path(), "file.txt", "");
+    let o = sweep(t.path(), &["plot", "file.txt"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a directory"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unknown_axis_param_gets_a_suggestion() {
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_gg\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "typo.toml", &body);
+    let o = sweep(t.path(), &["check", study.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("`axis[0].param`: unknown parameter `l_gg` (did you mean `l_g`?)"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// A rerun with every point already done launches nothing: no "0.0 launches/s".
+#[test]
+fn a_fully_resumed_run_reports_no_rate() {
+    let t = TempDir::new().unwrap();
+    let body = format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0]\n");
+    let study = write(t.path(), "again.toml", &body);
+    let args = [
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        "out",
+        "--jobs",
+        "1",
+    ];
+    let first = sweep(t.path(), &args);
+    assert_eq!(first.status.code(), Some(0), "{}", stderr(&first));
+    assert!(
+        stderr(&first).contains("launches/s, 1 thread(s)"),
+        "{}",
+        stderr(&first)
+    );
+    let again = sweep(t.path(), &args);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    let e = stderr(&again);
+    assert!(e.contains("0 launched, 2 resumed"), "{e}");
+    assert!(e.contains("(all resumed, nothing launched)"), "{e}");
+    assert!(!e.contains("launches/s"), "{e}");
+}
+
+/// `sweep --version`: the package version and the commit it was built from, as cargo does.
+#[test]
+fn version_names_the_commit() {
+    let o = sweep(Path::new("."), &["--version"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    let prefix = format!("sweep {} (", env!("CARGO_PKG_VERSION"));
+    let inner = out
+        .strip_prefix(&prefix)
+        .and_then(|r| r.strip_suffix(')'))
+        .unwrap_or_else(|| panic!("{out}"));
+    if inner != "unknown commit" {
+        let (hash, date) = inner.split_once(' ').unwrap_or_else(|| panic!("{out}"));
+        let hash = hash.strip_suffix("-dirty").unwrap_or(hash);
+        assert!(
+            hash.len() >= 7 && hash.chars().all(|c| c.is_ascii_hexdigit()),
+            "{out}"
+        );
+        let d: Vec<&str> = date.split('-').collect();
+        assert!(
+            d.len() == 3 && d.iter().all(|p| p.chars().all(|c| c.is_ascii_digit())),
+            "{out}"
+        );
+    }
+}
