@@ -149,7 +149,7 @@ struct LaunchArgs {
 // `sweep reproduce`.
 #[derive(Args)]
 struct ReproduceArgs {
-    /// Coarse Section 4 grids (a quarter of the steps): a few minutes at most.
+    /// Coarse Section 4 grids (a quarter of the steps): seconds after the build (README, "Timings").
     #[arg(long)]
     quick: bool,
     /// Output directory (default: results, or results/quick with --quick).
