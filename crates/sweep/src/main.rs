@@ -4,7 +4,7 @@
 //! complete, 2 bad input (or the run could not proceed); the error chain is printed in full.
 
 use std::num::NonZeroUsize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
@@ -231,6 +231,12 @@ fn regime_text(plan: &Plan) -> String {
     if plan.points.iter().any(|p| p.params.regime != *r) {
         return "varies across the points (docs/REGIME.md)".into();
     }
+    regime_of(&plan.points[0].params)
+}
+
+/// The validity limits of one parameter set, as `sweep check` prints them.
+fn regime_of(p: &tipoff::Params) -> String {
+    let r = &p.regime;
     let n = sweep::error::num;
     format!(
         "|w|/L <= {}, |dw/dx| <= {} rad, arcsine arguments <= {}, |theta| <= {} rad{} (docs/REGIME.md)",
@@ -472,6 +478,9 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
 /// The plan is the one `sweep run` builds (`Plan::from_file`), so check refuses what run does.
 fn check_study(args: CheckArgs) -> Result<bool> {
     let CheckArgs { study, list } = args;
+    if is_parameter_file(&study) {
+        return check_parameter_file(&study);
+    }
     let plan = Plan::from_file(&study)?;
     let mut text = describe(&plan);
     if list {
@@ -489,6 +498,56 @@ fn check_study(args: CheckArgs) -> Result<bool> {
         }
     }
     write_stdout(&text)?;
+    Ok(true)
+}
+
+/// A TOML file without any study table (`[study]`, `[base]`, `[[axis]]`, `[couplings]`,
+/// `[outputs]`): a parameter file for `sweep launch`. Unreadable or malformed files are left
+/// to the study reader, whose errors name the problem.
+fn is_parameter_file(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return false;
+    };
+    !["study", "base", "axis", "couplings", "outputs"]
+        .iter()
+        .any(|k| table.contains_key(*k))
+}
+
+/// `sweep check` of a parameter file: resolve and validate it as `sweep launch` does, and say
+/// what a launch of it would be.
+fn check_parameter_file(path: &Path) -> Result<bool> {
+    let input = launch::load(path)?;
+    let p = &input.params;
+    let kin = tipoff::Kinematics::new(p);
+    let (csv, _) = launch::out_paths(path, None);
+    let mut s = String::new();
+    let mut line = |k: &str, v: String| s.push_str(&format!("{k:<10} {v}\n"));
+    line(
+        "launch",
+        format!(
+            "{}: a parameter file for `sweep launch` (no [study], [base] or [[axis]])",
+            path.display()
+        ),
+    );
+    line(
+        "modes",
+        format!("N_v = {}, N_g = {}", p.vehicle_modes(), p.guideway_modes()),
+    );
+    line(
+        "times",
+        format!(
+            "t_F = {} s, t_R = {} s",
+            sweep::error::num(kin.t_f()),
+            sweep::error::num(kin.t_r())
+        ),
+    );
+    line("regime", regime_of(p));
+    line("check", "valid".into());
+    line("results", format!("{} and .json (or --out)", csv.display()));
+    write_stdout(&s)?;
     Ok(true)
 }
 

@@ -1243,7 +1243,11 @@ impl Builder<'_> {
         base_fields: &[String],
     ) -> Result<(), StudyError> {
         for (field, follows, rule) in [
-            ("d_r", ["d", "l_v"], "d_r = (l_v - d)/2 (docs/MODEL.md, Section 4)"),
+            (
+                "d_r",
+                ["d", "l_v"],
+                "d_r = (l_v - d)/2 (docs/MODEL.md, Section 4)",
+            ),
             ("j", ["rho_v_a_v", "l_v"], "j = m_v l_v^2 / 12"),
         ] {
             let varies = |except: Option<usize>| {

@@ -1087,3 +1087,31 @@ fn version_names_the_commit() {
         );
     }
 }
+
+/// Issue 10, item 7: `sweep check` reads a launch parameter file as well as a study (they
+/// share `studies/`): valid, with the switch times of Table 1 (0.5136 / 0.6876 s, as the
+/// paper publishes them); a bad value is exit 2 naming the key, as `sweep launch` says it.
+#[test]
+fn check_reads_a_parameter_file() {
+    let t = TempDir::new().unwrap();
+    let ok = write(t.path(), "c3.toml", "model = \"elastic_elastic\"\n");
+    let o = sweep(t.path(), &["check", ok.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("a parameter file for `sweep launch`"), "{out}");
+    assert!(
+        out.contains("t_F = 0.5136") && out.contains("t_R = 0.6876"),
+        "{out}"
+    );
+    let bad = write(t.path(), "bad.toml", "l_g = -1\n");
+    let o = sweep(t.path(), &["check", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("`l_g`") && err.contains("must be > 0"),
+        "{err}"
+    );
+    let l = sweep(t.path(), &["launch", bad.to_str().unwrap()]);
+    assert_eq!(l.status.code(), Some(2));
+    assert_eq!(stderr(&l), err, "check and launch refuse it alike");
+}
