@@ -1,14 +1,18 @@
 //! `sweep launch`: one launch from a parameter file, with its full time history.
 //!
 //! A parameter file is a `[base]` table on its own: `Params` fields and the `model`/`rigid`
-//! presets at the top level. The history goes to a CSV file (one row per sample: the
-//! `tipoff::Sample` fields in SI units, angles in rad, `NaN` where undefined) and a JSON file
-//! beside it (parameters, summary, and the history as one array per field).
+//! presets at the top level. The history goes to a CSV file (one row per sample, one column
+//! per [`COLUMNS`] entry: the `tipoff::Sample` fields with the unit in the column name,
+//! angles in deg as in the tables, `NaN` where undefined) and a JSON file beside it
+//! (parameters, summary, the column list with units, and the history as one array per
+//! column). Grid times are written as the grid values `i * dt` ([`grid_time`]); `t_F` and
+//! `t_R` exactly.
 
 use std::path::{Path, PathBuf};
 
+use serde::Serialize;
 use serde_json::{json, Map, Value as Json};
-use tipoff::{Params, Solution};
+use tipoff::{Params, Phase, Sample, Solution};
 
 use crate::error::{RunError, StudyError};
 use crate::overrides;
@@ -94,6 +98,184 @@ pub fn out_paths(input: &Path, out: Option<&Path>) -> (PathBuf, PathBuf) {
     }
 }
 
+/// One history column: its name (unit suffix: `_s`, `_m`, `_m_s`, `_deg`, `_deg_s`, `_n`;
+/// none for the unitless `phase`), unit, description, and its value in a sample.
+pub struct HistoryColumn {
+    /// Column name, unit included.
+    pub name: &'static str,
+    /// Unit (`""` for `phase`).
+    pub unit: &'static str,
+    /// What the column is.
+    pub description: &'static str,
+    /// The value in a sample (SI, rad) converted to the column's unit.
+    value: fn(&Sample) -> Cell,
+}
+
+/// A CSV/JSON cell.
+#[derive(Clone, Copy, Serialize)]
+#[serde(untagged)]
+enum Cell {
+    Text(&'static str),
+    Number(f64),
+}
+
+fn phase_name(p: Phase) -> Cell {
+    Cell::Text(match p {
+        Phase::TwoShoe => "two_shoe",
+        Phase::TipOff => "tip_off",
+    })
+}
+
+macro_rules! col {
+    ($name:literal, $unit:literal, $desc:literal, $f:expr) => {
+        HistoryColumn {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            value: $f,
+        }
+    };
+}
+
+/// The history's columns, in order. `t_s` is replaced by the grid value on grid samples
+/// ([`grid_time`]).
+pub const COLUMNS: [HistoryColumn; 17] = [
+    col!("t_s", "s", "time", |s| Cell::Number(s.t)),
+    col!(
+        "phase",
+        "",
+        "two_shoe (0 <= t <= t_F) or tip_off (t_F < t <= t_R)",
+        |s| phase_name(s.phase)
+    ),
+    col!(
+        "zeta_m",
+        "m",
+        "rear-shoe position along the guideway",
+        |s| { Cell::Number(s.zeta) }
+    ),
+    col!("zeta_dot_m_s", "m/s", "axial speed", |s| Cell::Number(
+        s.zeta_dot
+    )),
+    col!("theta_r_deg", "deg", "rigid-body pitch theta_r", |s| {
+        Cell::Number(s.theta_r.to_degrees())
+    }),
+    col!("theta_r_dot_deg_s", "deg/s", "rigid-body pitch rate", |s| {
+        Cell::Number(s.theta_r_dot.to_degrees())
+    }),
+    col!(
+        "theta_deg",
+        "deg",
+        "pitch angle, vehicle formulation (Eq. 2.27)",
+        |s| Cell::Number(s.theta.to_degrees())
+    ),
+    col!(
+        "theta_dot_deg_s",
+        "deg/s",
+        "pitch rate, vehicle formulation as printed (Eq. 2.28)",
+        |s| Cell::Number(s.theta_dot.to_degrees())
+    ),
+    col!(
+        "theta_dot_plain_deg_s",
+        "deg/s",
+        "pitch rate, plain time derivative of Eq. 2.27",
+        |s| Cell::Number(s.theta_dot_plain.to_degrees())
+    ),
+    col!(
+        "theta_guideway_deg",
+        "deg",
+        "pitch angle, guideway formulation (chord between the shoes); NaN in tip-off",
+        |s| Cell::Number(s.theta_guideway.to_degrees())
+    ),
+    col!(
+        "theta_guideway_dot_deg_s",
+        "deg/s",
+        "rate of theta_guideway; NaN in tip-off",
+        |s| Cell::Number(s.theta_guideway_dot.to_degrees())
+    ),
+    col!(
+        "w_cg_m",
+        "m",
+        "transverse displacement of the CG (Eq. 2.25)",
+        |s| Cell::Number(s.w_cg)
+    ),
+    col!(
+        "w_cg_dot_m_s",
+        "m/s",
+        "transverse velocity of the CG (Eq. 2.26)",
+        |s| Cell::Number(s.w_cg_dot)
+    ),
+    col!(
+        "lambda_1_n",
+        "N",
+        "rear-shoe normal force (positive pushes the vehicle off the guideway)",
+        |s| Cell::Number(s.lambda_1)
+    ),
+    col!(
+        "lambda_2_n",
+        "N",
+        "front-shoe normal force; 0 in tip-off",
+        |s| Cell::Number(s.lambda_2)
+    ),
+    col!(
+        "g_1_m",
+        "m",
+        "rear-shoe constraint residual G_1 (Eq. 2.15f)",
+        |s| Cell::Number(s.g_1)
+    ),
+    col!(
+        "g_2_m",
+        "m",
+        "front-shoe constraint residual G_2 (Eq. 2.15g); 0 in tip-off",
+        |s| Cell::Number(s.g_2)
+    ),
+];
+
+/// The grid time `i * dt` as the decimal it is: the decimal digits of `dt` (its shortest
+/// representation) times `i`, parsed to the nearest `f64`, so that it prints as that decimal
+/// (`3 * 1e-4` gives 0.0003, not `0.00030000000000000003`).
+pub fn grid_time(i: u64, dt: f64) -> f64 {
+    let plain = i as f64 * dt;
+    let s = format!("{dt}"); // Display: plain decimal, never an exponent
+    let (int, frac) = s.split_once('.').unwrap_or((s.as_str(), ""));
+    let Ok(m) = format!("{int}{frac}").parse::<u128>() else {
+        return plain;
+    };
+    let Some(n) = m.checked_mul(u128::from(i)) else {
+        return plain;
+    };
+    let k = frac.len();
+    let digits = format!("{n:0>width$}", width = k + 1);
+    let (a, b) = digits.split_at(digits.len() - k);
+    format!("{a}.{b}").parse().unwrap_or(plain)
+}
+
+/// A sample's time as written: the grid value for a grid sample (`t == i * dt` as the solver
+/// computes it), `t` itself otherwise (`t_F`, `t_R`).
+fn written_time(t: f64, dt: f64, t_f: f64, t_r: f64) -> f64 {
+    if t == t_f || t == t_r {
+        return t;
+    }
+    let i = (t / dt).round();
+    if i >= 0.0 && i < u64::MAX as f64 && i * dt == t {
+        grid_time(i as u64, dt)
+    } else {
+        t
+    }
+}
+
+/// The history's rows, as written: one cell per [`COLUMNS`] entry.
+fn rows(input: &LaunchInput, sol: &Solution) -> Vec<Vec<Cell>> {
+    let (dt, t_f, t_r) = (input.params.output_dt, sol.summary.t_f, sol.summary.t_r);
+    sol.history
+        .iter()
+        .map(|s| {
+            let mut row: Vec<Cell> = COLUMNS.iter().map(|c| (c.value)(s)).collect();
+            row[0] = Cell::Number(written_time(s.t, dt, t_f, t_r));
+            row
+        })
+        .collect()
+}
+
 /// Write the history as CSV and JSON.
 pub fn write(
     input: &LaunchInput,
@@ -106,45 +288,50 @@ pub fn write(
             std::fs::create_dir_all(d).map_err(RunError::io("create", d))?;
         }
     }
+    let rows = rows(input, sol);
+    let fmt_err = |e: csv::Error| RunError::Io {
+        action: "format",
+        path: csv_path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
     let mut csv_bytes = Vec::new();
     {
         let mut w = csv::Writer::from_writer(&mut csv_bytes);
-        for s in &sol.history {
-            w.serialize(s).map_err(|e| RunError::Io {
-                action: "format",
-                path: csv_path.to_path_buf(),
-                source: std::io::Error::other(e),
-            })?;
+        w.write_record(COLUMNS.iter().map(|c| c.name))
+            .map_err(fmt_err)?;
+        for row in &rows {
+            w.serialize(row).map_err(fmt_err)?;
         }
         w.flush().map_err(RunError::io("write", csv_path))?;
     }
     write_atomic(csv_path, &csv_bytes)?;
 
-    // The history as one array per Sample field, in field order.
+    // The history as one array per column, in column order (NaN as null).
     let mut columns: Map<String, Json> = Map::new();
-    for s in &sol.history {
-        let v = serde_json::to_value(s).map_err(|source| RunError::Serialise {
-            what: "a sample",
-            source,
-        })?;
-        for (k, x) in v.as_object().expect("Sample is an object") {
-            match columns.get_mut(k) {
-                Some(Json::Array(a)) => a.push(x.clone()),
-                _ => {
-                    columns.insert(k.clone(), Json::Array(vec![x.clone()]));
-                }
-            }
-        }
+    for (j, c) in COLUMNS.iter().enumerate() {
+        let a = rows
+            .iter()
+            .map(|r| match r[j] {
+                Cell::Text(s) => Json::from(s),
+                Cell::Number(x) => serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number),
+            })
+            .collect();
+        columns.insert(c.name.to_string(), Json::Array(a));
     }
+    let column_list: Vec<Json> = COLUMNS
+        .iter()
+        .map(|c| json!({"name": c.name, "unit": c.unit, "description": c.description}))
+        .collect();
     let doc = json!({
-        "format": "tipoff-launch/1",
+        "format": "tipoff-launch/2",
         "metadata": {
             "params_file": input.path.file_name().map(|s| s.to_string_lossy().into_owned()),
             "params_sha256": input.sha256,
             "solver": solver_id(),
             "sweep_version": env!("CARGO_PKG_VERSION"),
             "samples": sol.history.len(),
-            "units": "SI: s, m, m/s, rad, rad/s, N; NaN is null (theta_guideway in tip-off)",
+            "units": "history: the unit of each column is in its name and in `columns`; angles in deg, NaN is null (theta_guideway in tip-off); params, derived and summary: SI, rad",
+            "columns": column_list,
         },
         "params": overrides::to_json(&input.params),
         "derived": record::derived(&input.params),
@@ -250,6 +437,30 @@ mod tests {
             StudyError::Key { key, .. } => assert_eq!(key, "base"),
             e => panic!("{e:?}"),
         }
+    }
+
+    #[test]
+    fn grid_times_are_the_grid_decimals() {
+        assert_eq!(3.0 * 1e-4, 0.00030000000000000003);
+        assert_eq!(grid_time(3, 1e-4), 0.0003);
+        assert_eq!(grid_time(0, 1e-4), 0.0);
+        assert_eq!(grid_time(6876, 1e-4), 0.6876);
+        assert_eq!(grid_time(12345, 1e-4), 1.2345);
+        assert_eq!(grid_time(7, 2.5e-5), 0.000175);
+        assert_eq!(grid_time(3, 0.1), 0.3);
+        assert_eq!(grid_time(3, 2.0), 6.0);
+        for i in 0..20_000u64 {
+            let t = grid_time(i, 1e-4);
+            let s = format!("{}.{:04}", i / 10_000, i % 10_000);
+            assert_eq!(t, s.parse::<f64>().unwrap(), "{i}");
+        }
+        // Off-grid times (t_F, t_R) are kept as they are.
+        assert_eq!(
+            written_time(0.5136335449198414, 1e-4, 0.0, 1.0),
+            0.5136335449198414
+        );
+        assert_eq!(written_time(0.2, 1e-4, 0.2, 1.0), 0.2);
+        assert_eq!(written_time(3.0 * 1e-4, 1e-4, 0.0, 1.0), 0.0003);
     }
 
     #[test]

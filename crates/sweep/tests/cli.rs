@@ -707,6 +707,95 @@ fn check_refuses_an_output_step_that_gives_too_many_samples() {
 }
 
 #[test]
+fn launch_history_header_carries_units_and_grid_times() {
+    let t = TempDir::new().unwrap();
+    let params = write(t.path(), "c3.toml", "output_dt = 1e-4\n");
+    let o = sweep(t.path(), &["launch", params.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let dir = t.path().join("results/c3");
+    let csv_text = read(&dir, "history.csv");
+    let header: Vec<&str> = csv_text.lines().next().unwrap().split(',').collect();
+    let expected = [
+        "t_s",
+        "phase",
+        "zeta_m",
+        "zeta_dot_m_s",
+        "theta_r_deg",
+        "theta_r_dot_deg_s",
+        "theta_deg",
+        "theta_dot_deg_s",
+        "theta_dot_plain_deg_s",
+        "theta_guideway_deg",
+        "theta_guideway_dot_deg_s",
+        "w_cg_m",
+        "w_cg_dot_m_s",
+        "lambda_1_n",
+        "lambda_2_n",
+        "g_1_m",
+        "g_2_m",
+    ];
+    assert_eq!(header, expected);
+    // Every column but `phase` names its unit; the JSON lists the same names with units.
+    let j = json(&dir, "history.json");
+    let cols = j["metadata"]["columns"].as_array().unwrap();
+    let names: Vec<&str> = cols.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert_eq!(names, expected);
+    let hist: Vec<&String> = j["history"].as_object().unwrap().keys().collect();
+    assert_eq!(hist.len(), expected.len());
+    for c in cols {
+        let (name, unit) = (c["name"].as_str().unwrap(), c["unit"].as_str().unwrap());
+        assert!(!c["description"].as_str().unwrap().is_empty(), "{c}");
+        let suffix = match unit {
+            "" => {
+                assert_eq!(name, "phase");
+                continue;
+            }
+            "s" => "_s",
+            "m" => "_m",
+            "m/s" => "_m_s",
+            "deg" => "_deg",
+            "deg/s" => "_deg_s",
+            "N" => "_n",
+            u => panic!("unexpected unit {u} of {name}"),
+        };
+        assert!(name.ends_with(suffix), "{name} ({unit})");
+        assert!(j["history"][name].is_array(), "{name}");
+    }
+
+    // Angles in deg: theta at t_R is the summary's (rad) in deg.
+    let last: Vec<&str> = csv_text.lines().last().unwrap().split(',').collect();
+    let theta: f64 = last[6].parse().unwrap();
+    let theta_r_rad = j["summary"]["at_t_r"]["theta"].as_f64().unwrap();
+    assert!((theta - theta_r_rad.to_degrees()).abs() < 1e-12, "{theta}");
+
+    // Grid times are the grid values as decimals; t_F and t_R exact.
+    let (t_f, t_r) = (
+        j["summary"]["t_f"].as_f64().unwrap(),
+        j["summary"]["t_r"].as_f64().unwrap(),
+    );
+    let mut grid = 0;
+    for (k, line) in csv_text.lines().skip(1).enumerate() {
+        let field = line.split(',').next().unwrap();
+        let v: f64 = field.parse().unwrap();
+        assert_eq!(j["history"]["t_s"][k].as_f64(), Some(v), "row {k}");
+        if v == t_f || v == t_r {
+            continue;
+        }
+        let i = (v / 1e-4).round() as u64;
+        let decimal = format!("{}.{:04}", i / 10_000, i % 10_000);
+        assert_eq!(v, decimal.parse::<f64>().unwrap(), "row {k}: {field}");
+        let decimals = field.split_once('.').map_or(0, |(_, f)| f.len());
+        assert!(decimals <= 4, "row {k}: {field} is not a grid decimal");
+        grid += 1;
+    }
+    assert!(grid > 6000, "{grid} grid rows");
+    assert!(
+        csv_text.contains("\n0.0003,two_shoe,"),
+        "the artifact-prone 3 * 1e-4"
+    );
+}
+
+#[test]
 fn launch_writes_the_full_history() {
     let t = TempDir::new().unwrap();
     let params = write(
@@ -721,11 +810,14 @@ fn launch_writes_the_full_history() {
     let dir = t.path().join("results/yz");
     let csv_text = read(&dir, "history.csv");
     let header = csv_text.lines().next().unwrap();
-    assert!(header.starts_with("t,phase,zeta,zeta_dot,"), "{header}");
+    assert!(
+        header.starts_with("t_s,phase,zeta_m,zeta_dot_m_s,"),
+        "{header}"
+    );
     let j = json(&dir, "history.json");
     let n = j["metadata"]["samples"].as_u64().unwrap() as usize;
     assert_eq!(csv_text.lines().count(), n + 1);
-    assert_eq!(j["history"]["t"].as_array().unwrap().len(), n);
+    assert_eq!(j["history"]["t_s"].as_array().unwrap().len(), n);
     assert!(csv_text.contains(",tip_off,") && csv_text.contains(",two_shoe,"));
     let p = tipoff::Params {
         l_g: 9.0,
@@ -738,7 +830,7 @@ fn launch_writes_the_full_history() {
     assert_eq!(j["params"]["l_g"].as_f64(), Some(9.0));
     // theta_guideway is NaN in tip-off: "NaN" in CSV, null in JSON.
     assert!(csv_text.lines().last().unwrap().contains("NaN"));
-    assert!(j["history"]["theta_guideway"]
+    assert!(j["history"]["theta_guideway_deg"]
         .as_array()
         .unwrap()
         .last()

@@ -390,7 +390,9 @@ impl Matrix {
     }
 }
 
-/// A launch's history, as `sweep launch` writes it (SI units, angles in rad).
+/// A launch's history, as `sweep launch` writes it: `tipoff-launch/2` names each column with
+/// its unit (`t_s`, `theta_deg`, `lambda_1_n`, ...; angles in deg); `tipoff-launch/1` files
+/// (bare field names, SI units, angles in rad) are still read, converted.
 struct Launch {
     name: String,
     t: Vec<f64>,
@@ -415,7 +417,9 @@ impl Launch {
                 .as_array()
                 .map(|a| a.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect())
         };
-        let t = series("t").ok_or_else(|| bad("no `history.t` array"))?;
+        let t = series("t_s")
+            .or_else(|| series("t"))
+            .ok_or_else(|| bad("no `history.t_s` array"))?;
         if t.is_empty() {
             return Err(bad("the history has no samples"));
         }
@@ -450,19 +454,31 @@ impl Launch {
         })
     }
 
-    /// A history column (NaN for null), `scale`d; all NaN when absent.
-    fn column(&self, k: &str, scale: f64) -> Vec<f64> {
-        match self.cols.get(k).and_then(|v| v.as_array()) {
-            Some(a) => a
-                .iter()
-                .map(|v| v.as_f64().map_or(f64::NAN, |x| x * scale))
-                .collect(),
-            None => vec![f64::NAN; self.t.len()],
-        }
+    /// A history column (NaN for null) in its unit: `k` (a name with its unit, e.g.
+    /// `theta_deg`) or, in a `tipoff-launch/1` file, `old` (e.g. `theta`, in rad) times
+    /// `old_scale`; all NaN when absent.
+    fn column(&self, k: &str, old: &str, old_scale: f64) -> Vec<f64> {
+        let found = |name: &str, scale: f64| {
+            self.cols
+                .get(name)
+                .and_then(|v| v.as_array())
+                .map(|a| -> Vec<f64> {
+                    a.iter()
+                        .map(|v| v.as_f64().map_or(f64::NAN, |x| x * scale))
+                        .collect()
+                })
+        };
+        found(k, 1.0)
+            .or_else(|| found(old, old_scale))
+            .unwrap_or_else(|| vec![f64::NAN; self.t.len()])
     }
 
-    fn points(&self, k: &str, scale: f64) -> Vec<(f64, f64)> {
-        self.t.iter().copied().zip(self.column(k, scale)).collect()
+    fn points(&self, k: &str, old: &str, old_scale: f64) -> Vec<(f64, f64)> {
+        self.t
+            .iter()
+            .copied()
+            .zip(self.column(k, old, old_scale))
+            .collect()
     }
 
     fn markers(&self, suffix: &str) -> Vec<Marker> {
@@ -482,11 +498,12 @@ impl Launch {
         let deg = 180.0 / std::f64::consts::PI;
         let with_finite = |s: Series| s.points.iter().any(|p| p.1.is_finite()).then_some(s);
         let mut written = Vec::new();
-        for (file, what, unit, main, main_label, gw, gw_label) in [
+        for (file, what, unit, suffix, main, main_label, gw, gw_label) in [
             (
                 "pitch_angle",
                 "pitch angle",
                 "deg",
+                "_deg",
                 "theta",
                 "theta, vehicle formulation (Eq. 2.27)",
                 "theta_guideway",
@@ -496,6 +513,7 @@ impl Launch {
                 "pitch_rate",
                 "pitch rate",
                 "deg/s",
+                "_deg_s",
                 "theta_dot",
                 "theta_dot, Eq. 2.28",
                 "theta_guideway_dot",
@@ -505,12 +523,12 @@ impl Launch {
             let series = [
                 Series {
                     label: main_label.into(),
-                    points: self.points(main, deg),
+                    points: self.points(&format!("{main}{suffix}"), main, deg),
                     dashed: false,
                 },
                 Series {
                     label: gw_label.into(),
-                    points: self.points(gw, deg),
+                    points: self.points(&format!("{gw}{suffix}"), gw, deg),
                     dashed: true,
                 },
             ]
@@ -534,12 +552,12 @@ impl Launch {
             series: vec![
                 Series {
                     label: "lambda_1, rear shoe".into(),
-                    points: self.points("lambda_1", 1.0),
+                    points: self.points("lambda_1_n", "lambda_1", 1.0),
                     dashed: false,
                 },
                 Series {
                     label: "lambda_2, front shoe".into(),
-                    points: self.points("lambda_2", 1.0),
+                    points: self.points("lambda_2_n", "lambda_2", 1.0),
                     dashed: false,
                 },
             ],
@@ -572,9 +590,15 @@ fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         String::new()
     };
     let mut written = Vec::new();
-    for (file, what, unit, key) in [
-        ("pitch_angle", "pitch angle", "deg", "theta"),
-        ("pitch_rate", "pitch rate", "deg/s", "theta_dot"),
+    for (file, what, unit, key, old) in [
+        ("pitch_angle", "pitch angle", "deg", "theta_deg", "theta"),
+        (
+            "pitch_rate",
+            "pitch rate",
+            "deg/s",
+            "theta_dot_deg_s",
+            "theta_dot",
+        ),
     ] {
         let chart = LineChart {
             title: format!("{what}: {}", names.join(", ")),
@@ -584,7 +608,7 @@ fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
                 .iter()
                 .map(|(n, l)| Series {
                     label: n.clone(),
-                    points: l.points(key, deg),
+                    points: l.points(key, old, deg),
                     dashed: false,
                 })
                 .collect(),
