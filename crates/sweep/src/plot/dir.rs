@@ -619,3 +619,38 @@ fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     }
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn launch(history: Json) -> Launch {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("history.json");
+        let doc = serde_json::json!({"summary": {"t_f": 0.1, "t_r": 0.2}, "history": history});
+        std::fs::write(&p, doc.to_string()).unwrap();
+        Launch::load(&p).unwrap()
+    }
+
+    #[test]
+    fn histories_with_units_and_old_ones_in_rad_read_alike() {
+        let new = launch(serde_json::json!({
+            "t_s": [0.0, 0.1, 0.2],
+            "theta_deg": [0.0, 90.0, null],
+            "lambda_1_n": [1.0, 2.0, 3.0],
+        }));
+        let old = launch(serde_json::json!({
+            "t": [0.0, 0.1, 0.2],
+            "theta": [0.0, std::f64::consts::FRAC_PI_2, null],
+            "lambda_1": [1.0, 2.0, 3.0],
+        }));
+        let deg = 180.0 / std::f64::consts::PI;
+        for l in [&new, &old] {
+            assert_eq!(l.t, [0.0, 0.1, 0.2]);
+            let th = l.column("theta_deg", "theta", deg);
+            assert!(th[0] == 0.0 && (th[1] - 90.0).abs() < 1e-12 && th[2].is_nan());
+            assert_eq!(l.column("lambda_1_n", "lambda_1", 1.0), [1.0, 2.0, 3.0]);
+            assert!(l.column("theta_dot_deg_s", "theta_dot", deg)[0].is_nan());
+        }
+    }
+}
