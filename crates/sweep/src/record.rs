@@ -3,9 +3,10 @@
 //! A record is one JSON object on one line, written and flushed as its launch finishes. The key
 //! of a point is the SHA-256 of the solver's identity and the point's resolved parameters (their
 //! canonical JSON), so a rerun can skip the points already computed by the same solver. The
-//! solver's identity is its crate version and a fingerprint: the hash of the complete summaries
-//! of two cheap reference launches (one truly rigid, one elastic with two modes per beam), which
-//! changes whenever the solver's numbers change, version bump or not.
+//! solver's identity is its crate version and a fingerprint: the hash of the complete outcomes
+//! of three cheap reference launches (one truly rigid, one elastic with two modes per beam, one
+//! outside the validity regime), which changes whenever the solver's numbers or its regime
+//! verdicts change, version bump or not.
 //!
 //! Reading tolerates a last line without its newline (a run killed while writing it): that
 //! line is dropped and the file is cut back to the last complete line before appending.
@@ -34,7 +35,7 @@ pub struct SolverId {
     pub name: &'static str,
     /// Crate version.
     pub version: &'static str,
-    /// First 16 hex digits of the hash of two reference launches' summaries.
+    /// First 16 hex digits of the hash of three reference launches' outcomes.
     pub fingerprint: String,
 }
 
@@ -58,8 +59,18 @@ pub fn solver_id() -> &'static SolverId {
             n_g: 2,
             ..Params::default()
         };
+        // A third, outside the regime (a guideway soft enough to sag past the slope limit
+        // statically: no integration, ~0.1 ms), so that a change in how launches are judged
+        // (the regime's checks or messages) also changes the identity, and records judged
+        // by another build are recomputed, not resumed.
+        let soft = Params {
+            e_g_i_g: 1e5,
+            n_v: 2,
+            n_g: 2,
+            ..Params::default()
+        };
         let mut text = String::new();
-        for p in [rigid, elastic] {
+        for p in [rigid, elastic, soft] {
             text.push_str(&format!("{:?}\n", tipoff::takeoff(&p)));
         }
         SolverId {

@@ -245,6 +245,17 @@ fn num(v: f64) -> String {
     crate::error::Num(v).to_string()
 }
 
+/// A time to the picosecond, without the binary artifacts of a grid time `i dt`
+/// (`0.46900000000000003` reads `0.469`): `{:.12}` with the trailing zeros cut.
+fn time_text(t: f64) -> String {
+    if !t.is_finite() {
+        return format!("{t}");
+    }
+    let s = format!("{t:.12}");
+    let s = s.trim_end_matches('0');
+    s.strip_suffix('.').unwrap_or(s).to_string()
+}
+
 /// A value with 4 significant digits (messages only).
 fn sig(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
@@ -341,7 +352,9 @@ impl fmt::Display for Violation {
         }
         match self.at {
             Instant::StaticEquilibrium => write!(f, " in the static equilibrium (t = 0 s)"),
-            Instant::Step { t, phase } => write!(f, " at t = {} s in the {phase} phase", num(t)),
+            Instant::Step { t, phase } => {
+                write!(f, " at t = {} s in the {phase} phase", time_text(t))
+            }
             Instant::Summary => write!(f, " in the take-off summary"),
         }
     }
@@ -536,6 +549,15 @@ impl Monitor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn times_read_as_decimals() {
+        assert_eq!(time_text(469.0 * 1e-3), "0.469");
+        assert_eq!(time_text(0.46900000000000003), "0.469");
+        assert_eq!(time_text(0.6425802384615), "0.642580238462");
+        assert_eq!(time_text(0.0), "0");
+        assert_eq!(time_text(2.5), "2.5");
+    }
 
     #[test]
     fn defaults_are_valid_and_bad_limits_name_the_field() {
