@@ -102,9 +102,9 @@ def report(results):
     status = collections.Counter(r["status"] for r in recs)
     reasons = collections.Counter((r["status"], reason_class(r["status"], r["error"])) for r in recs)
     bad_ok = []
-    with open(os.path.join(results, "table.csv")) as f:
-        lines = [l for l in f if not l.startswith("#")]
-    rows = list(csv.DictReader(lines))
+    # table.csv is a plain CSV (header on line 1): read as it is.
+    with open(os.path.join(results, "table.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
     value_cols = [c for c in rows[0] if c.endswith(("_deg", "_n", "_s")) or c in (
         "t_r", "speed_t_r", "w_cg_t_r", "min_lambda_1", "min_lambda_2", "steps")]
     for r in rows:

@@ -320,7 +320,11 @@ pub fn write(
     }
     let column_list: Vec<Json> = COLUMNS
         .iter()
-        .map(|c| json!({"name": c.name, "unit": c.unit, "description": c.description}))
+        .map(|c| {
+            // `null` for `phase`, the one column that is not a number (as in table.json).
+            let unit = (!c.unit.is_empty()).then_some(c.unit);
+            json!({"name": c.name, "unit": unit, "description": c.description})
+        })
         .collect();
     let doc = json!({
         "format": "tipoff-launch/2",

@@ -84,22 +84,40 @@ impl Totals {
     }
 }
 
-/// Units of the parameters and derived quantities.
-fn unit(name: &str) -> &'static str {
-    match name {
+/// The unit of a parameter or derived quantity: `-` for a dimensionless number (the one
+/// convention of every table and history file), `None` for what is not a number (flags,
+/// choices such as `roots`, set labels), which `table.json` writes as `null`.
+fn unit(name: &str) -> Option<&'static str> {
+    Some(match name {
         "e_v_i_v" | "e_g_i_g" => "N m^2",
         "rho_v_a_v" | "rho_g_a_g" => "kg/m",
         "l_v" | "l_g" | "d" | "r1_d" | "d_r" | "zeta_r" | "zeta_f" => "m",
-        "theta_e" => "rad",
+        "theta_e" | "regime.max_slope" | "regime.max_abs_theta" => "rad",
         "j" => "kg m^2",
         "t_b" | "output_dt" | "solver.damped_mode_horizon" => "s",
         "p_max" => "N",
         "g" => "m/s^2",
         "m_v" | "m_g" => "kg",
-        "xi_v" | "xi_g" | "mass_ratio" | "rigidity_ratio" | "n_v" | "n_g" | "solver.rtol" => "-",
+        // solver.atol applies to every state component in its own unit (m, m/s, rad, rad/s).
+        "xi_v"
+        | "xi_g"
+        | "mass_ratio"
+        | "rigidity_ratio"
+        | "n_v"
+        | "n_g"
+        | "solver.rtol"
+        | "solver.atol"
+        | "solver.max_steps"
+        | "regime.max_deflection_ratio"
+        | "regime.max_asin_argument" => "-",
         "solver.baumgarte" => "1/s",
-        _ => "",
-    }
+        _ => return None,
+    })
+}
+
+/// A unit as `table.json` writes it: the text, or `null` for a column that is not a number.
+fn unit_json(unit: Option<&str>) -> Json {
+    unit.map_or(Json::Null, Json::from)
 }
 
 /// Every quantity of a parameter set, flattened: `Params` fields (dotted for `solver.*`) with
@@ -271,8 +289,7 @@ pub fn write_tables(
     remove_stale_matrices(dir, &matrix_names)?;
 
     let model_options = model_options(&quantities.fixed());
-    let csv = table_csv(plan, id, &model_options, &totals, &columns, &rows);
-    write_atomic(&dir.join("table.csv"), &csv)?;
+    write_atomic(&dir.join("table.csv"), &table_csv(&columns, &rows))?;
     let metadata = metadata(plan, id, &quantities, model_options, &totals, &matrix_names);
     let json = table_json(metadata, plan, &columns, &rows)?;
     write_atomic(&dir.join("table.json"), &json)?;
@@ -507,19 +524,20 @@ fn axis_metadata(a: &Axis) -> Json {
     Json::Object(m)
 }
 
-/// One entry of `table.json`'s `columns`: name, kind, unit, description.
+/// One entry of `table.json`'s `columns`: name, kind, unit (`-` dimensionless, `null` for
+/// what is not a number), description.
 fn column_metadata(plan: &Plan, c: &Column) -> Json {
     let (kind, unit, desc) = match &c.kind {
         Kind::Index => (
             "index",
-            "",
+            Some("-"),
             "grid index (row-major, first axis slowest)".to_string(),
         ),
         Kind::Axis(a) => {
             let u = match &plan.axes[*a].kind {
                 AxisKind::Param(p) => unit(p),
-                AxisKind::MassRatio | AxisKind::RigidityRatio => "-",
-                AxisKind::Sets => "",
+                AxisKind::MassRatio | AxisKind::RigidityRatio => Some("-"),
+                AxisKind::Sets => None,
             };
             ("axis", u, plan.axes[*a].spec.clone())
         }
@@ -528,58 +546,27 @@ fn column_metadata(plan: &Plan, c: &Column) -> Json {
             unit(&c.name),
             "varies with the axes".to_string(),
         ),
-        Kind::Status => ("status", "", Status::choices_text()),
-        Kind::Output(o) => ("output", o.unit, o.description.to_string()),
+        Kind::Status => ("status", None, Status::choices_text()),
+        Kind::Output(o) => (
+            "output",
+            (!o.flag).then_some(o.unit),
+            o.description.to_string(),
+        ),
         Kind::Error => (
             "error",
-            "",
+            None,
             "why the point is not ok (failed, out of regime: which check and by how much, invalid)"
                 .to_string(),
         ),
     };
-    json!({ "name": c.name, "kind": kind, "unit": unit, "description": desc })
+    json!({ "name": c.name, "kind": kind, "unit": unit_json(unit), "description": desc })
 }
 
-/// `table.csv`: `#` lines (study, solver, grid, model options, totals), then the header and
-/// the rows.
-fn table_csv(
-    plan: &Plan,
-    id: &SolverId,
-    model_options: &Map<String, Json>,
-    totals: &Totals,
-    columns: &[Column],
-    rows: &[Vec<Json>],
-) -> Vec<u8> {
-    let model_text: Vec<String> = model_options
-        .iter()
-        .map(|(k, v)| format!("{k}={}", cell(v).replace(' ', "_")))
-        .collect();
-    let one_line = |s: &str| s.replace(['\n', '\r'], " ");
-    let header = [
-        format!(
-            "study: {}{}",
-            plan.name,
-            plan.description
-                .as_deref()
-                .map(|d| format!(" -- {}", one_line(d)))
-                .unwrap_or_default()
-        ),
-        format!(
-            "study_file: {} (sha256 {})",
-            one_line(&plan.file_name),
-            plan.study_sha256
-        ),
-        format!("plan_sha256: {}", plan.plan_sha256),
-        format!("solver: {}; sweep {}", id.text(), env!("CARGO_PKG_VERSION")),
-        format!("grid: {} points = {}", plan.len(), plan.shape_text()),
-        format!("model options: {}", model_text.join(" ")),
-        format!("totals: {} points, {}", totals.points, totals.counts_text()),
-        "units, descriptions and fixed parameters: table.json (metadata, columns)".into(),
-    ];
+/// `table.csv`: a plain CSV, the header on line 1, then one row per point. Everything else
+/// (study, solver, grid, model options, totals, units) is in `table.json`, so any CSV reader
+/// takes the file with no options.
+fn table_csv(columns: &[Column], rows: &[Vec<Json>]) -> Vec<u8> {
     let mut bytes = Vec::new();
-    for h in header {
-        writeln!(bytes, "# {h}").expect("write to memory");
-    }
     let mut w = csv::Writer::from_writer(&mut bytes);
     w.write_record(columns.iter().map(|c| c.name.as_str()))
         .expect("write to memory");
@@ -662,6 +649,23 @@ fn matrix_csv(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every numeric quantity of a parameter set has a unit (`-` when dimensionless), and
+    /// nothing that is not a number has one: the one convention of `table.json`.
+    #[test]
+    fn every_number_has_a_unit_and_only_numbers_do() {
+        let q = quantities(&Params::default());
+        assert!(q.len() > 30, "{} quantities", q.len());
+        for (name, v) in &q {
+            assert_eq!(
+                unit(name).is_some(),
+                v.is_number(),
+                "{name} = {v}: unit {:?}",
+                unit(name)
+            );
+            assert_ne!(unit(name), Some(""), "{name}: dimensionless is `-`");
+        }
+    }
 
     #[test]
     fn cells_are_shortest_round_trip() {

@@ -57,15 +57,11 @@ fn json(dir: &Path, file: &str) -> Json {
     serde_json::from_str(&read(dir, file)).unwrap()
 }
 
-/// The data lines of table.csv (without the `#` metadata lines).
+/// table.csv as a plain CSV reader takes it (no comment or skip options): the header, then
+/// the rows.
 fn csv_rows(dir: &Path) -> Vec<Vec<String>> {
     let text = read(dir, "table.csv");
-    let body: String = text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let mut r = csv::Reader::from_reader(body.as_bytes());
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     let mut rows = vec![r.headers().unwrap().iter().map(String::from).collect()];
     for rec in r.records() {
         rows.push(rec.unwrap().iter().map(String::from).collect());
@@ -149,8 +145,30 @@ fn two_axis_grid_gives_tables_matrices_and_records() {
     assert_eq!(j["metadata"]["solver"]["name"], "tipoff");
     assert_eq!(j["metadata"]["model_options"]["solver.method"], "esdirk436");
     assert!(j["metadata"]["fixed"]["l_v"].is_number());
+    // table.csv is a plain CSV: the header on line 1 (issue 10), no metadata lines.
     let meta = read(&out, "table.csv");
-    assert!(meta.starts_with("# study: grid\n"));
+    assert!(
+        meta.starts_with("index,l_g,d,"),
+        "line 1 of table.csv: {:?}",
+        meta.lines().next()
+    );
+    assert!(!meta.contains('#'), "no comment lines in table.csv");
+    // One unit convention: `-` for dimensionless numbers, null for what is not a number.
+    let unit = |name: &str| {
+        j["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .map(|c| c["unit"].clone())
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    assert_eq!(unit("index"), "-");
+    assert_eq!(unit("l_g"), "m");
+    assert_eq!(unit("steps"), "-");
+    assert_eq!(unit("status"), Json::Null);
+    assert_eq!(unit("contact_pulled"), Json::Null);
+    assert_eq!(unit("error"), Json::Null);
 
     // points.jsonl: one record per point; run.json: the run-specific part.
     let lines: Vec<Json> = read(&out, "points.jsonl")
@@ -743,13 +761,14 @@ fn launch_history_header_carries_units_and_grid_times() {
     let hist: Vec<&String> = j["history"].as_object().unwrap().keys().collect();
     assert_eq!(hist.len(), expected.len());
     for c in cols {
-        let (name, unit) = (c["name"].as_str().unwrap(), c["unit"].as_str().unwrap());
+        let name = c["name"].as_str().unwrap();
         assert!(!c["description"].as_str().unwrap().is_empty(), "{c}");
+        // `null`: not a number (the tables' convention); only `phase`.
+        let Some(unit) = c["unit"].as_str() else {
+            assert_eq!((name, &c["unit"]), ("phase", &Json::Null));
+            continue;
+        };
         let suffix = match unit {
-            "" => {
-                assert_eq!(name, "phase");
-                continue;
-            }
             "s" => "_s",
             "m" => "_m",
             "m/s" => "_m_s",

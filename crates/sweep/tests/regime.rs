@@ -89,7 +89,13 @@ fn out_of_regime_points_are_counted_apart_and_never_tabulated() {
         );
     }
     let csv = fs::read_to_string(dir.join("r/table.csv")).unwrap();
-    assert!(csv.contains("2 out_of_regime"), "{csv}");
+    assert_eq!(
+        csv.lines()
+            .filter(|l| l.contains(",out_of_regime,"))
+            .count(),
+        2,
+        "{csv}"
+    );
     assert!(!csv.contains("NaN"), "{csv}");
 }
 
