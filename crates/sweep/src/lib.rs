@@ -42,6 +42,7 @@ pub mod plot;
 pub mod record;
 pub mod reproduce;
 pub mod run;
+pub mod sample;
 pub mod study;
 pub mod table;
 
