@@ -43,6 +43,7 @@ pub mod record;
 pub mod reproduce;
 pub mod run;
 pub mod sample;
+pub mod stats;
 pub mod study;
 pub mod table;
 
