@@ -35,6 +35,7 @@
 
 pub mod axis;
 pub mod error;
+pub mod export;
 pub mod launch;
 pub mod outputs;
 pub mod overrides;

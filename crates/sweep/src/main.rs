@@ -578,6 +578,35 @@ fn describe(plan: &Plan) -> String {
         };
         line("axis", format!("{}{what}: {}", a.name, a.spec));
     }
+    if let Some(sm) = &plan.sampling {
+        let extend = if sm.kind.extendable() {
+            "extendable: more samples keep these"
+        } else {
+            "a new set for another sample count"
+        };
+        let per_point = match plan.axes.is_empty() {
+            true => format!("{} launches", sm.rows()),
+            false => format!("{} launches at every grid point, the same rows", sm.rows()),
+        };
+        line(
+            "design",
+            format!(
+                "{}, {} samples, seed {} ({per_point}; {extend})",
+                sm.kind.as_str(),
+                sm.samples,
+                sm.seed,
+            ),
+        );
+        for u in &sm.uncertain {
+            line(
+                "uncertain",
+                format!("{}: {} (nominal {})", u.param, u.spec, num(u.nominal)),
+            );
+        }
+        for l in &sm.limits {
+            line("limit", format!("P({}) in stats.csv", l.text()));
+        }
+    }
     let d_r = match plan.base.d_r {
         Some(v) => format!("fixed at {} in [base]", num(v)),
         None => "= (l_v - d)/2".into(),

@@ -149,7 +149,8 @@ impl Status {
 pub struct PointRecord {
     /// Name of the study that wrote it.
     pub study: String,
-    /// Plan hash of the study that wrote it.
+    /// Resume identity of the study that wrote it (`Plan::resume_sha256`: the plan hash, or
+    /// for an extendable sampled design the hash its every sample count shares).
     pub plan: String,
     /// Resume key ([`point_key`]).
     pub key: String,

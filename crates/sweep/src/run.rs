@@ -129,7 +129,7 @@ pub fn compute(plan: &Plan, pt: &Point, key: &str) -> PointRecord {
         .collect();
     PointRecord {
         study: plan.name.clone(),
-        plan: plan.plan_sha256.clone(),
+        plan: plan.resume_sha256.clone(),
         key: key.to_string(),
         index: pt.index,
         axes,
@@ -150,13 +150,14 @@ fn remove_if_exists(path: &Path) -> Result<(), RunError> {
     }
 }
 
-/// The files a run writes: records, run metadata, tables and every matrix the output
-/// catalogue can name.
+/// The files a run writes: records, run metadata, tables, every matrix the output catalogue
+/// can name, and the statistics files of sampled designs.
 fn results_files() -> impl Iterator<Item = String> {
     [POINTS_FILE, RUN_FILE, "table.csv", "table.json"]
         .into_iter()
         .map(String::from)
         .chain(outputs::CATALOG.iter().map(|o| format!("{}.csv", o.name)))
+        .chain(crate::export::ALL_FILES.iter().map(|f| f.to_string()))
 }
 
 /// `--force`: delete every file a run writes.
@@ -323,12 +324,12 @@ fn resume(plan: &Plan, keys: &[String], points_path: &Path) -> Result<Resumed, R
         return Ok(out);
     };
     for rec in loaded.records {
-        if rec.plan != plan.plan_sha256 {
+        if rec.plan != plan.resume_sha256 {
             return Err(RunError::StudyChanged {
                 path: points_path.to_path_buf(),
                 study: rec.study,
                 found: rec.plan.chars().take(16).collect(),
-                expected: plan.plan_sha256[..16].to_string(),
+                expected: plan.resume_sha256[..16].to_string(),
             });
         }
         if wanted.contains(rec.key.as_str()) {

@@ -52,6 +52,9 @@ use crate::error::{excerpt, num, toml_text, StudyError};
 use crate::outputs::{self, Output};
 use crate::overrides::{self, join, KeyError};
 
+pub mod sampled;
+pub use sampled::{DesignKind, Limit, Sampling, Target, Uncertain};
+
 /// Default cap on the number of points of a study.
 pub const DEFAULT_MAX_POINTS: usize = 20_000;
 /// Largest cap a study may set with `study.max_points`.
@@ -78,6 +81,10 @@ struct StudyFile {
     couplings: Couplings,
     #[serde(default)]
     outputs: OutputsSpec,
+    #[serde(default)]
+    uncertain: Vec<sampled::UncertainSpec>,
+    #[serde(default)]
+    limits: toml::Table,
 }
 
 #[derive(Deserialize, Default)]
@@ -88,8 +95,10 @@ struct StudySection {
     #[serde(default)]
     combine: Combine,
     max_points: Option<usize>,
-    #[serde(default)]
-    on_invalid: OnInvalid,
+    on_invalid: Option<OnInvalid>,
+    design: Option<String>,
+    samples: Option<i64>,
+    seed: Option<u64>,
 }
 
 /// How axes without a `group` combine.
@@ -237,8 +246,11 @@ pub struct Dim {
 /// One expanded point.
 #[derive(Clone, Debug)]
 pub struct Point {
-    /// Grid index (row-major over the dimensions, first slowest).
+    /// Point index: grid-major, then the sample row (`grid index * rows + row`; the grid
+    /// index alone for a grid study).
     pub index: usize,
+    /// The sample row at this grid point (sampled designs).
+    pub sample: Option<usize>,
     /// Value index of each axis.
     pub coords: Vec<usize>,
     /// The resolved parameters.
@@ -267,6 +279,12 @@ pub struct Plan {
     /// SHA-256 of the plan: the resolved parameters of every point in grid order. Edits that
     /// change no launch (comments, `[outputs]`) keep it.
     pub plan_sha256: String,
+    /// What the records of a results directory must carry to be resumed (their `plan`):
+    /// [`Plan::plan_sha256`], except for an extendable sampled design, whose sample count
+    /// may grow -- there, the hash of the design (kind, seed, the uncertain quantities'
+    /// distributions) and of its first row at every grid point, which any sample count
+    /// shares.
+    pub resume_sha256: String,
     /// `[base]` applied to the defaults.
     pub base: Params,
     /// The axes, in file order.
@@ -283,7 +301,9 @@ pub struct Plan {
     pub columns: Vec<&'static Output>,
     /// Outputs that get contour matrices (two-dimensional studies).
     pub matrices: Vec<&'static Output>,
-    /// Every point, in grid order.
+    /// The sampled design (`None`: a grid study).
+    pub sampling: Option<Sampling>,
+    /// Every point, in grid order (the sample rows of a grid point together).
     pub points: Vec<Point>,
 }
 
@@ -363,8 +383,29 @@ impl Plan {
         self.points.iter().filter(|p| p.invalid.is_some()).count()
     }
 
-    /// `81 (l_g) x 3 (ei)`.
+    /// `81 (l_g) x 3 (ei)`; a sampled design adds its rows: `3 (l_g) x 1000 samples (monte_carlo)`,
+    /// or `1000 samples (monte_carlo)` without axes.
     pub fn shape_text(&self) -> String {
+        let Some(s) = &self.sampling else {
+            return shape_text(&self.axes, &self.dims);
+        };
+        let rows = match s.kind {
+            DesignKind::Saltelli => format!(
+                "{} base samples x (k + 2 = {}) (saltelli)",
+                s.samples,
+                s.uncertain.len() + 2
+            ),
+            kind => format!("{} samples ({})", s.rows(), kind.as_str()),
+        };
+        if self.axes.is_empty() {
+            rows
+        } else {
+            format!("{} x {rows}", shape_text(&self.axes, &self.dims))
+        }
+    }
+
+    /// The grid's shape alone (`no axes` for a purely sampled study).
+    pub fn grid_shape_text(&self) -> String {
         shape_text(&self.axes, &self.dims)
     }
 
@@ -478,6 +519,15 @@ struct Builder<'a> {
     path: &'a Path,
 }
 
+/// What [`Builder::expand`] resolves every point from.
+struct Expansion<'a> {
+    base: &'a Params,
+    axes: &'a [Axis],
+    dims: &'a [Dim],
+    couplings: Couplings,
+    sampling: Option<&'a Sampling>,
+}
+
 /// Where the values of a parameter axis come from.
 enum Source {
     /// `values = [...]`.
@@ -518,15 +568,53 @@ impl Builder<'_> {
         self.axis_names(&axes)?;
         let combine = file.study.combine;
         let dims = self.dims(&file.axis, &axes, combine)?;
-        let total = self.grid_size(&axes, &dims, file.study.max_points)?;
         let columns = self.output_list("outputs.columns", file.outputs.columns.as_ref(), None)?;
-        let matrices = self.output_list(
-            "outputs.matrices",
-            file.outputs.matrices.as_ref(),
-            Some(&columns),
-        )?;
-        let (points, plan_sha256) = self.expand(&base, &axes, &dims, total, file.couplings)?;
-        if file.study.on_invalid == OnInvalid::Error {
+        let design = sampled::DesignSpec {
+            design: file.study.design.as_deref(),
+            samples: file.study.samples,
+            seed: file.study.seed,
+        };
+        let sampling = self.sampling(design, &file.uncertain, &file.limits, &base, &columns)?;
+        if let Some(sm) = &sampling {
+            self.sampled_conflicts(sm, &axes, &base_fields, file.couplings)?;
+        }
+        let rows = sampling.as_ref().map(Sampling::rows);
+        let total = self.grid_size(&axes, &dims, rows, file.study.max_points)?;
+        let matrices = match &sampling {
+            // A sampled study's table has many rows per grid point: no matrix of one value
+            // per point (its statistics are in stats.csv).
+            Some(_) => Vec::new(),
+            None => self.output_list(
+                "outputs.matrices",
+                file.outputs.matrices.as_ref(),
+                Some(&columns),
+            )?,
+        };
+        if sampling.is_some() && file.outputs.matrices.is_some() {
+            return Err(self.err(
+                "outputs.matrices",
+                "a sampled design writes no contour matrices (many launches per grid point); its statistics per grid point are in stats.csv",
+            ));
+        }
+        let expansion = Expansion {
+            base: &base,
+            axes: &axes,
+            dims: &dims,
+            couplings: file.couplings,
+            sampling: sampling.as_ref(),
+        };
+        let (points, plan_sha256) = self.expand(&expansion, total)?;
+        let resume_sha256 = match &sampling {
+            Some(sm) if sm.kind.extendable() => sampled::family_sha256(sm, &points),
+            _ => plan_sha256.clone(),
+        };
+        // Sampled designs record invalid samples by default: one draw beyond a rule (a
+        // normal's far tail) is a counted, excluded row, not a refused study.
+        let on_invalid = file.study.on_invalid.unwrap_or(match sampling {
+            Some(_) => OnInvalid::Record,
+            None => OnInvalid::Error,
+        });
+        if on_invalid == OnInvalid::Error {
             self.refuse_invalid(&points, &axes, &base_fields, file.couplings)?;
         }
         let path = self.path;
@@ -540,14 +628,16 @@ impl Builder<'_> {
             description: file.study.description,
             study_sha256: sha256_hex(text.as_bytes()),
             plan_sha256,
+            resume_sha256,
             base,
             axes,
             dims,
             combine,
             couplings: file.couplings,
-            on_invalid: file.study.on_invalid,
+            on_invalid,
             columns,
             matrices,
+            sampling,
             points,
         })
     }
@@ -649,12 +739,14 @@ impl Builder<'_> {
         Ok(dims.into_iter().map(|(_, d)| d).collect())
     }
 
-    /// The number of points, counted in integers before anything is expanded: refused above
-    /// the cap (`[study] max_points`) and when the count overflows.
+    /// The number of points (grid points times the sample rows of a sampled design), counted
+    /// in integers before anything is expanded: refused above the cap (`[study] max_points`)
+    /// and when the count overflows.
     fn grid_size(
         &self,
         axes: &[Axis],
         dims: &[Dim],
+        rows: Option<usize>,
         max_points: Option<usize>,
     ) -> Result<usize, StudyError> {
         let cap = match max_points {
@@ -669,8 +761,11 @@ impl Builder<'_> {
         };
         let count = dims
             .iter()
-            .try_fold(1usize, |acc, d| acc.checked_mul(d.len));
-        let shape = shape_text(axes, dims);
+            .try_fold(rows.unwrap_or(1), |acc, d| acc.checked_mul(d.len));
+        let shape = match rows {
+            Some(r) => format!("{} x {r} samples", shape_text(axes, dims)),
+            None => shape_text(axes, dims),
+        };
         let raise =
             format!("; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant");
         let reason = match count {
@@ -692,28 +787,30 @@ impl Builder<'_> {
 
     /// Every point in grid order, resolved and validated (`Params::validate`), and the plan
     /// hash over their resolved parameters.
-    fn expand(
-        &self,
-        base: &Params,
-        axes: &[Axis],
-        dims: &[Dim],
-        total: usize,
-        couplings: Couplings,
-    ) -> Result<(Vec<Point>, String), StudyError> {
-        let base_json = overrides::to_json(base);
+    fn expand(&self, e: &Expansion<'_>, total: usize) -> Result<(Vec<Point>, String), StudyError> {
+        let base_json = overrides::to_json(e.base);
         let mut plan_hasher = Sha256::new();
         plan_hasher.update(b"sweep plan v1\n");
         let mut points = Vec::with_capacity(total);
-        let mut coords = vec![0usize; axes.len()];
+        let mut coords = vec![0usize; e.axes.len()];
+        let rows = e.sampling.map_or(1, Sampling::rows);
+        // The sample rows are the same at every grid point: drawn once.
+        let draws: Vec<Vec<f64>> = match e.sampling {
+            Some(sm) => (0..rows).map(|r| sm.values(r)).collect(),
+            None => vec![Vec::new()],
+        };
         for index in 0..total {
-            grid_coords(index, dims, &mut coords);
-            let params = self.resolve(base, &base_json, axes, &coords, couplings)?;
+            let (grid, row) = (index / rows, index % rows);
+            grid_coords(grid, e.dims, &mut coords);
+            let sampled = e.sampling.map(|sm| (sm, draws[row].as_slice()));
+            let params = self.resolve(e, &base_json, &coords, sampled)?;
             let params_json = serde_json::to_string(&params).expect("Params serialises");
             let params_sha256 = sha256_hex(params_json.as_bytes());
             plan_hasher.update(params_sha256.as_bytes());
             let invalid = params.validate().err();
             points.push(Point {
                 index,
+                sample: e.sampling.map(|_| row),
                 coords: coords.clone(),
                 params,
                 params_json,
@@ -1291,14 +1388,16 @@ impl Builder<'_> {
         format!("axis[{a}].param")
     }
 
+    /// The parameters of one point: `[base]`, each axis's value, the sampled values, then
+    /// the couplings and the ratios (axes' first, then sampled).
     fn resolve(
         &self,
-        base: &Params,
+        e: &Expansion<'_>,
         base_json: &Json,
-        axes: &[Axis],
         coords: &[usize],
-        couplings: Couplings,
+        sampled: Option<(&Sampling, &[f64])>,
     ) -> Result<Params, StudyError> {
+        let (base, axes, couplings) = (e.base, e.axes, e.couplings);
         // Work on the JSON form and deserialise once; only a `model` preset needs the
         // parameters themselves in between.
         let mut json = base_json.clone();
@@ -1327,8 +1426,23 @@ impl Builder<'_> {
                             .map_err(|e| self.key_err(e))?
                     }
                 }
-                (kind, AxisValue::Ratio(r)) => ratios.push((a, kind.clone(), *r)),
+                (kind, AxisValue::Ratio(r)) => {
+                    ratios.push((format!("axis[{a}].param"), kind.clone(), *r))
+                }
                 _ => unreachable!("axis kinds and values agree"),
+            }
+        }
+        if let Some((sm, values)) = sampled {
+            for (j, (q, &x)) in sm.uncertain.iter().zip(values).enumerate() {
+                let key = format!("uncertain[{j}].param");
+                match &q.target {
+                    Target::Field(path) => {
+                        overrides::set_path(&mut json, path, &toml::Value::Float(x), &key)
+                            .map_err(|e| self.key_err(e))?
+                    }
+                    Target::MassRatio => ratios.push((key, AxisKind::MassRatio, x)),
+                    Target::RigidityRatio => ratios.push((key, AxisKind::RigidityRatio, x)),
+                }
             }
         }
         let mut p = match Params::deserialize(&json) {
@@ -1338,13 +1452,13 @@ impl Builder<'_> {
         if couplings.r1_d == R1Coupling::FollowsD {
             p.r1_d = base.r1_d * (p.d / base.d);
         }
-        for (a, kind, r) in ratios {
+        for (key, kind, r) in ratios {
             match kind {
                 AxisKind::MassRatio => p.rho_g_a_g = p.m_v() / (r * p.l_g),
                 AxisKind::RigidityRatio => {
                     if p.rigid_guideway {
                         return Err(self.err(
-                            format!("axis[{a}].param"),
+                            key,
                             "the guideway is truly rigid (rigid_guideway = true), so e_g_i_g and the rigidity ratio have no effect",
                         ));
                     }

@@ -24,6 +24,7 @@ use serde_json::{json, Map, Value as Json};
 use tipoff::Params;
 
 use crate::error::RunError;
+use crate::export;
 use crate::outputs::Output;
 use crate::overrides::{join, to_json};
 use crate::record::{self, PointRecord, SolverId, Status};
@@ -223,6 +224,7 @@ fn write_atomic_with(
 enum Kind {
     Index,
     Axis(usize),
+    Sample,
     Quantity(usize),
     Status,
     Output(&'static Output),
@@ -299,6 +301,17 @@ pub fn write_tables(
             &matrix_csv(plan, keys, records, o),
         )?;
     }
+    let finished = export::Finished {
+        plan,
+        id,
+        keys,
+        records,
+    };
+    for e in export::exporters(plan) {
+        for (name, bytes) in e.files().iter().zip(e.render(&finished)?) {
+            write_atomic(&dir.join(name), &bytes)?;
+        }
+    }
     Ok(totals)
 }
 
@@ -360,6 +373,9 @@ fn columns(plan: &Plan, quantities: &Quantities) -> Vec<Column> {
     for (a, ax) in plan.axes.iter().enumerate() {
         columns.push(column(&ax.name, Kind::Axis(a)));
     }
+    if plan.sampling.is_some() {
+        columns.push(column("sample", Kind::Sample));
+    }
     for (i, (name, _)) in quantities.first.iter().enumerate() {
         if quantities.varies[i] && !axis_param(name) {
             columns.push(column(name, Kind::Quantity(i)));
@@ -393,6 +409,7 @@ fn rows(
             .map(|c| match &c.kind {
                 Kind::Index => Json::from(pt.index),
                 Kind::Axis(a) => plan.axes[*a].values[pt.coords[*a]].label(),
+                Kind::Sample => pt.sample.map_or(Json::Null, Json::from),
                 Kind::Quantity(i) => quantities.values[pt.index][*i].clone(),
                 Kind::Status => Json::from(status.as_str()),
                 // Only an ok launch has results: the values an out-of-regime launch computed
@@ -480,6 +497,10 @@ fn metadata(
         "fixed": quantities.fixed(),
         "totals": totals,
         "matrices": matrix_names,
+        "design": match &plan.sampling {
+            Some(_) => export::metadata(plan, id),
+            None => json!("grid"),
+        },
     })
 }
 
@@ -532,6 +553,19 @@ fn column_metadata(plan: &Plan, c: &Column) -> Json {
             "index",
             Some("-"),
             "grid index (row-major, first axis slowest)".to_string(),
+        ),
+        Kind::Sample => (
+            "sample",
+            Some("-"),
+            match plan.sampling.as_ref().and_then(|s| s.saltelli_role(0)) {
+                Some(_) => {
+                    let k = plan.sampling.as_ref().map_or(0, |s| s.uncertain.len());
+                    format!("sample row at this grid point; Saltelli blocks of k + 2 = {} rows: A, AB1..AB{k} (A with quantity j's column from B), B", k + 2)
+                }
+                None => {
+                    "sample row at this grid point (the same rows at every grid point)".to_string()
+                }
+            },
         ),
         Kind::Axis(a) => {
             let u = match &plan.axes[*a].kind {

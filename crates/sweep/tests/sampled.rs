@@ -1,0 +1,225 @@
+//! Sampled studies (issue 11) through the real `sweep` binary: determinism across thread
+//! counts, extension (N then 2N resumes the first N), the statistics files against the
+//! per-launch table they summarise, and bad input (exit 2, the key named).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value as Json;
+use tempfile::TempDir;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+
+/// Two modes per beam (~3 ms a launch in release) and two uncertain quantities.
+fn study(design: &str, samples: usize) -> String {
+    format!(
+        "[study]\nname = \"s\"\ndesign = \"{design}\"\nsamples = {samples}\nseed = 7\n\
+         [base]\nn_v = 2\nn_g = 2\n\
+         [[uncertain]]\nparam = \"p_max\"\ndistribution = \"normal\"\nsd = 3500.0\n\
+         [[uncertain]]\nparam = \"theta_e\"\ndistribution = \"triangular\"\nlow = 0.45\nhigh = 0.55\n\
+         [outputs]\ncolumns = [\"theta_deg\", \"theta_dot_deg\", \"t_r\", \"contact_pulled\"]\n\
+         [limits]\ntheta_dot_deg = {{ abs_max = 28.0 }}\n"
+    )
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    fs::write(&p, text).unwrap();
+    p
+}
+
+fn run(dir: &Path, study: &Path, out: &str, jobs: &str) -> Output {
+    Command::new(BIN)
+        .args(["run", study.to_str().unwrap(), "--out", out, "--jobs", jobs])
+        .args(["--quiet"])
+        .current_dir(dir)
+        .output()
+        .expect("the sweep binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn read(dir: &Path, f: &str) -> Vec<u8> {
+    fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(f).display()))
+}
+
+/// `(header, rows)` of a CSV file, read with no options.
+fn csv_file(dir: &Path, f: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let bytes = read(dir, f);
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    let head = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    (head, rows)
+}
+
+fn column(head: &[String], rows: &[Vec<String>], name: &str) -> Vec<String> {
+    let i = head
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
+    rows.iter().map(|r| r[i].clone()).collect()
+}
+
+/// 1 and 2 threads write byte-identical tables, statistics and indices (Monte Carlo and
+/// Saltelli): every file but points.jsonl and run.json, which hold wall times.
+#[test]
+fn one_and_two_threads_write_the_same_bytes() {
+    let t = TempDir::new().unwrap();
+    for (design, n) in [("monte_carlo", 24), ("saltelli", 8)] {
+        let s = write(t.path(), &format!("{design}.toml"), &study(design, n));
+        for jobs in ["1", "2"] {
+            let o = run(t.path(), &s, &format!("{design}-{jobs}"), jobs);
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{design} --jobs {jobs}: {}",
+                stderr(&o)
+            );
+        }
+        let mut files = vec!["table.csv", "table.json", "stats.csv", "stats.json"];
+        if design == "saltelli" {
+            files.extend(["sensitivity.csv", "sensitivity.json"]);
+        }
+        let (one, two) = (
+            t.path().join(format!("{design}-1")),
+            t.path().join(format!("{design}-2")),
+        );
+        for f in files {
+            assert!(
+                read(&one, f) == read(&two, f),
+                "{design}: {f} differs between 1 and 2 threads"
+            );
+        }
+    }
+}
+
+/// Raising `samples` from N to 2N on a finished Monte Carlo study, rerun into the same
+/// directory without --force, launches only the N new samples; the first N rows are unchanged.
+#[test]
+fn doubling_the_samples_resumes_the_first_n() {
+    let t = TempDir::new().unwrap();
+    let s = write(t.path(), "s.toml", &study("monte_carlo", 10));
+    let o = run(t.path(), &s, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let (head, first) = csv_file(&out, "table.csv");
+    write(t.path(), "s.toml", &study("monte_carlo", 20));
+    let o = run(t.path(), &s, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run_json: Json = serde_json::from_slice(&read(&out, "run.json")).unwrap();
+    assert_eq!(
+        (
+            run_json["resumed"].as_u64(),
+            run_json["launches"]["computed"].as_u64()
+        ),
+        (Some(10), Some(10)),
+        "{run_json}"
+    );
+    let (head2, second) = csv_file(&out, "table.csv");
+    assert_eq!(head, head2);
+    assert_eq!(second.len(), 20);
+    assert_eq!(first[..], second[..10]);
+}
+
+/// stats.csv summarises table.csv: n, mean, min and max of an output recomputed from the
+/// per-launch rows (mean to 1e-12 relative: the order of the sums may differ), the exceedance
+/// count recounted, and every launch ok here (nothing excluded).
+#[test]
+fn statistics_agree_with_the_table_they_summarise() {
+    let t = TempDir::new().unwrap();
+    let s = write(t.path(), "s.toml", &study("lhs", 40));
+    let o = run(t.path(), &s, "out", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = t.path().join("out");
+    let (th, trows) = csv_file(&out, "table.csv");
+    let rate: Vec<f64> = column(&th, &trows, "theta_dot_deg")
+        .iter()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(
+        column(&th, &trows, "sample"),
+        (0..40).map(|i| i.to_string()).collect::<Vec<_>>()
+    );
+    let (sh, srows) = csv_file(&out, "stats.csv");
+    let row = srows
+        .iter()
+        .find(|r| r[column_index(&sh, "output")] == "theta_dot_deg")
+        .unwrap();
+    let get = |name: &str| row[column_index(&sh, name)].clone();
+    let mean = rate.iter().sum::<f64>() / rate.len() as f64;
+    let got_mean: f64 = get("mean").parse().unwrap();
+    assert!(
+        ((got_mean - mean) / mean).abs() < 1e-12,
+        "mean {got_mean} vs {mean}"
+    );
+    assert_eq!(get("n"), "40");
+    assert_eq!(get("failed"), "0");
+    let min = rate.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(get("min").parse::<f64>().unwrap(), min);
+    let beyond = rate.iter().filter(|x| x.abs() > 28.0).count();
+    assert_eq!(get("exceed"), beyond.to_string());
+    assert_eq!(get("limit"), "|theta_dot_deg| > 28");
+    let p: f64 = get("p_exceed").parse().unwrap();
+    assert_eq!(p, beyond as f64 / 40.0);
+    let (lo, hi): (f64, f64) = (
+        get("p_exceed_lo").parse().unwrap(),
+        get("p_exceed_hi").parse().unwrap(),
+    );
+    assert!(
+        lo <= p && p <= hi && (0.0..=1.0).contains(&lo) && hi <= 1.0,
+        "{lo} {p} {hi}"
+    );
+    // stats.json: an object per output, keyed by its name.
+    let j: Json = serde_json::from_slice(&read(&out, "stats.json")).unwrap();
+    assert_eq!(j["theta_dot_deg"]["n"], 40);
+    assert_eq!(j["theta_dot_deg"]["mean"].as_f64(), Some(got_mean));
+    assert!(j["theta_dot_deg"]["percentiles"]["50"]["value"].is_number());
+    assert!(
+        j.get("contact_pulled").is_none(),
+        "a flag has no statistics"
+    );
+    assert_eq!(j["metadata"]["design"], "lhs");
+}
+
+fn column_index(head: &[String], name: &str) -> usize {
+    head.iter().position(|h| h == name).unwrap()
+}
+
+/// Bad sampled-design input exits 2 and names the key.
+#[test]
+fn bad_designs_exit_2_naming_the_key() {
+    let t = TempDir::new().unwrap();
+    for (edit, key) in [
+        (
+            (
+                "distribution = \"triangular\"",
+                "distribution = \"triangle\"",
+            ),
+            "uncertain[1].distribution",
+        ),
+        (("sd = 3500.0", "sd = 0.0"), "uncertain[0].sd"),
+        (("samples = 4", "samples = 0"), "study.samples"),
+        (
+            ("abs_max = 28.0", "abs_max = -1.0"),
+            "limits.theta_dot_deg.abs_max",
+        ),
+    ] {
+        let text = study("monte_carlo", 4).replace(edit.0, edit.1);
+        assert_ne!(text, study("monte_carlo", 4), "{edit:?} edits the study");
+        let s = write(t.path(), "bad.toml", &text);
+        let o = run(t.path(), &s, "out", "1");
+        assert_eq!(o.status.code(), Some(2), "{key}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("`{key}`")),
+            "{key}: {}",
+            stderr(&o)
+        );
+        assert!(!t.path().join("out").exists(), "nothing ran");
+    }
+}
