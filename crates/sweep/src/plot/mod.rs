@@ -39,6 +39,7 @@ mod font;
 mod line;
 mod marching;
 mod render;
+mod sampled;
 #[cfg(test)]
 mod tests;
 mod ticks;
@@ -135,8 +136,19 @@ pub fn contour_map(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotEr
 /// - subdirectories each holding `history.json`: overlays `pitch_angle` and `pitch_rate`, one
 ///   curve per subdirectory (sorted by name), t_F and t_R of the first.
 ///
+/// - a sampled study's `dir/table.json` (`metadata.design` an object): per numeric output
+///   `hist_<output>` (percentiles and limits marked, from `stats.json`), `scatter_<output>`
+///   (against each uncertain input) and, for Saltelli, `sobol_<output>` (S1 and ST with their
+///   intervals, from `sensitivity.json`); with grid axes, the histograms only, one outline per
+///   grid point.
+///
 /// A study's figure whose points are all missing is skipped. Anything else is
 /// [`PlotError::NothingToPlot`], naming the directory.
 pub fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    if dir.is_dir() {
+        if let Some(table) = sampled::sampled_table(dir)? {
+            return sampled::plot_sampled(dir, out, &table);
+        }
+    }
     dir::plot_dir(dir, out)
 }

@@ -1,0 +1,582 @@
+//! The figures of a sampled study (issue 11): per numeric output a histogram with its
+//! percentiles and limits marked (`hist_<output>`), the output against each uncertain input
+//! (`scatter_<output>`, one panel per input), and for a Saltelli study the first-order and
+//! total Sobol' indices with their intervals (`sobol_<output>`).
+//!
+//! Read from the directory's `table.json` (one row per launch: the sampled values and the
+//! outputs), `stats.json` (percentiles, limits) and `sensitivity.json`. Only ok launches are
+//! drawn (the tables leave the others' outputs empty). With grid axes the histograms overlay
+//! one outline per grid point; scatter and index figures are drawn for studies without axes.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde_json::Value as Json;
+
+use super::render::{self, err, series_colour, text, Figure};
+use super::ticks::Axis;
+use crate::error::PlotError;
+
+/// A histogram of one output: one or more samples (one outline each when several), vertical
+/// markers (percentiles dashed grey, limits solid red), a note under the title.
+pub(crate) struct Histogram {
+    pub title: String,
+    pub note: String,
+    pub x_label: String,
+    /// `(legend label, values)`; one entry is drawn filled, several as outlines.
+    pub samples: Vec<(String, Vec<f64>)>,
+    /// `(label, x)`, dashed grey.
+    pub percentiles: Vec<(String, f64)>,
+    /// `(label, x)`, solid red.
+    pub limits: Vec<(String, f64)>,
+}
+
+/// Scatter panels: one output against each input.
+pub(crate) struct Scatter {
+    pub title: String,
+    pub y_label: String,
+    /// `(x label, points)`.
+    pub panels: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// First-order and total indices per parameter, with intervals.
+pub(crate) struct IndexBars {
+    pub title: String,
+    pub note: String,
+    /// `(parameter, S1, S1 interval, ST, ST interval)`.
+    pub bars: Vec<(String, f64, (f64, f64), f64, (f64, f64))>,
+}
+
+/// Bins by the Freedman-Diaconis rule, `h = 2 IQR n^(-1/3)`, clamped to 10..=60 bins over
+/// `[lo, hi]` (a sample with no spread gets 10).
+fn bin_count(values: &[f64], lo: f64, hi: f64) -> usize {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let q = |p: f64| crate::stats::percentile(&v, p);
+    let iqr = q(75.0) - q(25.0);
+    let h = 2.0 * iqr / (v.len() as f64).cbrt();
+    if !(h > 0.0) || !(hi > lo) {
+        return 10;
+    }
+    (((hi - lo) / h).ceil() as usize).clamp(10, 60)
+}
+
+fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// Counts of `values` in `bins` equal bins over `[lo, hi]` (the top edge in the last bin).
+fn histogram(values: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<usize> {
+    let mut c = vec![0; bins];
+    let w = (hi - lo) / bins as f64;
+    for &x in values {
+        let i = if w > 0.0 {
+            ((x - lo) / w).floor() as i64
+        } else {
+            0
+        };
+        c[i.clamp(0, bins as i64 - 1) as usize] += 1;
+    }
+    c
+}
+
+impl Figure for Histogram {
+    fn size(&self) -> (u32, u32) {
+        (1000, 700)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let all = || self.samples.iter().flat_map(|(_, v)| v.iter().copied());
+        let (lo, hi) = range(all()).ok_or("no values")?;
+        let span = (hi - lo).max(lo.abs() * 1e-9).max(1e-300);
+        // Markers within a span of the data widen the axis; farther ones are in the note.
+        let near = |x: f64| x >= lo - span && x <= hi + span;
+        let marks = self.percentiles.iter().chain(&self.limits).map(|m| m.1);
+        let (xlo, xhi) = range(all().chain(marks.filter(|&x| near(x)))).expect("values");
+        let bins = bin_count(&all().collect::<Vec<_>>(), lo, hi);
+        let counts: Vec<Vec<usize>> = self
+            .samples
+            .iter()
+            .map(|(_, v)| histogram(v, lo, hi, bins))
+            .collect();
+        let peak = counts.iter().flatten().copied().max().unwrap_or(1) as f64;
+        let x = Axis::new(false, xlo, xhi, 0.03, 8);
+        let y = Axis::new(false, 0.0, peak, 0.0, 6);
+        let y = Axis::new(false, 0.0, y.hi.max(peak * 1.08), 0.0, 6);
+        // The note, one clause a line (`; ` separates them).
+        let lines: Vec<&str> = self.note.split("; ").collect();
+        let (top, body) = root.split_vertically(12 + 20 * lines.len() as i32);
+        for (i, l) in lines.iter().enumerate() {
+            top.draw(&Text::new(
+                l.to_string(),
+                (90, 8 + 20 * i as i32),
+                text(16.0),
+            ))
+            .map_err(err)?;
+        }
+        let mut ch = ChartBuilder::on(&body)
+            .caption(&self.title, text(24.0))
+            .margin(12)
+            .margin_right(30)
+            .x_label_area_size(60)
+            .y_label_area_size(90)
+            .build_cartesian_2d(x.clone(), y.clone())
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc("launches per bin")
+            .x_label_formatter(&|v| x.label(*v))
+            .y_label_formatter(&|v| y.label(*v))
+            .axis_desc_style(text(20.0))
+            .label_style(text(17.0))
+            .bold_line_style(RGBColor(230, 230, 230))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(err)?;
+        let w = (hi - lo) / bins as f64;
+        let one = self.samples.len() == 1;
+        for (k, ((label, _), c)) in self.samples.iter().zip(&counts).enumerate() {
+            let colour = series_colour(k);
+            if one {
+                ch.draw_series(c.iter().enumerate().map(|(i, &n)| {
+                    let x0 = lo + i as f64 * w;
+                    Rectangle::new([(x0, 0.0), (x0 + w, n as f64)], colour.mix(0.55).filled())
+                }))
+                .map_err(err)?;
+            } else {
+                let mut outline = vec![(lo, 0.0)];
+                for (i, &n) in c.iter().enumerate() {
+                    let x0 = lo + i as f64 * w;
+                    outline.extend([(x0, n as f64), (x0 + w, n as f64)]);
+                }
+                outline.push((hi, 0.0));
+                ch.draw_series(LineSeries::new(outline, colour.stroke_width(2)))
+                    .map_err(err)?
+                    .label(label.as_str())
+                    .legend(move |(lx, ly)| {
+                        PathElement::new(vec![(lx, ly), (lx + 24, ly)], colour.stroke_width(3))
+                    });
+            }
+        }
+        let grey = BLACK.mix(0.6).stroke_width(2);
+        let red = RGBColor(200, 30, 30).stroke_width(3);
+        let mut row = 0;
+        for (marks, style, dashed) in [(&self.percentiles, grey, true), (&self.limits, red, false)]
+        {
+            for (label, mx) in marks.iter().filter(|m| m.1 >= x.lo && m.1 <= x.hi) {
+                let line = vec![(*mx, 0.0), (*mx, y.hi)];
+                if dashed {
+                    ch.draw_series(DashedLineSeries::new(line, 9, 6, style))
+                        .map_err(err)?;
+                } else {
+                    ch.draw_series(LineSeries::new(line, style)).map_err(err)?;
+                }
+                let (px, py) = ch.backend_coord(&(*mx, y.hi));
+                let font = text(15.0).color(&style.color);
+                body.draw(&Text::new(
+                    label.clone(),
+                    (px + 4, py + 4 + 18 * (row % 4)),
+                    font,
+                ))
+                .map_err(err)?;
+                row += 1;
+            }
+        }
+        if !one {
+            ch.configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font(text(15.0))
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK.mix(0.5))
+                .draw()
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+impl Figure for Scatter {
+    fn size(&self) -> (u32, u32) {
+        (1400, 1000)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let root = root.titled(&self.title, text(26.0)).map_err(err)?;
+        let k = self.panels.len().max(1);
+        let cols = (k as f64).sqrt().ceil() as usize;
+        let rows = k.div_ceil(cols);
+        let areas = root.split_evenly((rows, cols));
+        let ys = self.panels.iter().flat_map(|(_, p)| p.iter().map(|q| q.1));
+        let (ylo, yhi) = range(ys).ok_or("no values")?;
+        let y = Axis::new(false, ylo, yhi, 0.05, 5);
+        for ((label, points), area) in self.panels.iter().zip(areas) {
+            let Some((xlo, xhi)) = range(points.iter().map(|p| p.0)) else {
+                continue;
+            };
+            let x = Axis::new(false, xlo, xhi, 0.05, 4);
+            let mut ch = ChartBuilder::on(&area)
+                .margin(8)
+                .x_label_area_size(44)
+                .y_label_area_size(70)
+                .build_cartesian_2d(x.clone(), y.clone())
+                .map_err(err)?;
+            ch.configure_mesh()
+                .x_desc(label.as_str())
+                .y_desc(self.y_label.as_str())
+                .x_label_formatter(&|v| x.label(*v))
+                .y_label_formatter(&|v| y.label(*v))
+                .x_labels(4)
+                .axis_desc_style(text(15.0))
+                .label_style(text(12.0))
+                .bold_line_style(RGBColor(235, 235, 235))
+                .light_line_style(TRANSPARENT)
+                .draw()
+                .map_err(err)?;
+            let dot = series_colour(0).mix(0.35).filled();
+            ch.draw_series(points.iter().map(|&p| Circle::new(p, 1, dot)))
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+impl Figure for IndexBars {
+    fn size(&self) -> (u32, u32) {
+        (1100, 700)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let n = self.bars.len();
+        let ends = self
+            .bars
+            .iter()
+            .flat_map(|b| [b.1, b.2 .0, b.2 .1, b.3, b.4 .0, b.4 .1]);
+        let (lo, hi) = range(ends.chain([0.0, 1.0])).expect("finite");
+        let y = Axis::new(false, lo.min(0.0), hi, 0.03, 6);
+        let names: Vec<String> = self.bars.iter().map(|b| b.0.clone()).collect();
+        let (top, body) = root.split_vertically(40);
+        top.draw(&Text::new(self.note.clone(), (90, 10), text(17.0)))
+            .map_err(err)?;
+        let mut ch = ChartBuilder::on(&body)
+            .caption(&self.title, text(24.0))
+            .margin(12)
+            .margin_right(30)
+            .x_label_area_size(70)
+            .y_label_area_size(80)
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y.clone())
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|v| {
+                let i = v.round();
+                if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+                    names[i as usize].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .y_label_formatter(&|v| y.label(*v))
+            .y_desc("Sobol' index")
+            .x_desc("uncertain quantity")
+            .axis_desc_style(text(20.0))
+            .label_style(text(15.0))
+            .disable_x_mesh()
+            .bold_line_style(RGBColor(230, 230, 230))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(err)?;
+        let w = 0.36;
+        for (k, label) in ["S1 (first order)", "ST (total)"].iter().enumerate() {
+            let colour = series_colour(k);
+            let off = if k == 0 { -w } else { 0.0 };
+            ch.draw_series(self.bars.iter().enumerate().map(|(i, b)| {
+                let v = if k == 0 { b.1 } else { b.3 };
+                let x0 = i as f64 + off;
+                Rectangle::new([(x0, 0.0), (x0 + w, v)], colour.mix(0.75).filled())
+            }))
+            .map_err(err)?
+            .label(*label)
+            .legend(move |(lx, ly)| {
+                Rectangle::new([(lx, ly - 6), (lx + 18, ly + 6)], colour.mix(0.75).filled())
+            });
+            ch.draw_series(self.bars.iter().enumerate().map(|(i, b)| {
+                let (ci_lo, ci_hi) = if k == 0 { b.2 } else { b.4 };
+                let xc = i as f64 + off + w / 2.0;
+                PathElement::new(vec![(xc, ci_lo), (xc, ci_hi)], BLACK.stroke_width(2))
+            }))
+            .map_err(err)?;
+        }
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(text(16.0))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.5))
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
+}
+
+fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path).map_err(PlotError::io("read", path))?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| PlotError::Format {
+            path: path.to_path_buf(),
+            reason: format!("not valid JSON: {e}"),
+        })
+}
+
+fn num_text(x: f64) -> String {
+    crate::error::num(x)
+}
+
+/// `theta_dot_deg (deg/s)`.
+fn with_unit(name: &str, unit: &str) -> String {
+    match unit {
+        "" | "-" => name.to_string(),
+        u => format!("{name} ({u})"),
+    }
+}
+
+/// `dir/table.json` parsed, when it is a sampled study's (its `metadata.design` an object).
+pub(crate) fn sampled_table(dir: &Path) -> Result<Option<Json>, PlotError> {
+    let Some(doc) = read_json(&dir.join("table.json"))? else {
+        return Ok(None);
+    };
+    Ok(doc["metadata"]["design"].is_object().then_some(doc))
+}
+
+/// Every figure of a sampled study's directory (`table` is its parsed `table.json`).
+pub(crate) fn plot_sampled(
+    dir: &Path,
+    out: &Path,
+    table: &Json,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let bad = |reason: String| PlotError::Format {
+        path: dir.join("table.json"),
+        reason,
+    };
+    let meta = &table["metadata"];
+    let design = &meta["design"];
+    let columns = table["columns"]
+        .as_array()
+        .ok_or_else(|| bad("no `columns`".into()))?;
+    let rows = table["rows"]
+        .as_array()
+        .ok_or_else(|| bad("no `rows`".into()))?;
+    let axes: Vec<String> = meta["axes"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x["name"].as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    let uncertain: Vec<String> = design["uncertain"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|u| u["param"].as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    let stats = read_json(&dir.join("stats.json"))?;
+    let sensitivity = read_json(&dir.join("sensitivity.json"))?;
+    let outputs: Vec<(String, String)> = columns
+        .iter()
+        .filter(|c| c["kind"] == "output" && c["unit"].is_string())
+        .map(|c| {
+            (
+                c["name"].as_str().unwrap_or_default().to_string(),
+                c["unit"].as_str().unwrap_or_default().to_string(),
+            )
+        })
+        .collect();
+    let ok = |r: &&Json| r["status"] == "ok";
+    let value = |r: &Json, name: &str| r[name].as_f64();
+    let group_key = |r: &Json| -> String {
+        axes.iter()
+            .map(|a| format!("{a} = {}", crate::study::json_text(&r[a])))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let study = meta["study"].as_str().unwrap_or("study").to_string();
+    let mut written = Vec::new();
+    for (name, unit) in &outputs {
+        let label = with_unit(name, unit);
+        // Histograms: one sample per grid point, in table order.
+        let mut samples: Vec<(String, Vec<f64>)> = Vec::new();
+        for r in rows.iter().filter(ok) {
+            let Some(v) = value(r, name) else { continue };
+            let key = group_key(r);
+            match samples.last_mut() {
+                Some((k, vs)) if *k == key => vs.push(v),
+                _ => samples.push((key, vec![v])),
+            }
+        }
+        if samples.is_empty() {
+            continue;
+        }
+        let s = stats
+            .as_ref()
+            .filter(|_| axes.is_empty())
+            .map(|s| &s[name.as_str()]);
+        let mut percentiles = Vec::new();
+        let mut limits = Vec::new();
+        let mut note = format!(
+            "{} ok launches",
+            samples.iter().map(|s| s.1.len()).sum::<usize>()
+        );
+        if let Some(s) = s {
+            for p in ["1", "50", "99"] {
+                if let Some(x) = s["percentiles"][p]["value"].as_f64() {
+                    percentiles.push((format!("P{p} = {}", short(x)), x));
+                }
+            }
+            let l = &s["limit"];
+            if let Some(m) = l["abs_max"].as_f64() {
+                limits.push((format!("-{}", short(m)), -m));
+                limits.push((format!("+{}", short(m)), m));
+            }
+            for k in ["min", "max"] {
+                if let Some(m) = l[k].as_f64() {
+                    limits.push((format!("{k} {}", short(m)), m));
+                }
+            }
+            if let (Some(ev), Some(p)) = (l["event"].as_str(), l["p"].as_f64()) {
+                let ci = &l["ci"];
+                note.push_str(&format!(
+                    "; P({ev}) = {} [{}, {}] (95 % Wilson)",
+                    short(p),
+                    short(ci[0].as_f64().unwrap_or(f64::NAN)),
+                    short(ci[1].as_f64().unwrap_or(f64::NAN))
+                ));
+            }
+            if let (Some(m), Some(sd)) = (s["mean"].as_f64(), s["sd"].as_f64()) {
+                note.push_str(&format!("; mean {}, sd {}", short(m), short(sd)));
+            }
+        }
+        let hist = Histogram {
+            title: format!("{study}: {label}"),
+            note,
+            x_label: label.clone(),
+            samples,
+            percentiles,
+            limits,
+        };
+        written.extend(render::write(&hist, &out.join(format!("hist_{name}")))?);
+        if !axes.is_empty() {
+            continue;
+        }
+        let panels: Vec<(String, Vec<(f64, f64)>)> = uncertain
+            .iter()
+            .map(|u| {
+                let pts = rows
+                    .iter()
+                    .filter(ok)
+                    .filter_map(|r| Some((value(r, u)?, value(r, name)?)))
+                    .collect();
+                (u.clone(), pts)
+            })
+            .collect();
+        if !panels.is_empty() {
+            let sc = Scatter {
+                title: format!("{study}: {label} against each uncertain input"),
+                y_label: label.clone(),
+                panels,
+            };
+            written.extend(render::write(&sc, &out.join(format!("scatter_{name}")))?);
+        }
+        if let Some(sj) = sensitivity
+            .as_ref()
+            .map(|s| &s[name.as_str()])
+            .filter(|s| s.is_object())
+        {
+            let f = |v: &Json| v.as_f64().unwrap_or(f64::NAN);
+            let bars: Vec<_> = uncertain
+                .iter()
+                .map(|u| {
+                    let i = &sj[u.as_str()];
+                    (
+                        u.clone(),
+                        f(&i["S1"]),
+                        (f(&i["S1_ci"][0]), f(&i["S1_ci"][1])),
+                        f(&i["ST"]),
+                        (f(&i["ST_ci"][0]), f(&i["ST_ci"][1])),
+                    )
+                })
+                .collect();
+            let used = sj[uncertain[0].as_str()]["n_used"].as_u64().unwrap_or(0);
+            let base = sj[uncertain[0].as_str()]["n_base"].as_u64().unwrap_or(0);
+            let b = IndexBars {
+                title: format!("{study}: Sobol' indices of {label}"),
+                note: format!("{used} of {base} base samples used; bars: estimate, whiskers: bootstrap 95 % interval"),
+                bars,
+            };
+            written.extend(render::write(&b, &out.join(format!("sobol_{name}")))?);
+        }
+    }
+    if written.is_empty() {
+        return Err(PlotError::NothingToPlot {
+            dir: dir.to_path_buf(),
+            expected: "a sampled study with at least one ok launch (its table has none)".into(),
+        });
+    }
+    Ok(written)
+}
+
+/// Four significant digits, for notes and marker labels.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return num_text(x);
+    }
+    let digits = 4 - 1 - x.abs().log10().floor() as i32;
+    if (-4..=8).contains(&digits) {
+        format!("{:.*}", digits.max(0) as usize, x)
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bins_follow_freedman_diaconis_within_their_clamp() {
+        // Uniform 0..1 on a lattice of 1000: IQR 0.5, h = 2 * 0.5 / 10 = 0.1 -> 10 bins.
+        let v: Vec<f64> = (0..1000).map(|i| i as f64 / 999.0).collect();
+        assert_eq!(bin_count(&v, 0.0, 1.0), 10);
+        // 10^6 values: h = 0.01 -> 100, clamped to 60.
+        let v: Vec<f64> = (0..1_000_000).map(|i| i as f64 / 999_999.0).collect();
+        assert_eq!(bin_count(&v, 0.0, 1.0), 60);
+        // No spread: 10.
+        assert_eq!(bin_count(&[2.0; 5], 2.0, 2.0), 10);
+    }
+
+    #[test]
+    fn every_value_lands_in_one_bin_the_top_edge_in_the_last() {
+        let v = [0.0, 0.05, 0.1, 0.5, 0.99, 1.0];
+        let c = histogram(&v, 0.0, 1.0, 10);
+        assert_eq!(c.iter().sum::<usize>(), v.len());
+        assert_eq!((c[0], c[1], c[5], c[9]), (2, 1, 1, 2));
+    }
+
+    #[test]
+    fn short_numbers_keep_four_significant_digits() {
+        assert_eq!(short(-27.8787), "-27.88");
+        assert_eq!(short(0.0001), "0.0001000");
+        assert_eq!(short(12345.0), "12345");
+        assert_eq!(short(1.5e-7), "1.500e-7");
+    }
+}
