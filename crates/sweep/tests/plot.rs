@@ -64,6 +64,21 @@ fn has(texts: &[String], s: &str) -> bool {
     texts.iter().any(|t| t == s)
 }
 
+/// Consecutive text elements (runs of one label: a subscript is a run of its own), trimmed.
+fn has_runs(texts: &[String], runs: &[&str]) -> bool {
+    texts
+        .windows(runs.len())
+        .any(|w| w.iter().zip(runs).all(|(t, r)| t == r))
+}
+
+/// No figure text shows a literal underscore (subscripts are typeset).
+fn assert_no_underscore(texts: &[String]) {
+    assert!(
+        texts.iter().all(|t| !t.contains('_')),
+        "literal underscore in {texts:?}"
+    );
+}
+
 #[test]
 fn run_with_plot_draws_contour_maps_with_log_axes() {
     let t = TempDir::new().unwrap();
@@ -86,18 +101,22 @@ fn run_with_plot_draws_contour_maps_with_log_axes() {
     for name in ["theta_deg", "theta_dot_deg"] {
         assert_png(&fig.join(format!("{name}.png")), (1100, 800));
         let texts = svg_texts(&fig.join(format!("{name}.svg")));
+        // The colour bar: the quantity, θ(t_R) with R a subscript run, and its unit.
+        let (what, unit) = if name == "theta_deg" {
+            ("take-off pitch angle θ(t", ") (deg)")
+        } else {
+            ("take-off pitch rate θ′(t", ") (deg/s)")
+        };
+        assert!(has_runs(&texts, &[what, "R", unit]), "{texts:?}");
         assert!(
-            has(
-                &texts,
-                &format!(
-                    "{name} (deg{})",
-                    if name == "theta_deg" { "" } else { "/s" }
-                )
-            ),
+            has_runs(&texts, &["guideway length L", "g", "(m)"]),
             "{texts:?}"
         );
-        assert!(has(&texts, "guideway length L_g (m)"), "{texts:?}");
-        assert!(has(&texts, "mass ratio M_r = m_v / m_g (-)"), "{texts:?}");
+        assert!(
+            has_runs(&texts, &["mass ratio M", "r", "= m", "v", "/m", "g"]),
+            "{texts:?}"
+        );
+        assert_no_underscore(&texts);
         // mass_ratio is a log range: ticks at 1, 2, 5 x 10^k (a linear axis over 0.1..10
         // would have none of 0.2 and 0.5).
         assert!(has(&texts, "0.2") && has(&texts, "0.5"), "{texts:?}");
@@ -123,14 +142,16 @@ fn set_axes_give_one_curve_per_set_and_one_axis_studies_a_curve_per_output() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(stdout(&o), "figs/theta_deg.svg\nfigs/theta_deg.png\n");
     let texts = svg_texts(&t.path().join("figs/theta_deg.svg"));
-    for s in [
-        "short",
-        "long",
-        "guideway length L_g (m)",
-        "theta_deg (deg)",
-    ] {
+    // Each set's legend says what the set assigns (from table.json's metadata).
+    for s in ["short: d = 3 m", "long: d = 3.7 m"] {
         assert!(has(&texts, s), "`{s}` not in {texts:?}");
     }
+    assert!(
+        has_runs(&texts, &["guideway length L", "g", "(m)"])
+            && has_runs(&texts, &["take-off pitch angle θ(t", "R", ") (deg)"]),
+        "{texts:?}"
+    );
+    assert_no_underscore(&texts);
     assert_png(&t.path().join("figs/theta_deg.png"), (1000, 700));
 
     let study = write(
@@ -153,9 +174,10 @@ fn set_axes_give_one_curve_per_set_and_one_axis_studies_a_curve_per_output() {
     let fig = t.path().join("one/figures");
     let texts = svg_texts(&fig.join("t_r.svg"));
     assert!(
-        has(&texts, "shoe distance d (m)") && has(&texts, "t_r (s)"),
+        has(&texts, "shoe distance d (m)") && has_runs(&texts, &["take-off time t", "R", "(s)"]),
         "{texts:?}"
     );
+    assert_no_underscore(&texts);
     assert!(fig.join("theta_deg.png").exists() && !fig.join("contact_pulled.svg").exists());
 }
 
@@ -192,21 +214,39 @@ fn plot_a_launch_and_an_overlay_of_launches() {
         assert_png(&fig.join(format!("{name}.png")), (1000, 700));
     }
     let texts = svg_texts(&fig.join("pitch_angle.svg"));
+    // Titled by the launch and its model (truly rigid bodies: R.R.), not the file name.
     assert!(
-        has(&texts, "long.toml: pitch angle") && has(&texts, "pitch angle (deg)"),
+        has(&texts, "Pitch angle θ of launch long (R.R.)") && has(&texts, "pitch angle θ (deg)"),
         "{texts:?}"
     );
-    assert!(has(&texts, &format!("t_R = {t_r:.4} s")), "{texts:?}");
-    assert!(texts.iter().any(|s| s.starts_with("t_F = ")), "{texts:?}");
     assert!(
-        has(&texts, "theta_guideway, chord between the shoes"),
+        has_runs(&texts, &["t", "R", &format!("= {t_r:.4} s")]),
         "{texts:?}"
     );
+    assert!(
+        texts
+            .windows(3)
+            .any(|w| w[0] == "t" && w[1] == "F" && w[2].starts_with("= ")),
+        "{texts:?}"
+    );
+    assert!(
+        has(&texts, "θ, guideway formulation (chord between the shoes)"),
+        "{texts:?}"
+    );
+    assert_no_underscore(&texts);
     let texts = svg_texts(&fig.join("shoe_forces.svg"));
     assert!(
-        has(&texts, "shoe force (N)") && has(&texts, "lambda_1, rear shoe"),
+        has(&texts, "shoe force (N)")
+            && has_runs(&texts, &["λ", "1", ", rear shoe"])
+            && has_runs(
+                &texts,
+                &["Shoe forces λ", "1", ", λ", "2", "of launch long (R.R.)"]
+            ),
         "{texts:?}"
     );
+    // Rigid bodies have no modes to ring: no note under the title.
+    assert!(!texts.iter().any(|t| t.contains("rings")), "{texts:?}");
+    assert_no_underscore(&texts);
 
     // The directory of launches: overlays, one curve per subdirectory (sorted), the first's
     // t_F and t_R. (`figures/` of the launch above holds no history and is not a launch.)
@@ -217,15 +257,16 @@ fn plot_a_launch_and_an_overlay_of_launches() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stdout(&o).is_empty());
     let texts = svg_texts(&t.path().join("overlay/pitch_rate.svg"));
-    assert!(has(&texts, "pitch rate: long, short"), "{texts:?}");
+    assert!(has(&texts, "pitch rate θ′: long, short"), "{texts:?}");
     assert!(
-        has(&texts, "long") && has(&texts, "short") && has(&texts, "pitch rate (deg/s)"),
+        has(&texts, "long") && has(&texts, "short") && has(&texts, "pitch rate θ′ (deg/s)"),
         "{texts:?}"
     );
     assert!(
-        has(&texts, &format!("t_R = {t_r:.4} s (long)")),
+        has_runs(&texts, &["t", "R", &format!("= {t_r:.4} s (long)")]),
         "{texts:?}"
     );
+    assert_no_underscore(&texts);
     assert_png(&t.path().join("overlay/pitch_angle.png"), (1000, 700));
 }
 
@@ -286,7 +327,7 @@ fn failed_points_leave_gaps_and_keep_the_run_exit_code() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let texts = svg_texts(&t.path().join("out/figures/theta_deg.svg"));
     assert!(
-        has(&texts, "normal") && !has(&texts, "starved"),
+        has(&texts, "normal") && !texts.iter().any(|t| t.starts_with("starved")),
         "{texts:?}"
     );
 

@@ -2,6 +2,10 @@
 //! written on them (a label per long enough line, placed so labels do not overlap), a colour
 //! bar with the levels and `z_label`, linear or log axes. Cells with a NaN corner stay blank.
 //!
+//! The colour bar gives every band the same height and writes the levels at the band
+//! boundaries, evenly spaced (as matplotlib's contourf colour bars do): levels chosen finer
+//! over part of the range (Fig. 17) stay readable instead of crowding at one end.
+//!
 //! On a log axis the grid is interpolated in log10 of the coordinate (a log-spaced grid is
 //! uniform there), and everything is drawn in those coordinates with ticks at 1, 2, 5 x 10^k.
 
@@ -13,6 +17,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::marching::{band_polygons, isolines};
 use super::render::{self, err, text, viridis, Figure};
+use super::rich;
 use super::ticks::{multiples, nice_step, nice_step_near, Axis, Format};
 use super::ContourMap;
 use crate::error::PlotError;
@@ -135,8 +140,7 @@ impl Figure for ContourFigure<'_> {
         let (w, _) = root.dim_in_pixel();
         let (main, bar) = root.split_horizontally(w as i32 - 190);
         let mut ch = ChartBuilder::on(&main)
-            .caption(&self.map.title, text(26.0))
-            .margin_top(12)
+            .margin_top(52)
             .margin_left(16)
             .margin_right(24)
             .margin_bottom(12)
@@ -145,15 +149,47 @@ impl Figure for ContourFigure<'_> {
             .build_cartesian_2d(x.clone(), y.clone())
             .map_err(err)?;
         ch.configure_mesh()
-            .x_desc(self.map.x_label.as_str())
-            .y_desc(self.map.y_label.as_str())
             .x_label_formatter(&|v| x.label(*v))
             .y_label_formatter(&|v| y.label(*v))
-            .axis_desc_style(text(22.0))
             .label_style(text(18.0))
             .disable_mesh()
             .draw()
             .map_err(err)?;
+        {
+            let (px, py) = ch.plotting_area().get_pixel_range();
+            let black = RGBColor(0, 0, 0);
+            let (mw, _) = main.dim_in_pixel();
+            rich::draw(
+                &main,
+                &self.map.title,
+                (mw as i32 / 2, 30),
+                26.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                black,
+            )?;
+            rich::draw(
+                &main,
+                &self.map.x_label,
+                ((px.start + px.end) / 2, py.end + 44),
+                22.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                black,
+            )?;
+            rich::draw(
+                &main,
+                &self.map.y_label,
+                (px.start - 76, (py.start + py.end) / 2),
+                22.0,
+                HPos::Center,
+                VPos::Center,
+                true,
+                black,
+            )?;
+        }
 
         // Filled bands.
         let z = &self.map.z;
@@ -265,65 +301,122 @@ impl Figure for ContourFigure<'_> {
             .map_err(err)?;
         }
 
-        // Colour bar, aligned with the plotting area: band boundaries proportional to z.
+        // Colour bar, aligned with the plotting area: one equal step per band, the levels at
+        // the boundaries.
         let (bx0, _) = bar.get_base_pixel();
         let (x0, x1) = (bx0 + 14, bx0 + 44);
         let (top, bottom) = (py_range.start, py_range.end);
-        let (zlo, zhi) = if self.zmax > self.zmin {
-            (self.zmin, self.zmax)
-        } else {
-            (self.zmin - 0.5, self.zmax + 0.5)
-        };
-        let py =
-            |v: f64| bottom - ((v - zlo) / (zhi - zlo) * f64::from(bottom - top)).round() as i32;
-        let mut bounds = vec![zlo];
-        bounds.extend(&self.levels);
-        bounds.push(zhi);
-        for i in 0..bounds.len() - 1 {
+        let nbands = self.levels.len() + 1;
+        let edge = |i: usize| bar_edge(i, nbands, top, bottom);
+        for i in 0..nbands {
             root.draw(&Rectangle::new(
-                [(x0, py(bounds[i + 1])), (x1, py(bounds[i]))],
-                Self::band_colour(i, nb).filled(),
+                [(x0, edge(i + 1)), (x1, edge(i))],
+                Self::band_colour(i, nb.max(1)).filled(),
             ))
             .map_err(err)?;
         }
         root.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.mix(0.8)))
             .map_err(err)?;
-        // Labels at the levels (every k-th if they would crowd), and the range ends.
         let tick_font = text(16.0);
-        let ticks: Vec<f64> = if self.levels.is_empty() {
-            vec![zlo, zhi]
-        } else {
-            self.levels.clone()
-        };
-        let spacing = if ticks.len() > 1 {
-            (py(ticks[0]) - py(ticks[1])).abs().max(1)
-        } else {
-            100
-        };
-        let every = (22 / spacing + 1) as usize;
-        for (k, &t) in ticks.iter().enumerate() {
-            if k % every != 0 {
-                continue;
-            }
-            let yy = py(t);
+        for (yy, label) in bar_ticks(
+            &self.levels,
+            (self.zmin, self.zmax),
+            top,
+            bottom,
+            &self.format,
+        ) {
             root.draw(&PathElement::new(vec![(x1, yy), (x1 + 6, yy)], BLACK))
                 .map_err(err)?;
             root.draw(&Text::new(
-                self.format.text(t),
+                label,
                 (x1 + 9, yy),
                 tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
             ))
             .map_err(err)?;
         }
-        let label_x = bx0 + 150;
-        root.draw(&Text::new(
-            self.map.z_label.clone(),
-            (label_x, (top + bottom) / 2),
-            text(20.0)
-                .transform(FontTransform::Rotate270)
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-        ))
-        .map_err(err)?;
+        rich::draw(
+            root,
+            &self.map.z_label,
+            (bx0 + 150, (top + bottom) / 2),
+            20.0,
+            HPos::Center,
+            VPos::Center,
+            true,
+            RGBColor(0, 0, 0),
+        )?;
         Ok(())
+    }
+}
+
+/// The pixel row of boundary `i` (0 = bottom) of `n` equal bands between `bottom` and `top`.
+pub(crate) fn bar_edge(i: usize, n: usize, top: i32, bottom: i32) -> i32 {
+    let f = i as f64 / n.max(1) as f64;
+    bottom - (f * f64::from(bottom - top)).round() as i32
+}
+
+/// The colour bar's ticks `(pixel row, label)`: the levels at the boundaries of equal bands
+/// (level `k` is boundary `k + 1`, the ends being the field's range); every k-th level when
+/// they would come closer than 22 px. Without levels (a constant field): its value, centred.
+pub(crate) fn bar_ticks(
+    levels: &[f64],
+    (zmin, zmax): (f64, f64),
+    top: i32,
+    bottom: i32,
+    format: &Format,
+) -> Vec<(i32, String)> {
+    if levels.is_empty() {
+        let v = if zmax > zmin {
+            0.5 * (zmin + zmax)
+        } else {
+            zmin
+        };
+        return vec![((top + bottom) / 2, format.text(v))];
+    }
+    let n = levels.len() + 1;
+    let spacing = (f64::from(bottom - top) / n as f64).max(1.0);
+    let every = (22.0 / spacing).ceil().max(1.0) as usize;
+    levels
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % every == 0)
+        .map(|(k, &l)| (bar_edge(k + 1, n, top, bottom), format.text(l)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fig. 17's levels: fine steps over the flat part of the field, coarse ones elsewhere.
+    /// Drawn in proportion to z, -2.45 .. -2.25 would fall within 60 of 640 px (13 px apart,
+    /// labels on top of each other); on the bar they are as far apart as the others.
+    #[test]
+    fn colour_bar_ticks_are_evenly_spaced_whatever_the_levels() {
+        let levels = [
+            -2.45, -2.4, -2.35, -2.3, -2.25, -2.0, -1.75, -1.5, -1.25, -1.0, -0.75, -0.5, -0.25,
+        ];
+        let format = Format::new(0.05, 2.47);
+        let (top, bottom) = (64, 704);
+        let ticks = bar_ticks(&levels, (-2.47, -0.1), top, bottom, &format);
+        assert_eq!(ticks.len(), levels.len(), "every level labelled: {ticks:?}");
+        let labels: Vec<&str> = ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(&labels[..3], ["-2.45", "-2.40", "-2.35"]);
+        assert_eq!(labels[12], "-0.25");
+        let gaps: Vec<i32> = ticks.windows(2).map(|w| w[0].0 - w[1].0).collect();
+        let (lo, hi) = (gaps.iter().min().unwrap(), gaps.iter().max().unwrap());
+        assert!(hi - lo <= 1 && *lo >= 22, "gaps {gaps:?}");
+        // Increasing upwards, inside the bar, off its ends.
+        assert!(ticks.iter().all(|t| t.0 > top && t.0 < bottom));
+        assert!(ticks.windows(2).all(|w| w[1].0 < w[0].0));
+
+        // Forty levels do not fit at 16 px each: every other one, still evenly spaced.
+        let many: Vec<f64> = (1..=40).map(|k| f64::from(k) * 0.1).collect();
+        let ticks = bar_ticks(&many, (0.0, 4.1), top, bottom, &Format::new(0.1, 4.1));
+        assert_eq!(ticks.len(), 20);
+        let gaps: Vec<i32> = ticks.windows(2).map(|w| w[0].0 - w[1].0).collect();
+        assert!(gaps.iter().all(|&g| (30..=33).contains(&g)), "{gaps:?}");
+        // A constant field: one tick, its value.
+        let one = bar_ticks(&[], (1.5, 1.5), top, bottom, &Format::new(0.1, 1.5));
+        assert_eq!(one, [(384, "1.5".to_string())]);
     }
 }

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value as Json;
 
+use super::labels::{label, set_assigns, set_legend, typeset, with_unit};
 use super::{contour_map, line_chart, ContourMap, LineChart, Marker, Series};
 use crate::error::PlotError;
 
@@ -65,27 +66,13 @@ fn read_json(path: &Path) -> Result<Json, PlotError> {
     })
 }
 
-/// `name (unit)`, or just the name for dimensionless quantities.
-fn with_unit(name: &str, unit: &str) -> String {
-    match unit {
-        "" | "-" => name.to_string(),
-        u => format!("{name} ({u})"),
-    }
-}
-
-/// Axis labels for the usual axes; others are `name (unit)`.
+/// The label of a quantity or axis with its unit (none for dimensionless ones).
 fn axis_label(name: &str, unit: &str) -> String {
-    match name {
-        "mass_ratio" => "mass ratio M_r = m_v / m_g (-)".into(),
-        "rigidity_ratio" => "rigidity ratio R_r = E_v I_v / (E_g I_g) (-)".into(),
-        "l_g" => "guideway length L_g (m)".into(),
-        "d" => "shoe distance d (m)".into(),
-        _ => with_unit(name, unit),
-    }
+    with_unit(&label(name), unit)
 }
 
 /// A short title: the study and the output's description up to its first parenthesis or
-/// semicolon when it is long.
+/// semicolon when it is long, typeset.
 fn title(study: &str, description: &str) -> String {
     let mut d = description.to_string();
     if d.len() > 50 {
@@ -93,7 +80,11 @@ fn title(study: &str, description: &str) -> String {
             d.truncate(i);
         }
     }
-    format!("{study}: {}", d.trim_end().trim_end_matches(','))
+    format!(
+        "{}: {}",
+        typeset(study),
+        typeset(d.trim_end().trim_end_matches(','))
+    )
 }
 
 struct Column {
@@ -171,7 +162,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                 let m = Matrix::read(&path)?;
                 let runit = |a: &str| column(a).map(|c| c.unit.clone()).unwrap_or_default();
                 let (rnum, cnum) = (numbers(&m.rows), numbers(&m.cols));
-                let z_label = with_unit(&o.name, &o.unit);
+                let z_label = axis_label(&o.name, &o.unit);
                 let stem = out.join(&o.name);
                 match (rnum, cnum) {
                     (Some(r), Some(c)) => {
@@ -195,8 +186,8 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             .cols
                             .iter()
                             .enumerate()
-                            .map(|(j, label)| Series {
-                                label: label.clone(),
+                            .map(|(j, set)| Series {
+                                label: set_legend(set, &set_assigns(meta, &m.col_axis, set)),
                                 points: r.iter().zip(&m.z).map(|(&x, row)| (x, row[j])).collect(),
                                 dashed: false,
                             })
@@ -208,6 +199,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             log_x: is_log(&m.row_axis, &r),
                             series,
                             markers: Vec::new(),
+                            note: String::new(),
                         };
                         keep(line_chart(&chart, &stem), &mut written)?;
                     }
@@ -216,8 +208,8 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             .rows
                             .iter()
                             .zip(&m.z)
-                            .map(|(label, row)| Series {
-                                label: label.clone(),
+                            .map(|(set, row)| Series {
+                                label: set_legend(set, &set_assigns(meta, &m.row_axis, set)),
                                 points: c.iter().copied().zip(row.iter().copied()).collect(),
                                 dashed: false,
                             })
@@ -229,6 +221,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             log_x: is_log(&m.col_axis, &c),
                             series,
                             markers: Vec::new(),
+                            note: String::new(),
                         };
                         keep(line_chart(&chart, &stem), &mut written)?;
                     }
@@ -264,9 +257,9 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                 let chart = LineChart {
                     title: title(&name, &o.description),
                     x_label: axis_label(&axis.name, &axis.unit),
-                    y_label: with_unit(&o.name, &o.unit),
+                    y_label: axis_label(&o.name, &o.unit),
                     series: vec![Series {
-                        label: o.name.clone(),
+                        label: label(&o.name),
                         points: xs
                             .iter()
                             .zip(rows)
@@ -276,6 +269,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                     }],
                     markers: Vec::new(),
                     log_x,
+                    note: String::new(),
                 };
                 keep(line_chart(&chart, &out.join(&o.name)), &mut written)?;
             }
@@ -399,7 +393,11 @@ impl Matrix {
 /// its unit (`t_s`, `theta_deg`, `lambda_1_n`, ...; angles in deg); `tipoff-launch/1` files
 /// (bare field names, SI units, angles in rad) are still read, converted.
 struct Launch {
+    /// The parameter file's stem (`case3`), or the directory's name.
     name: String,
+    /// The model in a few words, from `params` (`E.E., N_{v} = N_{g} = 10`); empty when the
+    /// file has none.
+    model: String,
     t: Vec<f64>,
     cols: serde_json::Map<String, Json>,
     t_f: f64,
@@ -443,7 +441,7 @@ impl Launch {
             .unwrap_or(*t.last().expect("non-empty"));
         let name = doc["metadata"]["params_file"]
             .as_str()
-            .map(String::from)
+            .map(|f| f.strip_suffix(".toml").unwrap_or(f).to_string())
             .or_else(|| {
                 path.parent()
                     .and_then(|d| d.file_name())
@@ -452,6 +450,7 @@ impl Launch {
             .unwrap_or_else(|| "launch".into());
         Ok(Launch {
             name,
+            model: model_tag(&doc["params"]),
             t,
             cols,
             t_f,
@@ -490,39 +489,49 @@ impl Launch {
         vec![
             Marker {
                 x: self.t_f,
-                label: format!("t_F = {:.4} s{suffix}", self.t_f),
+                label: format!("t_{{F}} = {:.4} s{suffix}", self.t_f),
             },
             Marker {
                 x: self.t_r,
-                label: format!("t_R = {:.4} s{suffix}", self.t_r),
+                label: format!("t_{{R}} = {:.4} s{suffix}", self.t_r),
             },
         ]
+    }
+
+    /// `<what> of launch <name> (<model>)`.
+    fn title(&self, what: &str) -> String {
+        let name = typeset(&self.name);
+        if self.model.is_empty() {
+            format!("{what} of launch {name}")
+        } else {
+            format!("{what} of launch {name} ({})", self.model)
+        }
     }
 
     fn plot(&self, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let deg = 180.0 / std::f64::consts::PI;
         let with_finite = |s: Series| s.points.iter().any(|p| p.1.is_finite()).then_some(s);
         let mut written = Vec::new();
-        for (file, what, unit, suffix, main, main_label, gw, gw_label) in [
+        for (file, what, y_label, suffix, main, main_label, gw, gw_label) in [
             (
                 "pitch_angle",
-                "pitch angle",
-                "deg",
+                "Pitch angle θ",
+                "pitch angle θ (deg)",
                 "_deg",
                 "theta",
-                "theta, vehicle formulation (Eq. 2.27)",
+                "θ, vehicle formulation (Eq. 2.27)",
                 "theta_guideway",
-                "theta_guideway, chord between the shoes",
+                "θ, guideway formulation (chord between the shoes)",
             ),
             (
                 "pitch_rate",
-                "pitch rate",
-                "deg/s",
+                "Pitch rate θ′",
+                "pitch rate θ′ (deg/s)",
                 "_deg_s",
                 "theta_dot",
-                "theta_dot, Eq. 2.28",
+                "θ′, Eq. 2.28",
                 "theta_guideway_dot",
-                "theta_guideway_dot, chord between the shoes",
+                "θ′, guideway formulation (chord between the shoes)",
             ),
         ] {
             let series = [
@@ -541,37 +550,69 @@ impl Launch {
             .filter_map(with_finite)
             .collect();
             let chart = LineChart {
-                title: format!("{}: {what}", self.name),
+                title: self.title(what),
                 x_label: "time t (s)".into(),
-                y_label: format!("{what} ({unit})"),
+                y_label: y_label.into(),
                 series,
                 markers: self.markers(""),
                 log_x: false,
+                note: String::new(),
             };
             written.extend(line_chart(&chart, &out.join(file))?);
         }
         let chart = LineChart {
-            title: format!("{}: shoe forces", self.name),
+            title: self.title("Shoe forces λ_{1}, λ_{2}"),
             x_label: "time t (s)".into(),
             y_label: "shoe force (N)".into(),
             series: vec![
                 Series {
-                    label: "lambda_1, rear shoe".into(),
+                    label: "λ_{1}, rear shoe".into(),
                     points: self.points("lambda_1_n", "lambda_1", 1.0),
                     dashed: false,
                 },
                 Series {
-                    label: "lambda_2, front shoe".into(),
+                    label: "λ_{2}, front shoe (0 after t_{F})".into(),
                     points: self.points("lambda_2_n", "lambda_2", 1.0),
                     dashed: false,
                 },
             ],
             markers: self.markers(""),
             log_x: false,
+            note: if self.model.starts_with("E.") {
+                RINGING.into()
+            } else {
+                String::new()
+            },
         };
         written.extend(line_chart(&chart, &out.join("shoe_forces"))?);
         Ok(written)
     }
+}
+
+/// Why λ_1 oscillates after t_F with an elastic vehicle (measured on Case 3,
+/// `results/README.md`, Figures): physics, not sampling.
+const RINGING: &str = "after t_{F} λ_{1} rings: the front shoe's release excites the elastic vehicle's bending modes (decaying, 3 % damping)";
+
+/// The model of a launch in a few words, from its `params`: `E.E.`, `R.E.`, ... (vehicle,
+/// guideway; rigid = no modes or a rigidity of 10¹⁴ N m² or more) and the mode counts of the
+/// elastic bodies.
+fn model_tag(p: &Json) -> String {
+    let (Some(ev), Some(eg)) = (p["e_v_i_v"].as_f64(), p["e_g_i_g"].as_f64()) else {
+        return String::new();
+    };
+    let rigid_v = p["rigid_vehicle"].as_bool().unwrap_or(false) || ev >= 1e14;
+    let rigid_g = p["rigid_guideway"].as_bool().unwrap_or(false) || eg >= 1e14;
+    let letter = |rigid: bool| if rigid { "R" } else { "E" };
+    let mut tag = format!("{}.{}.", letter(rigid_v), letter(rigid_g));
+    let (nv, ng) = (p["n_v"].as_u64(), p["n_g"].as_u64());
+    match (rigid_v, rigid_g, nv, ng) {
+        (false, false, Some(a), Some(b)) if a == b => tag += &format!(", N_{{v}} = N_{{g}} = {a}"),
+        (false, false, Some(a), Some(b)) => tag += &format!(", N_{{v}} = {a}, N_{{g}} = {b}"),
+        (false, true, Some(a), _) => tag += &format!(", N_{{v}} = {a}"),
+        (true, false, _, Some(b)) => tag += &format!(", N_{{g}} = {b}"),
+        _ => {}
+    }
+    tag
 }
 
 /// Pitch angle and rate of several launches on one chart each.
@@ -590,35 +631,36 @@ fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let names: Vec<&str> = launches.iter().map(|(n, _)| n.as_str()).collect();
     let first = &launches[0];
     let suffix = if launches.len() > 1 {
-        format!(" ({})", first.0)
+        format!(" ({})", typeset(&first.0))
     } else {
         String::new()
     };
     let mut written = Vec::new();
     for (file, what, unit, key, old) in [
-        ("pitch_angle", "pitch angle", "deg", "theta_deg", "theta"),
+        ("pitch_angle", "pitch angle θ", "deg", "theta_deg", "theta"),
         (
             "pitch_rate",
-            "pitch rate",
+            "pitch rate θ′",
             "deg/s",
             "theta_dot_deg_s",
             "theta_dot",
         ),
     ] {
         let chart = LineChart {
-            title: format!("{what}: {}", names.join(", ")),
+            title: format!("{what}: {}", typeset(&names.join(", "))),
             x_label: "time t (s)".into(),
             y_label: format!("{what} ({unit})"),
             series: launches
                 .iter()
                 .map(|(n, l)| Series {
-                    label: n.clone(),
+                    label: typeset(n),
                     points: l.points(key, old, deg),
                     dashed: false,
                 })
                 .collect(),
             markers: first.1.markers(&suffix),
             log_x: false,
+            note: String::new(),
         };
         written.extend(line_chart(&chart, &out.join(file))?);
     }

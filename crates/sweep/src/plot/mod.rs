@@ -6,11 +6,17 @@
 //! so figures render the same on a machine without any system fonts; SVG text names the
 //! `sans-serif` family and is laid out by the viewer.
 //!
-//! - [`line_chart`]: several series, distinct colours (dashes for [`Series::dashed`]), legend,
-//!   vertical markers (t_F, t_R), optional log x. NaN points split a line (a gap).
+//! Every text of a figure but the tick labels (titles, axis and colour-bar labels, legends,
+//! marker labels) is *markup*: `_{...}` is a subscript, drawn smaller and lowered (in both
+//! backends); everything else is literal. [`labels`] produces it.
+//!
+//! - [`line_chart`]: several series, each in its own colour, dash pattern and marker shape
+//!   (so coinciding curves stay visible), legend, vertical markers (t_F, t_R), optional log
+//!   x. NaN points split a line (a gap).
 //! - [`contour_map`]: filled bands between levels (sequential viridis colours), iso-lines
 //!   labelled with their level, colour bar, optional log axes; NaN cells are left blank.
 //! - [`isolines`]: marching squares on a rectilinear grid (the iso-lines the map draws).
+//! - [`labels`]: our names and free text as display labels (Greek letters, subscripts).
 //! - [`plot_dir`]: a study's directory (`table.json`, `<output>.csv` matrices), a launch's
 //!   (`history.json`), or a directory of launch directories (overlays).
 //!
@@ -36,9 +42,11 @@
 mod contour;
 mod dir;
 mod font;
+pub mod labels;
 mod line;
 mod marching;
 mod render;
+mod rich;
 #[cfg(test)]
 mod tests;
 mod ticks;
@@ -51,16 +59,17 @@ pub use marching::isolines;
 /// One curve of a [`LineChart`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
-    /// Legend text.
+    /// Legend text (markup, `_{...}` a subscript).
     pub label: String,
     /// `(x, y)` in data units; a point with a NaN (or, on a log axis, a non-positive x) splits
     /// the line there.
     pub points: Vec<(f64, f64)>,
-    /// Draw dashed instead of solid.
+    /// Never solid: the first series, which is otherwise solid, gets the second one's dashes
+    /// (every other series has a dash pattern of its own anyway).
     pub dashed: bool,
 }
 
-/// A vertical dashed line across a [`LineChart`] at `x`, labelled (e.g. "t_F", "t_R").
+/// A vertical dashed line across a [`LineChart`] at `x`, labelled (e.g. `t_{F}`, `t_{R}`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Marker {
     /// Position in data units.
@@ -78,12 +87,16 @@ pub struct LineChart {
     pub x_label: String,
     /// Y axis label, with its unit (written as given).
     pub y_label: String,
-    /// The curves, drawn in order, each in its own colour.
+    /// The curves, drawn in order, each in its own colour, dash pattern and marker shape
+    /// (solid with circles, dashed with squares, dotted with triangles, ...).
     pub series: Vec<Series>,
     /// Vertical markers.
     pub markers: Vec<Marker>,
     /// Logarithmic x axis (points with x <= 0 are dropped, splitting the line).
     pub log_x: bool,
+    /// A line of smaller text under the title (what the reader should know about the
+    /// curves); empty: none.
+    pub note: String,
 }
 
 /// A scalar field on a rectilinear grid, drawn as filled contour bands with labelled iso-lines.

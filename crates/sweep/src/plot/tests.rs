@@ -1,12 +1,13 @@
-//! Tests of the figure files: SVG text holds the title, the axis labels and every series label;
-//! the PNG decodes to the expected size with text and colours actually drawn (the embedded
-//! font renders), NaN points split lines and NaN cells stay blank.
+//! Tests of the figure files: SVG text holds the title, the axis labels and every series label
+//! (subscripts as runs of their own); the PNG decodes to the expected size with text and
+//! colours actually drawn (the embedded font renders, every special glyph we use included),
+//! NaN points split lines and NaN cells stay blank; dash patterns and markers tell series apart.
 
 use std::path::Path;
 
 use image::RgbImage;
 
-use super::line::runs;
+use super::line::{dash, dash_pattern, marker_points, runs, shape};
 use super::render::{series_colour, with_ext};
 use super::*;
 
@@ -79,14 +80,15 @@ fn sample_chart() -> LineChart {
         markers: vec![
             Marker {
                 x: 0.5136,
-                label: "t_F".into(),
+                label: "t_{F}".into(),
             },
             Marker {
                 x: 1.0,
-                label: "t_R".into(),
+                label: "t_{R}".into(),
             },
         ],
         log_x: false,
+        note: String::new(),
     }
 }
 
@@ -131,11 +133,17 @@ fn line_chart_writes_svg_and_png_with_text_and_colours() {
         "first series",
         "second series",
         "third series",
-        "t_F",
-        "t_R",
     ] {
         assert!(texts.iter().any(|t| t == text), "`{text}` not in {texts:?}");
     }
+    // Marker labels are markup: `t_{F}` is drawn as "t" and a subscript run "F".
+    for sub in ["F", "R"] {
+        assert!(
+            texts.windows(2).any(|w| w[0] == "t" && w[1] == sub),
+            "t_{sub} not in {texts:?}"
+        );
+    }
+    assert!(texts.iter().all(|t| !t.contains('_')), "{texts:?}");
     // Tick labels are printed with the step's decimals, no float noise: x (0..1) every 0.1,
     // y (-1..1 padded by 6 %) every 0.25.
     for tick in ["0.0", "0.3", "0.7", "1.0", "-0.50", "0.25", "0.00", "1.00"] {
@@ -148,15 +156,21 @@ fn line_chart_writes_svg_and_png_with_text_and_colours() {
         texts.iter().all(|t| !t.contains("0000")),
         "float noise: {texts:?}"
     );
-    // The NaN splits the first series: one more polyline in its colour than the third series
-    // (each also has its legend sample).
-    let polylines = |c: plotters::style::RGBColor| {
+    // The NaN splits the first (solid) series: two polylines in its colour and its legend
+    // sample; the others are dashed and dotted: many pieces each.
+    let elements = |tag: &str, c: plotters::style::RGBColor| {
         let hex = format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
         svg.lines()
-            .filter(|l| l.contains("<polyline") && l.contains(&hex))
+            .filter(|l| l.contains(tag) && l.contains(&hex))
             .count()
     };
-    assert_eq!(polylines(series_colour(0)), polylines(series_colour(2)) + 1);
+    assert_eq!(elements("<polyline", series_colour(0)), 3);
+    assert!(elements("<polyline", series_colour(1)) > 20);
+    assert!(elements("<polyline", series_colour(2)) > 40);
+    // Markers: 10 hollow circles on the first series (none falls in its gap) and one in the
+    // legend; the second series has squares (closed polylines), not circles.
+    assert_eq!(elements("<circle", series_colour(0)), 11);
+    assert_eq!(elements("<circle", series_colour(1)), 0);
 
     let img = png(&written[1]);
     assert_eq!(img.dimensions(), (1000, 700));
@@ -286,4 +300,78 @@ fn contour_map_writes_bands_lines_labels_and_leaves_nan_cells_blank() {
     let white = |img: &RgbImage| count(img, |p| p == [255, 255, 255]);
     let extra = white(&holed) as i64 - white(&full) as i64;
     assert!(extra > 70_000, "{extra} more white pixels with the hole");
+}
+
+#[test]
+fn dashes_cut_a_path_into_pieces_of_the_pattern() {
+    // 100 px along two segments (the pattern runs on across the vertex): on 10, off 5.
+    let path = [(0.0, 0.0), (40.0, 0.0), (40.0, 60.0)];
+    let pieces = dash(&path, &[10.0, 5.0]);
+    assert_eq!(pieces.len(), 7, "{pieces:?}");
+    let len = |p: &Vec<(f64, f64)>| {
+        p.windows(2)
+            .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+            .sum::<f64>()
+    };
+    let on: f64 = pieces.iter().map(len).sum();
+    assert!((on - 70.0).abs() < 1e-9, "{on}");
+    // A switch right at the vertex leaves no zero-length bit.
+    assert_eq!(pieces[2], vec![(30.0, 0.0), (40.0, 0.0)]);
+    assert_eq!(pieces[3], vec![(40.0, 5.0), (40.0, 15.0)]);
+    // A piece across a vertex bends with the path.
+    let bent = dash(&[(0.0, 0.0), (35.0, 0.0), (35.0, 65.0)], &[10.0, 5.0]);
+    assert_eq!(bent[2], vec![(30.0, 0.0), (35.0, 0.0), (35.0, 5.0)]);
+    // Solid: the path itself.
+    assert_eq!(dash(&path, &[]), vec![path.to_vec()]);
+    // Every series has its own pattern and shape; a dashed first series is not solid.
+    assert!(dash_pattern(0, false).is_empty() && !dash_pattern(0, true).is_empty());
+    for i in 1..6 {
+        assert!(!dash_pattern(i, false).is_empty());
+        assert_ne!(dash_pattern(i, false), dash_pattern(i - 1, false));
+        assert_ne!(shape(i), shape(i - 1));
+    }
+}
+
+#[test]
+fn coinciding_curves_put_their_markers_at_different_places() {
+    let run: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64 * 8.0, 300.0)).collect();
+    let runs = vec![run];
+    let a = marker_points(&runs, 0, 2, (0.0, 800.0));
+    let b = marker_points(&runs, 1, 2, (0.0, 800.0));
+    assert_eq!((a.len(), b.len()), (10, 10));
+    // Interleaved, 40 px apart: a marker of one curve never hides one of the other.
+    for (p, q) in a.iter().zip(&b) {
+        assert!((q.0 - p.0 - 40.0).abs() < 1e-9, "{p:?} {q:?}");
+        assert_eq!((p.1, q.1), (300.0, 300.0));
+    }
+    // Few points: a marker on each.
+    let short = vec![vec![(0.0, 1.0), (10.0, 2.0), (20.0, 3.0)]];
+    assert_eq!(marker_points(&short, 0, 3, (0.0, 20.0)), short[0]);
+}
+
+/// Every special glyph the labels use is in the embedded font: drawn alone, it differs from
+/// what a character the font lacks draws (the .notdef box), and it draws something.
+#[test]
+fn the_embedded_font_has_every_glyph_the_labels_use() {
+    use plotters::prelude::*;
+    super::font::ensure().unwrap();
+    let draw = |c: char| -> Vec<u8> {
+        let mut buf = vec![255u8; 40 * 40 * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (40, 40)).into_drawing_area();
+            root.draw(&Text::new(c.to_string(), (6, 4), render::text(28.0)))
+                .unwrap();
+            root.present().unwrap();
+        }
+        buf
+    };
+    let missing = draw('\u{E000}');
+    for c in "θλρζξψφαωΔ′×²³⁰¹⁴⁵⁶⁷⁸⁹⁻|".chars() {
+        let img = draw(c);
+        assert!(img.iter().any(|&v| v < 128), "`{c}` draws nothing");
+        assert_ne!(
+            img, missing,
+            "`{c}` is not in the embedded font (drawn as .notdef)"
+        );
+    }
 }

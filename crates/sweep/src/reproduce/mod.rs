@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value as Json;
 
 use crate::error::ReproduceError;
-use crate::plot::{self, ContourMap, LineChart, Marker, Series};
+use crate::plot::{self, labels, ContourMap, LineChart, Marker, Series};
 use crate::{run, Plan, RunOptions};
 use cases::CaseRuns;
 use claims::{Check, Claim, Curves, Grid, Tolerance, Verdict};
@@ -154,6 +154,8 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
 struct Table {
     axes: Vec<(String, Vec<Json>)>,
     rows: Vec<Json>,
+    /// `metadata` (what each set assigns, for the legends).
+    meta: Json,
 }
 
 fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
@@ -182,7 +184,11 @@ fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
         .as_array()
         .cloned()
         .ok_or_else(|| bad("no rows"))?;
-    let table = Table { axes, rows };
+    let table = Table {
+        axes,
+        rows,
+        meta: v["metadata"].clone(),
+    };
     // Every row must sit on the grid of the axes (curves and grids are indexed by value: a
     // row that matched nothing would silently become a missing point).
     for (k, r) in table.rows.iter().enumerate() {
@@ -342,7 +348,7 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
             source,
         })?;
         figures.extend(written);
-        captions.push((format!("figures/{stem}.png"), caption));
+        captions.push((format!("figures/{stem}.png"), labels::markdown(&caption)));
         Ok::<(), ReproduceError>(())
     };
     for fig in history_figures(&runs) {
@@ -690,11 +696,11 @@ fn markers(r: &CaseRuns, key: &str) -> Vec<Marker> {
     vec![
         Marker {
             x: s.t_f,
-            label: "t_F".into(),
+            label: "t_{F}".into(),
         },
         Marker {
             x: s.t_r,
-            label: "t_R".into(),
+            label: "t_{R}".into(),
         },
     ]
 }
@@ -707,11 +713,12 @@ fn chart(title: &str, y_label: &str, series: Vec<Series>, markers: Vec<Marker>) 
         series,
         markers,
         log_x: false,
+        note: String::new(),
     }
 }
 
-const ANGLE: &str = "pitch angle theta (deg)";
-const RATE: &str = "pitch rate theta' (deg/s)";
+const ANGLE: &str = "pitch angle θ (deg)";
+const RATE: &str = "pitch rate θ′ (deg/s)";
 
 fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     let h = |k: &str| r.get(k).history.as_slice();
@@ -722,21 +729,29 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     let case1 = |f: &dyn Fn(&tipoff::Sample) -> f64| {
         vec![
             series(
-                "E.E., EI_v = EI_g = 1.2e15 (paper's 'present')",
+                "E.E., E_{v}I_{v} = E_{g}I_{g} = 1.2×10¹⁵ N m² (paper's 'present')",
                 h("c1_pseudo"),
                 f,
             ),
-            series("R.E., rigid vehicle, EI_g = 1.2e15", h("c1_re"), f),
+            series(
+                "R.E., rigid vehicle, E_{g}I_{g} = 1.2×10¹⁵ N m²",
+                h("c1_re"),
+                f,
+            ),
             dashed(series("R.R., rigid bodies, printed pivot", h("rr_true"), f)),
             dashed(series("R.R., Yao & Zhang (full pivot)", h("yao_zhang"), f)),
         ]
     };
     let case2 = |f: &dyn Fn(&tipoff::Sample) -> f64, g: &dyn Fn(&tipoff::Sample) -> f64| {
         vec![
-            series("E.E. (EI_v = 1.2e15), vehicle formulation", h("c2_ee"), f),
+            series(
+                "E.E. (E_{v}I_{v} = 1.2×10¹⁵ N m²), vehicle formulation",
+                h("c2_ee"),
+                f,
+            ),
             series("R.E. (rigid vehicle), vehicle formulation", h("c3_re"), f),
             dashed(series(
-                "E.E. (EI_v = 1.2e15), guideway formulation (two-shoe phase)",
+                "E.E. (E_{v}I_{v} = 1.2×10¹⁵ N m²), guideway formulation (two-shoe phase)",
                 h("c2_ee"),
                 g,
             )),
@@ -763,13 +778,19 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     let tol = r
         .tolerance_histories
         .iter()
-        .map(|(rtol, hist)| series(&format!("rtol = {rtol:.0e}"), hist, th))
+        .map(|(rtol, hist)| series(&format!("rtol = {}", labels::number(*rtol)), hist, th))
         .collect();
     let grids = r
         .grid_histories
         .iter()
         .filter(|(dt, _)| *dt >= 1e-4)
-        .map(|(dt, hist)| series(&format!("output grid dt = {dt:.0e} s"), hist, th))
+        .map(|(dt, hist)| {
+            series(
+                &format!("output grid Δt = {} s", labels::number(*dt)),
+                hist,
+                th,
+            )
+        })
         .collect();
     // Differences against a reference history on the common output grid (deg).
     let diff = |label: &str, a: &str, b: &str| Series {
@@ -906,7 +927,16 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
     ]
 }
 
-fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves, table1: f64) -> LineChart {
+/// A chart of `c` (`output` of `t` over its numeric axis), one curve per set, each legend
+/// saying what its set assigns; the Table 1 value marked.
+fn curve_chart(
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    t: &Table,
+    output: &str,
+    table1: f64,
+) -> LineChart {
+    let c = &t.curves(output);
     LineChart {
         title: title.to_string(),
         x_label: x_label.to_string(),
@@ -916,7 +946,7 @@ fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves, table1: f6
             .iter()
             .zip(&c.y)
             .map(|(l, y)| Series {
-                label: l.clone(),
+                label: labels::set_legend(l, &labels::set_assigns(&t.meta, &t.axes[1].0, l)),
                 points: c.x.iter().copied().zip(y.iter().copied()).collect(),
                 dashed: false,
             })
@@ -926,21 +956,22 @@ fn curve_chart(title: &str, x_label: &str, y_label: &str, c: &Curves, table1: f6
             label: "Table 1".into(),
         }],
         log_x: false,
+        note: String::new(),
     }
 }
 
 fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
-    let at = "pitch angle at take-off theta(t_R) (deg)";
-    let rt = "pitch rate at take-off theta'(t_R) (deg/s)";
+    let at = "take-off pitch angle θ(t_{R}) (deg)";
+    let rt = "take-off pitch rate θ′(t_{R}) (deg/s)";
     let p = tipoff::Params::default();
     vec![
         (
             "fig13_guideway_length_theta".into(),
             curve_chart(
                 "Fig. 13: take-off pitch angle vs guideway length",
-                "guideway length L_g (m)",
-                at,
-                &lg.curves("theta_deg"),
+                ("guideway length L_{g} (m)", at),
+                lg,
+                "theta_deg",
                 p.l_g,
             ),
         ),
@@ -948,9 +979,9 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
             "fig14_guideway_length_theta_dot".into(),
             curve_chart(
                 "Fig. 14: take-off pitch rate vs guideway length",
-                "guideway length L_g (m)",
-                rt,
-                &lg.curves("theta_dot_deg"),
+                ("guideway length L_{g} (m)", rt),
+                lg,
+                "theta_dot_deg",
                 p.l_g,
             ),
         ),
@@ -958,9 +989,9 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
             "fig15_shoe_distance_theta".into(),
             curve_chart(
                 "Fig. 15: take-off pitch angle vs shoe distance",
-                "distance between the shoes d (m)",
-                at,
-                &sd.curves("theta_deg"),
+                ("distance between the shoes d (m)", at),
+                sd,
+                "theta_deg",
                 p.d,
             ),
         ),
@@ -968,9 +999,9 @@ fn study_figures(lg: &Table, sd: &Table) -> Vec<(String, LineChart)> {
             "fig16_shoe_distance_theta_dot".into(),
             curve_chart(
                 "Fig. 16: take-off pitch rate vs shoe distance",
-                "distance between the shoes d (m)",
-                rt,
-                &sd.curves("theta_dot_deg"),
+                ("distance between the shoes d (m)", rt),
+                sd,
+                "theta_dot_deg",
                 p.d,
             ),
         ),
@@ -982,8 +1013,8 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
         let g = mr.grid(output);
         ContourMap {
             title: title.to_string(),
-            x_label: "rigidity ratio R_r = E_v I_v / E_g I_g (-)".into(),
-            y_label: "mass ratio M_r = rho_v A_v L_v / rho_g A_g L_g (-)".into(),
+            x_label: "rigidity ratio R_{r} = E_{v}I_{v}/(E_{g}I_{g})".into(),
+            y_label: "mass ratio M_{r} = ρ_{v}A_{v}L_{v}/(ρ_{g}A_{g}L_{g})".into(),
             z_label: z_label.to_string(),
             x: g.cols,
             y: g.rows,
@@ -1001,8 +1032,8 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
         (
             "fig17_mass_rigidity_theta".into(),
             map(
-                "Fig. 17: take-off pitch angle over M_r x R_r",
-                "theta(t_R) (deg)",
+                "Fig. 17: take-off pitch angle over M_{r} × R_{r}",
+                "take-off pitch angle θ(t_{R}) (deg)",
                 "theta_deg",
                 Some(angle_levels),
             ),
@@ -1010,8 +1041,8 @@ fn contour_figures(mr: &Table) -> Vec<(String, ContourMap)> {
         (
             "fig18_mass_rigidity_theta_dot".into(),
             map(
-                "Fig. 18: take-off pitch rate over M_r x R_r",
-                "theta'(t_R) (deg/s)",
+                "Fig. 18: take-off pitch rate over M_{r} × R_{r}",
+                "take-off pitch rate θ′(t_{R}) (deg/s)",
                 "theta_dot_deg",
                 None,
             ),
