@@ -42,7 +42,7 @@ pub(crate) fn write<F: Figure>(fig: &F, stem: &Path) -> Result<Vec<PathBuf>, Plo
         root.fill(&WHITE)
             .map_err(|e| e.to_string())
             .map_err(draw_err(&svg))?;
-        fig.draw(&root).map_err(draw_err(&svg))?;
+        super::rich::svg_metrics(|| fig.draw(&root)).map_err(draw_err(&svg))?;
         root.present()
             .map_err(|e| e.to_string())
             .map_err(draw_err(&svg))?;

@@ -2,11 +2,15 @@
 //! subscript) drawn run by run, each run placed explicitly, subscripts at 70 % size and
 //! lowered, horizontal or rotated a quarter turn (the y-axis and colour-bar labels).
 //!
-//! Every run is drawn with the same anchor (`VPos::Bottom`, which both backends put about
-//! 0.3 em below the baseline: the bitmap font 0.31 em, SVG's `-0.5ex` about 0.27 em), so runs
-//! share a baseline in the PNG and in the SVG alike; widths come from the embedded font's
-//! advances (the same numbers for both backends). An SVG viewer lays each run out in its own
-//! sans-serif, so a run may end a pixel or two off where the next begins; nothing overlaps.
+//! Every run is drawn with the same anchor (`VPos::Bottom`, about 0.3 of the text size below
+//! the baseline in the bitmap backend, 0.2 in SVG's `-0.5ex`), so runs share a baseline in the
+//! PNG and in the SVG alike. Widths come from the embedded font's advances. The two backends
+//! draw a text size differently: the bitmap font scales DejaVu's ascent-to-descent height
+//! (1.164 em) to the size, the SVG backend writes `font-size` = size / 1.24; so while an SVG
+//! is drawn ([`svg_metrics`]) every advance is scaled by 1.164 / 1.24 and the runs meet where
+//! a viewer with DejaVu Sans puts them (another sans-serif may leave a pixel or two).
+
+use std::cell::Cell;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -23,6 +27,32 @@ const BASE: f64 = 0.3;
 /// Space after a subscript, in units of the text size (so `E_{v}I_{v}` does not run the `v`
 /// into the `I`).
 const SUB_GAP: f64 = 0.08;
+
+/// Advances in an SVG relative to the bitmap font's (see the module docs).
+const SVG_ADVANCE: f64 = 1.164 / 1.24;
+
+thread_local! {
+    /// The advance scale of the figure being drawn on this thread.
+    static ADVANCE: Cell<f64> = const { Cell::new(1.0) };
+}
+
+/// Run `f` (the drawing of an SVG) with the SVG backend's advances.
+pub(crate) fn svg_metrics<T>(f: impl FnOnce() -> T) -> T {
+    ADVANCE.with(|a| a.set(SVG_ADVANCE));
+    let out = f();
+    ADVANCE.with(|a| a.set(1.0));
+    out
+}
+
+/// The advance of a run of plain text `t` at size `s`, for the backend being drawn.
+fn advance<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    t: &str,
+    s: f64,
+) -> Result<f64, String> {
+    let w = f64::from(area.estimate_text_size(t, &text(s)).map_err(err)?.0);
+    Ok(w * ADVANCE.with(Cell::get))
+}
 
 /// The runs of `markup`: `(text, is_subscript)`; `_{` without its `}` is literal text.
 pub(crate) fn parse(markup: &str) -> Vec<(String, bool)> {
@@ -72,7 +102,7 @@ pub(crate) fn width<DB: DrawingBackend>(
 ) -> Result<i32, String> {
     let mut w = 0.0;
     for (t, s, _, gap) in runs(markup, size) {
-        w += f64::from(area.estimate_text_size(&t, &text(s)).map_err(err)?.0) + gap;
+        w += advance(area, &t, s)? + gap;
     }
     Ok(w.round() as i32)
 }
@@ -116,7 +146,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             (pos.0 + along.round() as i32, pos.1 + down.round() as i32)
         };
         area.draw(&Text::new(t.clone(), at, style)).map_err(err)?;
-        along += f64::from(area.estimate_text_size(&t, &text(s)).map_err(err)?.0) + gap;
+        along += advance(area, &t, s)? + gap;
     }
     Ok(())
 }
@@ -150,5 +180,14 @@ mod tests {
         assert_eq!(p("a_{b"), [("a_{b".to_string(), false)]);
         assert_eq!(p("file_name"), [("file_name".to_string(), false)]);
         assert!(p("").is_empty());
+    }
+
+    #[test]
+    fn svg_advances_are_scaled_while_an_svg_is_drawn_only() {
+        let scale = || ADVANCE.with(Cell::get);
+        assert_eq!(scale(), 1.0);
+        let inside = svg_metrics(scale);
+        assert!((inside - 0.9387).abs() < 1e-4, "{inside}");
+        assert_eq!(scale(), 1.0);
     }
 }
