@@ -223,3 +223,41 @@ fn bad_designs_exit_2_naming_the_key() {
         assert!(!t.path().join("out").exists(), "nothing ran");
     }
 }
+
+/// `--plot` on a Saltelli study draws, per numeric output, the histogram (limit marked, its
+/// exceedance in the note), the scatter panels and the index bars; a flag gets none.
+#[test]
+fn plot_draws_histograms_scatters_and_index_bars() {
+    let t = TempDir::new().unwrap();
+    let s = write(t.path(), "s.toml", &study("saltelli", 8));
+    let o = Command::new(BIN)
+        .args([
+            "run",
+            s.to_str().unwrap(),
+            "--out",
+            "out",
+            "--quiet",
+            "--plot",
+        ])
+        .current_dir(t.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let fig = t.path().join("out/figures");
+    for kind in ["hist", "scatter", "sobol"] {
+        for out in ["theta_deg", "theta_dot_deg", "t_r"] {
+            for ext in ["svg", "png"] {
+                let f = fig.join(format!("{kind}_{out}.{ext}"));
+                assert!(f.is_file(), "{} missing", f.display());
+            }
+        }
+    }
+    assert!(!fig.join("hist_contact_pulled.svg").exists());
+    let svg = String::from_utf8(read(&fig, "hist_theta_dot_deg.svg")).unwrap();
+    assert!(
+        svg.contains("|theta_dot_deg| &gt; 28") || svg.contains("|theta_dot_deg| > 28"),
+        "the limit's event in the note"
+    );
+    let bars = String::from_utf8(read(&fig, "sobol_theta_dot_deg.svg")).unwrap();
+    assert!(bars.contains("ST (total)") && bars.contains("of 8 base samples used"));
+}

@@ -12,9 +12,12 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
 use serde_json::Value as Json;
 
+use super::labels;
 use super::render::{self, err, series_colour, text, Figure};
+use super::rich;
 use super::ticks::Axis;
 use crate::error::PlotError;
 
@@ -107,38 +110,34 @@ impl Figure for Histogram {
             .collect();
         let peak = counts.iter().flatten().copied().max().unwrap_or(1) as f64;
         let x = Axis::new(false, xlo, xhi, 0.03, 8);
-        let y = Axis::new(false, 0.0, peak, 0.0, 6);
-        let y = Axis::new(false, 0.0, y.hi.max(peak * 1.08), 0.0, 6);
-        // The note, one clause a line (`; ` separates them).
+        let y = Axis::new(false, 0.0, peak * 1.08, 0.0, 6);
+        // The note, one clause a line (`; ` separates them), under the title.
         let lines: Vec<&str> = self.note.split("; ").collect();
-        let (top, body) = root.split_vertically(12 + 20 * lines.len() as i32);
-        for (i, l) in lines.iter().enumerate() {
-            top.draw(&Text::new(
-                l.to_string(),
-                (90, 8 + 20 * i as i32),
-                text(16.0),
-            ))
-            .map_err(err)?;
-        }
-        let mut ch = ChartBuilder::on(&body)
-            .caption(&self.title, text(24.0))
-            .margin(12)
+        let mut ch = ChartBuilder::on(root)
+            .margin_top(56 + 20 * lines.len() as u32)
+            .margin_left(16)
             .margin_right(30)
-            .x_label_area_size(60)
-            .y_label_area_size(90)
+            .margin_bottom(12)
+            .x_label_area_size(64)
+            .y_label_area_size(96)
             .build_cartesian_2d(x.clone(), y.clone())
             .map_err(err)?;
         ch.configure_mesh()
-            .x_desc(self.x_label.as_str())
-            .y_desc("launches per bin")
             .x_label_formatter(&|v| x.label(*v))
             .y_label_formatter(&|v| y.label(*v))
-            .axis_desc_style(text(20.0))
             .label_style(text(17.0))
             .bold_line_style(RGBColor(230, 230, 230))
             .light_line_style(TRANSPARENT)
             .draw()
             .map_err(err)?;
+        decorate(
+            root,
+            &ch,
+            &self.title,
+            &lines,
+            &self.x_label,
+            "launches per bin",
+        )?;
         let w = (hi - lo) / bins as f64;
         let one = self.samples.len() == 1;
         for (k, ((label, _), c)) in self.samples.iter().zip(&counts).enumerate() {
@@ -179,9 +178,9 @@ impl Figure for Histogram {
                 }
                 let (px, py) = ch.backend_coord(&(*mx, y.hi));
                 let font = text(15.0).color(&style.color);
-                body.draw(&Text::new(
+                root.draw(&Text::new(
                     label.clone(),
-                    (px + 4, py + 4 + 18 * (row % 4)),
+                    (px + 5, py + 6 + 18 * (row % 4)),
                     font,
                 ))
                 .map_err(err)?;
@@ -207,14 +206,27 @@ impl Figure for Scatter {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let root = root.titled(&self.title, text(26.0)).map_err(err)?;
+        let (w, _) = root.dim_in_pixel();
+        let centre = (w as i32 / 2, 24);
+        rich::draw(
+            root,
+            &self.title,
+            centre,
+            24.0,
+            HPos::Center,
+            VPos::Center,
+            false,
+            BLACK,
+        )?;
+        let body = root.margin(48, 0, 0, 0);
         let k = self.panels.len().max(1);
         let cols = (k as f64).sqrt().ceil() as usize;
         let rows = k.div_ceil(cols);
-        let areas = root.split_evenly((rows, cols));
+        let areas = body.split_evenly((rows, cols));
         let ys = self.panels.iter().flat_map(|(_, p)| p.iter().map(|q| q.1));
         let (ylo, yhi) = range(ys).ok_or("no values")?;
         let y = Axis::new(false, ylo, yhi, 0.05, 5);
+        let (ox, oy) = root.get_base_pixel();
         for ((label, points), area) in self.panels.iter().zip(areas) {
             let Some((xlo, xhi)) = range(points.iter().map(|p| p.0)) else {
                 continue;
@@ -222,17 +234,16 @@ impl Figure for Scatter {
             let x = Axis::new(false, xlo, xhi, 0.05, 4);
             let mut ch = ChartBuilder::on(&area)
                 .margin(8)
-                .x_label_area_size(44)
-                .y_label_area_size(70)
+                .margin_left(30)
+                .margin_bottom(20)
+                .x_label_area_size(40)
+                .y_label_area_size(56)
                 .build_cartesian_2d(x.clone(), y.clone())
                 .map_err(err)?;
             ch.configure_mesh()
-                .x_desc(label.as_str())
-                .y_desc(self.y_label.as_str())
                 .x_label_formatter(&|v| x.label(*v))
                 .y_label_formatter(&|v| y.label(*v))
                 .x_labels(4)
-                .axis_desc_style(text(15.0))
                 .label_style(text(12.0))
                 .bold_line_style(RGBColor(235, 235, 235))
                 .light_line_style(TRANSPARENT)
@@ -241,6 +252,33 @@ impl Figure for Scatter {
             let dot = series_colour(0).mix(0.35).filled();
             ch.draw_series(points.iter().map(|&p| Circle::new(p, 1, dot)))
                 .map_err(err)?;
+            // Panel labels in root coordinates (pixel ranges are absolute).
+            let (px, py) = ch.plotting_area().get_pixel_range();
+            let at = |a: i32, b: i32| (a - ox, b - oy);
+            let xl = at((px.start + px.end) / 2, py.end + 44);
+            rich::draw(
+                root,
+                label,
+                xl,
+                15.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                BLACK,
+            )?;
+            if px.start - ox < 150 {
+                let yl = at(px.start - 62, (py.start + py.end) / 2);
+                rich::draw(
+                    root,
+                    &self.y_label,
+                    yl,
+                    14.0,
+                    HPos::Center,
+                    VPos::Center,
+                    true,
+                    BLACK,
+                )?;
+            }
         }
         Ok(())
     }
@@ -259,38 +297,48 @@ impl Figure for IndexBars {
             .flat_map(|b| [b.1, b.2 .0, b.2 .1, b.3, b.4 .0, b.4 .1]);
         let (lo, hi) = range(ends.chain([0.0, 1.0])).expect("finite");
         let y = Axis::new(false, lo.min(0.0), hi, 0.03, 6);
-        let names: Vec<String> = self.bars.iter().map(|b| b.0.clone()).collect();
-        let (top, body) = root.split_vertically(40);
-        top.draw(&Text::new(self.note.clone(), (90, 10), text(17.0)))
-            .map_err(err)?;
-        let mut ch = ChartBuilder::on(&body)
-            .caption(&self.title, text(24.0))
-            .margin(12)
+        let mut ch = ChartBuilder::on(root)
+            .margin_top(76)
+            .margin_left(16)
             .margin_right(30)
+            .margin_bottom(12)
             .x_label_area_size(70)
-            .y_label_area_size(80)
+            .y_label_area_size(96)
             .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y.clone())
             .map_err(err)?;
         ch.configure_mesh()
-            .x_labels(n)
-            .x_label_formatter(&|v| {
-                let i = v.round();
-                if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
-                    names[i as usize].clone()
-                } else {
-                    String::new()
-                }
-            })
+            .x_labels(0)
             .y_label_formatter(&|v| y.label(*v))
-            .y_desc("Sobol' index")
-            .x_desc("uncertain quantity")
-            .axis_desc_style(text(20.0))
             .label_style(text(15.0))
             .disable_x_mesh()
             .bold_line_style(RGBColor(230, 230, 230))
             .light_line_style(TRANSPARENT)
             .draw()
             .map_err(err)?;
+        let note = [self.note.as_str()];
+        decorate(
+            root,
+            &ch,
+            &self.title,
+            &note,
+            "uncertain quantity",
+            "Sobol' index",
+        )?;
+        let (_, py) = ch.plotting_area().get_pixel_range();
+        for (i, b) in self.bars.iter().enumerate() {
+            let (px, _) = ch.backend_coord(&(i as f64, y.lo));
+            let at = (px, py.end + 18);
+            rich::draw(
+                root,
+                &b.0,
+                at,
+                17.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                BLACK,
+            )?;
+        }
         let w = 0.36;
         for (k, label) in ["S1 (first order)", "ST (total)"].iter().enumerate() {
             let colour = series_colour(k);
@@ -323,6 +371,44 @@ impl Figure for IndexBars {
     }
 }
 
+/// The title, the note lines under it, and the axis labels of a chart (all markup, drawn by
+/// [`rich::draw`]) around its plotting area.
+fn decorate<DB, X, Y>(
+    root: &DrawingArea<DB, Shift>,
+    ch: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    title: &str,
+    note: &[&str],
+    x_label: &str,
+    y_label: &str,
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    X: plotters::coord::ranged1d::Ranged,
+    Y: plotters::coord::ranged1d::Ranged,
+{
+    let (w, _) = root.dim_in_pixel();
+    let (px, py) = ch.plotting_area().get_pixel_range();
+    let (c, grey) = (w as i32 / 2, RGBColor(70, 70, 70));
+    let (h, v) = (HPos::Center, VPos::Center);
+    rich::draw(root, title, (c, 26), 24.0, h, v, false, BLACK)?;
+    for (i, l) in note.iter().enumerate() {
+        rich::draw(root, l, (c, 56 + 20 * i as i32), 16.0, h, v, false, grey)?;
+    }
+    let xl = ((px.start + px.end) / 2, py.end + 46);
+    rich::draw(root, x_label, xl, 20.0, h, v, false, BLACK)?;
+    let yl = (px.start - 78, (py.start + py.end) / 2);
+    rich::draw(root, y_label, yl, 20.0, h, v, true, BLACK)?;
+    Ok(())
+}
+
+/// The short symbol of a quantity for a bar's tick (`p_max` -> `P_{max}`, `mass_ratio` ->
+/// `M_{r}`): the last word of its display label, before any ` = `.
+fn symbol(name: &str) -> String {
+    let l = labels::label(name);
+    let l = l.split(" = ").next().unwrap_or(&l);
+    l.rsplit(' ').next().unwrap_or(l).to_string()
+}
+
 fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
     if !path.is_file() {
         return Ok(None);
@@ -338,14 +424,6 @@ fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
 
 fn num_text(x: f64) -> String {
     crate::error::num(x)
-}
-
-/// `theta_dot_deg (deg/s)`.
-fn with_unit(name: &str, unit: &str) -> String {
-    match unit {
-        "" | "-" => name.to_string(),
-        u => format!("{name} ({u})"),
-    }
 }
 
 /// `dir/table.json` parsed, when it is a sampled study's (its `metadata.design` an object).
@@ -413,7 +491,7 @@ pub(crate) fn plot_sampled(
     let study = meta["study"].as_str().unwrap_or("study").to_string();
     let mut written = Vec::new();
     for (name, unit) in &outputs {
-        let label = with_unit(name, unit);
+        let label = labels::with_unit(&labels::label(name), unit);
         // Histograms: one sample per grid point, in table order.
         let mut samples: Vec<(String, Vec<f64>)> = Vec::new();
         for r in rows.iter().filter(ok) {
@@ -467,7 +545,7 @@ pub(crate) fn plot_sampled(
             }
         }
         let hist = Histogram {
-            title: format!("{study}: {label}"),
+            title: format!("{}: {label}", labels::typeset(&study)),
             note,
             x_label: label.clone(),
             samples,
@@ -486,12 +564,16 @@ pub(crate) fn plot_sampled(
                     .filter(ok)
                     .filter_map(|r| Some((value(r, u)?, value(r, name)?)))
                     .collect();
-                (u.clone(), pts)
+                (labels::label(u), pts)
             })
             .collect();
         if !panels.is_empty() {
             let sc = Scatter {
-                title: format!("{study}: {label} against each uncertain input"),
+                title: format!(
+                    "{}: {} against each uncertain input",
+                    labels::typeset(&study),
+                    labels::label(name)
+                ),
                 y_label: label.clone(),
                 panels,
             };
@@ -508,7 +590,7 @@ pub(crate) fn plot_sampled(
                 .map(|u| {
                     let i = &sj[u.as_str()];
                     (
-                        u.clone(),
+                        symbol(u),
                         f(&i["S1"]),
                         (f(&i["S1_ci"][0]), f(&i["S1_ci"][1])),
                         f(&i["ST"]),
@@ -519,7 +601,7 @@ pub(crate) fn plot_sampled(
             let used = sj[uncertain[0].as_str()]["n_used"].as_u64().unwrap_or(0);
             let base = sj[uncertain[0].as_str()]["n_base"].as_u64().unwrap_or(0);
             let b = IndexBars {
-                title: format!("{study}: Sobol' indices of {label}"),
+                title: format!("{}: Sobol' indices of the {}", labels::typeset(&study), labels::label(name)),
                 note: format!("{used} of {base} base samples used; bars: estimate, whiskers: bootstrap 95 % interval"),
                 bars,
             };
