@@ -47,9 +47,12 @@ pub(crate) struct Scatter {
 pub(crate) struct IndexBars {
     pub title: String,
     pub note: String,
-    /// `(parameter, S1, S1 interval, ST, ST interval)`.
-    pub bars: Vec<(String, f64, (f64, f64), f64, (f64, f64))>,
+    /// One per uncertain quantity.
+    pub bars: Vec<Bar>,
 }
+
+/// One quantity's bars: `(tick label, S1, S1 interval, ST, ST interval)`.
+pub(crate) type Bar = (String, f64, (f64, f64), f64, (f64, f64));
 
 /// Bins by the Freedman-Diaconis rule, `h = 2 IQR n^(-1/3)`, clamped to 10..=60 bins over
 /// `[lo, hi]` (a sample with no spread gets 10).
@@ -59,7 +62,7 @@ fn bin_count(values: &[f64], lo: f64, hi: f64) -> usize {
     let q = |p: f64| crate::stats::percentile(&v, p);
     let iqr = q(75.0) - q(25.0);
     let h = 2.0 * iqr / (v.len() as f64).cbrt();
-    if !(h > 0.0) || !(hi > lo) {
+    if h.is_nan() || h <= 0.0 || hi.is_nan() || hi <= lo {
         return 10;
     }
     (((hi - lo) / h).ceil() as usize).clamp(10, 60)
