@@ -51,6 +51,11 @@ pub(crate) struct IndexBars {
     pub bars: Vec<Bar>,
 }
 
+/// Most launches a scatter panel draws: the first ones in sample order (the rows of every
+/// design but Saltelli's are exchangeable, so the first 2000 are a fair subset), which keeps
+/// an 11-panel SVG near 1.5 MB.
+const SCATTER_POINTS: usize = 2000;
+
 /// One quantity's bars: `(tick label, S1, S1 interval, ST, ST interval)`.
 pub(crate) type Bar = (String, f64, (f64, f64), f64, (f64, f64));
 
@@ -559,6 +564,7 @@ pub(crate) fn plot_sampled(
         if !axes.is_empty() {
             continue;
         }
+        let ok_count = rows.iter().filter(ok).count();
         let panels: Vec<(String, Vec<(f64, f64)>)> = uncertain
             .iter()
             .map(|u| {
@@ -566,6 +572,7 @@ pub(crate) fn plot_sampled(
                     .iter()
                     .filter(ok)
                     .filter_map(|r| Some((value(r, u)?, value(r, name)?)))
+                    .take(SCATTER_POINTS)
                     .collect();
                 (labels::label(u), pts)
             })
@@ -573,9 +580,13 @@ pub(crate) fn plot_sampled(
         if !panels.is_empty() {
             let sc = Scatter {
                 title: format!(
-                    "{}: {} against each uncertain input",
+                    "{}: {} against each uncertain input{}",
                     labels::typeset(&study),
-                    labels::label(name)
+                    labels::label(name),
+                    match ok_count > SCATTER_POINTS {
+                        true => format!(" (the first {SCATTER_POINTS} of {ok_count} launches)"),
+                        false => String::new(),
+                    }
                 ),
                 y_label: label.clone(),
                 panels,
