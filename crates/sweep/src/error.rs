@@ -180,6 +180,21 @@ pub enum RunError {
         holder: String,
     },
 
+    /// More launches than one process makes (a study above the single-machine cap).
+    #[error("study `{study}` ({points} points) has {launches} points to launch in one process, more than the {cap} one process launches: run it sharded, in at least {shards} shards (`sweep run STUDY --shard K/N`, scripts/slurm/submit.sh), then `sweep merge STUDY`")]
+    TooManyLaunches {
+        /// The study.
+        study: String,
+        /// Its points.
+        points: usize,
+        /// Points this run would launch.
+        launches: usize,
+        /// The most one process launches (`study::HARD_MAX_POINTS`).
+        cap: usize,
+        /// The fewest shards that keep each under the cap.
+        shards: usize,
+    },
+
     /// The thread pool could not be built.
     #[error("cannot start the thread pool")]
     Pool(#[from] rayon::ThreadPoolBuildError),

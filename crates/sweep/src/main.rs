@@ -10,8 +10,9 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use sweep::error::num;
+use sweep::run::{run_part, shard, Part, Shard};
 use sweep::study::{AxisKind, AxisValue, R1Coupling};
-use sweep::{launch, plot, run, Plan, RunOptions};
+use sweep::{launch, plot, Plan, RunOptions};
 
 const RUN_EXAMPLES: &str = "\
 Examples:
@@ -25,7 +26,30 @@ given: points.jsonl (one record per point, appended as points finish), table.csv
 table.json (grid order, deterministic bytes), <output>.csv contour matrices for two-axis
 studies, run.json (dates, wall times, threads). Rerunning resumes: finished points are
 skipped. --plot draws the figures afterwards, as `sweep plot <out>` does. Exit codes: 0 all
-points ok, 1 some points failed (tables complete), 2 bad input.";
+points ok, 1 some points failed (tables complete), 2 bad input.
+
+On a cluster (README, \"On a cluster\"; scripts/slurm/):
+  sweep run studies/big.toml --shard 3/100 --jobs 4   # shard 3 of 100: indices i % 100 == 3
+  sweep merge studies/big.toml --shards 100           # tables of the whole study
+A shard writes points.K-of-N.jsonl and run.K-of-N.json into the results directory, no tables,
+and exits 0 once each of its points has a record (failed ones included). Without --shard,
+inside a SLURM array task, K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN and
+N = SLURM_ARRAY_TASK_COUNT; --shards N takes K from JOB_COMPLETION_INDEX (Kubernetes Indexed
+Job), AWS_BATCH_JOB_ARRAY_INDEX or SLURM_ARRAY_TASK_ID. A plain run folds the shard files into
+points.jsonl and launches only the points still missing.";
+
+const MERGE_EXAMPLES: &str = "\
+Examples:
+  sweep merge studies/big.toml --shards 100
+  sweep merge studies/big.toml --out /scratch/big
+
+Folds every points.K-of-N.jsonl of the results directory into points.jsonl (each point once;
+the shard files are then deleted, run.K-of-N.json kept) and writes table.csv, table.json and
+the matrices, byte for byte those of a single-machine run. Launches nothing. Idempotent.
+When points have no record, writes no tables, lists them by shard (of --shards N, or of the
+run.K-of-N.json files) with what each shard's run file says, and exits 1; rerun those shards,
+or a plain `sweep run` launches just them. Exit codes: 0 every point present and ok, 1 points
+missing or some failed (tables then complete), 2 bad input.";
 
 const PLOT_EXAMPLES: &str = "\
 Examples:
@@ -101,6 +125,9 @@ enum Command {
     /// launches) as SVG and PNG.
     #[command(after_help = PLOT_EXAMPLES)]
     Plot(PlotArgs),
+    /// Fold the shards' records of a study and write its tables (launches nothing).
+    #[command(after_help = MERGE_EXAMPLES)]
+    Merge(MergeArgs),
     /// Check a study and print its plan without running anything.
     #[command(after_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
@@ -128,6 +155,34 @@ struct RunArgs {
     plot: bool,
     /// If another run is writing into the results directory, wait for it to finish and
     /// resume from its results (default: refuse at once, exit 2).
+    #[arg(long)]
+    wait: bool,
+    /// Run only shard K of N (0-based): the grid indices i with i % N == K, records into
+    /// points.K-of-N.jsonl, no tables (merge them with `sweep merge`).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with_all = ["shards", "plot"])]
+    shard: Option<Shard>,
+    /// Run shard K of N, K from JOB_COMPLETION_INDEX (Kubernetes Indexed Job),
+    /// AWS_BATCH_JOB_ARRAY_INDEX or SLURM_ARRAY_TASK_ID, the first set.
+    #[arg(long, value_name = "N", value_parser = parse_shards, conflicts_with = "plot")]
+    shards: Option<usize>,
+}
+
+// `sweep merge`.
+#[derive(Args)]
+struct MergeArgs {
+    /// Study file (TOML), the one the shards ran.
+    study: PathBuf,
+    /// Results directory (default: results/<study name>).
+    #[arg(short, long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Group missing points by the shards of this count (default: the count of the
+    /// run.K-of-N.json files, if they agree).
+    #[arg(long, value_name = "N", value_parser = parse_shards)]
+    shards: Option<usize>,
+    /// No summary lines (errors and missing points are still printed).
+    #[arg(short, long)]
+    quiet: bool,
+    /// If a run or shards are writing into the directory, wait for them to finish.
     #[arg(long)]
     wait: bool,
 }
@@ -256,7 +311,24 @@ fn dispatch(command: Command) -> Result<bool> {
         Command::Reproduce(args) => reproduce(args),
         Command::Plot(args) => plot_results(args),
         Command::Check(args) => check_study(args),
+        Command::Merge(args) => merge_study(args),
     }
+}
+
+/// `--shard K/N`.
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
+}
+
+/// `--shards N`: a positive shard count.
+fn parse_shards(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("expected a number of shards, at least 1, not `{s}`"))?;
+    if n == 0 {
+        return Err("the shard count must be at least 1, not 0".into());
+    }
+    Ok(n)
 }
 
 /// `--jobs N`: a positive thread count (clap's own message for 0 is about Rust types).
@@ -311,9 +383,20 @@ fn run_study(args: RunArgs) -> Result<bool> {
         force,
         plot: draw,
         wait,
+        shard: flag,
+        shards,
     } = args;
+    let selected = shard::select(flag, shards, |v| std::env::var(v).ok())
+        .map_err(anyhow::Error::msg)
+        .context("cannot tell which shard to run")?;
+    if let (Some((s, from)), true) = (&selected, draw) {
+        anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
+    }
     let plan = Plan::from_file(&study)?;
-    let report = run(
+    let part = selected
+        .as_ref()
+        .map_or(Part::Whole, |(s, _)| Part::Shard(*s));
+    let report = run_part(
         &plan,
         &RunOptions {
             jobs: jobs_or_all(jobs),
@@ -323,8 +406,27 @@ fn run_study(args: RunArgs) -> Result<bool> {
             verbose: !quiet,
             wait,
         },
+        part,
     )
     .with_context(|| format!("study {} did not complete", study.display()))?;
+    if let Some((s, from)) = selected {
+        if !quiet {
+            eprintln!(
+                "sweep: {}: shard {s} ({from}): {} launches: {}; {} launched, {} resumed; {:.1} s ({}); records in {}",
+                plan.name,
+                report.totals.points,
+                report.totals.counts_text(),
+                report.computed,
+                report.resumed,
+                report.wall.as_secs_f64(),
+                rate_text(&report),
+                report.out_dir.join(s.points_file()).display()
+            );
+        }
+        // Done once every point has a record: failed launches are rows of the merged table
+        // (whose exit code says so), not a failed shard (which would block `afterok`).
+        return Ok(true);
+    }
     if !quiet {
         let t = &report.totals;
         eprintln!(
@@ -355,6 +457,52 @@ fn run_study(args: RunArgs) -> Result<bool> {
                 figures.display()
             );
         }
+    }
+    Ok(report.all_ok())
+}
+
+/// `sweep merge`: fold the shard files and write the tables; points missing is exit 1.
+fn merge_study(args: MergeArgs) -> Result<bool> {
+    let MergeArgs {
+        study,
+        out,
+        shards,
+        quiet,
+        wait,
+    } = args;
+    let plan = Plan::from_file(&study)?;
+    let report = run_part(
+        &plan,
+        &RunOptions {
+            jobs: jobs_or_all(None),
+            out_dir: out.unwrap_or_else(|| plan.results_dir()),
+            force: false,
+            progress: false,
+            verbose: !quiet,
+            wait,
+        },
+        Part::Merge { shards },
+    )
+    .with_context(|| format!("cannot merge study {}", study.display()))?;
+    if let Some(m) = &report.missing {
+        eprintln!(
+            "error: {}: no tables written: {}",
+            report.out_dir.display(),
+            m.text(&study)
+        );
+        return Ok(false);
+    }
+    if !quiet {
+        let t = &report.totals;
+        eprintln!(
+            "sweep: {}: merged {} points: {}; {} shard file(s) folded ({} records); tables in {}",
+            plan.name,
+            t.points,
+            t.counts_text(),
+            report.folded.files,
+            report.folded.records,
+            report.out_dir.display()
+        );
     }
     Ok(report.all_ok())
 }

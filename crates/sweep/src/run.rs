@@ -11,8 +11,14 @@
 //! for it and then resumes from what it wrote). Holding it, the run first deletes the temporary
 //! files a killed run may have left (`.sweep-*.tmp`, and the older `<file>.tmp`): no other
 //! process can be writing them.
+//!
+//! [`run_part`] runs a part of the work: one shard (`sweep run --shard K/N`: its points only,
+//! into its own files, no tables; [`shard`]), or the merge (`sweep merge`: fold the shards'
+//! records, tabulate, launch nothing). A whole run folds the shard files too, so a plain
+//! `sweep run` after the shards launches only the missing points.
 
 pub mod lock;
+pub mod shard;
 
 use std::collections::{HashMap, HashSet};
 use std::fs::OpenOptions;
@@ -30,9 +36,10 @@ use serde_json::{json, Map, Value as Json};
 use crate::error::RunError;
 use crate::outputs;
 use crate::record::{self, point_key, solver_id, PointRecord, SolverId, Status};
-use crate::study::{Plan, Point};
+use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table::{self, write_atomic, Totals, TEMP_PREFIX, TEMP_SUFFIX};
 use lock::DirLock;
+pub use shard::Shard;
 
 /// The record file.
 pub const POINTS_FILE: &str = "points.jsonl";
@@ -80,6 +87,28 @@ pub struct RunReport {
     pub wall: Duration,
     /// Threads used.
     pub jobs: usize,
+    /// The part of the work this run did.
+    pub part: Part,
+    /// What folding the shards' record files into `points.jsonl` found (whole runs, merges).
+    pub folded: shard::Folded,
+    /// A merge that found points without a record: which, by shard (no tables written).
+    pub missing: Option<shard::Missing>,
+}
+
+/// The part of a study's work a run does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// Every point: fold the shard files, launch what has no record, write the tables.
+    Whole,
+    /// Fold the shard files and write the tables, launching nothing (`sweep merge`); with
+    /// points missing, write no tables and report them, grouped by `shards` (or by the count
+    /// of the `run.K-of-N.json` files).
+    Merge {
+        /// The shard count to group missing points by.
+        shards: Option<usize>,
+    },
+    /// One shard: its points only, records into `points.K-of-N.jsonl`, no tables.
+    Shard(Shard),
 }
 
 impl RunReport {
@@ -159,10 +188,16 @@ fn results_files() -> impl Iterator<Item = String> {
         .chain(outputs::CATALOG.iter().map(|o| format!("{}.csv", o.name)))
 }
 
-/// `--force`: delete every file a run writes.
+/// `--force`: delete every file a run writes, the shards' included.
 fn discard_results(dir: &Path) -> Result<(), RunError> {
     for f in results_files() {
         remove_if_exists(&dir.join(f))?;
+    }
+    for (_, f) in shard::points_files(dir)?
+        .into_iter()
+        .chain(shard::run_files(dir)?)
+    {
+        remove_if_exists(&f)?;
     }
     Ok(())
 }
@@ -220,28 +255,65 @@ fn not_ok_text(totals: &Totals) -> String {
 /// `points.jsonl`, keep this plan's records of this solver build), launch the points still to
 /// do (appending each record as it finishes), write the tables and `run.json`.
 pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
+    run_part(plan, opts, Part::Whole)
+}
+
+/// The locks a run holds until it returns (never read: held for their `Drop`).
+#[allow(dead_code)]
+enum Held {
+    Dir(DirLock),
+    Shard(lock::ShardLock),
+}
+
+/// Run `part` of a plan into `opts.out_dir`: [`run`] for [`Part::Whole`]; a shard launches
+/// its points into its own files and writes no tables; a merge folds and tabulates.
+pub fn run_part(plan: &Plan, opts: &RunOptions, part: Part) -> Result<RunReport, RunError> {
     let dir = &opts.out_dir;
     std::fs::create_dir_all(dir).map_err(RunError::io("create", dir))?;
     // Held until this function returns, on every path. The run (its wall time, `started`)
     // begins once it is held.
-    let _lock = DirLock::acquire(dir, &plan.name, opts.wait, |holder| {
+    let waiting = |holder: &str| {
         if opts.verbose {
             eprintln!(
                 "sweep: {} is in use by another sweep run ({holder}); waiting for it to finish",
                 dir.display()
             );
         }
-    })?;
+    };
+    let _lock = match part {
+        Part::Shard(s) => Held::Shard(DirLock::acquire_shard(
+            dir,
+            &s.lock_file(),
+            &plan.name,
+            opts.wait,
+            waiting,
+        )?),
+        _ => Held::Dir(DirLock::acquire(dir, &plan.name, opts.wait, waiting)?),
+    };
     let t0 = Instant::now();
     let started = now_text();
     let id = solver_id();
-    remove_leftover_temporaries(dir)?;
-    if opts.force {
-        discard_results(dir)?;
+    let (points_path, run_path) = match part {
+        Part::Shard(s) => (dir.join(s.points_file()), dir.join(s.run_file())),
+        _ => (dir.join(POINTS_FILE), dir.join(RUN_FILE)),
+    };
+    match part {
+        // Other shards may be writing their temporaries: a shard removes only its own files.
+        Part::Shard(_) if opts.force => {
+            remove_if_exists(&points_path)?;
+            remove_if_exists(&run_path)?;
+        }
+        Part::Shard(_) => {}
+        _ => {
+            remove_leftover_temporaries(dir)?;
+            if opts.force {
+                discard_results(dir)?;
+            }
+        }
     }
-    let points_path = dir.join(POINTS_FILE);
 
-    // Resume.
+    // Resume: a shard from its own file and `points.jsonl` (read only); a whole run or a merge
+    // from `points.jsonl` and every shard file, folded into it.
     let keys: Vec<String> = plan
         .points
         .iter()
@@ -249,11 +321,42 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
         .collect();
     let Resumed {
         mut records,
-        stale,
+        mut stale,
         truncated_tail,
     } = resume(plan, &keys, &points_path)?;
-    let resumed = records.len();
-    let (todo, unique) = to_do(&keys, &records);
+    let mut folded = shard::Folded::default();
+    match part {
+        Part::Shard(_) => {
+            let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
+            shard::read_into(plan, &wanted, &dir.join(POINTS_FILE), &mut records)?;
+        }
+        _ => {
+            folded = shard::fold(plan, &keys, dir, &points_path, &mut records)?;
+            stale += folded.stale;
+        }
+    }
+    let (mut todo, unique) = to_do(&keys, &records);
+    let mut resumed = records.len();
+    match part {
+        Part::Shard(s) => {
+            // This shard's launches: the first index of each key, among its indices.
+            let first = shard::first_of_key(&keys);
+            let mine = (0..keys.len()).filter(|&i| s.contains(i) && first[i] == i);
+            resumed = mine.filter(|&i| records.contains_key(&keys[i])).count();
+            todo.retain(|&i| s.contains(i));
+        }
+        Part::Merge { .. } => todo.clear(),
+        Part::Whole => {}
+    }
+    if todo.len() > HARD_MAX_POINTS {
+        return Err(RunError::TooManyLaunches {
+            study: plan.name.clone(),
+            points: plan.len(),
+            launches: todo.len(),
+            cap: HARD_MAX_POINTS,
+            shards: todo.len().div_ceil(HARD_MAX_POINTS),
+        });
+    }
     let meta = RunMeta {
         plan,
         opts,
@@ -264,11 +367,37 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
         to_compute: todo.len(),
         stale,
         truncated_tail,
+        part,
+        folded: folded.files,
     };
     if opts.verbose {
         eprintln!("{}", meta.announcement());
     }
-    write_atomic(&dir.join(RUN_FILE), &meta.to_bytes(None))?;
+    let report = |totals, computed, wall, folded, missing| RunReport {
+        out_dir: dir.clone(),
+        points: plan.len(),
+        unique,
+        resumed,
+        computed,
+        stale,
+        truncated_tail,
+        totals,
+        wall,
+        jobs: opts.jobs,
+        part,
+        folded,
+        missing,
+    };
+    if let Part::Merge { shards } = part {
+        let missing = shard::missing(dir, &keys, &records, shard::known_count(dir, shards)?);
+        if missing.points > 0 {
+            // Incomplete: no tables (a single run's never lack a row), no run.json.
+            let mut totals = Totals::default();
+            records.values().for_each(|r| totals.add(r.status));
+            return Ok(report(totals, 0, t0.elapsed(), folded, Some(missing)));
+        }
+    }
+    write_atomic(&run_path, &meta.to_bytes(None))?;
 
     // Launch.
     let pool = rayon::ThreadPoolBuilder::new()
@@ -277,7 +406,19 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
     let times = launch(plan, &keys, &todo, &pool, &points_path, opts, &mut records)?;
 
     // Write.
-    let totals = pool.install(|| table::write_tables(plan, &keys, &records, dir, id))?;
+    let totals = match part {
+        Part::Shard(s) => {
+            // A shard's totals: over the points it launches (or resumed).
+            let first = shard::first_of_key(&keys);
+            let mut totals = Totals::default();
+            (0..keys.len())
+                .filter(|&i| s.contains(i) && first[i] == i)
+                .filter_map(|i| records.get(&keys[i]))
+                .for_each(|r| totals.add(r.status));
+            totals
+        }
+        _ => pool.install(|| table::write_tables(plan, &keys, &records, dir, id))?,
+    };
     let wall = t0.elapsed();
     let finished = Finished {
         date: now_text(),
@@ -285,19 +426,8 @@ pub fn run(plan: &Plan, opts: &RunOptions) -> Result<RunReport, RunError> {
         wall_s: wall.as_secs_f64(),
         times: &times,
     };
-    write_atomic(&dir.join(RUN_FILE), &meta.to_bytes(Some(finished)))?;
-    Ok(RunReport {
-        out_dir: dir.clone(),
-        points: plan.len(),
-        unique,
-        resumed,
-        computed: times.count,
-        stale,
-        truncated_tail,
-        totals,
-        wall,
-        jobs: opts.jobs,
-    })
+    write_atomic(&run_path, &meta.to_bytes(Some(finished)))?;
+    Ok(report(totals, times.count, wall, folded, None))
 }
 
 /// What an earlier run left in `points.jsonl` that this run can use.
@@ -461,6 +591,9 @@ struct RunMeta<'a> {
     to_compute: usize,
     stale: usize,
     truncated_tail: bool,
+    part: Part,
+    /// Shard record files folded into `points.jsonl`.
+    folded: usize,
 }
 
 /// The end of a run, for `run.json`.
@@ -484,8 +617,19 @@ impl RunMeta<'_> {
                 self.stale
             ));
         }
+        if self.folded > 0 {
+            notes.push_str(&format!(
+                "; folded {} shard record file(s) into {POINTS_FILE}",
+                self.folded
+            ));
+        }
+        let part = match self.part {
+            Part::Shard(s) => format!(", shard {s} (indices i % {} = {})", s.count, s.index),
+            Part::Merge { .. } => ", merge".into(),
+            Part::Whole => String::new(),
+        };
         format!(
-            "sweep: {}: {} points ({}); {} already done, {} to run on {} thread(s) -> {}{notes}",
+            "sweep: {}: {} points ({}){part}; {} already done, {} to run on {} thread(s) -> {}{notes}",
             self.plan.name,
             self.plan.len(),
             self.plan.shape_text(),
@@ -516,6 +660,17 @@ impl RunMeta<'_> {
             "truncated_tail_dropped": self.truncated_tail,
             "finished": null,
         });
+        match self.part {
+            Part::Shard(s) => {
+                m["shard"] = json!({ "index": s.index, "count": s.count, "rule": "grid index % count == index" });
+                m["pid"] = json!(std::process::id());
+                m["host"] = json!(lock::host_name());
+            }
+            Part::Merge { .. } | Part::Whole => {
+                m["merge"] = json!(matches!(self.part, Part::Merge { .. }));
+                m["shard_files_folded"] = json!(self.folded);
+            }
+        }
         if let Some(f) = finished {
             let (wall, times) = (f.wall_s, f.times);
             m["finished"] = json!(f.date);

@@ -6,7 +6,7 @@
 //! [study]                      # optional
 //! name = "guideway_length"     # default: the file stem; names results/<name>/
 //! combine = "product"          # or "zip"; axes may also share a `group` to be zipped
-//! max_points = 20000           # cap on the grid size (default 20000, at most 200000)
+//! max_points = 20000           # cap on the grid size (default 20000, at most 200000; 1000000 sharded)
 //! on_invalid = "error"         # or "record": invalid points become rows with status "invalid"
 //!
 //! [base]                       # overrides of Params::default() (Table 1), any field
@@ -54,8 +54,13 @@ use crate::overrides::{self, join, KeyError};
 
 /// Default cap on the number of points of a study.
 pub const DEFAULT_MAX_POINTS: usize = 20_000;
-/// Largest cap a study may set with `study.max_points`.
+/// Largest cap of a study run on one machine, and the most launches one process makes.
 pub const HARD_MAX_POINTS: usize = 200_000;
+/// Largest cap a study may set when it is run sharded (`sweep run --shard K/N`, issue 14):
+/// above [`HARD_MAX_POINTS`] a process launches at most that many points (the run refuses
+/// more, `crate::run::shard`), so a larger grid runs only in shards. Every shard expands the
+/// whole plan: ~1.6 KB of memory a point (studies/README.md, "On a cluster").
+pub const SHARDED_MAX_POINTS: usize = 1_000_000;
 
 /// Names of the derived ratio axes.
 pub const MASS_RATIO: &str = "mass_ratio";
@@ -658,10 +663,10 @@ impl Builder<'_> {
         max_points: Option<usize>,
     ) -> Result<usize, StudyError> {
         let cap = match max_points {
-            Some(m) if m == 0 || m > HARD_MAX_POINTS => {
+            Some(m) if m == 0 || m > SHARDED_MAX_POINTS => {
                 return Err(self.err(
                     "study.max_points",
-                    format!("must lie in 1..={HARD_MAX_POINTS}, not {m}"),
+                    format!("must lie in 1..={SHARDED_MAX_POINTS}, not {m}"),
                 ))
             }
             Some(m) => m,
@@ -672,10 +677,10 @@ impl Builder<'_> {
             .try_fold(1usize, |acc, d| acc.checked_mul(d.len));
         let shape = shape_text(axes, dims);
         let raise =
-            format!("; raise study.max_points (at most {HARD_MAX_POINTS}) if that is meant");
+            format!("; raise study.max_points (at most {HARD_MAX_POINTS}, or {SHARDED_MAX_POINTS} run sharded) if that is meant");
         let reason = match count {
             Some(n) if n <= cap => return Ok(n),
-            Some(n) if cap < HARD_MAX_POINTS => {
+            Some(n) if cap < SHARDED_MAX_POINTS => {
                 format!("the grid has {n} points ({shape}), above the cap of {cap}{raise}")
             }
             Some(n) => {
@@ -1777,13 +1782,13 @@ mod tests {
         assert!(!r.contains("e+") && !r.contains("000000000000"), "{r}");
         // Below the overflow, the count is exact: 2^40 points.
         let axes: String = (0..40).map(|i| two_sets(format!("z{i}"))).collect();
-        let (_, r) = key_of(plan(&format!("[study]\nmax_points = 200000\n{axes}")).unwrap_err());
+        let (_, r) = key_of(plan(&format!("[study]\nmax_points = 1000000\n{axes}")).unwrap_err());
         assert!(
             r.contains("the grid has 1099511627776 points (2 (z0) x "),
             "{r}"
         );
         assert!(
-            r.contains("above the cap of 200000; split the study"),
+            r.contains("above the cap of 1000000; split the study"),
             "{r}"
         );
     }

@@ -11,6 +11,16 @@
 //! whom it waits for. That text is only read while another process holds the lock, and it is
 //! cleared when the lock is released. The file itself is never deleted: a process blocked on
 //! the old file would then get "the" lock while a third one locked a new file of that name.
+//!
+//! Shards (`sweep run --shard K/N`, [`super::shard`]) must not block each other, on one
+//! machine or on a shared filesystem: a shard holds `.sweep.lock` *shared* (no text written:
+//! shared holders would overwrite each other's) and its own `.sweep.K-of-N.lock` exclusive,
+//! holder text and all. Shards of one directory thus run side by side, a second copy of the
+//! same shard is refused naming the first, and a whole-directory run or `sweep merge` (which
+//! holds `.sweep.lock` exclusive, and rewrites `points.jsonl` from the shard files) waits for
+//! or refuses while any shard runs, naming the shards from their lock files. On NFS, Linux
+//! emulates `flock` by POSIX byte-range locks, which the server arbitrates across clients;
+//! Lustre needs the `flock` mount option (README, "On a cluster").
 
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -62,7 +72,7 @@ impl Holder {
 }
 
 /// The host name, from the kernel where it tells (Linux), else from the environment.
-fn host_name() -> String {
+pub(crate) fn host_name() -> String {
     ["/proc/sys/kernel/hostname", "/etc/hostname"]
         .iter()
         .filter_map(|p| std::fs::read_to_string(p).ok())
@@ -82,6 +92,18 @@ fn host_name() -> String {
 pub struct DirLock {
     file: File,
     path: PathBuf,
+    /// Whether this process wrote its text into the file (cleared on drop): the exclusive
+    /// holders only.
+    wrote_text: bool,
+}
+
+/// The locks a shard holds: `.sweep.lock` shared and its own lock file exclusive.
+#[derive(Debug)]
+pub struct ShardLock {
+    /// The shared lock on the directory's lock file.
+    pub dir: DirLock,
+    /// The exclusive lock on the shard's own lock file.
+    pub own: DirLock,
 }
 
 impl DirLock {
@@ -94,7 +116,35 @@ impl DirLock {
         wait: bool,
         waiting: impl FnOnce(&str),
     ) -> Result<DirLock, RunError> {
-        let path = dir.join(LOCK_FILE);
+        DirLock::take(dir, LOCK_FILE, Some(study), wait, waiting)
+    }
+
+    /// Lock `dir` for shard `own_file` (`.sweep.K-of-N.lock`) of `study`: `.sweep.lock`
+    /// shared, then the shard's file exclusive. Refuses (or with `wait` waits) while a
+    /// whole-directory run holds `.sweep.lock`, or another process runs this shard.
+    pub fn acquire_shard(
+        dir: &Path,
+        own_file: &str,
+        study: &str,
+        wait: bool,
+        waiting: impl FnMut(&str),
+    ) -> Result<ShardLock, RunError> {
+        let mut waiting = waiting;
+        let shared = DirLock::take(dir, LOCK_FILE, None, wait, &mut waiting)?;
+        let own = DirLock::take(dir, own_file, Some(study), wait, &mut waiting)?;
+        Ok(ShardLock { dir: shared, own })
+    }
+
+    /// Lock `dir/name`: exclusive, writing this process's text, when `study` is given; shared
+    /// and silent otherwise.
+    fn take(
+        dir: &Path,
+        name: &str,
+        study: Option<&str>,
+        wait: bool,
+        waiting: impl FnOnce(&str),
+    ) -> Result<DirLock, RunError> {
+        let path = dir.join(name);
         let file = OpenOptions::new()
             .read(true)
             .write(true)
@@ -104,7 +154,11 @@ impl DirLock {
             .map_err(RunError::io("open the lock file", &path))?;
         // Called through the trait: std's inherent `File::try_lock` (Rust 1.89) is newer than
         // the workspace's rust-version.
-        match FileExt::try_lock(&file) {
+        let attempt = match study {
+            Some(_) => FileExt::try_lock(&file),
+            None => FileExt::try_lock_shared(&file),
+        };
+        match attempt {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 let holder = holder_text(&path);
@@ -116,12 +170,23 @@ impl DirLock {
                     });
                 }
                 waiting(&holder);
-                FileExt::lock(&file).map_err(RunError::io("lock", &path))?;
+                match study {
+                    Some(_) => FileExt::lock(&file),
+                    None => FileExt::lock_shared(&file),
+                }
+                .map_err(RunError::io("lock", &path))?;
             }
             Err(TryLockError::Error(e)) => return Err(RunError::io("lock", &path)(e)),
         }
-        let mut lock = DirLock { file, path };
-        lock.record(&Holder::this_process(study))?;
+        let mut lock = DirLock {
+            file,
+            path,
+            wrote_text: false,
+        };
+        if let Some(study) = study {
+            lock.record(&Holder::this_process(study))?;
+            lock.wrote_text = true;
+        }
         Ok(lock)
     }
 
@@ -145,13 +210,21 @@ impl DirLock {
 impl Drop for DirLock {
     fn drop(&mut self) {
         // Clear the holder's text while still holding the lock; closing the file releases it.
-        let _ = self.file.set_len(0);
+        // A shared holder wrote nothing, and another shared holder may still be there.
+        if self.wrote_text {
+            let _ = self.file.set_len(0);
+        }
     }
 }
 
 /// The holder's text from the lock file another process holds. It writes it just after
 /// taking the lock, so an empty or partial file is read again a few times before giving up.
+/// `.sweep.lock` held shared by shards has no text: the shards' own lock files name them.
 fn holder_text(path: &Path) -> String {
+    let shards = shard_holders(path);
+    if !shards.is_empty() {
+        return format!("shards, as their lock files say: {}", shards.join("; "));
+    }
     for attempt in 0..20 {
         let mut text = String::new();
         let read = File::open(path).and_then(|mut f| f.read_to_string(&mut text));
@@ -165,6 +238,35 @@ fn holder_text(path: &Path) -> String {
         }
     }
     "a process that has not said who it is".into()
+}
+
+/// The texts of the shard lock files (`.sweep.K-of-N.lock`) beside the directory lock
+/// `path`, when it is empty: the shards that hold it shared (a shard killed with SIGKILL
+/// leaves its text behind, so one of these may be gone; at least one is there).
+fn shard_holders(path: &Path) -> Vec<String> {
+    if path.file_name().is_none_or(|n| n != LOCK_FILE)
+        || std::fs::metadata(path).is_ok_and(|m| m.len() > 0)
+    {
+        return Vec::new();
+    }
+    let Some(dir) = path.parent() else {
+        return Vec::new();
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut found: Vec<String> = entries
+        .filter_map(Result::ok)
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let tag = name.strip_prefix(".sweep.")?.strip_suffix(".lock")?;
+            let text = std::fs::read_to_string(e.path()).ok()?;
+            let h = serde_json::from_str::<Holder>(text.trim()).ok()?;
+            Some(format!("shard {tag}: {}", h.text()))
+        })
+        .collect();
+    found.sort();
+    found
 }
 
 #[cfg(test)]
