@@ -13,6 +13,8 @@
 #               directory); shared by every node
 #   SWEEP_CPUS  CPUs per shard, passed to --cpus-per-task and to sweep's --jobs (default 2)
 #   SWEEP_LOGS  where the jobs' output goes (default: slurm-logs/ under the submit directory)
+#   SWEEP_MERGE_SBATCH  options for the merge job only (e.g. "--mem=32G": a 10^6-point merge
+#               needs ~30 GB, studies/README.md "On a cluster"), split on spaces
 # Prints the two job ids, the last line `array=<id> merge=<id>`. Exit 2 on bad arguments
 # or a study that `sweep check` refuses (nothing submitted).
 set -euo pipefail
@@ -42,7 +44,8 @@ if [ -n "${SWEEP_OUT:-}" ]; then
 fi
 array_id="$(sbatch --parsable --export=ALL --array="0-$((n - 1))" --cpus-per-task="$cpus" \
   --output="$logs/%x-%A_%a.out" "$@" "$here/shard.sbatch" | cut -d';' -f1)"
+read -r -a merge_opts <<< "${SWEEP_MERGE_SBATCH:-}"
 merge_id="$(sbatch --parsable --export=ALL --dependency="afterok:$array_id" \
-  --output="$logs/%x-%j.out" "$@" "$here/merge.sbatch" | cut -d';' -f1)"
+  --output="$logs/%x-%j.out" "$@" "${merge_opts[@]}" "$here/merge.sbatch" | cut -d';' -f1)"
 echo "submit.sh: $(basename "$study"): array job $array_id ($n shards, $cpus CPU(s) each), merge job $merge_id (afterok:$array_id); logs in $logs" >&2
 echo "array=$array_id merge=$merge_id"

@@ -202,6 +202,16 @@ pub struct Loaded {
 
 /// Read `points.jsonl`; `Ok(None)` if it does not exist.
 pub fn read_points(path: &Path) -> Result<Option<Loaded>, RunError> {
+    read_points_keeping(path, |_| true)
+}
+
+/// [`read_points`], keeping only the records `keep` accepts (each is parsed, shown to `keep`
+/// and dropped if refused: a shard reading a merged 10^6-point file holds its own records
+/// only).
+pub fn read_points_keeping(
+    path: &Path,
+    mut keep: impl FnMut(&PointRecord) -> bool,
+) -> Result<Option<Loaded>, RunError> {
     let file = match File::open(path) {
         Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -233,7 +243,9 @@ pub fn read_points(path: &Path) -> Result<Option<Loaded>, RunError> {
                     line: line_no,
                     source,
                 })?;
-            out.records.push(rec);
+            if keep(&rec) {
+                out.records.push(rec);
+            }
         }
         out.valid_len += n as u64;
     }

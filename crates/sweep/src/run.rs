@@ -326,8 +326,14 @@ pub fn run_part(plan: &Plan, opts: &RunOptions, part: Part) -> Result<RunReport,
     } = resume(plan, &keys, &points_path)?;
     let mut folded = shard::Folded::default();
     match part {
-        Part::Shard(_) => {
-            let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
+        Part::Shard(s) => {
+            // Only this shard's keys: the merged file of a 10^6-point study is ~2 GB of
+            // records, ~11 GB in memory, and each shard needs a hundredth of it.
+            let first = shard::first_of_key(&keys);
+            let wanted: HashSet<&str> = (0..keys.len())
+                .filter(|&i| s.contains(i) && first[i] == i)
+                .map(|i| keys[i].as_str())
+                .collect();
             shard::read_into(plan, &wanted, &dir.join(POINTS_FILE), &mut records)?;
         }
         _ => {

@@ -197,35 +197,42 @@ pub fn first_of_key(keys: &[String]) -> Vec<usize> {
 }
 
 /// Add the wanted records of a points file to `records` without modifying the file (the first
-/// record of a key wins; a truncated last line is ignored). Records of another plan are an
-/// error; records of another solver build are counted and skipped. Returns (read, stale).
+/// record of a key wins; a truncated last line is ignored; unwanted records are never held).
+/// Records of another plan are an error; the others not wanted (another solver build's, or
+/// another shard's) are counted and skipped. Returns (read, skipped).
 pub fn read_into(
     plan: &Plan,
     wanted: &HashSet<&str>,
     path: &Path,
     records: &mut HashMap<String, PointRecord>,
 ) -> Result<(usize, usize), RunError> {
-    let Some(loaded) = record::read_points(path)? else {
+    let mut other_plan: Option<(String, String)> = None;
+    let mut skipped = 0;
+    let loaded = record::read_points_keeping(path, |rec| {
+        if rec.plan != plan.plan_sha256 {
+            other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
+            return false;
+        }
+        let keep = wanted.contains(rec.key.as_str());
+        skipped += usize::from(!keep);
+        keep
+    })?;
+    if let Some((study, found)) = other_plan {
+        return Err(RunError::StudyChanged {
+            path: path.to_path_buf(),
+            study,
+            found: found.chars().take(16).collect(),
+            expected: plan.plan_sha256[..16].to_string(),
+        });
+    }
+    let Some(loaded) = loaded else {
         return Ok((0, 0));
     };
-    let (mut read, mut stale) = (0, 0);
+    let read = loaded.records.len();
     for rec in loaded.records {
-        if rec.plan != plan.plan_sha256 {
-            return Err(RunError::StudyChanged {
-                path: path.to_path_buf(),
-                study: rec.study,
-                found: rec.plan.chars().take(16).collect(),
-                expected: plan.plan_sha256[..16].to_string(),
-            });
-        }
-        if wanted.contains(rec.key.as_str()) {
-            read += 1;
-            records.entry(rec.key.clone()).or_insert(rec);
-        } else {
-            stale += 1;
-        }
+        records.entry(rec.key.clone()).or_insert(rec);
     }
-    Ok((read, stale))
+    Ok((read, skipped))
 }
 
 /// The files in `dir` named `<prefix>K-of-N<suffix>`, by shard.
@@ -302,19 +309,50 @@ pub fn fold(
     Ok(out)
 }
 
-/// Write `records` to `path` atomically, one line each, in grid order (then key order).
+/// Write `records` to `path` atomically, one line each, in grid order (then key order),
+/// streamed: a temporary file beside it (named as [`crate::table::write_atomic`] names its
+/// own, so a whole run's start removes one a kill left), flushed to disk, renamed over `path`.
+/// A 10^6-point study's records are ~2 GB of JSON, never held in memory as one buffer.
 pub fn write_records(path: &Path, records: &HashMap<String, PointRecord>) -> Result<(), RunError> {
+    use std::io::Write;
     let mut kept: Vec<&PointRecord> = records.values().collect();
     kept.sort_by(|a, b| (a.index, &a.key).cmp(&(b.index, &b.key)));
-    let mut bytes = Vec::new();
-    for r in kept {
-        serde_json::to_writer(&mut bytes, r).map_err(|source| RunError::Serialise {
-            what: "a point record",
-            source,
-        })?;
-        bytes.push(b'\n');
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map_or_else(|| "points".into(), |n| n.to_string_lossy().into_owned());
+    let prefix = format!("{}{name}.", crate::table::TEMP_PREFIX);
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(crate::table::TEMP_SUFFIX);
+    #[cfg(unix)]
+    {
+        // The permissions `std::fs::write` gives (0666 less the umask), as write_atomic's.
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    crate::table::write_atomic(path, &bytes)
+    let mut tmp = builder
+        .tempfile_in(dir)
+        .map_err(RunError::io("create a temporary file in", dir))?;
+    {
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        for r in kept {
+            serde_json::to_writer(&mut w, r).map_err(|source| RunError::Serialise {
+                what: "a point record",
+                source,
+            })?;
+            w.write_all(b"\n").map_err(RunError::io("write", path))?;
+        }
+        w.flush().map_err(RunError::io("write", path))?;
+    }
+    tmp.as_file()
+        .sync_all()
+        .map_err(RunError::io("write", path))?;
+    tmp.persist(path)
+        .map_err(|e| RunError::io("rename a temporary file into", path)(e.error))?;
+    Ok(())
 }
 
 /// The points without a record, by the shard that launches them.
