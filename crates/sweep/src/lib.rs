@@ -2,14 +2,16 @@
 //!
 //! Design-space exploration for the [`tipoff`] solver: thousands of launches over design
 //! grids, in parallel, resumable, with deterministic tables, and their figures. The `sweep`
-//! binary is the user interface (`sweep run | launch | check | plot`); this library is what it is made of, and what the
+//! binary is the user interface (`sweep run | merge | launch | check | plot`); this library is what it is made of, and what the
 //! benchmark and tests drive directly.
 //!
 //! Pipeline: a study file (TOML, `studies/README.md`) is parsed and checked into a
 //! [`Plan`] (every point resolved to `tipoff::Params` and validated before anything runs),
 //! [`run::run`] computes the points not already in `points.jsonl` across a local rayon pool
 //! and writes `table.csv`, `table.json` and the contour matrices; [`plot::plot_dir`] draws them
-//! (and launch histories) as SVG and PNG.
+//! (and launch histories) as SVG and PNG. [`run::run_part`] runs one shard of a study (its
+//! own record file, no tables) or merges the shards' records into the same tables
+//! ([`run::shard`]).
 //!
 //! ```
 //! use std::path::Path;

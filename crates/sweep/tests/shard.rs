@@ -482,3 +482,31 @@ fn force_on_a_whole_run_discards_the_shard_files_too() {
     assert!(e.contains("14 launched, 0 resumed"), "{e}");
     assert!(shard_files(&out).is_empty() && !out.join("run.0-of-2.json").exists());
 }
+
+#[test]
+fn above_200000_launches_a_study_runs_only_sharded() {
+    let t = TempDir::new().unwrap();
+    // 250 000 points, truly rigid (the plan is expanded, nothing launches).
+    let st = study(&t, "[study]\nmax_points = 250000\n[base]\nmodel = \"rigid_rigid\"\nrigid = \"true\"\n[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 12.0\npoints = 500\n[[axis]]\nparam = \"r1_d\"\nfrom = 2.0\nto = 3.0\npoints = 500\n");
+    let out = t.path().join("big");
+    let o = sweep(&["run", s(&st), "--out", s(&out)], &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("(250000 points) has 250000 points to launch in one process, more than the 200000 one process launches: run it sharded, in at least 2 shards"), "{e}");
+    assert!(
+        !out.join("points.jsonl").exists() && !out.join("run.json").exists(),
+        "nothing ran"
+    );
+    // The cap itself: at most 10^6.
+    let st = study(
+        &t,
+        "[study]\nmax_points = 1000001\n[[axis]]\nparam = \"l_g\"\nvalues = [6.0]\n",
+    );
+    let o = sweep(&["check", s(&st)], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`study.max_points`: must lie in 1..=1000000, not 1000001"),
+        "{}",
+        stderr(&o)
+    );
+}
