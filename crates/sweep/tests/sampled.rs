@@ -261,3 +261,44 @@ fn plot_draws_histograms_scatters_and_index_bars() {
     let bars = String::from_utf8(read(&fig, "sobol_theta_dot_deg.svg")).unwrap();
     assert!(bars.contains("ST (total)") && bars.contains("of 8 base samples used"));
 }
+
+/// A sampled study shards as a grid does (issue 14): three shards and a merge write the
+/// same tables and statistics, byte for byte, as one run.
+#[test]
+fn a_sharded_sampled_study_merges_to_the_single_run() {
+    let t = TempDir::new().unwrap();
+    let s = write(t.path(), "s.toml", &study("saltelli", 4));
+    let o = run(t.path(), &s, "one", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let sweep = |args: &[&str]| {
+        Command::new(BIN)
+            .args(args)
+            .current_dir(t.path())
+            .output()
+            .unwrap()
+    };
+    let study_path = s.to_str().unwrap();
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let o = sweep(&[
+            "run", study_path, "--out", "many", "--shard", &shard, "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "shard {shard}: {}", stderr(&o));
+    }
+    let o = sweep(&["merge", study_path, "--out", "many", "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "merge: {}", stderr(&o));
+    let (one, many) = (t.path().join("one"), t.path().join("many"));
+    for f in [
+        "table.csv",
+        "table.json",
+        "stats.csv",
+        "stats.json",
+        "sensitivity.csv",
+        "sensitivity.json",
+    ] {
+        assert!(
+            read(&one, f) == read(&many, f),
+            "{f} differs between one run and 3 shards + merge"
+        );
+    }
+}
