@@ -52,4 +52,4 @@ pub mod table;
 
 pub use error::{PlotError, ReproduceError, RunError, StudyError};
 pub use run::{run, RunOptions, RunReport};
-pub use study::Plan;
+pub use study::{Plan, Sampling};

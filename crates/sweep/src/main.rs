@@ -638,11 +638,24 @@ fn check_study(args: CheckArgs) -> Result<bool> {
                 .as_ref()
                 .map(|e| format!("  INVALID: {e}"))
                 .unwrap_or_default();
-            text.push_str(&format!(
-                "{:>6}  {}{note}\n",
-                p.index,
-                plan.coords_text(&p.coords)
-            ));
+            let role = |sm: &sweep::Sampling, r: usize| {
+                sm.saltelli_role(r)
+                    .map(|x| format!(" ({x})"))
+                    .unwrap_or_default()
+            };
+            let at = match (&plan.sampling, p.sample) {
+                (Some(sm), Some(r)) if plan.axes.is_empty() => {
+                    format!("sample {r}{}: {}", role(sm, r), sm.values_text(&p.params))
+                }
+                (Some(sm), Some(r)) => format!(
+                    "{}; sample {r}{}: {}",
+                    plan.coords_text(&p.coords),
+                    role(sm, r),
+                    sm.values_text(&p.params)
+                ),
+                _ => plan.coords_text(&p.coords),
+            };
+            text.push_str(&format!("{:>6}  {at}{note}\n", p.index));
         }
     }
     write_stdout(&text)?;

@@ -302,3 +302,29 @@ fn a_sharded_sampled_study_merges_to_the_single_run() {
         );
     }
 }
+
+/// `sweep check` says the design and each quantity's distribution; `--list` each point's
+/// sampled values (and its role in Saltelli's scheme).
+#[test]
+fn check_describes_the_design_and_lists_the_samples() {
+    let t = TempDir::new().unwrap();
+    let s = write(t.path(), "s.toml", &study("saltelli", 2));
+    let o = Command::new(BIN)
+        .args(["check", s.to_str().unwrap(), "--list"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for part in [
+        "8 = 2 base samples x (k + 2 = 4) (saltelli)",
+        "design     saltelli, 2 samples, seed 7",
+        "uncertain  p_max: normal(mean = 70000, sd = 3500)",
+        "uncertain  theta_e: triangular(low = 0.45, mode = 0.5, high = 0.55)",
+        "limit      P(|theta_dot_deg| > 28)",
+        "     0  sample 0 (A): p_max = ",
+        "     1  sample 1 (AB1): p_max = ",
+        "     3  sample 3 (B): p_max = ",
+    ] {
+        assert!(out.contains(part), "missing `{part}` in:\n{out}");
+    }
+}

@@ -177,6 +177,28 @@ impl Sampling {
             .collect()
     }
 
+    /// `p_max = 70123.4, theta_e = 0.5012`: the uncertain quantities' values in `p`, as
+    /// `sweep check --list` shows a sampled point.
+    pub fn values_text(&self, p: &tipoff::Params) -> String {
+        let json = overrides::to_json(p);
+        let value = |q: &Uncertain| match &q.target {
+            Target::MassRatio => p.mass_ratio(),
+            Target::RigidityRatio => p.rigidity_ratio(),
+            Target::Field(f) if f == "d_r" => p.d_r(),
+            Target::Field(f) if f == "j" => p.j(),
+            Target::Field(f) => f
+                .split('.')
+                .try_fold(&json, |node, seg| node.get(seg))
+                .and_then(|v| v.as_f64())
+                .unwrap_or(f64::NAN),
+        };
+        self.uncertain
+            .iter()
+            .map(|q| format!("{} = {}", q.param, num(value(q))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// The role of row `r` in Saltelli's scheme: `A`, `AB<j>` (1-based, A with quantity j's
     /// column from B) or `B`; `None` for the other designs.
     pub fn saltelli_role(&self, r: usize) -> Option<String> {
