@@ -64,7 +64,8 @@ pub use kinematics::Kinematics;
 pub use modes::RootChoice;
 pub use output::{Extremum, Phase, Sample, Solution, Stats, Summary};
 pub use params::{
-    Method, Model, Params, PivotTerm, Rigid, SolverOptions, TimeConvention, VehicleForm,
+    Method, Model, Params, PivotTerm, Rigid, SolverOptions, ThrustCurve, TimeConvention,
+    VehicleForm,
 };
 pub use regime::{Regime, Violation};
 pub use solve::{simulate, takeoff, MAX_SAMPLES};

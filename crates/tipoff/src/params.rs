@@ -210,6 +210,68 @@ pub enum Rigid {
     True,
 }
 
+/// A thrust curve: the thrust `P(t)` linear between `(t, P)` points (s, N) and zero after the
+/// last one (the motor's burnout), module [`crate::kinematics`]. Rules
+/// ([`Params::validate`]): at least two points, the first at `t = 0`, times strictly
+/// increasing, thrusts `>= 0`, finite numbers, and a thrust that somewhere exceeds the weight
+/// component `m_v g sin(theta_E)`. The points are the curve itself, so the parameters' JSON
+/// (and a sweep's resume key) carries them.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct ThrustCurve {
+    /// `[t_i, P_i]`: time (s) and thrust (N), from `t_0 = 0`, times increasing.
+    pub points: Vec<[f64; 2]>,
+}
+
+impl ThrustCurve {
+    /// The paper's ramp as a curve: `(0, 0)`, `(t_b, P_max)`, and `P_max` held to `t_hold`
+    /// (pick `t_hold` beyond `t_R`; after it the thrust stops).
+    pub fn ramp(t_b: f64, p_max: f64, t_hold: f64) -> Self {
+        Self {
+            points: vec![[0.0, 0.0], [t_b, p_max], [t_hold, p_max]],
+        }
+    }
+
+    /// Total impulse `int P dt` over the curve, N s (trapezoids: exact for the linear pieces).
+    pub fn impulse(&self) -> f64 {
+        self.impulse_until(f64::INFINITY)
+    }
+
+    /// Impulse delivered up to time `t`, N s (exact for the piecewise-linear thrust).
+    pub fn impulse_until(&self, t: f64) -> f64 {
+        let mut sum = 0.0;
+        for w in self.points.windows(2) {
+            let ([t0, p0], [t1, p1]) = (w[0], w[1]);
+            if t <= t0 {
+                break;
+            }
+            let te = t.min(t1);
+            let pe = p0 + (p1 - p0) * (te - t0) / (t1 - t0);
+            sum += 0.5 * (p0 + pe) * (te - t0);
+        }
+        sum
+    }
+}
+
+#[cfg(feature = "serde")]
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
+}
+
+#[cfg(feature = "serde")]
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+#[cfg(feature = "serde")]
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
 /// All inputs of one launch. Field docs give meaning, unit and default (Table 1 unless noted).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(
@@ -264,6 +326,26 @@ pub struct Params {
     pub t_b: f64,
     /// `P_max`: plateau thrust, N. Must exceed `m_v g sin(theta_E)`. Default 7.0e4.
     pub p_max: f64,
+    /// A thrust curve in place of the ramp ([`ThrustCurve`]). `None` (default): the paper's
+    /// ramp `t_b`, `p_max`. With a curve `t_b` and `p_max` are not used (the sweep refuses
+    /// them set together with one). Absent from the JSON when `None`.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub thrust_curve: Option<ThrustCurve>,
+    /// A factor on the thrust (the curve's or the ramp's), > 0, for dispersion studies.
+    /// Default 1 (absent from the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_one"))]
+    pub thrust_scale: f64,
+    /// The rail stop: hold the vehicle at `zeta_R` until the thrust first exceeds
+    /// `m_v g sin(theta_E)`, as a launcher's detent does, instead of letting it slide back
+    /// while the thrust builds up (Eq. 2.1 as printed). Default false (absent from the JSON
+    /// then). Module [`crate::kinematics`].
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_false"))]
+    pub rail_stop: bool,
+    /// The guideway's heading: the azimuth of its upward direction, rad, clockwise from north
+    /// (0 north, pi/2 east), in [0, 2 pi). It does not enter the dynamics; it places the
+    /// take-off state in an east-north-up frame. Default 0 (absent from the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub heading: f64,
     /// `g`: gravitational acceleration, m/s^2. Default 9.81 (reproduces the published `t_F`).
     pub g: f64,
     /// Number of free-free vehicle modes `N_v` (>= 1 unless `rigid_vehicle`). Default 10.
@@ -318,6 +400,10 @@ impl Default for Params {
             zeta_f: None,
             t_b: 0.1,
             p_max: 7.0e4,
+            thrust_curve: None,
+            thrust_scale: 1.0,
+            rail_stop: false,
+            heading: 0.0,
             g: 9.81,
             n_v: 10,
             n_g: 10,
@@ -445,6 +531,7 @@ impl Params {
         self.check_vehicle()?;
         self.check_start_on_guideway()?;
         self.check_derived_masses()?;
+        self.check_thrust_curve()?;
         let kin = self.check_axial_motion()?;
         self.check_discretisation(&kin)?;
         self.check_solver()?;
@@ -470,6 +557,8 @@ impl Params {
             ("zeta_r", Some(self.zeta_r)),
             ("t_b", Some(self.t_b)),
             ("p_max", Some(self.p_max)),
+            ("thrust_scale", Some(self.thrust_scale)),
+            ("heading", Some(self.heading)),
             ("d_r", self.d_r),
             ("j", self.j),
             ("zeta_f", self.zeta_f),
@@ -502,6 +591,7 @@ impl Params {
             ("d", self.d, false, "shoe spacing"),
             ("t_b", self.t_b, false, "thrust build-up time"),
             ("p_max", self.p_max, false, "thrust"),
+            ("thrust_scale", self.thrust_scale, false, "thrust factor"),
         ] {
             rule!(ignored || v > 0.0, field, v, "a {what} must be > 0");
         }
@@ -513,6 +603,34 @@ impl Params {
         rule!((0.0..FRAC_PI_2).contains(&theta_e), "theta_e", theta_e,
               "the inclination must lie in [0, pi/2) rad");
         rule!(g >= 0.0, "g", g, "gravity must be >= 0");
+        let heading = self.heading;
+        rule!((0.0..std::f64::consts::TAU).contains(&heading), "heading", heading,
+              "the heading must lie in [0, 2 pi) rad (clockwise from north)");
+        Ok(())
+    }
+
+    /// The thrust curve, if any: enough points, from `t = 0`, times increasing, thrusts finite
+    /// and `>= 0` (each rule names the point, counted from 0).
+    #[rustfmt::skip]
+    fn check_thrust_curve(&self) -> Result<(), ParamError> {
+        let Some(curve) = &self.thrust_curve else { return Ok(()) };
+        let pts = &curve.points;
+        rule!(pts.len() >= 2, "thrust_curve", pts.len(),
+              "a thrust curve needs at least 2 points (it has {})", pts.len());
+        for (i, &[t, f]) in pts.iter().enumerate() {
+            rule!(t.is_finite(), "thrust_curve", t, "point {i}: the time must be a finite number");
+            rule!(f.is_finite(), "thrust_curve", f,
+                  "point {i}: the thrust must be a finite number");
+            rule!(f >= 0.0, "thrust_curve", f, "point {i}: the thrust must be >= 0 N");
+            if i == 0 {
+                rule!(t == 0.0, "thrust_curve", t, "point 0: the curve must start at t = 0 s");
+            } else {
+                let before = pts[i - 1][0];
+                rule!(t > before, "thrust_curve", t,
+                      "point {i}: times must increase (after t = {} s at point {})",
+                      Num(before), i - 1);
+            }
+        }
         Ok(())
     }
 
@@ -572,17 +690,37 @@ impl Params {
     fn check_axial_motion(&self) -> Result<Kinematics, ParamError> {
         let (p_max, zeta_r, zeta_f) = (self.p_max, self.zeta_r, self.zeta_f());
         let weight_along = self.m_v() * self.g * self.theta_e.sin();
-        // Not `p_max > weight_along`: a NaN weight (m_v g overflowing, times sin 0) passes.
-        let too_weak = p_max <= weight_along;
-        rule!(!too_weak, "p_max", p_max,
-              "the thrust must exceed the weight component along the guideway m_v g \
+        let scale = self.thrust_scale;
+        // The field that sets the thrust: the curve, or the ramp's plateau.
+        let (field, peak) = match &self.thrust_curve {
+            Some(c) => ("thrust_curve", c.points.iter().map(|p| p[1]).fold(0.0, f64::max)),
+            None => ("p_max", p_max),
+        };
+        // Not `peak > weight_along`: a NaN weight (m_v g overflowing, times sin 0) passes.
+        let too_weak = peak * scale <= weight_along;
+        let scaled = if scale == 1.0 { String::new() } else {
+            format!(" (times thrust_scale = {}: {} N)", Num(scale), Num(peak * scale))
+        };
+        let what = if self.thrust_curve.is_some() { "the thrust curve's peak" } else { "the thrust" };
+        rule!(!too_weak, field, peak,
+              "{what}{scaled} must exceed the weight component along the guideway m_v g \
                sin(theta_e) = {} N, or the vehicle never leaves", Num(weight_along));
         rule!(self.times != TimeConvention::Paper || zeta_f > zeta_r, "zeta_f", zeta_f,
               "with times = paper the release point zeta(t_F) = zeta_f must lie ahead of the \
                start zeta_r = {} (Eq. 2.4)", Num(zeta_r));
         let kin = Kinematics::new(self);
         let (t_f, t_r, min_zeta) = (kin.t_f(), kin.t_r(), kin.min_zeta());
-        rule!(t_f.is_finite() && t_r.is_finite() && t_r > t_f, "p_max", p_max,
+        if let (Some(c), Some(end)) = (&self.thrust_curve, kin.burnout()) {
+            let stuck = !(t_f.is_finite() && t_r.is_finite());
+            let (zeta, zeta_dot, _) = kin.zeta(end);
+            rule!(!stuck, "thrust_curve", end,
+                  "the motor burns out at t = {} s (the curve's last point, {} points) with the \
+                   vehicle at zeta = {} m, moving at {} m/s: it stops on the rail before {} \
+                   (a burnt-out vehicle coasts; this one does not get off)", Num(end),
+                  c.points.len(), Num(zeta), Num(zeta_dot),
+                  if t_f.is_finite() { "the rear shoe leaves (t_R)" } else { "the front shoe leaves (t_F)" });
+        }
+        rule!(t_f.is_finite() && t_r.is_finite() && t_r > t_f, field, peak,
               "gives no valid switch times (t_F = {}, t_R = {})", Num(t_f), Num(t_r));
         let slid_off = min_zeta < 0.0; // (a NaN min_zeta passes, as it always has)
         rule!(!slid_off, "zeta_r", zeta_r,

@@ -877,15 +877,20 @@ where
     let mut dy0 = solver.state().dy.inner().as_slice().to_vec();
     let mut t0 = solver.state().t;
     hermite[..n].copy_from_slice(solver.state().y.inner().as_slice());
-    // Stop at the end of the thrust ramp if it falls inside the phase: the right-hand side
-    // has a kink in `t` there, which a step should not straddle (the error control would
-    // shrink the step around it anyway, and a screened step must be smooth; module `grid`).
-    let t_b = sys.kin.t_b();
-    let mut stop = if t0 < t_b && t_b < pr.t_end - 1e-12 {
-        t_b
-    } else {
-        pr.t_end
+    // Stop at every kink of the thrust (the end of the ramp `t_b`, a curve's points, the rail
+    // stop's release) that falls inside the phase: the right-hand side has a kink or a jump
+    // in `t` there, which a step should not straddle (the error control would shrink the step
+    // around it anyway, and a screened step must be smooth; module `grid`).
+    let t_end = pr.t_end;
+    let next_stop = |after: f64| {
+        sys.kin
+            .kinks()
+            .iter()
+            .copied()
+            .find(|&k| after < k && k < t_end - 1e-12)
+            .unwrap_or(t_end)
     };
+    let mut stop = next_stop(t0);
     solver.set_stop_time(stop).map_err(|e| {
         integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
     })?;
@@ -980,7 +985,7 @@ where
             if stop == pr.t_end {
                 break;
             }
-            stop = pr.t_end;
+            stop = next_stop(stop);
             solver.set_stop_time(stop).map_err(|e| {
                 integration_error(
                     solver.state().t,

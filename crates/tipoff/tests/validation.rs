@@ -731,3 +731,144 @@ fn shoes_at_the_vehicle_ends_launch() {
         }
     }
 }
+
+fn with_curve(points: Vec<[f64; 2]>) -> Params {
+    Params {
+        thrust_curve: Some(tipoff::ThrustCurve { points }),
+        ..Params::default()
+    }
+}
+
+/// Issue 12: the rules of a thrust curve, each naming the point (from 0) and the value.
+#[test]
+fn thrust_curve_rules() {
+    let ok = vec![[0.0, 0.0], [0.1, 7.0e4], [2.0, 7.0e4]];
+    expect_ok(&with_curve(ok.clone()), "the ramp as a curve");
+    expect_rule(
+        with_curve(vec![[0.0, 7.0e4]]),
+        "thrust_curve",
+        1usize,
+        "at least 2 points",
+    );
+    expect_rule(
+        with_curve(vec![[0.01, 0.0], [0.1, 7.0e4], [2.0, 7.0e4]]),
+        "thrust_curve",
+        0.01,
+        "point 0: the curve must start at t = 0",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [0.1, 7.0e4], [0.1, 7.0e4]]),
+        "thrust_curve",
+        0.1,
+        "point 2: times must increase",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [0.1, 7.0e4], [0.05, 7.0e4]]),
+        "thrust_curve",
+        0.05,
+        "point 2: times must increase",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [0.1, -1.0], [2.0, 7.0e4]]),
+        "thrust_curve",
+        -1.0,
+        "point 1: the thrust must be >= 0",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [f64::NAN, 1.0], [2.0, 7.0e4]]),
+        "thrust_curve",
+        f64::NAN,
+        "point 1: the time must be a finite",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [0.1, f64::INFINITY]]),
+        "thrust_curve",
+        f64::INFINITY,
+        "point 1: the thrust must be a finite",
+    );
+    // m_v g sin(theta_e) = 1600 * 9.81 * sin(0.5) = 7525.06 N (Table 1).
+    let weight = 1600.0 * 9.81 * 0.5_f64.sin();
+    expect_rule(
+        with_curve(vec![[0.0, 0.0], [1.0, 7000.0], [5.0, 7000.0]]),
+        "thrust_curve",
+        7000.0,
+        "the thrust curve's peak must exceed the weight component",
+    );
+    expect_rule(
+        with_curve(vec![[0.0, weight], [5.0, weight]]),
+        "thrust_curve",
+        weight,
+        "must exceed",
+    );
+    // A motor that burns out at 0.2 s at 20 kN: 0.2 s at 20000/1600 - 9.81 sin(0.5) = 7.80
+    // m/s^2 gives 1.56 m/s, which coasts 0.26 m against 4.70 m/s^2: 0.41 m in all, short of
+    // zeta_F - zeta_R = 4.1 m.
+    expect_rule(
+        with_curve(vec![[0.0, 2.0e4], [0.2, 2.0e4]]),
+        "thrust_curve",
+        0.2,
+        "burns out at t = 0.2 s",
+    );
+}
+
+/// The thrust factor scales the ramp or the curve; it must be > 0 and finite, and the scaled
+/// thrust must exceed the weight; the heading lies in [0, 2 pi).
+#[test]
+fn thrust_scale_and_heading_rules() {
+    for v in [0.0, -1.0] {
+        expect_rule(
+            Params {
+                thrust_scale: v,
+                ..Params::default()
+            },
+            "thrust_scale",
+            v,
+            "must be > 0",
+        );
+    }
+    expect_rule(
+        Params {
+            thrust_scale: f64::NAN,
+            ..Params::default()
+        },
+        "thrust_scale",
+        f64::NAN,
+        "finite",
+    );
+    // 7e4 * 0.1 = 7000 N < 7525 N.
+    expect_rule(
+        Params {
+            thrust_scale: 0.1,
+            ..Params::default()
+        },
+        "p_max",
+        7.0e4,
+        "times thrust_scale = 0.1: 7000 N",
+    );
+    expect_ok(
+        &Params {
+            thrust_scale: 1.2,
+            ..Params::default()
+        },
+        "scaled up",
+    );
+    for v in [-0.1, std::f64::consts::TAU, 7.0] {
+        expect_rule(
+            Params {
+                heading: v,
+                ..Params::default()
+            },
+            "heading",
+            v,
+            "[0, 2 pi)",
+        );
+    }
+    expect_ok(
+        &Params {
+            heading: 1.5,
+            rail_stop: true,
+            ..Params::default()
+        },
+        "heading, rail stop",
+    );
+}
