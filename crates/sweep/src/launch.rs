@@ -15,6 +15,7 @@ use serde_json::{json, Map, Value as Json};
 use tipoff::{Params, Phase, Sample, Solution};
 
 use crate::error::{RunError, StudyError};
+use crate::motor::{self, Motor};
 use crate::overrides;
 use crate::record::{self, solver_id};
 use crate::study::sha256_hex;
@@ -29,6 +30,8 @@ pub struct LaunchInput {
     pub sha256: String,
     /// The resolved, validated parameters.
     pub params: Params,
+    /// The motor file named by `thrust_curve`, if any (module [`crate::motor`]).
+    pub motor: Option<Motor>,
 }
 
 /// Read, resolve and validate a parameter file.
@@ -42,7 +45,7 @@ pub fn load(path: &Path) -> Result<LaunchInput, StudyError> {
 
 /// Resolve and validate a parameter file given as text.
 pub fn parse(text: &str, path: &Path) -> Result<LaunchInput, StudyError> {
-    let table: toml::Table = toml::from_str(text).map_err(|source| StudyError::Toml {
+    let mut table: toml::Table = toml::from_str(text).map_err(|source| StudyError::Toml {
         path: path.to_path_buf(),
         what: "parameter file",
         source: Box::new(source),
@@ -57,10 +60,16 @@ pub fn parse(text: &str, path: &Path) -> Result<LaunchInput, StudyError> {
             "a study table: this is a study file (for `sweep run` or `sweep check`); a parameter file holds the parameters at its top level",
         ));
     }
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let motor = motor::resolve_table(&mut table, dir, "")
+        .map_err(|(key, reason)| StudyError::key(path, key, reason))?;
     let mut params = Params::default();
     overrides::apply_table(&mut params, &table, "", &[])
         .map_err(|e| StudyError::key(path, e.key, e.reason))?;
     if let Err(e) = params.validate() {
+        if let (Some(m), motor::KEY) = (&motor, e.field) {
+            return Err(StudyError::key(path, e.field, motor::explain(&e, m)));
+        }
         let set = overrides::fields_set_by(&table, &[]).contains(&e.field.to_string());
         return Err(StudyError::key(
             path,
@@ -79,6 +88,7 @@ pub fn parse(text: &str, path: &Path) -> Result<LaunchInput, StudyError> {
         path: path.to_path_buf(),
         sha256: sha256_hex(text.as_bytes()),
         params,
+        motor,
     })
 }
 
@@ -340,6 +350,7 @@ pub fn write(
         "params": overrides::to_json(&input.params),
         "derived": record::derived(&input.params),
         "summary": sol.summary,
+        "motor": input.motor.as_ref().map(|m| motor_json(m, &input.params, sol.summary.t_r)),
         "history": columns,
     });
     let mut bytes = serde_json::to_vec(&doc).map_err(|source| RunError::Serialise {
@@ -348,6 +359,39 @@ pub fn write(
     })?;
     bytes.push(b'\n');
     write_atomic(json_path, &bytes)
+}
+
+/// The motor file of a launch as `history.json` records it: file, hash, RASP header, total
+/// impulse, burnout on the rail, propellant burnt on the rail.
+fn motor_json(m: &Motor, p: &Params, t_r: f64) -> Json {
+    let burnt = motor::propellant_burnt(m, t_r);
+    json!({
+        "file": m.given,
+        "sha256": m.sha256,
+        "header": m.header,
+        "points": m.curve.points.len(),
+        "total_impulse_n_s": m.curve.impulse(),
+        "thrust_scale": p.thrust_scale,
+        "burnout_on_rail_s": tipoff::Kinematics::new(p).burnout(),
+        "propellant_burnt_on_rail_kg": burnt.map(|b| b.0),
+        "propellant_kg": burnt.map(|b| b.1),
+    })
+}
+
+/// The text `sweep launch` prints: [`summary_text`], then the motor's lines if the launch
+/// names a motor file ([`motor::launch_text`]).
+pub fn launch_text(input: &LaunchInput, sol: &Solution) -> String {
+    let mut out = summary_text(sol);
+    if let Some(m) = &input.motor {
+        let burnout = tipoff::Kinematics::new(&input.params).burnout();
+        out.push_str(&motor::launch_text(
+            m,
+            &input.params,
+            sol.summary.t_r,
+            burnout,
+        ));
+    }
+    out
 }
 
 /// A short text summary of a launch, as `sweep launch` prints it.

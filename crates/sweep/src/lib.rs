@@ -37,6 +37,7 @@ pub mod axis;
 pub mod error;
 pub mod export;
 pub mod launch;
+pub mod motor;
 pub mod outputs;
 pub mod overrides;
 pub mod plot;

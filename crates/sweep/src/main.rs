@@ -382,7 +382,7 @@ fn launch_one(args: LaunchArgs) -> Result<bool> {
         write_stdout(&format!(
             "{}\n{}wrote {} samples to {} and {}\n",
             params.display(),
-            launch::summary_text(&sol),
+            launch::launch_text(&input, &sol),
             sol.history.len(),
             csv.display(),
             json.display()

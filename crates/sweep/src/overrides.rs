@@ -58,10 +58,59 @@ pub fn to_json(p: &Params) -> Json {
     serde_json::to_value(p).expect("Params serialises to JSON")
 }
 
-/// JSON of `Params::default()`, the reference for key names and types.
+/// The parameters the solver leaves out of its JSON while they hold their defaults (so that
+/// the JSON, and the resume keys, of launches without them stay as they were), with those
+/// defaults: an override table may still set them.
+fn optional_defaults() -> [(&'static str, Json); 4] {
+    [
+        (crate::motor::KEY, Json::Null),
+        ("thrust_scale", Json::from(1.0)),
+        ("rail_stop", Json::Bool(false)),
+        ("heading", Json::from(0.0)),
+    ]
+}
+
+/// Add the [`optional_defaults`] a JSON object of parameters leaves out.
+fn with_optional(obj: &mut Map<String, Json>) {
+    for (k, v) in optional_defaults() {
+        obj.entry(k).or_insert(v);
+    }
+}
+
+/// Whether a parameter set holds any of the [`optional_defaults`] away from its default.
+pub(crate) fn has_optional(p: &Params) -> bool {
+    p.thrust_curve.is_some() || p.thrust_scale != 1.0 || p.rail_stop || p.heading != 0.0
+}
+
+/// The JSON of a parameter set for tables: every optional parameter present, the thrust
+/// curve as one value (`null`, or `"<n> points, <impulse> N s"`), so that every point of a
+/// study has the same quantities.
+/// The optional parameters come last, in the order of [`optional_defaults`], at every point.
+pub(crate) fn table_json(p: &Params) -> Json {
+    let mut j = to_json(p);
+    let obj = j.as_object_mut().expect("Params is a JSON object");
+    for (k, default) in optional_defaults() {
+        let v = obj.shift_remove(k).unwrap_or(default);
+        obj.insert(k.into(), v);
+    }
+    if let Some(c) = &p.thrust_curve {
+        obj.insert(
+            crate::motor::KEY.into(),
+            Json::from(format!("{} points, {} N s", c.points.len(), c.impulse())),
+        );
+    }
+    j
+}
+
+/// JSON of `Params::default()` with every optional parameter, the reference for key names and
+/// types.
 pub(crate) fn default_json() -> &'static Json {
     static D: OnceLock<Json> = OnceLock::new();
-    D.get_or_init(|| to_json(&Params::default()))
+    D.get_or_init(|| {
+        let mut j = to_json(&Params::default());
+        with_optional(j.as_object_mut().expect("Params is a JSON object"));
+        j
+    })
 }
 
 /// The default JSON value at a dotted path (`None`: no such parameter).
@@ -183,11 +232,25 @@ fn merge(
     prefix: &str,
     top: bool,
 ) -> Result<(), KeyError> {
+    if top {
+        with_optional(obj);
+    }
     for (k, v) in table {
         if top && (k == MODEL_KEY || k == RIGID_KEY) {
             continue;
         }
         let key = join(prefix, k);
+        if top && k == crate::motor::KEY {
+            // A motor file's curve, resolved by `motor::resolve_table`, replaces any curve.
+            if v.is_str() {
+                return Err(KeyError::new(
+                    &key,
+                    "a motor file is read where a parameter file, `[base]` or a categorical set names it (not on a value axis)",
+                ));
+            }
+            obj.insert(k.clone(), toml_to_json(v, &key)?);
+            continue;
+        }
         let Some(slot) = obj.get_mut(k) else {
             let mut names: Vec<&str> = obj.keys().map(String::as_str).collect();
             if top {
@@ -237,6 +300,9 @@ pub(crate) fn set_path(
     value: &toml::Value,
     key: &str,
 ) -> Result<(), KeyError> {
+    if let Some(o) = json.as_object_mut() {
+        with_optional(o);
+    }
     let mut slot = json;
     for part in path.split('.') {
         slot = slot

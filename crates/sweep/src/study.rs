@@ -360,6 +360,14 @@ impl Plan {
                 });
             }
         };
+        let mut file = file;
+        crate::motor::resolve_study(
+            path,
+            &mut file.base,
+            file.axis
+                .iter_mut()
+                .map(|a| (a.param.as_deref(), a.sets.as_mut())),
+        )?;
         Builder { path }.build(file, text)
     }
 

@@ -124,6 +124,12 @@ fn unit_json(unit: Option<&str>) -> Json {
 /// Every quantity of a parameter set, flattened: `Params` fields (dotted for `solver.*`) with
 /// the optional `d_r`, `j`, `zeta_f` resolved, then `m_v`, `m_g`, `mass_ratio`, `rigidity_ratio`.
 pub fn quantities(p: &Params) -> Vec<(String, Json)> {
+    quantities_as(p, crate::overrides::has_optional(p))
+}
+
+/// [`quantities`], with the optional parameters (thrust curve, ...) when `full`
+/// (`overrides::table_json`); a study has them at every point if it has them at one.
+fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
     fn walk(prefix: &str, v: &Json, d: &Map<String, Json>, out: &mut Vec<(String, Json)>) {
         for (k, x) in v.as_object().expect("object") {
             let name = join(prefix, k);
@@ -138,15 +144,24 @@ pub fn quantities(p: &Params) -> Vec<(String, Json)> {
     }
     let d = record::derived(p);
     let mut out = Vec::new();
-    walk("", &to_json(p), &d, &mut out);
+    walk("", &params_json(p, full), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push((k.to_string(), d[k].clone()));
     }
     out
 }
 
-/// The values of [`quantities`], without the names (same order).
-fn quantity_values(p: &Params) -> Vec<Json> {
+/// The JSON of a point's parameters the quantities walk (with the optional ones if `full`).
+fn params_json(p: &Params, full: bool) -> Json {
+    if full {
+        crate::overrides::table_json(p)
+    } else {
+        to_json(p)
+    }
+}
+
+/// The values of [`quantities_as`], without the names (same order).
+fn quantity_values(p: &Params, full: bool) -> Vec<Json> {
     fn walk(top: bool, v: &Json, d: &Map<String, Json>, out: &mut Vec<Json>) {
         for (k, x) in v.as_object().expect("object") {
             if x.is_object() {
@@ -160,7 +175,7 @@ fn quantity_values(p: &Params) -> Vec<Json> {
     }
     let d = record::derived(p);
     let mut out = Vec::with_capacity(40);
-    walk(true, &to_json(p), &d, &mut out);
+    walk(true, &params_json(p, full), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push(d[k].clone());
     }
@@ -327,11 +342,15 @@ struct Quantities {
 
 impl Quantities {
     fn of(plan: &Plan) -> Self {
-        let first = quantities(&plan.points[0].params);
+        let full = plan
+            .points
+            .iter()
+            .any(|p| crate::overrides::has_optional(&p.params));
+        let first = quantities_as(&plan.points[0].params, full);
         let values: Vec<Vec<Json>> = plan
             .points
             .par_iter()
-            .map(|p| quantity_values(&p.params))
+            .map(|p| quantity_values(&p.params, full))
             .collect();
         let mut varies = vec![false; first.len()];
         for q in &values[1..] {
@@ -874,7 +893,7 @@ mod tests {
     #[test]
     fn quantities_resolve_derived_defaults() {
         let q = quantities(&Params::default());
-        let values = quantity_values(&Params::default());
+        let values = quantity_values(&Params::default(), false);
         assert_eq!(values, q.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>());
         let get = |n: &str| {
             q.iter()
