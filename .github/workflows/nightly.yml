@@ -22,6 +22,13 @@ jobs:
       - uses: Swatinem/rust-cache@v2
       - name: Tests (the README's test command)
         run: cargo test --workspace --release --locked
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.11"
+      - name: Take-off state handed to RocketPy (issue 12)
+        # Makes target/rocketpy-venv, pip install rocketpy, launches a motor-file launch and
+        # checks RocketPy's Flight starts from our initial_solution; exit 1 if a check fails.
+        run: python3 scripts/rocketpy_handoff.py
       - name: Full reproduction
         # --force: start the studies over, so the night's tables come from tonight's solver.
         run: scripts/reproduce.sh --force --quiet

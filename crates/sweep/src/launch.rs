@@ -286,7 +286,7 @@ fn rows(input: &LaunchInput, sol: &Solution) -> Vec<Vec<Cell>> {
         .collect()
 }
 
-/// Write the history as CSV and JSON.
+/// Write the history as CSV and JSON, and the take-off state as `takeoff.json` beside them.
 pub fn write(
     input: &LaunchInput,
     sol: &Solution,
@@ -358,7 +358,19 @@ pub fn write(
         source,
     })?;
     bytes.push(b'\n');
-    write_atomic(json_path, &bytes)
+    write_atomic(json_path, &bytes)?;
+    let doc = crate::takeoff::document(&input.params, &sol.summary.at_t_r);
+    let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
+        what: "the take-off state",
+        source,
+    })?;
+    bytes.push(b'\n');
+    write_atomic(&takeoff_path(json_path), &bytes)
+}
+
+/// `takeoff.json` beside the history's JSON (module [`crate::takeoff`]).
+pub fn takeoff_path(json_path: &Path) -> PathBuf {
+    json_path.with_file_name("takeoff.json")
 }
 
 /// The motor file of a launch as `history.json` records it: file, hash, RASP header, total

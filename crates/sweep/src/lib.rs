@@ -48,6 +48,7 @@ pub mod sample;
 pub mod stats;
 pub mod study;
 pub mod table;
+pub mod takeoff;
 
 pub use error::{PlotError, ReproduceError, RunError, StudyError};
 pub use run::{run, RunOptions, RunReport};

@@ -380,12 +380,13 @@ fn launch_one(args: LaunchArgs) -> Result<bool> {
         .with_context(|| format!("cannot write the history of {}", params.display()))?;
     if !quiet {
         write_stdout(&format!(
-            "{}\n{}wrote {} samples to {} and {}\n",
+            "{}\n{}wrote {} samples to {} and {}, the take-off state to {}\n",
             params.display(),
             launch::launch_text(&input, &sol),
             sol.history.len(),
             csv.display(),
-            json.display()
+            json.display(),
+            launch::takeoff_path(&json).display()
         ))?;
     }
     Ok(true)

@@ -86,11 +86,12 @@ fn number(s: &str, line: usize, what: &str) -> Result<f64, MotorError> {
     }
 }
 
+/// A parsed motor file: the RASP header (`None` for `.csv`), the points (`(0, 0)` first), and
+/// the file's line of each point (0 for an inserted `(0, 0)`).
+pub type Parsed = (Option<EngHeader>, Vec<[f64; 2]>, Vec<usize>);
+
 /// Parse a motor file's text; `eng`: RASP, else CSV.
-pub fn parse(
-    text: &str,
-    eng: bool,
-) -> Result<(Option<EngHeader>, Vec<[f64; 2]>, Vec<usize>), MotorError> {
+pub fn parse(text: &str, eng: bool) -> Result<Parsed, MotorError> {
     let mut header = None;
     let mut points: Vec<[f64; 2]> = Vec::new();
     let mut lines = Vec::new();
@@ -421,7 +422,7 @@ mod tests {
             ("-0.1 5\n", 2, "negative time"),
             ("0.1 5 7\n", 2, "two numbers"),
             ("0.1 abc\n", 2, "not a finite number"),
-            ("0.1 5\n", 0, "at least 2 points"),
+            ("0 5\n", 0, "at least 2 points"),
         ] {
             let e = parse(&format!("{h}{body}"), true).unwrap_err();
             assert_eq!(e.line, line, "{body}: {e:?}");

@@ -74,6 +74,20 @@ fn a_launch_file_names_a_motor_file() {
         serde_json::json!([0.0, 0.0])
     );
     assert!(dir.path().join("out/h.csv").exists());
+    // takeoff.json beside the history: RocketPy's 14 numbers from t_R; the heading default
+    // (north) puts the ENU east component of position and velocity at 0 (module takeoff).
+    let t: Json =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("out/takeoff.json")).unwrap())
+            .unwrap();
+    let sol = t["rocketpy"]["initial_solution"].as_array().unwrap();
+    assert_eq!(sol.len(), 14);
+    assert_eq!(sol[0].as_f64(), Some(t_r));
+    assert_eq!((sol[1].as_f64(), sol[4].as_f64()), (Some(0.0), Some(0.0)));
+    assert_eq!(
+        t["attitude"]["theta_r_rad"],
+        j["summary"]["at_t_r"]["theta_r"]
+    );
+    assert_eq!(sol[11], j["summary"]["at_t_r"]["theta_r_dot"]);
 }
 
 #[test]

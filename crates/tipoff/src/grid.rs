@@ -30,12 +30,13 @@
 //!
 //! *What it rests on, and how that is checked.* The forces must be smooth within a step: the
 //! state is a cubic in `s` (Hermite), the forces are affine in it with coefficients that vary
-//! smoothly with `t` and `theta_r` -- except at the end of the thrust ramp `t_b`, where the
+//! smoothly with `t` and `theta_r` -- except at the end of the thrust ramp `t_b` (and at every
+//! point of a thrust curve, and the rail stop's release: `Kinematics::kinks`), where the
 //! thrust's slope jumps, so the integrator stops there (`solve.rs`) and no step straddles it.
 //! At every point evaluated exactly in a screened step the error is measured against `w`, and
 //! if it exceeds it anywhere, every screened step is evaluated exactly ([`Screen::finish`]).
 //! A feature narrower than the node spacing that leaves no trace at the nodes (impossible for
-//! a cubic state, possible in principle for a kink other than `t_b`) would escape both. The
+//! a cubic state, possible in principle for a kink not among the stops) would escape both. The
 //! unit tests audit the bound at every grid point of every screened step on the benchmark
 //! cases (`solve.rs`, `screening_bound_holds_on_the_benchmark_cases`): the largest error is
 //! 0.18 of `w` (Case 1 with ESDIRK34), 1e-3 of `w` on Case 3. Without the stop at `t_b` the

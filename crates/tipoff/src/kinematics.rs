@@ -455,7 +455,8 @@ impl Kinematics {
         };
         k.t_f = k.time_at(target_f);
         k.t_r = k.time_at(target_r);
-        k.burnout = curve_end.filter(|&e| !(e >= k.t_r));
+        // Before t_R, or the vehicle never leaves (t_R NaN).
+        k.burnout = curve_end.filter(|&e| e < k.t_r || k.t_r.is_nan());
         k
     }
 
