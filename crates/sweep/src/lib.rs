@@ -39,6 +39,7 @@ pub mod axis;
 pub mod error;
 pub mod export;
 pub mod launch;
+pub mod motor;
 pub mod outputs;
 pub mod overrides;
 pub mod plot;
@@ -49,6 +50,7 @@ pub mod sample;
 pub mod stats;
 pub mod study;
 pub mod table;
+pub mod takeoff;
 
 pub use error::{PlotError, ReproduceError, RunError, StudyError};
 pub use run::{run, RunOptions, RunReport};

@@ -365,6 +365,14 @@ impl Plan {
                 });
             }
         };
+        let mut file = file;
+        crate::motor::resolve_study(
+            path,
+            &mut file.base,
+            file.axis
+                .iter_mut()
+                .map(|a| (a.param.as_deref(), a.sets.as_mut())),
+        )?;
         Builder { path }.build(file, text)
     }
 
@@ -609,6 +617,9 @@ impl Builder<'_> {
             sampling: sampling.as_ref(),
         };
         let (points, plan_sha256) = self.expand(&expansion, total)?;
+        if let Some(sm) = &sampling {
+            self.no_ramp_under_a_curve(sm, &points)?;
+        }
         let resume_sha256 = match &sampling {
             Some(sm) if sm.kind.extendable() => sampled::family_sha256(sm, &points),
             _ => plan_sha256.clone(),

@@ -328,3 +328,37 @@ fn check_describes_the_design_and_lists_the_samples() {
         assert!(out.contains(part), "missing `{part}` in:\n{out}");
     }
 }
+
+/// With a motor curve the ramp's `p_max` and `t_b` are unused: sampling them is refused
+/// (exit 2, the key named); `thrust_scale`, the factor on the curve, is what to sample.
+#[test]
+fn a_motor_curve_takes_thrust_scale_not_the_ramp() {
+    let t = TempDir::new().unwrap();
+    let motor = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../motors/progressive.eng");
+    fs::copy(&motor, t.path().join("m.eng")).unwrap();
+    let text = |param: &str| {
+        format!(
+            "[study]\ndesign = \"monte_carlo\"\nsamples = 3\n[base]\nn_v = 2\nn_g = 2\nthrust_curve = \"m.eng\"\n[[uncertain]]\nparam = \"{param}\"\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.02\n"
+        )
+    };
+    let bad = write(t.path(), "bad.toml", &text("p_max"));
+    let o = run(t.path(), &bad, "bad", "1");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("`uncertain[0].param`") && stderr(&o).contains("thrust_scale"),
+        "{}",
+        stderr(&o)
+    );
+    let good = write(t.path(), "good.toml", &text("thrust_scale"));
+    let o = run(t.path(), &good, "good", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (head, rows) = csv_file(&t.path().join("good"), "table.csv");
+    let scales = column(&head, &rows, "thrust_scale");
+    assert_eq!(scales.len(), 3);
+    assert!(
+        scales
+            .iter()
+            .all(|s| (s.parse::<f64>().unwrap() - 1.0).abs() < 0.2),
+        "{scales:?}"
+    );
+}

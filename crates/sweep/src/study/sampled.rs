@@ -190,6 +190,7 @@ impl Sampling {
                 .split('.')
                 .try_fold(&json, |node, seg| node.get(seg))
                 .and_then(|v| v.as_f64())
+                .or_else(|| overrides::default_at(f).and_then(|v| v.as_f64()))
                 .unwrap_or(f64::NAN),
         };
         self.uncertain
@@ -432,11 +433,14 @@ impl Builder<'_> {
         }
         match overrides::default_at(param) {
             Some(v) if v.is_f64() => {
+                // Optional fields (`thrust_scale`, `heading`) are absent from the JSON at
+                // their defaults: then the default is the nominal value.
                 let x = overrides::to_json(base);
                 let value = param
                     .split('.')
                     .try_fold(&x, |node, seg| node.get(seg))
                     .and_then(|v| v.as_f64())
+                    .or(v.as_f64())
                     .expect("a float field of Params");
                 Ok((Target::Field(param.into()), value))
             }
@@ -690,6 +694,30 @@ impl Builder<'_> {
             out.push(limit);
         }
         Ok(out)
+    }
+}
+
+impl Builder<'_> {
+    /// A sampled `p_max` or `t_b` where a point's thrust is a motor curve
+    /// (`thrust_curve`): the ramp they describe is not used there, so the samples would be
+    /// silently ignored. Sample `thrust_scale` instead.
+    pub(super) fn no_ramp_under_a_curve(
+        &self,
+        sm: &Sampling,
+        points: &[super::Point],
+    ) -> Result<(), StudyError> {
+        let Some(curve) = points.iter().find(|p| p.params.thrust_curve.is_some()) else {
+            return Ok(());
+        };
+        for (j, q) in sm.uncertain.iter().enumerate() {
+            if matches!(q.param.as_str(), "p_max" | "t_b") {
+                return Err(self.err(
+                    format!("uncertain[{j}].param"),
+                    format!("`{}` describes the thrust ramp, and point {} (at least) takes its thrust from a `thrust_curve`: sample `thrust_scale` (a factor on the curve) instead", q.param, curve.index),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
