@@ -14,7 +14,7 @@
 use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
@@ -22,7 +22,8 @@ use serde_json::{Map, Value as Json};
 use tipoff::{Model, Params, Rigid};
 
 use crate::error::RunError;
-use crate::study::sha256_hex;
+use crate::outputs::Output;
+use crate::study::{sha256_hex, Plan};
 
 /// Version of the solver crate. `tipoff` and `sweep` share the workspace version
 /// (`version.workspace = true` in both manifests; a test checks it), so this is the solver's.
@@ -190,6 +191,69 @@ pub fn derived(p: &Params) -> Map<String, Json> {
     .collect()
 }
 
+/// Where a record's line is: the file, its byte offset and length (newline included).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LineAt {
+    /// The file (shared by all the records read from it).
+    pub file: Arc<Path>,
+    /// Byte offset of the line.
+    pub offset: u64,
+    /// Length of the line in bytes, its newline included.
+    pub len: u64,
+}
+
+/// A record as a run holds it, by key: what the tables, the totals and the exporters read
+/// (status, error, the outputs the plan tabulates) and where its full line is on disk, so that
+/// `points.jsonl` can be rewritten without holding the records' parameters. A 10^6-point merge
+/// holds a million of these (~0.5 KB each; a whole [`PointRecord`] is ~11 KB in memory).
+#[derive(Clone, Debug)]
+pub struct Kept {
+    /// Grid index of the (first) point with these parameters ([`PointRecord::index`]).
+    pub index: usize,
+    /// Outcome.
+    pub status: Status,
+    /// Why it failed, if it did.
+    pub error: Option<String>,
+    /// The record's values of the outputs the plan tabulates ([`tabulated`]), in that order;
+    /// `None` when the record has no outputs.
+    pub outputs: Option<Box<[(&'static str, Json)]>>,
+    /// Where the record's line is.
+    pub line: LineAt,
+}
+
+impl Kept {
+    /// What a run keeps of `rec`, found at `line`.
+    pub fn of(rec: PointRecord, plan: &Plan, line: LineAt) -> Kept {
+        let outputs = rec.outputs.map(|m| {
+            tabulated(plan)
+                .filter_map(|o| m.get(o.name).map(|v| (o.name, v.clone())))
+                .collect()
+        });
+        Kept {
+            index: rec.index,
+            status: rec.status,
+            error: rec.error,
+            outputs,
+            line,
+        }
+    }
+
+    /// The value of output `name`, if the record has it and the plan tabulates it.
+    pub fn output(&self, name: &str) -> Option<&Json> {
+        self.outputs
+            .as_deref()?
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v)
+    }
+}
+
+/// The outputs the tables and exporters of `plan` read from a record: its columns, then its
+/// matrices (a name may come twice; [`Kept::output`] finds the first).
+pub fn tabulated(plan: &Plan) -> impl Iterator<Item = &'static Output> + '_ {
+    plan.columns.iter().chain(&plan.matrices).copied()
+}
+
 /// What `points.jsonl` held.
 #[derive(Debug, Default)]
 pub struct Loaded {
@@ -213,13 +277,46 @@ pub fn read_points_keeping(
     path: &Path,
     mut keep: impl FnMut(&PointRecord) -> bool,
 ) -> Result<Option<Loaded>, RunError> {
+    let mut records = Vec::new();
+    let Some(scanned) = scan_points(path, |rec, _| {
+        if keep(&rec) {
+            records.push(rec);
+        }
+    })?
+    else {
+        return Ok(None);
+    };
+    Ok(Some(Loaded {
+        records,
+        valid_len: scanned.valid_len,
+        truncated_tail: scanned.truncated_tail,
+    }))
+}
+
+/// What [`scan_points`] found besides the records.
+#[derive(Debug, Default)]
+pub struct Scanned {
+    /// Length in bytes of the complete lines (where to cut a truncated tail).
+    pub valid_len: u64,
+    /// Whether the last line was incomplete (dropped).
+    pub truncated_tail: bool,
+}
+
+/// Read a points file record by record, handing each to `each` with where its line is, in
+/// file order, holding one at a time; `Ok(None)` if the file does not exist. A last line
+/// without its newline is dropped (`truncated_tail`), blank lines are skipped.
+pub fn scan_points(
+    path: &Path,
+    mut each: impl FnMut(PointRecord, LineAt),
+) -> Result<Option<Scanned>, RunError> {
     let file = match File::open(path) {
         Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(RunError::io("read", path)(e)),
     };
-    let mut reader = BufReader::new(file);
-    let mut out = Loaded::default();
+    let shared: Arc<Path> = Arc::from(path);
+    let mut reader = BufReader::with_capacity(1 << 20, file);
+    let mut out = Scanned::default();
     let mut buf = Vec::new();
     let mut line_no = 0;
     loop {
@@ -244,13 +341,37 @@ pub fn read_points_keeping(
                     line: line_no,
                     source,
                 })?;
-            if keep(&rec) {
-                out.records.push(rec);
-            }
+            let at = LineAt {
+                file: Arc::clone(&shared),
+                offset: out.valid_len,
+                len: n as u64,
+            };
+            each(rec, at);
         }
         out.valid_len += n as u64;
     }
     Ok(Some(out))
+}
+
+/// Read the record whose line is at `at` in `file` (the file `at.file`, already open). The
+/// line was read once already: a line that is no longer a record means the file changed
+/// since, which the directory's lock rules out; it is an error naming the byte offset.
+pub fn read_line_at(file: &mut File, at: &LineAt) -> Result<PointRecord, RunError> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut buf = vec![0u8; at.len as usize];
+    file.seek(SeekFrom::Start(at.offset))
+        .and_then(|_| file.read_exact(&mut buf))
+        .map_err(RunError::io("read", &*at.file))?;
+    serde_json::from_slice(buf.strip_suffix(b"\n").unwrap_or(&buf)).map_err(|e| {
+        let what = format!(
+            "the record at byte {} changed since it was read: {e}",
+            at.offset
+        );
+        RunError::io("reread", &*at.file)(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            what,
+        ))
+    })
 }
 
 #[cfg(test)]

@@ -35,7 +35,7 @@ use serde_json::{json, Map, Value as Json};
 
 use crate::error::RunError;
 use crate::outputs;
-use crate::record::{self, point_key, solver_id, PointRecord, SolverId, Status};
+use crate::record::{self, point_key, solver_id, Kept, LineAt, PointRecord, SolverId, Status};
 use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table::{self, write_atomic, Totals, TEMP_PREFIX, TEMP_SUFFIX};
 use lock::DirLock;
@@ -440,15 +440,16 @@ pub fn run_part(plan: &Plan, opts: &RunOptions, part: Part) -> Result<RunReport,
 /// What an earlier run left in `points.jsonl` that this run can use.
 struct Resumed {
     /// The records of this plan and solver build, by key (the first of each key).
-    records: HashMap<String, PointRecord>,
+    records: HashMap<String, Kept>,
     /// Records of another solver build, dropped from the file.
     stale: usize,
     /// Whether an incomplete last line was cut off.
     truncated_tail: bool,
 }
 
-/// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones, cut off
-/// an incomplete last line, and rewrite the file without the records of another solver build.
+/// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones (what a
+/// run needs of them, [`Kept`]), cut off an incomplete last line, and rewrite the file without
+/// the records of another solver build.
 fn resume(plan: &Plan, keys: &[String], points_path: &Path) -> Result<Resumed, RunError> {
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     let mut out = Resumed {
@@ -456,53 +457,47 @@ fn resume(plan: &Plan, keys: &[String], points_path: &Path) -> Result<Resumed, R
         stale: 0,
         truncated_tail: false,
     };
-    let Some(loaded) = record::read_points(points_path)? else {
+    let mut other_plan: Option<(String, String)> = None;
+    let scanned = record::scan_points(points_path, |rec, at| {
+        if rec.plan != plan.resume_sha256 {
+            other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
+        } else if !wanted.contains(rec.key.as_str()) {
+            out.stale += 1;
+        } else if !out.records.contains_key(&rec.key) {
+            let key = rec.key.clone();
+            out.records.insert(key, Kept::of(rec, plan, at));
+        }
+    })?;
+    if let Some((study, found)) = other_plan {
+        return Err(RunError::StudyChanged {
+            path: points_path.to_path_buf(),
+            study,
+            found: found.chars().take(16).collect(),
+            expected: plan.resume_sha256[..16].to_string(),
+        });
+    }
+    let Some(scanned) = scanned else {
         return Ok(out);
     };
-    for rec in loaded.records {
-        if rec.plan != plan.resume_sha256 {
-            return Err(RunError::StudyChanged {
-                path: points_path.to_path_buf(),
-                study: rec.study,
-                found: rec.plan.chars().take(16).collect(),
-                expected: plan.resume_sha256[..16].to_string(),
-            });
-        }
-        if wanted.contains(rec.key.as_str()) {
-            out.records.entry(rec.key.clone()).or_insert(rec);
-        } else {
-            out.stale += 1;
-        }
-    }
-    if loaded.truncated_tail {
+    if scanned.truncated_tail {
         out.truncated_tail = true;
         let f = OpenOptions::new()
             .write(true)
             .open(points_path)
             .map_err(RunError::io("open", points_path))?;
-        f.set_len(loaded.valid_len)
+        f.set_len(scanned.valid_len)
             .map_err(RunError::io("truncate", points_path))?;
     }
     if out.stale > 0 {
         // Keep only the records of this solver build.
-        let mut kept: Vec<&PointRecord> = out.records.values().collect();
-        kept.sort_by_key(|r| r.index);
-        let mut bytes = Vec::new();
-        for r in kept {
-            serde_json::to_writer(&mut bytes, r).map_err(|source| RunError::Serialise {
-                what: "a point record",
-                source,
-            })?;
-            bytes.push(b'\n');
-        }
-        write_atomic(points_path, &bytes)?;
+        shard::write_records(points_path, &mut out.records)?;
     }
     Ok(out)
 }
 
 /// The grid indices to launch (the first point of each key without a record), and the number
 /// of distinct keys.
-fn to_do(keys: &[String], records: &HashMap<String, PointRecord>) -> (Vec<usize>, usize) {
+fn to_do(keys: &[String], records: &HashMap<String, Kept>) -> (Vec<usize>, usize) {
     let mut seen = HashSet::new();
     let todo: Vec<usize> = (0..keys.len())
         .filter(|&i| seen.insert(keys[i].as_str()) && !records.contains_key(&keys[i]))
@@ -520,13 +515,23 @@ fn launch(
     pool: &rayon::ThreadPool,
     points_path: &Path,
     opts: &RunOptions,
-    records: &mut HashMap<String, PointRecord>,
+    records: &mut HashMap<String, Kept>,
 ) -> Result<LaunchTimes, RunError> {
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
         .open(points_path)
         .map_err(RunError::io("open", points_path))?;
+    // Where each appended line goes, for the records held ([`Kept::line`]).
+    let shared: std::sync::Arc<Path> = std::sync::Arc::from(points_path);
+    let mut next = LineAt {
+        file: shared,
+        offset: file
+            .metadata()
+            .map_err(RunError::io("open", points_path))?
+            .len(),
+        len: 0,
+    };
     let pb = progress_bar(todo.len(), opts.progress, &plan.name);
     let abort = AtomicBool::new(false);
     let mut write_error: Option<RunError> = None;
@@ -552,6 +557,7 @@ fn launch(
             })
         });
         for (line, rec) in rx {
+            let len = line.as_ref().map_or(0, |l| l.len() as u64);
             if write_error.is_none() {
                 let result = line
                     .map_err(|source| RunError::Serialise {
@@ -577,7 +583,10 @@ fn launch(
                 pb.set_message(not_ok_text(&launched));
             }
             pb.inc(1);
-            records.insert(rec.key.clone(), rec);
+            next.len = len;
+            let at = next.clone();
+            next.offset += next.len;
+            records.insert(rec.key.clone(), Kept::of(rec, plan, at));
         }
     });
     pb.finish_and_clear();

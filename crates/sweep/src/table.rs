@@ -27,7 +27,7 @@ use crate::error::RunError;
 use crate::export;
 use crate::outputs::Output;
 use crate::overrides::{join, to_json};
-use crate::record::{self, PointRecord, SolverId, Status};
+use crate::record::{self, Kept, SolverId, Status};
 use crate::study::{Axis, AxisKind, AxisValue, Plan};
 
 /// Counts over the grid points, one field per [`Status`] (serialised in this order into
@@ -273,28 +273,38 @@ fn remove_stale_matrices(dir: &Path, current: &[&str]) -> Result<(), RunError> {
 /// previous `table.json` listed that this run no longer writes. `keys[i]` is the record key of
 /// grid point `i`. Per-point work runs on the current rayon pool.
 ///
-/// The steps: find which quantities vary ([`Quantities`]), choose the columns, build the rows
-/// (counting the statuses), drop the stale matrices, then write `table.csv`, `table.json` and
-/// the matrices, each from the same rows.
+/// The steps: find which quantities vary ([`Quantities`]), choose the columns, count the
+/// statuses, drop the stale matrices, then write `table.csv`, `table.json` and the matrices,
+/// each streamed row by row from the same [`Rows`] (no table is ever held in memory whole: a
+/// 10^6-point `table.json` is ~1 GB).
 pub fn write_tables(
     plan: &Plan,
     keys: &[String],
-    records: &HashMap<String, PointRecord>,
+    records: &HashMap<String, Kept>,
     dir: &Path,
     id: &SolverId,
 ) -> Result<Totals, RunError> {
     let quantities = Quantities::of(plan);
     let columns = columns(plan, &quantities);
-    let (rows, totals) = rows(plan, keys, records, &columns, &quantities);
+    let rows = Rows {
+        plan,
+        keys,
+        records,
+        columns: &columns,
+        quantities: &quantities,
+    };
+    let totals = rows.totals();
     let matrices = matrices(plan);
     let matrix_names: Vec<&str> = matrices.iter().map(|o| o.name).collect();
     remove_stale_matrices(dir, &matrix_names)?;
 
     let model_options = model_options(&quantities.fixed());
-    write_atomic(&dir.join("table.csv"), &table_csv(&columns, &rows))?;
+    write_atomic_with(&dir.join("table.csv"), |f| write_table_csv(f, &rows))?;
     let metadata = metadata(plan, id, &quantities, model_options, &totals, &matrix_names);
-    let json = table_json(metadata, plan, &columns, &rows)?;
-    write_atomic(&dir.join("table.json"), &json)?;
+    let head = table_json_head(metadata, plan, &columns)?;
+    write_atomic_with(&dir.join("table.json"), |f| {
+        write_table_json(f, &head, &rows)
+    })?;
     for o in matrices {
         write_atomic(
             &dir.join(format!("{}.csv", o.name)),
@@ -315,34 +325,68 @@ pub fn write_tables(
     Ok(totals)
 }
 
-/// Every quantity of every point ([`quantities`]), and which of them vary across the grid.
+/// The quantities of every point ([`quantities`]): which of them vary across the grid, and the
+/// values of those at each point (the fixed ones are the first point's).
 struct Quantities {
     /// Names and values at the first point.
     first: Vec<(String, Json)>,
-    /// Values at each point, by grid index (same order as `first`).
-    values: Vec<Vec<Json>>,
     /// Whether quantity `i` differs from the first point's at some point.
     varies: Vec<bool>,
+    /// Where quantity `i` is among the varying ones (`None` if fixed).
+    slot: Vec<Option<usize>>,
+    /// The values of the varying quantities at each point, by grid index (in `first` order).
+    varying: Vec<Box<[Json]>>,
 }
 
 impl Quantities {
+    /// Two passes over the points, in parallel: which quantities vary, then their values (so
+    /// a point's fixed quantities are never held: they are most of its ~40).
     fn of(plan: &Plan) -> Self {
         let first = quantities(&plan.points[0].params);
-        let values: Vec<Vec<Json>> = plan
+        let n = first.len();
+        let varies = plan.points[1..]
+            .par_iter()
+            .fold(
+                || vec![false; n],
+                |mut varies, p| {
+                    for (i, v) in quantity_values(&p.params).iter().enumerate() {
+                        varies[i] |= *v != first[i].1;
+                    }
+                    varies
+                },
+            )
+            .reduce(
+                || vec![false; n],
+                |a, b| a.iter().zip(&b).map(|(x, y)| *x || *y).collect(),
+            );
+        let mut slot = vec![None; n];
+        for (s, i) in (0..n).filter(|&i| varies[i]).enumerate() {
+            slot[i] = Some(s);
+        }
+        let varying = plan
             .points
             .par_iter()
-            .map(|p| quantity_values(&p.params))
+            .map(|p| {
+                quantity_values(&p.params)
+                    .into_iter()
+                    .zip(&varies)
+                    .filter_map(|(v, keep)| keep.then_some(v))
+                    .collect()
+            })
             .collect();
-        let mut varies = vec![false; first.len()];
-        for q in &values[1..] {
-            for (i, v) in q.iter().enumerate() {
-                varies[i] |= *v != first[i].1;
-            }
-        }
         Quantities {
             first,
-            values,
             varies,
+            slot,
+            varying,
+        }
+    }
+
+    /// Quantity `i` at grid point `point` (its first-point value if it is fixed).
+    fn value(&self, point: usize, i: usize) -> &Json {
+        match self.slot[i] {
+            Some(s) => &self.varying[point][s],
+            None => &self.first[i].1,
         }
     }
 
@@ -389,45 +433,74 @@ fn columns(plan: &Plan, quantities: &Quantities) -> Vec<Column> {
     columns
 }
 
-/// One row per grid point, in grid order, and the counts of their statuses. A point without a
-/// record is a failed row with the error `no record`.
-fn rows(
-    plan: &Plan,
-    keys: &[String],
-    records: &HashMap<String, PointRecord>,
-    columns: &[Column],
-    quantities: &Quantities,
-) -> (Vec<Vec<Json>>, Totals) {
-    let mut totals = Totals::default();
-    let mut rows: Vec<Vec<Json>> = Vec::with_capacity(plan.len());
-    for (pt, key) in plan.points.iter().zip(keys) {
-        let rec = records.get(key);
+/// The rows of the tables, one per grid point in grid order, each made when it is written. A
+/// point without a record is a failed row with the error `no record`.
+struct Rows<'a> {
+    plan: &'a Plan,
+    keys: &'a [String],
+    records: &'a HashMap<String, Kept>,
+    columns: &'a [Column],
+    quantities: &'a Quantities,
+}
+
+impl Rows<'_> {
+    /// The number of rows (grid points).
+    fn len(&self) -> usize {
+        self.plan.points.len()
+    }
+
+    /// The record of row `i`, if there is one.
+    fn record(&self, i: usize) -> Option<&Kept> {
+        self.records.get(&self.keys[i])
+    }
+
+    /// The counts of the rows' statuses.
+    fn totals(&self) -> Totals {
+        let mut totals = Totals::default();
+        for i in 0..self.len() {
+            totals.add(self.record(i).map_or(Status::Failed, |r| r.status));
+        }
+        totals
+    }
+
+    /// Row `i`: one value per column.
+    fn row(&self, i: usize) -> Vec<Json> {
+        let (plan, pt) = (self.plan, &self.plan.points[i]);
+        let rec = self.record(i);
         let status = rec.map_or(Status::Failed, |r| r.status);
-        totals.add(status);
-        let row = columns
+        self.columns
             .iter()
             .map(|c| match &c.kind {
                 Kind::Index => Json::from(pt.index),
                 Kind::Axis(a) => plan.axes[*a].values[pt.coords[*a]].label(),
                 Kind::Sample => pt.sample.map_or(Json::Null, Json::from),
-                Kind::Quantity(i) => quantities.values[pt.index][*i].clone(),
+                Kind::Quantity(q) => self.quantities.value(pt.index, *q).clone(),
                 Kind::Status => Json::from(status.as_str()),
                 // Only an ok launch has results: the values an out-of-regime launch computed
                 // anyway stay in its record (points.jsonl), never in a table.
                 Kind::Output(o) => rec
                     .filter(|r| r.status == Status::Ok)
-                    .and_then(|r| r.outputs.as_ref())
-                    .and_then(|m| m.get(o.name).cloned())
+                    .and_then(|r| r.output(o.name))
+                    .cloned()
                     .unwrap_or(Json::Null),
                 Kind::Error => match rec {
                     Some(r) => r.error.clone().map_or(Json::Null, Json::String),
                     None => Json::from("no record"),
                 },
             })
-            .collect();
-        rows.push(row);
+            .collect()
     }
-    (rows, totals)
+
+    /// Row `i` as `table.json` writes it: an object, the column names as keys.
+    fn object(&self, i: usize) -> Json {
+        Json::Object(
+            self.columns
+                .iter()
+                .zip(self.row(i))
+                .map(|(c, v)| (c.name.clone(), v))
+                .collect(),
+        )
+    }
 }
 
 /// The outputs written as contour matrices: those of `[outputs] matrices` for a
@@ -599,51 +672,70 @@ fn column_metadata(plan: &Plan, c: &Column) -> Json {
 /// `table.csv`: a plain CSV, the header on line 1, then one row per point. Everything else
 /// (study, solver, grid, model options, totals, units) is in `table.json`, so any CSV reader
 /// takes the file with no options.
-fn table_csv(columns: &[Column], rows: &[Vec<Json>]) -> Vec<u8> {
-    let mut bytes = Vec::new();
-    let mut w = csv::Writer::from_writer(&mut bytes);
-    w.write_record(columns.iter().map(|c| c.name.as_str()))
-        .expect("write to memory");
-    for row in rows {
-        w.write_record(row.iter().map(cell))
-            .expect("write to memory");
+fn write_table_csv(out: impl Write, rows: &Rows) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, out));
+    w.write_record(rows.columns.iter().map(|c| c.name.as_str()))?;
+    for i in 0..rows.len() {
+        w.write_record(rows.row(i).iter().map(cell))?;
     }
-    w.flush().expect("write to memory");
-    drop(w);
-    bytes
+    w.flush()
 }
 
-/// `table.json`: format, metadata, column descriptions, and the rows as objects.
-fn table_json(
-    metadata: Json,
-    plan: &Plan,
-    columns: &[Column],
-    rows: &[Vec<Json>],
-) -> Result<Vec<u8>, RunError> {
-    let json_rows: Vec<Json> = rows
-        .iter()
-        .map(|row| {
-            Json::Object(
-                columns
-                    .iter()
-                    .zip(row)
-                    .map(|(c, v)| (c.name.clone(), v.clone()))
-                    .collect(),
-            )
-        })
-        .collect();
+/// The indentation of `serde_json::to_vec_pretty`, which `table.json` is written in.
+const INDENT: &[u8] = b"  ";
+
+/// `table.json` up to its rows: format, metadata and column descriptions, pretty-printed, and
+/// `"rows": ` (the rows follow, [`write_table_json`]).
+fn table_json_head(metadata: Json, plan: &Plan, columns: &[Column]) -> Result<Vec<u8>, RunError> {
     let doc = json!({
         "format": "tipoff-sweep-table/1",
         "metadata": metadata,
         "columns": columns.iter().map(|c| column_metadata(plan, c)).collect::<Vec<_>>(),
-        "rows": json_rows,
+        "rows": [],
     });
     let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
         what: "table.json",
         source,
     })?;
-    bytes.push(b'\n');
+    let tail = b"[]\n}";
+    assert!(
+        bytes.ends_with(tail),
+        "the document ends with its empty rows"
+    );
+    bytes.truncate(bytes.len() - tail.len());
     Ok(bytes)
+}
+
+/// `table.json`: `head` ([`table_json_head`]), then the rows as objects, one at a time, in the
+/// bytes `serde_json::to_vec_pretty` gives the whole document: each row pretty-printed on its
+/// own and indented two levels deeper (a JSON text has no newline but those the formatter
+/// writes, strings escape theirs), then a newline.
+fn write_table_json(out: impl Write, head: &[u8], rows: &Rows) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, out);
+    let deeper = [b"\n".as_slice(), INDENT, INDENT].concat();
+    w.write_all(head)?;
+    w.write_all(b"[")?;
+    let mut text = Vec::new();
+    for i in 0..rows.len() {
+        w.write_all(if i == 0 { b"" } else { b"," })?;
+        w.write_all(&deeper)?;
+        text.clear();
+        let formatter = serde_json::ser::PrettyFormatter::with_indent(INDENT);
+        let mut ser = serde_json::Serializer::with_formatter(&mut text, formatter);
+        serde::Serialize::serialize(&rows.object(i), &mut ser)?;
+        for line in text.split(|b| *b == b'\n').enumerate() {
+            if line.0 > 0 {
+                w.write_all(&deeper)?;
+            }
+            w.write_all(line.1)?;
+        }
+    }
+    if rows.len() > 0 {
+        w.write_all(b"\n")?;
+        w.write_all(INDENT)?;
+    }
+    w.write_all(b"]\n}\n")?;
+    w.flush()
 }
 
 /// The contour matrix of output `o` of a two-dimensional study: first axis down, second
@@ -651,7 +743,7 @@ fn table_json(
 fn matrix_csv(
     plan: &Plan,
     keys: &[String],
-    records: &HashMap<String, PointRecord>,
+    records: &HashMap<String, Kept>,
     o: &Output,
 ) -> Vec<u8> {
     let (rd, cd) = (&plan.dims[0], &plan.dims[1]);
@@ -667,8 +759,7 @@ fn matrix_csv(
             let key = &keys[r * cd.len + c];
             let v = records
                 .get(key)
-                .and_then(|rec| rec.outputs.as_ref())
-                .and_then(|m| m.get(o.name))
+                .and_then(|rec| rec.output(o.name))
                 .map(cell)
                 .unwrap_or_default();
             line.push(v);
@@ -683,6 +774,7 @@ fn matrix_csv(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::record::PointRecord;
 
     /// Every numeric quantity of a parameter set has a unit (`-` when dimensionless), and
     /// nothing that is not a number has one: the one convention of `table.json`.
@@ -887,5 +979,188 @@ mod tests {
         assert_eq!(get("solver.max_steps"), Json::from(50_000));
         assert_eq!(get("mass_ratio"), Json::from(1600.0 / 1200.0));
         assert_eq!(get("times"), Json::from("paper"));
+    }
+
+    /// `table.csv` as it was written before streaming: the whole file in memory (the
+    /// reference [`write_table_csv`] must equal).
+    fn table_csv_in_memory(columns: &[Column], rows: &[Vec<Json>]) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        let mut w = csv::Writer::from_writer(&mut bytes);
+        w.write_record(columns.iter().map(|c| c.name.as_str()))
+            .expect("write to memory");
+        for row in rows {
+            w.write_record(row.iter().map(cell))
+                .expect("write to memory");
+        }
+        w.flush().expect("write to memory");
+        drop(w);
+        bytes
+    }
+
+    /// `table.json` as it was written before streaming: one `serde_json::Value` document,
+    /// pretty-printed whole (the reference [`write_table_json`] must equal).
+    fn table_json_in_memory(
+        metadata: Json,
+        plan: &Plan,
+        columns: &[Column],
+        rows: &[Vec<Json>],
+    ) -> Vec<u8> {
+        let json_rows: Vec<Json> = rows
+            .iter()
+            .map(|row| {
+                Json::Object(
+                    columns
+                        .iter()
+                        .zip(row)
+                        .map(|(c, v)| (c.name.clone(), v.clone()))
+                        .collect(),
+                )
+            })
+            .collect();
+        let doc = json!({
+            "format": "tipoff-sweep-table/1",
+            "metadata": metadata,
+            "columns": columns.iter().map(|c| column_metadata(plan, c)).collect::<Vec<_>>(),
+            "rows": json_rows,
+        });
+        let mut bytes = serde_json::to_vec_pretty(&doc).unwrap();
+        bytes.push(b'\n');
+        bytes
+    }
+
+    /// A record of point `i` with `status`, `error` and, if `ok`-like, every output of the
+    /// plan's columns (one missing, one a flag).
+    fn kept(plan: &Plan, i: usize, status: Status, error: Option<&str>) -> Kept {
+        let outputs: Map<String, Json> = plan
+            .columns
+            .iter()
+            .skip(1)
+            .enumerate()
+            .map(|(j, o)| {
+                let v = if o.flag {
+                    Json::Bool(j % 2 == 0)
+                } else {
+                    Json::from(0.1 + 0.2 * (i * 7 + j) as f64 - 1e-9)
+                };
+                (o.name.to_string(), v)
+            })
+            .collect();
+        let rec = PointRecord {
+            study: plan.name.clone(),
+            plan: plan.resume_sha256.clone(),
+            key: format!("k{i}"),
+            index: i,
+            axes: Map::new(),
+            status,
+            error: error.map(String::from),
+            wall_ms: 1.0,
+            outputs: (status != Status::Invalid).then_some(outputs),
+            params: serde_json::value::RawValue::from_string("{}".into()).unwrap(),
+            derived: Map::new(),
+        };
+        let at = record::LineAt {
+            file: std::sync::Arc::from(Path::new("points.jsonl")),
+            offset: 0,
+            len: 0,
+        };
+        Kept::of(rec, plan, at)
+    }
+
+    /// The streamed `table.csv` and `table.json` equal, byte for byte, the in-memory ones
+    /// they replace: rows of every status, a missing record, errors with quotes, a newline
+    /// and non-ASCII text, nested metadata with empty objects and arrays; and for a study of
+    /// one point.
+    #[test]
+    fn streamed_tables_equal_the_in_memory_ones() {
+        let two_axes = r#"
+            [[axis]]
+            param = "mass_ratio"
+            from = 0.5
+            to = 2.0
+            steps = 2
+            scale = "log"
+
+            [[axis]]
+            param = "l_g"
+            from = 7.5
+            to = 8.0
+            steps = 1
+
+            [outputs]
+            columns = ["theta_deg", "t_r", "contact_pulled", "min_lambda_1", "steps"]
+        "#;
+        let one_point = "[base]\nl_g = 7.0\n";
+        for text in [two_axes, one_point] {
+            let plan = Plan::from_str(text, Path::new("s.toml")).unwrap();
+            let keys: Vec<String> = (0..plan.len()).map(|i| format!("k{i}")).collect();
+            let errors = [
+                (Status::Ok, None),
+                (
+                    Status::OutOfRegime,
+                    Some("|theta| = 0.3 \"rad\" > 0.26\nline two, \u{3b8}"),
+                ),
+                (Status::Failed, Some("step budget, \\ backslash")),
+                (Status::Invalid, Some("l_g: must exceed l_v")),
+                (Status::Ok, None),
+            ];
+            let records: HashMap<String, Kept> = (0..plan.len())
+                .filter(|i| i % 6 != 5)
+                .map(|i| {
+                    let (status, error) = errors[i % 6];
+                    (keys[i].clone(), kept(&plan, i, status, error))
+                })
+                .collect();
+            let quantities = Quantities::of(&plan);
+            let columns = columns(&plan, &quantities);
+            let rows = Rows {
+                plan: &plan,
+                keys: &keys,
+                records: &records,
+                columns: &columns,
+                quantities: &quantities,
+            };
+            let all: Vec<Vec<Json>> = (0..rows.len()).map(|i| rows.row(i)).collect();
+            let metadata = json!({
+                "study": "s",
+                "nested": {"a": [1, {"b": null, "c": []}], "d": {}},
+                "totals": rows.totals(),
+                "fixed": quantities.fixed(),
+            });
+
+            let mut csv = Vec::new();
+            write_table_csv(&mut csv, &rows).unwrap();
+            let expected = table_csv_in_memory(&columns, &all);
+            assert_eq!(
+                String::from_utf8(csv).unwrap(),
+                String::from_utf8(expected).unwrap()
+            );
+
+            let head = table_json_head(metadata.clone(), &plan, &columns).unwrap();
+            let mut streamed = Vec::new();
+            write_table_json(&mut streamed, &head, &rows).unwrap();
+            let expected = table_json_in_memory(metadata, &plan, &columns, &all);
+            assert_eq!(
+                String::from_utf8(streamed).unwrap(),
+                String::from_utf8(expected).unwrap()
+            );
+        }
+    }
+
+    /// The compact quantities give every point's values as [`quantity_values`] does.
+    #[test]
+    fn compact_quantities_give_every_value() {
+        let text = "[[axis]]\nparam = \"mass_ratio\"\nfrom = 0.5\nto = 2.0\nsteps = 3\n";
+        let plan = Plan::from_str(text, Path::new("s.toml")).unwrap();
+        let q = Quantities::of(&plan);
+        assert!(
+            q.varying.iter().all(|v| v.len() < 10),
+            "only the varying ones"
+        );
+        for p in &plan.points {
+            let all = quantity_values(&p.params);
+            for (i, v) in all.iter().enumerate() {
+                assert_eq!(q.value(p.index, i), v, "point {}, quantity {i}", p.index);
+            }
+        }
     }
 }

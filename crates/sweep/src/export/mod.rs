@@ -12,7 +12,7 @@ use serde_json::{Map, Value as Json};
 
 use crate::error::{num, RunError};
 use crate::outputs::Output;
-use crate::record::{PointRecord, SolverId, Status};
+use crate::record::{Kept, SolverId, Status};
 use crate::study::{DesignKind, Plan, Point};
 use crate::table::{cell, Totals};
 
@@ -28,7 +28,7 @@ pub struct Finished<'a> {
     /// The resume key of each point, in plan order.
     pub keys: &'a [String],
     /// The records by key.
-    pub records: &'a HashMap<String, PointRecord>,
+    pub records: &'a HashMap<String, Kept>,
 }
 
 impl Finished<'_> {
@@ -44,9 +44,7 @@ impl Finished<'_> {
         self.records
             .get(&self.keys[i])
             .filter(|r| r.status == Status::Ok)?
-            .outputs
-            .as_ref()?
-            .get(o.name)?
+            .output(o.name)?
             .as_f64()
     }
 

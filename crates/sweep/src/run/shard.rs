@@ -32,7 +32,7 @@ use std::str::FromStr;
 use serde_json::Value as Json;
 
 use crate::error::RunError;
-use crate::record::{self, PointRecord};
+use crate::record::{self, Kept, LineAt};
 use crate::study::Plan;
 
 /// Shard `index` of `count` (0-based).
@@ -197,25 +197,32 @@ pub fn first_of_key(keys: &[String]) -> Vec<usize> {
 }
 
 /// Add the wanted records of a points file to `records` without modifying the file (the first
-/// record of a key wins; a truncated last line is ignored; unwanted records are never held).
-/// Records of another plan are an error; the others not wanted (another solver build's, or
-/// another shard's) are counted and skipped. Returns (read, skipped).
+/// record of a key wins; a truncated last line is ignored; unwanted records are never held, and
+/// of the wanted ones only what a run needs, [`Kept`]). Records of another plan are an error;
+/// the others not wanted (another solver build's, or another shard's) are counted and skipped.
+/// Returns (read, skipped).
 pub fn read_into(
     plan: &Plan,
     wanted: &HashSet<&str>,
     path: &Path,
-    records: &mut HashMap<String, PointRecord>,
+    records: &mut HashMap<String, Kept>,
 ) -> Result<(usize, usize), RunError> {
     let mut other_plan: Option<(String, String)> = None;
-    let mut skipped = 0;
-    let loaded = record::read_points_keeping(path, |rec| {
+    let (mut read, mut skipped) = (0, 0);
+    record::scan_points(path, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
-            return false;
+            return;
         }
-        let keep = wanted.contains(rec.key.as_str());
-        skipped += usize::from(!keep);
-        keep
+        if !wanted.contains(rec.key.as_str()) {
+            skipped += 1;
+            return;
+        }
+        read += 1;
+        if !records.contains_key(&rec.key) {
+            let key = rec.key.clone();
+            records.insert(key, Kept::of(rec, plan, at));
+        }
     })?;
     if let Some((study, found)) = other_plan {
         return Err(RunError::StudyChanged {
@@ -224,13 +231,6 @@ pub fn read_into(
             found: found.chars().take(16).collect(),
             expected: plan.resume_sha256[..16].to_string(),
         });
-    }
-    let Some(loaded) = loaded else {
-        return Ok((0, 0));
-    };
-    let read = loaded.records.len();
-    for rec in loaded.records {
-        records.entry(rec.key.clone()).or_insert(rec);
     }
     Ok((read, skipped))
 }
@@ -283,7 +283,7 @@ pub fn fold(
     keys: &[String],
     dir: &Path,
     points_path: &Path,
-    records: &mut HashMap<String, PointRecord>,
+    records: &mut HashMap<String, Kept>,
 ) -> Result<Folded, RunError> {
     let shard_files = points_files(dir)?;
     let mut out = Folded::default();
@@ -309,14 +309,17 @@ pub fn fold(
     Ok(out)
 }
 
-/// Write `records` to `path` atomically, one line each, in grid order (then key order),
-/// streamed: a temporary file beside it (named as [`crate::table::write_atomic`] names its
-/// own, so a whole run's start removes one a kill left), flushed to disk, renamed over `path`.
-/// A 10^6-point study's records are ~2 GB of JSON, never held in memory as one buffer.
-pub fn write_records(path: &Path, records: &HashMap<String, PointRecord>) -> Result<(), RunError> {
+/// Write the records held in `records` to `path` atomically, one line each, in grid order
+/// (then key order), streamed: each record is read back from where its line is
+/// ([`Kept::line`]; `path` itself may be one of those files, it is replaced only at the end)
+/// and serialised again, one at a time. The temporary file beside `path` is named as
+/// [`crate::table::write_atomic`] names its own, so a whole run's start removes one a kill
+/// left; it is flushed to disk and renamed over `path`. Each record's `line` then points into
+/// the new file. A 10^6-point study's records are ~2 GB of JSON, never held in memory.
+pub fn write_records(path: &Path, records: &mut HashMap<String, Kept>) -> Result<(), RunError> {
     use std::io::Write;
-    let mut kept: Vec<&PointRecord> = records.values().collect();
-    kept.sort_by(|a, b| (a.index, &a.key).cmp(&(b.index, &b.key)));
+    let mut kept: Vec<(&String, &mut Kept)> = records.iter_mut().collect();
+    kept.sort_by(|a, b| (a.1.index, a.0).cmp(&(b.1.index, b.0)));
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -336,14 +339,28 @@ pub fn write_records(path: &Path, records: &HashMap<String, PointRecord>) -> Res
     let mut tmp = builder
         .tempfile_in(dir)
         .map_err(RunError::io("create a temporary file in", dir))?;
+    let mut sources = Sources::default();
+    let new_file: std::sync::Arc<Path> = std::sync::Arc::from(path);
+    let mut moved: Vec<LineAt> = Vec::with_capacity(kept.len());
     {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
-        for r in kept {
-            serde_json::to_writer(&mut w, r).map_err(|source| RunError::Serialise {
+        let mut offset = 0u64;
+        let mut line = Vec::new();
+        for (_, held) in &kept {
+            let rec = sources.read(held)?;
+            line.clear();
+            serde_json::to_writer(&mut line, &rec).map_err(|source| RunError::Serialise {
                 what: "a point record",
                 source,
             })?;
-            w.write_all(b"\n").map_err(RunError::io("write", path))?;
+            line.push(b'\n');
+            w.write_all(&line).map_err(RunError::io("write", path))?;
+            moved.push(LineAt {
+                file: std::sync::Arc::clone(&new_file),
+                offset,
+                len: line.len() as u64,
+            });
+            offset += line.len() as u64;
         }
         w.flush().map_err(RunError::io("write", path))?;
     }
@@ -352,7 +369,31 @@ pub fn write_records(path: &Path, records: &HashMap<String, PointRecord>) -> Res
         .map_err(RunError::io("write", path))?;
     tmp.persist(path)
         .map_err(|e| RunError::io("rename a temporary file into", path)(e.error))?;
+    for ((_, held), at) in kept.into_iter().zip(moved) {
+        held.line = at;
+    }
     Ok(())
+}
+
+/// The files records are read back from, each opened once.
+#[derive(Default)]
+struct Sources {
+    open: HashMap<std::sync::Arc<Path>, std::fs::File>,
+}
+
+impl Sources {
+    /// The whole record `held` stands for, read back from its line.
+    fn read(&mut self, held: &Kept) -> Result<record::PointRecord, RunError> {
+        let at = &held.line;
+        let file = match self.open.entry(std::sync::Arc::clone(&at.file)) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                let f = std::fs::File::open(&at.file).map_err(RunError::io("read", &*at.file))?;
+                e.insert(f)
+            }
+        };
+        record::read_line_at(file, at)
+    }
 }
 
 /// The points without a record, by the shard that launches them.
@@ -407,7 +448,7 @@ fn shard_state(dir: &Path, s: Shard) -> String {
 pub fn missing(
     dir: &Path,
     keys: &[String],
-    records: &HashMap<String, PointRecord>,
+    records: &HashMap<String, Kept>,
     count: Option<usize>,
 ) -> Missing {
     let first = first_of_key(keys);
