@@ -238,7 +238,8 @@ impl Kept {
         }
     }
 
-    /// The value of output `name`, if the record has it and the plan tabulates it.
+    /// The value of output `name`, if the record has it and the plan tabulates it
+    /// ([`tabulated`]).
     pub fn output(&self, name: &str) -> Option<&Json> {
         self.outputs
             .as_deref()?
@@ -248,10 +249,19 @@ impl Kept {
     }
 }
 
-/// The outputs the tables and exporters of `plan` read from a record: its columns, then its
-/// matrices (a name may come twice; [`Kept::output`] finds the first).
+/// The outputs the tables and exporters of `plan` read from a record, each once: its columns,
+/// then, for a two-dimensional study (the only one with matrices), the matrices' other outputs.
 pub fn tabulated(plan: &Plan) -> impl Iterator<Item = &'static Output> + '_ {
-    plan.columns.iter().chain(&plan.matrices).copied()
+    let matrices: &[&'static Output] = if plan.dims.len() == 2 {
+        &plan.matrices
+    } else {
+        &[]
+    };
+    let in_columns = |o: &&&'static Output| plan.columns.iter().any(|c| c.name == o.name);
+    plan.columns
+        .iter()
+        .chain(matrices.iter().filter(move |o| !in_columns(o)))
+        .copied()
 }
 
 /// What `points.jsonl` held.
