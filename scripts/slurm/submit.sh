@@ -13,8 +13,8 @@
 #               directory); shared by every node
 #   SWEEP_CPUS  CPUs per shard, passed to --cpus-per-task and to sweep's --jobs (default 2)
 #   SWEEP_LOGS  where the jobs' output goes (default: slurm-logs/ under the submit directory)
-#   SWEEP_MERGE_SBATCH  options for the merge job only (e.g. "--mem=32G": a 10^6-point merge
-#               needs ~30 GB, studies/README.md "On a cluster"), split on spaces
+#   SWEEP_MERGE_SBATCH  options for the merge job only (e.g. "--mem=6G": a 10^6-point merge
+#               needs ~4 GB, studies/README.md "On a cluster"), split on spaces
 # Prints the two job ids, the last line `array=<id> merge=<id>`. Exit 2 on bad arguments
 # or a study that `sweep check` refuses (nothing submitted).
 set -euo pipefail
