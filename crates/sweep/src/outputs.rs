@@ -5,7 +5,7 @@
 //! selects which go into `table.csv`/`table.json` and which get contour matrices.
 
 use serde_json::{Map, Value as Json};
-use tipoff::Summary;
+use tipoff::{Params, Summary};
 
 /// One tabulated quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +69,17 @@ pub const CATALOG: &[Output] = &[
     num("newton_failures", "-", "Newton convergence failures, both phases"),
     num("linear_setups", "-", "Jacobian/LU set-ups, both phases"),
     num("rhs_evals", "-", "right-hand-side evaluations, both phases"),
+    // The take-off state in the world (issue 12; `takeoff.json` and crate::takeoff): the CG
+    // in east-north-up, origin at the guideway's lower support, the rail at theta_e towards
+    // `heading`.
+    num("x_enu_t_r", "m", "CG east of the guideway's lower support at t_R"),
+    num("y_enu_t_r", "m", "CG north of the guideway's lower support at t_R"),
+    num("z_enu_t_r", "m", "CG height above the guideway's lower support at t_R"),
+    num("vx_enu_t_r", "m/s", "CG velocity east at t_R"),
+    num("vy_enu_t_r", "m/s", "CG velocity north at t_R"),
+    num("vz_enu_t_r", "m/s", "CG velocity up at t_R"),
+    num("cg_speed_t_r", "m/s", "CG speed at t_R (axial and transverse motion, rigid-body rotation about the rear shoe)"),
+    num("attitude_deg_t_r", "deg", "rigid-body attitude above the horizontal at t_R: theta_e + theta_r (RocketPy's inclination of the body axis)"),
 ];
 
 /// The default selection of `[outputs] columns`.
@@ -98,11 +109,14 @@ fn f(v: f64) -> Json {
     serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number)
 }
 
-/// All quantities of a summary, in catalog order (non-finite numbers become `null`).
-pub fn extract(s: &Summary) -> Map<String, Json> {
+/// All quantities of the summary of a launch with parameters `p`, in catalog order
+/// (non-finite numbers become `null`).
+pub fn extract(p: &Params, s: &Summary) -> Map<String, Json> {
     let st = s.stats();
     let (a, b) = (&s.at_t_f, &s.at_t_r);
-    let values: [Json; 29] = [
+    let sol = crate::takeoff::initial_solution(p, b);
+    let speed = (sol[4] * sol[4] + sol[5] * sol[5] + sol[6] * sol[6]).sqrt();
+    let values: [Json; 37] = [
         f(s.t_f),
         f(s.t_r),
         f(b.theta.to_degrees()),
@@ -132,6 +146,14 @@ pub fn extract(s: &Summary) -> Map<String, Json> {
         Json::from(st.newton_failures),
         Json::from(st.linear_setups),
         Json::from(st.rhs_evals),
+        f(sol[1]),
+        f(sol[2]),
+        f(sol[3]),
+        f(sol[4]),
+        f(sol[5]),
+        f(sol[6]),
+        f(speed),
+        f((p.theta_e + b.theta_r).to_degrees()),
     ];
     debug_assert_eq!(values.len(), CATALOG.len());
     CATALOG
@@ -159,11 +181,52 @@ mod tests {
     fn extracts_every_quantity() {
         let p = tipoff::Params::default().with_model(tipoff::Model::YaoZhang, tipoff::Rigid::True);
         let s = tipoff::takeoff(&p).unwrap();
-        let m = extract(&s);
+        let m = extract(&p, &s);
         assert_eq!(m.len(), CATALOG.len());
         assert_eq!(m["theta_deg"], f(s.theta_deg()));
         assert_eq!(m["theta_dot_deg"], f(s.theta_dot_deg()));
         assert_eq!(m["t_r"], f(s.t_r));
         assert_eq!(m["steps"], Json::from(s.stats().steps));
+    }
+
+    /// The take-off state in ENU against the guideway frame by hand: heading 0 (north), so the
+    /// CG has no east component; its distance from the lower support and its speed are the
+    /// guideway frame's (a rotation keeps lengths); the attitude is theta_e + theta_r.
+    #[test]
+    fn the_take_off_state_in_enu_is_the_guideway_state_rotated() {
+        let p = tipoff::Params::default().with_model(tipoff::Model::YaoZhang, tipoff::Rigid::True);
+        let s = tipoff::takeoff(&p).unwrap();
+        let m = extract(&p, &s);
+        let g = |k: &str| m[k].as_f64().unwrap();
+        let b = &s.at_t_r;
+        let (sn, cs) = b.theta_r.sin_cos();
+        let (x, y) = (b.zeta + p.r1_d * cs, b.w_cg);
+        let (vx, vy) = (b.zeta_dot - p.r1_d * sn * b.theta_r_dot, b.w_cg_dot);
+        assert!(
+            g("x_enu_t_r").abs() < 1e-12 && g("vx_enu_t_r").abs() < 1e-12,
+            "{m:?}"
+        );
+        let r = (g("y_enu_t_r").powi(2) + g("z_enu_t_r").powi(2)).sqrt();
+        let tol = |v: f64| 1e-12 * v.abs().max(1.0);
+        assert!((r - (x * x + y * y).sqrt()).abs() < tol(r), "{r}");
+        let v = (vx * vx + vy * vy).sqrt();
+        assert!(
+            (g("cg_speed_t_r") - v).abs() < tol(v),
+            "{} vs {v}",
+            g("cg_speed_t_r")
+        );
+        // Up the rail: z = x sin(theta_e) + y cos(theta_e).
+        let z = x * p.theta_e.sin() + y * p.theta_e.cos();
+        assert!(
+            (g("z_enu_t_r") - z).abs() < tol(z),
+            "{} vs {z}",
+            g("z_enu_t_r")
+        );
+        let att = (p.theta_e + b.theta_r).to_degrees();
+        assert!(
+            (g("attitude_deg_t_r") - att).abs() < 1e-12,
+            "{}",
+            g("attitude_deg_t_r")
+        );
     }
 }

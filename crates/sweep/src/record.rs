@@ -82,13 +82,18 @@ pub fn solver_id() -> &'static SolverId {
     })
 }
 
-/// Resume key of a point: SHA-256 of the solver identity, the sweep version (a record made
-/// by another sweep build may lack outputs this one tabulates) and the SHA-256 of the point's
-/// canonical parameters ([`crate::study::Point::params_sha256`]).
+/// The record format, in every resume key: raised when the output catalogue grows, so that
+/// records without the new outputs are recomputed (2: the take-off state in ENU, issue 12).
+pub const RECORDS: &str = "records/2";
+
+/// Resume key of a point: SHA-256 of the solver identity, the sweep version and the record
+/// format ([`RECORDS`]: a record made by another sweep build may lack outputs this one
+/// tabulates) and the SHA-256 of the point's canonical parameters
+/// ([`crate::study::Point::params_sha256`]).
 pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
     sha256_hex(
         format!(
-            "{} {} {}\nsweep {}\n{params_sha256}",
+            "{} {} {}\nsweep {} {RECORDS}\n{params_sha256}",
             id.name,
             id.version,
             id.fingerprint,

@@ -128,11 +128,11 @@ pub fn compute(plan: &Plan, pt: &Point, key: &str) -> PointRecord {
     let (status, error, outputs) = match &pt.invalid {
         Some(e) => (Status::Invalid, Some(e.to_string()), None),
         None => match catch_unwind(AssertUnwindSafe(|| tipoff::takeoff(&pt.params))) {
-            Ok(Ok(s)) => (Status::Ok, None, Some(outputs::extract(&s))),
+            Ok(Ok(s)) => (Status::Ok, None, Some(outputs::extract(&pt.params, &s))),
             Ok(Err(tipoff::SolveError::OutOfRegime(o))) => (
                 Status::OutOfRegime,
                 Some(o.to_string()),
-                o.summary.as_ref().map(outputs::extract),
+                o.summary.as_ref().map(|s| outputs::extract(&pt.params, s)),
             ),
             Ok(Err(e)) => (Status::Failed, Some(e.to_string()), None),
             Err(payload) => {
