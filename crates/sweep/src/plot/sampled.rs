@@ -82,6 +82,17 @@ fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
         })
 }
 
+/// A data range with some width: a sample with no spread (every value the same, e.g. an
+/// east coordinate of a rail heading north) gets +-10 % of its value (+-1 at zero), as the
+/// axis does (`ticks::Axis::new`), so its one bar is a tenth of the chart wide.
+fn widened((lo, hi): (f64, f64)) -> (f64, f64) {
+    if hi > lo {
+        return (lo, hi);
+    }
+    let w = if lo != 0.0 { 0.1 * lo.abs() } else { 1.0 };
+    (lo - w, hi + w)
+}
+
 /// Counts of `values` in `bins` equal bins over `[lo, hi]` (the top edge in the last bin).
 fn histogram(values: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<usize> {
     let mut c = vec![0; bins];
@@ -104,7 +115,7 @@ impl Figure for Histogram {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let all = || self.samples.iter().flat_map(|(_, v)| v.iter().copied());
-        let (lo, hi) = range(all()).ok_or("no values")?;
+        let (lo, hi) = widened(range(all()).ok_or("no values")?);
         let span = (hi - lo).max(lo.abs() * 1e-9).max(1e-300);
         // Markers within a span of the data widen the axis; farther ones are in the note.
         let near = |x: f64| x >= lo - span && x <= hi + span;
@@ -658,6 +669,16 @@ mod tests {
         assert_eq!(bin_count(&v, 0.0, 1.0), 60);
         // No spread: 10.
         assert_eq!(bin_count(&[2.0; 5], 2.0, 2.0), 10);
+    }
+
+    #[test]
+    fn a_sample_without_spread_gets_a_range_and_one_bar() {
+        assert_eq!(widened((1.0, 2.0)), (1.0, 2.0));
+        assert_eq!(widened((0.0, 0.0)), (-1.0, 1.0));
+        assert_eq!(widened((-50.0, -50.0)), (-55.0, -45.0));
+        let (lo, hi) = widened((0.0, 0.0));
+        let c = histogram(&[0.0; 7], lo, hi, bin_count(&[0.0; 7], lo, hi));
+        assert_eq!((c.len(), c[5], c.iter().sum::<usize>()), (10, 7, 7));
     }
 
     #[test]
