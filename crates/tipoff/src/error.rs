@@ -126,6 +126,21 @@ pub enum SolveError {
         t_end: f64,
     },
 
+    /// More contact events (lift-offs and impacts of resting shoes) than
+    /// `solver.max_events` allows: the shoes chatter faster than the chattering speed
+    /// `solver.chatter_speed` closes them, or the launch really has that many.
+    #[error("contact events exceed solver.max_events = {max_events} at t = {t} s in the {phase} phase (the last: {last}); raise solver.max_events or solver.chatter_speed")]
+    TooManyEvents {
+        /// Time of the event one past the cap (s).
+        t: f64,
+        /// The cap (`solver.max_events`).
+        max_events: usize,
+        /// Phase of the launch.
+        phase: Phase,
+        /// The last event, in words.
+        last: String,
+    },
+
     /// The state became non-finite.
     #[error("state became non-finite at t = {t} s in the {phase} phase")]
     NonFinite {

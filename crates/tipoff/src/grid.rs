@@ -48,6 +48,7 @@
 //! cases (`tests/paper.rs`); here, a near-tie only the error estimate resolves, the fallback on
 //! a quantity the interpolant cannot follow, and the interpolation itself.
 
+use crate::model::Stage;
 use crate::output::Phase;
 
 /// Exact evaluations per screened step (the end points and three interior instants).
@@ -90,7 +91,7 @@ impl Hermite<'_> {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Forces {
     pub t: f64,
-    pub phase: Phase,
+    pub stage: Stage,
     pub lambda: [f64; 2],
 }
 
@@ -100,8 +101,8 @@ const Q: usize = 4;
 
 /// The screened quantities as maxima; `lambda_2` only in the two-shoe phase (`-inf` in
 /// tip-off, where the summary ignores it).
-fn as_maxima(phase: Phase, lambda: [f64; 2]) -> [f64; Q] {
-    let two = phase == Phase::TwoShoe;
+fn as_maxima(stage: Stage, lambda: [f64; 2]) -> [f64; Q] {
+    let two = stage.phase == Phase::TwoShoe;
     [
         -lambda[0],
         lambda[0],
@@ -114,7 +115,7 @@ fn as_maxima(phase: Phase, lambda: [f64; 2]) -> [f64; Q] {
 struct Screened {
     t0: f64,
     t1: f64,
-    phase: Phase,
+    stage: Stage,
     /// Offset of the step's `4 n` Hermite values in `Screen::hermite`.
     offset: usize,
     /// Its grid points `first * dt ..`, `count` of them.
@@ -173,7 +174,7 @@ impl Screen {
 
     /// Record exact shoe forces.
     pub fn push_exact(&mut self, f: Forces) {
-        let m = as_maxima(f.phase, f.lambda);
+        let m = as_maxima(f.stage, f.lambda);
         for (best, m) in self.best_exact.iter_mut().zip(m) {
             *best = best.max(m);
         }
@@ -197,7 +198,7 @@ impl Screen {
     pub fn screen_step<E, R>(
         &mut self,
         h: &Hermite<'_>,
-        phase: Phase,
+        stage: Stage,
         first: usize,
         count: usize,
         dt: f64,
@@ -241,7 +242,7 @@ impl Screen {
                 v[1] += wk * nk[1];
             }
             self.interp.extend_from_slice(&v);
-            let m = as_maxima(phase, v);
+            let m = as_maxima(stage, v);
             for (mx, m) in max.iter_mut().zip(m) {
                 *mx = mx.max(m);
             }
@@ -252,7 +253,7 @@ impl Screen {
         self.steps.push(Screened {
             t0: h.t0,
             t1: h.t1,
-            phase,
+            stage,
             offset,
             first,
             count,
@@ -265,10 +266,10 @@ impl Screen {
 
     /// Evaluate exactly every screened step that may hold an extremum (all of them if the
     /// interpolation error check fails) and return every exact shoe force in time order.
-    /// `eval` as for [`Screen::screen_step`], with the phase.
+    /// `eval` as for [`Screen::screen_step`], with the stage (phase and bearing shoes).
     pub fn finish<E, R>(mut self, dt: f64, mut eval: E) -> Result<(Vec<Forces>, ScreenStats), R>
     where
-        E: FnMut(f64, Phase, &[f64]) -> Result<[f64; 2], R>,
+        E: FnMut(f64, Stage, &[f64]) -> Result<[f64; 2], R>,
     {
         let margin: [f64; Q] = std::array::from_fn(|q| MARGIN * self.scale[q]);
         // Half-width of a step's interval for quantity q: its error estimate plus the margin.
@@ -313,10 +314,10 @@ impl Screen {
             for i in 0..s.count {
                 let t = (s.first + i) as f64 * dt;
                 h.eval(t, &mut buf);
-                let lambda = eval(t, s.phase, &buf)?;
+                let lambda = eval(t, s.stage, &buf)?;
                 if check {
                     let v = [interp[s.interp + 2 * i], interp[s.interp + 2 * i + 1]];
-                    let (exact, approx) = (as_maxima(s.phase, lambda), as_maxima(s.phase, v));
+                    let (exact, approx) = (as_maxima(s.stage, lambda), as_maxima(s.stage, v));
                     for q in 0..Q {
                         if exact[q].is_finite() {
                             let r = (exact[q] - approx[q]).abs() / width(s, q);
@@ -331,7 +332,7 @@ impl Screen {
                 }
                 out.push(Forces {
                     t,
-                    phase: s.phase,
+                    stage: s.stage,
                     lambda,
                 });
             }
@@ -443,7 +444,15 @@ mod tests {
             };
             let first = 100 * k + 1;
             screen
-                .screen_step(&h, Phase::TipOff, first, 99, dt, &mut buf, eval)
+                .screen_step(
+                    &h,
+                    Stage::captive(Phase::TipOff),
+                    first,
+                    99,
+                    dt,
+                    &mut buf,
+                    eval,
+                )
                 .unwrap();
             brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
         }

@@ -62,10 +62,13 @@ mod tableaus;
 pub use error::{OutOfRegime, ParamError, SolveError};
 pub use kinematics::Kinematics;
 pub use modes::RootChoice;
-pub use output::{Extremum, Phase, Sample, Solution, Stats, Summary};
+pub use output::{
+    ContactEvent, ContactLog, Contacts, EventKind, Extremum, Phase, Sample, Shoe, Solution, Stats,
+    Summary,
+};
 pub use params::{
-    Method, Model, Params, PivotTerm, Rigid, SolverOptions, ThrustCurve, TimeConvention,
-    VehicleForm,
+    Method, Model, Params, PivotTerm, Rigid, ShoeKind, Shoes, SolverOptions, ThrustCurve,
+    TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS,
 };
 pub use regime::{Regime, Violation};
 pub use solve::{simulate, takeoff, MAX_SAMPLES};

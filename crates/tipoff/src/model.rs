@@ -35,7 +35,7 @@
 use crate::kinematics::Kinematics;
 use crate::linsolve::LowRank;
 use crate::modes::{FreeFreeModes, ModeValue, SimplySupportedModes};
-use crate::output::{Phase, Sample};
+use crate::output::{Contacts, Phase, Sample};
 use crate::params::{Params, PivotTerm, VehicleForm};
 use crate::regime::{Check, Instant, Monitor, Violation};
 
@@ -97,6 +97,8 @@ pub(crate) struct System {
     r2_d: f64,
     g_cos: f64,
     g_sin: f64,
+    /// The thrust line's offset from the CG, `e` (m): a pitching moment `P(t) e`.
+    thrust_offset: f64,
     form: VehicleForm,
     pivot: PivotTerm,
     baumgarte: f64,
@@ -125,6 +127,25 @@ struct Contact {
     /// `G`, `G'`.
     g: f64,
     g_dot: f64,
+}
+
+/// The phase and the shoes bearing in it: which constraints the equations hold. Captive
+/// shoes bear throughout the phase ([`Stage::captive`]); a resting shoe that lifted off does
+/// not, and its `G` is then the gap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Stage {
+    pub(crate) phase: Phase,
+    pub(crate) on: Contacts,
+}
+
+impl Stage {
+    /// Every shoe of the phase bearing (the paper's model).
+    pub(crate) fn captive(phase: Phase) -> Self {
+        Stage {
+            phase,
+            on: Contacts::of(phase),
+        }
+    }
 }
 
 /// Scratch space for one right-hand-side evaluation (no allocation on the hot path).
@@ -257,6 +278,7 @@ impl System {
             r2_d: p.d - p.r1_d,
             g_cos: p.g * p.theta_e.cos(),
             g_sin: p.g * p.theta_e.sin(),
+            thrust_offset: p.thrust_offset,
             form: p.vehicle_form,
             pivot: p.pivot,
             baumgarte: p.solver.baumgarte,
@@ -397,7 +419,7 @@ impl System {
             *a = -(dg * vi + sg * qi);
         }
         acc[self.iy()] = -self.g_cos;
-        acc[self.ith()] = self.pivot_moment(tt.thrust, sin) / self.j;
+        acc[self.ith()] = self.pitch_moment(tt.thrust, sin) / self.j;
     }
 
     /// Free accelerations `a_0` (all lambdas zero) into `acc`.
@@ -418,7 +440,7 @@ impl System {
             acc[i] = -(self.damp_g[j] * v[i] + self.stiff_g[j] * q[i]);
         }
         acc[self.iy()] = -self.g_cos;
-        acc[self.ith()] = self.pivot_moment(thrust, q[self.ith()].sin()) / self.j;
+        acc[self.ith()] = self.pitch_moment(thrust, q[self.ith()].sin()) / self.j;
     }
 
     /// Damping, stiffness and load coefficients of a vehicle mode's mass-normalised equation
@@ -453,6 +475,17 @@ impl System {
         match self.form {
             VehicleForm::Galerkin => m.omega * m.omega,
             VehicleForm::Lagrangian => m.k_lagrangian,
+        }
+    }
+
+    /// Every moment on the rigid pitch but the shoes': the pivot term and the thrust offset's
+    /// `P e` (added only when `e != 0`, so that the paper's launches keep their bits).
+    fn pitch_moment(&self, thrust: f64, sin: f64) -> f64 {
+        let m = self.pivot_moment(thrust, sin);
+        if self.thrust_offset == 0.0 {
+            m
+        } else {
+            m + thrust * self.thrust_offset
         }
     }
 
@@ -526,29 +559,51 @@ impl System {
     }
 
     /// Contact multipliers and accelerations at a state. Returns `(lambda, [G_1, G_2])`;
-    /// `scratch.acc` holds `q''` afterwards.
+    /// `scratch.acc` holds `q''` afterwards. A shoe that does not bear has `lambda = 0` and
+    /// its `G` is the gap.
     pub(crate) fn solve_contacts(
         &self,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        st: Stage,
         scratch: &mut Scratch,
     ) -> Option<([f64; 2], [f64; 2])> {
-        self.contact_forces(t, z, phase, scratch, true)
+        self.contact_forces(t, z, st, scratch, true)
+            .map(|(l, g, _)| (l, g))
     }
 
-    /// [`System::solve_contacts`]; with `accelerations == false` the multipliers and `G`
-    /// only (`scratch.acc` then holds the free accelerations `a_0`).
-    fn contact_forces(
+    /// The constraint velocities `[G_1', G_2']` at a state (0 for a shoe the phase does not
+    /// have); `scratch.acc` then holds the free accelerations.
+    pub(crate) fn constraint_velocities(
         &self,
         t: f64,
         z: &[f64],
         phase: Phase,
         scratch: &mut Scratch,
+    ) -> [f64; 2] {
+        let st = Stage {
+            phase,
+            on: Contacts {
+                rear: false,
+                front: false,
+            },
+        };
+        self.contact_forces(t, z, st, scratch, false)
+            .map_or([f64::NAN; 2], |(_, _, gd)| gd)
+    }
+
+    /// [`System::solve_contacts`]; with `accelerations == false` the multipliers and `G`
+    /// only (`scratch.acc` then holds the free accelerations `a_0`). Also returns `G'`.
+    fn contact_forces(
+        &self,
+        t: f64,
+        z: &[f64],
+        st: Stage,
+        scratch: &mut Scratch,
         accelerations: bool,
-    ) -> Option<([f64; 2], [f64; 2])> {
+    ) -> Option<([f64; 2], [f64; 2], [f64; 2])> {
         let Scratch { psi, acc, tt, .. } = scratch;
-        let n = phase.contacts();
+        let n = st.phase.contacts();
         self.time_terms(t, n, tt, psi);
         let sin_cos = z[self.ith()].sin_cos();
         let cos = sin_cos.1;
@@ -560,28 +615,36 @@ impl System {
         let a = self.baumgarte;
         let rhs: [f64; 2] =
             std::array::from_fn(|k| -(c[k].free + 2.0 * a * c[k].g_dot + a * a * c[k].g));
-        let lambda = if n == 2 {
-            let w11 = self.coupling(0, 0, tt, cos);
-            let w12 = self.coupling(0, 1, tt, cos);
-            let w22 = self.coupling(1, 1, tt, cos);
-            let det = w11 * w22 - w12 * w12;
-            if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
-                return None;
+        let (active, count) = st.on.active();
+        let mut lambda = [0.0; 2];
+        match count {
+            2 => {
+                let w11 = self.coupling(0, 0, tt, cos);
+                let w12 = self.coupling(0, 1, tt, cos);
+                let w22 = self.coupling(1, 1, tt, cos);
+                let det = w11 * w22 - w12 * w12;
+                if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
+                    return None;
+                }
+                lambda = [
+                    (w22 * rhs[0] - w12 * rhs[1]) / det,
+                    (w11 * rhs[1] - w12 * rhs[0]) / det,
+                ];
             }
-            [
-                (w22 * rhs[0] - w12 * rhs[1]) / det,
-                (w11 * rhs[1] - w12 * rhs[0]) / det,
-            ]
-        } else {
-            let w11 = self.coupling(0, 0, tt, cos);
-            [rhs[0] / w11, 0.0]
-        };
+            1 => {
+                let k = active[0];
+                lambda[k] = rhs[k] / self.coupling(k, k, tt, cos);
+            }
+            _ => {}
+        }
+        let g = [c[0].g, c[1].g];
+        let g_dot = [c[0].g_dot, c[1].g_dot];
         if !accelerations {
-            return Some((lambda, [c[0].g, c[1].g]));
+            return Some((lambda, g, g_dot));
         }
         // q'' = a_0 + sum_k lambda_k M^-1 dG_k/dq.
         let (nv, nq) = (self.nv, self.nq());
-        for k in 0..n {
+        for &k in &active[..count] {
             let lam = lambda[k];
             let (acc_v, acc_g) = acc[..nq - 2].split_at_mut(nv);
             for ((a, &phi), &inv_mass) in acc_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v) {
@@ -594,7 +657,7 @@ impl System {
             acc[self.iy()] += lam / self.m_v;
             acc[self.ith()] += lam * lever * cos / self.j;
         }
-        Some((lambda, [c[0].g, c[1].g]))
+        Some((lambda, g, g_dot))
     }
 
     /// Jacobian `df/dz` of [`System::rhs`], column-major `n x n` into `jac`, derived by hand
@@ -606,13 +669,13 @@ impl System {
         &self,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        st: Stage,
         scratch: &mut Scratch,
         jac: &mut [f64],
     ) -> bool {
         let n = self.nstates();
         let nq = self.nq();
-        let Some((lambda, _)) = self.solve_contacts(t, z, phase, scratch) else {
+        let Some((lambda, _)) = self.solve_contacts(t, z, st, scratch) else {
             return false;
         };
         let (q, v) = z.split_at(nq);
@@ -628,9 +691,10 @@ impl System {
         // d a0_theta / d theta.
         let da0_th = self.pivot_moment(thrust, cos) / self.j;
         let alpha = self.baumgarte;
-        let ncontacts = phase.contacts();
+        let (active, ncontacts) = st.on.active();
+        let active = &active[..ncontacts];
         // dr_k/dz, r_k = -(free_k + 2 alpha G_k' + alpha^2 G_k).
-        for k in 0..ncontacts {
+        for &k in active {
             let (_, lever) = self.contact_geometry(k, 0.0);
             let dr = &mut scratch.dr[k];
             dr.fill(0.0);
@@ -679,10 +743,10 @@ impl System {
                 *a = (w22 * r0 - w12 * r1) / det;
                 *b = (w11 * r1 - w12 * r0) / det;
             }
-        } else {
-            let w11 = self.coupling(0, 0, &scratch.tt, cos);
-            scratch.dr[0][it] -= dw(0, 0) * lambda[0];
-            for a in scratch.dr[0].iter_mut() {
+        } else if let [k] = *active {
+            let w11 = self.coupling(k, k, &scratch.tt, cos);
+            scratch.dr[k][it] -= dw(k, k) * lambda[k];
+            for a in scratch.dr[k].iter_mut() {
                 *a /= w11;
             }
         }
@@ -733,7 +797,7 @@ impl System {
                 lower.fill(0.0);
                 lower[r] = diag;
             }
-            for k in 0..ncontacts {
+            for &k in active {
                 let d = dr[k][j];
                 let lever = levers[k];
                 if d != 0.0 {
@@ -782,17 +846,18 @@ impl System {
             }
         }
         let mut d_th = da0_th;
-        for k in 0..ncontacts {
+        for &k in active {
             d_th += lambda[k] * levers[k] * (-sin) / self.j;
         }
         lr.dq[it] = d_th;
-        for (k, lever) in levers.iter().enumerate().take(ncontacts) {
-            let b = &mut lr.b[k];
+        for (slot, &k) in active.iter().enumerate() {
+            let lever = &levers[k];
+            let b = &mut lr.b[slot];
             b.clear();
             b.extend(self.phi[k].iter().zip(&self.inv_mass_v).map(|(p, m)| p * m));
             b.extend(psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
             b.extend([1.0 / self.m_v, lever * cos / self.j]);
-            lr.l[k].clone_from(&dr[k]);
+            lr.l[slot].clone_from(&dr[k]);
         }
         true
     }
@@ -803,12 +868,12 @@ impl System {
         &self,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        st: Stage,
         scratch: &mut Scratch,
         dz: &mut [f64],
     ) -> bool {
         let nq = self.nq();
-        let ok = self.solve_contacts(t, z, phase, scratch).is_some();
+        let ok = self.solve_contacts(t, z, st, scratch).is_some();
         dz[..nq].copy_from_slice(&z[nq..]);
         if ok {
             dz[nq..].copy_from_slice(&scratch.acc);
@@ -816,6 +881,83 @@ impl System {
             dz[nq..].fill(f64::NAN);
         }
         ok
+    }
+
+    /// Kinetic energy of the transverse motion `T = v^T M v / 2`, J, with the diagonal mass
+    /// matrix of the equations (`rho_v A_v Ha_j`, `m_g / 2`, `m_v`, `J`); the axial motion
+    /// is prescribed and not in it.
+    pub(crate) fn kinetic_energy(&self, z: &[f64]) -> f64 {
+        let nq = self.nq();
+        let v = &z[nq..];
+        let mut t = 0.0;
+        for (vj, m) in v[..self.nv].iter().zip(&self.inv_mass_v) {
+            t += vj * vj / m;
+        }
+        for vi in &v[self.nv..nq - 2] {
+            t += vi * vi / self.inv_mass_g;
+        }
+        t += self.m_v * v[self.iy()] * v[self.iy()] + self.j * v[self.ith()] * v[self.ith()];
+        0.5 * t
+    }
+
+    /// An impact: the impulses `Lambda_k` at the shoes of `set` (of the phase's) that take
+    /// their constraint velocities `G_k'` to `target[k]`, applied to the velocities of `z` in
+    /// place: `M dv = sum_k Lambda_k dG_k/dq` (the positions do not jump), so
+    /// `dG_k' = sum_l W_kl Lambda_l` with the matrix `W` of the multipliers. Returns the
+    /// impulses (N s; 0 outside `set`) and the constraint velocities before, or `None` if `W`
+    /// is singular.
+    pub(crate) fn impulse(
+        &self,
+        t: f64,
+        z: &mut [f64],
+        phase: Phase,
+        set: Contacts,
+        target: [f64; 2],
+        scratch: &mut Scratch,
+    ) -> Option<([f64; 2], [f64; 2])> {
+        let before = self.constraint_velocities(t, z, phase, scratch);
+        let cos = z[self.ith()].cos();
+        let tt = &scratch.tt;
+        let dv: [f64; 2] = std::array::from_fn(|k| target[k] - before[k]);
+        let (active, count) = set.active();
+        let mut imp = [0.0; 2];
+        match count {
+            2 => {
+                let w11 = self.coupling(0, 0, tt, cos);
+                let w12 = self.coupling(0, 1, tt, cos);
+                let w22 = self.coupling(1, 1, tt, cos);
+                let det = w11 * w22 - w12 * w12;
+                if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
+                    return None;
+                }
+                imp = [
+                    (w22 * dv[0] - w12 * dv[1]) / det,
+                    (w11 * dv[1] - w12 * dv[0]) / det,
+                ];
+            }
+            1 => {
+                let k = active[0];
+                imp[k] = dv[k] / self.coupling(k, k, tt, cos);
+            }
+            _ => return Some((imp, before)),
+        }
+        let (nv, nq) = (self.nv, self.nq());
+        for &k in &active[..count] {
+            let p = imp[k];
+            let v = &mut z[nq..];
+            for ((vj, &phi), &inv_mass) in
+                v[..nv].iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v)
+            {
+                *vj += p * phi * inv_mass;
+            }
+            for (vi, ps) in v[nv..nq - 2].iter_mut().zip(&scratch.psi[k]) {
+                *vi -= p * ps.f * self.inv_mass_g;
+            }
+            let (_, lever) = self.contact_geometry(k, 0.0);
+            v[nq - 2] += p / self.m_v;
+            v[nq - 1] += p * lever * cos / self.j;
+        }
+        Some((imp, before))
     }
 
     /// Static equilibrium under the vehicle weight at `zeta = zeta_R`, at rest, with
@@ -997,12 +1139,16 @@ impl System {
         &self,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        st: Stage,
         scratch: &mut Scratch,
     ) -> Option<(f64, [f64; 2], [f64; 2])> {
-        let (lambda, g) = self.contact_forces(t, z, phase, scratch, false)?;
+        let (lambda, g, _) = self.contact_forces(t, z, st, scratch, false)?;
         let theta = self.pitch(&z[..self.nq()]);
-        let g_2 = if phase == Phase::TwoShoe { g[1] } else { 0.0 };
+        let g_2 = if st.phase == Phase::TwoShoe {
+            g[1]
+        } else {
+            0.0
+        };
         Some((theta, lambda, [g[0], g_2]))
     }
 
@@ -1011,10 +1157,11 @@ impl System {
         &self,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        st: Stage,
         scratch: &mut Scratch,
     ) -> Option<Sample> {
-        let (lambda, g) = self.solve_contacts(t, z, phase, scratch)?;
+        let phase = st.phase;
+        let (lambda, g) = self.solve_contacts(t, z, st, scratch)?;
         let nq = self.nq();
         let (q, v) = z.split_at(nq);
         let (zeta, zd, _) = self.kin.zeta(t);
@@ -1075,6 +1222,7 @@ impl System {
             lambda_2: lambda[1],
             g_1: g[0],
             g_2: if phase == Phase::TwoShoe { g[1] } else { 0.0 },
+            on: st.on,
         })
     }
 }
@@ -1117,14 +1265,24 @@ mod tests {
             let mut z = z;
             z[sys.ith()] = 0.03;
             z[sys.nq() + sys.ith()] = -0.4;
-            for (phase, t) in [(Phase::TwoShoe, 0.3), (Phase::TipOff, 0.6)] {
+            // Every set of bearing shoes a phase can have (resting shoes lift off).
+            let set = |rear, front| Contacts { rear, front };
+            for (phase, t, on) in [
+                (Phase::TwoShoe, 0.3, set(true, true)),
+                (Phase::TwoShoe, 0.3, set(true, false)),
+                (Phase::TwoShoe, 0.3, set(false, true)),
+                (Phase::TwoShoe, 0.3, set(false, false)),
+                (Phase::TipOff, 0.6, set(true, false)),
+                (Phase::TipOff, 0.6, set(false, false)),
+            ] {
+                let stage = Stage { phase, on };
                 let mut jac = vec![0.0; n * n];
-                assert!(sys.jacobian(t, &z, phase, &mut scratch, &mut jac));
+                assert!(sys.jacobian(t, &z, stage, &mut scratch, &mut jac));
                 // The low-rank factors handed to the linear solver reproduce the acceleration
                 // rows (round-off: 1e-12 of the column's largest entry).
                 let lr = scratch.low_rank();
                 let nq = sys.nq();
-                assert_eq!(lr.rank, phase.contacts());
+                assert_eq!(lr.rank, on.active().1);
                 for col in 0..n {
                     let column = &jac[col * n..(col + 1) * n];
                     let scale = column.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
@@ -1138,7 +1296,7 @@ mod tests {
                         }
                         assert!(
                             (column[nq + i] - a).abs() <= 1e-12 * scale,
-                            "{phase} low rank: d a_{i} / d z_{col}: {} vs {a}",
+                            "{phase} {on:?} low rank: d a_{i} / d z_{col}: {} vs {a}",
                             column[nq + i]
                         );
                     }
@@ -1151,8 +1309,8 @@ mod tests {
                     zp[col] += h;
                     let mut zm = z.clone();
                     zm[col] -= h;
-                    sys.rhs(t, &zp, phase, &mut scratch, &mut fp);
-                    sys.rhs(t, &zm, phase, &mut scratch, &mut fm);
+                    sys.rhs(t, &zp, stage, &mut scratch, &mut fp);
+                    sys.rhs(t, &zm, stage, &mut scratch, &mut fm);
                     let fd: Vec<f64> = (0..n).map(|r| (fp[r] - fm[r]) / (2.0 * h)).collect();
                     let scale = fd
                         .iter()
@@ -1164,7 +1322,7 @@ mod tests {
                         let got = jac[col * n + r];
                         assert!(
                             (got - fd[r]).abs() <= tol,
-                            "{phase} d f_{r} / d z_{col}: got {got}, finite difference {}, scale {scale}",
+                            "{phase} {on:?} d f_{r} / d z_{col}: got {got}, finite difference {}, scale {scale}",
                             fd[r]
                         );
                     }
@@ -1308,7 +1466,9 @@ mod tests {
         let chord_rate = sum(&|j| dpsi(j) * yd(nv + j) + zd * dpsi1(j) * y(nv + j), ng)
             / (d * (1.0 - chord * chord).sqrt());
         let mut scratch = sys.scratch();
-        let s = sys.sample(t, &z, Phase::TwoShoe, &mut scratch).unwrap();
+        let s = sys
+            .sample(t, &z, Stage::captive(Phase::TwoShoe), &mut scratch)
+            .unwrap();
         for (what, got, expected) in [
             ("theta (2.27)", s.theta, theta),
             ("theta_dot (2.28)", s.theta_dot, theta_dot),
@@ -1325,7 +1485,9 @@ mod tests {
             );
         }
         // Tip-off: the guideway formulation is undefined, lambda_2 and G_2 are zero.
-        let s = sys.sample(t, &z, Phase::TipOff, &mut scratch).unwrap();
+        let s = sys
+            .sample(t, &z, Stage::captive(Phase::TipOff), &mut scratch)
+            .unwrap();
         assert!(s.theta_guideway.is_nan() && s.theta_guideway_dot.is_nan());
         assert_eq!((s.lambda_2, s.g_2), (0.0, 0.0));
     }

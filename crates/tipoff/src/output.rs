@@ -36,6 +36,182 @@ impl fmt::Display for Phase {
     }
 }
 
+/// Which shoes bear on the guideway at an instant: the active contact constraints. Captive
+/// shoes are always on while on the guideway ([`Contacts::of`] the phase); a resting shoe is
+/// off while it has lifted off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Contacts {
+    /// The rear shoe bears on the guideway.
+    pub rear: bool,
+    /// The front shoe bears on the guideway.
+    pub front: bool,
+}
+
+impl Contacts {
+    /// Every shoe the phase has on the guideway: both in the two-shoe phase, the rear in
+    /// tip-off.
+    pub fn of(phase: Phase) -> Self {
+        Contacts {
+            rear: true,
+            front: phase == Phase::TwoShoe,
+        }
+    }
+
+    /// Whether shoe `k` (0 rear, 1 front) bears.
+    pub fn on(self, k: usize) -> bool {
+        if k == 0 {
+            self.rear
+        } else {
+            self.front
+        }
+    }
+
+    /// The same set with shoe `k` on or off.
+    pub fn with(self, k: usize, on: bool) -> Self {
+        let mut c = self;
+        if k == 0 {
+            c.rear = on;
+        } else {
+            c.front = on;
+        }
+        c
+    }
+
+    /// The bearing shoes' indices, rear first, and how many.
+    pub(crate) fn active(self) -> ([usize; 2], usize) {
+        match (self.rear, self.front) {
+            (true, true) => ([0, 1], 2),
+            (true, false) => ([0, 0], 1),
+            (false, true) => ([1, 0], 1),
+            (false, false) => ([0, 0], 0),
+        }
+    }
+}
+
+/// A shoe: 0 rear, 1 front (as `lambda_1`, `lambda_2`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Shoe {
+    /// The rear shoe (`lambda_1`, `G_1`).
+    Rear,
+    /// The front shoe (`lambda_2`, `G_2`).
+    Front,
+}
+
+impl Shoe {
+    /// The shoe of index `k` (0 rear, 1 front).
+    pub fn of(k: usize) -> Self {
+        if k == 0 {
+            Shoe::Rear
+        } else {
+            Shoe::Front
+        }
+    }
+
+    /// Its index (0 rear, 1 front).
+    pub fn index(self) -> usize {
+        match self {
+            Shoe::Rear => 0,
+            Shoe::Front => 1,
+        }
+    }
+}
+
+impl fmt::Display for Shoe {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Shoe::Rear => "rear",
+            Shoe::Front => "front",
+        })
+    }
+}
+
+/// What happened to a resting shoe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum EventKind {
+    /// The shoe force reached zero: the shoe leaves the guideway's surface.
+    LiftOff,
+    /// The gap closed: the shoe strikes the guideway and bounces (restitution > 0).
+    Impact,
+    /// The gap closed and the shoe stays on: a plastic impact (restitution 0), or one slower
+    /// than `solver.chatter_speed` (accumulating bounces treated as persistent contact).
+    Closure,
+}
+
+/// One contact event of a resting shoe.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ContactEvent {
+    /// Time, s.
+    pub t: f64,
+    /// Which shoe.
+    pub shoe: Shoe,
+    /// What happened.
+    pub kind: EventKind,
+    /// The shoe's normal velocity relative to the guideway, `G'`, just before the event, m/s
+    /// (negative: closing; 0 at a lift-off, which starts from rest).
+    pub velocity_before: f64,
+    /// The same just after, m/s (`-e` times the velocity before for an impact; 0 for a
+    /// closure, up to the other shoe's share).
+    pub velocity_after: f64,
+    /// The impulse the guideway gave the shoe, N s (0 at a lift-off).
+    pub impulse: f64,
+    /// Kinetic energy of the transverse motion lost in the event, J (0 at a lift-off).
+    pub energy_lost: f64,
+}
+
+/// What the resting shoes did over a launch (all zero, no events, for captive shoes).
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ContactLog {
+    /// Every lift-off and impact, in time order.
+    pub events: Vec<ContactEvent>,
+    /// Number of lift-offs.
+    pub lift_offs: usize,
+    /// Number of impacts and closures.
+    pub impacts: usize,
+    /// Time of the first lift-off, s (`None`: none).
+    pub t_first_lift_off: Option<f64>,
+    /// Time each shoe (rear, front) spent off the guideway's surface before it left the
+    /// guideway (at `t_R`, `t_F`), s.
+    pub time_off: [f64; 2],
+    /// Largest gap between a lifted shoe and the guideway over the output grid and the
+    /// events, m, and when (`None`: no shoe lifted).
+    pub max_gap: Option<Extremum>,
+    /// Largest impact impulse, N s (0: none).
+    pub max_impact_impulse: f64,
+}
+
+impl ContactLog {
+    /// No event happened (what a captive launch, or a resting one that never lifts, gives).
+    pub fn is_quiet(&self) -> bool {
+        self.events.is_empty()
+    }
+
+    /// A log with no events.
+    pub fn quiet() -> Self {
+        ContactLog {
+            events: Vec::new(),
+            lift_offs: 0,
+            impacts: 0,
+            t_first_lift_off: None,
+            time_off: [0.0; 2],
+            max_gap: None,
+            max_impact_impulse: 0.0,
+        }
+    }
+}
+
 /// The response at one instant. Angles in rad, rates in rad/s, lengths in m, forces in N.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -73,14 +249,17 @@ pub struct Sample {
     /// Transverse velocity of the centre of gravity, Eq. 2.26 (m/s).
     pub w_cg_dot: f64,
     /// Rear-shoe normal force `lambda_1` (N); positive pushes the vehicle away from the
-    /// guideway.
+    /// guideway; 0 while a resting shoe is off.
     pub lambda_1: f64,
-    /// Front-shoe normal force `lambda_2` (N); 0 in tip-off.
+    /// Front-shoe normal force `lambda_2` (N); 0 in tip-off and while a resting shoe is off.
     pub lambda_2: f64,
-    /// Constraint residual of the rear shoe `G_1` (Eq. 2.15f), m.
+    /// Constraint function of the rear shoe `G_1` (Eq. 2.15f), m: the drift while the shoe
+    /// bears, the gap (>= 0) while a resting shoe is off.
     pub g_1: f64,
-    /// Constraint residual of the front shoe `G_2` (Eq. 2.15g), m; 0 in tip-off.
+    /// Constraint function of the front shoe `G_2` (Eq. 2.15g), m, as `G_1`; 0 in tip-off.
     pub g_2: f64,
+    /// Which shoes bear on the guideway ([`Contacts`]).
+    pub on: Contacts,
 }
 
 /// Integrator statistics of one phase (or their sum).
@@ -163,12 +342,23 @@ pub struct Summary {
     pub stats_two_shoe: Stats,
     /// Integrator statistics of the tip-off phase.
     pub stats_tip_off: Stats,
+    /// What resting shoes did: lift-offs, impacts, gaps ([`ContactLog`]). Quiet for captive
+    /// shoes (absent from the JSON then).
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            default = "ContactLog::quiet",
+            skip_serializing_if = "ContactLog::is_quiet"
+        )
+    )]
+    pub contact: ContactLog,
 }
 
 impl Summary {
     /// True if a shoe force went negative: the rigid contact pulled the vehicle onto the
-    /// guideway, which a real shoe cannot do (it would lift off). The model stays a bilateral
-    /// contact; this flags where its assumption fails.
+    /// guideway, which a resting shoe cannot do (it would lift off). For captive shoes the
+    /// model is a bilateral contact and this says the hook was loaded; resting shoes
+    /// ([`crate::ShoeKind::Resting`]) lift off instead, and never pull.
     pub fn contact_pulled(&self) -> bool {
         self.min_lambda_1.value < 0.0 || self.min_lambda_2.value < 0.0
     }

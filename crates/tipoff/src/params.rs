@@ -163,6 +163,17 @@ pub struct SolverOptions {
     /// rear-shoe force right after `t_F` (`Summary::min_lambda_1`), are computed less
     /// accurately (measured: 3.8 % instead of 0.2 % off). Off by default for that reason.
     pub damped_mode_horizon: f64,
+    /// Largest number of contact events (lift-offs and impacts of resting shoes) a launch may
+    /// have; one more is a [`crate::SolveError::TooManyEvents`]. Default 1000 (absent from the
+    /// JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_default_events"))]
+    pub max_events: usize,
+    /// Impact speed (m/s) below which a resting shoe's impact closes the contact for good
+    /// (chattering: the bounces of an impact with restitution accumulate in finite time, as
+    /// event-driven nonsmooth integrators treat them). Default [`DEFAULT_CHATTER_SPEED`],
+    /// 1e-3 m/s (derivation there; absent from the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_default_chatter"))]
+    pub chatter_speed: f64,
 }
 
 impl Default for SolverOptions {
@@ -174,6 +185,8 @@ impl Default for SolverOptions {
             max_steps: 50_000,
             baumgarte: 200.0,
             damped_mode_horizon: 0.0,
+            max_events: DEFAULT_MAX_EVENTS,
+            chatter_speed: DEFAULT_CHATTER_SPEED,
         }
     }
 }
@@ -256,6 +269,127 @@ impl ThrustCurve {
         sum
     }
 }
+
+/// How one shoe holds the vehicle on the guideway (issue 13, docs/MODEL.md "Shoes that lift off").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum ShoeKind {
+    /// Two-sided: the guideway holds the shoe in both directions (a rail button in a T-slot, a
+    /// slipper under a hooked rail). The paper's model; a negative shoe force is the rail
+    /// pulling the vehicle down ([`crate::Summary::contact_pulled`]).
+    #[default]
+    Captive,
+    /// One-sided: the shoe rests on the guideway (a sled on a rail, a cradle, a loose lug).
+    /// It lifts off where its force reaches zero, moves freely while the gap is open and
+    /// strikes the guideway again when the gap closes ([`Params::restitution`]).
+    Resting,
+}
+
+/// The kind of each shoe. In a study or parameter file either one word for both shoes,
+/// `shoes = "resting"`, or one per shoe, `shoes = { rear = "captive", front = "resting" }`.
+/// Default both [`ShoeKind::Captive`] (the paper's model; absent from the JSON then).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(from = "ShoesRepr", into = "ShoesRepr")
+)]
+pub struct Shoes {
+    /// The rear shoe (at `d_R` on the vehicle, the tip-off pivot).
+    pub rear: ShoeKind,
+    /// The front shoe (at `d_R + d`).
+    pub front: ShoeKind,
+}
+
+impl Shoes {
+    /// Both shoes captive: the paper's two-sided contacts.
+    pub const CAPTIVE: Shoes = Shoes {
+        rear: ShoeKind::Captive,
+        front: ShoeKind::Captive,
+    };
+    /// Both shoes resting on the guideway.
+    pub const RESTING: Shoes = Shoes {
+        rear: ShoeKind::Resting,
+        front: ShoeKind::Resting,
+    };
+
+    /// The kind of shoe `k` (0 rear, 1 front).
+    pub fn kind(&self, k: usize) -> ShoeKind {
+        if k == 0 {
+            self.rear
+        } else {
+            self.front
+        }
+    }
+
+    /// True if any shoe can lift off.
+    pub fn any_resting(&self) -> bool {
+        self.rear == ShoeKind::Resting || self.front == ShoeKind::Resting
+    }
+}
+
+/// The serde form of [`Shoes`]: one word for both, or a table per shoe.
+#[cfg(feature = "serde")]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+enum ShoesRepr {
+    Both(ShoeKind),
+    Each { rear: ShoeKind, front: ShoeKind },
+}
+
+#[cfg(feature = "serde")]
+impl From<ShoesRepr> for Shoes {
+    fn from(r: ShoesRepr) -> Self {
+        match r {
+            ShoesRepr::Both(k) => Shoes { rear: k, front: k },
+            ShoesRepr::Each { rear, front } => Shoes { rear, front },
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl From<Shoes> for ShoesRepr {
+    fn from(s: Shoes) -> Self {
+        if s.rear == s.front {
+            ShoesRepr::Both(s.rear)
+        } else {
+            ShoesRepr::Each {
+                rear: s.rear,
+                front: s.front,
+            }
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+fn is_captive(s: &Shoes) -> bool {
+    *s == Shoes::CAPTIVE
+}
+
+#[cfg(feature = "serde")]
+fn is_default_events(n: &usize) -> bool {
+    *n == DEFAULT_MAX_EVENTS
+}
+
+#[cfg(feature = "serde")]
+fn is_default_chatter(v: &f64) -> bool {
+    *v == DEFAULT_CHATTER_SPEED
+}
+
+/// Default [`SolverOptions::max_events`].
+pub const DEFAULT_MAX_EVENTS: usize = 1000;
+
+/// Default [`SolverOptions::chatter_speed`], m/s. An impact slower than this closes the
+/// contact for good (plastic, whatever the restitution): the bounce it would start rises at
+/// most `(e v)^2 / (2 a)` above the guideway; against gravity's normal component (`a` ~ 8.6
+/// m/s^2 for Table 1) that is 5.8e-8 m at `v` = 1e-3 m/s and `e` = 1, below the constraint
+/// drift the integrator tolerates (`Summary::max_drift`, test bound 1e-6 m), and its duration
+/// `2 e v / a` = 2.3e-4 s is two output steps. Faster impacts are resolved one by one.
+pub const DEFAULT_CHATTER_SPEED: f64 = 1e-3;
 
 #[cfg(feature = "serde")]
 fn is_one(x: &f64) -> bool {
@@ -346,6 +480,24 @@ pub struct Params {
     /// take-off state in an east-north-up frame. Default 0 (absent from the JSON then).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
     pub heading: f64,
+    /// `e`: offset of the thrust line from the centre of gravity, m, positive on the
+    /// guideway's side (below the CG), so that the thrust pitches the nose away from the
+    /// guideway: a moment `P(t) e` on the rigid vehicle (the pitch equation), which unloads
+    /// the front shoe. A thrust misalignment; the bending modes do not see it. Default 0
+    /// (absent from the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub thrust_offset: f64,
+    /// How the shoes hold the vehicle ([`Shoes`]): captive (two-sided, the paper's model) or
+    /// resting (one-sided: lift-off, free motion, impact). Default both captive (absent from
+    /// the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_captive"))]
+    pub shoes: Shoes,
+    /// Newton's coefficient of restitution of a resting shoe's impact on the guideway, in
+    /// [0, 1]: the shoe's normal velocity relative to the guideway after the impact is `-e`
+    /// times the one before. 0 (default, absent from the JSON then): plastic, the shoe stays
+    /// on. Not used by captive shoes.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub restitution: f64,
     /// `g`: gravitational acceleration, m/s^2. Default 9.81 (reproduces the published `t_F`).
     pub g: f64,
     /// Number of free-free vehicle modes `N_v` (>= 1 unless `rigid_vehicle`). Default 10.
@@ -404,6 +556,9 @@ impl Default for Params {
             thrust_scale: 1.0,
             rail_stop: false,
             heading: 0.0,
+            thrust_offset: 0.0,
+            shoes: Shoes::CAPTIVE,
+            restitution: 0.0,
             g: 9.81,
             n_v: 10,
             n_g: 10,
@@ -559,6 +714,8 @@ impl Params {
             ("p_max", Some(self.p_max)),
             ("thrust_scale", Some(self.thrust_scale)),
             ("heading", Some(self.heading)),
+            ("thrust_offset", Some(self.thrust_offset)),
+            ("restitution", Some(self.restitution)),
             ("d_r", self.d_r),
             ("j", self.j),
             ("zeta_f", self.zeta_f),
@@ -568,6 +725,7 @@ impl Params {
             ("solver.atol", Some(s.atol)),
             ("solver.baumgarte", Some(s.baumgarte)),
             ("solver.damped_mode_horizon", Some(s.damped_mode_horizon)),
+            ("solver.chatter_speed", Some(s.chatter_speed)),
         ] {
             if let Some(v) = value {
                 rule!(v.is_finite(), field, v, "must be a finite number");
@@ -606,6 +764,9 @@ impl Params {
         let heading = self.heading;
         rule!((0.0..std::f64::consts::TAU).contains(&heading), "heading", heading,
               "the heading must lie in [0, 2 pi) rad (clockwise from north)");
+        let e = self.restitution;
+        rule!((0.0..=1.0).contains(&e), "restitution", e,
+              "a coefficient of restitution must lie in [0, 1] (0 plastic, 1 elastic)");
         Ok(())
     }
 
@@ -765,6 +926,9 @@ impl Params {
         rule!(rate >= 0.0, "solver.baumgarte", rate, "the stabilisation rate must be >= 0");
         rule!(horizon >= 0.0, "solver.damped_mode_horizon", horizon,
               "the horizon must be >= 0 (0 disables per-mode tolerances)");
+        let chatter = s.chatter_speed;
+        rule!(chatter >= 0.0, "solver.chatter_speed", chatter,
+              "the chattering speed must be >= 0 m/s (0: every impact resolved)");
         Ok(())
     }
 }

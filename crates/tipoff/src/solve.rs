@@ -19,8 +19,12 @@ use diffsol_la::{Matrix, Vector};
 
 use crate::error::{OutOfRegime, SolveError};
 use crate::grid::{self, Forces, Hermite, Screen};
-use crate::model::{Scratch, System};
-use crate::output::{Extremum, Phase, Sample, Solution, Stats, Summary};
+use crate::model::{Scratch, Stage, System};
+use crate::output::{
+    ContactEvent, ContactLog, Contacts, EventKind, Extremum, Phase, Sample, Shoe, Solution, Stats,
+    Summary,
+};
+use crate::params::ShoeKind;
 use crate::params::{Method, Params};
 use crate::regime::{Check, Detail, Instant, Violation};
 use crate::tableaus;
@@ -59,7 +63,7 @@ struct JacobianCache {
 /// one Jacobian-vector product per column), and the initial state.
 struct Equations<'s> {
     sys: &'s System,
-    phase: Phase,
+    stage: Stage,
     scratch: RefCell<Scratch>,
     rhs_evals: Cell<usize>,
     /// The Jacobian at the last point a Jacobian-vector product was asked for (ESDIRK34
@@ -114,7 +118,7 @@ impl<'s> Equations<'s> {
     /// for the linear solver; NaN everywhere where the right-hand side is undefined.
     fn jacobian_into(&self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         let mut s = self.scratch.borrow_mut();
-        let ok = self.sys.jacobian(t, x, self.phase, &mut s, jac);
+        let ok = self.sys.jacobian(t, x, self.stage, &mut s, jac);
         crate::linsolve::publish_low_rank(ok.then(|| s.low_rank()));
         if !ok {
             jac.fill(f64::NAN);
@@ -146,7 +150,7 @@ impl NonLinearOp for RhsOp<'_, '_> {
         e.sys.rhs(
             t,
             x.inner().as_slice(),
-            e.phase,
+            e.stage,
             &mut e.scratch.borrow_mut(),
             y.inner_mut().as_mut_slice(),
         );
@@ -300,6 +304,8 @@ struct Recorder {
     min_l2: Extremum,
     max_l2: Extremum,
     max_drift: f64,
+    /// Largest gap of a shoe that does not bear (resting shoes), m, and when.
+    max_gap: Extremum,
     /// [`crate::Regime::max_abs_theta`], and the first grid sample whose `|theta|` is beyond
     /// it or NaN (time, phase, `|theta|`): the grid part of the regime's pitch check.
     theta_limit: f64,
@@ -325,24 +331,32 @@ impl Recorder {
             min_l2: lo,
             max_l2: hi,
             max_drift: 0.0,
+            max_gap: Extremum {
+                value: 0.0,
+                t: f64::NAN,
+            },
             theta_limit,
             theta_out: None,
         }
     }
 
     fn record(&mut self, s: Sample) {
+        let stage = Stage {
+            phase: s.phase,
+            on: s.on,
+        };
         if let Some(screen) = self.screen.as_mut() {
             screen.push_exact(Forces {
                 t: s.t,
-                phase: s.phase,
+                stage,
                 lambda: [s.lambda_1, s.lambda_2],
             });
-            self.update_theta_g(s.t, s.phase, s.theta, [s.g_1, s.g_2]);
+            self.update_theta_g(s.t, stage, s.theta, [s.g_1, s.g_2]);
             return;
         }
         self.update(
             s.t,
-            s.phase,
+            stage,
             s.theta,
             [s.lambda_1, s.lambda_2],
             [s.g_1, s.g_2],
@@ -354,12 +368,14 @@ impl Recorder {
 
     /// Update the running extrema with the values of one sample (samples in time order: the
     /// first instant of an extreme value is the one kept).
-    fn update(&mut self, t: f64, phase: Phase, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
-        self.update_theta_g(t, phase, theta, g);
-        self.update_lambda(t, phase, lambda);
+    fn update(&mut self, t: f64, stage: Stage, theta: f64, lambda: [f64; 2], g: [f64; 2]) {
+        self.update_theta_g(t, stage, theta, g);
+        self.update_lambda(t, stage.phase, lambda);
     }
 
-    fn update_theta_g(&mut self, t: f64, phase: Phase, theta: f64, g: [f64; 2]) {
+    /// The pitch, the drift of the bearing shoes and the gap of the others.
+    fn update_theta_g(&mut self, t: f64, stage: Stage, theta: f64, g: [f64; 2]) {
+        let phase = stage.phase;
         // A NaN pitch is out too (it is never an extremum below).
         if self.theta_out.is_none() && !crate::regime::within(theta.abs(), self.theta_limit) {
             self.theta_out = Some((t, phase, theta.abs()));
@@ -370,7 +386,17 @@ impl Recorder {
                 t,
             };
         }
-        self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
+        if stage.on == Contacts::of(phase) {
+            self.max_drift = self.max_drift.max(g[0].abs()).max(g[1].abs());
+            return;
+        }
+        for (k, &gk) in g.iter().enumerate().take(phase.contacts()) {
+            if stage.on.on(k) {
+                self.max_drift = self.max_drift.max(gk.abs());
+            } else if gk > self.max_gap.value {
+                self.max_gap = Extremum { value: gk, t };
+            }
+        }
     }
 
     fn update_lambda(&mut self, t: f64, phase: Phase, lambda: [f64; 2]) {
@@ -400,20 +426,20 @@ impl Recorder {
         sys: &System,
         t: f64,
         z: &[f64],
-        phase: Phase,
+        stage: Stage,
         scratch: &mut Scratch,
     ) -> Result<(), SolveError> {
         if self.history.is_some() {
-            self.record(sample_or_err(sys, t, z, phase, scratch)?);
+            self.record(sample_or_err(sys, t, z, stage, scratch)?);
             return Ok(());
         }
-        let (theta, lambda, g) = extrema_or_err(sys, t, z, phase, scratch)?;
+        let (theta, lambda, g) = extrema_or_err(sys, t, z, stage, scratch)?;
         match self.screen.as_mut() {
             Some(screen) => {
-                screen.push_exact(Forces { t, phase, lambda });
-                self.update_theta_g(t, phase, theta, g);
+                screen.push_exact(Forces { t, stage, lambda });
+                self.update_theta_g(t, stage, theta, g);
             }
-            None => self.update(t, phase, theta, lambda, g),
+            None => self.update(t, stage, theta, lambda, g),
         }
         Ok(())
     }
@@ -425,14 +451,15 @@ impl Recorder {
         sys: &System,
         t: f64,
         q: &[f64],
-        phase: Phase,
+        stage: Stage,
         psi: &mut [f64],
     ) -> Result<(), SolveError> {
+        let phase = stage.phase;
         if !q.iter().all(|x| x.is_finite()) {
             return Err(SolveError::NonFinite { t, phase });
         }
         let (theta, g) = sys.theta_and_g(t, q, phase, psi);
-        self.update_theta_g(t, phase, theta, g);
+        self.update_theta_g(t, stage, theta, g);
         Ok(())
     }
 
@@ -443,15 +470,15 @@ impl Recorder {
             return Ok(());
         };
         let mut scratch = sys.scratch();
-        let (forces, stats) = screen.finish(dt, |t, phase, z| {
-            extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
+        let (forces, stats) = screen.finish(dt, |t, stage, z| {
+            extrema_or_err(sys, t, z, stage, &mut scratch).map(|(_, lambda, _)| lambda)
         })?;
         #[cfg(test)]
         LAST_SCREEN.with(|c| c.set(Some(stats)));
         #[cfg(not(test))]
         let _ = stats;
         for f in forces {
-            self.update_lambda(f.t, f.phase, f.lambda);
+            self.update_lambda(f.t, f.stage.phase, f.lambda);
         }
         Ok(())
     }
@@ -462,42 +489,381 @@ fn extrema_or_err(
     sys: &System,
     t: f64,
     z: &[f64],
-    phase: Phase,
+    stage: Stage,
     scratch: &mut Scratch,
 ) -> Result<(f64, [f64; 2], [f64; 2]), SolveError> {
+    let phase = stage.phase;
     if !z.iter().all(|x| x.is_finite()) {
         return Err(SolveError::NonFinite { t, phase });
     }
-    sys.sample_extrema(t, z, phase, scratch)
+    sys.sample_extrema(t, z, stage, scratch)
         .ok_or(SolveError::SingularContact { t, phase })
 }
 
 /// The integrator-independent part of a phase run.
 struct PhaseRun<'s> {
     sys: &'s System,
-    phase: Phase,
+    /// The phase and the shoes bearing now (changes at every contact event).
+    stage: Stage,
     t_end: f64,
     dt: f64,
     /// Index of the next output grid point.
     next: usize,
     max_steps: usize,
+    /// Steps taken in this phase by the segments before the current one.
+    steps_before: usize,
     /// Interpolate with our copy of diffsol's Hermite dense output ([`hermite_dense`]).
     own_dense: bool,
     /// The first regime violation seen at a step end (the launch goes on, for a look).
     violation: Option<Violation>,
+    /// The event function watched at each shoe (rear, front) in the current segment.
+    watch: [Watch; 2],
+}
+
+/// What is watched at a shoe: nothing (captive, or not on the guideway in this phase), the
+/// force of a bearing resting shoe (it lifts off where `lambda_k` reaches 0), or the gap of a
+/// lifted one (it strikes the guideway where `G_k` comes back to its reference).
+///
+/// The reference is 0, unless the segment started with the constraint's drift below it: a
+/// shoe lifts off with the `G`, `G'` the stabilised constraint held it at (|G| ~ 1e-9 m,
+/// |G'| ~ 1e-8 m/s), and from a slightly negative `G` or `G'` the gap would "close" again
+/// within 1e-10 s and the shoe strike with the drift's velocity. So the reference starts at
+/// `min(G, 0)` and follows `min(G', 0)`: `r(t) = min(G_0, 0) + min(G_0', 0) (t - t_0)`, which
+/// moves by at most the drift rate times the segment (1e-9 m over 0.1 s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Watch {
+    Nothing,
+    Force,
+    Gap { t0: f64, g0: f64, slope: f64 },
+}
+
+/// A contact event located in a step: its instant, the shoe, what was watched.
+#[derive(Clone, Copy, Debug)]
+struct Found {
+    t: f64,
+    shoe: usize,
+    watch: Watch,
+}
+
+/// The width (s) to which an event instant is bracketed by bisection on the step's dense
+/// output: well inside the 1e-10 s asked of it; the event is placed at the bracket's upper
+/// end, where the event function has its new sign.
+const EVENT_BRACKET: f64 = 1e-12;
+
+/// An event within this distance (s) of the phase end is left to the phase end (the next
+/// phase's start settles the contacts).
+const EVENT_END_GUARD: f64 = 1e-12;
+
+impl PhaseRun<'_> {
+    fn watching(&self) -> bool {
+        self.watch != [Watch::Nothing; 2]
+    }
+}
+
+/// The watched event functions at a state (`+inf` where nothing is watched, or where the
+/// multipliers are undefined: the integrator reports that).
+fn event_values(pr: &PhaseRun<'_>, t: f64, z: &[f64], scratch: &mut Scratch) -> [f64; 2] {
+    let Some((_, lambda, g)) = pr.sys.sample_extrema(t, z, pr.stage, scratch) else {
+        return [f64::INFINITY; 2];
+    };
+    std::array::from_fn(|k| match pr.watch[k] {
+        Watch::Nothing => f64::INFINITY,
+        Watch::Force => lambda[k],
+        Watch::Gap { t0, g0, slope } => g[k] - (g0 + slope * (t - t0)),
+    })
+}
+
+/// The first event in the step `(t0, t1]` whose end values are `f1`: every watched function
+/// that is negative at `t1` (and was not at `t0`) is bracketed by bisection on the dense
+/// output `interp` to [`EVENT_BRACKET`]; the earliest wins.
+fn locate_event(
+    pr: &PhaseRun<'_>,
+    (t0, t1): (f64, f64),
+    f1: [f64; 2],
+    interp: &mut dyn FnMut(f64, &mut [f64]),
+    buf: &mut [f64],
+    scratch: &mut Scratch,
+) -> Option<Found> {
+    let mut first: Option<Found> = None;
+    for (k, &f) in f1.iter().enumerate() {
+        // Only a function that went negative (NaN and +inf are not events).
+        if f.is_nan() || f >= 0.0 {
+            continue;
+        }
+        let (mut lo, mut hi) = (t0, t1);
+        while hi - lo > EVENT_BRACKET {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            interp(mid, buf);
+            if event_values(pr, mid, buf, scratch)[k] < 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        if first.is_none_or(|f| hi < f.t) {
+            first = Some(Found {
+                t: hi,
+                shoe: k,
+                watch: pr.watch[k],
+            });
+        }
+    }
+    first.filter(|f| f.t < pr.t_end - EVENT_END_GUARD)
+}
+
+/// What the resting shoes did so far, and the rules for what they do next.
+struct ShoeLog {
+    kinds: crate::params::Shoes,
+    restitution: f64,
+    chatter_speed: f64,
+    max_events: usize,
+    log: ContactLog,
+    /// Since when each shoe has been off (`None`: bearing, or gone).
+    off_since: [Option<f64>; 2],
+}
+
+impl ShoeLog {
+    fn new(params: &Params) -> Self {
+        ShoeLog {
+            kinds: params.shoes,
+            restitution: params.restitution,
+            chatter_speed: params.solver.chatter_speed,
+            max_events: params.solver.max_events,
+            log: ContactLog::quiet(),
+            off_since: [None; 2],
+        }
+    }
+
+    fn any_resting(&self) -> bool {
+        self.kinds.any_resting()
+    }
+
+    fn resting(&self, k: usize) -> bool {
+        self.kinds.kind(k) == ShoeKind::Resting
+    }
+
+    /// The events to watch from a state: each resting shoe's force while it bears, its gap
+    /// while it is off.
+    fn watch(
+        &self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: Stage,
+        scratch: &mut Scratch,
+    ) -> [Watch; 2] {
+        let (g, g_dot) = if stage.on == Contacts::of(stage.phase) {
+            ([0.0; 2], [0.0; 2])
+        } else {
+            let mut psi = sys.psi_buffer();
+            let g = sys.theta_and_g(t, &z[..sys.nq()], stage.phase, &mut psi).1;
+            (g, sys.constraint_velocities(t, z, stage.phase, scratch))
+        };
+        std::array::from_fn(|k| {
+            if k >= stage.phase.contacts() || !self.resting(k) {
+                Watch::Nothing
+            } else if stage.on.on(k) {
+                Watch::Force
+            } else {
+                Watch::Gap {
+                    t0: t,
+                    g0: g[k].min(0.0),
+                    slope: g_dot[k].min(0.0),
+                }
+            }
+        })
+    }
+
+    /// Log an event; beyond the cap, the error.
+    fn push(&mut self, e: ContactEvent, phase: Phase) -> Result<(), SolveError> {
+        let k = e.shoe.index();
+        match e.kind {
+            EventKind::LiftOff => {
+                self.log.lift_offs += 1;
+                self.log.t_first_lift_off.get_or_insert(e.t);
+                self.off_since[k] = Some(e.t);
+            }
+            EventKind::Impact => {
+                self.log.impacts += 1;
+            }
+            EventKind::Closure => {
+                self.log.impacts += 1;
+                if let Some(since) = self.off_since[k].take() {
+                    self.log.time_off[k] += e.t - since;
+                }
+            }
+        }
+        if e.kind != EventKind::LiftOff {
+            self.log.max_impact_impulse = self.log.max_impact_impulse.max(e.impulse.abs());
+        }
+        self.log.events.push(e);
+        if self.log.events.len() > self.max_events {
+            return Err(SolveError::TooManyEvents {
+                t: e.t,
+                max_events: self.max_events,
+                phase,
+                last: describe(&e),
+            });
+        }
+        Ok(())
+    }
+
+    /// Shoe `k` leaves the guideway at `t` (the phase end): the time it spent off ends.
+    fn leaves(&mut self, k: usize, t: f64) {
+        if let Some(since) = self.off_since[k].take() {
+            self.log.time_off[k] += t - since;
+        }
+    }
+
+    /// At the start of a segment: every bearing resting shoe whose force is negative lifts
+    /// off (the most negative first; the forces are recomputed after each).
+    fn settle(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: &mut Stage,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        loop {
+            let (_, lambda, _) =
+                sys.sample_extrema(t, z, *stage, scratch)
+                    .ok_or(SolveError::SingularContact {
+                        t,
+                        phase: stage.phase,
+                    })?;
+            let pulled = (0..stage.phase.contacts())
+                .filter(|&k| stage.on.on(k) && self.resting(k) && lambda[k] < 0.0)
+                .min_by(|&a, &b| lambda[a].total_cmp(&lambda[b]));
+            let Some(k) = pulled else { return Ok(()) };
+            self.lift_off(sys, t, z, stage, k, scratch)?;
+        }
+    }
+
+    /// Shoe `k` lifts off at `t`.
+    fn lift_off(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: &mut Stage,
+        k: usize,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        stage.on = stage.on.with(k, false);
+        let v = sys.constraint_velocities(t, z, stage.phase, scratch)[k];
+        self.push(
+            ContactEvent {
+                t,
+                shoe: Shoe::of(k),
+                kind: EventKind::LiftOff,
+                velocity_before: v,
+                velocity_after: v,
+                impulse: 0.0,
+                energy_lost: 0.0,
+            },
+            stage.phase,
+        )
+    }
+
+    /// Shoe `k`'s gap closed at `t`: Newton's impact law through the mass matrix
+    /// ([`System::impulse`]). The impacting shoe's normal velocity becomes `-e` times what it
+    /// was (0, and the shoe stays on, for a plastic impact or one slower than the chattering
+    /// speed); a shoe that bears keeps its velocity, unless that would take a pulling
+    /// impulse: then only the impacting shoe takes one and the other leaves the guideway's
+    /// surface (it lifts off).
+    fn impact(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &mut [f64],
+        stage: &mut Stage,
+        k: usize,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        let phase = stage.phase;
+        let singular = SolveError::SingularContact { t, phase };
+        let before = sys.constraint_velocities(t, z, phase, scratch);
+        let v = before[k];
+        let closure = self.restitution == 0.0 || v.abs() < self.chatter_speed;
+        let mut target = before;
+        target[k] = if closure { 0.0 } else { -self.restitution * v };
+        let energy = sys.kinetic_energy(z);
+        let z_before = z.to_vec();
+        let with_k = stage.on.with(k, true);
+        let (mut imp, _) = sys
+            .impulse(t, z, phase, with_k, target, scratch)
+            .ok_or(singular.clone())?;
+        let mut lifted = None;
+        if let Some(l) = (0..phase.contacts()).find(|&l| l != k && with_k.on(l) && imp[l] < 0.0) {
+            z.copy_from_slice(&z_before);
+            let alone = Contacts {
+                rear: false,
+                front: false,
+            }
+            .with(k, true);
+            imp = sys
+                .impulse(t, z, phase, alone, target, scratch)
+                .ok_or(singular)?
+                .0;
+            lifted = Some(l);
+        }
+        let after = sys.constraint_velocities(t, z, phase, scratch);
+        let kind = if closure {
+            EventKind::Closure
+        } else {
+            EventKind::Impact
+        };
+        if closure {
+            stage.on = stage.on.with(k, true);
+        }
+        self.push(
+            ContactEvent {
+                t,
+                shoe: Shoe::of(k),
+                kind,
+                velocity_before: v,
+                velocity_after: after[k],
+                impulse: imp[k],
+                energy_lost: energy - sys.kinetic_energy(z),
+            },
+            phase,
+        )?;
+        if let Some(l) = lifted {
+            self.lift_off(sys, t, z, stage, l, scratch)?;
+        }
+        Ok(())
+    }
+}
+
+/// An event in words (for [`SolveError::TooManyEvents`]).
+fn describe(e: &ContactEvent) -> String {
+    let what = match e.kind {
+        EventKind::LiftOff => "lift-off",
+        EventKind::Impact => "impact",
+        EventKind::Closure => "closure",
+    };
+    format!(
+        "{what} of the {} shoe at t = {} s, normal velocity {:e} m/s",
+        e.shoe, e.t, e.velocity_before
+    )
 }
 
 fn sample_or_err(
     sys: &System,
     t: f64,
     z: &[f64],
-    phase: Phase,
+    stage: Stage,
     scratch: &mut Scratch,
 ) -> Result<Sample, SolveError> {
+    let phase = stage.phase;
     if !z.iter().all(|x| x.is_finite()) {
         return Err(SolveError::NonFinite { t, phase });
     }
-    sys.sample(t, z, phase, scratch)
+    sys.sample(t, z, stage, scratch)
         .ok_or(SolveError::SingularContact { t, phase })
 }
 
@@ -506,17 +872,26 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     let mut scratch = sys.scratch();
     let t_f = sys.kin.t_f();
     let t_r = sys.kin.t_r();
-    rec.record(sample_or_err(sys, 0.0, &z0, Phase::TwoShoe, &mut scratch)?);
+    let mut shoes = ShoeLog::new(params);
+    rec.record(sample_or_err(
+        sys,
+        0.0,
+        &z0,
+        Stage::captive(Phase::TwoShoe),
+        &mut scratch,
+    )?);
 
     let mut pr = PhaseRun {
         sys,
-        phase: Phase::TwoShoe,
+        stage: Stage::captive(Phase::TwoShoe),
         t_end: t_f,
         dt: params.output_dt,
         next: 1,
         max_steps: params.solver.max_steps,
+        steps_before: 0,
         own_dense: hermite_dense(params.solver.method),
         violation: None,
+        watch: [Watch::Nothing; 2],
     };
     // An error at or after the instant the launch left the regime is explained by that: out
     // of regime. (`takeoff` evaluates some two-shoe grid points only after the tip-off phase:
@@ -531,21 +906,34 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         _ => e,
     };
     let (z_f, stats_two_shoe) =
-        integrate(params, &mut pr, 0.0, &z0, rec).map_err(|e| after(&pr, rec, e))?;
-    let at_t_f = sample_or_err(sys, t_f, &z_f, Phase::TwoShoe, &mut scratch)
-        .map_err(|e| after(&pr, rec, e))?;
+        run_phase(params, &mut pr, &mut shoes, 0.0, z0, rec).map_err(|e| after(&pr, rec, e))?;
+    let at_t_f =
+        sample_or_err(sys, t_f, &z_f, pr.stage, &mut scratch).map_err(|e| after(&pr, rec, e))?;
     rec.record(at_t_f);
+    shoes.leaves(1, t_f);
 
-    pr.phase = Phase::TipOff;
+    pr.stage = Stage {
+        phase: Phase::TipOff,
+        on: Contacts {
+            rear: pr.stage.on.rear,
+            front: false,
+        },
+    };
     pr.t_end = t_r;
+    pr.steps_before = 0;
     let (z_r, stats_tip_off) =
-        integrate(params, &mut pr, t_f, &z_f, rec).map_err(|e| after(&pr, rec, e))?;
-    let at_t_r = sample_or_err(sys, t_r, &z_r, Phase::TipOff, &mut scratch)
-        .map_err(|e| after(&pr, rec, e))?;
+        run_phase(params, &mut pr, &mut shoes, t_f, z_f, rec).map_err(|e| after(&pr, rec, e))?;
+    let at_t_r =
+        sample_or_err(sys, t_r, &z_r, pr.stage, &mut scratch).map_err(|e| after(&pr, rec, e))?;
     rec.record(at_t_r);
+    shoes.leaves(0, t_r);
     rec.finish(sys, params.output_dt)
         .map_err(|e| after(&pr, rec, e))?;
 
+    let mut contact = shoes.log;
+    if !contact.is_quiet() {
+        contact.max_gap = (rec.max_gap.value > 0.0).then_some(rec.max_gap);
+    }
     let summary = Summary {
         t_f,
         t_r,
@@ -559,11 +947,50 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         max_drift: rec.max_drift,
         stats_two_shoe,
         stats_tip_off,
+        contact,
     };
     let first = first_violation(pr.violation, grid_violation(rec));
     match first.or_else(|| summary_violation(&summary)) {
         Some(v) => Err(out_of_regime(v, Some(summary), None)),
         None => Ok(summary),
+    }
+}
+
+/// One phase from `(t0, z0)` to `pr.t_end`, segment by segment: each segment integrates
+/// with one set of bearing shoes until the phase ends or a resting shoe's event (lift-off,
+/// impact), which changes the set (and, at an impact, the velocities) for the next.
+fn run_phase(
+    params: &Params,
+    pr: &mut PhaseRun<'_>,
+    shoes: &mut ShoeLog,
+    t0: f64,
+    z0: Vec<f64>,
+    rec: &mut Recorder,
+) -> Result<(Vec<f64>, Stats), SolveError> {
+    let sys = pr.sys;
+    let mut scratch = sys.scratch();
+    let (mut t, mut z) = (t0, z0);
+    let mut stats = Stats::default();
+    loop {
+        if shoes.any_resting() {
+            shoes.settle(sys, t, &z, &mut pr.stage, &mut scratch)?;
+            pr.watch = shoes.watch(sys, t, &z, pr.stage, &mut scratch);
+        }
+        let (z1, s, found) = integrate(params, pr, t, &z, rec)?;
+        stats = stats + s;
+        pr.steps_before += s.steps;
+        let Some(found) = found else {
+            return Ok((z1, stats));
+        };
+        (t, z) = (found.t, z1);
+        match found.watch {
+            Watch::Force => shoes.lift_off(sys, t, &z, &mut pr.stage, found.shoe, &mut scratch)?,
+            Watch::Gap { .. } => {
+                shoes.impact(sys, t, &mut z, &mut pr.stage, found.shoe, &mut scratch)?
+            }
+            Watch::Nothing => unreachable!("an event is found only where one is watched"),
+        }
+        rec.record(sample_or_err(sys, t, &z, pr.stage, &mut scratch)?);
     }
 }
 
@@ -620,7 +1047,8 @@ fn error_time(e: &SolveError) -> Option<f64> {
         SolveError::SingularContact { t, .. }
         | SolveError::Integration { t, .. }
         | SolveError::StepBudget { t, .. }
-        | SolveError::NonFinite { t, .. } => Some(*t),
+        | SolveError::NonFinite { t, .. }
+        | SolveError::TooManyEvents { t, .. } => Some(*t),
         SolveError::Param(_) | SolveError::Equilibrium { .. } | SolveError::OutOfRegime(_) => None,
     }
 }
@@ -733,21 +1161,22 @@ fn out_of_regime(v: Violation, summary: Option<Summary>, then: Option<SolveError
     }))
 }
 
-/// Integrate one phase from `(t0, z0)` to `pr.t_end`, recording the grid points strictly
-/// inside. Returns the state at `t_end` and the statistics.
+/// Integrate one segment from `(t0, z0)` to `pr.t_end` or the first watched event,
+/// recording the grid points strictly inside. Returns the state at the end (`t_end`, or the
+/// event's instant), the statistics and the event.
 fn integrate(
     params: &Params,
     pr: &mut PhaseRun<'_>,
     t0: f64,
     z0: &[f64],
     rec: &mut Recorder,
-) -> Result<(Vec<f64>, Stats), SolveError> {
+) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError> {
     let sys = pr.sys;
-    let phase = pr.phase;
+    let phase = pr.stage.phase;
     let n = sys.nstates();
     let eqn = Equations {
         sys,
-        phase,
+        stage: pr.stage,
         scratch: RefCell::new(sys.scratch()),
         rhs_evals: Cell::new(0),
         cache: RefCell::new(JacobianCache {
@@ -771,7 +1200,7 @@ fn integrate(
         problem.ode_options.min_timestep_growth = Some(MIN_STEP_GROWTH);
     }
     let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
-    let (z, mut stats) = match params.solver.method {
+    let (z, mut stats, found) = match params.solver.method {
         Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
         Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
         Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
@@ -786,7 +1215,7 @@ fn integrate(
         }
     }?;
     stats.rhs_evals = problem.eqn.rhs_evals.get();
-    Ok((z, stats))
+    Ok((z, stats, found))
 }
 
 /// Per-state absolute tolerances: `atol`, widened for modal coordinates by
@@ -854,13 +1283,14 @@ fn drive<'a, Eqn, S>(
     mut solver: S,
     pr: &mut PhaseRun<'_>,
     rec: &mut Recorder,
-) -> Result<(Vec<f64>, Stats), SolveError>
+) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError>
 where
     Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
     let sys = pr.sys;
-    let phase = pr.phase;
+    let phase = pr.stage.phase;
+    let stage = pr.stage;
     // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the weighted
     // state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and atol <= 1e-11
     // that is ~1e-17 s, below the minimum step. Start every phase from a fixed trial step
@@ -895,6 +1325,8 @@ where
         integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
     })?;
     let mut steps = 0usize;
+    // The segment's end when a watched event cuts it: the instant and the state there.
+    let mut event: Option<(Found, Vec<f64>)> = None;
     loop {
         let reason = solver.step().map_err(|e| {
             let st = solver.state();
@@ -906,10 +1338,6 @@ where
             (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
         };
         let h = t1 - t0;
-        if pr.violation.is_none() {
-            let at = Instant::Step { t: t1, phase };
-            pr.violation = sys.regime_check(t1, &y1[..nq], phase, at, &mut psi);
-        }
         {
             let (_, rest) = hermite.split_at_mut(n);
             let (u1, rest) = rest.split_at_mut(n);
@@ -922,43 +1350,74 @@ where
                 *f = h * d;
             }
         }
-        // Grid points passed by this step, strictly before the phase end (t_F and t_R are
-        // recorded exactly by the caller; a grid point within 1e-12 s of them is the same
-        // instant).
-        let first = pr.next;
-        while {
-            let tg = pr.next as f64 * pr.dt;
-            tg <= t1 && tg < pr.t_end - 1e-12
-        } {
-            pr.next += 1;
-        }
-        let count = pr.next - first;
         let step = Hermite {
             t0,
             t1,
             data: &hermite,
         };
+        // A watched event in the step ends the segment there (resting shoes only).
+        if pr.watching() {
+            let f1 = event_values(pr, t1, y1, &mut scratch);
+            if f1.iter().any(|&f| f < 0.0) {
+                let mut interp = |t: f64, out: &mut [f64]| {
+                    if pr.own_dense {
+                        step.eval(t, out);
+                    } else if solver.interpolate_inplace(t, &mut dense).is_ok() {
+                        out.copy_from_slice(dense.inner().as_slice());
+                    } else {
+                        out.fill(f64::NAN);
+                    }
+                };
+                if let Some(found) =
+                    locate_event(pr, (t0, t1), f1, &mut interp, &mut buf, &mut scratch)
+                {
+                    let mut z = vec![0.0; n];
+                    interp(found.t, &mut z);
+                    event = Some((found, z));
+                }
+            }
+        }
+        let (t_cut, y_cut) = match &event {
+            Some((found, z)) => (found.t, z.as_slice()),
+            None => (t1, y1),
+        };
+        if pr.violation.is_none() {
+            let at = Instant::Step { t: t_cut, phase };
+            pr.violation = sys.regime_check(t_cut, &y_cut[..nq], phase, at, &mut psi);
+        }
+        // Grid points passed by this step (up to the event that cuts it), strictly before
+        // the phase end (t_F and t_R are recorded exactly by the caller; a grid point within
+        // 1e-12 s of them is the same instant).
+        let first = pr.next;
+        while {
+            let tg = pr.next as f64 * pr.dt;
+            tg <= t_cut && tg < pr.t_end - 1e-12
+        } {
+            pr.next += 1;
+        }
+        let count = pr.next - first;
         #[cfg(test)]
         if pr.own_dense {
             check_dense_output(&solver, &step);
         }
         match rec.screen.as_mut() {
             // A step whose nodes cannot be evaluated (a non-finite state, a singular contact
-            // matrix) is sampled exactly instead (below), which fails where `simulate` would.
-            Some(screen) if count >= grid::NODES => {
+            // matrix) is sampled exactly instead (below), which fails where `simulate` would;
+            // so is a step an event cuts (the forces change their law at the event).
+            Some(screen) if count >= grid::NODES && event.is_none() => {
                 let screened = screen
-                    .screen_step(&step, phase, first, count, pr.dt, &mut buf, |t, z| {
-                        extrema_or_err(sys, t, z, phase, &mut scratch).map(|(_, lambda, _)| lambda)
+                    .screen_step(&step, stage, first, count, pr.dt, &mut buf, |t, z| {
+                        extrema_or_err(sys, t, z, stage, &mut scratch).map(|(_, lambda, _)| lambda)
                     })
                     .is_ok();
                 for i in first..pr.next {
                     let tg = i as f64 * pr.dt;
                     if screened {
                         step.eval(tg, &mut buf[..nq]);
-                        rec.record_theta_g(sys, tg, &buf[..nq], phase, &mut psi)?;
+                        rec.record_theta_g(sys, tg, &buf[..nq], stage, &mut psi)?;
                     } else {
                         step.eval(tg, &mut buf);
-                        rec.record_state(sys, tg, &buf, phase, &mut scratch)?;
+                        rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
                     }
                 }
             }
@@ -973,9 +1432,12 @@ where
                         })?;
                         buf.copy_from_slice(dense.inner().as_slice());
                     }
-                    rec.record_state(sys, tg, &buf, phase, &mut scratch)?;
+                    rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
                 }
             }
+        }
+        if event.is_some() {
+            break;
         }
         // The end of this step starts the next.
         t0 = t1;
@@ -996,7 +1458,7 @@ where
                 )
             })?;
         }
-        if steps >= pr.max_steps {
+        if pr.steps_before + steps >= pr.max_steps {
             let st = solver.state();
             return Err(SolveError::StepBudget {
                 t: st.t,
@@ -1008,8 +1470,10 @@ where
         }
     }
     // Skip grid points that coincide with the phase end.
-    while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
-        pr.next += 1;
+    if event.is_none() {
+        while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
+            pr.next += 1;
+        }
     }
     let st = solver.get_statistics();
     let stats = Stats {
@@ -1020,8 +1484,10 @@ where
         linear_setups: st.number_of_linear_solver_setups,
         rhs_evals: 0,
     };
-    let z = solver.state().y.inner().as_slice().to_vec();
-    Ok((z, stats))
+    Ok(match event {
+        Some((found, z)) => (z, stats, Some(found)),
+        None => (solver.state().y.inner().as_slice().to_vec(), stats, None),
+    })
 }
 
 #[cfg(test)]
@@ -1037,10 +1503,10 @@ mod tests {
     fn grid_pitch_violations_are_kept_and_dated() {
         let limit = 0.25;
         let mut rec = Recorder::new(None, None, limit);
-        rec.update_theta_g(0.1, Phase::TwoShoe, 0.2, [0.0; 2]);
+        rec.update_theta_g(0.1, Stage::captive(Phase::TwoShoe), 0.2, [0.0; 2]);
         assert!(grid_violation(&rec).is_none());
-        rec.update_theta_g(0.2, Phase::TwoShoe, f64::NAN, [0.0; 2]);
-        rec.update_theta_g(0.3, Phase::TipOff, 0.3, [0.0; 2]);
+        rec.update_theta_g(0.2, Stage::captive(Phase::TwoShoe), f64::NAN, [0.0; 2]);
+        rec.update_theta_g(0.3, Stage::captive(Phase::TipOff), 0.3, [0.0; 2]);
         let v = grid_violation(&rec).expect("the NaN sample");
         assert_eq!(v.check, Check::NonFinite);
         assert_eq!(
@@ -1054,8 +1520,8 @@ mod tests {
         assert_eq!(rec.max_abs_theta.value, 0.3);
 
         let mut rec = Recorder::new(None, None, limit);
-        rec.update_theta_g(0.4, Phase::TipOff, -0.26, [0.0; 2]);
-        rec.update_theta_g(0.5, Phase::TipOff, -0.3, [0.0; 2]);
+        rec.update_theta_g(0.4, Stage::captive(Phase::TipOff), -0.26, [0.0; 2]);
+        rec.update_theta_g(0.5, Stage::captive(Phase::TipOff), -0.3, [0.0; 2]);
         let grid = grid_violation(&rec).unwrap();
         assert_eq!((grid.check, grid.value), (Check::Pitch, 0.26));
         let step = |t: f64| Violation {
