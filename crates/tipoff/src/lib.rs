@@ -46,6 +46,7 @@
 //!
 //! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
 
+mod contact;
 pub mod error;
 mod grid;
 pub mod kinematics;

@@ -1,0 +1,394 @@
+//! Contact events of resting shoes (issue 13; docs/MODEL.md, "Shoes that lift off"): what
+//! a segment watches (a bearing shoe's force, a lifted shoe's gap), the location of the first
+//! event in a step by bisection on the dense output, and what an event does (lift-off: the
+//! constraint goes; impact: Newton's law through the mass matrix, [`System::impulse`];
+//! chattering closed as persistent contact), with the log the summary reports.
+//!
+//! The integration itself is [`crate::solve`]'s: a phase runs as segments, each with one set
+//! of bearing shoes, cut at the events found here.
+
+use crate::error::SolveError;
+use crate::model::{Scratch, Stage, System};
+use crate::output::{ContactEvent, ContactLog, Contacts, EventKind, Phase, Shoe};
+use crate::params::{Params, ShoeKind};
+
+/// What is watched at a shoe: nothing (captive, or not on the guideway in this phase), the
+/// force of a bearing resting shoe (it lifts off where `lambda_k` reaches 0), or the gap of a
+/// lifted one (it strikes the guideway where `G_k` comes back to its reference).
+///
+/// The reference is 0, unless the segment started with the constraint's drift below it: a
+/// shoe lifts off with the `G`, `G'` the stabilised constraint held it at (|G| ~ 1e-9 m,
+/// |G'| ~ 1e-8 m/s), and from a slightly negative `G` or `G'` the gap would "close" again
+/// within 1e-10 s and the shoe strike with the drift's velocity. So the reference starts at
+/// `min(G, 0)` and follows `min(G', 0)`: `r(t) = min(G_0, 0) + min(G_0', 0) (t - t_0)`, which
+/// moves by at most the drift rate times the segment (1e-9 m over 0.1 s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Watch {
+    Nothing,
+    Force,
+    Gap { t0: f64, g0: f64, slope: f64 },
+}
+
+/// A contact event located in a step: its instant, the shoe, what was watched.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Found {
+    pub(crate) t: f64,
+    pub(crate) shoe: usize,
+    pub(crate) watch: Watch,
+}
+
+/// The width (s) to which an event instant is bracketed by bisection on the step's dense
+/// output: well inside the 1e-10 s asked of it; the event is placed at the bracket's upper
+/// end, where the event function has its new sign.
+const EVENT_BRACKET: f64 = 1e-12;
+
+/// An event within this distance (s) of the phase end is left to the phase end (the next
+/// phase's start settles the contacts).
+const EVENT_END_GUARD: f64 = 1e-12;
+
+/// What the current segment watches: the function at each shoe, within a phase ending at
+/// `t_end`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Watcher {
+    pub(crate) stage: Stage,
+    pub(crate) watch: [Watch; 2],
+    pub(crate) t_end: f64,
+}
+
+impl Watcher {
+    pub(crate) fn watching(&self) -> bool {
+        self.watch != [Watch::Nothing; 2]
+    }
+
+    /// The watched event functions at a state (`+inf` where nothing is watched, or where the
+    /// multipliers are undefined: the integrator reports that).
+    /// The first event in the step `(t0, t1]` (state `y1` at its end): the watched
+    /// functions are looked at on the dense output at `t0 + h/4`, `h/2`, `3h/4` and at `t1`,
+    /// and the first of these nodes where one is negative brackets the event with the node
+    /// before ([`Watcher::locate`]). The interior nodes catch a force that dips below zero
+    /// and comes back within the step (a dip shorter than a quarter step can still be
+    /// missed; the steps follow the vibration that makes such dips, so they are short).
+    pub(crate) fn scan(
+        &self,
+        sys: &System,
+        (t0, t1): (f64, f64),
+        y1: &[f64],
+        interp: &mut dyn FnMut(f64, &mut [f64]),
+        buf: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Option<Found> {
+        let h = t1 - t0;
+        let mut before = t0;
+        for node in [0.25, 0.5, 0.75, 1.0] {
+            let t = if node == 1.0 { t1 } else { t0 + node * h };
+            let f = if node == 1.0 {
+                self.values(sys, t, y1, scratch)
+            } else {
+                interp(t, buf);
+                self.values(sys, t, buf, scratch)
+            };
+            if f.iter().any(|&v| v < 0.0) {
+                return self.locate(sys, (before, t), f, interp, buf, scratch);
+            }
+            before = t;
+        }
+        None
+    }
+
+    pub(crate) fn values(
+        &self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        scratch: &mut Scratch,
+    ) -> [f64; 2] {
+        let Some((_, lambda, g)) = sys.sample_extrema(t, z, self.stage, scratch) else {
+            return [f64::INFINITY; 2];
+        };
+        std::array::from_fn(|k| match self.watch[k] {
+            Watch::Nothing => f64::INFINITY,
+            Watch::Force => lambda[k],
+            Watch::Gap { t0, g0, slope } => g[k] - (g0 + slope * (t - t0)),
+        })
+    }
+
+    /// The first event in the step `(t0, t1]` whose end values are `f1`: every watched function
+    /// that is negative at `t1` (and was not at `t0`) is bracketed by bisection on the dense
+    /// output `interp` to [`EVENT_BRACKET`]; the earliest wins.
+    pub(crate) fn locate(
+        &self,
+        sys: &System,
+        (t0, t1): (f64, f64),
+        f1: [f64; 2],
+        interp: &mut dyn FnMut(f64, &mut [f64]),
+        buf: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Option<Found> {
+        let mut first: Option<Found> = None;
+        for (k, &f) in f1.iter().enumerate() {
+            // Only a function that went negative (NaN and +inf are not events).
+            if f.is_nan() || f >= 0.0 {
+                continue;
+            }
+            let (mut lo, mut hi) = (t0, t1);
+            while hi - lo > EVENT_BRACKET {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                interp(mid, buf);
+                if self.values(sys, mid, buf, scratch)[k] < 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            if first.is_none_or(|f| hi < f.t) {
+                first = Some(Found {
+                    t: hi,
+                    shoe: k,
+                    watch: self.watch[k],
+                });
+            }
+        }
+        first.filter(|f| f.t < self.t_end - EVENT_END_GUARD)
+    }
+}
+
+/// What the resting shoes did so far, and the rules for what they do next.
+pub(crate) struct ShoeLog {
+    kinds: crate::params::Shoes,
+    restitution: f64,
+    chatter_speed: f64,
+    max_events: usize,
+    pub(crate) log: ContactLog,
+    /// Since when each shoe has been off (`None`: bearing, or gone).
+    off_since: [Option<f64>; 2],
+}
+
+impl ShoeLog {
+    pub(crate) fn new(params: &Params) -> Self {
+        ShoeLog {
+            kinds: params.shoes,
+            restitution: params.restitution,
+            chatter_speed: params.solver.chatter_speed,
+            max_events: params.solver.max_events,
+            log: ContactLog::quiet(),
+            off_since: [None; 2],
+        }
+    }
+
+    pub(crate) fn any_resting(&self) -> bool {
+        self.kinds.any_resting()
+    }
+
+    fn resting(&self, k: usize) -> bool {
+        self.kinds.kind(k) == ShoeKind::Resting
+    }
+
+    /// The events to watch from a state: each resting shoe's force while it bears, its gap
+    /// while it is off.
+    pub(crate) fn watch(
+        &self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: Stage,
+        scratch: &mut Scratch,
+    ) -> [Watch; 2] {
+        let (g, g_dot) = if stage.on == Contacts::of(stage.phase) {
+            ([0.0; 2], [0.0; 2])
+        } else {
+            let mut psi = sys.psi_buffer();
+            let g = sys.theta_and_g(t, &z[..sys.nq()], stage.phase, &mut psi).1;
+            (g, sys.constraint_velocities(t, z, stage.phase, scratch))
+        };
+        std::array::from_fn(|k| {
+            if k >= stage.phase.contacts() || !self.resting(k) {
+                Watch::Nothing
+            } else if stage.on.on(k) {
+                Watch::Force
+            } else {
+                Watch::Gap {
+                    t0: t,
+                    g0: g[k].min(0.0),
+                    slope: g_dot[k].min(0.0),
+                }
+            }
+        })
+    }
+
+    /// Log an event; beyond the cap, the error.
+    fn push(&mut self, e: ContactEvent, phase: Phase) -> Result<(), SolveError> {
+        let k = e.shoe.index();
+        match e.kind {
+            EventKind::LiftOff => {
+                self.log.lift_offs += 1;
+                self.log.t_first_lift_off.get_or_insert(e.t);
+                self.off_since[k] = Some(e.t);
+            }
+            EventKind::Impact => {
+                self.log.impacts += 1;
+            }
+            EventKind::Closure => {
+                self.log.impacts += 1;
+                if let Some(since) = self.off_since[k].take() {
+                    self.log.time_off[k] += e.t - since;
+                }
+            }
+        }
+        if e.kind != EventKind::LiftOff {
+            self.log.max_impact_impulse = self.log.max_impact_impulse.max(e.impulse.abs());
+        }
+        self.log.events.push(e);
+        if self.log.events.len() > self.max_events {
+            return Err(SolveError::TooManyEvents {
+                t: e.t,
+                max_events: self.max_events,
+                phase,
+                last: describe(&e),
+            });
+        }
+        Ok(())
+    }
+
+    /// Shoe `k` leaves the guideway at `t` (the phase end): the time it spent off ends.
+    pub(crate) fn leaves(&mut self, k: usize, t: f64) {
+        if let Some(since) = self.off_since[k].take() {
+            self.log.time_off[k] += t - since;
+        }
+    }
+
+    /// At the start of a segment: every bearing resting shoe whose force is negative lifts
+    /// off (the most negative first; the forces are recomputed after each).
+    pub(crate) fn settle(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: &mut Stage,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        loop {
+            let (_, lambda, _) =
+                sys.sample_extrema(t, z, *stage, scratch)
+                    .ok_or(SolveError::SingularContact {
+                        t,
+                        phase: stage.phase,
+                    })?;
+            let pulled = (0..stage.phase.contacts())
+                .filter(|&k| stage.on.on(k) && self.resting(k) && lambda[k] < 0.0)
+                .min_by(|&a, &b| lambda[a].total_cmp(&lambda[b]));
+            let Some(k) = pulled else { return Ok(()) };
+            self.lift_off(sys, t, z, stage, k, scratch)?;
+        }
+    }
+
+    /// Shoe `k` lifts off at `t`.
+    pub(crate) fn lift_off(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        stage: &mut Stage,
+        k: usize,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        stage.on = stage.on.with(k, false);
+        let v = sys.constraint_velocities(t, z, stage.phase, scratch)[k];
+        self.push(
+            ContactEvent {
+                t,
+                shoe: Shoe::of(k),
+                kind: EventKind::LiftOff,
+                velocity_before: v,
+                velocity_after: v,
+                impulse: 0.0,
+                energy_lost: 0.0,
+            },
+            stage.phase,
+        )
+    }
+
+    /// Shoe `k`'s gap closed at `t`: Newton's impact law through the mass matrix
+    /// ([`System::impulse`]). The impacting shoe's normal velocity becomes `-e` times what it
+    /// was (0, and the shoe stays on, for a plastic impact or one slower than the chattering
+    /// speed); a shoe that bears keeps its velocity, unless that would take a pulling
+    /// impulse: then only the impacting shoe takes one and the other leaves the guideway's
+    /// surface (it lifts off).
+    pub(crate) fn impact(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &mut [f64],
+        stage: &mut Stage,
+        k: usize,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        let phase = stage.phase;
+        let singular = SolveError::SingularContact { t, phase };
+        let before = sys.constraint_velocities(t, z, phase, scratch);
+        let v = before[k];
+        let closure = self.restitution == 0.0 || v.abs() < self.chatter_speed;
+        let mut target = before;
+        target[k] = if closure { 0.0 } else { -self.restitution * v };
+        let energy = sys.kinetic_energy(z);
+        let z_before = z.to_vec();
+        let with_k = stage.on.with(k, true);
+        let (mut imp, _) = sys
+            .impulse(t, z, phase, with_k, target, scratch)
+            .ok_or(singular.clone())?;
+        let mut lifted = None;
+        if let Some(l) = (0..phase.contacts()).find(|&l| l != k && with_k.on(l) && imp[l] < 0.0) {
+            z.copy_from_slice(&z_before);
+            let alone = Contacts {
+                rear: false,
+                front: false,
+            }
+            .with(k, true);
+            imp = sys
+                .impulse(t, z, phase, alone, target, scratch)
+                .ok_or(singular)?
+                .0;
+            lifted = Some(l);
+        }
+        let after = sys.constraint_velocities(t, z, phase, scratch);
+        let kind = if closure {
+            EventKind::Closure
+        } else {
+            EventKind::Impact
+        };
+        if closure {
+            stage.on = stage.on.with(k, true);
+        }
+        self.push(
+            ContactEvent {
+                t,
+                shoe: Shoe::of(k),
+                kind,
+                velocity_before: v,
+                velocity_after: after[k],
+                impulse: imp[k],
+                energy_lost: energy - sys.kinetic_energy(z),
+            },
+            phase,
+        )?;
+        if let Some(l) = lifted {
+            self.lift_off(sys, t, z, stage, l, scratch)?;
+        }
+        Ok(())
+    }
+}
+
+/// An event in words (for [`SolveError::TooManyEvents`]).
+fn describe(e: &ContactEvent) -> String {
+    let what = match e.kind {
+        EventKind::LiftOff => "lift-off",
+        EventKind::Impact => "impact",
+        EventKind::Closure => "closure",
+    };
+    format!(
+        "{what} of the {} shoe at t = {} s, normal velocity {:e} m/s",
+        e.shoe, e.t, e.velocity_before
+    )
+}
