@@ -1250,6 +1250,7 @@ mod tests {
                 },
                 n_v: 3,
                 n_g: 4,
+                thrust_offset: 0.3,
                 ..Params::default()
             },
             Params::default().with_model(crate::Model::YaoZhang, crate::Rigid::True),
@@ -1490,5 +1491,204 @@ mod tests {
             .unwrap();
         assert!(s.theta_guideway.is_nan() && s.theta_guideway_dot.is_nan());
         assert_eq!((s.lambda_2, s.g_2), (0.0, 0.0));
+    }
+
+    /// A rigid vehicle on a rigid guideway (state `[y_r, theta_r, y_r', theta_r']`), by hand.
+    /// One shoe: the front strikes (`G_2' = y' + r_2 d cos(theta) theta'`), `W = 1/m +
+    /// (r_2 d cos)^2 / J`, `Lambda = -(1 + e) G_2' / W`, `y'+ = y' + Lambda / m`, `theta'+ =
+    /// theta' + Lambda r_2 d cos / J`, energy lost `(1 - e^2) G_2'^2 / (2 W)` (no moving-contact
+    /// term on a rigid guideway). Numbers for `m` = 1600 kg, `J` = 2133.33 kg m^2, `r_2 d` =
+    /// 1.2 m, `theta` = 0.01 rad, `y'` = -0.1 m/s, `theta'` = 0.05 rad/s, `e` = 0.5 (evaluated
+    /// in double precision from these formulas): `G_2'` = -0.040003 m/s, `Lambda` = 46.15970
+    /// N s, `y'+` = -0.0711502 m/s, `theta'+` = 0.0759635 rad/s, 0.461632 J lost.
+    /// Two shoes: the vehicle pivots on the bearing rear shoe (`y' = r_1 d cos theta'`,
+    /// `theta'` = -0.02 rad/s) and the front strikes; the rear keeps `G_1' = 0`, so the
+    /// vehicle turns about the rear shoe and its angular momentum about it,
+    /// `I_p theta'` with `I_p = J + m (r_1 d cos)^2`, changes by the front impulse's moment
+    /// `Lambda_2 d cos`: `theta'+ = -e theta'` exactly and `Lambda_2 = (1 + e) (-theta') I_p /
+    /// (d cos)` = 98.37519 N s.
+    #[test]
+    fn impact_law_on_a_hand_computed_rigid_vehicle() {
+        let p = Params {
+            restitution: 0.5,
+            ..Params::default().with_model(crate::Model::RigidRigid, crate::Rigid::True)
+        };
+        let sys = System::new(&p);
+        let mut scratch = sys.scratch();
+        assert_eq!(sys.nstates(), 4);
+        let (m, j, e) = (1600.0, 1600.0 * 16.0 / 12.0, 0.5);
+        let (r1d, r2d, d) = (2.5, 1.2, 3.7);
+        let th: f64 = 0.01;
+        let c = th.cos();
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{what}: got {got}, expected {want}"
+            );
+        };
+        // One shoe (the front), nothing bearing.
+        let (vy, w) = (-0.1, 0.05);
+        let mut z = vec![0.0, th, vy, w];
+        let g2 = vy + r2d * c * w;
+        let wk = 1.0 / m + (r2d * c).powi(2) / j;
+        let lam = -(1.0 + e) * g2 / wk;
+        let front = Contacts {
+            rear: false,
+            front: true,
+        };
+        let t0 = sys.kinetic_energy(&z);
+        let (imp, before) = sys
+            .impulse(
+                0.3,
+                &mut z,
+                Phase::TwoShoe,
+                front,
+                [0.0, -e * g2],
+                &mut scratch,
+            )
+            .unwrap();
+        close(before[1], g2, "G_2' before");
+        close(imp[1], lam, "front impulse");
+        close(imp[0], 0.0, "rear impulse");
+        close(z[2], vy + lam / m, "y' after");
+        close(z[3], w + lam * r2d * c / j, "theta' after");
+        close(
+            t0 - sys.kinetic_energy(&z),
+            0.5 * (1.0 - e * e) * g2 * g2 / wk,
+            "energy lost",
+        );
+        // The hand numbers (formulas above, to 1e-6 relative: printed digits).
+        for (got, want, what) in [
+            (g2, -0.040003, "G_2'"),
+            (lam, 46.15970, "Lambda"),
+            (z[2], -0.0711502, "y'+"),
+            (z[3], 0.0759635, "theta'+"),
+        ] {
+            assert!((got / want - 1.0).abs() < 1e-6, "{what}: {got} vs {want}");
+        }
+        // Two shoes: pivoting on the rear, the front strikes.
+        let w = -0.02;
+        let mut z = vec![0.0, th, r1d * c * w, w];
+        let g2 = (r1d + r2d) * c * w;
+        let both = Contacts {
+            rear: true,
+            front: true,
+        };
+        let (imp, before) = sys
+            .impulse(
+                0.3,
+                &mut z,
+                Phase::TwoShoe,
+                both,
+                [0.0, -e * g2],
+                &mut scratch,
+            )
+            .unwrap();
+        close(before[0], 0.0, "G_1' before");
+        close(z[3], -e * w, "theta' after: -e theta'");
+        let i_p = j + m * (r1d * c).powi(2);
+        close(
+            imp[1],
+            (1.0 + e) * (-w) * i_p / (d * c),
+            "front impulse about the pivot",
+        );
+        assert!(
+            (imp[1] / 98.37519 - 1.0).abs() < 1e-6,
+            "Lambda_2 = {}",
+            imp[1]
+        );
+        let after = sys.constraint_velocities(0.3, &z, Phase::TwoShoe, &mut scratch);
+        close(after[0], 0.0, "G_1' after");
+        close(after[1], -e * g2, "G_2' after");
+    }
+
+    /// Newton's law through the mass matrix on the elastic system (Case 3's modes, an
+    /// arbitrary state, both shoes on the guideway): the impacting shoe's `G'` becomes `-e`
+    /// times what it was, and the kinetic energy lost is the law's. With `Delta v = M^-1
+    /// dG/dq Lambda`, `T+ - T- = Lambda u + W Lambda^2 / 2`, `u = dG/dq . v` the part of `G'`
+    /// the velocities give; `G' = u + c` with `c = -sum zeta' psi_j'(s) Y^g_j` (the contact
+    /// point moves along the deflected guideway). With `Lambda = -(1 + e) G'/W`:
+    /// `T- - T+ = (1 - e^2) G'^2 / (2 W) - (1 + e) G' c / W` -- the classical
+    /// `(1 - e^2) m_eff G'^2 / 2` plus the work of the moving contact point. `W` and `c` are
+    /// evaluated here from the mode values directly, not by the code under test.
+    #[test]
+    fn impact_energy_loss_is_the_restitution_law() {
+        let p = Params::default();
+        let sys = System::new(&p);
+        let mut scratch = sys.scratch();
+        let n = sys.nstates();
+        let nq = sys.nq();
+        let (nv, ng) = (sys.nv, sys.ng);
+        let base: Vec<f64> = (0..n)
+            .map(|i| 1e-3 * ((i as f64 * 0.7).sin() + 0.3))
+            .collect();
+        let t = 0.3;
+        let (zeta, zd, _) = sys.kin.zeta(t);
+        for k in 0..2 {
+            for e in [0.0, 0.5, 1.0] {
+                let mut z = base.clone();
+                z[sys.ith()] = 0.03;
+                // A closing shoe.
+                z[nq + sys.iy()] = -0.05;
+                let th = z[sys.ith()];
+                let (s, lever) = sys.contact_geometry(k, zeta);
+                let mut psi = vec![ModeValue::default(); ng];
+                sys.guide.eval_all(s, &mut psi);
+                let mut w = 1.0 / sys.m_v + (lever * th.cos()).powi(2) / sys.j;
+                let mut u = z[nq + sys.iy()] + lever * th.cos() * z[nq + sys.ith()];
+                let mut c = 0.0;
+                for jj in 0..nv {
+                    let phi = sys.phi_at(k, jj).f;
+                    w += phi * phi * sys.veh[jj].inv_mass;
+                    u += phi * z[nq + jj];
+                }
+                for (i, ps) in psi.iter().enumerate() {
+                    w += ps.f * ps.f * 2.0 / (p.rho_g_a_g * p.l_g);
+                    u -= ps.f * z[nq + nv + i];
+                    c -= zd * ps.d1 * z[nv + i];
+                }
+                let g_dot = u + c;
+                assert!(g_dot < 0.0, "the shoe closes: G' = {g_dot}");
+                // The moving-contact term is exercised (at e = 1 it is all of the loss).
+                assert!(c.abs() > 1e-3 * g_dot.abs(), "c = {c}, G' = {g_dot}");
+                let set = Contacts {
+                    rear: false,
+                    front: false,
+                }
+                .with(k, true);
+                let mut target = [0.0; 2];
+                target[k] = -e * g_dot;
+                let t_before = sys.kinetic_energy(&z);
+                let (imp, before) = sys
+                    .impulse(t, &mut z, Phase::TwoShoe, set, target, &mut scratch)
+                    .unwrap();
+                let tol = 1e-12;
+                assert!(
+                    (before[k] - g_dot).abs() <= tol * g_dot.abs(),
+                    "G' {} vs {g_dot}",
+                    before[k]
+                );
+                let lam = -(1.0 + e) * g_dot / w;
+                assert!(
+                    (imp[k] - lam).abs() <= 1e-10 * lam.abs(),
+                    "shoe {k} e {e}: impulse {} vs {lam}",
+                    imp[k]
+                );
+                let after = sys.constraint_velocities(t, &z, Phase::TwoShoe, &mut scratch);
+                assert!(
+                    (after[k] + e * g_dot).abs() <= 1e-10 * g_dot.abs(),
+                    "shoe {k} e {e}: G' after {} vs {}",
+                    after[k],
+                    -e * g_dot
+                );
+                let lost = t_before - sys.kinetic_energy(&z);
+                let law = (1.0 - e * e) * g_dot * g_dot / (2.0 * w) - (1.0 + e) * g_dot * c / w;
+                // Round-off: T ~ 1e2 J here against a loss of ~1 J; 1e-9 of T.
+                assert!(
+                    (lost - law).abs() <= 1e-9 * t_before,
+                    "shoe {k} e {e}: energy lost {lost} J, law {law} J"
+                );
+            }
+        }
     }
 }

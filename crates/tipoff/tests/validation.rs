@@ -872,3 +872,64 @@ fn thrust_scale_and_heading_rules() {
         "heading, rail stop",
     );
 }
+
+/// Resting shoes (issue 13): the restitution lies in [0, 1], the chattering speed is >= 0,
+/// both finite; the thrust offset is any finite number.
+#[test]
+fn restitution_chatter_speed_and_thrust_offset_rules() {
+    for v in [-0.1, 1.5] {
+        expect_rule(
+            Params {
+                restitution: v,
+                ..Params::default()
+            },
+            "restitution",
+            v,
+            "[0, 1]",
+        );
+    }
+    for (field, p) in [
+        (
+            "restitution",
+            Params {
+                restitution: f64::NAN,
+                ..Params::default()
+            },
+        ),
+        (
+            "thrust_offset",
+            Params {
+                thrust_offset: f64::INFINITY,
+                ..Params::default()
+            },
+        ),
+    ] {
+        expect_rule(
+            p,
+            field,
+            if field == "restitution" {
+                f64::NAN
+            } else {
+                f64::INFINITY
+            },
+            "finite",
+        );
+    }
+    let mut p = Params::default();
+    p.solver.chatter_speed = -1e-3;
+    expect_rule(p, "solver.chatter_speed", -1e-3, ">= 0");
+    let mut p = Params::default();
+    p.solver.chatter_speed = f64::NAN;
+    expect_rule(p, "solver.chatter_speed", f64::NAN, "finite");
+    for e in [0.0, 0.7, 1.0] {
+        expect_ok(
+            &Params {
+                restitution: e,
+                shoes: tipoff::Shoes::RESTING,
+                thrust_offset: -0.2,
+                ..Params::default()
+            },
+            "resting shoes",
+        );
+    }
+}

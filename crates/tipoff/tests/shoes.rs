@@ -1,0 +1,387 @@
+//! Resting shoes (issue 13): shoes that lift off where their force reaches zero, move freely
+//! while the gap is open and strike the guideway again (docs/MODEL.md, "Shoes that lift
+//! off"). Every expected number names its source; every tolerance says why. The impact law
+//! itself (a hand-computed rigid vehicle, the energy lost against the restitution law) is
+//! tested beside the code, in `model.rs`.
+
+use tipoff::{
+    simulate, takeoff, ContactEvent, EventKind, Model, Params, Rigid, Shoe, ShoeKind, Shoes,
+    SolveError, Summary,
+};
+
+fn run(p: &Params) -> Summary {
+    takeoff(p).unwrap_or_else(|e| panic!("launch failed: {e}"))
+}
+
+/// A point of the Figs. 17-18 grid (`studies/mass_rigidity.toml`): only the guideway changes,
+/// `rho_g A_g = m_v / (M_r L_g)`, `E_g I_g = E_v I_v / R_r`.
+fn grid_point(m_r: f64, r_r: f64) -> Params {
+    let mut p = Params::default();
+    p.rho_g_a_g = p.m_v() / (m_r * p.l_g);
+    p.e_g_i_g = p.e_v_i_v / r_r;
+    p
+}
+
+fn resting(p: &Params) -> Params {
+    Params {
+        shoes: Shoes::RESTING,
+        ..p.clone()
+    }
+}
+
+/// Every number of a summary a designer reads, by name.
+fn numbers(s: &Summary) -> Vec<(&'static str, f64)> {
+    let (a, b) = (&s.at_t_f, &s.at_t_r);
+    vec![
+        ("theta(t_F)", a.theta),
+        ("theta_dot(t_F)", a.theta_dot),
+        ("lambda_1(t_F)", a.lambda_1),
+        ("lambda_2(t_F)", a.lambda_2),
+        ("theta(t_R)", b.theta),
+        ("theta_dot(t_R)", b.theta_dot),
+        ("theta_r(t_R)", b.theta_r),
+        ("theta_r_dot(t_R)", b.theta_r_dot),
+        ("w_cg(t_R)", b.w_cg),
+        ("w_cg_dot(t_R)", b.w_cg_dot),
+        ("lambda_1(t_R)", b.lambda_1),
+        ("max |theta|", s.max_abs_theta.value),
+        ("min lambda_1", s.min_lambda_1.value),
+        ("max lambda_1", s.max_lambda_1.value),
+        ("min lambda_2", s.min_lambda_2.value),
+        ("max lambda_2", s.max_lambda_2.value),
+        ("max drift", s.max_drift),
+    ]
+}
+
+/// Resting shoes on designs whose shoe forces never go negative are captive shoes: the same
+/// launch to 1e-12 (the issue's bound; nothing differs but the watching of the forces, which
+/// does not touch the integration, so the numbers are in fact the same bits). Case 3 (E.E.,
+/// smallest rear-shoe force 160 N), the pseudo-rigid R.E. of Case 2 and the truly rigid
+/// R.R. with the printed pivot term; the full histories too. (Not Yao & Zhang's R.R.: with the
+/// full pivot term its captive rear shoe is pulled with 137 N just before `t_R`, and a resting
+/// one lifts off at 0.6831 s.)
+#[test]
+fn resting_shoes_that_never_unload_are_captive_shoes() {
+    for (name, p) in [
+        ("Case 3", Params::case3()),
+        ("Case 2", Params::case2()),
+        (
+            "R.R.",
+            Params::case3().with_model(Model::RigidRigid, Rigid::True),
+        ),
+    ] {
+        let captive = run(&p);
+        assert!(
+            captive.min_lambda_1.value > 0.0 && captive.min_lambda_2.value > 0.0,
+            "{name}: the precondition, forces > 0: {} / {} N",
+            captive.min_lambda_1.value,
+            captive.min_lambda_2.value
+        );
+        let rest = run(&resting(&p));
+        assert!(rest.contact.is_quiet(), "{name}: {:?}", rest.contact.events);
+        for ((what, a), (_, b)) in numbers(&captive).into_iter().zip(numbers(&rest)) {
+            let r = (a - b).abs() / a.abs().max(1e-300);
+            assert!(
+                r <= 1e-12,
+                "{name} {what}: captive {a}, resting {b} ({r:.1e})"
+            );
+        }
+        assert_eq!(captive.stats(), rest.stats(), "{name}: the same steps");
+        let (hc, hr) = (simulate(&p).unwrap(), simulate(&resting(&p)).unwrap());
+        assert_eq!(hc.history.len(), hr.history.len(), "{name}: history length");
+        for (a, b) in hc.history.iter().zip(&hr.history) {
+            assert_eq!(
+                (a.t, a.theta, a.lambda_1),
+                (b.t, b.theta, b.lambda_1),
+                "{name}"
+            );
+        }
+    }
+}
+
+/// A closed-form lift-off: truly rigid bodies, so both shoes hold the vehicle at `y_r =
+/// theta_r = 0` and the shoe forces follow from statics alone: `lambda_1 + lambda_2 = m g
+/// cos(theta_E)` and, about the CG, `r_2 d lambda_2 - r_1 d lambda_1 + P(t) e = 0` (the
+/// thrust offset's moment; the printed pivot term vanishes at `theta_r = 0`), so `lambda_2 =
+/// (r_1 d m g cos(theta_E) - P(t) e) / d`. On the ramp `P = P_max t / t_b` the front shoe
+/// unloads at `t* = t_b r_1 d m g cos(theta_E) / (e P_max)`: 0.0983895 s for Table 1 with
+/// `e` = 0.5 m (34 436 N m against 35 000 N m at the plateau). The issue asks 1e-8 s; the
+/// event is bracketed to 1e-12 s and the forces are exact here (statics), so 1e-8 s holds with
+/// the default tolerances. After it the vehicle turns nose-up about the rear shoe (the
+/// moment keeps growing to `t_b`, then stays above the weight's), so the front never
+/// returns: one lift-off, no impact, the front off from `t*` to `t_F`.
+#[test]
+fn rigid_front_shoe_lifts_off_at_the_closed_form_instant() {
+    let p = Params {
+        thrust_offset: 0.5,
+        shoes: Shoes::RESTING,
+        ..Params::case3().with_model(Model::RigidRigid, Rigid::True)
+    };
+    let (m, g) = (p.m_v(), p.g);
+    let weight_moment = p.r1_d * m * g * p.theta_e.cos();
+    let t_star = p.t_b * weight_moment / (p.thrust_offset * p.p_max);
+    assert!((t_star - 0.0983895).abs() < 1e-7, "t* = {t_star}");
+    let sol = simulate(&p).unwrap_or_else(|e| panic!("{e}"));
+    let s = &sol.summary;
+    let c = &s.contact;
+    assert_eq!((c.lift_offs, c.impacts), (1, 0), "{:?}", c.events);
+    let lift = c.events[0];
+    assert_eq!((lift.shoe, lift.kind), (Shoe::Front, EventKind::LiftOff));
+    let err = (lift.t - t_star).abs();
+    assert!(
+        err <= 1e-8,
+        "lift-off at {} s, closed form {t_star} s ({err:.1e} s)",
+        lift.t
+    );
+    assert_eq!(c.t_first_lift_off, Some(lift.t));
+    assert!(
+        (c.time_off[1] - (s.t_f - lift.t)).abs() <= 1e-12,
+        "front off {} s, t_F - t* = {} s",
+        c.time_off[1],
+        s.t_f - lift.t
+    );
+    assert_eq!(c.time_off[0], 0.0, "the rear shoe never lifts");
+    // Before t*: the front force is the closed form (statics; round-off of forces ~1e4 N).
+    for smp in sol.history.iter().filter(|x| x.t > 0.0 && x.t < t_star) {
+        let thrust = p.p_max * smp.t / p.t_b;
+        let want = (weight_moment - thrust * p.thrust_offset) / p.d;
+        assert!(
+            (smp.lambda_2 - want).abs() <= 1e-8 * m * g,
+            "lambda_2({}) = {} N, statics {want} N",
+            smp.t,
+            smp.lambda_2
+        );
+        assert!(smp.on.front && smp.on.rear);
+    }
+    // After it: the front is off (no force), its gap opens, the rear bears.
+    let after: Vec<_> = sol
+        .history
+        .iter()
+        .filter(|x| x.t > lift.t && x.phase == tipoff::Phase::TwoShoe)
+        .collect();
+    assert!(
+        after.len() > 100,
+        "{} samples after the lift-off",
+        after.len()
+    );
+    for w in after.windows(2) {
+        assert!(!w[1].on.front && w[1].on.rear && w[1].lambda_2 == 0.0);
+        assert!(
+            w[1].g_2 >= w[0].g_2,
+            "the gap opens: {} then {}",
+            w[0].g_2,
+            w[1].g_2
+        );
+    }
+    assert!(s.min_lambda_1.value > 0.0, "the rear shoe bears throughout");
+    // The largest gap is the front's at t_F (the last two-shoe sample: it is gone after).
+    let gap = c.max_gap.expect("a gap");
+    assert!((gap.value - s.at_t_f.g_2).abs() <= 1e-15 && gap.t == s.t_f);
+}
+
+/// The event instants converge as the integration tolerance tightens: against `rtol =
+/// 1e-11` (`atol = rtol / 100`), each event of three grid points that lift off (the rear
+/// shoe in tip-off, one with a re-contact) is within `2 rtol x 1 s` (measured: at most 0.93
+/// rtol x 1 s, the error of a state at that tolerance carried to the force's zero), and
+/// tightening by two decades gains at least a decade (measured: ~100x).
+#[test]
+fn event_times_converge_with_the_tolerance() {
+    let at = |p: &Params, rtol: f64| {
+        let mut p = resting(p);
+        p.solver.rtol = rtol;
+        p.solver.atol = rtol * 1e-2;
+        run(&p).contact.events
+    };
+    for (m_r, r_r, count) in [(0.1, 0.1, 4), (5.0, 5.0, 1), (1.0, 1.5, 2)] {
+        let p = grid_point(m_r, r_r);
+        let reference = at(&p, 1e-11);
+        assert_eq!(
+            reference.len(),
+            count,
+            "M_r {m_r}, R_r {r_r}: {reference:?}"
+        );
+        let mut last: Option<Vec<f64>> = None;
+        for rtol in [1e-6, 1e-8, 1e-10] {
+            let events = at(&p, rtol);
+            let kinds = |e: &[ContactEvent]| e.iter().map(|x| (x.shoe, x.kind)).collect::<Vec<_>>();
+            assert_eq!(
+                kinds(&events),
+                kinds(&reference),
+                "M_r {m_r}, R_r {r_r}, rtol {rtol:e}"
+            );
+            let errs: Vec<f64> = events
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a.t - b.t).abs())
+                .collect();
+            for (i, e) in errs.iter().enumerate() {
+                assert!(
+                    *e <= 2.0 * rtol,
+                    "M_r {m_r}, R_r {r_r}, rtol {rtol:e}: event {i} off by {e:.2e} s"
+                );
+            }
+            if let Some(prev) = &last {
+                for (i, (e, p)) in errs.iter().zip(prev).enumerate() {
+                    assert!(*e <= p / 10.0, "M_r {m_r}, R_r {r_r}, rtol {rtol:e}: event {i}: {e:.2e} s, before {p:.2e} s");
+                }
+            }
+            last = Some(errs);
+        }
+    }
+}
+
+/// Where a captive rear shoe is pulled (the rail holds the vehicle down with up to 1.5 kN at
+/// M_r = R_r = 0.1), a resting one lifts off instead: never a negative force, a gap >= 0
+/// while off (down to the drift the held constraint left, 1e-9 m), no force while off, and
+/// the time off is the sum of the off intervals.
+#[test]
+fn resting_shoes_lift_off_where_captive_ones_pull() {
+    let p = grid_point(0.1, 0.1);
+    let captive = run(&p);
+    assert!(captive.contact_pulled() && captive.min_lambda_1.value < -1000.0);
+    let sol = simulate(&resting(&p)).unwrap_or_else(|e| panic!("{e}"));
+    let s = &sol.summary;
+    assert!(
+        !s.contact_pulled(),
+        "min forces {} / {}",
+        s.min_lambda_1.value,
+        s.min_lambda_2.value
+    );
+    let c = &s.contact;
+    assert!(c.lift_offs >= 1 && c.t_first_lift_off.is_some());
+    let mut off = 0.0;
+    let mut since = None;
+    for e in &c.events {
+        assert_eq!(e.shoe, Shoe::Rear, "the front never lifts here: {e:?}");
+        match e.kind {
+            EventKind::LiftOff => since = Some(e.t),
+            EventKind::Closure => off += e.t - since.take().expect("closed after a lift-off"),
+            EventKind::Impact => panic!("plastic by default: {e:?}"),
+        }
+    }
+    if let Some(t) = since {
+        off += s.t_r - t;
+    }
+    assert!(
+        (c.time_off[0] - off).abs() <= 1e-12,
+        "time off {} vs {off}",
+        c.time_off[0]
+    );
+    let mut max_gap: f64 = 0.0;
+    for x in &sol.history {
+        assert!(
+            x.lambda_1 >= 0.0 && x.lambda_2 >= 0.0,
+            "t = {}: {} / {}",
+            x.t,
+            x.lambda_1,
+            x.lambda_2
+        );
+        if !x.on.rear {
+            assert_eq!(x.lambda_1, 0.0);
+            assert!(x.g_1 >= -1e-9, "t = {}: gap {}", x.t, x.g_1);
+            max_gap = max_gap.max(x.g_1);
+        }
+    }
+    assert_eq!(
+        c.max_gap.map(|g| g.value),
+        Some(max_gap),
+        "the largest gap is the history's"
+    );
+}
+
+/// With restitution the shoe bounces: every impact sends it off at `-e` times its approach
+/// velocity (1e-9 relative: the impulse is solved exactly, the velocities then re-evaluated),
+/// the bounces die out geometrically and the last one, slower than `solver.chatter_speed`,
+/// closes the contact (velocity after 0 to round-off).
+#[test]
+fn bounces_follow_the_restitution_and_end_in_a_closure() {
+    let e = 0.5;
+    let p = Params {
+        restitution: e,
+        ..resting(&grid_point(0.1, 0.1))
+    };
+    let s = run(&p);
+    let events = &s.contact.events;
+    let impacts: Vec<_> = events
+        .iter()
+        .filter(|x| x.kind == EventKind::Impact)
+        .collect();
+    assert!(impacts.len() >= 5, "{events:?}");
+    for x in &impacts {
+        assert!(x.velocity_before < 0.0);
+        let want = -e * x.velocity_before;
+        assert!((x.velocity_after - want).abs() <= 1e-9 * want, "{x:?}");
+        assert!(x.impulse > 0.0, "the guideway pushes: {x:?}");
+    }
+    for x in events.iter().filter(|x| x.kind == EventKind::Closure) {
+        assert!(x.velocity_before.abs() < p.solver.chatter_speed, "{x:?}");
+        assert!(x.velocity_after.abs() <= 1e-12, "{x:?}");
+    }
+    let closures = events
+        .iter()
+        .filter(|x| x.kind == EventKind::Closure)
+        .count();
+    assert!(closures >= 1, "{events:?}");
+    assert_eq!(s.contact.impacts, impacts.len() + closures);
+    assert_eq!(
+        s.contact.max_impact_impulse,
+        impacts.iter().map(|x| x.impulse).fold(0.0, f64::max)
+    );
+}
+
+/// More events than `solver.max_events` is an error that says so, with the instant and the
+/// last event; a cap the launch stays under changes nothing.
+#[test]
+fn the_event_cap_is_a_clear_error() {
+    let mut p = Params {
+        restitution: 0.5,
+        ..resting(&grid_point(0.1, 0.1))
+    };
+    let all = run(&p).contact.events.len();
+    p.solver.max_events = 3;
+    match takeoff(&p) {
+        Err(SolveError::TooManyEvents {
+            t,
+            max_events,
+            last,
+            ..
+        }) => {
+            assert_eq!(max_events, 3);
+            assert!(
+                t > 0.5 && last.contains("rear shoe"),
+                "t = {t}, last: {last}"
+            );
+            let msg = takeoff(&p).unwrap_err().to_string();
+            assert!(msg.contains("solver.max_events = 3"), "{msg}");
+        }
+        other => panic!("expected TooManyEvents, got {other:?}"),
+    }
+    p.solver.max_events = all;
+    assert_eq!(run(&p).contact.events.len(), all);
+}
+
+/// Per shoe: where only the rear shoe unloads, a resting rear shoe with a captive front is
+/// what both resting give, and a resting front with a captive rear is the captive launch.
+#[test]
+fn per_shoe_kinds() {
+    let p = grid_point(0.1, 0.1);
+    let both = run(&resting(&p));
+    let rear_only = run(&Params {
+        shoes: Shoes {
+            rear: ShoeKind::Resting,
+            front: ShoeKind::Captive,
+        },
+        ..p.clone()
+    });
+    // Debug text: the summaries hold NaN (the guideway pitch in tip-off), which `==` refuses.
+    let same = |a: &Summary, b: &Summary| format!("{a:?}") == format!("{b:?}");
+    assert!(same(&both, &rear_only));
+    let front_only = run(&Params {
+        shoes: Shoes {
+            rear: ShoeKind::Captive,
+            front: ShoeKind::Resting,
+        },
+        ..p.clone()
+    });
+    assert!(same(&front_only, &run(&p)));
+}
