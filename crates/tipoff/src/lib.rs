@@ -44,6 +44,32 @@
 //! }
 //! ```
 //!
+//! Shoes are captive (two-sided, the paper's) by default; resting shoes lift off where their
+//! force reaches zero and strike the guideway again ([`Shoes`], docs/MODEL.md). On a soft,
+//! light guideway (`M_r = R_r = 5`) the captive rear shoe is pulled down with 4.9 kN in
+//! tip-off; a resting one lifts off instead, and the take-off changes:
+//!
+//! ```
+//! use tipoff::{takeoff, Params, Shoe, Shoes};
+//!
+//! let mut p = Params::default();
+//! p.rho_g_a_g = p.m_v() / (5.0 * p.l_g); // mass ratio M_r = 5
+//! p.e_g_i_g = p.e_v_i_v / 5.0; // rigidity ratio R_r = 5
+//! let captive = takeoff(&p).unwrap();
+//! assert!(captive.contact_pulled());
+//! let resting = takeoff(&Params { shoes: Shoes::RESTING, ..p }).unwrap();
+//! assert!(!resting.contact_pulled());
+//! let first = resting.contact.events[0];
+//! assert_eq!(first.shoe, Shoe::Rear);
+//! assert!(first.t > resting.t_f); // in tip-off
+//! println!(
+//!     "captive {:.3} deg, resting {:.3} deg; rear shoe off for {:.4} s",
+//!     captive.theta_deg(),
+//!     resting.theta_deg(),
+//!     resting.contact.time_off[0]
+//! );
+//! ```
+//!
 //! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
 
 mod contact;
