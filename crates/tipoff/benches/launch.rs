@@ -7,7 +7,7 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use tipoff::{takeoff, Method, Model, Params, Rigid, SolverOptions};
+use tipoff::{takeoff, Method, Model, Params, Rigid, Shoes, SolverOptions};
 
 fn with_method(p: Params, method: Method) -> Params {
     Params {
@@ -87,6 +87,34 @@ fn launches(c: &mut Criterion) {
         ));
     }
     bench(c, "method", 10, cases);
+    // Resting shoes (issue 13) against captive ones on the same designs of the Figs. 17-18
+    // grid: M_r = R_r = 5 (the rear shoe lifts off in tip-off and stays off), M_r = R_r =
+    // 0.1 (two lift-offs and two plastic closures), the same with restitution 0.5 (14
+    // impacts: bounces until the chattering closure).
+    let point = |m_r: f64, r_r: f64| {
+        let mut p = Params::case3();
+        p.rho_g_a_g = p.m_v() / (m_r * p.l_g);
+        p.e_g_i_g = p.e_v_i_v / r_r;
+        p
+    };
+    let resting = |p: &Params, e: f64| Params {
+        shoes: Shoes::RESTING,
+        restitution: e,
+        ..p.clone()
+    };
+    let (soft, stiff) = (point(5.0, 5.0), point(0.1, 0.1));
+    bench(
+        c,
+        "shoes",
+        20,
+        vec![
+            ("captive_mr5_rr5".into(), soft.clone()),
+            ("resting_mr5_rr5".into(), resting(&soft, 0.0)),
+            ("captive_mr0.1_rr0.1".into(), stiff.clone()),
+            ("resting_mr0.1_rr0.1".into(), resting(&stiff, 0.0)),
+            ("resting_e0.5_mr0.1_rr0.1".into(), resting(&stiff, 0.5)),
+        ],
+    );
 }
 
 criterion_group!(benches, launches);
