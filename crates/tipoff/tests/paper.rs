@@ -509,6 +509,26 @@ fn screened_summary_equals_full_grid_summary() {
         p.solver.method = method;
         cases.push(("method", p));
     }
+    // Resting shoes (issue 13): segments cut at events, whose steps are evaluated exactly.
+    // M_r = R_r = 0.1 (lift-offs and closures in tip-off), the same with bounces, and the
+    // pseudo-rigid Case 1 (a lift-off 8 us after t_F).
+    let grid_point = |m_r: f64, r_r: f64, e: f64| {
+        let mut p = Params::case3();
+        p.rho_g_a_g = p.m_v() / (m_r * p.l_g);
+        p.e_g_i_g = p.e_v_i_v / r_r;
+        p.shoes = tipoff::Shoes::RESTING;
+        p.restitution = e;
+        p
+    };
+    cases.push(("resting, M_r = R_r = 0.1", grid_point(0.1, 0.1, 0.0)));
+    cases.push(("resting, bounces", grid_point(0.1, 0.1, 0.5)));
+    cases.push((
+        "resting, Case 1",
+        Params {
+            shoes: tipoff::Shoes::RESTING,
+            ..Params::case1()
+        },
+    ));
     for (name, p) in cases {
         let full = simulate(&p)
             .unwrap_or_else(|e| panic!("{name}: {e}"))
