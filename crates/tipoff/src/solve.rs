@@ -509,6 +509,11 @@ struct PhaseRun<'s> {
     max_steps: usize,
     /// Steps taken in this phase by the segments before the current one.
     steps_before: usize,
+    /// The first trial step of the next segment: [`INITIAL_STEP`], or after a lift-off (the
+    /// right-hand side is continuous there) the last step of the segment it ends.
+    first_step: f64,
+    /// The last accepted step of the segment just integrated.
+    last_step: f64,
     /// Interpolate with our copy of diffsol's Hermite dense output ([`hermite_dense`]).
     own_dense: bool,
     /// The first regime violation seen at a step end (the launch goes on, for a look).
@@ -555,6 +560,8 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         next: 1,
         max_steps: params.solver.max_steps,
         steps_before: 0,
+        first_step: INITIAL_STEP,
+        last_step: INITIAL_STEP,
         own_dense: hermite_dense(params.solver.method),
         violation: None,
         watch: [Watch::Nothing; 2],
@@ -587,6 +594,7 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     };
     pr.t_end = t_r;
     pr.steps_before = 0;
+    pr.first_step = INITIAL_STEP;
     let (z_r, stats_tip_off) =
         run_phase(params, &mut pr, &mut shoes, t_f, z_f, rec).map_err(|e| after(&pr, rec, e))?;
     let at_t_r =
@@ -656,9 +664,13 @@ fn run_phase(
         };
         (t, z) = (found.t, z1);
         match found.watch {
-            Watch::Force => shoes.lift_off(sys, t, &z, &mut pr.stage, found.shoe, &mut scratch)?,
+            Watch::Force => {
+                shoes.lift_off(sys, t, &z, &mut pr.stage, found.shoe, &mut scratch)?;
+                pr.first_step = pr.last_step;
+            }
             Watch::Gap { .. } => {
-                shoes.impact(sys, t, &mut z, &mut pr.stage, found.shoe, &mut scratch)?
+                shoes.impact(sys, t, &mut z, &mut pr.stage, found.shoe, &mut scratch)?;
+                pr.first_step = INITIAL_STEP;
             }
             Watch::Nothing => unreachable!("an event is found only where one is watched"),
         }
@@ -972,7 +984,7 @@ where
     // state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and atol <= 1e-11
     // that is ~1e-17 s, below the minimum step. Start every phase from a fixed trial step
     // instead; the error control shrinks it where needed.
-    *solver.state_mut().h = INITIAL_STEP;
+    *solver.state_mut().h = pr.first_step;
     let mut scratch = sys.scratch();
     let n = sys.nstates();
     let nq = n / 2;
@@ -1015,6 +1027,7 @@ where
             (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
         };
         let h = t1 - t0;
+        pr.last_step = h;
         {
             let (_, rest) = hermite.split_at_mut(n);
             let (u1, rest) = rest.split_at_mut(n);
