@@ -291,6 +291,8 @@ struct Outcome {
     /// A TooManyEvents at the default cap that a cap of 50 meets within 1e-6 s: events
     /// stuck at one instant.
     stuck: bool,
+    /// The integrator.
+    method: Option<Method>,
 }
 
 fn message_ok(e: &SolveError) -> Option<String> {
@@ -532,7 +534,10 @@ fn check_history(p: &Params, sol: &Solution, out: &mut Outcome) {
 }
 
 fn probe(p0: &Params, shoes: Shoes) -> Outcome {
-    let mut out = Outcome::default();
+    let mut out = Outcome {
+        method: Some(p0.solver.method),
+        ..Outcome::default()
+    };
     let captive = p0.clone();
     let rest = Params {
         shoes,
@@ -1121,6 +1126,32 @@ fn main() {
             quantile(&mut t, 0.5),
             quantile(&mut t, 0.9),
             quantile(&mut t, 1.0)
+        );
+    }
+    println!("\nresting outcomes by method (ok / TooManyEvents incl. after leaving the regime / launches with events / all):");
+    for m in [
+        Method::Bdf,
+        Method::TrBdf2,
+        Method::Esdirk34,
+        Method::Esdirk436,
+        Method::Esdirk547,
+    ] {
+        let of: Vec<&Outcome> = results
+            .iter()
+            .map(|r| &r.1)
+            .filter(|o| o.method == Some(m))
+            .collect();
+        let has = |o: &Outcome, f: &dyn Fn(&str) -> bool| {
+            o.outcomes.iter().any(|x| x.0 == "resting" && f(&x.1))
+        };
+        println!(
+            "  {m:?}: {} / {} / {} / {}",
+            of.iter().filter(|o| has(o, &|k| k == "ok")).count(),
+            of.iter()
+                .filter(|o| has(o, &|k| k.contains("TooManyEvents")))
+                .count(),
+            of.iter().filter(|o| o.events > 0).count(),
+            of.len()
         );
     }
     let mut costly: Vec<(usize, f64, usize)> = results
