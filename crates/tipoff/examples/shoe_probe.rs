@@ -240,6 +240,7 @@ fn kind(e: &SolveError) -> String {
         SolveError::Integration { .. } => "Integration".into(),
         SolveError::StepBudget { .. } => "StepBudget".into(),
         SolveError::TooManyEvents { .. } => "TooManyEvents".into(),
+        SolveError::NotAtRest { .. } => "NotAtRest".into(),
         SolveError::NonFinite { .. } => "NonFinite".into(),
         SolveError::OutOfRegime(o) => format!(
             "OutOfRegime({:?}{})",
@@ -377,7 +378,13 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                 // A closure at the drift level (|G'| ~ 1e-8 m/s) may carry either sign.
                 out.separating = out.separating.max(x.velocity_before);
                 out.pulling = out.pulling.min(x.impulse / p.m_v());
-                if x.velocity_before > 1e-7 {
+                // A touch-down (closure without impulse) is found where the gap closed while
+                // the dense output's velocity says 0 or up: it may carry either sign.
+                let touch_down = x.kind == EventKind::Closure && x.impulse == 0.0;
+                if touch_down && x.velocity_after != x.velocity_before {
+                    v.push(("touch-down keeps its velocity", format!("event {i}: {x:?}")));
+                }
+                if x.velocity_before > 1e-7 && !touch_down {
                     v.push((
                         "impact closing (v_before <= 1e-7 m/s)",
                         format!("event {i}: {x:?}"),
@@ -408,10 +415,10 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                     }
                 } else {
                     out.closure_v = out.closure_v.max(x.velocity_after.abs());
-                    if x.velocity_after.abs() > 1e-9 {
+                    if x.velocity_after.abs() > 1e-9 && !touch_down {
                         v.push(("closure v_after ~ 0", format!("event {i}: {x:?}")));
                     }
-                    if e > 0.0 && x.velocity_before.abs() >= p.solver.chatter_speed {
+                    if e > 0.0 && x.velocity_before.abs() >= p.solver.chatter_speed && !touch_down {
                         v.push((
                             "closure only below chatter_speed",
                             format!("event {i}: {x:?} (e {e})"),
@@ -525,9 +532,10 @@ fn check_history(p: &Params, sol: &Solution, out: &mut Outcome) {
         }
     }
     out.min_gap = worst_gap;
-    if worst_gap < -1e-8 {
+    // The gap is resolved to the absolute tolerance of the positions (contact.rs).
+    if worst_gap < -(p.solver.atol + 1e-8) {
         v.push((
-            "gap >= -1e-8 while off",
+            "gap >= -(atol + 1e-8) while off",
             format!("{worst_gap:e} m at t {gap_at}"),
         ));
     }

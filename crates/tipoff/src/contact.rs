@@ -16,12 +16,14 @@ use crate::params::{Params, ShoeKind};
 /// force of a bearing resting shoe (it lifts off where `lambda_k` reaches 0), or the gap of a
 /// lifted one (it strikes the guideway where `G_k` comes back to its reference).
 ///
-/// The reference is 0, unless the segment started with the constraint's drift below it: a
+/// The reference is set where the shoe lifted off (or bounced) and kept until it strikes: a
 /// shoe lifts off with the `G`, `G'` the stabilised constraint held it at (|G| ~ 1e-9 m,
 /// |G'| ~ 1e-8 m/s), and from a slightly negative `G` or `G'` the gap would "close" again
 /// within 1e-10 s and the shoe strike with the drift's velocity. So the reference starts at
-/// `min(G, 0)` and follows `min(G', 0)`: `r(t) = min(G_0, 0) + min(G_0', 0) (t - t_0)`, which
-/// moves by at most the drift rate times the segment (1e-9 m over 0.1 s).
+/// `min(G_0, 0)` less the gap tolerance (`solver.atol`: positions are integrated to it, a
+/// shallower dip is noise) and follows `min(G_0', 0)`: `r(t) = min(G_0, 0) - atol +
+/// min(G_0', 0) (t - t_0)`, which moves by at most the drift rate times the time off (1e-9 m
+/// over 0.1 s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Watch {
     Nothing,
@@ -64,29 +66,50 @@ impl Watcher {
     /// multipliers are undefined: the integrator reports that).
     /// The first event in the step `(t0, t1]` (state `y1` at its end): the watched
     /// functions are looked at on the dense output at `t0 + h/4`, `h/2`, `3h/4` and at `t1`,
-    /// and the first of these nodes where one is negative brackets the event with the node
-    /// before ([`Watcher::locate`]). The interior nodes catch a force that dips below zero
-    /// and comes back within the step (a dip shorter than a quarter step can still be
-    /// missed; the steps follow the vibration that makes such dips, so they are short).
+    /// and, where a function comes near zero (its smallest node value within twice its
+    /// spread over the nodes), also at the output grid points inside the step (`grid`: what
+    /// the summary and the history will show). The first node where one is negative
+    /// brackets the event with the node before ([`Watcher::locate`]). The interior nodes
+    /// catch a force that dips below zero and comes back within the step; a dip shorter
+    /// than the nodes' spacing, between grid points, can still be missed (the steps follow
+    /// the vibration that makes such dips, so they are short, and the output never shows
+    /// it).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn scan(
         &self,
         sys: &System,
         (t0, t1): (f64, f64),
         y1: &[f64],
+        grid: impl Iterator<Item = f64>,
         interp: &mut dyn FnMut(f64, &mut [f64]),
         buf: &mut [f64],
         scratch: &mut Scratch,
     ) -> Option<Found> {
         let h = t1 - t0;
-        let mut before = t0;
-        for node in [0.25, 0.5, 0.75, 1.0] {
-            let t = if node == 1.0 { t1 } else { t0 + node * h };
-            let f = if node == 1.0 {
-                self.values(sys, t, y1, scratch)
-            } else {
+        let mut nodes: Vec<(f64, [f64; 2])> = Vec::with_capacity(8);
+        for s in [0.25, 0.5, 0.75] {
+            let t = t0 + s * h;
+            interp(t, buf);
+            nodes.push((t, self.values(sys, t, buf, scratch)));
+        }
+        nodes.push((t1, self.values(sys, t1, y1, scratch)));
+        let near_zero = (0..2).any(|k| {
+            let (lo, hi) = nodes
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), n| {
+                    (lo.min(n.1[k]), hi.max(n.1[k]))
+                });
+            lo.is_finite() && lo <= 2.0 * (hi - lo)
+        });
+        if near_zero {
+            for t in grid.filter(|&t| t0 < t && t < t1) {
                 interp(t, buf);
-                self.values(sys, t, buf, scratch)
-            };
+                nodes.push((t, self.values(sys, t, buf, scratch)));
+            }
+            nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let mut before = t0;
+        for (t, f) in nodes {
             if f.iter().any(|&v| v < 0.0) {
                 return self.locate(sys, (before, t), f, interp, buf, scratch);
             }
@@ -164,6 +187,20 @@ pub(crate) struct ShoeLog {
     pub(crate) log: ContactLog,
     /// Since when each shoe has been off (`None`: bearing, or gone).
     off_since: [Option<f64>; 2],
+    /// `solver.atol`, the accuracy the positions are integrated to. After a graze (below) a
+    /// lifted shoe's gap must go this far below where it was to strike again: a shallower dip
+    /// is integration noise (the dense output's positions and velocities agree only to the
+    /// tolerance). After a lift-off or a bounce the margin is 1e-4 of it (1e-12 m by
+    /// default): a real approach is never missed, and a falling shoe strikes at the speed
+    /// it has at the guideway, not after falling through the noise margin (which, on
+    /// pseudo-rigid bodies, starts chattering).
+    gap_tolerance: f64,
+    /// The gap reference `(t_0, g_0, slope)` of each lifted shoe, set where it lifted off or
+    /// bounced and kept across segments (the other shoe's events and the phase change do not
+    /// move it): `r(t) = g_0 + slope (t - t_0)`.
+    gap_ref: [Option<(f64, f64, f64)>; 2],
+    /// Gaps found closed while the shoe moved away (no event; counted against the cap).
+    grazes: usize,
 }
 
 impl ShoeLog {
@@ -175,6 +212,9 @@ impl ShoeLog {
             max_events: params.solver.max_events,
             log: ContactLog::quiet(),
             off_since: [None; 2],
+            gap_tolerance: params.solver.atol,
+            gap_ref: [None; 2],
+            grazes: 0,
         }
     }
 
@@ -186,36 +226,43 @@ impl ShoeLog {
         self.kinds.kind(k) == ShoeKind::Resting
     }
 
-    /// The events to watch from a state: each resting shoe's force while it bears, its gap
-    /// while it is off.
-    pub(crate) fn watch(
-        &self,
-        sys: &System,
-        t: f64,
-        z: &[f64],
-        stage: Stage,
-        scratch: &mut Scratch,
-    ) -> [Watch; 2] {
-        let (g, g_dot) = if stage.on == Contacts::of(stage.phase) {
-            ([0.0; 2], [0.0; 2])
-        } else {
-            let mut psi = sys.psi_buffer();
-            let g = sys.theta_and_g(t, &z[..sys.nq()], stage.phase, &mut psi).1;
-            (g, sys.constraint_velocities(t, z, stage.phase, scratch))
-        };
+    /// The events to watch: each resting shoe's force while it bears, its gap (against the
+    /// reference it lifted off or bounced with) while it is off.
+    pub(crate) fn watch(&self, stage: Stage) -> [Watch; 2] {
         std::array::from_fn(|k| {
             if k >= stage.phase.contacts() || !self.resting(k) {
                 Watch::Nothing
             } else if stage.on.on(k) {
                 Watch::Force
             } else {
-                Watch::Gap {
-                    t0: t,
-                    g0: g[k].min(0.0),
-                    slope: g_dot[k].min(0.0),
-                }
+                let (t0, g0, slope) = self.gap_ref[k].expect("a lifted shoe has its reference");
+                Watch::Gap { t0, g0, slope }
             }
         })
+    }
+
+    /// Shoe `k` is off from `t` on: its gap is watched against `min(G, 0) - tolerance`,
+    /// following `min(G', 0)` if `follow` (at a lift-off: the drift the held constraint left;
+    /// after a bounce or a graze the shoe moves away, and the reference stays put).
+    #[allow(clippy::too_many_arguments)]
+    fn set_gap_ref(
+        &mut self,
+        sys: &System,
+        t: f64,
+        z: &[f64],
+        phase: Phase,
+        k: usize,
+        (follow, margin): (bool, f64),
+        scratch: &mut Scratch,
+    ) {
+        let mut psi = sys.psi_buffer();
+        let g = sys.theta_and_g(t, &z[..sys.nq()], phase, &mut psi).1[k];
+        let slope = if follow {
+            sys.constraint_velocities(t, z, phase, scratch)[k].min(0.0)
+        } else {
+            0.0
+        };
+        self.gap_ref[k] = Some((t, g.min(0.0) - margin, slope));
     }
 
     /// Log an event; beyond the cap, the error.
@@ -241,7 +288,7 @@ impl ShoeLog {
             self.log.max_impact_impulse = self.log.max_impact_impulse.max(e.impulse.abs());
         }
         self.log.events.push(e);
-        if self.log.events.len() > self.max_events {
+        if self.log.events.len() + self.grazes > self.max_events {
             return Err(SolveError::TooManyEvents {
                 t: e.t,
                 max_events: self.max_events,
@@ -254,6 +301,7 @@ impl ShoeLog {
 
     /// Shoe `k` leaves the guideway at `t` (the phase end): the time it spent off ends.
     pub(crate) fn leaves(&mut self, k: usize, t: f64) {
+        self.gap_ref[k] = None;
         if let Some(since) = self.off_since[k].take() {
             self.log.time_off[k] += t - since;
         }
@@ -296,6 +344,8 @@ impl ShoeLog {
     ) -> Result<(), SolveError> {
         stage.on = stage.on.with(k, false);
         let v = sys.constraint_velocities(t, z, stage.phase, scratch)[k];
+        let margin = 1e-4 * self.gap_tolerance;
+        self.set_gap_ref(sys, t, z, stage.phase, k, (true, margin), scratch);
         self.push(
             ContactEvent {
                 t,
@@ -313,9 +363,17 @@ impl ShoeLog {
     /// Shoe `k`'s gap closed at `t`: Newton's impact law through the mass matrix
     /// ([`System::impulse`]). The impacting shoe's normal velocity becomes `-e` times what it
     /// was (0, and the shoe stays on, for a plastic impact or one slower than the chattering
-    /// speed); a shoe that bears keeps its velocity, unless that would take a pulling
-    /// impulse: then only the impacting shoe takes one and the other leaves the guideway's
-    /// surface (it lifts off).
+    /// speed); a shoe that bears keeps its velocity, unless that would take a pulling impulse
+    /// at a resting shoe: then only the impacting shoe takes one and the other leaves the
+    /// guideway's surface (it lifts off), unless it would leave slower than the chattering
+    /// speed too -- a rocking vehicle whose shoes strike in turn, ever slower -- and then
+    /// both shoes close. A captive shoe that bears always keeps its velocity.
+    ///
+    /// A gap found closed while the shoe does not approach (`G' >= 0`: the dense output's
+    /// positions and velocities agree only to the tolerance) is a touch-down at zero speed if
+    /// the shoe would bear there (`lambda_k >= 0` with it on: a closure without impulse),
+    /// else a graze: no event, and the gap must go `solver.atol` further down to strike.
+    /// Returns whether an event was logged.
     pub(crate) fn impact(
         &mut self,
         sys: &System,
@@ -324,22 +382,63 @@ impl ShoeLog {
         stage: &mut Stage,
         k: usize,
         scratch: &mut Scratch,
-    ) -> Result<(), SolveError> {
+    ) -> Result<bool, SolveError> {
         let phase = stage.phase;
         let singular = SolveError::SingularContact { t, phase };
         let before = sys.constraint_velocities(t, z, phase, scratch);
         let v = before[k];
+        let with_k = Stage {
+            phase,
+            on: stage.on.with(k, true),
+        };
+        if v.is_nan() || v >= 0.0 {
+            let (_, lambda, _) = sys.sample_extrema(t, z, with_k, scratch).ok_or(singular)?;
+            if lambda[k] >= 0.0 {
+                *stage = with_k;
+                self.gap_ref[k] = None;
+                self.push(
+                    ContactEvent {
+                        t,
+                        shoe: Shoe::of(k),
+                        kind: EventKind::Closure,
+                        velocity_before: v,
+                        velocity_after: v,
+                        impulse: 0.0,
+                        energy_lost: 0.0,
+                    },
+                    phase,
+                )?;
+                return Ok(true);
+            }
+            self.set_gap_ref(sys, t, z, phase, k, (false, self.gap_tolerance), scratch);
+            // Grazes count against the cap too: each restarts the integrator.
+            self.grazes += 1;
+            if self.log.events.len() + self.grazes > self.max_events {
+                return Err(SolveError::TooManyEvents {
+                    t,
+                    max_events: self.max_events,
+                    phase,
+                    last: format!(
+                        "a graze of the {} shoe (its gap at the guideway while it moves away, \
+                         {v:e} m/s; {} grazes so far)",
+                        Shoe::of(k),
+                        self.grazes
+                    ),
+                });
+            }
+            return Ok(false);
+        }
         let closure = self.restitution == 0.0 || v.abs() < self.chatter_speed;
         let mut target = before;
         target[k] = if closure { 0.0 } else { -self.restitution * v };
         let energy = sys.kinetic_energy(z);
         let z_before = z.to_vec();
-        let with_k = stage.on.with(k, true);
         let (mut imp, _) = sys
-            .impulse(t, z, phase, with_k, target, scratch)
+            .impulse(t, z, phase, with_k.on, target, scratch)
             .ok_or(singular.clone())?;
         let mut lifted = None;
-        if let Some(l) = (0..phase.contacts()).find(|&l| l != k && with_k.on(l) && imp[l] < 0.0) {
+        let pulled = |l: usize| l != k && with_k.on.on(l) && self.resting(l) && imp[l] < 0.0;
+        if let Some(l) = (0..phase.contacts()).find(|&l| pulled(l)) {
             z.copy_from_slice(&z_before);
             let alone = Contacts {
                 rear: false,
@@ -348,9 +447,20 @@ impl ShoeLog {
             .with(k, true);
             imp = sys
                 .impulse(t, z, phase, alone, target, scratch)
-                .ok_or(singular)?
+                .ok_or(singular.clone())?
                 .0;
-            lifted = Some(l);
+            let leaves = sys.constraint_velocities(t, z, phase, scratch)[l];
+            if closure && leaves < self.chatter_speed {
+                // Rocking chatter: both shoes close.
+                z.copy_from_slice(&z_before);
+                target[l] = 0.0;
+                imp = sys
+                    .impulse(t, z, phase, with_k.on, target, scratch)
+                    .ok_or(singular)?
+                    .0;
+            } else {
+                lifted = Some(l);
+            }
         }
         let after = sys.constraint_velocities(t, z, phase, scratch);
         let kind = if closure {
@@ -360,6 +470,10 @@ impl ShoeLog {
         };
         if closure {
             stage.on = stage.on.with(k, true);
+            self.gap_ref[k] = None;
+        } else {
+            let margin = 1e-4 * self.gap_tolerance;
+            self.set_gap_ref(sys, t, z, phase, k, (false, margin), scratch);
         }
         self.push(
             ContactEvent {
@@ -376,7 +490,7 @@ impl ShoeLog {
         if let Some(l) = lifted {
             self.lift_off(sys, t, z, stage, l, scratch)?;
         }
-        Ok(())
+        Ok(true)
     }
 }
 

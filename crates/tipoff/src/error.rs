@@ -3,7 +3,7 @@
 //! Every variant carries the numbers a user needs to act on it: the offending field and value
 //! and the rule it breaks, or the time, step size and phase where the integrator gave up.
 
-use crate::output::{Phase, Sample, Summary};
+use crate::output::{Phase, Sample, Shoe, Summary};
 use crate::regime::Violation;
 
 /// A parameter set that breaks a rule of the model.
@@ -85,6 +85,17 @@ pub enum SolveError {
         iterations: usize,
         /// Size of the last pitch-angle update (rad).
         last_correction: f64,
+    },
+
+    /// Resting shoes ([`crate::ShoeKind::Resting`]) on a design whose static initial
+    /// equilibrium (Sec. 2.2) needs a resting shoe to pull the vehicle onto the guideway: the
+    /// vehicle does not rest on its shoes, and the launch has no initial state.
+    #[error("the vehicle does not rest on its shoes: the static equilibrium needs the resting {shoe} shoe to pull it onto the guideway with {pull} N, which a resting shoe cannot (make that shoe captive, or put the centre of gravity further between the shoes)")]
+    NotAtRest {
+        /// The shoe.
+        shoe: Shoe,
+        /// The pull it would have to exert, N (> 0).
+        pull: f64,
     },
 
     /// The contact multipliers could not be solved for: the constraint matrix is singular.

@@ -21,7 +21,7 @@ use crate::contact::{Found, ShoeLog, Watch, Watcher};
 use crate::error::{OutOfRegime, SolveError};
 use crate::grid::{self, Forces, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
-use crate::output::{Contacts, Extremum, Phase, Sample, Solution, Stats, Summary};
+use crate::output::{Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary};
 use crate::params::{Method, Params};
 use crate::regime::{Check, Detail, Instant, Violation};
 use crate::tableaus;
@@ -544,13 +544,18 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     let t_f = sys.kin.t_f();
     let t_r = sys.kin.t_r();
     let mut shoes = ShoeLog::new(params);
-    rec.record(sample_or_err(
-        sys,
-        0.0,
-        &z0,
-        Stage::captive(Phase::TwoShoe),
-        &mut scratch,
-    )?);
+    let start = sample_or_err(sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)?;
+    // The launch starts from the static equilibrium on both shoes: a resting shoe that it
+    // needs to pull means the vehicle does not rest on its shoes at all.
+    for (k, lambda) in [start.lambda_1, start.lambda_2].into_iter().enumerate() {
+        if params.shoes.kind(k) == crate::params::ShoeKind::Resting && lambda < 0.0 {
+            return Err(SolveError::NotAtRest {
+                shoe: Shoe::of(k),
+                pull: -lambda,
+            });
+        }
+    }
+    rec.record(start);
 
     let mut pr = PhaseRun {
         sys,
@@ -649,7 +654,7 @@ fn run_phase(
     loop {
         if shoes.any_resting() {
             shoes.settle(sys, t, &z, &mut pr.stage, &mut scratch)?;
-            pr.watch = shoes.watch(sys, t, &z, pr.stage, &mut scratch);
+            pr.watch = shoes.watch(pr.stage);
         }
         // The instant of an event, once the contacts are settled (a closed shoe that is
         // pulled at once has lifted off again: its force is never recorded negative).
@@ -663,18 +668,21 @@ fn run_phase(
             return Ok((z1, stats));
         };
         (t, z) = (found.t, z1);
-        match found.watch {
+        after_event = match found.watch {
             Watch::Force => {
                 shoes.lift_off(sys, t, &z, &mut pr.stage, found.shoe, &mut scratch)?;
                 pr.first_step = pr.last_step;
+                true
             }
             Watch::Gap { .. } => {
-                shoes.impact(sys, t, &mut z, &mut pr.stage, found.shoe, &mut scratch)?;
-                pr.first_step = INITIAL_STEP;
+                let struck =
+                    shoes.impact(sys, t, &mut z, &mut pr.stage, found.shoe, &mut scratch)?;
+                // A graze changes nothing: the state is continuous, as after a lift-off.
+                pr.first_step = if struck { INITIAL_STEP } else { pr.last_step };
+                struck
             }
             Watch::Nothing => unreachable!("an event is found only where one is watched"),
-        }
-        after_event = true;
+        };
     }
 }
 
@@ -733,7 +741,10 @@ fn error_time(e: &SolveError) -> Option<f64> {
         | SolveError::StepBudget { t, .. }
         | SolveError::NonFinite { t, .. }
         | SolveError::TooManyEvents { t, .. } => Some(*t),
-        SolveError::Param(_) | SolveError::Equilibrium { .. } | SolveError::OutOfRegime(_) => None,
+        SolveError::Param(_)
+        | SolveError::Equilibrium { .. }
+        | SolveError::NotAtRest { .. }
+        | SolveError::OutOfRegime(_) => None,
     }
 }
 
@@ -1057,7 +1068,11 @@ where
                 }
             };
             let span = (t0, t1);
-            if let Some(found) = watcher.scan(sys, span, y1, &mut interp, &mut buf, &mut scratch) {
+            let dt = pr.dt;
+            let grid = (pr.next..).map(|i| i as f64 * dt).take_while(|&t| t < t1);
+            if let Some(found) =
+                watcher.scan(sys, span, y1, grid, &mut interp, &mut buf, &mut scratch)
+            {
                 let mut z = vec![0.0; n];
                 interp(found.t, &mut z);
                 event = Some((found, z));

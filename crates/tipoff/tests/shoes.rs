@@ -385,3 +385,251 @@ fn per_shoe_kinds() {
     });
     assert!(same(&front_only, &run(&p)));
 }
+
+/// Regressions found by the random probe (`examples/shoe_probe.rs`, seed 13; each design as
+/// it drew it). Each was a wrong answer or a spurious failure before its fix.
+mod probe_regressions {
+    use super::*;
+    use tipoff::{Method, Solution, SolverOptions};
+
+    fn check_gaps(name: &str, sol: &Solution, p: &Params) {
+        for x in &sol.history {
+            for (k, on, g, lambda) in [
+                (0, x.on.rear, x.g_1, x.lambda_1),
+                (1, x.on.front, x.g_2, x.lambda_2),
+            ] {
+                assert!(
+                    lambda >= 0.0 || p.shoes.kind(k) == ShoeKind::Captive,
+                    "{name}: t = {}: force {lambda} N",
+                    x.t
+                );
+                if !on && (k == 0 || x.phase == tipoff::Phase::TwoShoe) {
+                    // The gap is resolved to the positions' tolerance (docs/MODEL.md).
+                    assert!(
+                        g >= -(p.solver.atol + 1e-8),
+                        "{name}: t = {}: shoe {k} {g} m into the guideway",
+                        x.t
+                    );
+                }
+            }
+        }
+    }
+
+    /// Point 188: the front lifted off while the rear was off and closing; the rear's gap
+    /// reference was reset at that event and its impact never seen (it sank 2.8 cm into the
+    /// guideway). The reference now stays where the shoe lifted off.
+    #[test]
+    fn a_lifted_shoe_is_watched_across_the_other_shoes_events() {
+        let p = Params {
+            e_v_i_v: 1404535.4468158123,
+            rho_v_a_v: 754.7474619050548,
+            xi_v: 0.0965456700218934,
+            e_g_i_g: 2117373.3347135927,
+            rho_g_a_g: 492.0762590969389,
+            xi_g: 0.006274929535121654,
+            l_g: 6.447998479433527,
+            theta_e: 0.24295165557500759,
+            d: 1.0459013693083359,
+            r1_d: 0.9466192189592879,
+            t_b: 0.0716028650085534,
+            p_max: 74852.48578814915,
+            restitution: 0.23612150271491172,
+            n_v: 13,
+            n_g: 5,
+            shoes: Shoes::RESTING,
+            solver: SolverOptions {
+                rtol: 1e-9,
+                atol: 1e-11,
+                ..SolverOptions::default()
+            },
+            ..Params::default()
+        };
+        let sol = simulate(&p).unwrap_or_else(|e| panic!("{e}"));
+        let c = &sol.summary.contact;
+        assert!(
+            c.events.iter().any(|e| e.shoe == Shoe::Front)
+                && c.events.iter().any(|e| e.shoe == Shoe::Rear)
+        );
+        check_gaps("point 188", &sol, &p);
+    }
+
+    /// Point 584: a resting rear shoe's closure would have pulled the captive front, which
+    /// was then lifted off and never watched again (it ended 7.2 cm inside the guideway). A
+    /// captive shoe keeps its contact through every impact.
+    #[test]
+    fn a_captive_shoe_is_never_lifted() {
+        let p = Params {
+            e_v_i_v: 3345480.8776086494,
+            rho_v_a_v: 280.51616028894216,
+            xi_v: 0.01924586702838045,
+            e_g_i_g: 1967316.2397497785,
+            rho_g_a_g: 273.2807589085879,
+            xi_g: 0.04941678470509447,
+            l_g: 10.805605711790939,
+            theta_e: 1.1443630810819667,
+            d: 2.1336406725554946,
+            r1_d: 1.9412230901337066,
+            t_b: 0.12363106278032142,
+            p_max: 80695.06528304424,
+            n_v: 16,
+            n_g: 3,
+            shoes: Shoes {
+                rear: ShoeKind::Resting,
+                front: ShoeKind::Captive,
+            },
+            solver: SolverOptions {
+                rtol: 0.001,
+                atol: 1e-5,
+                ..SolverOptions::default()
+            },
+            ..Params::default()
+        };
+        let sol = simulate(&p).unwrap_or_else(|e| panic!("{e}"));
+        assert!(sol.summary.contact.impacts > 0);
+        assert!(sol
+            .summary
+            .contact
+            .events
+            .iter()
+            .all(|e| e.shoe == Shoe::Rear));
+        for x in sol
+            .history
+            .iter()
+            .filter(|x| x.phase == tipoff::Phase::TwoShoe)
+        {
+            assert!(x.on.front, "t = {}: the captive front is off", x.t);
+        }
+        check_gaps("point 584", &sol, &p);
+    }
+
+    /// Point 179: the static equilibrium needs the resting rear shoe to pull with 229 N (the
+    /// CG sits 3.8 cm behind the front shoe on a soft, heavy guideway). There is no state
+    /// for such a launch to start from: a clear error, where the launch used to start with a
+    /// negative force and lift off at t = 0.
+    #[test]
+    fn a_vehicle_that_does_not_rest_on_its_shoes_is_refused() {
+        let p = Params {
+            e_v_i_v: 8939226.384278798,
+            rho_v_a_v: 200.73919526779252,
+            xi_v: 0.07742708529767636,
+            e_g_i_g: 320560.50243332505,
+            rho_g_a_g: 1205.1160412000506,
+            xi_g: 0.07190999921190919,
+            l_g: 13.030584729953837,
+            theta_e: 0.5573258999634604,
+            d: 1.3853533177320334,
+            r1_d: 1.3476554039295918,
+            t_b: 0.08108388675543156,
+            p_max: 97970.16180685505,
+            n_v: 12,
+            n_g: 17,
+            shoes: Shoes {
+                rear: ShoeKind::Resting,
+                front: ShoeKind::Captive,
+            },
+            solver: SolverOptions {
+                method: Method::Esdirk547,
+                ..SolverOptions::default()
+            },
+            ..Params::default()
+        };
+        match takeoff(&p) {
+            Err(SolveError::NotAtRest { shoe, pull }) => {
+                assert_eq!(shoe, Shoe::Rear);
+                assert!((pull - 229.43).abs() < 0.01, "pull {pull} N");
+                let msg = takeoff(&p).unwrap_err().to_string();
+                assert!(
+                    msg.contains("rear shoe") && msg.contains("captive"),
+                    "{msg}"
+                );
+            }
+            other => panic!("expected NotAtRest, got {other:?}"),
+        }
+        // The same design with a captive rear shoe is a launch.
+        let captive = Params {
+            shoes: Shoes::CAPTIVE,
+            ..p
+        };
+        assert!(run(&captive).at_t_f.lambda_1.is_finite());
+    }
+
+    /// Point 57 (TR-BDF2): a lift-off at the drift level was followed by "closures" of a
+    /// shoe moving away (the dense output's gap and velocity disagree at 1e-9) and lift-offs
+    /// again, every 1e-12 s, until the event cap. A gap found closed while the shoe moves
+    /// away is now a touch-down (if the shoe would bear) or a graze (no event).
+    #[test]
+    fn grazing_contact_does_not_chatter() {
+        let p = Params {
+            e_v_i_v: 38508555.112081185,
+            rho_v_a_v: 689.6749756976764,
+            xi_v: 0.004754210047270746,
+            e_g_i_g: 947041438.786947,
+            rho_g_a_g: 327.113247978988,
+            xi_g: 0.0633555398649918,
+            l_g: 4.049182449039854,
+            theta_e: 1.3181708623373267,
+            d: 1.068333757787466,
+            r1_d: 1.0390108274091017,
+            t_b: 0.028528313528095886,
+            p_max: 142048.51781397278,
+            n_v: 14,
+            n_g: 14,
+            shoes: Shoes::RESTING,
+            solver: SolverOptions {
+                method: Method::TrBdf2,
+                ..SolverOptions::default()
+            },
+            ..Params::default()
+        };
+        let s = run(&p);
+        assert!(
+            s.contact.events.len() < 50,
+            "{} events",
+            s.contact.events.len()
+        );
+        assert!(!s.contact_pulled());
+    }
+
+    /// Point 19: a rocking vehicle -- the rear closes and the front lifts, the front closes
+    /// and the rear lifts, ever slower -- reached the event cap within 2e-4 s. When the shoe
+    /// a slow closure would lift leaves slower than the chattering speed too, both close.
+    #[test]
+    fn rocking_chatter_closes_both_shoes() {
+        let p = Params {
+            e_v_i_v: 1604656.448460762,
+            rho_v_a_v: 381.170026442355,
+            xi_v: 0.01203264296812906,
+            e_g_i_g: 118253.48972022333,
+            rho_g_a_g: 1935.6240088279915,
+            xi_g: 0.08005288785824452,
+            l_g: 6.401285228589212,
+            theta_e: 0.42657635452177556,
+            d: 2.948009160385971,
+            r1_d: 0.12234565720626554,
+            t_b: 0.03844915775242819,
+            p_max: 75496.3975569038,
+            thrust_offset: -0.31345696768960196,
+            n_v: 6,
+            n_g: 13,
+            shoes: Shoes::RESTING,
+            ..Params::default()
+        };
+        // It leaves the regime later (the guideway's slope, 1.002x its limit, in tip-off):
+        // the events up to there are what is checked.
+        match takeoff(&p) {
+            Err(SolveError::OutOfRegime(o)) => {
+                assert!(o.then.is_none(), "then {:?}", o.then);
+                let s = o.summary.expect("the summary computed anyway");
+                assert!(
+                    s.contact.events.len() < 100,
+                    "{} events",
+                    s.contact.events.len()
+                );
+                let both = s.contact.events.iter().any(|e| e.shoe == Shoe::Front)
+                    && s.contact.events.iter().any(|e| e.shoe == Shoe::Rear);
+                assert!(both);
+            }
+            other => panic!("expected out of regime (guideway slope), got {other:?}"),
+        }
+    }
+}
