@@ -143,8 +143,9 @@ pub enum EventKind {
     LiftOff,
     /// The gap closed: the shoe strikes the guideway and bounces (restitution > 0).
     Impact,
-    /// The gap closed and the shoe stays on: a plastic impact (restitution 0), or one slower
-    /// than `solver.chatter_speed` (accumulating bounces treated as persistent contact).
+    /// The gap closed and the shoe stays on: a plastic impact (restitution 0), one slower
+    /// than `solver.chatter_speed` (accumulating bounces treated as persistent contact), or
+    /// a touch-down at zero speed (no impulse).
     Closure,
 }
 
@@ -159,10 +160,11 @@ pub struct ContactEvent {
     /// What happened.
     pub kind: EventKind,
     /// The shoe's normal velocity relative to the guideway, `G'`, just before the event, m/s
-    /// (negative: closing; 0 at a lift-off, which starts from rest).
+    /// (negative: closing; at a lift-off the drift the held constraint left, ~1e-8 m/s; at a
+    /// touch-down, a closure without impulse, 0 up to the tolerance, of either sign).
     pub velocity_before: f64,
     /// The same just after, m/s (`-e` times the velocity before for an impact; 0 for a
-    /// closure, up to the other shoe's share).
+    /// closure, the velocity before for a touch-down).
     pub velocity_after: f64,
     /// The impulse the guideway gave the shoe, N s (0 at a lift-off).
     pub impulse: f64,
