@@ -80,6 +80,15 @@ pub const CATALOG: &[Output] = &[
     num("vz_enu_t_r", "m/s", "CG velocity up at t_R"),
     num("cg_speed_t_r", "m/s", "CG speed at t_R (axial and transverse motion, rigid-body rotation about the rear shoe)"),
     num("attitude_deg_t_r", "deg", "rigid-body attitude above the horizontal at t_R: theta_e + theta_r (RocketPy's inclination of the body axis)"),
+    // Resting shoes (issue 13; `tipoff::ContactLog`): all zero (t_first_lift_off empty) for
+    // captive shoes and for resting shoes that never lift.
+    num("lift_offs", "-", "lift-offs of resting shoes (a shoe force reaching zero)"),
+    num("impacts", "-", "impacts and closures of resting shoes on the guideway"),
+    num("t_first_lift_off", "s", "time of the first lift-off (empty: none)"),
+    num("max_gap", "m", "largest gap between a lifted shoe and the guideway (0: none lifted)"),
+    num("max_impact_impulse", "N s", "largest impact impulse of a resting shoe (0: none)"),
+    num("time_off_rear", "s", "time the rear shoe spent off the guideway's surface before t_R"),
+    num("time_off_front", "s", "time the front shoe spent off the guideway's surface before t_F"),
 ];
 
 /// The default selection of `[outputs] columns`.
@@ -116,7 +125,8 @@ pub fn extract(p: &Params, s: &Summary) -> Map<String, Json> {
     let (a, b) = (&s.at_t_f, &s.at_t_r);
     let sol = crate::takeoff::initial_solution(p, b);
     let speed = (sol[4] * sol[4] + sol[5] * sol[5] + sol[6] * sol[6]).sqrt();
-    let values: [Json; 37] = [
+    let c = &s.contact;
+    let values: [Json; 44] = [
         f(s.t_f),
         f(s.t_r),
         f(b.theta.to_degrees()),
@@ -154,6 +164,13 @@ pub fn extract(p: &Params, s: &Summary) -> Map<String, Json> {
         f(sol[6]),
         f(speed),
         f((p.theta_e + b.theta_r).to_degrees()),
+        Json::from(c.lift_offs),
+        Json::from(c.impacts),
+        f(c.t_first_lift_off.unwrap_or(f64::NAN)),
+        f(c.max_gap.map_or(0.0, |g| g.value)),
+        f(c.max_impact_impulse),
+        f(c.time_off[0]),
+        f(c.time_off[1]),
     ];
     debug_assert_eq!(values.len(), CATALOG.len());
     CATALOG

@@ -61,31 +61,132 @@ pub fn to_json(p: &Params) -> Json {
 /// The parameters the solver leaves out of its JSON while they hold their defaults (so that
 /// the JSON, and the resume keys, of launches without them stay as they were), with those
 /// defaults: an override table may still set them.
-fn optional_defaults() -> [(&'static str, Json); 4] {
+fn optional_defaults() -> [(&'static str, Json); 7] {
     [
         (crate::motor::KEY, Json::Null),
         ("thrust_scale", Json::from(1.0)),
         ("rail_stop", Json::Bool(false)),
         ("heading", Json::from(0.0)),
+        // Issue 13: resting shoes, their restitution, a thrust-line offset.
+        ("thrust_offset", Json::from(0.0)),
+        (SHOES_KEY, Json::from("captive")),
+        ("restitution", Json::from(0.0)),
     ]
 }
 
-/// Add the [`optional_defaults`] a JSON object of parameters leaves out.
+/// The `solver.*` options the solver leaves out of its JSON at their defaults (issue 13).
+fn optional_solver_defaults() -> [(&'static str, Json); 2] {
+    [
+        ("max_events", Json::from(tipoff::DEFAULT_MAX_EVENTS)),
+        ("chatter_speed", Json::from(tipoff::DEFAULT_CHATTER_SPEED)),
+    ]
+}
+
+/// The shoes key: one word for both shoes or a table `{ rear, front }`.
+pub const SHOES_KEY: &str = "shoes";
+
+/// The words a shoe kind takes, for messages.
+const SHOE_NAMES: &str = "`captive` (two-sided, the paper's model) or `resting` (one-sided: lifts off where its force reaches zero)";
+
+/// Check a `shoes` value: a word for both shoes, or a table with `rear` and/or `front`, each
+/// a word (a missing one keeps `current`'s kind). Returns the JSON the solver reads.
+fn shoes_value(v: &toml::Value, key: &str, current: &Json) -> Result<Json, KeyError> {
+    let word = |v: &toml::Value, key: &str| -> Result<&'static str, KeyError> {
+        match v.as_str() {
+            Some("captive") => Ok("captive"),
+            Some("resting") => Ok("resting"),
+            Some(s) => Err(KeyError::new(
+                key,
+                format!("unknown shoe kind `{s}`, expected {SHOE_NAMES}"),
+            )),
+            None => Err(KeyError::new(
+                key,
+                format!("expected a shoe kind, {SHOE_NAMES}, not {v}"),
+            )),
+        }
+    };
+    match v {
+        toml::Value::Table(t) => {
+            let now = |k: &str| {
+                current
+                    .as_str()
+                    .or_else(|| current.get(k).and_then(Json::as_str))
+                    .unwrap_or("captive")
+                    .to_string()
+            };
+            let (mut rear, mut front) = (now("rear"), now("front"));
+            for (k, x) in t {
+                let slot = match k.as_str() {
+                    "rear" => &mut rear,
+                    "front" => &mut front,
+                    other => {
+                        return Err(KeyError::new(
+                            join(key, other),
+                            format!(
+                                "unknown shoe{}: the table has `rear` and `front`",
+                                suggest(other, ["rear", "front"])
+                            ),
+                        ))
+                    }
+                };
+                *slot = word(x, &join(key, k))?.to_string();
+            }
+            Ok(serde_json::json!({ "rear": rear, "front": front }))
+        }
+        toml::Value::String(_) => Ok(Json::from(word(v, key)?)),
+        other => Err(KeyError::new(
+            key,
+            format!(
+                "expected {SHOE_NAMES} for both shoes, or a table {{ rear = ..., front = ... }}, not {other}"
+            ),
+        )),
+    }
+}
+
+/// Add the [`optional_defaults`] (and [`optional_solver_defaults`]) a JSON object of
+/// parameters leaves out.
 fn with_optional(obj: &mut Map<String, Json>) {
     for (k, v) in optional_defaults() {
         obj.entry(k).or_insert(v);
+    }
+    if let Some(Json::Object(s)) = obj.get_mut("solver") {
+        for (k, v) in optional_solver_defaults() {
+            s.entry(k).or_insert(v);
+        }
     }
 }
 
 /// Whether a parameter set holds any of the [`optional_defaults`] away from its default.
 pub(crate) fn has_optional(p: &Params) -> bool {
-    p.thrust_curve.is_some() || p.thrust_scale != 1.0 || p.rail_stop || p.heading != 0.0
+    p.thrust_curve.is_some()
+        || p.thrust_scale != 1.0
+        || p.rail_stop
+        || p.heading != 0.0
+        || p.thrust_offset != 0.0
+        || p.shoes != tipoff::Shoes::CAPTIVE
+        || p.restitution != 0.0
+        || p.solver.max_events != tipoff::DEFAULT_MAX_EVENTS
+        || p.solver.chatter_speed != tipoff::DEFAULT_CHATTER_SPEED
+}
+
+/// The shoes as one table cell: `captive`, `resting`, or `rear:<kind> front:<kind>`.
+pub(crate) fn shoes_text(s: &tipoff::Shoes) -> String {
+    let w = |k: tipoff::ShoeKind| match k {
+        tipoff::ShoeKind::Captive => "captive",
+        tipoff::ShoeKind::Resting => "resting",
+    };
+    if s.rear == s.front {
+        w(s.rear).to_string()
+    } else {
+        format!("rear:{} front:{}", w(s.rear), w(s.front))
+    }
 }
 
 /// The JSON of a parameter set for tables: every optional parameter present, the thrust
-/// curve as one value (`null`, or `"<n> points, <impulse> N s"`), so that every point of a
-/// study has the same quantities.
-/// The optional parameters come last, in the order of [`optional_defaults`], at every point.
+/// curve as one value (`null`, or `"<n> points, <impulse> N s"`), the shoes as one word
+/// ([`shoes_text`]), so that every point of a study has the same quantities.
+/// The optional parameters come last, in the order of [`optional_defaults`], at every point
+/// (the optional `solver.*` ones last in `solver`).
 pub(crate) fn table_json(p: &Params) -> Json {
     let mut j = to_json(p);
     let obj = j.as_object_mut().expect("Params is a JSON object");
@@ -98,6 +199,13 @@ pub(crate) fn table_json(p: &Params) -> Json {
             crate::motor::KEY.into(),
             Json::from(format!("{} points, {} N s", c.points.len(), c.impulse())),
         );
+    }
+    obj.insert(SHOES_KEY.into(), Json::from(shoes_text(&p.shoes)));
+    if let Some(Json::Object(s)) = obj.get_mut("solver") {
+        for (k, default) in optional_solver_defaults() {
+            let v = s.shift_remove(k).unwrap_or(default);
+            s.insert(k.into(), v);
+        }
     }
     j
 }
@@ -251,6 +359,12 @@ fn merge(
             obj.insert(k.clone(), toml_to_json(v, &key)?);
             continue;
         }
+        if top && k == SHOES_KEY {
+            // One word or a table of rear/front: replaced whole, whatever form it had.
+            let current = obj.get(k).cloned().unwrap_or(Json::Null);
+            obj.insert(k.clone(), shoes_value(v, &key, &current)?);
+            continue;
+        }
         let Some(slot) = obj.get_mut(k) else {
             let mut names: Vec<&str> = obj.keys().map(String::as_str).collect();
             if top {
@@ -302,6 +416,11 @@ pub(crate) fn set_path(
 ) -> Result<(), KeyError> {
     if let Some(o) = json.as_object_mut() {
         with_optional(o);
+        if path == SHOES_KEY {
+            let current = o.get(path).cloned().unwrap_or(Json::Null);
+            o.insert(path.into(), shoes_value(value, key, &current)?);
+            return Ok(());
+        }
     }
     let mut slot = json;
     for part in path.split('.') {
@@ -378,7 +497,7 @@ pub fn apply_value(
 pub(crate) fn changed_fields(a: &Params, b: &Params) -> Vec<String> {
     fn walk(prefix: &str, a: &Json, b: &Json, out: &mut Vec<String>) {
         match (a.as_object(), b.as_object()) {
-            (Some(x), Some(y)) => {
+            (Some(x), Some(y)) if prefix != SHOES_KEY => {
                 for (k, va) in x {
                     if let Some(vb) = y.get(k) {
                         walk(&join(prefix, k), va, vb, out);
@@ -407,6 +526,7 @@ pub(crate) fn fields_set_by(table: &toml::Table, ignore: &[&str]) -> Vec<String>
                 continue;
             }
             match v {
+                toml::Value::Table(_) if prefix.is_empty() && k == SHOES_KEY => out.push(k.clone()),
                 toml::Value::Table(inner) => walk(&join(prefix, k), inner, ignore, out),
                 _ => out.push(join(prefix, k)),
             }

@@ -38,6 +38,11 @@ pub struct SolverId {
     pub version: &'static str,
     /// First 16 hex digits of the hash of three reference launches' outcomes.
     pub fingerprint: String,
+    /// The same of a reference launch with resting shoes that lift off (issue 13): part of
+    /// the resume key of points with resting shoes only ([`point_key_of`]), so that the
+    /// identity, the keys and the tables of captive launches stand as they were.
+    #[serde(skip)]
+    pub contact: String,
 }
 
 impl SolverId {
@@ -70,21 +75,51 @@ pub fn solver_id() -> &'static SolverId {
             n_g: 2,
             ..Params::default()
         };
+        // The outcomes' text without the contact log of these captive launches (always
+        // quiet): the text, and so the identity, they had before resting shoes existed.
+        // (`Sample::on` and `Summary::contact`, issue 13, the fields they did not have).
         let mut text = String::new();
         for p in [rigid, elastic, soft] {
-            text.push_str(&format!("{:?}\n", tipoff::takeoff(&p)));
+            text.push_str(&captive_text(&format!("{:?}\n", tipoff::takeoff(&p))));
         }
+        // Resting shoes on a heavy, stiff guideway (M_r = R_r = 0.1): the rear shoe lifts
+        // off in tip-off, so the events, gaps and impacts enter this identity.
+        let resting = Params {
+            n_v: 2,
+            n_g: 2,
+            shoes: tipoff::Shoes::RESTING,
+            restitution: 0.5,
+            rho_g_a_g: 2000.0,
+            e_g_i_g: 1.2e8,
+            ..Params::default()
+        };
+        let contact = format!("{:?}\n", tipoff::takeoff(&resting));
         SolverId {
             name: "tipoff",
             version: SOLVER_VERSION,
             fingerprint: sha256_hex(text.as_bytes())[..16].to_string(),
+            contact: sha256_hex(contact.as_bytes())[..16].to_string(),
         }
     })
 }
 
+/// The debug text of a captive launch's outcome without what issue 13 added to it: the
+/// quiet contact log and the contacts of each sample (those of the phase, for captive shoes).
+fn captive_text(outcome: &str) -> String {
+    let mut t = outcome.replace(&format!(", contact: {:?}", tipoff::ContactLog::quiet()), "");
+    for rear in [true, false] {
+        for front in [true, false] {
+            let on = tipoff::Contacts { rear, front };
+            t = t.replace(&format!(", on: {on:?}"), "");
+        }
+    }
+    t
+}
+
 /// The record format, in every resume key: raised when the output catalogue grows, so that
-/// records without the new outputs are recomputed (2: the take-off state in ENU, issue 12).
-pub const RECORDS: &str = "records/2";
+/// records without the new outputs are recomputed (2: the take-off state in ENU, issue 12;
+/// 3: the contact log of resting shoes, issue 13).
+pub const RECORDS: &str = "records/3";
 
 /// Resume key of a point: SHA-256 of the solver identity, the sweep version and the record
 /// format ([`RECORDS`]: a record made by another sweep build may lack outputs this one
@@ -101,6 +136,16 @@ pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
         )
         .as_bytes(),
     )
+}
+
+/// Resume key of a point with parameters `p`: [`point_key`], and for resting shoes also the
+/// solver's contact identity ([`SolverId::contact`]).
+pub fn point_key_of(id: &SolverId, p: &Params, params_sha256: &str) -> String {
+    if p.shoes.any_resting() {
+        point_key(id, &format!("{params_sha256}\ncontact {}", id.contact))
+    } else {
+        point_key(id, params_sha256)
+    }
 }
 
 /// Outcome of a point.

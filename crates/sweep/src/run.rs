@@ -35,7 +35,7 @@ use serde_json::{json, Map, Value as Json};
 
 use crate::error::RunError;
 use crate::outputs;
-use crate::record::{self, point_key, solver_id, Kept, LineAt, PointRecord, SolverId, Status};
+use crate::record::{self, point_key_of, solver_id, Kept, LineAt, PointRecord, SolverId, Status};
 use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table::{self, write_atomic, Totals, TEMP_PREFIX, TEMP_SUFFIX};
 use lock::DirLock;
@@ -318,7 +318,7 @@ pub fn run_part(plan: &Plan, opts: &RunOptions, part: Part) -> Result<RunReport,
     let keys: Vec<String> = plan
         .points
         .iter()
-        .map(|p| point_key(id, &p.params_sha256))
+        .map(|p| point_key_of(id, &p.params, &p.params_sha256))
         .collect();
     let Resumed {
         mut records,

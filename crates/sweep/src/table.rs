@@ -92,7 +92,8 @@ fn unit(name: &str) -> Option<&'static str> {
     Some(match name {
         "e_v_i_v" | "e_g_i_g" => "N m^2",
         "rho_v_a_v" | "rho_g_a_g" => "kg/m",
-        "l_v" | "l_g" | "d" | "r1_d" | "d_r" | "zeta_r" | "zeta_f" => "m",
+        "l_v" | "l_g" | "d" | "r1_d" | "d_r" | "zeta_r" | "zeta_f" | "thrust_offset" => "m",
+        "solver.chatter_speed" => "m/s",
         "theta_e" | "regime.max_slope" | "regime.max_abs_theta" => "rad",
         "j" => "kg m^2",
         "t_b" | "output_dt" | "solver.damped_mode_horizon" => "s",
@@ -109,6 +110,8 @@ fn unit(name: &str) -> Option<&'static str> {
         | "solver.rtol"
         | "solver.atol"
         | "solver.max_steps"
+        | "solver.max_events"
+        | "restitution"
         | "regime.max_deflection_ratio"
         | "regime.max_asin_argument" => "-",
         "solver.baumgarte" => "1/s",

@@ -63,6 +63,17 @@ pub fn label(name: &str) -> String {
         "vz_enu_t_r" => "CG velocity up v_{U}(t_{R})",
         "cg_speed_t_r" => "CG speed |v|(t_{R})",
         "attitude_deg_t_r" => "attitude θ_{E} + θ_{r}(t_{R})",
+        "lift_offs" => "lift-offs of resting shoes",
+        "impacts" => "impacts of resting shoes",
+        "t_first_lift_off" => "time of the first lift-off",
+        "max_gap" => "largest shoe gap",
+        "max_impact_impulse" => "largest impact impulse",
+        "time_off_rear" => "time the rear shoe is off",
+        "time_off_front" => "time the front shoe is off",
+        // Parameters of resting shoes (issue 13).
+        "restitution" => "restitution e",
+        "thrust_offset" => "thrust-line offset e_{P}",
+        "shoes" => "shoes",
         // History columns (sweep launch).
         "lambda_1_n" => "rear-shoe force λ_{1}",
         "lambda_2_n" => "front-shoe force λ_{2}",
