@@ -6,7 +6,9 @@
 //! angles in deg as in the tables, `NaN` where undefined) and a JSON file beside it
 //! (parameters, summary, the column list with units, and the history as one array per
 //! column). Grid times are written as the grid values `i * dt` ([`grid_time`]); `t_F` and
-//! `t_R` exactly.
+//! `t_R` exactly. The contact events of resting shoes (lift-offs, impacts) go to `events.csv`
+//! beside the history ([`EVENT_COLUMNS`]; a header alone when there are none) and into the
+//! JSON's `events`.
 
 use std::path::{Path, PathBuf};
 
@@ -127,6 +129,8 @@ pub struct HistoryColumn {
 enum Cell {
     Text(&'static str),
     Number(f64),
+    /// A flag: `true`/`false` in both files (as the tables write `contact_pulled`).
+    Flag(bool),
 }
 
 fn phase_name(p: Phase) -> Cell {
@@ -149,7 +153,7 @@ macro_rules! col {
 
 /// The history's columns, in order. `t_s` is replaced by the grid value on grid samples
 /// ([`grid_time`]).
-pub const COLUMNS: [HistoryColumn; 17] = [
+pub const COLUMNS: [HistoryColumn; 19] = [
     col!("t_s", "s", "time", |s| Cell::Number(s.t)),
     col!(
         "phase",
@@ -229,16 +233,92 @@ pub const COLUMNS: [HistoryColumn; 17] = [
     col!(
         "g_1_m",
         "m",
-        "rear-shoe constraint residual G_1 (Eq. 2.15f)",
+        "rear-shoe constraint function G_1 (Eq. 2.15f): the residual while the shoe bears, the gap (>= 0) while a resting shoe is off",
         |s| Cell::Number(s.g_1)
     ),
     col!(
         "g_2_m",
         "m",
-        "front-shoe constraint residual G_2 (Eq. 2.15g); 0 in tip-off",
+        "front-shoe constraint function G_2 (Eq. 2.15g), as G_1; 0 in tip-off",
         |s| Cell::Number(s.g_2)
     ),
+    col!(
+        "rear_on",
+        "",
+        "the rear shoe bears on the guideway (false while a resting shoe is off)",
+        |s| Cell::Flag(s.on.rear)
+    ),
+    col!(
+        "front_on",
+        "",
+        "the front shoe bears on the guideway (false in tip-off and while a resting shoe is off)",
+        |s| Cell::Flag(s.on.front)
+    ),
 ];
+
+/// The columns of `events.csv` (and of `events` in the history's JSON), with their units: one
+/// row per contact event of a resting shoe ([`tipoff::ContactEvent`]), in time order.
+pub const EVENT_COLUMNS: [(&str, &str, &str); 7] = [
+    ("t_s", "s", "time of the event"),
+    ("shoe", "", "rear or front"),
+    (
+        "kind",
+        "",
+        "lift_off (the force reached zero), impact (the gap closed, the shoe bounces) or closure (the gap closed, the shoe stays on)",
+    ),
+    (
+        "velocity_before_m_s",
+        "m/s",
+        "the shoe's normal velocity relative to the guideway G' just before (negative: closing; 0 at a lift-off)",
+    ),
+    ("velocity_after_m_s", "m/s", "the same just after"),
+    ("impulse_n_s", "N s", "impulse the guideway gave the shoe (0 at a lift-off)"),
+    ("energy_lost_j", "J", "kinetic energy of the transverse motion lost (0 at a lift-off)"),
+];
+
+/// `events.csv` beside the history's CSV.
+pub fn events_path(csv_path: &Path) -> PathBuf {
+    csv_path.with_file_name("events.csv")
+}
+
+/// A shoe as the events write it.
+fn shoe_name(s: tipoff::Shoe) -> &'static str {
+    match s {
+        tipoff::Shoe::Rear => "rear",
+        tipoff::Shoe::Front => "front",
+    }
+}
+
+/// An event kind as the events write it.
+fn kind_name(k: tipoff::EventKind) -> &'static str {
+    match k {
+        tipoff::EventKind::LiftOff => "lift_off",
+        tipoff::EventKind::Impact => "impact",
+        tipoff::EventKind::Closure => "closure",
+    }
+}
+
+/// The cells of one event, in [`EVENT_COLUMNS`] order.
+fn event_cells(e: &tipoff::ContactEvent) -> [Cell; 7] {
+    [
+        Cell::Number(e.t),
+        Cell::Text(shoe_name(e.shoe)),
+        Cell::Text(kind_name(e.kind)),
+        Cell::Number(e.velocity_before),
+        Cell::Number(e.velocity_after),
+        Cell::Number(e.impulse),
+        Cell::Number(e.energy_lost),
+    ]
+}
+
+/// A cell as JSON (NaN as null).
+fn cell_json(c: Cell) -> Json {
+    match c {
+        Cell::Text(s) => Json::from(s),
+        Cell::Number(x) => serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number),
+        Cell::Flag(b) => Json::Bool(b),
+    }
+}
 
 /// The grid time `i * dt` as the decimal it is: the decimal digits of `dt` (its shortest
 /// representation) times `i`, parsed to the nearest `f64`, so that it prints as that decimal
@@ -316,42 +396,73 @@ pub fn write(
     }
     write_atomic(csv_path, &csv_bytes)?;
 
+    // The contact events (a header alone for captive shoes, or resting ones that never lift),
+    // always written so that an earlier launch's events never stay beside this history.
+    let events = &sol.summary.contact.events;
+    let events_csv = events_path(csv_path);
+    let mut ev_bytes = Vec::new();
+    {
+        let mut w = csv::Writer::from_writer(&mut ev_bytes);
+        w.write_record(EVENT_COLUMNS.iter().map(|c| c.0))
+            .map_err(fmt_err)?;
+        for e in events {
+            w.serialize(event_cells(e)).map_err(fmt_err)?;
+        }
+        w.flush().map_err(RunError::io("write", &events_csv))?;
+    }
+    write_atomic(&events_csv, &ev_bytes)?;
+    let events_json: Vec<Json> = events
+        .iter()
+        .map(|e| {
+            let obj: Map<String, Json> = EVENT_COLUMNS
+                .iter()
+                .zip(event_cells(e))
+                .map(|(c, v)| (c.0.to_string(), cell_json(v)))
+                .collect();
+            Json::Object(obj)
+        })
+        .collect();
+    let event_columns: Vec<Json> = EVENT_COLUMNS
+        .iter()
+        .map(|(name, unit, description)| {
+            let unit = (!unit.is_empty()).then_some(*unit);
+            json!({"name": name, "unit": unit, "description": description})
+        })
+        .collect();
+
     // The history as one array per column, in column order (NaN as null).
     let mut columns: Map<String, Json> = Map::new();
     for (j, c) in COLUMNS.iter().enumerate() {
-        let a = rows
-            .iter()
-            .map(|r| match r[j] {
-                Cell::Text(s) => Json::from(s),
-                Cell::Number(x) => serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number),
-            })
-            .collect();
+        let a = rows.iter().map(|r| cell_json(r[j])).collect();
         columns.insert(c.name.to_string(), Json::Array(a));
     }
     let column_list: Vec<Json> = COLUMNS
         .iter()
         .map(|c| {
-            // `null` for `phase`, the one column that is not a number (as in table.json).
+            // `null` for `phase` and the flags, the columns that are not numbers (as in
+            // table.json).
             let unit = (!c.unit.is_empty()).then_some(c.unit);
             json!({"name": c.name, "unit": unit, "description": c.description})
         })
         .collect();
     let doc = json!({
-        "format": "tipoff-launch/2",
+        "format": "tipoff-launch/3",
         "metadata": {
             "params_file": input.path.file_name().map(|s| s.to_string_lossy().into_owned()),
             "params_sha256": input.sha256,
             "solver": solver_id(),
             "sweep_version": env!("CARGO_PKG_VERSION"),
             "samples": sol.history.len(),
-            "units": "history: the unit of each column is in its name and in `columns`; angles in deg, NaN is null (theta_guideway in tip-off); params, derived and summary: SI, rad",
+            "units": "history: the unit of each column is in its name and in `columns`; angles in deg, NaN is null (theta_guideway in tip-off), rear_on/front_on true/false; events: one object per contact event of a resting shoe, units in `event_columns` (also events.csv); params, derived and summary: SI, rad",
             "columns": column_list,
+            "event_columns": event_columns,
         },
         "params": overrides::to_json(&input.params),
         "derived": record::derived(&input.params),
         "summary": sol.summary,
         "motor": input.motor.as_ref().map(|m| motor_json(m, &input.params, sol.summary.t_r)),
         "history": columns,
+        "events": events_json,
     });
     let mut bytes = serde_json::to_vec(&doc).map_err(|source| RunError::Serialise {
         what: "the launch",
@@ -461,6 +572,34 @@ pub fn summary_text(sol: &Solution) -> String {
         ),
     );
     line("max constraint drift", format!("{:.3e} m", s.max_drift));
+    let c = &s.contact;
+    if !c.is_quiet() {
+        line(
+            "resting shoes: lift-offs, impacts",
+            format!(
+                "{}, {} (first lift-off at t = {})",
+                c.lift_offs,
+                c.impacts,
+                c.t_first_lift_off
+                    .map_or("-".to_string(), |t| format!("{t:.4} s"))
+            ),
+        );
+        line(
+            "time off the guideway: rear, front shoe",
+            format!("{:.4} s, {:.4} s", c.time_off[0], c.time_off[1]),
+        );
+        line(
+            "max gap, max impact impulse",
+            format!(
+                "{}, {:.3} N s",
+                c.max_gap.map_or("-".to_string(), |g| format!(
+                    "{:.3e} m at t = {:.4} s",
+                    g.value, g.t
+                )),
+                c.max_impact_impulse
+            ),
+        );
+    }
     line(
         "integrator",
         format!(

@@ -9,7 +9,9 @@
 //!   axis column's description) or, for explicit values, when they are positive and evenly
 //!   spaced in log but not in linear.
 //! - A launch (`history.json`): pitch angle and rate (deg, deg/s) of both formulations and the
-//!   shoe forces against time, with t_F and t_R marked.
+//!   shoe forces against time, with t_F and t_R marked; with resting shoes that lifted off,
+//!   the contact events (lift-offs, impacts, closures) as points on the shoe forces and a
+//!   figure of the gaps g_1, g_2 while the shoes are off (`shoe_gaps`).
 //! - Subdirectories holding `history.json`: pitch angle and rate overlaid, one curve each.
 
 use std::path::{Path, PathBuf};
@@ -190,6 +192,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                                 label: set_legend(set, &set_assigns(meta, &m.col_axis, set)),
                                 points: r.iter().zip(&m.z).map(|(&x, row)| (x, row[j])).collect(),
                                 dashed: false,
+                                points_only: false,
                             })
                             .collect();
                         let chart = LineChart {
@@ -212,6 +215,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                                 label: set_legend(set, &set_assigns(meta, &m.row_axis, set)),
                                 points: c.iter().copied().zip(row.iter().copied()).collect(),
                                 dashed: false,
+                                points_only: false,
                             })
                             .collect();
                         let chart = LineChart {
@@ -266,6 +270,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
                             .map(|(&x, r)| (x, num(&r[&o.name])))
                             .collect(),
                         dashed: false,
+                        points_only: false,
                     }],
                     markers: Vec::new(),
                     log_x,
@@ -402,6 +407,9 @@ struct Launch {
     cols: serde_json::Map<String, Json>,
     t_f: f64,
     t_r: f64,
+    /// Contact events of resting shoes: time, shoe (`rear`/`front`), kind
+    /// (`lift_off`/`impact`/`closure`); empty for captive shoes and older files.
+    events: Vec<(f64, String, String)>,
 }
 
 impl Launch {
@@ -448,6 +456,20 @@ impl Launch {
                     .map(|s| s.to_string_lossy().into_owned())
             })
             .unwrap_or_else(|| "launch".into());
+        // `events` (tipoff-launch/3), else the summary's contact log.
+        let list = doc["events"]
+            .as_array()
+            .filter(|a| !a.is_empty())
+            .or_else(|| doc["summary"]["contact"]["events"].as_array());
+        let events = list
+            .into_iter()
+            .flatten()
+            .filter_map(|e| {
+                let t = e["t_s"].as_f64().or_else(|| e["t"].as_f64())?;
+                let text = |k: &str| e[k].as_str().unwrap_or("").to_string();
+                Some((t, text("shoe"), text("kind")))
+            })
+            .collect();
         Ok(Launch {
             name,
             model: model_tag(&doc["params"]),
@@ -455,6 +477,7 @@ impl Launch {
             cols,
             t_f,
             t_r,
+            events,
         })
     }
 
@@ -498,6 +521,79 @@ impl Launch {
         ]
     }
 
+    /// The contact events as point series at height `y(t)`: one series per kind that
+    /// happened (lift-offs, impacts, closures), both shoes together.
+    fn event_series(&self, y: impl Fn(f64) -> f64) -> Vec<Series> {
+        [
+            ("lift_off", "lift-offs"),
+            ("impact", "impacts"),
+            ("closure", "closures (the shoe stays on)"),
+        ]
+        .into_iter()
+        .filter_map(|(kind, label)| {
+            let points: Vec<(f64, f64)> = self
+                .events
+                .iter()
+                .filter(|e| e.2 == kind)
+                .map(|e| (e.0, y(e.0)))
+                .collect();
+            let shoes = |shoe: &str| self.events.iter().any(|e| e.2 == kind && e.1 == shoe);
+            let which = match (shoes("rear"), shoes("front")) {
+                (true, true) => "rear and front shoe",
+                (true, false) => "rear shoe",
+                _ => "front shoe",
+            };
+            (!points.is_empty()).then(|| Series {
+                label: format!("{label}, {which} ({})", points.len()),
+                points,
+                dashed: false,
+                points_only: true,
+            })
+        })
+        .collect()
+    }
+
+    /// `points` (one per sample) with a NaN point before every sample where the shoe's
+    /// `on` flag turns true (a closure or impact: the force jumps), splitting the line there.
+    fn broken_at_closures(&self, points: &[(f64, f64)], on: &str) -> Vec<(f64, f64)> {
+        let Some(flags) = self.cols.get(on).and_then(|v| v.as_array()) else {
+            return points.to_vec();
+        };
+        let mut out = Vec::with_capacity(points.len() + 8);
+        for (i, &p) in points.iter().enumerate() {
+            let now = flags.get(i).and_then(Json::as_bool).unwrap_or(true);
+            let before = i > 0 && flags.get(i - 1).and_then(Json::as_bool).unwrap_or(true);
+            if i > 0 && now && !before {
+                out.push((p.0, f64::NAN));
+            }
+            out.push(p);
+        }
+        out
+    }
+
+    /// A shoe's gap while it is off (`g_k` where `<shoe>_on` is false), in mm; NaN where it
+    /// bears.
+    fn gap_points(&self, gap: &str, on: &str) -> Vec<(f64, f64)> {
+        let flags = |k: &str| -> Option<Vec<bool>> {
+            let a = self.cols.get(k)?.as_array()?;
+            Some(a.iter().map(|v| v.as_bool().unwrap_or(true)).collect())
+        };
+        let mut on = flags(on).unwrap_or_else(|| vec![true; self.t.len()]);
+        if gap == "g_2_m" {
+            // The front shoe has left the guideway in tip-off: no gap there.
+            if let Some(phase) = self.cols.get("phase").and_then(|p| p.as_array()) {
+                for (o, p) in on.iter_mut().zip(phase) {
+                    *o |= p.as_str() == Some("tip_off");
+                }
+            }
+        }
+        self.points(gap, gap, 1.0)
+            .into_iter()
+            .zip(on)
+            .map(|((t, g), on)| (t, if on { f64::NAN } else { g * 1e3 }))
+            .collect()
+    }
+
     /// `<what> of launch <name> (<model>)`.
     fn title(&self, what: &str) -> String {
         let name = typeset(&self.name);
@@ -539,11 +635,13 @@ impl Launch {
                     label: main_label.into(),
                     points: self.points(&format!("{main}{suffix}"), main, deg),
                     dashed: false,
+                    points_only: false,
                 },
                 Series {
                     label: gw_label.into(),
                     points: self.points(&format!("{gw}{suffix}"), gw, deg),
                     dashed: true,
+                    points_only: false,
                 },
             ]
             .into_iter()
@@ -560,7 +658,7 @@ impl Launch {
             };
             written.extend(line_chart(&chart, &out.join(file))?);
         }
-        let chart = LineChart {
+        let mut forces = LineChart {
             title: self.title("Shoe forces λ_{1}, λ_{2}"),
             x_label: "time t (s)".into(),
             y_label: "shoe force (N)".into(),
@@ -569,11 +667,13 @@ impl Launch {
                     label: "λ_{1}, rear shoe".into(),
                     points: self.points("lambda_1_n", "lambda_1", 1.0),
                     dashed: false,
+                    points_only: false,
                 },
                 Series {
                     label: "λ_{2}, front shoe (0 after t_{F})".into(),
                     points: self.points("lambda_2_n", "lambda_2", 1.0),
                     dashed: false,
+                    points_only: false,
                 },
             ],
             markers: self.markers(""),
@@ -584,7 +684,44 @@ impl Launch {
                 String::new()
             },
         };
-        written.extend(line_chart(&chart, &out.join("shoe_forces"))?);
+        if !self.events.is_empty() {
+            // A closure makes the force jump from 0: break the curve there rather than draw
+            // the jump (the bitmap backend's wide-line joins spike at such reversals).
+            for (s, on) in forces.series.iter_mut().zip(["rear_on", "front_on"]) {
+                s.points = self.broken_at_closures(&s.points, on);
+            }
+            // The events where they happen: every one at zero force (a lift-off is where the
+            // force reaches zero; an impact's impulse is no force on this scale).
+            forces.series.extend(self.event_series(|_| 0.0));
+            forces.note = RESTING.into();
+        }
+        written.extend(line_chart(&forces, &out.join("shoe_forces"))?);
+        if !self.events.is_empty() {
+            let mut series: Vec<Series> = [
+                ("g_1_m", "rear_on", "g_{1}, rear shoe"),
+                ("g_2_m", "front_on", "g_{2}, front shoe"),
+            ]
+            .into_iter()
+            .map(|(gap, on, label)| Series {
+                label: label.into(),
+                points: self.gap_points(gap, on),
+                dashed: false,
+                points_only: false,
+            })
+            .filter(|s| s.points.iter().any(|p| p.1.is_finite()))
+            .collect();
+            series.extend(self.event_series(|_| 0.0));
+            let chart = LineChart {
+                title: self.title("Shoe gaps g_{1}, g_{2} while off"),
+                x_label: "time t (s)".into(),
+                y_label: "gap between shoe and guideway (mm)".into(),
+                series,
+                markers: self.markers(""),
+                log_x: false,
+                note: "resting shoes: the gap while a shoe is off the guideway; none drawn while it bears".into(),
+            };
+            written.extend(line_chart(&chart, &out.join("shoe_gaps"))?);
+        }
         Ok(written)
     }
 }
@@ -592,6 +729,10 @@ impl Launch {
 /// Why λ_1 oscillates after t_F with an elastic vehicle (measured on Case 3,
 /// `results/README.md`, Figures): physics, not sampling.
 const RINGING: &str = "after t_{F} λ_{1} rings: the front shoe's release excites the elastic vehicle's bending modes (decaying, 3 % damping)";
+
+/// The note of the shoe forces of a launch whose resting shoes lifted off.
+const RESTING: &str =
+    "resting shoes: the force is 0 while a shoe is off; the points mark the contact events";
 
 /// The model of a launch in a few words, from its `params`: `E.E.`, `R.E.`, ... (vehicle,
 /// guideway; rigid = no modes or a rigidity of 10¹⁴ N m² or more) and the mode counts of the
@@ -656,6 +797,7 @@ fn overlay(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, PlotError> {
                     label: typeset(n),
                     points: l.points(key, old, deg),
                     dashed: false,
+                    points_only: false,
                 })
                 .collect(),
             markers: first.1.markers(&suffix),

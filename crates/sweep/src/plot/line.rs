@@ -477,6 +477,12 @@ impl Figure for LineFigure<'_> {
             let style = series_colour(i).stroke_width(2);
             let px: Vec<Vec<(f64, f64)>> =
                 runs.iter().map(|r| r.iter().map(to_px).collect()).collect();
+            if s.points_only {
+                for &p in px.iter().flatten() {
+                    draw_marker(root, shape(i), p, series_colour(i))?;
+                }
+                continue;
+            }
             for run in &px {
                 draw_dashed(root, run, dash_pattern(i, s.dashed), style)?;
             }
@@ -609,12 +615,14 @@ impl LineFigure<'_> {
             let cy = y0 + pad + r as i32 * row + row / 2 - 2;
             let (a, b) = (f64::from(x0 + pad), f64::from(x0 + pad + sample));
             let colour = series_colour(i);
-            draw_dashed(
-                root,
-                &[(a, f64::from(cy)), (b, f64::from(cy))],
-                dash_pattern(i, s.dashed),
-                colour.stroke_width(2),
-            )?;
+            if !s.points_only {
+                draw_dashed(
+                    root,
+                    &[(a, f64::from(cy)), (b, f64::from(cy))],
+                    dash_pattern(i, s.dashed),
+                    colour.stroke_width(2),
+                )?;
+            }
             draw_marker(root, shape(i), ((a + b) / 2.0, f64::from(cy)), colour)?;
             rich::draw(
                 root,

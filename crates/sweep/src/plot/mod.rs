@@ -32,6 +32,7 @@
 //!         label: "sin t".into(),
 //!         points: (0..100).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect(),
 //!         dashed: false,
+//!         points_only: false,
 //!     }],
 //!     ..LineChart::default()
 //! };
@@ -68,6 +69,9 @@ pub struct Series {
     /// Never solid: the first series, which is otherwise solid, gets the second one's dashes
     /// (every other series has a dash pattern of its own anyway).
     pub dashed: bool,
+    /// Only the markers, at every point, no line (events at their instants: lift-offs,
+    /// impacts); the legend shows the marker alone.
+    pub points_only: bool,
 }
 
 /// A vertical dashed line across a [`LineChart`] at `x`, labelled (e.g. `t_{F}`, `t_{R}`).

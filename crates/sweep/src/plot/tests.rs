@@ -65,16 +65,19 @@ fn sample_chart() -> LineChart {
                 label: "first series".into(),
                 points: gapped,
                 dashed: false,
+                points_only: false,
             },
             Series {
                 label: "second series".into(),
                 points: wave(3.0),
                 dashed: true,
+                points_only: false,
             },
             Series {
                 label: "third series".into(),
                 points: wave(11.0).iter().map(|&(t, y)| (t, 0.5 * y)).collect(),
                 dashed: false,
+                points_only: false,
             },
         ],
         markers: vec![
@@ -202,6 +205,7 @@ fn empty_charts_are_an_error_naming_the_figure() {
             label: "all NaN".into(),
             points: vec![(0.0, f64::NAN), (1.0, f64::NAN)],
             dashed: false,
+            points_only: false,
         }],
         ..LineChart::default()
     };

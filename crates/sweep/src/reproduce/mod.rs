@@ -683,6 +683,7 @@ fn series(label: &str, h: &[tipoff::Sample], f: impl Fn(&tipoff::Sample) -> f64)
         label: label.to_string(),
         points: h.iter().map(|s| (s.t, f(s))).collect(),
         dashed: false,
+        points_only: false,
     }
 }
 
@@ -802,6 +803,7 @@ fn history_figures(r: &CaseRuns) -> Vec<(String, LineChart)> {
             .map(|(x, y)| (x.t, (x.theta - y.theta).to_degrees()))
             .collect(),
         dashed: false,
+        points_only: false,
     };
     let case1_diff = vec![
         diff("R.E. (rigid vehicle) - E.E.", "c1_re", "c1_pseudo"),
@@ -949,6 +951,7 @@ fn curve_chart(
                 label: labels::set_legend(l, &labels::set_assigns(&t.meta, &t.axes[1].0, l)),
                 points: c.x.iter().copied().zip(y.iter().copied()).collect(),
                 dashed: false,
+                points_only: false,
             })
             .collect(),
         markers: vec![Marker {
