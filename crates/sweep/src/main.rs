@@ -57,12 +57,15 @@ Examples:
   sweep plot results/guideway_length --out /tmp/gl # one curve per EI set
   sweep plot results/case3                         # a launch's time histories
   sweep plot results                               # overlay every launch directory in results/
+  sweep plot results/resting_shoes --compare results/mass_rigidity   # and the differences
 
 What is drawn depends on what the directory holds: table.json of a two-axis study: one filled
 contour map per <output>.csv matrix (log axes where the axis is log-spaced), or one line chart
 per matrix with a curve per set; a one-axis study: a line chart per output; history.json (a
-launch): pitch angle, pitch rate and shoe forces against time with t_F and t_R marked;
-subdirectories holding history.json: pitch angle and rate overlaid. Each figure is written as
+launch): pitch angle, pitch rate and shoe forces against time with t_F and t_R marked (and the
+contact events of resting shoes, with a figure of the gaps while they are off);
+subdirectories holding history.json: pitch angle and rate overlaid. --compare BASE_DIR adds
+compare_<output>: each contour matrix minus BASE_DIR's on the same grid. Each figure is written as
 <name>.svg and <name>.png. Exit codes: 0 ok, 2 nothing to plot or bad input.";
 
 const LAUNCH_EXAMPLES: &str = "\
@@ -235,6 +238,10 @@ struct PlotArgs {
     /// Do not print the files written.
     #[arg(short, long)]
     quiet: bool,
+    /// Also draw `compare_<output>`: each contour matrix minus the one of this other study's
+    /// results directory on the same grid (e.g. results/mass_rigidity).
+    #[arg(long, value_name = "BASE_DIR")]
+    compare: Option<PathBuf>,
 }
 
 // `sweep check`.
@@ -609,10 +616,20 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
         results,
         out,
         quiet,
+        compare,
     } = args;
     let out = out.unwrap_or_else(|| results.join("figures"));
-    let written = plot::plot_dir(&results, &out)
+    let mut written = plot::plot_dir(&results, &out)
         .with_context(|| format!("cannot plot {}", results.display()))?;
+    if let Some(base) = compare {
+        written.extend(plot::compare_dirs(&results, &base, &out).with_context(|| {
+            format!(
+                "cannot compare {} with {}",
+                results.display(),
+                base.display()
+            )
+        })?);
+    }
     if !quiet {
         let text: String = written
             .iter()

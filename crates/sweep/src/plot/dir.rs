@@ -60,7 +60,7 @@ pub(crate) fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
     overlay(&subs, out)
 }
 
-fn read_json(path: &Path) -> Result<Json, PlotError> {
+pub(super) fn read_json(path: &Path) -> Result<Json, PlotError> {
     let text = std::fs::read_to_string(path).map_err(PlotError::io("read", path))?;
     serde_json::from_str(&text).map_err(|e| PlotError::Format {
         path: path.to_path_buf(),
@@ -69,7 +69,7 @@ fn read_json(path: &Path) -> Result<Json, PlotError> {
 }
 
 /// The label of a quantity or axis with its unit (none for dimensionless ones).
-fn axis_label(name: &str, unit: &str) -> String {
+pub(super) fn axis_label(name: &str, unit: &str) -> String {
     with_unit(&label(name), unit)
 }
 
@@ -89,15 +89,17 @@ fn title(study: &str, description: &str) -> String {
     )
 }
 
-struct Column {
-    name: String,
-    kind: String,
-    unit: String,
-    description: String,
+/// A column of `table.json`.
+pub(super) struct Column {
+    pub(super) name: String,
+    pub(super) kind: String,
+    pub(super) unit: String,
+    pub(super) description: String,
 }
 
-fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    let doc = read_json(table)?;
+/// The columns of a study's `table.json` (`doc`, read from `table`), checked to be a sweep
+/// table.
+pub(super) fn table_columns(doc: &Json, table: &Path) -> Result<Vec<Column>, PlotError> {
     let bad = |reason: String| PlotError::Format {
         path: table.to_path_buf(),
         reason,
@@ -109,7 +111,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
         )));
     }
     let text = |v: &Json| v.as_str().unwrap_or_default().to_string();
-    let columns: Vec<Column> = doc["columns"]
+    Ok(doc["columns"]
         .as_array()
         .ok_or_else(|| bad("no `columns` array".into()))?
         .iter()
@@ -119,7 +121,35 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
             unit: text(&c["unit"]),
             description: text(&c["description"]),
         })
-        .collect();
+        .collect())
+}
+
+/// Whether a study's axis is drawn log: `table.json` describes it as a log range (`(log,
+/// ...)` in the axis column's description) or its values are positive and evenly spaced in
+/// log10 but not in linear.
+pub(super) fn is_log(columns: &[Column], axis: &str, values: &[f64]) -> bool {
+    if columns
+        .iter()
+        .any(|c| c.name == axis && c.kind == "axis" && c.description.contains("(log,"))
+    {
+        return true;
+    }
+    let even = |v: &[f64]| {
+        let d: Vec<f64> = v.windows(2).map(|w| w[1] - w[0]).collect();
+        let m = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        m > 0.0 && d.iter().all(|x| (x - d[0]).abs() <= 1e-6 * m)
+    };
+    let logs: Vec<f64> = values.iter().map(|v| v.log10()).collect();
+    values.len() >= 3 && values.iter().all(|&v| v > 0.0) && even(&logs) && !even(values)
+}
+
+fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let doc = read_json(table)?;
+    let bad = |reason: String| PlotError::Format {
+        path: table.to_path_buf(),
+        reason,
+    };
+    let columns = table_columns(&doc, table)?;
     let rows = doc["rows"]
         .as_array()
         .ok_or_else(|| bad("no `rows` array".into()))?;
@@ -132,19 +162,7 @@ fn study(dir: &Path, table: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError
         grid.split(" x ").count()
     };
     let column = |n: &str| columns.iter().find(|c| c.name == n);
-    let is_log = |axis: &str, values: &[f64]| -> bool {
-        if column(axis).is_some_and(|c| c.kind == "axis" && c.description.contains("(log,")) {
-            return true;
-        }
-        // Explicit values: positive, evenly spaced in log10, not in linear.
-        let even = |v: &[f64]| {
-            let d: Vec<f64> = v.windows(2).map(|w| w[1] - w[0]).collect();
-            let m = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
-            m > 0.0 && d.iter().all(|x| (x - d[0]).abs() <= 1e-6 * m)
-        };
-        let logs: Vec<f64> = values.iter().map(|v| v.log10()).collect();
-        values.len() >= 3 && values.iter().all(|&v| v > 0.0) && even(&logs) && !even(values)
-    };
+    let is_log = |axis: &str, values: &[f64]| is_log(&columns, axis, values);
     let outputs: Vec<&Column> = columns.iter().filter(|c| c.kind == "output").collect();
     let mut written = Vec::new();
     match dims {
@@ -312,7 +330,7 @@ fn keep(
 }
 
 /// All labels as numbers, or `None`.
-fn numbers(labels: &[String]) -> Option<Vec<f64>> {
+pub(super) fn numbers(labels: &[String]) -> Option<Vec<f64>> {
     labels
         .iter()
         .map(|s| s.trim().parse::<f64>().ok())
@@ -320,17 +338,17 @@ fn numbers(labels: &[String]) -> Option<Vec<f64>> {
 }
 
 /// A contour matrix file.
-struct Matrix {
-    row_axis: String,
-    col_axis: String,
-    rows: Vec<String>,
-    cols: Vec<String>,
+pub(super) struct Matrix {
+    pub(super) row_axis: String,
+    pub(super) col_axis: String,
+    pub(super) rows: Vec<String>,
+    pub(super) cols: Vec<String>,
     /// `z[row][col]`, NaN where the cell is empty.
-    z: Vec<Vec<f64>>,
+    pub(super) z: Vec<Vec<f64>>,
 }
 
 impl Matrix {
-    fn read(path: &Path) -> Result<Matrix, PlotError> {
+    pub(super) fn read(path: &Path) -> Result<Matrix, PlotError> {
         let bad = |reason: String| PlotError::Format {
             path: path.to_path_buf(),
             reason,

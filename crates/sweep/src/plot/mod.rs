@@ -19,6 +19,8 @@
 //! - [`labels`]: our names and free text as display labels (Greek letters, subscripts).
 //! - [`plot_dir`]: a study's directory (`table.json`, `<output>.csv` matrices), a launch's
 //!   (`history.json`), or a directory of launch directories (overlays).
+//! - [`compare_dirs`]: a study's contour matrices minus another's on the same grid
+//!   (`sweep plot DIR --compare BASE`: resting shoes against captive ones).
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -40,6 +42,7 @@
 //! # Ok::<(), sweep::plot::PlotError>(())
 //! ```
 
+mod compare;
 mod contour;
 mod dir;
 mod font;
@@ -56,6 +59,7 @@ mod ticks;
 use std::path::{Path, PathBuf};
 
 pub use crate::error::PlotError;
+pub use compare::compare_dirs;
 pub use marching::isolines;
 
 /// One curve of a [`LineChart`].
