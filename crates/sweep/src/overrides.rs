@@ -669,6 +669,68 @@ mod tests {
         assert_eq!(e.key, "axis[0].values[2]");
     }
 
+    /// Issue 13: `shoes` as one word or a per-shoe table (later tables keep the other
+    /// shoe's kind), the other optional parameters, and the words a bad value is told.
+    #[test]
+    fn shoes_and_the_contact_options() {
+        use tipoff::{ShoeKind, Shoes};
+        let mut p = Params::default();
+        apply_table(&mut p, &table("shoes = \"resting\""), "", &[]).unwrap();
+        assert_eq!(p.shoes, Shoes::RESTING);
+        apply_table(&mut p, &table("shoes = { front = \"captive\" }"), "", &[]).unwrap();
+        assert_eq!(
+            p.shoes,
+            Shoes {
+                rear: ShoeKind::Resting,
+                front: ShoeKind::Captive
+            }
+        );
+        apply_value(&mut p, "shoes", &toml::Value::String("captive".into()), "a").unwrap();
+        assert_eq!(p.shoes, Shoes::CAPTIVE);
+        apply_table(
+            &mut p,
+            &table("restitution = 0.4\nthrust_offset = 0.01\nsolver.max_events = 20\nsolver.chatter_speed = 0.0"),
+            "base",
+            &[],
+        )
+        .unwrap();
+        assert_eq!((p.restitution, p.thrust_offset), (0.4, 0.01));
+        assert_eq!((p.solver.max_events, p.solver.chatter_speed), (20, 0.0));
+        assert!(has_optional(&p));
+        assert!(!has_optional(&Params::default()));
+        let e = apply_table(&mut p, &table("shoes = \"hooked\""), "base", &[]).unwrap_err();
+        assert_eq!(e.key, "base.shoes");
+        assert!(
+            e.reason.contains("`captive`") && e.reason.contains("`resting`"),
+            "{}",
+            e.reason
+        );
+        let e = apply_table(
+            &mut p,
+            &table("shoes = { back = \"resting\" }"),
+            "base",
+            &[],
+        )
+        .unwrap_err();
+        assert_eq!(e.key, "base.shoes.back");
+        assert_eq!(
+            fields_set_by(&table("shoes = { rear = \"resting\" }"), &[]),
+            ["shoes"]
+        );
+        assert_eq!(default_at("solver.max_events"), Some(&Json::from(1000)));
+        // Tables: the shoes as one cell, the optional solver options last in `solver`.
+        let j = table_json(&Params {
+            shoes: Shoes {
+                rear: ShoeKind::Resting,
+                front: ShoeKind::Captive,
+            },
+            ..Params::default()
+        });
+        assert_eq!(j["shoes"], "rear:resting front:captive");
+        let solver: Vec<&String> = j["solver"].as_object().unwrap().keys().collect();
+        assert_eq!(solver[solver.len() - 2..], ["max_events", "chatter_speed"]);
+    }
+
     #[test]
     fn fields_set_by_tables() {
         let f = fields_set_by(

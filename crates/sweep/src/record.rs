@@ -469,6 +469,19 @@ mod tests {
             ..id.clone()
         };
         assert_ne!(point_key(id, &hp), point_key(&other, &hp));
+        // Captive points: the key of before; resting ones also carry the contact identity.
+        assert_eq!(point_key_of(id, &p, &hp), point_key(id, &hp));
+        let r = Params {
+            shoes: tipoff::Shoes::RESTING,
+            ..Params::default()
+        };
+        let other = SolverId {
+            contact: "0".repeat(16),
+            ..id.clone()
+        };
+        assert_ne!(point_key_of(id, &r, &hp), point_key(id, &hp));
+        assert_ne!(point_key_of(id, &r, &hp), point_key_of(&other, &r, &hp));
+        assert_eq!(point_key_of(id, &p, &hp), point_key_of(&other, &p, &hp));
         // JSON round trip gives back the same parameters, bit for bit.
         let back: Params = serde_json::from_str(&jq).unwrap();
         assert_eq!(back, q);

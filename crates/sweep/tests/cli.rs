@@ -751,6 +751,8 @@ fn launch_history_header_carries_units_and_grid_times() {
         "lambda_2_n",
         "g_1_m",
         "g_2_m",
+        "rear_on",
+        "front_on",
     ];
     assert_eq!(header, expected);
     // Every column but `phase` names its unit; the JSON lists the same names with units.
@@ -763,9 +765,10 @@ fn launch_history_header_carries_units_and_grid_times() {
     for c in cols {
         let name = c["name"].as_str().unwrap();
         assert!(!c["description"].as_str().unwrap().is_empty(), "{c}");
-        // `null`: not a number (the tables' convention); only `phase`.
+        // `null`: not a number (the tables' convention); only `phase` and the flags.
         let Some(unit) = c["unit"].as_str() else {
-            assert_eq!((name, &c["unit"]), ("phase", &Json::Null));
+            assert!(["phase", "rear_on", "front_on"].contains(&name), "{c}");
+            assert_eq!(c["unit"], Json::Null);
             continue;
         };
         let suffix = match unit {
