@@ -19,6 +19,8 @@
 //! - [`labels`]: our names and free text as display labels (Greek letters, subscripts).
 //! - [`plot_dir`]: a study's directory (`table.json`, `<output>.csv` matrices), a launch's
 //!   (`history.json`), or a directory of launch directories (overlays).
+//! - [`compare_dirs`]: a study's contour matrices minus another's on the same grid
+//!   (`sweep plot DIR --compare BASE`: resting shoes against captive ones).
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -32,6 +34,7 @@
 //!         label: "sin t".into(),
 //!         points: (0..100).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect(),
 //!         dashed: false,
+//!         points_only: false,
 //!     }],
 //!     ..LineChart::default()
 //! };
@@ -39,6 +42,7 @@
 //! # Ok::<(), sweep::plot::PlotError>(())
 //! ```
 
+mod compare;
 mod contour;
 mod dir;
 mod font;
@@ -55,6 +59,7 @@ mod ticks;
 use std::path::{Path, PathBuf};
 
 pub use crate::error::PlotError;
+pub use compare::compare_dirs;
 pub use marching::isolines;
 
 /// One curve of a [`LineChart`].
@@ -68,6 +73,9 @@ pub struct Series {
     /// Never solid: the first series, which is otherwise solid, gets the second one's dashes
     /// (every other series has a dash pattern of its own anyway).
     pub dashed: bool,
+    /// Only the markers, at every point, no line (events at their instants: lift-offs,
+    /// impacts); the legend shows the marker alone.
+    pub points_only: bool,
 }
 
 /// A vertical dashed line across a [`LineChart`] at `x`, labelled (e.g. `t_{F}`, `t_{R}`).
