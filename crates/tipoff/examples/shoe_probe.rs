@@ -956,6 +956,7 @@ fn main() {
     let mut corners_on = true;
     let mut show = 3usize;
     let mut only: Option<u64> = None;
+    let mut strict = false;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
@@ -971,7 +972,12 @@ fn main() {
                 i += 1;
                 continue;
             }
-            other => panic!("unknown argument {other}; use --points N --seed S [--jobs J] [--show K] [--no-corners]"),
+            "--strict" => {
+                strict = true;
+                i += 1;
+                continue;
+            }
+            other => panic!("unknown argument {other}; use --points N --seed S [--jobs J] [--show K] [--no-corners] [--strict]"),
         }
         i += 2;
     }
@@ -1203,5 +1209,33 @@ fn main() {
         for (name, p) in corners() {
             run_corner(&name, &p);
         }
+    }
+    // `--strict` (CI): every invariant is hard but the two that carry a tolerance of the
+    // integration -- a lifted shoe's gap (resolved to the positions' tolerance; TR-BDF2's
+    // dense output and rtol = 1e-3 go beyond `atol`) and the restitution law at a tiny `e`
+    // (round-off of a velocity of 1e-7 m/s) -- and the event cap may be reached by at most
+    // 1 % of the valid resting launches (measured: 0.4 % at seed 13).
+    if strict {
+        let soft = [
+            "gap >= -(atol + 1e-8) while off",
+            "impact v_after = -e v_before",
+        ];
+        let hard: Vec<_> = by_inv.keys().filter(|k| !soft.contains(k)).collect();
+        let valid = results
+            .iter()
+            .filter(|(_, o)| {
+                o.outcomes
+                    .iter()
+                    .any(|(w, k)| *w == "resting" && !k.starts_with("Param"))
+            })
+            .count();
+        let capped = many.len();
+        if !hard.is_empty() || 100 * capped > valid {
+            eprintln!("shoe_probe --strict: FAIL: invariants {hard:?}; TooManyEvents {capped} of {valid} valid resting launches");
+            std::process::exit(1);
+        }
+        println!(
+            "\nshoe_probe --strict: ok ({valid} valid resting launches, {capped} at the event cap)"
+        );
     }
 }
