@@ -6,11 +6,14 @@
 //! counted by error kind; the cost of resting against captive; and a few hand-made corners.
 //!
 //! `cargo run --release -p tipoff --example shoe_probe -- --points N --seed S [--jobs J]
-//! [--no-corners] [--show K]`
+//! [--no-corners] [--show K] [--strict]`, `--point I` for one point in detail
 //!
-//! The generator is a hand-written SplitMix64 (no new dependency), seeded per point from
-//! `(seed, index)`, so a point's parameters do not depend on the thread count. Every
-//! violation is printed with the parameters as a Rust expression that reproduces it.
+//! `--strict` (what `.ci/run` uses): exit 1 if a hard invariant breaks or more than 1 % of
+//! the valid resting launches reach the event cap.
+//!
+//! The generator is ChaCha8 (`rand_chacha`), one stream per point keyed by the seed, so a
+//! point's parameters do not depend on the thread count. Every violation is printed with the
+//! parameters as a Rust expression that reproduces it.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -20,26 +23,26 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use rand_chacha::ChaCha8Rng;
+use rand_core::{Rng as _, SeedableRng};
+
 use tipoff::{
     simulate, takeoff, EventKind, Method, Model, Params, Rigid, ShoeKind, Shoes, Solution,
     SolveError, Summary, ThrustCurve,
 };
 
-/// SplitMix64: tiny, seedable, good enough for a probe.
-struct Rng(u64);
+/// ChaCha8 keyed by the seed, one stream per point (`set_stream(index)`): a point's
+/// parameters do not depend on the thread count or on the other points.
+struct Rng(ChaCha8Rng);
 
 impl Rng {
     fn new(seed: u64, index: u64) -> Self {
-        let mut r = Rng(seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F));
-        r.next();
-        r
+        let mut r = ChaCha8Rng::seed_from_u64(seed);
+        r.set_stream(index);
+        Rng(r)
     }
     fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     /// Uniform in [0, 1).
     fn u(&mut self) -> f64 {

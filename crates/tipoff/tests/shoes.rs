@@ -386,8 +386,9 @@ fn per_shoe_kinds() {
     assert!(same(&front_only, &run(&p)));
 }
 
-/// Regressions found by the random probe (`examples/shoe_probe.rs`, seed 13; each design as
-/// it drew it). Each was a wrong answer or a spurious failure before its fix.
+/// Regressions found by the random probe (`examples/shoe_probe.rs`, seed 13, with its first
+/// generator, SplitMix64, since replaced by ChaCha8: the point numbers are that run's; each
+/// design as it drew it). Each was a wrong answer or a spurious failure before its fix.
 mod probe_regressions {
     use super::*;
     use tipoff::{Method, Solution, SolverOptions};
