@@ -134,6 +134,11 @@ pub fn compute(plan: &Plan, pt: &Point, key: &str) -> PointRecord {
                 Some(o.to_string()),
                 o.summary.as_ref().map(|s| outputs::extract(&pt.params, s)),
             ),
+            // Resting shoes on a design that does not rest on them: a rule of the model the
+            // design breaks (found by its static equilibrium, not by `validate`).
+            Ok(Err(e @ tipoff::SolveError::NotAtRest { .. })) => {
+                (Status::Invalid, Some(e.to_string()), None)
+            }
             Ok(Err(e)) => (Status::Failed, Some(e.to_string()), None),
             Err(payload) => {
                 let msg = payload

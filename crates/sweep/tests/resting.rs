@@ -364,3 +364,53 @@ fn bad_resting_values_exit_2_naming_the_key() {
         assert!(e.contains(key), "{study}: {e}");
     }
 }
+
+/// A design whose static equilibrium needs a resting shoe to pull (the CG 3.8 cm behind the
+/// front shoe on a soft, heavy guideway; `tipoff`'s tests/shoes.rs) is recorded as invalid
+/// with the solver's reason, beside a point that runs, and the run exits 1.
+#[test]
+fn a_design_that_does_not_rest_on_its_shoes_is_an_invalid_row() {
+    let dir = TempDir::new().unwrap();
+    let study = write(
+        dir.path(),
+        "s.toml",
+        r#"
+[base]
+e_v_i_v = 8939226.384278798
+rho_v_a_v = 200.73919526779252
+xi_v = 0.07742708529767636
+e_g_i_g = 320560.50243332505
+rho_g_a_g = 1205.1160412000506
+xi_g = 0.07190999921190919
+l_g = 13.030584729953837
+theta_e = 0.5573258999634604
+d = 1.3853533177320334
+t_b = 0.08108388675543156
+p_max = 97970.16180685505
+n_v = 4
+n_g = 4
+shoes = { rear = "resting", front = "captive" }
+
+[[axis]]
+param = "r1_d"
+values = [1.3476554039295918, 0.7]
+
+[outputs]
+columns = ["theta_deg", "lift_offs"]
+"#,
+    );
+    let o = sweep(
+        dir.path(),
+        &["run", study.to_str().unwrap(), "--out", "out", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let t = table(&dir.path().join("out"));
+    let status = col(&t, "status");
+    let error = col(&t, "error");
+    assert_eq!(status, ["invalid", "ok"], "errors {error:?}");
+    assert!(
+        error[0].contains("does not rest on its shoes") && error[0].contains("rear shoe"),
+        "{}",
+        error[0]
+    );
+}
