@@ -372,6 +372,24 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                 }
                 off[k] = Some(x.t);
             }
+            // A rocking-chatter closure keeps a bearing shoe on with a small pull, logged at
+            // the striking shoe's closure (same instant, the event before): docs/MODEL.md.
+            EventKind::Closure
+                if i > 0
+                    && c.events[i - 1].t == x.t
+                    && c.events[i - 1].shoe != x.shoe
+                    && c.events[i - 1].kind == EventKind::Closure
+                    && off[k].is_none() =>
+            {
+                hits += 1;
+                max_imp = max_imp.max(x.impulse.abs());
+                if x.impulse.abs() > p.m_v() * p.solver.chatter_speed.max(1e-12) {
+                    v.push((
+                        "rocking closure's pull within m_v chatter_speed",
+                        format!("event {i}: {x:?}"),
+                    ));
+                }
+            }
             EventKind::Impact | EventKind::Closure => {
                 hits += 1;
                 max_imp = max_imp.max(x.impulse.abs());

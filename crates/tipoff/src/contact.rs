@@ -20,10 +20,11 @@ use crate::params::{Params, ShoeKind};
 /// shoe lifts off with the `G`, `G'` the stabilised constraint held it at (|G| ~ 1e-9 m,
 /// |G'| ~ 1e-8 m/s), and from a slightly negative `G` or `G'` the gap would "close" again
 /// within 1e-10 s and the shoe strike with the drift's velocity. So the reference starts at
-/// `min(G_0, 0)` less the gap tolerance (`solver.atol`: positions are integrated to it, a
-/// shallower dip is noise) and follows `min(G_0', 0)`: `r(t) = min(G_0, 0) - atol +
+/// `min(G_0, 0)` less a margin and follows `min(G_0', 0)`: `r(t) = min(G_0, 0) - margin +
 /// min(G_0', 0) (t - t_0)`, which moves by at most the drift rate times the time off (1e-9 m
-/// over 0.1 s).
+/// over 0.1 s). The margin is 1e-4 `solver.atol` after a lift-off or a bounce, `solver.atol`
+/// after a graze ([`ShoeLog::impact`]); a bounce and a graze do not follow `G'` (the shoe
+/// moves away).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Watch {
     Nothing,
@@ -62,8 +63,6 @@ impl Watcher {
         self.watch != [Watch::Nothing; 2]
     }
 
-    /// The watched event functions at a state (`+inf` where nothing is watched, or where the
-    /// multipliers are undefined: the integrator reports that).
     /// The first event in the step `(t0, t1]` (state `y1` at its end): the watched
     /// functions are looked at on the dense output at `t0 + h/4`, `h/2`, `3h/4` and at `t1`,
     /// and, where a function comes near zero (its smallest node value within twice its
@@ -118,6 +117,8 @@ impl Watcher {
         None
     }
 
+    /// The watched event functions at a state (`+inf` where nothing is watched, or where the
+    /// multipliers are undefined: the integrator reports that).
     pub(crate) fn values(
         &self,
         sys: &System,
@@ -135,9 +136,10 @@ impl Watcher {
         })
     }
 
-    /// The first event in the step `(t0, t1]` whose end values are `f1`: every watched function
-    /// that is negative at `t1` (and was not at `t0`) is bracketed by bisection on the dense
-    /// output `interp` to [`EVENT_BRACKET`]; the earliest wins.
+    /// The first event in the bracket `(t0, t1]` whose end values are `f1`: every watched
+    /// function that is negative at `t1` is bracketed by bisection on the dense output
+    /// `interp` to [`EVENT_BRACKET`] (the caller's scan found them all non-negative at `t0`);
+    /// the earliest wins.
     pub(crate) fn locate(
         &self,
         sys: &System,
@@ -437,6 +439,7 @@ impl ShoeLog {
             .impulse(t, z, phase, with_k.on, target, scratch)
             .ok_or(singular.clone())?;
         let mut lifted = None;
+        let mut rocked = None;
         let pulled = |l: usize| l != k && with_k.on.on(l) && self.resting(l) && imp[l] < 0.0;
         if let Some(l) = (0..phase.contacts()).find(|&l| pulled(l)) {
             z.copy_from_slice(&z_before);
@@ -451,13 +454,17 @@ impl ShoeLog {
                 .0;
             let leaves = sys.constraint_velocities(t, z, phase, scratch)[l];
             if closure && leaves < self.chatter_speed {
-                // Rocking chatter: both shoes close.
+                // Rocking chatter: both shoes close. The one impulse stands for the sequence
+                // of ever slower strikes and the forces over its (vanishing) duration: the
+                // shoe the strike would have lifted takes a small pull (|Lambda_l| <~ m_eff
+                // chatter_speed), logged as its own closure.
                 z.copy_from_slice(&z_before);
                 target[l] = 0.0;
                 imp = sys
                     .impulse(t, z, phase, with_k.on, target, scratch)
                     .ok_or(singular)?
                     .0;
+                rocked = Some(l);
             } else {
                 lifted = Some(l);
             }
@@ -489,6 +496,21 @@ impl ShoeLog {
         )?;
         if let Some(l) = lifted {
             self.lift_off(sys, t, z, stage, l, scratch)?;
+        }
+        if let Some(l) = rocked {
+            self.push(
+                ContactEvent {
+                    t,
+                    shoe: Shoe::of(l),
+                    kind: EventKind::Closure,
+                    velocity_before: before[l],
+                    velocity_after: after[l],
+                    impulse: imp[l],
+                    // The whole impact's loss is on the striking shoe's event.
+                    energy_lost: 0.0,
+                },
+                phase,
+            )?;
         }
         Ok(true)
     }

@@ -160,15 +160,21 @@ pub struct ContactEvent {
     /// What happened.
     pub kind: EventKind,
     /// The shoe's normal velocity relative to the guideway, `G'`, just before the event, m/s
-    /// (negative: closing; at a lift-off the drift the held constraint left, ~1e-8 m/s; at a
-    /// touch-down, a closure without impulse, 0 up to the tolerance, of either sign).
+    /// (negative: closing; at a lift-off where the force reached zero, the drift the held
+    /// constraint left, ~1e-8 m/s; at a lift-off forced by the other shoe's impact, the speed
+    /// it leaves with; at a touch-down, a closure without impulse, 0 up to the tolerance, of
+    /// either sign).
     pub velocity_before: f64,
     /// The same just after, m/s (`-e` times the velocity before for an impact; 0 for a
     /// closure, the velocity before for a touch-down).
     pub velocity_after: f64,
-    /// The impulse the guideway gave the shoe, N s (0 at a lift-off).
+    /// The impulse the guideway gave the shoe, N s (0 at a lift-off and a touch-down; > 0
+    /// at an impact, and at a closure but one: the shoe a rocking-chatter closure keeps on
+    /// takes a small pull, docs/MODEL.md).
     pub impulse: f64,
-    /// Kinetic energy of the transverse motion lost in the event, J (0 at a lift-off).
+    /// Kinetic energy of the transverse motion lost in the event, J (0 at a lift-off; an
+    /// impact that closes both shoes has all of it on the striking shoe's event). It can be
+    /// negative: the moving contact point's work, docs/MODEL.md.
     pub energy_lost: f64,
 }
 
@@ -180,7 +186,7 @@ pub struct ContactLog {
     pub events: Vec<ContactEvent>,
     /// Number of lift-offs.
     pub lift_offs: usize,
-    /// Number of impacts and closures.
+    /// Number of impacts and closures (touch-downs without impulse included).
     pub impacts: usize,
     /// Time of the first lift-off, s (`None`: none).
     pub t_first_lift_off: Option<f64>,
@@ -188,7 +194,8 @@ pub struct ContactLog {
     /// guideway (at `t_R`, `t_F`), s.
     pub time_off: [f64; 2],
     /// Largest gap between a lifted shoe and the guideway over the output grid and the
-    /// events, m, and when (`None`: no shoe lifted).
+    /// events, m, and when (`None`: no positive gap seen: no shoe lifted, or one lifted for
+    /// less than a grid step).
     pub max_gap: Option<Extremum>,
     /// Largest impact impulse, N s (0: none).
     pub max_impact_impulse: f64,
@@ -200,17 +207,9 @@ impl ContactLog {
         self.events.is_empty()
     }
 
-    /// A log with no events.
+    /// A log with no events (the `Default`).
     pub fn quiet() -> Self {
-        ContactLog {
-            events: Vec::new(),
-            lift_offs: 0,
-            impacts: 0,
-            t_first_lift_off: None,
-            time_off: [0.0; 2],
-            max_gap: None,
-            max_impact_impulse: 0.0,
-        }
+        Self::default()
     }
 }
 
@@ -382,7 +381,8 @@ impl Summary {
 }
 
 /// A full launch: the summary and the time history on the regular output grid, with `t_F` and
-/// `t_R` inserted exactly.
+/// `t_R` inserted exactly, and the instants of contact events of resting shoes (the state
+/// just after each: [`Sample::on`] tells which shoes bear).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Solution {

@@ -338,7 +338,16 @@ impl Shoes {
 #[serde(untagged)]
 enum ShoesRepr {
     Both(ShoeKind),
-    Each { rear: ShoeKind, front: ShoeKind },
+    Each(EachShoe),
+}
+
+/// The per-shoe table of [`ShoesRepr`]: both keys, no other.
+#[cfg(feature = "serde")]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EachShoe {
+    rear: ShoeKind,
+    front: ShoeKind,
 }
 
 #[cfg(feature = "serde")]
@@ -346,7 +355,7 @@ impl From<ShoesRepr> for Shoes {
     fn from(r: ShoesRepr) -> Self {
         match r {
             ShoesRepr::Both(k) => Shoes { rear: k, front: k },
-            ShoesRepr::Each { rear, front } => Shoes { rear, front },
+            ShoesRepr::Each(EachShoe { rear, front }) => Shoes { rear, front },
         }
     }
 }
@@ -357,10 +366,10 @@ impl From<Shoes> for ShoesRepr {
         if s.rear == s.front {
             ShoesRepr::Both(s.rear)
         } else {
-            ShoesRepr::Each {
+            ShoesRepr::Each(EachShoe {
                 rear: s.rear,
                 front: s.front,
-            }
+            })
         }
     }
 }
@@ -928,7 +937,7 @@ impl Params {
               "the horizon must be >= 0 (0 disables per-mode tolerances)");
         let chatter = s.chatter_speed;
         rule!(chatter >= 0.0, "solver.chatter_speed", chatter,
-              "the chattering speed must be >= 0 m/s (0: every impact resolved)");
+              "the chattering speed must be >= 0 m/s (0: every impact resolved; with restitution > 0 the bounces then never end and the event cap ends the launch)");
         Ok(())
     }
 }

@@ -42,7 +42,8 @@ const INITIAL_STEP: f64 = 1e-6;
 /// 1.1 with more rejected steps.
 const MIN_STEP_GROWTH: f64 = 1.2;
 
-/// Largest number of output samples a full history may hold.
+/// Largest number of output-grid samples a full history may hold (contact events of resting
+/// shoes add at most `solver.max_events` more).
 pub const MAX_SAMPLES: usize = 20_000_000;
 
 /// The Jacobian of the right-hand side at the last `(t, x)` it was asked for.
@@ -229,7 +230,10 @@ impl<'s> OdeEquations for Equations<'s> {
     }
 }
 
-/// Run one launch and keep the full time history (on the output grid, plus `t_F`, `t_R`).
+/// Run one launch and keep the full time history (on the output grid, plus `t_F`, `t_R` and,
+/// with resting shoes, the instant of every contact event: the state just after it, so a
+/// grid point that falls on an event appears twice, before and after; at most
+/// `solver.max_events` samples more than the grid's).
 pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
     params.validate()?;
     let sys = System::new(params);

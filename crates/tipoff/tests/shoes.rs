@@ -629,6 +629,22 @@ mod probe_regressions {
                 let both = s.contact.events.iter().any(|e| e.shoe == Shoe::Front)
                     && s.contact.events.iter().any(|e| e.shoe == Shoe::Rear);
                 assert!(both);
+                // The closures that kept both shoes on: the kept shoe's small pull is logged,
+                // at the striking shoe's instant, within m_v x chatter_speed (docs/MODEL.md).
+                let pulls: Vec<_> = s
+                    .contact
+                    .events
+                    .iter()
+                    .filter(|e| e.impulse < 0.0)
+                    .collect();
+                assert!(!pulls.is_empty(), "{:?}", s.contact.events);
+                for e in pulls {
+                    assert_eq!(e.kind, EventKind::Closure);
+                    assert!(e.impulse.abs() <= p.m_v() * p.solver.chatter_speed, "{e:?}");
+                    let paired =
+                        |o: &&ContactEvent| o.t == e.t && o.shoe != e.shoe && o.impulse > 0.0;
+                    assert!(s.contact.events.iter().any(|o| paired(&o)), "{e:?}");
+                }
             }
             other => panic!("expected out of regime (guideway slope), got {other:?}"),
         }
