@@ -558,6 +558,35 @@ impl System {
         w + 1.0 / self.m_v + lk * ll * cos * cos / self.j
     }
 
+    /// `x` with `W x = r` on the bearing shoes of `set` (`W_kl = dG_k/dq . M^-1 dG_l/dq`, the
+    /// matrix of the multipliers and of the impulses), 0 elsewhere; `None` if `W` is singular.
+    /// `tt` must be up to date ([`System::time_terms`]).
+    fn solve_w(&self, set: Contacts, tt: &TimeTerms, cos: f64, r: [f64; 2]) -> Option<[f64; 2]> {
+        let (active, count) = set.active();
+        let mut x = [0.0; 2];
+        match count {
+            2 => {
+                let w11 = self.coupling(0, 0, tt, cos);
+                let w12 = self.coupling(0, 1, tt, cos);
+                let w22 = self.coupling(1, 1, tt, cos);
+                let det = w11 * w22 - w12 * w12;
+                if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
+                    return None;
+                }
+                x = [
+                    (w22 * r[0] - w12 * r[1]) / det,
+                    (w11 * r[1] - w12 * r[0]) / det,
+                ];
+            }
+            1 => {
+                let k = active[0];
+                x[k] = r[k] / self.coupling(k, k, tt, cos);
+            }
+            _ => {}
+        }
+        Some(x)
+    }
+
     /// Contact multipliers and accelerations at a state. Returns `(lambda, [G_1, G_2])`;
     /// `scratch.acc` holds `q''` afterwards. A shoe that does not bear has `lambda = 0` and
     /// its `G` is the gap.
@@ -616,27 +645,7 @@ impl System {
         let rhs: [f64; 2] =
             std::array::from_fn(|k| -(c[k].free + 2.0 * a * c[k].g_dot + a * a * c[k].g));
         let (active, count) = st.on.active();
-        let mut lambda = [0.0; 2];
-        match count {
-            2 => {
-                let w11 = self.coupling(0, 0, tt, cos);
-                let w12 = self.coupling(0, 1, tt, cos);
-                let w22 = self.coupling(1, 1, tt, cos);
-                let det = w11 * w22 - w12 * w12;
-                if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
-                    return None;
-                }
-                lambda = [
-                    (w22 * rhs[0] - w12 * rhs[1]) / det,
-                    (w11 * rhs[1] - w12 * rhs[0]) / det,
-                ];
-            }
-            1 => {
-                let k = active[0];
-                lambda[k] = rhs[k] / self.coupling(k, k, tt, cos);
-            }
-            _ => {}
-        }
+        let lambda = self.solve_w(st.on, tt, cos, rhs)?;
         let g = [c[0].g, c[1].g];
         let g_dot = [c[0].g_dot, c[1].g_dot];
         if !accelerations {
@@ -920,27 +929,7 @@ impl System {
         let tt = &scratch.tt;
         let dv: [f64; 2] = std::array::from_fn(|k| target[k] - before[k]);
         let (active, count) = set.active();
-        let mut imp = [0.0; 2];
-        match count {
-            2 => {
-                let w11 = self.coupling(0, 0, tt, cos);
-                let w12 = self.coupling(0, 1, tt, cos);
-                let w22 = self.coupling(1, 1, tt, cos);
-                let det = w11 * w22 - w12 * w12;
-                if det.is_nan() || det.abs() <= 1e-14 * w11 * w22 {
-                    return None;
-                }
-                imp = [
-                    (w22 * dv[0] - w12 * dv[1]) / det,
-                    (w11 * dv[1] - w12 * dv[0]) / det,
-                ];
-            }
-            1 => {
-                let k = active[0];
-                imp[k] = dv[k] / self.coupling(k, k, tt, cos);
-            }
-            _ => return Some((imp, before)),
-        }
+        let imp = self.solve_w(set, tt, cos, dv)?;
         let (nv, nq) = (self.nv, self.nq());
         for &k in &active[..count] {
             let p = imp[k];
