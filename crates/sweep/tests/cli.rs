@@ -9,29 +9,11 @@ use std::time::{Duration, Instant};
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{stderr, sweep, write, BIN};
 
 /// Two modes per beam: ~3 ms a launch in release.
 const SMALL: &str = "[base]\nn_v = 2\nn_g = 2\n";
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    fs::write(&p, text).unwrap();
-    p
-}
-
-fn sweep(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the sweep binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn run_study(dir: &Path, study: &Path, out: &str, jobs: &str) -> Output {
     sweep(

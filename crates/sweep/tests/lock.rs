@@ -15,7 +15,8 @@ use serde_json::Value as Json;
 use sweep::run::lock::{DirLock, LOCK_FILE};
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{stderr, BIN};
 
 /// 600 points of two modes per beam (~2 ms a launch in release: ~1.5 s on one thread).
 const STUDY: &str = "[base]\nn_v = 2\nn_g = 2\n[[axis]]\nparam = \"l_g\"\nfrom = 5.0\nto = 12.0\nsteps = 199\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5, 3.7]\n";
@@ -50,10 +51,6 @@ fn spawn(study: &Path, out: &Path, extra: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// A complete single run of the study, on two threads, the tables to compare with.

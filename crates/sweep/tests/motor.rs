@@ -3,37 +3,18 @@
 //! and bad files refused with exit 2 naming the file and the line.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{sweep, write};
 
 /// Two modes per beam: ~3 ms a launch in release.
 const SMALL: &str = "n_v = 2\nn_g = 2\n";
 
 /// A synthetic motor: 60 kN from 0.05 s to 1.5 s (Table 1's weight component is 7.5 kN).
 const ENG: &str = "; test motor\nT1 100 500 0 20.0 30.0 test\n0.05 60000\n1.5 60000\n1.6 0\n";
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    if let Some(d) = p.parent() {
-        fs::create_dir_all(d).unwrap();
-    }
-    fs::write(&p, text).unwrap();
-    p
-}
-
-fn sweep(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the sweep binary runs")
-}
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()

@@ -4,22 +4,12 @@
 //! `sweep launch` exits 1 saying `out of regime` and why, and prints no NaN.
 
 use std::fs;
-use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
-
-fn sweep(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the sweep binary runs")
-}
+mod common;
+use common::sweep;
 
 /// Three guideway rigidities, two modes per beam (measured with `sweep launch`):
 /// - 1.2e7 (Table 1): inside the regime;

@@ -3,13 +3,13 @@
 //! values, and 1 vs 2 threads.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{stderr, sweep, write};
 
 /// The grid: at M_r = 0.1 and 0.3 with R_r = 0.1 the captive rear shoe pulls in tip-off
 /// (min_lambda_1 ~ -1500 N), a resting one lifts off; at R_r = 10 the captive forces stay
@@ -27,25 +27,6 @@ values = [0.1, 10.0]
 columns = ["theta_deg", "theta_dot_deg", "min_lambda_1", "contact_pulled", "lift_offs", "impacts",
            "t_first_lift_off", "max_gap", "max_impact_impulse", "time_off_rear", "time_off_front"]
 "#;
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    fs::write(&p, text).unwrap();
-    p
-}
-
-fn sweep(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the sweep binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn run(dir: &Path, study: &Path, out: &str, jobs: &str) {
     let o = sweep(

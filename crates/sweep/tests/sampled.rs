@@ -3,13 +3,14 @@
 //! per-launch table they summarise, and bad input (exit 2, the key named).
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{stderr, write, BIN};
 
 /// Two modes per beam (~3 ms a launch in release) and two uncertain quantities.
 fn study(design: &str, samples: usize) -> String {
@@ -23,12 +24,6 @@ fn study(design: &str, samples: usize) -> String {
     )
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    fs::write(&p, text).unwrap();
-    p
-}
-
 fn run(dir: &Path, study: &Path, out: &str, jobs: &str) -> Output {
     Command::new(BIN)
         .args(["run", study.to_str().unwrap(), "--out", out, "--jobs", jobs])
@@ -36,10 +31,6 @@ fn run(dir: &Path, study: &Path, out: &str, jobs: &str) -> Output {
         .current_dir(dir)
         .output()
         .expect("the sweep binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn read(dir: &Path, f: &str) -> Vec<u8> {

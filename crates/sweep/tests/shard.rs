@@ -14,7 +14,8 @@ use serde_json::Value as Json;
 use sweep::run::lock::DirLock;
 use tempfile::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_sweep");
+mod common;
+use common::{stderr, BIN};
 
 /// 14 points (7 x 2), truly rigid bodies: well under a millisecond a launch.
 const STUDY: &str = "[base]\nmodel = \"rigid_rigid\"\nrigid = \"true\"\n[[axis]]\nparam = \"l_g\"\nfrom = 6.0\nto = 12.0\nsteps = 6\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n";
@@ -45,10 +46,6 @@ fn sweep(args: &[&str], env: &[(&str, &str)]) -> Output {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn ok(o: Output) -> String {
