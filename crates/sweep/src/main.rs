@@ -3,16 +3,19 @@
 //! Exit codes: 0 every point ok, 1 some points (or the launch) failed -- the tables are still
 //! complete, 2 bad input (or the run could not proceed); the error chain is printed in full.
 
+mod figures;
+mod reproduce;
+
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use sweep::error::num;
-use sweep::run::{run_part, shard, Part, Shard};
-use sweep::study::{AxisKind, AxisValue, R1Coupling};
-use sweep::{launch, plot, Plan, RunOptions};
+use tipoff_study::run::{run_part, shard, Part, Shard};
+use tipoff_study::study::{AxisKind, AxisValue, R1Coupling};
+use tipoff_study::text::num;
+use tipoff_study::{launch, Plan, RunOptions};
 
 const RUN_EXAMPLES: &str = "\
 Examples:
@@ -299,7 +302,7 @@ fn regime_text(plan: &Plan) -> String {
 /// The validity limits of one parameter set, as `sweep check` prints them.
 fn regime_of(p: &tipoff::Params) -> String {
     let r = &p.regime;
-    let n = sweep::error::num;
+    let n = tipoff_study::text::num;
     format!(
         "|w|/L <= {}, |dw/dx| <= {} rad, arcsine arguments <= {}, |theta| <= {} rad{} (docs/REGIME.md)",
         n(r.max_deflection_ratio),
@@ -364,7 +367,7 @@ fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
 }
 
 /// The rate part of the run summary: launches per second and threads, or why there is none.
-fn rate_text(report: &sweep::RunReport) -> String {
+fn rate_text(report: &tipoff_study::RunReport) -> String {
     if report.computed > 0 {
         let wall = report.wall.as_secs_f64();
         format!(
@@ -450,7 +453,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
     }
     if draw {
         let figures = report.out_dir.join("figures");
-        let written = plot::plot_dir(&report.out_dir, &figures).with_context(|| {
+        let written = figures::plot_dir(&report.out_dir, &figures).with_context(|| {
             format!(
                 "study {} ran (tables in {}), but its results cannot be plotted",
                 study.display(),
@@ -566,7 +569,7 @@ fn reproduce(args: ReproduceArgs) -> Result<bool> {
         }
     });
     let start = std::time::Instant::now();
-    let outcome = sweep::reproduce::reproduce(&sweep::reproduce::Options {
+    let outcome = reproduce::reproduce(&reproduce::Options {
         out_dir,
         studies_dir: studies,
         quick,
@@ -576,7 +579,7 @@ fn reproduce(args: ReproduceArgs) -> Result<bool> {
     })
     .context("the reproduction did not complete")?;
     if !quiet {
-        use sweep::reproduce::claims::Verdict;
+        use reproduce::claims::Verdict;
         let mut text = String::new();
         for c in &outcome.checks {
             text.push_str(&format!(
@@ -619,16 +622,18 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
         compare,
     } = args;
     let out = out.unwrap_or_else(|| results.join("figures"));
-    let mut written = plot::plot_dir(&results, &out)
+    let mut written = figures::plot_dir(&results, &out)
         .with_context(|| format!("cannot plot {}", results.display()))?;
     if let Some(base) = compare {
-        written.extend(plot::compare_dirs(&results, &base, &out).with_context(|| {
-            format!(
-                "cannot compare {} with {}",
-                results.display(),
-                base.display()
-            )
-        })?);
+        written.extend(
+            figures::compare_dirs(&results, &base, &out).with_context(|| {
+                format!(
+                    "cannot compare {} with {}",
+                    results.display(),
+                    base.display()
+                )
+            })?,
+        );
     }
     if !quiet {
         let text: String = written
@@ -656,7 +661,7 @@ fn check_study(args: CheckArgs) -> Result<bool> {
                 .as_ref()
                 .map(|e| format!("  INVALID: {e}"))
                 .unwrap_or_default();
-            let role = |sm: &sweep::Sampling, r: usize| {
+            let role = |sm: &tipoff_study::Sampling, r: usize| {
                 sm.saltelli_role(r)
                     .map(|x| format!(" ({x})"))
                     .unwrap_or_default()
@@ -719,8 +724,8 @@ fn check_parameter_file(path: &Path) -> Result<bool> {
         "times",
         format!(
             "t_F = {} s, t_R = {} s",
-            sweep::error::num(kin.t_f()),
-            sweep::error::num(kin.t_r())
+            tipoff_study::text::num(kin.t_f()),
+            tipoff_study::text::num(kin.t_r())
         ),
     );
     line("regime", regime_of(p));

@@ -957,7 +957,7 @@ fn shipped_studies_and_parameter_files_are_valid() {
         ("case2", tipoff::Params::case2()),
         ("case3", tipoff::Params::case3()),
     ] {
-        let input = sweep::launch::load(&studies.join(format!("{f}.toml"))).unwrap();
+        let input = tipoff_study::launch::load(&studies.join(format!("{f}.toml"))).unwrap();
         assert_eq!(input.params, expected, "{f}");
     }
 }

@@ -12,8 +12,8 @@ use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::Value as Json;
-use sweep::run::lock::{DirLock, LOCK_FILE};
 use tempfile::TempDir;
+use tipoff_study::run::lock::{DirLock, LOCK_FILE};
 
 mod common;
 use common::{stderr, BIN};

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use serde_json::Value as Json;
-use sweep::run::lock::DirLock;
 use tempfile::TempDir;
+use tipoff_study::run::lock::DirLock;
 
 mod common;
 use common::{stderr, BIN};

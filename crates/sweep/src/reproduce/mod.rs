@@ -3,8 +3,8 @@
 //!
 //! Flow: the validation launches of Sec. 3 (Cases 1-3, modes and tolerance convergence) run
 //! in parallel across launches ([`cases`]); the three Section 4 studies run through the same
-//! [`crate::run()`] as `sweep run` (resumable, deterministic tables; `--quick` coarsens their
-//! grids); the figures are drawn with [`crate::plot`]; [`claims`] turns every published number
+//! [`tipoff_study::run()`] as `sweep run` (resumable, deterministic tables; `--quick` coarsens their
+//! grids); the figures are drawn with `tipoff_plot`; [`claims`] turns every published number
 //! and claim into a check with its numbers; [`report`] writes the Markdown.
 //!
 //! A published number outside its tolerance makes [`Outcome::published_ok`] false (the binary
@@ -12,17 +12,18 @@
 
 pub mod cases;
 pub mod claims;
+mod error;
 pub mod report;
 
 use std::path::{Path, PathBuf};
 
 use serde_json::Value as Json;
 
-use crate::error::ReproduceError;
-use crate::plot::{self, labels, ContourMap, LineChart, Marker, Series};
-use crate::{run, Plan, RunOptions};
 use cases::CaseRuns;
 use claims::{Check, Claim, Curves, Grid, Tolerance, Verdict};
+pub use error::ReproduceError;
+use tipoff_plot::{self as plot, labels, ContourMap, LineChart, Marker, Series};
+use tipoff_study::{run, Plan, RunOptions};
 
 /// How to reproduce.
 #[derive(Clone, Debug)]
@@ -52,9 +53,6 @@ pub struct StudyRun {
     pub points: usize,
     /// Points that ran ok.
     pub ok: usize,
-    /// Wall time of the run, s (0 when everything was resumed). Printed, not in the report
-    /// (which depends only on the results).
-    pub wall_s: f64,
     /// Points where a shoe force went negative (the rigid contact pulled), per set of the
     /// second axis (or `("all", ..)`): `(label, pulled, ok points)`.
     pub pulled: Vec<(String, usize, usize)>,
@@ -74,8 +72,6 @@ pub struct Outcome {
     pub checks: Vec<Check>,
     /// Textual claims.
     pub claims: Vec<Claim>,
-    /// The studies.
-    pub studies: Vec<StudyRun>,
 }
 
 impl Outcome {
@@ -140,11 +136,6 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
         dir,
         points: report.totals.points,
         ok: report.totals.ok,
-        wall_s: if report.computed == 0 {
-            0.0
-        } else {
-            report.wall.as_secs_f64()
-        },
         pulled: Vec::new(),
         out_of_regime: Vec::new(),
     })
@@ -386,7 +377,6 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
         figures,
         checks,
         claims,
-        studies,
     })
 }
 
@@ -948,7 +938,10 @@ fn curve_chart(
             .iter()
             .zip(&c.y)
             .map(|(l, y)| Series {
-                label: labels::set_legend(l, &labels::set_assigns(&t.meta, &t.axes[1].0, l)),
+                label: labels::set_legend(
+                    l,
+                    &crate::figures::set_assigns(&t.meta, &t.axes[1].0, l),
+                ),
                 points: c.x.iter().copied().zip(y.iter().copied()).collect(),
                 dashed: false,
                 points_only: false,

@@ -30,7 +30,7 @@ fn count(v: impl Iterator<Item = Verdict>, which: Verdict) -> usize {
 /// Render the report.
 pub fn markdown(inp: &Input<'_>) -> String {
     let mut s = String::new();
-    let id = crate::record::solver_id();
+    let id = tipoff_study::record::solver_id();
     let _ = writeln!(s, "# Reproduction of Chou, Cheng & Huang (2013)\n");
     let _ = writeln!(
         s,

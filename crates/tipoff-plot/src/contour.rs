@@ -1,0 +1,423 @@
+//! Filled contour maps: bands between levels in viridis colours, iso-lines with their level
+//! written on them (a label per long enough line, placed so labels do not overlap), a colour
+//! bar with the levels and `z_label`, linear or log axes. Cells with a NaN corner stay blank.
+//!
+//! The colour bar gives every band the same height and writes the levels at the band
+//! boundaries, evenly spaced (as matplotlib's contourf colour bars do): levels chosen finer
+//! over part of the range (Fig. 17) stay readable instead of crowding at one end.
+//!
+//! On a log axis the grid is interpolated in log10 of the coordinate (a log-spaced grid is
+//! uniform there), and everything is drawn in those coordinates with ticks at 1, 2, 5 x 10^k.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::chart::ContourMap;
+use super::marching::{band_polygons, isolines};
+use super::render::{self, Figure};
+use super::rich;
+use super::style::{err, text, viridis};
+use super::ticks::{multiples, nice_step, nice_step_near, Axis, Format};
+use crate::error::PlotError;
+
+const SIZE: (u32, u32) = (1100, 800);
+
+type Polyline = Vec<(f64, f64)>;
+
+struct ContourFigure<'a> {
+    map: &'a ContourMap,
+    /// Grid coordinates in axis space.
+    gx: Vec<f64>,
+    gy: Vec<f64>,
+    x: Axis,
+    y: Axis,
+    zmin: f64,
+    zmax: f64,
+    /// Sorted levels strictly inside (zmin, zmax) (the ones that cut the field).
+    levels: Vec<f64>,
+    format: Format,
+}
+
+/// About ten nice levels over `[lo, hi]` (the nice step giving the count nearest 10), and
+/// their step.
+pub(crate) fn nice_levels(lo: f64, hi: f64) -> (Vec<f64>, f64) {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return (Vec::new(), 1.0);
+    }
+    let step = nice_step_near(hi - lo, 10);
+    let levels = multiples(lo, hi, step)
+        .into_iter()
+        .filter(|&l| l > lo && l < hi)
+        .collect();
+    (levels, step)
+}
+
+pub(crate) fn draw(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let bad = |reason: String| PlotError::NoData {
+        path: stem.to_path_buf(),
+        reason,
+    };
+    let gx: Vec<f64> = map.x.iter().map(|&v| Axis::fwd(map.log_x, v)).collect();
+    let gy: Vec<f64> = map.y.iter().map(|&v| Axis::fwd(map.log_y, v)).collect();
+    if gx.len() < 2 || gy.len() < 2 || gx.iter().chain(&gy).any(|v| !v.is_finite()) {
+        return Err(bad(format!(
+            "`{}` needs at least 2 x 2 grid values, finite (and > 0 on a log axis)",
+            map.title
+        )));
+    }
+    if map.z.len() != gy.len() || map.z.iter().any(|r| r.len() != gx.len()) {
+        return Err(bad(format!(
+            "`{}`: z must have {} rows of {} values",
+            map.title,
+            gy.len(),
+            gx.len()
+        )));
+    }
+    let finite = map.z.iter().flatten().copied().filter(|v| v.is_finite());
+    let (zmin, zmax) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if zmin > zmax {
+        return Err(bad(format!("`{}`: every z value is missing", map.title)));
+    }
+    let (levels, step) = match &map.levels {
+        None => nice_levels(zmin, zmax),
+        Some(given) => {
+            let mut l: Vec<f64> = given.iter().copied().filter(|v| v.is_finite()).collect();
+            l.sort_by(f64::total_cmp);
+            l.dedup();
+            let step = l
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(f64::INFINITY, f64::min);
+            let step = if step.is_finite() {
+                step
+            } else {
+                nice_step(zmax - zmin, 10)
+            };
+            (
+                l.into_iter().filter(|&v| v > zmin && v < zmax).collect(),
+                step,
+            )
+        }
+    };
+    let range = |g: &[f64]| (g[0].min(g[g.len() - 1]), g[0].max(g[g.len() - 1]));
+    let ((xlo, xhi), (ylo, yhi)) = (range(&gx), range(&gy));
+    let fig = ContourFigure {
+        map,
+        x: Axis::new(map.log_x, xlo, xhi, 0.0, 8),
+        y: Axis::new(map.log_y, ylo, yhi, 0.0, 8),
+        gx,
+        gy,
+        zmin,
+        zmax,
+        levels,
+        format: Format::new(step, zmin.abs().max(zmax.abs())),
+    };
+    render::write(&fig, stem)
+}
+
+impl ContourFigure<'_> {
+    /// Colour of band `i` of `n`.
+    fn band_colour(i: usize, n: usize) -> RGBColor {
+        if n <= 1 {
+            viridis(0.5)
+        } else {
+            viridis(i as f64 / (n - 1) as f64)
+        }
+    }
+}
+
+impl Figure for ContourFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        SIZE
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let (x, y) = (&self.x, &self.y);
+        let (w, _) = root.dim_in_pixel();
+        let (main, bar) = root.split_horizontally(w as i32 - 190);
+        let mut ch = ChartBuilder::on(&main)
+            .margin_top(52)
+            .margin_left(16)
+            .margin_right(24)
+            .margin_bottom(12)
+            .x_label_area_size(64)
+            .y_label_area_size(96)
+            .build_cartesian_2d(x.clone(), y.clone())
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_label_formatter(&|v| x.label(*v))
+            .y_label_formatter(&|v| y.label(*v))
+            .label_style(text(18.0))
+            .disable_mesh()
+            .draw()
+            .map_err(err)?;
+        {
+            let (px, py) = ch.plotting_area().get_pixel_range();
+            let black = RGBColor(0, 0, 0);
+            let (mw, _) = main.dim_in_pixel();
+            rich::draw(
+                &main,
+                &self.map.title,
+                (mw as i32 / 2, 30),
+                26.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                black,
+            )?;
+            rich::draw(
+                &main,
+                &self.map.x_label,
+                ((px.start + px.end) / 2, py.end + 44),
+                22.0,
+                HPos::Center,
+                VPos::Center,
+                false,
+                black,
+            )?;
+            rich::draw(
+                &main,
+                &self.map.y_label,
+                (px.start - 76, (py.start + py.end) / 2),
+                22.0,
+                HPos::Center,
+                VPos::Center,
+                true,
+                black,
+            )?;
+        }
+
+        // Filled bands.
+        let z = &self.map.z;
+        let bands = band_polygons(&self.gx, &self.gy, z, &self.levels);
+        let nb = bands.len();
+        for (i, polys) in bands.into_iter().enumerate() {
+            let colour = Self::band_colour(i, nb);
+            // Every piece also gets an outline in its colour: the rasteriser can leave the
+            // last pixel row of a thin polygon empty, and SVG viewers show hairline seams
+            // between anti-aliased neighbours.
+            for p in polys {
+                let mut outline = p.clone();
+                outline.push(p[0]);
+                ch.draw_series(std::iter::once(PathElement::new(outline, colour)))
+                    .map_err(err)?;
+                ch.draw_series(std::iter::once(Polygon::new(p, colour.filled())))
+                    .map_err(err)?;
+            }
+        }
+
+        // Iso-lines, then their labels (so no line crosses a label).
+        let line_style = BLACK.mix(0.7).stroke_width(1);
+        let lines: Vec<(f64, Vec<Polyline>)> = self
+            .levels
+            .iter()
+            .map(|&l| (l, isolines(&self.gx, &self.gy, z, l)))
+            .collect();
+        for (_, ls) in &lines {
+            for l in ls {
+                ch.draw_series(std::iter::once(PathElement::new(l.clone(), line_style)))
+                    .map_err(err)?;
+            }
+        }
+        let (px_range, py_range) = ch.plotting_area().get_pixel_range();
+        let font = text(16.0);
+        let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+        for (li, (level, ls)) in lines.iter().enumerate() {
+            let label = self.format.text(*level);
+            // Neighbouring levels put their labels at different places along their lines,
+            // so that near-parallel lines do not get a row of labels.
+            let stagger = 0.24 * ((li % 3) as f64 - 1.0);
+            let (tw, th) = main.estimate_text_size(&label, &font).map_err(err)?;
+            let (tw, th) = (tw as i32 + 6, th as i32 + 4);
+            for l in ls {
+                let px: Vec<(i32, i32)> = l.iter().map(|p| ch.backend_coord(p)).collect();
+                let mut cum = vec![0.0f64];
+                for w in px.windows(2) {
+                    let d = f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1));
+                    cum.push(cum.last().unwrap() + d);
+                }
+                let len = *cum.last().unwrap();
+                if len < 2.5 * f64::from(tw) {
+                    continue;
+                }
+                // Try positions along the line, near the (staggered) middle first.
+                let n_labels = if len > 700.0 { 2 } else { 1 };
+                let targets: Vec<f64> = (0..n_labels)
+                    .map(|k| (k as f64 + 0.5 + stagger) / n_labels as f64)
+                    .collect();
+                for t in targets {
+                    let candidates = [t, t - 0.15, t + 0.15, t - 0.3, t + 0.3];
+                    for f in candidates.into_iter().filter(|f| (0.05..=0.95).contains(f)) {
+                        let s = f * len;
+                        let k = cum.partition_point(|&c| c < s).min(px.len() - 1);
+                        let (cx, cy) = px[k];
+                        let b = (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2);
+                        let inside = b.0 > px_range.start
+                            && b.2 < px_range.end
+                            && b.1 > py_range.start
+                            && b.3 < py_range.end;
+                        let free = boxes.iter().all(|o| {
+                            b.2 + 4 < o.0 || o.2 + 4 < b.0 || b.3 + 4 < o.1 || o.3 + 4 < b.1
+                        });
+                        if inside && free {
+                            boxes.push(b);
+                            root.draw(&Rectangle::new(
+                                [(b.0, b.1), (b.2, b.3)],
+                                WHITE.mix(0.8).filled(),
+                            ))
+                            .map_err(err)?;
+                            root.draw(&Text::new(
+                                label.clone(),
+                                (cx, cy),
+                                font.clone().pos(Pos::new(HPos::Center, VPos::Center)),
+                            ))
+                            .map_err(err)?;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+
+        // A frame around the map, and a note when cells are blank.
+        main.draw(&Rectangle::new(
+            [
+                (px_range.start - 1, py_range.start - 1),
+                (px_range.end, py_range.end),
+            ],
+            BLACK.mix(0.8),
+        ))
+        .map_err(err)?;
+        if z.iter().flatten().any(|v| !v.is_finite()) {
+            root.draw(&Text::new(
+                "blank: missing points",
+                (px_range.end - 4, py_range.end + 44),
+                text(15.0).pos(Pos::new(HPos::Right, VPos::Center)),
+            ))
+            .map_err(err)?;
+        }
+
+        // Colour bar, aligned with the plotting area: one equal step per band, the levels at
+        // the boundaries.
+        let (bx0, _) = bar.get_base_pixel();
+        let (x0, x1) = (bx0 + 14, bx0 + 44);
+        let (top, bottom) = (py_range.start, py_range.end);
+        let nbands = self.levels.len() + 1;
+        let edge = |i: usize| bar_edge(i, nbands, top, bottom);
+        for i in 0..nbands {
+            root.draw(&Rectangle::new(
+                [(x0, edge(i + 1)), (x1, edge(i))],
+                Self::band_colour(i, nb.max(1)).filled(),
+            ))
+            .map_err(err)?;
+        }
+        root.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.mix(0.8)))
+            .map_err(err)?;
+        let tick_font = text(16.0);
+        for (yy, label) in bar_ticks(
+            &self.levels,
+            (self.zmin, self.zmax),
+            top,
+            bottom,
+            &self.format,
+        ) {
+            root.draw(&PathElement::new(vec![(x1, yy), (x1 + 6, yy)], BLACK))
+                .map_err(err)?;
+            root.draw(&Text::new(
+                label,
+                (x1 + 9, yy),
+                tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(err)?;
+        }
+        rich::draw(
+            root,
+            &self.map.z_label,
+            (bx0 + 150, (top + bottom) / 2),
+            20.0,
+            HPos::Center,
+            VPos::Center,
+            true,
+            RGBColor(0, 0, 0),
+        )?;
+        Ok(())
+    }
+}
+
+/// The pixel row of boundary `i` (0 = bottom) of `n` equal bands between `bottom` and `top`.
+pub(crate) fn bar_edge(i: usize, n: usize, top: i32, bottom: i32) -> i32 {
+    let f = i as f64 / n.max(1) as f64;
+    bottom - (f * f64::from(bottom - top)).round() as i32
+}
+
+/// The colour bar's ticks `(pixel row, label)`: the levels at the boundaries of equal bands
+/// (level `k` is boundary `k + 1`, the ends being the field's range); every k-th level when
+/// they would come closer than 22 px. Without levels (a constant field): its value, centred.
+pub(crate) fn bar_ticks(
+    levels: &[f64],
+    (zmin, zmax): (f64, f64),
+    top: i32,
+    bottom: i32,
+    format: &Format,
+) -> Vec<(i32, String)> {
+    if levels.is_empty() {
+        let v = if zmax > zmin {
+            0.5 * (zmin + zmax)
+        } else {
+            zmin
+        };
+        return vec![((top + bottom) / 2, format.text(v))];
+    }
+    let n = levels.len() + 1;
+    let spacing = (f64::from(bottom - top) / n as f64).max(1.0);
+    let every = (22.0 / spacing).ceil().max(1.0) as usize;
+    levels
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % every == 0)
+        .map(|(k, &l)| (bar_edge(k + 1, n, top, bottom), format.text(l)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fig. 17's levels: fine steps over the flat part of the field, coarse ones elsewhere.
+    /// Drawn in proportion to z, -2.45 .. -2.25 would fall within 60 of 640 px (13 px apart,
+    /// labels on top of each other); on the bar they are as far apart as the others.
+    #[test]
+    fn colour_bar_ticks_are_evenly_spaced_whatever_the_levels() {
+        let levels = [
+            -2.45, -2.4, -2.35, -2.3, -2.25, -2.0, -1.75, -1.5, -1.25, -1.0, -0.75, -0.5, -0.25,
+        ];
+        let format = Format::new(0.05, 2.47);
+        let (top, bottom) = (64, 704);
+        let ticks = bar_ticks(&levels, (-2.47, -0.1), top, bottom, &format);
+        assert_eq!(ticks.len(), levels.len(), "every level labelled: {ticks:?}");
+        let labels: Vec<&str> = ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(&labels[..3], ["-2.45", "-2.40", "-2.35"]);
+        assert_eq!(labels[12], "-0.25");
+        let gaps: Vec<i32> = ticks.windows(2).map(|w| w[0].0 - w[1].0).collect();
+        let (lo, hi) = (gaps.iter().min().unwrap(), gaps.iter().max().unwrap());
+        assert!(hi - lo <= 1 && *lo >= 22, "gaps {gaps:?}");
+        // Increasing upwards, inside the bar, off its ends.
+        assert!(ticks.iter().all(|t| t.0 > top && t.0 < bottom));
+        assert!(ticks.windows(2).all(|w| w[1].0 < w[0].0));
+
+        // Forty levels do not fit at 16 px each: every other one, still evenly spaced.
+        let many: Vec<f64> = (1..=40).map(|k| f64::from(k) * 0.1).collect();
+        let ticks = bar_ticks(&many, (0.0, 4.1), top, bottom, &Format::new(0.1, 4.1));
+        assert_eq!(ticks.len(), 20);
+        let gaps: Vec<i32> = ticks.windows(2).map(|w| w[0].0 - w[1].0).collect();
+        assert!(gaps.iter().all(|&g| (30..=33).contains(&g)), "{gaps:?}");
+        // A constant field: one tick, its value.
+        let one = bar_ticks(&[], (1.5, 1.5), top, bottom, &Format::new(0.1, 1.5));
+        assert_eq!(one, [(384, "1.5".to_string())]);
+    }
+}

@@ -1,0 +1,554 @@
+//! Point records (`points.jsonl`), resume keys and the solver's identity.
+//!
+//! A record is one JSON object on one line, written and flushed as its launch finishes. The key
+//! of a point is the SHA-256 of the solver's identity and the point's resolved parameters (their
+//! canonical JSON), so a rerun can skip the points already computed by the same solver. The
+//! solver's identity is its crate version and a fingerprint: the hash of the complete outcomes
+//! of three cheap reference launches (one truly rigid, one elastic with two modes per beam, one
+//! outside the validity regime), which changes whenever the solver's numbers or its regime
+//! verdicts change, version bump or not.
+//!
+//! Reading tolerates a last line without its newline (a run killed while writing it): that
+//! line is dropped and the file is cut back to the last complete line before appending.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
+use serde_json::{Map, Value as Json};
+use tipoff::{Model, Params, Rigid};
+
+use crate::digest::sha256_hex;
+use crate::error::RunError;
+use crate::outputs::Output;
+use crate::study::Plan;
+
+/// Version of the solver crate. `tipoff` and `sweep` share the workspace version
+/// (`version.workspace = true` in both manifests; a test checks it), so this is the solver's.
+pub const SOLVER_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Identity of the solver build that computes the launches.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct SolverId {
+    /// Crate name.
+    pub name: &'static str,
+    /// Crate version.
+    pub version: &'static str,
+    /// First 16 hex digits of the hash of three reference launches' outcomes.
+    pub fingerprint: String,
+    /// The same of a reference launch with resting shoes that lift off (issue 13): part of
+    /// the resume key of points with resting shoes only ([`point_key_of`]), so that the
+    /// identity, the keys and the tables of captive launches stand as they were.
+    #[serde(skip)]
+    pub contact: String,
+}
+
+impl SolverId {
+    /// `tipoff 0.1.0 (fingerprint 0123456789abcdef)`.
+    pub fn text(&self) -> String {
+        format!(
+            "{} {} (fingerprint {})",
+            self.name, self.version, self.fingerprint
+        )
+    }
+}
+
+/// The solver's identity, computed once per process (two launches, ~5 ms).
+pub fn solver_id() -> &'static SolverId {
+    static ID: OnceLock<SolverId> = OnceLock::new();
+    ID.get_or_init(|| {
+        let rigid = Params::default().with_model(Model::YaoZhang, Rigid::True);
+        let elastic = Params {
+            n_v: 2,
+            n_g: 2,
+            ..Params::default()
+        };
+        // A third, outside the regime (a guideway soft enough to sag past the slope limit
+        // statically: no integration, ~0.1 ms), so that a change in how launches are judged
+        // (the regime's checks or messages) also changes the identity, and records judged
+        // by another build are recomputed, not resumed.
+        let soft = Params {
+            e_g_i_g: 1e5,
+            n_v: 2,
+            n_g: 2,
+            ..Params::default()
+        };
+        // The outcomes' text without the contact log of these captive launches (always
+        // quiet): the text, and so the identity, they had before resting shoes existed.
+        // (`Sample::on` and `Summary::contact`, issue 13, the fields they did not have).
+        let mut text = String::new();
+        for p in [rigid, elastic, soft] {
+            text.push_str(&captive_text(&format!("{:?}\n", tipoff::takeoff(&p))));
+        }
+        // Resting shoes on a heavy, stiff guideway (M_r = R_r = 0.1): the rear shoe lifts
+        // off in tip-off, so the events, gaps and impacts enter this identity.
+        let resting = Params {
+            n_v: 2,
+            n_g: 2,
+            shoes: tipoff::Shoes::RESTING,
+            restitution: 0.5,
+            rho_g_a_g: 2000.0,
+            e_g_i_g: 1.2e8,
+            ..Params::default()
+        };
+        let contact = format!("{:?}\n", tipoff::takeoff(&resting));
+        SolverId {
+            name: "tipoff",
+            version: SOLVER_VERSION,
+            fingerprint: sha256_hex(text.as_bytes())[..16].to_string(),
+            contact: sha256_hex(contact.as_bytes())[..16].to_string(),
+        }
+    })
+}
+
+/// The debug text of a captive launch's outcome without what issue 13 added to it: the
+/// quiet contact log and the contacts of each sample (those of the phase, for captive shoes).
+fn captive_text(outcome: &str) -> String {
+    let mut t = outcome.replace(&format!(", contact: {:?}", tipoff::ContactLog::quiet()), "");
+    for rear in [true, false] {
+        for front in [true, false] {
+            let on = tipoff::Contacts { rear, front };
+            t = t.replace(&format!(", on: {on:?}"), "");
+        }
+    }
+    t
+}
+
+/// The record format, in every resume key: raised when the output catalogue grows, so that
+/// records without the new outputs are recomputed (2: the take-off state in ENU, issue 12;
+/// 3: the contact log of resting shoes, issue 13).
+pub const RECORDS: &str = "records/3";
+
+/// Resume key of a point: SHA-256 of the solver identity, the sweep version and the record
+/// format ([`RECORDS`]: a record made by another sweep build may lack outputs this one
+/// tabulates) and the SHA-256 of the point's canonical parameters
+/// ([`crate::study::Point::params_sha256`]).
+pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
+    sha256_hex(
+        format!(
+            "{} {} {}\nsweep {} {RECORDS}\n{params_sha256}",
+            id.name,
+            id.version,
+            id.fingerprint,
+            env!("CARGO_PKG_VERSION")
+        )
+        .as_bytes(),
+    )
+}
+
+/// Resume key of a point with parameters `p`: [`point_key`], and for resting shoes also the
+/// solver's contact identity ([`SolverId::contact`]).
+pub fn point_key_of(id: &SolverId, p: &Params, params_sha256: &str) -> String {
+    if p.shoes.any_resting() {
+        point_key(id, &format!("{params_sha256}\ncontact {}", id.contact))
+    } else {
+        point_key(id, params_sha256)
+    }
+}
+
+/// Outcome of a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The launch was computed.
+    Ok,
+    /// The launch failed (integration failure, step budget, panic); `error` says why.
+    Failed,
+    /// The launch left the model's validity regime (`tipoff::Regime`): `error` says which
+    /// check failed and by how much; `outputs` holds the values computed anyway (never
+    /// tabulated as results).
+    OutOfRegime,
+    /// The parameters break a rule of the model (`on_invalid = "record"`); nothing ran.
+    Invalid,
+}
+
+impl Status {
+    /// Every status, in the order totals are listed (`table.csv`, `table.json`, `run.json`).
+    pub const ALL: [Status; 4] = [
+        Status::Ok,
+        Status::Failed,
+        Status::OutOfRegime,
+        Status::Invalid,
+    ];
+
+    /// `ok`, `failed`, `out_of_regime`, `invalid`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+            Status::OutOfRegime => "out_of_regime",
+            Status::Invalid => "invalid",
+        }
+    }
+
+    /// `ok, failed or invalid`: the names of [`Status::ALL`], as the `status` column's
+    /// description.
+    pub fn choices_text() -> String {
+        let names: Vec<&str> = Status::ALL.iter().map(|s| s.as_str()).collect();
+        match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => names.join(""),
+        }
+    }
+}
+
+/// One line of `points.jsonl`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointRecord {
+    /// Name of the study that wrote it.
+    pub study: String,
+    /// Resume identity of the study that wrote it (`Plan::resume_sha256`: the plan hash, or
+    /// for an extendable sampled design the hash its every sample count shares).
+    pub plan: String,
+    /// Resume key ([`point_key`]).
+    pub key: String,
+    /// Grid index of the (first) point with these parameters.
+    pub index: usize,
+    /// Axis values of that point.
+    pub axes: Map<String, Json>,
+    /// Outcome.
+    pub status: Status,
+    /// Why it failed, if it did.
+    pub error: Option<String>,
+    /// Wall time of the launch, ms (run-specific: never in table.*).
+    pub wall_ms: f64,
+    /// Every quantity of [`crate::outputs::CATALOG`], if the launch succeeded; for a launch
+    /// out of regime, the values it computed anyway (to look at, not results).
+    pub outputs: Option<Map<String, Json>>,
+    /// The resolved parameters (their canonical JSON, kept verbatim).
+    pub params: Box<RawValue>,
+    /// Derived quantities: resolved `d_r`, `j`, `zeta_f`, masses, ratios.
+    pub derived: Map<String, Json>,
+}
+
+/// Derived quantities of a parameter set, as recorded and tabulated.
+pub fn derived(p: &Params) -> Map<String, Json> {
+    let f = |v: f64| serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number);
+    [
+        ("d_r", p.d_r()),
+        ("j", p.j()),
+        ("zeta_f", p.zeta_f()),
+        ("m_v", p.m_v()),
+        ("m_g", p.m_g()),
+        ("mass_ratio", p.mass_ratio()),
+        ("rigidity_ratio", p.rigidity_ratio()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), f(v)))
+    .collect()
+}
+
+/// Where a record's line is: the file, its byte offset and length (newline included).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LineAt {
+    /// The file (shared by all the records read from it).
+    pub file: Arc<Path>,
+    /// Byte offset of the line.
+    pub offset: u64,
+    /// Length of the line in bytes, its newline included.
+    pub len: u64,
+}
+
+/// A record as a run holds it, by key: what the tables, the totals and the exporters read
+/// (status, error, the outputs the plan tabulates) and where its full line is on disk, so that
+/// `points.jsonl` can be rewritten without holding the records' parameters. A 10^6-point merge
+/// holds a million of these (~0.5 KB each; a whole [`PointRecord`] is ~11 KB in memory).
+#[derive(Clone, Debug)]
+pub struct Kept {
+    /// Grid index of the (first) point with these parameters ([`PointRecord::index`]).
+    pub index: usize,
+    /// Outcome.
+    pub status: Status,
+    /// Why it failed, if it did.
+    pub error: Option<String>,
+    /// The record's values of the outputs the plan tabulates ([`tabulated`]), in that order;
+    /// `None` when the record has no outputs.
+    pub outputs: Option<Box<[(&'static str, Json)]>>,
+    /// Where the record's line is.
+    pub line: LineAt,
+}
+
+impl Kept {
+    /// What a run keeps of `rec`, found at `line`.
+    pub fn of(rec: PointRecord, plan: &Plan, line: LineAt) -> Kept {
+        let outputs = rec.outputs.map(|m| {
+            tabulated(plan)
+                .filter_map(|o| m.get(o.name).map(|v| (o.name, v.clone())))
+                .collect()
+        });
+        Kept {
+            index: rec.index,
+            status: rec.status,
+            error: rec.error,
+            outputs,
+            line,
+        }
+    }
+
+    /// The value of output `name`, if the record has it and the plan tabulates it
+    /// ([`tabulated`]).
+    pub fn output(&self, name: &str) -> Option<&Json> {
+        self.outputs
+            .as_deref()?
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v)
+    }
+}
+
+/// The outputs the tables and exporters of `plan` read from a record, each once: its columns,
+/// then, for a two-dimensional study (the only one with matrices), the matrices' other outputs.
+pub fn tabulated(plan: &Plan) -> impl Iterator<Item = &'static Output> + '_ {
+    let matrices: &[&'static Output] = if plan.dims.len() == 2 {
+        &plan.matrices
+    } else {
+        &[]
+    };
+    let in_columns = |o: &&&'static Output| plan.columns.iter().any(|c| c.name == o.name);
+    plan.columns
+        .iter()
+        .chain(matrices.iter().filter(move |o| !in_columns(o)))
+        .copied()
+}
+
+/// What `points.jsonl` held.
+#[derive(Debug, Default)]
+pub struct Loaded {
+    /// The complete records, in file order.
+    pub records: Vec<PointRecord>,
+    /// Length in bytes of the complete lines (where to cut a truncated tail).
+    pub valid_len: u64,
+    /// Whether the last line was incomplete (dropped).
+    pub truncated_tail: bool,
+}
+
+/// Read `points.jsonl`; `Ok(None)` if it does not exist.
+pub fn read_points(path: &Path) -> Result<Option<Loaded>, RunError> {
+    read_points_keeping(path, |_| true)
+}
+
+/// [`read_points`], keeping only the records `keep` accepts (each is parsed, shown to `keep`
+/// and dropped if refused: a shard reading a merged 10^6-point file holds its own records
+/// only).
+pub fn read_points_keeping(
+    path: &Path,
+    mut keep: impl FnMut(&PointRecord) -> bool,
+) -> Result<Option<Loaded>, RunError> {
+    let mut records = Vec::new();
+    let Some(scanned) = scan_points(path, |rec, _| {
+        if keep(&rec) {
+            records.push(rec);
+        }
+    })?
+    else {
+        return Ok(None);
+    };
+    Ok(Some(Loaded {
+        records,
+        valid_len: scanned.valid_len,
+        truncated_tail: scanned.truncated_tail,
+    }))
+}
+
+/// What [`scan_points`] found besides the records.
+#[derive(Debug, Default)]
+pub struct Scanned {
+    /// Length in bytes of the complete lines (where to cut a truncated tail).
+    pub valid_len: u64,
+    /// Whether the last line was incomplete (dropped).
+    pub truncated_tail: bool,
+}
+
+/// Read a points file record by record, handing each to `each` with where its line is, in
+/// file order, holding one at a time; `Ok(None)` if the file does not exist. A last line
+/// without its newline is dropped (`truncated_tail`), blank lines are skipped.
+pub fn scan_points(
+    path: &Path,
+    mut each: impl FnMut(PointRecord, LineAt),
+) -> Result<Option<Scanned>, RunError> {
+    let file = match File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(RunError::io("read", path)(e)),
+    };
+    let shared: Arc<Path> = Arc::from(path);
+    let mut reader = BufReader::with_capacity(1 << 20, file);
+    let mut out = Scanned::default();
+    let mut buf = Vec::new();
+    let mut line_no = 0;
+    loop {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', &mut buf)
+            .map_err(RunError::io("read", path))?;
+        if n == 0 {
+            break;
+        }
+        line_no += 1;
+        if buf.last() != Some(&b'\n') {
+            // A run was killed while writing this line: drop it.
+            out.truncated_tail = true;
+            break;
+        }
+        let text = &buf[..buf.len() - 1];
+        if !text.iter().all(u8::is_ascii_whitespace) {
+            let rec: PointRecord =
+                serde_json::from_slice(text).map_err(|source| RunError::Corrupt {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    source,
+                })?;
+            let at = LineAt {
+                file: Arc::clone(&shared),
+                offset: out.valid_len,
+                len: n as u64,
+            };
+            each(rec, at);
+        }
+        out.valid_len += n as u64;
+    }
+    Ok(Some(out))
+}
+
+/// Read the record whose line is at `at` in `file` (the file `at.file`, already open). The
+/// line was read once already: a line that is no longer a record means the file changed
+/// since, which the directory's lock rules out; it is an error naming the byte offset.
+pub fn read_line_at(file: &mut File, at: &LineAt) -> Result<PointRecord, RunError> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut buf = vec![0u8; at.len as usize];
+    file.seek(SeekFrom::Start(at.offset))
+        .and_then(|_| file.read_exact(&mut buf))
+        .map_err(RunError::io("read", &*at.file))?;
+    serde_json::from_slice(buf.strip_suffix(b"\n").unwrap_or(&buf)).map_err(|e| {
+        let what = format!(
+            "the record at byte {} changed since it was read: {e}",
+            at.offset
+        );
+        RunError::io("reread", &*at.file)(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            what,
+        ))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solver_identity_is_stable_and_versioned() {
+        let a = solver_id();
+        assert_eq!(a.fingerprint.len(), 16);
+        assert_eq!(a.version, SOLVER_VERSION);
+        // The claim behind SOLVER_VERSION: both crates take the workspace version.
+        let manifest =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tipoff/Cargo.toml"))
+                .unwrap();
+        assert!(manifest.contains("version.workspace = true"));
+    }
+
+    #[test]
+    fn keys_depend_on_parameters_and_solver() {
+        let id = solver_id();
+        let p = Params::default();
+        let q = Params {
+            l_g: 8.000000000000002,
+            ..Params::default()
+        };
+        let jp = serde_json::to_string(&p).unwrap();
+        let jq = serde_json::to_string(&q).unwrap();
+        assert_ne!(jp, jq, "the canonical JSON keeps every bit");
+        let (hp, hq) = (sha256_hex(jp.as_bytes()), sha256_hex(jq.as_bytes()));
+        assert_eq!(point_key(id, &hp), point_key(id, &hp));
+        assert_ne!(point_key(id, &hp), point_key(id, &hq));
+        let other = SolverId {
+            fingerprint: "0".repeat(16),
+            ..id.clone()
+        };
+        assert_ne!(point_key(id, &hp), point_key(&other, &hp));
+        // Captive points: the key of before; resting ones also carry the contact identity.
+        assert_eq!(point_key_of(id, &p, &hp), point_key(id, &hp));
+        let r = Params {
+            shoes: tipoff::Shoes::RESTING,
+            ..Params::default()
+        };
+        let other = SolverId {
+            contact: "0".repeat(16),
+            ..id.clone()
+        };
+        assert_ne!(point_key_of(id, &r, &hp), point_key(id, &hp));
+        assert_ne!(point_key_of(id, &r, &hp), point_key_of(&other, &r, &hp));
+        assert_eq!(point_key_of(id, &p, &hp), point_key_of(&other, &p, &hp));
+        // JSON round trip gives back the same parameters, bit for bit.
+        let back: Params = serde_json::from_str(&jq).unwrap();
+        assert_eq!(back, q);
+    }
+
+    #[test]
+    fn every_status_is_listed_once_under_its_serde_name() {
+        let names: Vec<&str> = Status::ALL.iter().map(|s| s.as_str()).collect();
+        assert_eq!(names, ["ok", "failed", "out_of_regime", "invalid"]);
+        for s in Status::ALL {
+            assert_eq!(
+                serde_json::to_string(&s).unwrap(),
+                format!("\"{}\"", s.as_str())
+            );
+        }
+        assert_eq!(
+            Status::choices_text(),
+            "ok, failed, out_of_regime or invalid"
+        );
+    }
+
+    fn record(i: usize) -> PointRecord {
+        PointRecord {
+            study: "s".into(),
+            plan: "p".into(),
+            key: format!("k{i}"),
+            index: i,
+            axes: Map::new(),
+            status: Status::Ok,
+            error: None,
+            wall_ms: 1.5,
+            outputs: Some(
+                [("x".to_string(), Json::from(0.1 + 0.2))]
+                    .into_iter()
+                    .collect(),
+            ),
+            params: RawValue::from_string("{\"l_g\":8.0}".into()).unwrap(),
+            derived: Map::new(),
+        }
+    }
+
+    #[test]
+    fn reads_records_and_drops_a_truncated_tail() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("points.jsonl");
+        assert!(read_points(&path).unwrap().is_none());
+        let lines: Vec<String> = (0..3)
+            .map(|i| serde_json::to_string(&record(i)).unwrap())
+            .collect();
+        let full = format!("{}\n{}\n\n{}", lines[0], lines[1], &lines[2][..20]);
+        std::fs::write(&path, &full).unwrap();
+        let l = read_points(&path).unwrap().unwrap();
+        let text = |r: &[PointRecord]| serde_json::to_string(r).unwrap();
+        assert_eq!(text(&l.records), text(&[record(0), record(1)]));
+        assert_eq!(l.records[1].params.get(), "{\"l_g\":8.0}");
+        assert!(l.truncated_tail);
+        assert_eq!(l.valid_len as usize, lines[0].len() + lines[1].len() + 3);
+        // Floats round-trip exactly.
+        assert_eq!(
+            l.records[0].outputs.as_ref().unwrap()["x"].as_f64(),
+            Some(0.1 + 0.2)
+        );
+        std::fs::write(&path, format!("{}\nnot json\n{}\n", lines[0], lines[1])).unwrap();
+        match read_points(&path) {
+            Err(RunError::Corrupt { line, .. }) => assert_eq!(line, 2),
+            other => panic!("{other:?}"),
+        }
+    }
+}
