@@ -8,7 +8,11 @@
    A path is attributed to the longest module prefix it names. Not counted: `#[cfg(test)]`
    modules (tests read everything they test), and a parent's `pub use` of its own
    descendants (the facade of a module is not a dependency of it).
-2. No non-test function over MAX_LINES lines, counted from the line of its `fn` keyword to
+2. The crate graph (from `cargo metadata`, normal dependencies, transitively): the statistics
+   and plotting crates depend on neither the solver nor the study engine; only the plotting
+   crate depends on `plotters` and only the binary on `clap`; the solver names no crate of
+   parallelism, file formats or user interface (rayon, toml, serde_json, csv, indicatif).
+3. No non-test function over MAX_LINES lines, counted from the line of its `fn` keyword to
    the line of its closing brace, both included (blank and comment lines inside count), in
    the crates' `src/`, `examples/`, `benches/` and `build.rs`; `tests/` and `#[cfg(test)]`
    modules are not counted.
@@ -16,6 +20,7 @@
     python3 scripts/check_layers.py            # the workspace: exit 1 on a cycle or a long fn
     python3 scripts/check_layers.py --report   # also the module graph and the longest fns
     python3 scripts/check_layers.py --self-test
+    python3 scripts/check_layers.py --no-deps  # without the crate-graph rules (no cargo)
 
 `--self-test` builds small crates in a temporary directory, one with a cycle (the check must
 fail on it) and its fixed twin (the check must pass), so the check is known to be able to fail.
@@ -332,6 +337,71 @@ def long_functions(file: Path, limit: int) -> list[tuple[int, str, int]]:
 
 
 # ---------------------------------------------------------------------------------------------
+# The crate graph.
+
+# (crate, dependency it must not have, directly or through others, among normal dependencies)
+FORBIDDEN = [
+    ("tipoff-stats", "tipoff"), ("tipoff-stats", "tipoff-study"), ("tipoff-stats", "plotters"),
+    ("tipoff-plot", "tipoff"), ("tipoff-plot", "tipoff-study"),
+    ("tipoff", "tipoff-study"), ("tipoff", "tipoff-plot"), ("tipoff", "clap"), ("tipoff", "plotters"),
+    ("tipoff-study", "plotters"), ("tipoff-study", "clap"), ("tipoff-study", "tipoff-plot"),
+]
+# (dependency, the only workspace crate that may name it directly)
+ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep")]
+# (crate, dependencies it must not name directly): the solver does no parallelism, file formats,
+# progress display (rayon reaches it only inside faer, through diffsol's linear algebra).
+NOT_DIRECT = [("tipoff", ("rayon", "toml", "serde_json", "indicatif", "csv"))]
+
+
+def dependency_violations(metadata: dict) -> list[str]:
+    """The crate-graph rules broken by `cargo metadata`'s resolved graph."""
+    names = {p["id"]: p["name"] for p in metadata["packages"]}
+    members = {names[m] for m in metadata["workspace_members"]}
+    normal: dict[str, set[str]] = {}
+    for node in metadata["resolve"]["nodes"]:
+        normal[names[node["id"]]] = {
+            names[d["pkg"]] for d in node["deps"]
+            if any(k["kind"] is None for k in d["dep_kinds"])
+        }
+
+    def closure(name: str) -> set[str]:
+        seen, todo = set(), [name]
+        while todo:
+            for d in normal.get(todo.pop(), ()):
+                if d not in seen:
+                    seen.add(d)
+                    todo.append(d)
+        return seen
+
+    out = []
+    for crate, dep in FORBIDDEN:
+        if crate in members and dep in closure(crate):
+            out.append(f"crate graph: {crate} depends on {dep}")
+    for crate, deps in NOT_DIRECT:
+        for dep in deps:
+            if dep in normal.get(crate, ()):
+                out.append(f"crate graph: {crate} depends on {dep} directly")
+    for dep, owner in ONLY:
+        for m in sorted(members):
+            if m != owner and dep in normal.get(m, ()):
+                out.append(f"crate graph: {m} depends on {dep} directly (only {owner} may)")
+    return out
+
+
+def check_dependencies(workspace: Path) -> list[str]:
+    import json
+    import subprocess
+
+    host = subprocess.run(["rustc", "-vV"], check=True, capture_output=True, text=True).stdout
+    triple = next(line.split(": ", 1)[1] for line in host.splitlines() if line.startswith("host: "))
+    text = subprocess.run(
+        ["cargo", "metadata", "--format-version", "1", "--locked", "--filter-platform", triple],
+        cwd=workspace, check=True, capture_output=True, text=True,
+    ).stdout
+    return dependency_violations(json.loads(text))
+
+
+# ---------------------------------------------------------------------------------------------
 
 
 def crate_roots(workspace: Path) -> list[tuple[str, Path]]:
@@ -354,8 +424,12 @@ def counted_files(workspace: Path) -> list[Path]:
     return files
 
 
-def check(workspace: Path, report: bool, limit: int = MAX_LINES) -> int:
+def check(workspace: Path, report: bool, limit: int = MAX_LINES, deps: bool = False) -> int:
     failed = False
+    if deps:
+        for line in check_dependencies(workspace):
+            failed = True
+            print(line)
     test_files: set[Path] = set()
     for label, root in crate_roots(workspace):
         mods = load_modules(root)
@@ -390,7 +464,8 @@ def check(workspace: Path, report: bool, limit: int = MAX_LINES) -> int:
         for lines, where, fname in longest[:15]:
             print(f"  {lines:4d}  {where} `{fname}`")
     if not failed:
-        print(f"layers ok: no module cycle, no non-test function over {limit} lines")
+        graph = "the crate graph as ruled, " if deps else ""
+        print(f"layers ok: {graph}no module cycle, no non-test function over {limit} lines")
     return 1 if failed else 0
 
 
@@ -437,7 +512,39 @@ def self_test() -> int:
         if check(ws, report=False) != 0:
             print("self-test FAILED: the layered crate failed")
             return 1
-    print("self-test ok: the check fails on a cycle and a long function, passes without")
+    # The crate-graph rules on a synthetic resolved graph: plotting that reaches the solver
+    # through the engine, and a second crate naming plotters.
+    def pkg(name: str) -> dict:
+        return {"id": name, "name": name}
+
+    def node(name: str, *deps: str, kind=None) -> dict:
+        return {"id": name, "deps": [{"pkg": d, "dep_kinds": [{"kind": kind}]} for d in deps]}
+
+    bad = {
+        "packages": [pkg(n) for n in ("tipoff", "tipoff-plot", "tipoff-study", "sweep", "plotters")],
+        "workspace_members": ["tipoff", "tipoff-plot", "tipoff-study", "sweep"],
+        "resolve": {"nodes": [
+            node("tipoff"), node("plotters"), node("tipoff-study", "tipoff"),
+            node("tipoff-plot", "plotters", "tipoff-study"), node("sweep", "tipoff-plot", "plotters"),
+        ]},
+    }
+    found = dependency_violations(bad)
+    expected = [
+        "crate graph: tipoff-plot depends on tipoff",
+        "crate graph: tipoff-plot depends on tipoff-study",
+        "crate graph: sweep depends on plotters directly (only tipoff-plot may)",
+    ]
+    if found != expected:
+        print(f"self-test FAILED: crate-graph violations {found}, expected {expected}")
+        return 1
+    plot = node("tipoff-plot", "plotters")
+    plot["deps"].append({"pkg": "tipoff", "dep_kinds": [{"kind": "dev"}]})  # tests may
+    bad["resolve"]["nodes"][3] = plot
+    bad["resolve"]["nodes"][4] = node("sweep", "tipoff-plot")
+    if dependency_violations(bad):
+        print(f"self-test FAILED: the layered graph broke a rule: {dependency_violations(bad)}")
+        return 1
+    print("self-test ok: the check fails on a cycle, a long function and a forbidden crate edge, passes without")
     return 0
 
 
@@ -446,11 +553,12 @@ def main() -> int:
     ap.add_argument("--report", action="store_true", help="print the module graph and the longest functions")
     ap.add_argument("--self-test", action="store_true", help="check that the check can fail")
     ap.add_argument("--max-lines", type=int, default=MAX_LINES)
+    ap.add_argument("--no-deps", action="store_true", help="skip the crate-graph rules (needs no cargo)")
     ap.add_argument("workspace", nargs="?", default=Path(__file__).resolve().parent.parent, type=Path)
     args = ap.parse_args()
     if args.self_test:
         return self_test()
-    return check(args.workspace.resolve(), args.report, args.max_lines)
+    return check(args.workspace.resolve(), args.report, args.max_lines, deps=not args.no_deps)
 
 
 if __name__ == "__main__":
