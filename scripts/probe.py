@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Random probe of the solver over wide physical ranges (issue 9), and its outcome counts.
+"""Random probe of the solver over wide physical ranges, and its outcome counts.
 
 Generates a seeded study of random parameter sets (a zipped grid: point i takes value i of
 every axis), runs it with the repository's own `sweep` binary, and reads `points.jsonl` back:
@@ -7,7 +7,7 @@ outcome counts by reason (Markdown, for docs/REGIME.md or the issue), and the in
 no `ok` row has a non-finite or empty output. Exit 1 if that invariant fails or more than
 0.1 % of the valid points failed.
 
-Ranges (issue 9): E I 1e5-1e9 N m^2 for both beams (log-uniform), rho A 100-1000 kg/m
+Ranges: E I 1e5-1e9 N m^2 for both beams (log-uniform), rho A 100-1000 kg/m
 vehicle and 20-2000 kg/m guideway, damping 0-0.1, L_g 4-15 m, d 1-3.9 m, r_1 d inside
 (0, d), theta_E 0.05-1.4 rad, t_b 0.02-0.3 s, P_max 2e4-2e5 N, N 1-20 per beam (uniform
 unless said). Table 1 for everything else (L_v = 4 m, zeta_R = 0.1 m). Some sets break a rule
@@ -62,7 +62,7 @@ def study_text(points, seed):
     lines = [
         f"# Random probe (scripts/probe.py --points {points} --seed {seed}): generated, not edited.",
         "[study]",
-        f'description = "random probe of issue 9, seed {seed}, {points} sets"',
+        f'description = "random probe of the solver, seed {seed}, {points} sets"',
         'combine = "zip"',
         'on_invalid = "record"',
         "",

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Hand tipoff's take-off state to RocketPy and check that RocketPy starts from it (issue 12).
+"""Hand tipoff's take-off state to RocketPy and check that RocketPy starts from it.
 
 Run from the repository root:
 
