@@ -80,6 +80,7 @@ mod linsolve;
 mod model;
 pub mod modes;
 pub mod output;
+mod param_error;
 pub mod params;
 pub mod reference;
 pub mod regime;

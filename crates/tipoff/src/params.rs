@@ -10,9 +10,9 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::error::{Num, ParamError};
 use crate::kinematics::Kinematics;
 use crate::modes::RootChoice;
+use crate::param_error::{Num, ParamError};
 use crate::regime::Regime;
 use crate::solve::MAX_SAMPLES;
 

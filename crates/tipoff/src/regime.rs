@@ -44,6 +44,7 @@ use std::fmt;
 
 use crate::modes::{FreeFreeModes, SimplySupportedModes};
 use crate::output::Phase;
+use crate::param_error::{Num, ParamError};
 
 /// Limits of the model's validity, checked over the whole launch ([module docs](self) for
 /// the defaults' derivation). Each limit may be `inf` to switch its check off.
@@ -91,8 +92,7 @@ impl Regime {
     }
 
     /// Check the limits themselves: each `> 0` (and not NaN), the arcsine limit `<= 1`.
-    pub fn validate(&self) -> Result<(), crate::ParamError> {
-        use crate::ParamError;
+    pub fn validate(&self) -> Result<(), ParamError> {
         let positive = [
             ("regime.max_deflection_ratio", self.max_deflection_ratio),
             ("regime.max_slope", self.max_slope),
@@ -240,9 +240,9 @@ pub enum Detail {
     Output(String),
 }
 
-/// Shortest round-trip text of a number ([`crate::error::Num`], as every message writes them).
+/// Shortest round-trip text of a number ([`Num`], as every message writes them).
 fn num(v: f64) -> String {
-    crate::error::Num(v).to_string()
+    Num(v).to_string()
 }
 
 /// A time to the picosecond, without the binary artifacts of a grid time `i dt`
