@@ -86,6 +86,7 @@ pub mod reference;
 pub mod regime;
 mod solve;
 mod tableaus;
+mod validate;
 
 pub use error::{OutOfRegime, ParamError, SolveError};
 pub use kinematics::Kinematics;
@@ -96,7 +97,7 @@ pub use output::{
 };
 pub use params::{
     Method, Model, Params, PivotTerm, Rigid, ShoeKind, Shoes, SolverOptions, ThrustCurve,
-    TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS,
+    TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS, MAX_SAMPLES,
 };
 pub use regime::{Regime, Violation};
-pub use solve::{simulate, takeoff, MAX_SAMPLES};
+pub use solve::{simulate, takeoff};

@@ -42,10 +42,6 @@ const INITIAL_STEP: f64 = 1e-6;
 /// 1.1 with more rejected steps.
 const MIN_STEP_GROWTH: f64 = 1.2;
 
-/// Largest number of output-grid samples a full history may hold (contact events of resting
-/// shoes add at most `solver.max_events` more).
-pub const MAX_SAMPLES: usize = 20_000_000;
-
 /// The Jacobian of the right-hand side at the last `(t, x)` it was asked for.
 struct JacobianCache {
     t: f64,
@@ -287,7 +283,7 @@ fn hermite_dense(method: Method) -> bool {
     }
 }
 
-/// Samples of a full history on the output grid (at most [`MAX_SAMPLES`]:
+/// Samples of a full history on the output grid (at most [`crate::params::MAX_SAMPLES`]:
 /// [`Params::validate`] refuses a finer grid).
 fn expected_samples(params: &Params, sys: &System) -> usize {
     ((sys.kin.t_r() / params.output_dt).ceil() + 3.0) as usize

@@ -16,7 +16,7 @@
 //! diffsol's convention: `d = b - b_hat` (its error estimate is `h sum d_i k_i`, filtered
 //! through the Newton matrix), `order` = the order of the advancing method.
 
-use crate::Method;
+use crate::params::Method;
 use diffsol::{Tableau, TableauMat, TableauVec};
 
 /// A method's coefficients in the natural orientation (`a[i][j]`: stage `j` in stage `i`).
