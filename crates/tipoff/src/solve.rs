@@ -796,8 +796,7 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
 /// The check only a finished summary allows: every number of it finite (the pitch on the
 /// output grid and at every step end was checked as the launch went).
 fn summary_violation(s: &Summary) -> Option<Violation> {
-    summary_values(s)
-        .into_iter()
+    s.fields()
         .find(|(_, v)| !v.is_finite())
         .map(|(name, _)| Violation {
             check: Check::NonFinite,
@@ -807,44 +806,6 @@ fn summary_violation(s: &Summary) -> Option<Violation> {
             x: None,
             detail: Detail::Output(name.to_string()),
         })
-}
-
-/// Every number of a summary that must be finite, by name (the guideway-formulation pitch is
-/// undefined in tip-off by design, NaN at `t_R`, and not among them).
-fn summary_values(s: &Summary) -> [(&'static str, f64); 30] {
-    let (a, b) = (&s.at_t_f, &s.at_t_r);
-    [
-        ("theta at t_F", a.theta),
-        ("theta_dot at t_F", a.theta_dot),
-        ("theta_dot_plain at t_F", a.theta_dot_plain),
-        ("theta_r at t_F", a.theta_r),
-        ("theta_r_dot at t_F", a.theta_r_dot),
-        ("w_cg at t_F", a.w_cg),
-        ("w_cg_dot at t_F", a.w_cg_dot),
-        ("lambda_1 at t_F", a.lambda_1),
-        ("lambda_2 at t_F", a.lambda_2),
-        ("zeta_dot at t_F", a.zeta_dot),
-        ("theta_guideway at t_F", a.theta_guideway),
-        ("theta_guideway_dot at t_F", a.theta_guideway_dot),
-        ("theta at t_R", b.theta),
-        ("theta_dot at t_R", b.theta_dot),
-        ("theta_dot_plain at t_R", b.theta_dot_plain),
-        ("theta_r at t_R", b.theta_r),
-        ("theta_r_dot at t_R", b.theta_r_dot),
-        ("w_cg at t_R", b.w_cg),
-        ("w_cg_dot at t_R", b.w_cg_dot),
-        ("lambda_1 at t_R", b.lambda_1),
-        ("lambda_2 at t_R", b.lambda_2),
-        ("zeta_dot at t_R", b.zeta_dot),
-        ("t_F", s.t_f),
-        ("t_R", s.t_r),
-        ("max |theta|", s.max_abs_theta.value),
-        ("min lambda_1", s.min_lambda_1.value),
-        ("max lambda_1", s.max_lambda_1.value),
-        ("min lambda_2", s.min_lambda_2.value),
-        ("max lambda_2", s.max_lambda_2.value),
-        ("max drift", s.max_drift),
-    ]
 }
 
 fn out_of_regime(v: Violation, summary: Option<Summary>, then: Option<SolveError>) -> SolveError {

@@ -29,30 +29,6 @@ fn resting(p: &Params) -> Params {
     }
 }
 
-/// Every number of a summary a designer reads, by name.
-fn numbers(s: &Summary) -> Vec<(&'static str, f64)> {
-    let (a, b) = (&s.at_t_f, &s.at_t_r);
-    vec![
-        ("theta(t_F)", a.theta),
-        ("theta_dot(t_F)", a.theta_dot),
-        ("lambda_1(t_F)", a.lambda_1),
-        ("lambda_2(t_F)", a.lambda_2),
-        ("theta(t_R)", b.theta),
-        ("theta_dot(t_R)", b.theta_dot),
-        ("theta_r(t_R)", b.theta_r),
-        ("theta_r_dot(t_R)", b.theta_r_dot),
-        ("w_cg(t_R)", b.w_cg),
-        ("w_cg_dot(t_R)", b.w_cg_dot),
-        ("lambda_1(t_R)", b.lambda_1),
-        ("max |theta|", s.max_abs_theta.value),
-        ("min lambda_1", s.min_lambda_1.value),
-        ("max lambda_1", s.max_lambda_1.value),
-        ("min lambda_2", s.min_lambda_2.value),
-        ("max lambda_2", s.max_lambda_2.value),
-        ("max drift", s.max_drift),
-    ]
-}
-
 /// Resting shoes on designs whose shoe forces never go negative are captive shoes: the same
 /// launch to 1e-12 (the bound; nothing differs but the watching of the forces, which
 /// does not touch the integration, so the numbers are in fact the same bits). Case 3 (E.E.,
@@ -79,7 +55,7 @@ fn resting_shoes_that_never_unload_are_captive_shoes() {
         );
         let rest = run(&resting(&p));
         assert!(rest.contact.is_quiet(), "{name}: {:?}", rest.contact.events);
-        for ((what, a), (_, b)) in numbers(&captive).into_iter().zip(numbers(&rest)) {
+        for ((what, a), (_, b)) in captive.fields().zip(rest.fields()) {
             let r = (a - b).abs() / a.abs().max(1e-300);
             assert!(
                 r <= 1e-12,
