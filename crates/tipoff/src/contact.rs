@@ -49,6 +49,16 @@ const EVENT_BRACKET: f64 = 1e-12;
 /// phase's start settles the contacts).
 const EVENT_END_GUARD: f64 = 1e-12;
 
+/// A step's dense output and what evaluating the watched functions on it takes: the system,
+/// the interpolant (the state at `t` into the buffer it is given) and the work space.
+pub(crate) struct StepProbe<'a> {
+    pub(crate) sys: &'a System,
+    pub(crate) interp: &'a mut dyn FnMut(f64, &mut [f64]),
+    /// Room for one state.
+    pub(crate) buf: &'a mut [f64],
+    pub(crate) scratch: &'a mut Scratch,
+}
+
 /// What the current segment watches: the function at each shoe, within a phase ending at
 /// `t_end`.
 #[derive(Clone, Copy, Debug)]
@@ -73,25 +83,21 @@ impl Watcher {
     /// than the nodes' spacing, between grid points, can still be missed (the steps follow
     /// the vibration that makes such dips, so they are short, and the output never shows
     /// it).
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn scan(
         &self,
-        sys: &System,
+        p: &mut StepProbe<'_>,
         (t0, t1): (f64, f64),
         y1: &[f64],
         grid: impl Iterator<Item = f64>,
-        interp: &mut dyn FnMut(f64, &mut [f64]),
-        buf: &mut [f64],
-        scratch: &mut Scratch,
     ) -> Option<Found> {
         let h = t1 - t0;
         let mut nodes: Vec<(f64, [f64; 2])> = Vec::with_capacity(8);
         for s in [0.25, 0.5, 0.75] {
             let t = t0 + s * h;
-            interp(t, buf);
-            nodes.push((t, self.values(sys, t, buf, scratch)));
+            (p.interp)(t, p.buf);
+            nodes.push((t, self.values(p.sys, t, p.buf, p.scratch)));
         }
-        nodes.push((t1, self.values(sys, t1, y1, scratch)));
+        nodes.push((t1, self.values(p.sys, t1, y1, p.scratch)));
         let near_zero = (0..2).any(|k| {
             let (lo, hi) = nodes
                 .iter()
@@ -102,15 +108,15 @@ impl Watcher {
         });
         if near_zero {
             for t in grid.filter(|&t| t0 < t && t < t1) {
-                interp(t, buf);
-                nodes.push((t, self.values(sys, t, buf, scratch)));
+                (p.interp)(t, p.buf);
+                nodes.push((t, self.values(p.sys, t, p.buf, p.scratch)));
             }
             nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         let mut before = t0;
         for (t, f) in nodes {
             if f.iter().any(|&v| v < 0.0) {
-                return self.locate(sys, (before, t), f, interp, buf, scratch);
+                return self.locate(p, (before, t), f);
             }
             before = t;
         }
@@ -137,17 +143,14 @@ impl Watcher {
     }
 
     /// The first event in the bracket `(t0, t1]` whose end values are `f1`: every watched
-    /// function that is negative at `t1` is bracketed by bisection on the dense output
-    /// `interp` to [`EVENT_BRACKET`] (the caller's scan found them all non-negative at `t0`);
+    /// function that is negative at `t1` is bracketed by bisection on the dense output of
+    /// `p` to [`EVENT_BRACKET`] (the caller's scan found them all non-negative at `t0`);
     /// the earliest wins.
     pub(crate) fn locate(
         &self,
-        sys: &System,
+        p: &mut StepProbe<'_>,
         (t0, t1): (f64, f64),
         f1: [f64; 2],
-        interp: &mut dyn FnMut(f64, &mut [f64]),
-        buf: &mut [f64],
-        scratch: &mut Scratch,
     ) -> Option<Found> {
         let mut first: Option<Found> = None;
         for (k, &f) in f1.iter().enumerate() {
@@ -161,8 +164,8 @@ impl Watcher {
                 if mid <= lo || mid >= hi {
                     break;
                 }
-                interp(mid, buf);
-                if self.values(sys, mid, buf, scratch)[k] < 0.0 {
+                (p.interp)(mid, p.buf);
+                if self.values(p.sys, mid, p.buf, p.scratch)[k] < 0.0 {
                     hi = mid;
                 } else {
                     lo = mid;

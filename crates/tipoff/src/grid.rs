@@ -87,6 +87,15 @@ impl Hermite<'_> {
     }
 }
 
+/// The output grid points `t_i = i dt` of one step, `i` in `first..first + count`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GridPoints {
+    pub first: usize,
+    pub count: usize,
+    /// The grid spacing, s.
+    pub dt: f64,
+}
+
 /// Exact shoe forces at one instant.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Forces {
@@ -190,18 +199,14 @@ impl Screen {
         }
     }
 
-    /// Screen one step with `count` grid points from index `first` (grid spacing `dt`):
-    /// evaluate the shoe forces at the nodes, interpolate them to the grid, keep the Hermite
-    /// data for [`Screen::finish`]. `eval` gives the exact forces at a state, or the error
-    /// to return.
-    #[allow(clippy::too_many_arguments)]
+    /// Screen one step and its grid points `grid`: evaluate the shoe forces at the nodes,
+    /// interpolate them to the grid, keep the Hermite data for [`Screen::finish`]. `eval`
+    /// gives the exact forces at a state, or the error to return.
     pub fn screen_step<E, R>(
         &mut self,
         h: &Hermite<'_>,
         stage: Stage,
-        first: usize,
-        count: usize,
-        dt: f64,
+        grid: GridPoints,
         buf: &mut [f64],
         mut eval: E,
     ) -> Result<(), R>
@@ -230,6 +235,7 @@ impl Screen {
             let r3 = 0.25 * v0 - v1 + 1.5 * v2 + 0.25 * v4 - v3;
             *e = r1.abs().max(r2.abs()).max(r3.abs());
         }
+        let GridPoints { first, count, dt } = grid;
         let interp = self.interp.len();
         let mut max = [f64::NEG_INFINITY; Q];
         for i in 0..count {
@@ -443,16 +449,13 @@ mod tests {
                 data: &data,
             };
             let first = 100 * k + 1;
+            let grid = GridPoints {
+                first,
+                count: 99,
+                dt,
+            };
             screen
-                .screen_step(
-                    &h,
-                    Stage::captive(Phase::TipOff),
-                    first,
-                    99,
-                    dt,
-                    &mut buf,
-                    eval,
-                )
+                .screen_step(&h, Stage::captive(Phase::TipOff), grid, &mut buf, eval)
                 .unwrap();
             brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
         }

@@ -10,6 +10,8 @@
 //! straight into diffsol's matrix by our own equations type ([`Equations`]).
 
 use std::cell::{Cell, RefCell};
+use std::marker::PhantomData;
+use std::ops::Range;
 
 use diffsol::{
     ConstantOp, NalgebraMat, NonLinearOp, NonLinearOpJacobian, OdeBuilder, OdeEquations,
@@ -17,9 +19,9 @@ use diffsol::{
 };
 use diffsol_la::{Matrix, Vector};
 
-use crate::contact::{Found, ShoeLog, Watch, Watcher};
+use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
 use crate::error::{OutOfRegime, SolveError};
-use crate::grid::{self, Forces, Hermite, Screen};
+use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
 use crate::output::{Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary};
 use crate::params::{Method, Params};
@@ -935,8 +937,12 @@ fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String)
     }
 }
 
+/// Integrate one segment with `solver` (a fresh integrator at the segment's start), step by
+/// step ([`Driver`]): take the step's Hermite data, scan it for a watched event, check the
+/// regime at its end, sample the output grid points it passes, move the stop time on, until
+/// the phase end or the event. Returns the state at the end, the statistics and the event.
 fn drive<'a, Eqn, S>(
-    mut solver: S,
+    solver: S,
     pr: &mut PhaseRun<'_>,
     rec: &mut Recorder,
 ) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError>
@@ -944,112 +950,276 @@ where
     Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
-    let sys = pr.sys;
-    let phase = pr.stage.phase;
-    let stage = pr.stage;
-    let watcher = Watcher {
-        stage,
-        watch: pr.watch,
-        t_end: pr.t_end,
+    let mut d = Driver::new(solver, pr, rec)?;
+    let mut buffer = {
+        let st = d.solver.state();
+        StepBuffer::new(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
     };
-    // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the weighted
-    // state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and atol <= 1e-11
-    // that is ~1e-17 s, below the minimum step. Start every phase from a fixed trial step
-    // instead; the error control shrinks it where needed.
-    *solver.state_mut().h = pr.first_step;
-    let mut scratch = sys.scratch();
-    let n = sys.nstates();
-    let nq = n / 2;
-    let mut buf = vec![0.0; n];
-    let mut dense = solver.state().y.clone();
-    let mut psi = sys.psi_buffer();
-    // The step's Hermite data [u0, u1, h y0', h y1'] (module `grid`) and y0'.
-    let mut hermite = vec![0.0; 4 * n];
-    let mut dy0 = solver.state().dy.inner().as_slice().to_vec();
-    let mut t0 = solver.state().t;
-    hermite[..n].copy_from_slice(solver.state().y.inner().as_slice());
-    // Stop at every kink of the thrust (the end of the ramp `t_b`, a curve's points, the rail
-    // stop's release) that falls inside the phase: the right-hand side has a kink or a jump
-    // in `t` there, which a step should not straddle (the error control would shrink the step
-    // around it anyway, and a screened step must be smooth; module `grid`).
-    let t_end = pr.t_end;
-    let next_stop = |after: f64| {
-        sys.kin
+    let event = loop {
+        let reason = d.step()?;
+        let step = d.take_step(&mut buffer);
+        // A watched event in the step ends the segment there (resting shoes only).
+        let event = d.scan_events(&step);
+        d.check_regime(event.as_ref());
+        let t_cut = event.as_ref().map_or(step.t1, |(found, _)| found.t);
+        let points = d.pass_grid(t_cut);
+        #[cfg(test)]
+        if d.pr.own_dense {
+            check_dense_output(&d.solver, &step);
+        }
+        d.sample_grid(&step, points, event.is_some())?;
+        if event.is_some() {
+            break event;
+        }
+        // The end of this step starts the next.
+        buffer.advance(d.solver.state().dy.inner().as_slice());
+        if d.next_stop(reason)? {
+            break None;
+        }
+        d.check_budget()?;
+    };
+    Ok(d.finish(event))
+}
+
+/// The Hermite data of the step just taken, `[u0, u1, h y0', h y1']` (module `grid`), kept
+/// while the integrator moves on; the end of one step is the start of the next.
+struct StepBuffer {
+    n: usize,
+    t0: f64,
+    t1: f64,
+    data: Vec<f64>,
+    /// `y'` at the step's start.
+    dy0: Vec<f64>,
+}
+
+impl StepBuffer {
+    /// At the segment's start `(t0, y0, y0')`.
+    fn new(t0: f64, y0: &[f64], dy0: &[f64]) -> Self {
+        let n = y0.len();
+        let mut data = vec![0.0; 4 * n];
+        data[..n].copy_from_slice(y0);
+        Self {
+            n,
+            t0,
+            t1: t0,
+            data,
+            dy0: dy0.to_vec(),
+        }
+    }
+
+    /// The step from the buffer's start to `(t1, y1, y1')`.
+    fn take(&mut self, t1: f64, y1: &[f64], dy1: &[f64]) -> Hermite<'_> {
+        let n = self.n;
+        let h = t1 - self.t0;
+        let (_, rest) = self.data.split_at_mut(n);
+        let (u1, rest) = rest.split_at_mut(n);
+        let (f0, f1) = rest.split_at_mut(n);
+        u1.copy_from_slice(y1);
+        for (f, d) in f0.iter_mut().zip(&self.dy0) {
+            *f = h * d;
+        }
+        for (f, d) in f1.iter_mut().zip(dy1) {
+            *f = h * d;
+        }
+        self.t1 = t1;
+        Hermite {
+            t0: self.t0,
+            t1,
+            data: &self.data,
+        }
+    }
+
+    /// The next step starts where the one taken ends, with `y1'` there.
+    fn advance(&mut self, dy1: &[f64]) {
+        let n = self.n;
+        self.t0 = self.t1;
+        self.data.copy_within(n..2 * n, 0);
+        self.dy0.copy_from_slice(dy1);
+    }
+}
+
+/// One segment's integration ([`drive`]): the integrator, the phase run it advances, the
+/// recorder it samples into, and the work space of a step.
+struct Driver<'a, 'p, 's, Eqn, S> {
+    solver: S,
+    pr: &'p mut PhaseRun<'s>,
+    rec: &'p mut Recorder,
+    /// The phase and the bearing shoes of the segment.
+    stage: Stage,
+    /// The events watched in the segment.
+    watcher: Watcher,
+    scratch: Scratch,
+    /// Room for one state (interpolated states: event scan, grid samples).
+    buf: Vec<f64>,
+    /// diffsol's dense output at one instant (methods we do not interpolate ourselves).
+    dense: diffsol::NalgebraVec<f64>,
+    psi: Vec<f64>,
+    /// Steps taken in the segment.
+    steps: usize,
+    /// The integrator's stop time: the next kink of the thrust, or the phase end.
+    stop: f64,
+    eqn: PhantomData<&'a Eqn>,
+}
+
+impl<'a, 'p, 's, Eqn, S> Driver<'a, 'p, 's, Eqn, S>
+where
+    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    /// The first trial step set and the first stop time.
+    fn new(
+        mut solver: S,
+        pr: &'p mut PhaseRun<'s>,
+        rec: &'p mut Recorder,
+    ) -> Result<Self, SolveError> {
+        let sys = pr.sys;
+        // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the
+        // weighted state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and
+        // atol <= 1e-11 that is ~1e-17 s, below the minimum step. Start every phase from a
+        // fixed trial step instead; the error control shrinks it where needed.
+        *solver.state_mut().h = pr.first_step;
+        let scratch = sys.scratch();
+        let buf = vec![0.0; sys.nstates()];
+        let dense = solver.state().y.clone();
+        let psi = sys.psi_buffer();
+        let watcher = Watcher {
+            stage: pr.stage,
+            watch: pr.watch,
+            t_end: pr.t_end,
+        };
+        let mut d = Driver {
+            stage: pr.stage,
+            solver,
+            pr,
+            rec,
+            watcher,
+            scratch,
+            buf,
+            dense,
+            psi,
+            steps: 0,
+            stop: f64::NAN,
+            eqn: PhantomData,
+        };
+        d.stop = d.kink_after(d.solver.state().t);
+        d.set_stop()?;
+        Ok(d)
+    }
+
+    /// The first kink of the thrust after `after` inside the phase (the end of the ramp
+    /// `t_b`, a curve's points, the rail stop's release), else the phase end. The right-hand
+    /// side has a kink or a jump in `t` there, which a step should not straddle (the error
+    /// control would shrink the step around it anyway, and a screened step must be smooth;
+    /// module `grid`): the integrator stops at each.
+    fn kink_after(&self, after: f64) -> f64 {
+        let t_end = self.pr.t_end;
+        self.pr
+            .sys
+            .kin
             .kinks()
             .iter()
             .copied()
             .find(|&k| after < k && k < t_end - 1e-12)
             .unwrap_or(t_end)
-    };
-    let mut stop = next_stop(t0);
-    solver.set_stop_time(stop).map_err(|e| {
-        integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
-    })?;
-    let mut steps = 0usize;
-    // The segment's end when a watched event cuts it: the instant and the state there.
-    let mut event: Option<(Found, Vec<f64>)> = None;
-    loop {
+    }
+
+    /// Hand the stop time to the integrator.
+    fn set_stop(&mut self) -> Result<(), SolveError> {
+        let (phase, steps) = (self.stage.phase, self.steps);
+        let solver = &mut self.solver;
+        solver.set_stop_time(self.stop).map_err(|e| {
+            integration_error(
+                solver.state().t,
+                solver.state().h,
+                steps,
+                phase,
+                e.to_string(),
+            )
+        })
+    }
+
+    /// One integrator step.
+    fn step(&mut self) -> Result<OdeSolverStopReason<f64>, SolveError> {
+        let (phase, steps) = (self.stage.phase, self.steps);
+        let solver = &mut self.solver;
         let reason = solver.step().map_err(|e| {
             let st = solver.state();
             integration_error(st.t, st.h, steps, phase, e.to_string())
         })?;
-        steps += 1;
-        let (t1, y1, dy1) = {
-            let st = solver.state();
-            (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
-        };
-        let h = t1 - t0;
-        pr.last_step = h;
-        {
-            let (_, rest) = hermite.split_at_mut(n);
-            let (u1, rest) = rest.split_at_mut(n);
-            let (f0, f1) = rest.split_at_mut(n);
-            u1.copy_from_slice(y1);
-            for (f, d) in f0.iter_mut().zip(&dy0) {
-                *f = h * d;
-            }
-            for (f, d) in f1.iter_mut().zip(dy1) {
-                *f = h * d;
-            }
+        self.steps += 1;
+        Ok(reason)
+    }
+
+    /// The step just taken, into `buffer`; its size is the phase run's last step.
+    fn take_step<'b>(&mut self, buffer: &'b mut StepBuffer) -> Hermite<'b> {
+        let st = self.solver.state();
+        let step = buffer.take(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice());
+        self.pr.last_step = step.t1 - step.t0;
+        step
+    }
+
+    /// The first watched event in the step and the state there, interpolated; `None` if
+    /// nothing is watched or nothing happens.
+    fn scan_events(&mut self, step: &Hermite<'_>) -> Option<(Found, Vec<f64>)> {
+        if !self.watcher.watching() {
+            return None;
         }
-        let step = Hermite {
-            t0,
-            t1,
-            data: &hermite,
-        };
-        // A watched event in the step ends the segment there (resting shoes only).
-        if watcher.watching() {
-            let mut interp = |t: f64, out: &mut [f64]| {
-                if pr.own_dense {
-                    step.eval(t, out);
-                } else if solver.interpolate_inplace(t, &mut dense).is_ok() {
-                    out.copy_from_slice(dense.inner().as_slice());
-                } else {
-                    out.fill(f64::NAN);
-                }
-            };
-            let span = (t0, t1);
-            let dt = pr.dt;
-            let grid = (pr.next..).map(|i| i as f64 * dt).take_while(|&t| t < t1);
-            if let Some(found) =
-                watcher.scan(sys, span, y1, grid, &mut interp, &mut buf, &mut scratch)
-            {
-                let mut z = vec![0.0; n];
-                interp(found.t, &mut z);
-                event = Some((found, z));
+        let own_dense = self.pr.own_dense;
+        let (solver, dense) = (&self.solver, &mut self.dense);
+        let mut interp = |t: f64, out: &mut [f64]| {
+            if own_dense {
+                step.eval(t, out);
+            } else if solver.interpolate_inplace(t, dense).is_ok() {
+                out.copy_from_slice(dense.inner().as_slice());
+            } else {
+                out.fill(f64::NAN);
             }
-        }
-        let (t_cut, y_cut) = match &event {
+        };
+        let (dt, t1) = (self.pr.dt, step.t1);
+        let grid = (self.pr.next..)
+            .map(|i| i as f64 * dt)
+            .take_while(|&t| t < t1);
+        let y1 = solver.state().y.inner().as_slice();
+        let sys = self.pr.sys;
+        let mut probe = StepProbe {
+            sys,
+            interp: &mut interp,
+            buf: &mut self.buf,
+            scratch: &mut self.scratch,
+        };
+        let found = self
+            .watcher
+            .scan(&mut probe, (step.t0, step.t1), y1, grid)?;
+        let mut z = vec![0.0; sys.nstates()];
+        interp(found.t, &mut z);
+        Some((found, z))
+    }
+
+    /// The regime at the step's end, or at the event that cuts it (until the first
+    /// violation, which the launch keeps going past, for a look).
+    fn check_regime(&mut self, event: Option<&(Found, Vec<f64>)>) {
+        let (t_cut, y_cut) = match event {
             Some((found, z)) => (found.t, z.as_slice()),
-            None => (t1, y1),
+            None => {
+                let st = self.solver.state();
+                (st.t, st.y.inner().as_slice())
+            }
         };
-        if pr.violation.is_none() {
+        if self.pr.violation.is_none() {
+            let sys = self.pr.sys;
+            let phase = self.stage.phase;
+            let nq = sys.nstates() / 2;
             let at = Instant::Step { t: t_cut, phase };
-            pr.violation = sys.regime_check(t_cut, &y_cut[..nq], phase, at, &mut psi);
+            self.pr.violation = sys.regime_check(t_cut, &y_cut[..nq], phase, at, &mut self.psi);
         }
-        // Grid points passed by this step (up to the event that cuts it), strictly before
-        // the phase end (t_F and t_R are recorded exactly by the caller; a grid point within
-        // 1e-12 s of them is the same instant).
+    }
+
+    /// The output grid points the step passes up to `t_cut` (its end, or the event that cuts
+    /// it), strictly before the phase end (`t_F` and `t_R` are recorded exactly by the
+    /// caller; a grid point within 1e-12 s of them is the same instant): their indices, the
+    /// phase run's next point moved past them.
+    fn pass_grid(&mut self, t_cut: f64) -> Range<usize> {
+        let pr = &mut *self.pr;
         let first = pr.next;
         while {
             let tg = pr.next as f64 * pr.dt;
@@ -1057,99 +1227,160 @@ where
         } {
             pr.next += 1;
         }
-        let count = pr.next - first;
-        #[cfg(test)]
-        if pr.own_dense {
-            check_dense_output(&solver, &step);
+        first..pr.next
+    }
+
+    /// Record the step's grid points `points`: the shoe forces screened where the launch
+    /// screens and the step allows it ([`Driver::screen_forces`]), else every point sampled.
+    fn sample_grid(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+        cut: bool,
+    ) -> Result<(), SolveError> {
+        match self.screen_forces(step, &points, cut) {
+            Some(screened) => self.record_screened(step, points, screened),
+            None => self.sample_points(step, points),
         }
-        match rec.screen.as_mut() {
-            // A step whose nodes cannot be evaluated (a non-finite state, a singular contact
-            // matrix) is sampled exactly instead (below), which fails where `simulate` would;
-            // so is a step an event cuts (the forces change their law at the event).
-            Some(screen) if count >= grid::NODES && event.is_none() => {
-                let screened = screen
-                    .screen_step(&step, stage, first, count, pr.dt, &mut buf, |t, z| {
-                        extrema_or_err(sys, t, z, stage, &mut scratch).map(|(_, lambda, _)| lambda)
-                    })
-                    .is_ok();
-                for i in first..pr.next {
-                    let tg = i as f64 * pr.dt;
-                    if screened {
-                        step.eval(tg, &mut buf[..nq]);
-                        rec.record_theta_g(sys, tg, &buf[..nq], stage, &mut psi)?;
-                    } else {
-                        step.eval(tg, &mut buf);
-                        rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
-                    }
-                }
+    }
+
+    /// Screen the shoe forces of the step's grid points (summary-only launches, module
+    /// `grid`): `None` where the launch keeps no screen, the step has fewer than
+    /// [`grid::NODES`] grid points or an event cuts it (the forces change their law at the
+    /// event); else whether its nodes could be evaluated (a step whose nodes cannot be -- a
+    /// non-finite state, a singular contact matrix -- is sampled exactly instead, which
+    /// fails where `simulate` would).
+    fn screen_forces(
+        &mut self,
+        step: &Hermite<'_>,
+        points: &Range<usize>,
+        cut: bool,
+    ) -> Option<bool> {
+        let screen = self.rec.screen.as_mut()?;
+        if points.len() < grid::NODES || cut {
+            return None;
+        }
+        let (sys, stage) = (self.pr.sys, self.stage);
+        let grid = GridPoints {
+            first: points.start,
+            count: points.len(),
+            dt: self.pr.dt,
+        };
+        let scratch = &mut self.scratch;
+        let screened = screen
+            .screen_step(step, stage, grid, &mut self.buf, |t, z| {
+                extrema_or_err(sys, t, z, stage, scratch).map(|(_, lambda, _)| lambda)
+            })
+            .is_ok();
+        Some(screened)
+    }
+
+    /// The grid points of a screened step: the pitch and the constraint values from the
+    /// coordinates alone (or every number, if the screening could not evaluate its nodes).
+    fn record_screened(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+        screened: bool,
+    ) -> Result<(), SolveError> {
+        let (sys, stage, dt) = (self.pr.sys, self.stage, self.pr.dt);
+        let nq = sys.nstates() / 2;
+        for i in points {
+            let tg = i as f64 * dt;
+            if screened {
+                step.eval(tg, &mut self.buf[..nq]);
+                self.rec
+                    .record_theta_g(sys, tg, &self.buf[..nq], stage, &mut self.psi)?;
+            } else {
+                step.eval(tg, &mut self.buf);
+                self.rec
+                    .record_state(sys, tg, &self.buf, stage, &mut self.scratch)?;
             }
-            _ => {
-                for i in first..pr.next {
-                    let tg = i as f64 * pr.dt;
-                    if pr.own_dense {
-                        step.eval(tg, &mut buf);
-                    } else {
-                        solver.interpolate_inplace(tg, &mut dense).map_err(|e| {
-                            integration_error(tg, solver.state().h, steps, phase, e.to_string())
-                        })?;
-                        buf.copy_from_slice(dense.inner().as_slice());
-                    }
-                    rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
-                }
+        }
+        Ok(())
+    }
+
+    /// The grid points of a step, each sampled exactly from the dense output (ours or
+    /// diffsol's).
+    fn sample_points(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+    ) -> Result<(), SolveError> {
+        let (sys, stage, dt) = (self.pr.sys, self.stage, self.pr.dt);
+        let (phase, steps) = (stage.phase, self.steps);
+        for i in points {
+            let tg = i as f64 * dt;
+            if self.pr.own_dense {
+                step.eval(tg, &mut self.buf);
+            } else {
+                let solver = &self.solver;
+                solver
+                    .interpolate_inplace(tg, &mut self.dense)
+                    .map_err(|e| {
+                        integration_error(tg, solver.state().h, steps, phase, e.to_string())
+                    })?;
+                self.buf.copy_from_slice(self.dense.inner().as_slice());
             }
+            self.rec
+                .record_state(sys, tg, &self.buf, stage, &mut self.scratch)?;
         }
-        if event.is_some() {
-            break;
-        }
-        // The end of this step starts the next.
-        t0 = t1;
-        hermite.copy_within(n..2 * n, 0);
-        dy0.copy_from_slice(solver.state().dy.inner().as_slice());
+        Ok(())
+    }
+
+    /// At a stop the integrator reached: true at the phase end, else the next stop set.
+    fn next_stop(&mut self, reason: OdeSolverStopReason<f64>) -> Result<bool, SolveError> {
         if let OdeSolverStopReason::TstopReached = reason {
-            if stop == pr.t_end {
-                break;
+            if self.stop == self.pr.t_end {
+                return Ok(true);
             }
-            stop = next_stop(stop);
-            solver.set_stop_time(stop).map_err(|e| {
-                integration_error(
-                    solver.state().t,
-                    solver.state().h,
-                    steps,
-                    phase,
-                    e.to_string(),
-                )
-            })?;
+            self.stop = self.kink_after(self.stop);
+            self.set_stop()?;
         }
-        if pr.steps_before + steps >= pr.max_steps {
-            let st = solver.state();
+        Ok(false)
+    }
+
+    /// The phase's step budget (`solver.max_steps`, over all its segments).
+    fn check_budget(&self) -> Result<(), SolveError> {
+        if self.pr.steps_before + self.steps >= self.pr.max_steps {
+            let st = self.solver.state();
             return Err(SolveError::StepBudget {
                 t: st.t,
                 h: st.h,
-                max_steps: pr.max_steps,
-                phase,
-                t_end: pr.t_end,
+                max_steps: self.pr.max_steps,
+                phase: self.stage.phase,
+                t_end: self.pr.t_end,
             });
         }
+        Ok(())
     }
-    // Skip grid points that coincide with the phase end.
-    if event.is_none() {
-        while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
-            pr.next += 1;
+
+    /// The segment's end: the grid points at the phase end skipped (unless an event cut the
+    /// segment), the statistics, the state there.
+    fn finish(self, event: Option<(Found, Vec<f64>)>) -> (Vec<f64>, Stats, Option<Found>) {
+        if event.is_none() {
+            while (self.pr.next as f64 * self.pr.dt) <= self.pr.t_end + 1e-12 {
+                self.pr.next += 1;
+            }
+        }
+        let st = self.solver.get_statistics();
+        let stats = Stats {
+            steps: st.number_of_steps,
+            error_test_failures: st.number_of_error_test_failures,
+            newton_iterations: st.number_of_nonlinear_solver_iterations,
+            newton_failures: st.number_of_nonlinear_solver_fails,
+            linear_setups: st.number_of_linear_solver_setups,
+            rhs_evals: 0,
+        };
+        match event {
+            Some((found, z)) => (z, stats, Some(found)),
+            None => (
+                self.solver.state().y.inner().as_slice().to_vec(),
+                stats,
+                None,
+            ),
         }
     }
-    let st = solver.get_statistics();
-    let stats = Stats {
-        steps: st.number_of_steps,
-        error_test_failures: st.number_of_error_test_failures,
-        newton_iterations: st.number_of_nonlinear_solver_iterations,
-        newton_failures: st.number_of_nonlinear_solver_fails,
-        linear_setups: st.number_of_linear_solver_setups,
-        rhs_evals: 0,
-    };
-    Ok(match event {
-        Some((found, z)) => (z, stats, Some(found)),
-        None => (solver.state().y.inner().as_slice().to_vec(), stats, None),
-    })
 }
 
 #[cfg(test)]
