@@ -129,6 +129,44 @@ struct Contact {
     g_dot: f64,
 }
 
+/// The terms of the Jacobian at one state that all its parts share ([`System::jacobian`]).
+#[derive(Clone, Copy, Debug)]
+struct JacobianTerms {
+    /// `zeta'`, `zeta''`, `P(t)`.
+    zd: f64,
+    zdd: f64,
+    thrust: f64,
+    /// `sin(theta_r)`, `cos(theta_r)`, `theta_r'`.
+    sin: f64,
+    cos: f64,
+    th_dot: f64,
+    /// The free pitch acceleration `a0_theta` and its derivative in `theta_r`.
+    a0_th: f64,
+    da0_th: f64,
+    /// The multipliers at the state.
+    lambda: [f64; 2],
+    /// The bearing shoes, `active[..count]`.
+    active: [usize; 2],
+    count: usize,
+    /// The rigid levers `l_k` of the shoes, `[-r_1 d, r_2 d]`.
+    levers: [f64; 2],
+}
+
+impl JacobianTerms {
+    fn active(&self) -> &[usize] {
+        &self.active[..self.count]
+    }
+}
+
+/// One lower column of the Jacobian being written (rows `nq..`, `da/dz_j`): its diagonal
+/// entry's row `r` and value `da0/dz`, and whether its entries have been written yet.
+struct LowerColumn<'c> {
+    lower: &'c mut [f64],
+    r: usize,
+    diag: f64,
+    written: bool,
+}
+
 /// The phase and the shoes bearing in it: which constraints the equations hold. Captive
 /// shoes bear throughout the phase ([`Stage::captive`]); a resting shoe that lifted off does
 /// not, and its `G` is then the gap.
@@ -501,7 +539,6 @@ impl System {
     /// Evaluate contact `k` at the state: its free part of `G''`, `G`, `G'`. `psi` receives the
     /// guideway modes at the contact point.
     /// `(sin, cos)` of `theta_r`.
-    #[allow(clippy::too_many_arguments)]
     fn contact(
         &self,
         k: usize,
@@ -674,6 +711,10 @@ impl System {
     /// `da/dz = da_0/dz + sum_k b_k (dlambda_k/dz) + sum_k lambda_k db_k/dz` with
     /// `dlambda/dz = W^-1 (dr/dz - dW/dz lambda)`; only `theta_r` enters `b_k`, `W` and the
     /// gradients nonlinearly. Returns false where the right-hand side is undefined.
+    ///
+    /// In steps: the terms the parts share ([`JacobianTerms`]), `dr_k/dz` per bearing shoe,
+    /// `dlambda/dz`, the diagonal part, the columns, the low-rank factors
+    /// ([`Scratch::low_rank`]) the linear solver is given.
     pub(crate) fn jacobian(
         &self,
         t: f64,
@@ -682,62 +723,105 @@ impl System {
         scratch: &mut Scratch,
         jac: &mut [f64],
     ) -> bool {
-        let n = self.nstates();
-        let nq = self.nq();
         let Some((lambda, _)) = self.solve_contacts(t, z, st, scratch) else {
             return false;
         };
+        let terms = self.jacobian_terms(t, z, st, lambda, scratch);
+        for &k in terms.active() {
+            self.residual_gradient(k, &terms, scratch);
+        }
+        self.multiplier_gradients(&terms, scratch);
+        self.diagonal_part(&terms, &mut scratch.low_rank);
+        for (j, col) in jac.chunks_exact_mut(self.nstates()).enumerate() {
+            self.jacobian_column(&terms, scratch, j, col);
+        }
+        self.low_rank_factors(&terms, scratch);
+        true
+    }
+
+    /// The terms every part of the Jacobian at `(t, z)` shares, with the multipliers `lambda`
+    /// found there; `scratch.a0` then holds the free accelerations.
+    fn jacobian_terms(
+        &self,
+        t: f64,
+        z: &[f64],
+        st: Stage,
+        lambda: [f64; 2],
+        scratch: &mut Scratch,
+    ) -> JacobianTerms {
+        let nq = self.nq();
         let (q, v) = z.split_at(nq);
         let (_, zd, zdd) = self.kin.zeta(t);
         let thrust = self.kin.thrust(t);
-        let (iy, it) = (self.iy(), self.ith());
+        let it = self.ith();
         let th = q[it];
         let th_dot = v[it];
         let (sin, cos) = th.sin_cos();
-        let nv = self.nv;
         self.free_accelerations(t, z, &mut scratch.a0);
         let a0_th = scratch.a0[it];
         // d a0_theta / d theta.
         let da0_th = self.pivot_moment(thrust, cos) / self.j;
-        let alpha = self.baumgarte;
-        let (active, ncontacts) = st.on.active();
-        let active = &active[..ncontacts];
-        // dr_k/dz, r_k = -(free_k + 2 alpha G_k' + alpha^2 G_k).
-        for &k in active {
-            let (_, lever) = self.contact_geometry(k, 0.0);
-            let dr = &mut scratch.dr[k];
-            dr.fill(0.0);
-            for (j, m) in self.veh.iter().enumerate() {
-                let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
-                let phi = self.phi_at(k, j).f;
-                // free: phi a0_j; G: phi q_j; G': phi v_j.
-                dr[j] = -(phi * (-stiff) + alpha * alpha * phi);
-                dr[nq + j] = -(phi * (-damp) + 2.0 * alpha * phi);
-            }
-            for (j, ps) in scratch.psi[k].iter().enumerate() {
-                let i = nv + j;
-                let w = self.omega_g[j];
-                // free: -psi a0_i - 2 s' psi' v_i - (s'' psi' + s'^2 psi'') q_i;
-                // G: -psi q_i; G': -psi v_i - s' psi' q_i.
-                let dfree_q = ps.f * w * w - (zdd * ps.d1 + zd * zd * ps.d2);
-                let dfree_v = ps.f * 2.0 * self.xi_g * w - 2.0 * zd * ps.d1;
-                dr[i] = -(dfree_q + 2.0 * alpha * (-zd * ps.d1) + alpha * alpha * (-ps.f));
-                dr[nq + i] = -(dfree_v + 2.0 * alpha * (-ps.f));
-            }
-            // y_r: free has a0_y (constant); G: q_y; G': v_y.
-            dr[iy] = -(alpha * alpha);
-            dr[nq + iy] = -(2.0 * alpha);
-            // theta_r: free = ... + l (cos a0_th - sin th'^2); G: l sin; G': l cos th'.
-            let dfree_th = lever * (-sin * a0_th + cos * da0_th - cos * th_dot * th_dot);
-            let dfree_thd = lever * (-2.0 * sin * th_dot);
-            dr[it] =
-                -(dfree_th + 2.0 * alpha * (-lever * sin * th_dot) + alpha * alpha * lever * cos);
-            dr[nq + it] = -(dfree_thd + 2.0 * alpha * lever * cos);
+        let (active, count) = st.on.active();
+        JacobianTerms {
+            zd,
+            zdd,
+            thrust,
+            sin,
+            cos,
+            th_dot,
+            a0_th,
+            da0_th,
+            lambda,
+            active,
+            count,
+            levers: [-self.r1_d, self.r2_d],
         }
-        // dlambda/dz = W^-1 (dr/dz - dW/dtheta lambda e_theta).
-        let levers = [-self.r1_d, self.r2_d];
+    }
+
+    /// `dr_k/dz` of bearing shoe `k` into `scratch.dr[k]`,
+    /// `r_k = -(free_k + 2 alpha G_k' + alpha^2 G_k)`.
+    fn residual_gradient(&self, k: usize, jt: &JacobianTerms, scratch: &mut Scratch) {
+        let (nv, nq) = (self.nv, self.nq());
+        let (iy, it) = (self.iy(), self.ith());
+        let (zd, zdd, sin, cos, th_dot) = (jt.zd, jt.zdd, jt.sin, jt.cos, jt.th_dot);
+        let alpha = self.baumgarte;
+        let (_, lever) = self.contact_geometry(k, 0.0);
+        let dr = &mut scratch.dr[k];
+        dr.fill(0.0);
+        for (j, m) in self.veh.iter().enumerate() {
+            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, jt.thrust);
+            let phi = self.phi_at(k, j).f;
+            // free: phi a0_j; G: phi q_j; G': phi v_j.
+            dr[j] = -(phi * (-stiff) + alpha * alpha * phi);
+            dr[nq + j] = -(phi * (-damp) + 2.0 * alpha * phi);
+        }
+        for (j, ps) in scratch.psi[k].iter().enumerate() {
+            let i = nv + j;
+            let w = self.omega_g[j];
+            // free: -psi a0_i - 2 s' psi' v_i - (s'' psi' + s'^2 psi'') q_i;
+            // G: -psi q_i; G': -psi v_i - s' psi' q_i.
+            let dfree_q = ps.f * w * w - (zdd * ps.d1 + zd * zd * ps.d2);
+            let dfree_v = ps.f * 2.0 * self.xi_g * w - 2.0 * zd * ps.d1;
+            dr[i] = -(dfree_q + 2.0 * alpha * (-zd * ps.d1) + alpha * alpha * (-ps.f));
+            dr[nq + i] = -(dfree_v + 2.0 * alpha * (-ps.f));
+        }
+        // y_r: free has a0_y (constant); G: q_y; G': v_y.
+        dr[iy] = -(alpha * alpha);
+        dr[nq + iy] = -(2.0 * alpha);
+        // theta_r: free = ... + l (cos a0_th - sin th'^2); G: l sin; G': l cos th'.
+        let dfree_th = lever * (-sin * jt.a0_th + cos * jt.da0_th - cos * th_dot * th_dot);
+        let dfree_thd = lever * (-2.0 * sin * th_dot);
+        dr[it] = -(dfree_th + 2.0 * alpha * (-lever * sin * th_dot) + alpha * alpha * lever * cos);
+        dr[nq + it] = -(dfree_thd + 2.0 * alpha * lever * cos);
+    }
+
+    /// `dlambda/dz = W^-1 (dr/dz - dW/dtheta lambda e_theta)`, in place of `dr/dz` in
+    /// `scratch.dr`.
+    fn multiplier_gradients(&self, jt: &JacobianTerms, scratch: &mut Scratch) {
+        let it = self.ith();
+        let (sin, cos, lambda, levers) = (jt.sin, jt.cos, jt.lambda, jt.levers);
         let dw = |k: usize, l: usize| -2.0 * levers[k] * levers[l] * sin * cos / self.j;
-        if ncontacts == 2 {
+        if jt.count == 2 {
             let tt = &scratch.tt;
             let w11 = self.coupling(0, 0, tt, cos);
             let w12 = self.coupling(0, 1, tt, cos);
@@ -752,24 +836,25 @@ impl System {
                 *a = (w22 * r0 - w12 * r1) / det;
                 *b = (w11 * r1 - w12 * r0) / det;
             }
-        } else if let [k] = *active {
+        } else if let [k] = *jt.active() {
             let w11 = self.coupling(k, k, &scratch.tt, cos);
             scratch.dr[k][it] -= dw(k, k) * lambda[k];
             for a in scratch.dr[k].iter_mut() {
                 *a /= w11;
             }
         }
-        // The same matrix as diagonal plus one rank-one term per contact (linsolve.rs); its
-        // diagonal is also the diagonal of da0/dz below (except the theta_r entries).
-        let Scratch {
-            dr, psi, low_rank, ..
-        } = scratch;
-        let lr = low_rank;
-        lr.rank = ncontacts;
+    }
+
+    /// The diagonal part of the acceleration rows, `[diag(dq), diag(dv)]`, and the rank: the
+    /// same matrix as diagonal plus one rank-one term per contact (linsolve.rs); its diagonal
+    /// is also the diagonal of `da0/dz` (except the `theta_r` entries, whose `dq` is set by
+    /// [`System::low_rank_factors`]).
+    fn diagonal_part(&self, jt: &JacobianTerms, lr: &mut LowRank) {
+        lr.rank = jt.count;
         lr.dq.clear();
         lr.dv.clear();
         for m in &self.veh {
-            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, thrust);
+            let (damp, stiff, _) = self.vehicle_coefficients(m, jt.zd, jt.zdd, jt.thrust);
             lr.dq.push(-stiff);
             lr.dv.push(-damp);
         }
@@ -780,95 +865,125 @@ impl System {
         }
         lr.dq.extend([0.0, 0.0]);
         lr.dv.extend([0.0, 0.0]);
-        // Assemble column by column, every entry written once where it can be: rows 0..nq are
-        // dq'/dz = [0 I]; rows nq.. are da/dz = da0/dz (diagonal) + sum_k b_k dlambda_k/dz +
-        // lambda_k db_k/dtheta. Each entry gets the operations of "zero, set the diagonal, add
-        // the contact terms in order" (`0 + x` where the first term lands on a zero).
-        // b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J].
-        let ng = self.ng;
-        for (j, col) in jac.chunks_exact_mut(n).enumerate() {
-            let (upper, lower) = col.split_at_mut(nq);
-            upper.fill(0.0);
-            let r = if j < nq { j } else { j - nq };
-            if j >= nq {
-                upper[r] = 1.0;
+    }
+
+    /// Column `j` of the Jacobian, every entry written once where it can be: rows `0..nq` are
+    /// `dq'/dz = [0 I]`; rows `nq..` are `da/dz = da0/dz` (diagonal) `+ sum_k b_k
+    /// dlambda_k/dz + lambda_k db_k/dtheta`. Each entry gets the operations of "zero, set the
+    /// diagonal, add the contact terms in order" (`0 + x` where the first term lands on a
+    /// zero). `b_k = [phi/(rho A Ha), -psi 2/m_g, 1/m, l cos/J]`.
+    fn jacobian_column(&self, jt: &JacobianTerms, scratch: &Scratch, j: usize, col: &mut [f64]) {
+        let (nq, it) = (self.nq(), self.ith());
+        let lr = &scratch.low_rank;
+        let (upper, lower) = col.split_at_mut(nq);
+        upper.fill(0.0);
+        let r = if j < nq { j } else { j - nq };
+        if j >= nq {
+            upper[r] = 1.0;
+        }
+        let diag = if j == it {
+            0.0 + jt.da0_th
+        } else if j < nq {
+            lr.dq[r]
+        } else {
+            lr.dv[r]
+        };
+        // Column theta_r also takes the lambda_k db_k/dtheta terms: the plain order.
+        let mut c = LowerColumn {
+            lower,
+            r,
+            diag,
+            written: j == it,
+        };
+        if c.written {
+            c.lower.fill(0.0);
+            c.lower[r] = diag;
+        }
+        for &k in jt.active() {
+            let d = scratch.dr[k][j];
+            if d != 0.0 {
+                self.add_contact_column(&mut c, jt, k, d, &scratch.psi[k]);
             }
-            let diag = if j == it {
-                0.0 + da0_th
-            } else if j < nq {
-                lr.dq[r]
+            if j == it {
+                c.lower[r] += jt.lambda[k] * jt.levers[k] * (-jt.sin) / self.j;
+            }
+        }
+        if !c.written {
+            c.lower.fill(0.0);
+            c.lower[r] = diag;
+        }
+    }
+
+    /// Add `b_k d` (`d = dlambda_k/dz_j != 0`) to a lower column: onto the values written, or,
+    /// as its first term, onto zeros (the diagonal entry: its value first, then this term).
+    fn add_contact_column(
+        &self,
+        c: &mut LowerColumn<'_>,
+        jt: &JacobianTerms,
+        k: usize,
+        d: f64,
+        psi: &[ModeValue],
+    ) {
+        let (nv, ng) = (self.nv, self.ng);
+        let (lever, cos, r, diag) = (jt.levers[k], jt.cos, c.r, c.diag);
+        let (lower_v, rest) = c.lower.split_at_mut(nv);
+        let (lower_g, rigid) = rest.split_at_mut(ng);
+        let vehicle = lower_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v);
+        let guideway = lower_g.iter_mut().zip(psi);
+        if c.written {
+            for ((x, &phi), &inv_mass) in vehicle {
+                *x += d * phi * inv_mass;
+            }
+            for (x, ps) in guideway {
+                *x -= d * ps.f * self.inv_mass_g;
+            }
+            rigid[0] += d / self.m_v;
+            rigid[1] += d * lever * cos / self.j;
+        } else {
+            for ((x, &phi), &inv_mass) in vehicle {
+                *x = 0.0 + d * phi * inv_mass;
+            }
+            for (x, ps) in guideway {
+                *x = 0.0 - d * ps.f * self.inv_mass_g;
+            }
+            rigid[0] = 0.0 + d / self.m_v;
+            rigid[1] = 0.0 + d * lever * cos / self.j;
+            // The diagonal entry: its value first, then this term.
+            c.lower[r] = if r < nv {
+                diag + d * self.phi[k][r] * self.inv_mass_v[r]
+            } else if r < nv + ng {
+                diag - d * psi[r - nv].f * self.inv_mass_g
+            } else if r == self.iy() {
+                diag + d / self.m_v
             } else {
-                lr.dv[r]
+                diag + d * lever * cos / self.j
             };
-            // Column theta_r also takes the lambda_k db_k/dtheta terms: the plain order.
-            let mut written = j == it;
-            if written {
-                lower.fill(0.0);
-                lower[r] = diag;
-            }
-            for &k in active {
-                let d = dr[k][j];
-                let lever = levers[k];
-                if d != 0.0 {
-                    let (lower_v, rest) = lower.split_at_mut(nv);
-                    let (lower_g, rigid) = rest.split_at_mut(ng);
-                    let vehicle = lower_v.iter_mut().zip(&self.phi[k]).zip(&self.inv_mass_v);
-                    let guideway = lower_g.iter_mut().zip(&psi[k]);
-                    if written {
-                        for ((x, &phi), &inv_mass) in vehicle {
-                            *x += d * phi * inv_mass;
-                        }
-                        for (x, ps) in guideway {
-                            *x -= d * ps.f * self.inv_mass_g;
-                        }
-                        rigid[0] += d / self.m_v;
-                        rigid[1] += d * lever * cos / self.j;
-                    } else {
-                        for ((x, &phi), &inv_mass) in vehicle {
-                            *x = 0.0 + d * phi * inv_mass;
-                        }
-                        for (x, ps) in guideway {
-                            *x = 0.0 - d * ps.f * self.inv_mass_g;
-                        }
-                        rigid[0] = 0.0 + d / self.m_v;
-                        rigid[1] = 0.0 + d * lever * cos / self.j;
-                        // The diagonal entry: its value first, then this term.
-                        lower[r] = if r < nv {
-                            diag + d * self.phi[k][r] * self.inv_mass_v[r]
-                        } else if r < nv + ng {
-                            diag - d * psi[k][r - nv].f * self.inv_mass_g
-                        } else if r == iy {
-                            diag + d / self.m_v
-                        } else {
-                            diag + d * lever * cos / self.j
-                        };
-                        written = true;
-                    }
-                }
-                if j == it {
-                    lower[r] += lambda[k] * lever * (-sin) / self.j;
-                }
-            }
-            if !written {
-                lower.fill(0.0);
-                lower[r] = diag;
-            }
+            c.written = true;
         }
-        let mut d_th = da0_th;
-        for &k in active {
-            d_th += lambda[k] * levers[k] * (-sin) / self.j;
+    }
+
+    /// The low-rank factors of the acceleration rows into `scratch.low_rank`: the `theta_r`
+    /// diagonal entry (`da0_theta/dtheta + sum_k lambda_k db_k/dtheta`), `b_k` and
+    /// `l_k = dlambda_k/dz` per bearing shoe.
+    fn low_rank_factors(&self, jt: &JacobianTerms, scratch: &mut Scratch) {
+        let Scratch {
+            dr, psi, low_rank, ..
+        } = scratch;
+        let lr = low_rank;
+        let mut d_th = jt.da0_th;
+        for &k in jt.active() {
+            d_th += jt.lambda[k] * jt.levers[k] * (-jt.sin) / self.j;
         }
-        lr.dq[it] = d_th;
-        for (slot, &k) in active.iter().enumerate() {
-            let lever = &levers[k];
+        lr.dq[self.ith()] = d_th;
+        for (slot, &k) in jt.active().iter().enumerate() {
+            let lever = &jt.levers[k];
             let b = &mut lr.b[slot];
             b.clear();
             b.extend(self.phi[k].iter().zip(&self.inv_mass_v).map(|(p, m)| p * m));
             b.extend(psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
-            b.extend([1.0 / self.m_v, lever * cos / self.j]);
+            b.extend([1.0 / self.m_v, lever * jt.cos / self.j]);
             lr.l[slot].clone_from(&dr[k]);
         }
-        true
     }
 
     /// Right-hand side `z' = f(t, z)` of the phase. Returns false if the contact matrix is
