@@ -183,6 +183,91 @@ impl Watcher {
     }
 }
 
+/// A shoe at an event: shoe `k` (0 rear, 1 front) at `t` in `phase`.
+#[derive(Clone, Copy, Debug)]
+struct ShoeAt {
+    t: f64,
+    k: usize,
+    phase: Phase,
+}
+
+impl ShoeAt {
+    /// The error of a singular contact matrix there.
+    fn singular(&self) -> SolveError {
+        SolveError::SingularContact {
+            t: self.t,
+            phase: self.phase,
+        }
+    }
+}
+
+/// How a lifted shoe's gap reference is set ([`Watch`]): after a lift-off it follows the
+/// drift rate the held constraint left, after a bounce or a graze it stays put (the shoe
+/// moves away); the margin below `min(G, 0)` is 1e-4 `solver.atol` after a lift-off or a
+/// bounce, `solver.atol` after a graze ([`ShoeLog::impact`]).
+#[derive(Clone, Copy, Debug)]
+enum GapRule {
+    LiftOff,
+    Bounce,
+    Graze,
+}
+
+/// A strike being resolved ([`ShoeLog::impact`]): where, the bearing shoes with the striking
+/// one on, the constraint velocities before it, and whether it closes the gap (plastic, or
+/// slower than the chattering speed) rather than bouncing.
+struct Strike {
+    at: ShoeAt,
+    on: Contacts,
+    before: [f64; 2],
+    closure: bool,
+}
+
+impl Strike {
+    /// The striking shoe's event (an impact, or a closure), with the constraint velocities
+    /// `after` the strike and its impulses.
+    fn event(&self, after: [f64; 2], imp: [f64; 2], energy_lost: f64) -> ContactEvent {
+        let k = self.at.k;
+        ContactEvent {
+            t: self.at.t,
+            shoe: Shoe::of(k),
+            kind: if self.closure {
+                EventKind::Closure
+            } else {
+                EventKind::Impact
+            },
+            velocity_before: self.before[k],
+            velocity_after: after[k],
+            impulse: imp[k],
+            energy_lost,
+        }
+    }
+
+    /// The closure of the other shoe `l` in rocking chatter ([`Partner::Rocks`]).
+    fn rocking_closure(&self, l: usize, after: [f64; 2], imp: [f64; 2]) -> ContactEvent {
+        ContactEvent {
+            t: self.at.t,
+            shoe: Shoe::of(l),
+            kind: EventKind::Closure,
+            velocity_before: self.before[l],
+            velocity_after: after[l],
+            impulse: imp[l],
+            // The whole impact's loss is on the striking shoe's event.
+            energy_lost: 0.0,
+        }
+    }
+}
+
+/// What the other shoe does at a strike.
+#[derive(Clone, Copy, Debug)]
+enum Partner {
+    /// It keeps its velocity (or there is none bearing).
+    Bears,
+    /// Resting and pulled by the strike: it lifts off.
+    LiftsOff(usize),
+    /// Rocking chatter: it closes too, with a small pull.
+    Rocks(usize),
+}
+
 /// What the resting shoes did so far, and the rules for what they do next.
 pub(crate) struct ShoeLog {
     kinds: crate::params::Shoes,
@@ -246,20 +331,22 @@ impl ShoeLog {
         })
     }
 
-    /// Shoe `k` is off from `t` on: its gap is watched against `min(G, 0) - tolerance`,
-    /// following `min(G', 0)` if `follow` (at a lift-off: the drift the held constraint left;
-    /// after a bounce or a graze the shoe moves away, and the reference stays put).
-    #[allow(clippy::too_many_arguments)]
+    /// Shoe `at.k` is off from `at.t` on: its gap is watched against `min(G, 0)` less the
+    /// margin of `rule`, following `min(G', 0)` after a lift-off ([`GapRule`]).
     fn set_gap_ref(
         &mut self,
         sys: &System,
-        t: f64,
+        at: ShoeAt,
         z: &[f64],
-        phase: Phase,
-        k: usize,
-        (follow, margin): (bool, f64),
+        rule: GapRule,
         scratch: &mut Scratch,
     ) {
+        let ShoeAt { t, k, phase } = at;
+        let (follow, margin) = match rule {
+            GapRule::LiftOff => (true, 1e-4 * self.gap_tolerance),
+            GapRule::Bounce => (false, 1e-4 * self.gap_tolerance),
+            GapRule::Graze => (false, self.gap_tolerance),
+        };
         let mut psi = sys.psi_buffer();
         let g = sys.theta_and_g(t, &z[..sys.nq()], phase, &mut psi).1[k];
         let slope = if follow {
@@ -349,8 +436,12 @@ impl ShoeLog {
     ) -> Result<(), SolveError> {
         stage.on = stage.on.with(k, false);
         let v = sys.constraint_velocities(t, z, stage.phase, scratch)[k];
-        let margin = 1e-4 * self.gap_tolerance;
-        self.set_gap_ref(sys, t, z, stage.phase, k, (true, margin), scratch);
+        let at = ShoeAt {
+            t,
+            k,
+            phase: stage.phase,
+        };
+        self.set_gap_ref(sys, at, z, GapRule::LiftOff, scratch);
         self.push(
             ContactEvent {
                 t,
@@ -388,134 +479,154 @@ impl ShoeLog {
         k: usize,
         scratch: &mut Scratch,
     ) -> Result<bool, SolveError> {
-        let phase = stage.phase;
-        let singular = SolveError::SingularContact { t, phase };
-        let before = sys.constraint_velocities(t, z, phase, scratch);
+        let at = ShoeAt {
+            t,
+            k,
+            phase: stage.phase,
+        };
+        let before = sys.constraint_velocities(t, z, at.phase, scratch);
         let v = before[k];
         let with_k = Stage {
-            phase,
+            phase: at.phase,
             on: stage.on.with(k, true),
         };
         if v.is_nan() || v >= 0.0 {
-            let (_, lambda, _) = sys.sample_extrema(t, z, with_k, scratch).ok_or(singular)?;
+            let (_, lambda, _) = sys
+                .sample_extrema(t, z, with_k, scratch)
+                .ok_or(at.singular())?;
             if lambda[k] >= 0.0 {
                 *stage = with_k;
-                self.gap_ref[k] = None;
-                self.push(
-                    ContactEvent {
-                        t,
-                        shoe: Shoe::of(k),
-                        kind: EventKind::Closure,
-                        velocity_before: v,
-                        velocity_after: v,
-                        impulse: 0.0,
-                        energy_lost: 0.0,
-                    },
-                    phase,
-                )?;
+                self.touch_down(at, v)?;
                 return Ok(true);
             }
-            self.set_gap_ref(sys, t, z, phase, k, (false, self.gap_tolerance), scratch);
-            // Grazes count against the cap too: each restarts the integrator.
-            self.grazes += 1;
-            if self.log.events.len() + self.grazes > self.max_events {
-                return Err(SolveError::TooManyEvents {
-                    t,
-                    max_events: self.max_events,
-                    phase,
-                    last: format!(
-                        "a graze of the {} shoe (its gap at the guideway while it moves away, \
-                         {v:e} m/s; {} grazes so far)",
-                        Shoe::of(k),
-                        self.grazes
-                    ),
-                });
-            }
+            self.graze(sys, at, z, v, scratch)?;
             return Ok(false);
         }
-        let closure = self.restitution == 0.0 || v.abs() < self.chatter_speed;
-        let mut target = before;
-        target[k] = if closure { 0.0 } else { -self.restitution * v };
-        let energy = sys.kinetic_energy(z);
-        let z_before = z.to_vec();
-        let (mut imp, _) = sys
-            .impulse(t, z, phase, with_k.on, target, scratch)
-            .ok_or(singular.clone())?;
-        let mut lifted = None;
-        let mut rocked = None;
-        let pulled = |l: usize| l != k && with_k.on.on(l) && self.resting(l) && imp[l] < 0.0;
-        if let Some(l) = (0..phase.contacts()).find(|&l| pulled(l)) {
-            z.copy_from_slice(&z_before);
-            let alone = Contacts {
-                rear: false,
-                front: false,
-            }
-            .with(k, true);
-            imp = sys
-                .impulse(t, z, phase, alone, target, scratch)
-                .ok_or(singular.clone())?
-                .0;
-            let leaves = sys.constraint_velocities(t, z, phase, scratch)[l];
-            if closure && leaves < self.chatter_speed {
-                // Rocking chatter: both shoes close. The one impulse stands for the sequence
-                // of ever slower strikes and the forces over its (vanishing) duration: the
-                // shoe the strike would have lifted takes a small pull (|Lambda_l| <~ m_eff
-                // chatter_speed), logged as its own closure.
-                z.copy_from_slice(&z_before);
-                target[l] = 0.0;
-                imp = sys
-                    .impulse(t, z, phase, with_k.on, target, scratch)
-                    .ok_or(singular)?
-                    .0;
-                rocked = Some(l);
-            } else {
-                lifted = Some(l);
-            }
-        }
-        let after = sys.constraint_velocities(t, z, phase, scratch);
-        let kind = if closure {
-            EventKind::Closure
-        } else {
-            EventKind::Impact
+        let strike = Strike {
+            at,
+            on: with_k.on,
+            before,
+            closure: self.restitution == 0.0 || v.abs() < self.chatter_speed,
         };
-        if closure {
+        let energy = sys.kinetic_energy(z);
+        let (imp, partner) = self.strike_impulse(sys, &strike, z, scratch)?;
+        let after = sys.constraint_velocities(t, z, at.phase, scratch);
+        if strike.closure {
             stage.on = stage.on.with(k, true);
             self.gap_ref[k] = None;
         } else {
-            let margin = 1e-4 * self.gap_tolerance;
-            self.set_gap_ref(sys, t, z, phase, k, (false, margin), scratch);
+            self.set_gap_ref(sys, at, z, GapRule::Bounce, scratch);
         }
-        self.push(
-            ContactEvent {
-                t,
-                shoe: Shoe::of(k),
-                kind,
-                velocity_before: v,
-                velocity_after: after[k],
-                impulse: imp[k],
-                energy_lost: energy - sys.kinetic_energy(z),
-            },
-            phase,
-        )?;
-        if let Some(l) = lifted {
-            self.lift_off(sys, t, z, stage, l, scratch)?;
-        }
-        if let Some(l) = rocked {
-            self.push(
-                ContactEvent {
-                    t,
-                    shoe: Shoe::of(l),
-                    kind: EventKind::Closure,
-                    velocity_before: before[l],
-                    velocity_after: after[l],
-                    impulse: imp[l],
-                    // The whole impact's loss is on the striking shoe's event.
-                    energy_lost: 0.0,
-                },
-                phase,
-            )?;
+        let energy_lost = energy - sys.kinetic_energy(z);
+        self.push(strike.event(after, imp, energy_lost), at.phase)?;
+        match partner {
+            Partner::Bears => {}
+            Partner::LiftsOff(l) => self.lift_off(sys, t, z, stage, l, scratch)?,
+            Partner::Rocks(l) => self.push(strike.rocking_closure(l, after, imp), at.phase)?,
         }
         Ok(true)
+    }
+
+    /// A touch-down at zero speed `v` (a closure without impulse; the caller puts the shoe
+    /// on).
+    fn touch_down(&mut self, at: ShoeAt, v: f64) -> Result<(), SolveError> {
+        self.gap_ref[at.k] = None;
+        self.push(
+            ContactEvent {
+                t: at.t,
+                shoe: Shoe::of(at.k),
+                kind: EventKind::Closure,
+                velocity_before: v,
+                velocity_after: v,
+                impulse: 0.0,
+                energy_lost: 0.0,
+            },
+            at.phase,
+        )
+    }
+
+    /// A graze (the gap closed while the shoe moves away at `v`, and it would not bear): no
+    /// event, the gap reference moved down by `solver.atol`; it counts against the cap.
+    fn graze(
+        &mut self,
+        sys: &System,
+        at: ShoeAt,
+        z: &[f64],
+        v: f64,
+        scratch: &mut Scratch,
+    ) -> Result<(), SolveError> {
+        self.set_gap_ref(sys, at, z, GapRule::Graze, scratch);
+        // Grazes count against the cap too: each restarts the integrator.
+        self.grazes += 1;
+        if self.log.events.len() + self.grazes > self.max_events {
+            return Err(SolveError::TooManyEvents {
+                t: at.t,
+                max_events: self.max_events,
+                phase: at.phase,
+                last: format!(
+                    "a graze of the {} shoe (its gap at the guideway while it moves away, \
+                     {v:e} m/s; {} grazes so far)",
+                    Shoe::of(at.k),
+                    self.grazes
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// The impulses of a strike (the state `z` takes the velocity jump) and what the other
+    /// shoe does: with both shoes bearing, unless that pulls at a bearing resting shoe; then
+    /// with the striking shoe alone (the other lifts off), unless the strike is a closure and
+    /// the other would leave slower than the chattering speed: then both close (rocking
+    /// chatter).
+    fn strike_impulse(
+        &self,
+        sys: &System,
+        s: &Strike,
+        z: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<([f64; 2], Partner), SolveError> {
+        let ShoeAt { t, k, phase } = s.at;
+        let singular = s.at.singular();
+        let mut target = s.before;
+        target[k] = if s.closure {
+            0.0
+        } else {
+            -self.restitution * s.before[k]
+        };
+        let z_before = z.to_vec();
+        let (mut imp, _) = sys
+            .impulse(t, z, phase, s.on, target, scratch)
+            .ok_or(singular.clone())?;
+        let pulled = |l: usize| l != k && s.on.on(l) && self.resting(l) && imp[l] < 0.0;
+        let Some(l) = (0..phase.contacts()).find(|&l| pulled(l)) else {
+            return Ok((imp, Partner::Bears));
+        };
+        z.copy_from_slice(&z_before);
+        let alone = Contacts {
+            rear: false,
+            front: false,
+        }
+        .with(k, true);
+        imp = sys
+            .impulse(t, z, phase, alone, target, scratch)
+            .ok_or(singular.clone())?
+            .0;
+        let leaves = sys.constraint_velocities(t, z, phase, scratch)[l];
+        if !(s.closure && leaves < self.chatter_speed) {
+            return Ok((imp, Partner::LiftsOff(l)));
+        }
+        // Rocking chatter: both shoes close. The one impulse stands for the sequence of ever
+        // slower strikes and the forces over its (vanishing) duration: the shoe the strike
+        // would have lifted takes a small pull (|Lambda_l| <~ m_eff chatter_speed), logged
+        // as its own closure.
+        z.copy_from_slice(&z_before);
+        target[l] = 0.0;
+        imp = sys
+            .impulse(t, z, phase, s.on, target, scratch)
+            .ok_or(singular)?
+            .0;
+        Ok((imp, Partner::Rocks(l)))
     }
 }
 
