@@ -101,6 +101,37 @@ fn off_diagonal_match(
     good
 }
 
+/// Whether the factors have the shapes of a system with `nq` coordinates: rank at most 2,
+/// `dq`, `dv` and each `b_k` of `nq` entries, each `l_k` of `2 nq`.
+fn fits(f: &LowRank, nq: usize) -> bool {
+    let (n, r) = (2 * nq, f.rank);
+    r <= 2
+        && f.dq.len() == nq
+        && f.dv.len() == nq
+        && f.b[..r].iter().all(|b| b.len() == nq)
+        && f.l[..r].iter().all(|l| l.len() == n)
+}
+
+/// The diagonals of both lower blocks of the Newton matrix `av` against the factors, to
+/// 1e-10 of the larger of the two diagonal entries (the factors already matched the whole
+/// matrix at another `c`).
+fn diagonals_match(f: &LowRank, av: &[f64], nq: usize, c: f64) -> bool {
+    let (n, r) = (2 * nq, f.rank);
+    for i in 0..nq {
+        let low = |j: usize| (0..r).map(|k| f.b[k][i] * f.l[k][j]).sum::<f64>();
+        let left = -c * (low(i) + f.dq[i]);
+        let right = 1.0 - c * (low(nq + i) + f.dv[i]);
+        let (a_left, a_right) = (av[nq + i + n * i], av[nq + i + n * (nq + i)]);
+        let t = 1e-10 * a_left.abs().max(a_right.abs()).max(f64::MIN_POSITIVE);
+        if !((av[nq + i + n * i] - left).abs() <= t
+            && (av[nq + i + n * (nq + i)] - right).abs() <= t)
+        {
+            return false;
+        }
+    }
+    true
+}
+
 /// Woodbury factors of the Schur complement (module docs); buffers reused between
 /// factorisations.
 #[derive(Default)]
@@ -125,22 +156,35 @@ impl Woodbury {
     /// Jacobian already matched, only `c` may differ) the diagonals of both lower blocks, to
     /// 1e-10 of the larger of the two diagonal entries.
     /// Returns false if `f` does not reproduce the matrix or `D_s` or `K` is near singular.
-    #[allow(clippy::needless_range_loop)] // k indexes several rank-r arrays at once
     fn factor(&mut self, f: &LowRank, av: &[f64], nq: usize, c: f64, full_check: bool) -> bool {
-        let n = 2 * nq;
-        let r = f.rank;
-        if r > 2
-            || f.dq.len() != nq
-            || f.dv.len() != nq
-            || f.b[..r].iter().any(|b| b.len() != nq)
-            || f.l[..r].iter().any(|l| l.len() != n)
-        {
+        if !fits(f, nq) {
             return false;
         }
-        // Lower blocks: a[nq + i, j] = [j == nq + i] - c A[i, j].
+        let reproduced = if full_check {
+            self.lower_blocks_match(f, av, nq, c)
+        } else {
+            diagonals_match(f, av, nq, c)
+        };
+        if !reproduced || !self.invert_ds(f, nq, c) {
+            return false;
+        }
+        self.take_factors(f, nq, c);
+        if !self.invert_k(f.rank) {
+            return false;
+        }
+        self.c_dq.clear();
+        self.c_dq.extend(f.dq.iter().map(|d| c * d));
+        self.rank = f.rank;
+        true
+    }
+
+    /// Every entry of the lower blocks, `a[nq + i, j] = [j == nq + i] - c A[i, j]`, against
+    /// the factors, to 1e-10 of its row's largest entry.
+    fn lower_blocks_match(&mut self, f: &LowRank, av: &[f64], nq: usize, c: f64) -> bool {
+        let (n, r) = (2 * nq, f.rank);
         self.row_max.clear();
         self.row_max.resize(nq, 0.0);
-        for col in av.chunks_exact(n).take(if full_check { n } else { 0 }) {
+        for col in av.chunks_exact(n).take(n) {
             // `m.max(|x|)` as a compare-select (it vectorises): the same value, NaN ignored.
             for (m, x) in self.row_max.iter_mut().zip(&col[nq..]) {
                 let a = x.abs();
@@ -153,7 +197,7 @@ impl Woodbury {
             *m = 1e-10 * m.max(f64::MIN_POSITIVE);
         }
         let tol = &self.row_max;
-        for j in 0..if full_check { n } else { 0 } {
+        for j in 0..n {
             let l0 = if r > 0 { f.l[0][j] } else { 0.0 };
             let l1 = if r > 1 { f.l[1][j] } else { 0.0 };
             let col = &av[n * j + nq..n * (j + 1)];
@@ -176,21 +220,11 @@ impl Woodbury {
                 return false;
             }
         }
-        if !full_check {
-            // Diagonals of both lower blocks.
-            for i in 0..nq {
-                let low = |j: usize| (0..r).map(|k| f.b[k][i] * f.l[k][j]).sum::<f64>();
-                let left = -c * (low(i) + f.dq[i]);
-                let right = 1.0 - c * (low(nq + i) + f.dv[i]);
-                let (a_left, a_right) = (av[nq + i + n * i], av[nq + i + n * (nq + i)]);
-                let t = 1e-10 * a_left.abs().max(a_right.abs()).max(f64::MIN_POSITIVE);
-                if !((av[nq + i + n * i] - left).abs() <= t
-                    && (av[nq + i + n * (nq + i)] - right).abs() <= t)
-                {
-                    return false;
-                }
-            }
-        }
+        true
+    }
+
+    /// `D_s^-1`, `D_s = I - c D_v - c^2 D_q`; false if an entry is near zero.
+    fn invert_ds(&mut self, f: &LowRank, nq: usize, c: f64) -> bool {
         self.inv_ds.clear();
         for i in 0..nq {
             let ds = 1.0 - c * f.dv[i] - c * c * f.dq[i];
@@ -199,7 +233,12 @@ impl Woodbury {
             }
             self.inv_ds.push(1.0 / ds);
         }
-        for k in 0..r {
+        true
+    }
+
+    /// `E = D_s^-1 B`, `W = c L_v + c^2 L_q`, and the `L_q`, `B` the solves use.
+    fn take_factors(&mut self, f: &LowRank, nq: usize, c: f64) {
+        for k in 0..f.rank {
             let (e, w, lq, b) = (
                 &mut self.e[k],
                 &mut self.w[k],
@@ -214,7 +253,10 @@ impl Woodbury {
             lq.extend_from_slice(&f.l[k][..nq]);
             b.clone_from(&f.b[k]);
         }
-        // K = I - W^T E.
+    }
+
+    /// `K^-1`, `K = I - W^T E` (`r x r`); false if `K` is near singular.
+    fn invert_k(&mut self, r: usize) -> bool {
         let mut kk = [[0.0; 2]; 2];
         for (a, row) in kk.iter_mut().enumerate().take(r) {
             for (b, x) in row.iter_mut().enumerate().take(r) {
@@ -242,9 +284,6 @@ impl Woodbury {
                 ]
             }
         };
-        self.c_dq.clear();
-        self.c_dq.extend(f.dq.iter().map(|d| c * d));
-        self.rank = r;
         true
     }
 
