@@ -27,8 +27,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng as _, SeedableRng};
 
 use tipoff::{
-    simulate, takeoff, EventKind, Method, Model, Params, Rigid, ShoeKind, Shoes, Solution,
-    SolveError, Summary, ThrustCurve,
+    simulate, takeoff, ContactEvent, EventKind, Method, Model, Params, Rigid, ShoeKind, Shoes,
+    Solution, SolveError, Summary, ThrustCurve,
 };
 
 /// ChaCha8 keyed by the seed, one stream per point (`set_stream(index)`): a point's
@@ -312,12 +312,21 @@ fn message_ok(e: &SolveError) -> Option<String> {
     None
 }
 
-/// The contact-log invariants of a resting launch that reached `t_R`.
+/// The contact-log invariants of a resting launch that reached `t_R`: the shoe forces, each
+/// event replayed in order ([`Replay`]), then the log's totals against the replay.
 fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
-    let c = &s.contact;
+    check_min_forces(p, s, out);
+    let mut replay = Replay::default();
+    for i in 0..s.contact.events.len() {
+        replay.event(p, s, i, out);
+    }
+    replay.check_totals(s, out);
+    out.events = s.contact.events.len();
+}
+
+/// A resting shoe's force never goes negative, and resting shoes never pull.
+fn check_min_forces(p: &Params, s: &Summary, out: &mut Outcome) {
     let v = &mut out.violations;
-    let (t_f, t_r) = (s.t_f, s.t_r);
-    let e = p.restitution;
     let scale = p.m_v() * p.g;
     let mut min_force = f64::INFINITY;
     for (k, m) in [(0, s.min_lambda_1.value), (1, s.min_lambda_2.value)] {
@@ -335,12 +344,29 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
             format!("{} / {}", s.min_lambda_1.value, s.min_lambda_2.value),
         ));
     }
-    let (mut lifts, mut hits) = (0, 0);
-    let mut last_t = 0.0;
-    let mut off: [Option<f64>; 2] = [None; 2];
-    let mut time_off = [0.0; 2];
-    let mut max_imp: f64 = 0.0;
-    for (i, x) in c.events.iter().enumerate() {
+}
+
+/// A contact log replayed event by event: the counts, the time each shoe spent off and the
+/// largest impulse its totals must come to.
+#[derive(Default)]
+struct Replay {
+    lifts: usize,
+    hits: usize,
+    last_t: f64,
+    /// Since when each shoe has been off.
+    off: [Option<f64>; 2],
+    time_off: [f64; 2],
+    max_imp: f64,
+}
+
+impl Replay {
+    /// Event `i` of the log: in `[0, t_R]`, in time order, of a resting shoe, and what its
+    /// kind requires.
+    fn event(&mut self, p: &Params, s: &Summary, i: usize, out: &mut Outcome) {
+        let c = &s.contact;
+        let x = &c.events[i];
+        let v = &mut out.violations;
+        let (t_f, t_r) = (s.t_f, s.t_r);
         let k = x.shoe.index();
         if !(x.t >= 0.0 && x.t <= t_r) {
             v.push((
@@ -354,23 +380,23 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                 format!("event {i}: {x:?}, t_F {t_f}"),
             ));
         }
-        if x.t < last_t {
+        if x.t < self.last_t {
             v.push((
                 "events in time order",
-                format!("event {i} at {} after {last_t}", x.t),
+                format!("event {i} at {} after {}", x.t, self.last_t),
             ));
         }
-        last_t = x.t;
+        self.last_t = x.t;
         if p.shoes.kind(k) != ShoeKind::Resting {
             v.push(("events of resting shoes only", format!("{x:?}")));
         }
         match x.kind {
             EventKind::LiftOff => {
-                lifts += 1;
-                if off[k].is_some() {
+                self.lifts += 1;
+                if self.off[k].is_some() {
                     v.push(("lift-off from a bearing shoe", format!("event {i}: {x:?}")));
                 }
-                off[k] = Some(x.t);
+                self.off[k] = Some(x.t);
             }
             // A rocking-chatter closure keeps a bearing shoe on with a small pull, logged at
             // the striking shoe's closure (same instant, the event before): docs/MODEL.md.
@@ -379,10 +405,10 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                     && c.events[i - 1].t == x.t
                     && c.events[i - 1].shoe != x.shoe
                     && c.events[i - 1].kind == EventKind::Closure
-                    && off[k].is_none() =>
+                    && self.off[k].is_none() =>
             {
-                hits += 1;
-                max_imp = max_imp.max(x.impulse.abs());
+                self.hits += 1;
+                self.max_imp = self.max_imp.max(x.impulse.abs());
                 if x.impulse.abs() > p.m_v() * p.solver.chatter_speed.max(1e-12) {
                     v.push((
                         "rocking closure's pull within m_v chatter_speed",
@@ -390,122 +416,151 @@ fn check_log(p: &Params, s: &Summary, out: &mut Outcome) {
                     ));
                 }
             }
-            EventKind::Impact | EventKind::Closure => {
-                hits += 1;
-                max_imp = max_imp.max(x.impulse.abs());
-                if off[k].is_none() {
-                    v.push(("impact of a lifted shoe", format!("event {i}: {x:?}")));
-                }
-                // A closure at the drift level (|G'| ~ 1e-8 m/s) may carry either sign.
-                out.separating = out.separating.max(x.velocity_before);
-                out.pulling = out.pulling.min(x.impulse / p.m_v());
-                // A touch-down (closure without impulse) is found where the gap closed while
-                // the dense output's velocity says 0 or up: it may carry either sign.
-                let touch_down = x.kind == EventKind::Closure && x.impulse == 0.0;
-                if touch_down && x.velocity_after != x.velocity_before {
-                    v.push(("touch-down keeps its velocity", format!("event {i}: {x:?}")));
-                }
-                if x.velocity_before > 1e-7 && !touch_down {
-                    v.push((
-                        "impact closing (v_before <= 1e-7 m/s)",
-                        format!("event {i}: {x:?}"),
-                    ));
-                }
-                if x.impulse < -1e-6 * p.m_v() {
-                    v.push((
-                        "impact impulse >= -1e-6 m_v x 1 m/s",
-                        format!("event {i}: {x:?}"),
-                    ));
-                }
-                out.energy_gain = out.energy_gain.min(x.energy_lost);
-                if x.kind == EventKind::Impact {
-                    let want = -e * x.velocity_before;
-                    let err = (x.velocity_after - want).abs() / want.abs().max(1e-300);
-                    out.restitution_err = out.restitution_err.max(err);
-                    if err > 1e-9 {
-                        v.push((
-                            "impact v_after = -e v_before",
-                            format!("event {i}: {x:?} (e {e}, rel {err:e})"),
-                        ));
-                    }
-                    if e == 0.0 || x.velocity_before.abs() < p.solver.chatter_speed {
-                        v.push((
-                            "impact only above chatter_speed",
-                            format!("event {i}: {x:?}"),
-                        ));
-                    }
-                } else {
-                    out.closure_v = out.closure_v.max(x.velocity_after.abs());
-                    if x.velocity_after.abs() > 1e-9 && !touch_down {
-                        v.push(("closure v_after ~ 0", format!("event {i}: {x:?}")));
-                    }
-                    if e > 0.0 && x.velocity_before.abs() >= p.solver.chatter_speed && !touch_down {
-                        v.push((
-                            "closure only below chatter_speed",
-                            format!("event {i}: {x:?} (e {e})"),
-                        ));
-                    }
-                    if let Some(t0) = off[k].take() {
-                        time_off[k] += x.t - t0;
-                    }
-                }
+            EventKind::Impact | EventKind::Closure => self.strike(p, i, x, out),
+        }
+    }
+
+    /// A strike (impact or closure) of a lifted shoe: closing, not pulling, not gaining
+    /// energy, and the law of its kind.
+    fn strike(&mut self, p: &Params, i: usize, x: &ContactEvent, out: &mut Outcome) {
+        let k = x.shoe.index();
+        let v = &mut out.violations;
+        self.hits += 1;
+        self.max_imp = self.max_imp.max(x.impulse.abs());
+        if self.off[k].is_none() {
+            v.push(("impact of a lifted shoe", format!("event {i}: {x:?}")));
+        }
+        // A closure at the drift level (|G'| ~ 1e-8 m/s) may carry either sign.
+        out.separating = out.separating.max(x.velocity_before);
+        out.pulling = out.pulling.min(x.impulse / p.m_v());
+        // A touch-down (closure without impulse) is found where the gap closed while the
+        // dense output's velocity says 0 or up: it may carry either sign.
+        let touch_down = x.kind == EventKind::Closure && x.impulse == 0.0;
+        if touch_down && x.velocity_after != x.velocity_before {
+            v.push(("touch-down keeps its velocity", format!("event {i}: {x:?}")));
+        }
+        if x.velocity_before > 1e-7 && !touch_down {
+            v.push((
+                "impact closing (v_before <= 1e-7 m/s)",
+                format!("event {i}: {x:?}"),
+            ));
+        }
+        if x.impulse < -1e-6 * p.m_v() {
+            v.push((
+                "impact impulse >= -1e-6 m_v x 1 m/s",
+                format!("event {i}: {x:?}"),
+            ));
+        }
+        out.energy_gain = out.energy_gain.min(x.energy_lost);
+        if x.kind == EventKind::Impact {
+            check_impact_law(p, i, x, out);
+        } else {
+            check_closure_law(p, i, x, touch_down, out);
+            if let Some(t0) = self.off[k].take() {
+                self.time_off[k] += x.t - t0;
             }
         }
     }
-    for (k, end) in [(0, t_r), (1, t_f)] {
-        if let Some(t0) = off[k] {
-            time_off[k] += end - t0;
+
+    /// The log's totals against the replay: the time off of each shoe (up to its end, `t_R`
+    /// or `t_F`), the counts, the first lift-off, the largest impulse, the largest gap.
+    fn check_totals(&mut self, s: &Summary, out: &mut Outcome) {
+        let c = &s.contact;
+        let v = &mut out.violations;
+        let (t_f, t_r) = (s.t_f, s.t_r);
+        for (k, end) in [(0, t_r), (1, t_f)] {
+            if let Some(t0) = self.off[k] {
+                self.time_off[k] += end - t0;
+            }
+            let got = c.time_off[k];
+            if !(got >= 0.0 && got <= end) {
+                v.push((
+                    "time_off in [0, t_end]",
+                    format!("shoe {k}: {got} (end {end})"),
+                ));
+            }
+            if (got - self.time_off[k]).abs() > 1e-9 {
+                v.push((
+                    "time_off = sum of off intervals",
+                    format!("shoe {k}: {got} vs {}", self.time_off[k]),
+                ));
+            }
         }
-        let got = c.time_off[k];
-        if !(got >= 0.0 && got <= end) {
+        let (lifts, hits) = (self.lifts, self.hits);
+        if (lifts, hits) != (c.lift_offs, c.impacts) {
             v.push((
-                "time_off in [0, t_end]",
-                format!("shoe {k}: {got} (end {end})"),
+                "counts match events",
+                format!(
+                    "log {} / {}, events {lifts} / {hits}",
+                    c.lift_offs, c.impacts
+                ),
             ));
         }
-        if (got - time_off[k]).abs() > 1e-9 {
+        let first = c
+            .events
+            .iter()
+            .find(|x| x.kind == EventKind::LiftOff)
+            .map(|x| x.t);
+        if first != c.t_first_lift_off {
             v.push((
-                "time_off = sum of off intervals",
-                format!("shoe {k}: {got} vs {}", time_off[k]),
+                "t_first_lift_off",
+                format!("{:?} vs {first:?}", c.t_first_lift_off),
             ));
         }
-    }
-    if (lifts, hits) != (c.lift_offs, c.impacts) {
-        v.push((
-            "counts match events",
-            format!(
-                "log {} / {}, events {lifts} / {hits}",
-                c.lift_offs, c.impacts
-            ),
-        ));
-    }
-    let first = c
-        .events
-        .iter()
-        .find(|x| x.kind == EventKind::LiftOff)
-        .map(|x| x.t);
-    if first != c.t_first_lift_off {
-        v.push((
-            "t_first_lift_off",
-            format!("{:?} vs {first:?}", c.t_first_lift_off),
-        ));
-    }
-    if c.max_impact_impulse != max_imp {
-        v.push((
-            "max_impact_impulse",
-            format!("{} vs {max_imp}", c.max_impact_impulse),
-        ));
-    }
-    if let Some(g) = c.max_gap {
-        let inside = g.value >= 0.0 && (0.0..=t_r).contains(&g.t);
-        if !inside {
-            v.push(("max_gap >= 0 within [0, t_R]", format!("{g:?}")));
+        let max_imp = self.max_imp;
+        if c.max_impact_impulse != max_imp {
+            v.push((
+                "max_impact_impulse",
+                format!("{} vs {max_imp}", c.max_impact_impulse),
+            ));
+        }
+        if let Some(g) = c.max_gap {
+            let inside = g.value >= 0.0 && (0.0..=t_r).contains(&g.t);
+            if !inside {
+                v.push(("max_gap >= 0 within [0, t_R]", format!("{g:?}")));
+            }
+        }
+        if c.events.is_empty() && c.max_gap.is_some() {
+            v.push(("no gap without events", format!("{:?}", c.max_gap)));
         }
     }
-    if c.events.is_empty() && c.max_gap.is_some() {
-        v.push(("no gap without events", format!("{:?}", c.max_gap)));
+}
+
+/// An impact: `v_after = -e v_before`, and only above the chattering speed.
+fn check_impact_law(p: &Params, i: usize, x: &ContactEvent, out: &mut Outcome) {
+    let e = p.restitution;
+    let want = -e * x.velocity_before;
+    let err = (x.velocity_after - want).abs() / want.abs().max(1e-300);
+    out.restitution_err = out.restitution_err.max(err);
+    let v = &mut out.violations;
+    if err > 1e-9 {
+        v.push((
+            "impact v_after = -e v_before",
+            format!("event {i}: {x:?} (e {e}, rel {err:e})"),
+        ));
     }
-    out.events = c.events.len();
+    if e == 0.0 || x.velocity_before.abs() < p.solver.chatter_speed {
+        v.push((
+            "impact only above chatter_speed",
+            format!("event {i}: {x:?}"),
+        ));
+    }
+}
+
+/// A closure: `v_after ~ 0`, and (but a touch-down) only below the chattering speed.
+fn check_closure_law(p: &Params, i: usize, x: &ContactEvent, touch_down: bool, out: &mut Outcome) {
+    let e = p.restitution;
+    out.closure_v = out.closure_v.max(x.velocity_after.abs());
+    let v = &mut out.violations;
+    if x.velocity_after.abs() > 1e-9 && !touch_down {
+        v.push(("closure v_after ~ 0", format!("event {i}: {x:?}")));
+    }
+    if e > 0.0 && x.velocity_before.abs() >= p.solver.chatter_speed && !touch_down {
+        v.push((
+            "closure only below chatter_speed",
+            format!("event {i}: {x:?} (e {e})"),
+        ));
+    }
 }
 
 /// The history invariants of a resting `simulate`.
@@ -562,117 +617,27 @@ fn check_history(p: &Params, sol: &Solution, out: &mut Outcome) {
     }
 }
 
+/// Launch one point captive and resting and check everything: the outcomes and their
+/// messages, the event cap, `takeoff` against `simulate`, the contact log, quiet resting
+/// shoes against captive ones, the histories. Every violation is tagged with the resting
+/// launch's outcome.
 fn probe(p0: &Params, shoes: Shoes) -> Outcome {
     let mut out = Outcome {
         method: Some(p0.solver.method),
         ..Outcome::default()
     };
-    let captive = p0.clone();
     let rest = Params {
         shoes,
         ..p0.clone()
     };
-    let t0 = Instant::now();
-    let c = guarded(|| takeoff(&captive));
-    let tc = t0.elapsed().as_secs_f64();
-    let t0 = Instant::now();
-    let r = guarded(|| takeoff(&rest));
-    let tr = t0.elapsed().as_secs_f64();
-    let sim = guarded(|| simulate(&rest));
-    let (c, r, sim) = match (c, r, sim) {
-        (Ok(c), Ok(r), Ok(s)) => (c, r, s),
-        (c, r, s) => {
-            for (what, x) in [
-                ("captive", c.err()),
-                ("takeoff", r.err()),
-                ("simulate", s.err()),
-            ] {
-                if let Some(m) = x {
-                    out.violations.push(("no panic", format!("{what}: {m}")));
-                    out.outcomes.push((what, "PANIC".into()));
-                }
-            }
-            return out;
-        }
+    let Some(l) = Launches::run(p0, &rest, &mut out) else {
+        return out;
     };
-    for (what, res) in [("captive", &c), ("resting", &r)] {
-        out.outcomes
-            .push((what, res.as_ref().map_or_else(kind, |_| "ok".into())));
-        if let Err(e) = res {
-            if let Some(m) = message_ok(e) {
-                out.violations.push(("sensible message", m));
-            }
-        }
-    }
-    if let Err(e @ SolveError::TooManyEvents { t, .. }) = &r {
-        if rest.solver.max_events == tipoff::DEFAULT_MAX_EVENTS {
-            out.too_many = Some(e.to_string());
-            let mut q = rest.clone();
-            q.solver.max_events = 50;
-            if let Ok(Err(SolveError::TooManyEvents { t: t50, .. })) = guarded(|| takeoff(&q)) {
-                out.stuck = (t - t50).abs() < 1e-6;
-            }
-        }
-    }
-    // simulate agrees with takeoff: the same outcome, the same summary.
-    let sim_summary: Result<Summary, SolveError> = sim.clone().map(|s| s.summary);
-    let (a, b) = (summary_of(&r), summary_of(&sim_summary));
-    match (&r, &sim_summary) {
-        (Ok(_), Ok(_)) => {}
-        (Err(x), Err(y)) if kind(x) == kind(y) => {}
-        (x, y) => out.violations.push((
-            "takeoff and simulate: same outcome",
-            format!(
-                "takeoff {}, simulate {}",
-                x.as_ref().map_or_else(|e| e.to_string(), |_| "ok".into()),
-                y.as_ref().map_or_else(|e| e.to_string(), |_| "ok".into())
-            ),
-        )),
-    }
-    if let (Some(a), Some(b)) = (a, b) {
-        if format!("{a:?}") != format!("{b:?}") {
-            out.violations
-                .push(("takeoff summary = simulate summary", diff(a, b)));
-        }
-    }
-    if let Some(s) = summary_of(&r) {
-        check_log(&rest, s, &mut out);
-        if let Some(cs) = summary_of(&c) {
-            if s.contact.is_quiet() {
-                if format!("{s:?}") != format!("{cs:?}") {
-                    out.violations
-                        .push(("quiet resting = captive", diff(cs, s)));
-                }
-                // Quiet although the captive launch loads a resting shoe negatively.
-                for (k, m) in [(0, cs.min_lambda_1), (1, cs.min_lambda_2)] {
-                    if rest.shoes.kind(k) == ShoeKind::Resting && m.value < 0.0 {
-                        out.violations.push((
-                            "quiet only if the captive force stays >= 0",
-                            format!("captive shoe {k} min {:e} N at t {}", m.value, m.t),
-                        ));
-                    }
-                }
-            }
-            if r.is_ok() && c.is_ok() {
-                let steps = |s: &Summary| s.stats().steps as f64;
-                out.cost = Some((steps(s) / steps(cs), tr / tc, !s.contact.is_quiet()));
-            }
-        }
-    }
-    match &sim {
-        Ok(sol) => check_history(&rest, sol, &mut out),
-        Err(e) => {
-            if let Some(o) = e.out_of_regime() {
-                if o.summary.is_some() {
-                    let sol = Solution {
-                        summary: o.summary.clone().unwrap(),
-                        history: o.history.clone(),
-                    };
-                    check_history(&rest, &sol, &mut out);
-                }
-            }
-        }
-    }
+    l.record_outcomes(&mut out);
+    l.check_cap(&rest, &mut out);
+    l.check_agreement(&mut out);
+    l.check_resting(&rest, &mut out);
+    l.check_resting_history(&rest, &mut out);
     let status = out
         .outcomes
         .iter()
@@ -682,6 +647,153 @@ fn probe(p0: &Params, shoes: Shoes) -> Outcome {
         v.1 = format!("[resting {status}] {}", v.1);
     }
     out
+}
+
+/// The three launches of a point: captive and resting `takeoff` (with their wall times, s)
+/// and resting `simulate`.
+struct Launches {
+    captive: Result<Summary, SolveError>,
+    resting: Result<Summary, SolveError>,
+    sim: Result<Solution, SolveError>,
+    t_captive: f64,
+    t_resting: f64,
+}
+
+impl Launches {
+    /// Run them, each under `catch_unwind`; `None` (the panics recorded in `out`) if any
+    /// panicked.
+    fn run(p0: &Params, rest: &Params, out: &mut Outcome) -> Option<Self> {
+        let captive = p0.clone();
+        let t0 = Instant::now();
+        let c = guarded(|| takeoff(&captive));
+        let tc = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let r = guarded(|| takeoff(rest));
+        let tr = t0.elapsed().as_secs_f64();
+        let sim = guarded(|| simulate(rest));
+        match (c, r, sim) {
+            (Ok(c), Ok(r), Ok(s)) => Some(Launches {
+                captive: c,
+                resting: r,
+                sim: s,
+                t_captive: tc,
+                t_resting: tr,
+            }),
+            (c, r, s) => {
+                for (what, x) in [
+                    ("captive", c.err()),
+                    ("takeoff", r.err()),
+                    ("simulate", s.err()),
+                ] {
+                    if let Some(m) = x {
+                        out.violations.push(("no panic", format!("{what}: {m}")));
+                        out.outcomes.push((what, "PANIC".into()));
+                    }
+                }
+                None
+            }
+        }
+    }
+
+    /// The outcome kinds of both `takeoff`s, and a sensible message of each error.
+    fn record_outcomes(&self, out: &mut Outcome) {
+        for (what, res) in [("captive", &self.captive), ("resting", &self.resting)] {
+            out.outcomes
+                .push((what, res.as_ref().map_or_else(kind, |_| "ok".into())));
+            if let Err(e) = res {
+                if let Some(m) = message_ok(e) {
+                    out.violations.push(("sensible message", m));
+                }
+            }
+        }
+    }
+
+    /// A resting launch at the default event cap: its message, and whether a cap of 50 ends
+    /// within 1e-6 s of it (events stuck at one instant).
+    fn check_cap(&self, rest: &Params, out: &mut Outcome) {
+        if let Err(e @ SolveError::TooManyEvents { t, .. }) = &self.resting {
+            if rest.solver.max_events == tipoff::DEFAULT_MAX_EVENTS {
+                out.too_many = Some(e.to_string());
+                let mut q = rest.clone();
+                q.solver.max_events = 50;
+                if let Ok(Err(SolveError::TooManyEvents { t: t50, .. })) = guarded(|| takeoff(&q)) {
+                    out.stuck = (t - t50).abs() < 1e-6;
+                }
+            }
+        }
+    }
+
+    /// `simulate` agrees with `takeoff`: the same outcome, the same summary.
+    fn check_agreement(&self, out: &mut Outcome) {
+        let r = &self.resting;
+        let sim_summary: Result<Summary, SolveError> = self.sim.clone().map(|s| s.summary);
+        let (a, b) = (summary_of(r), summary_of(&sim_summary));
+        match (r, &sim_summary) {
+            (Ok(_), Ok(_)) => {}
+            (Err(x), Err(y)) if kind(x) == kind(y) => {}
+            (x, y) => out.violations.push((
+                "takeoff and simulate: same outcome",
+                format!(
+                    "takeoff {}, simulate {}",
+                    x.as_ref().map_or_else(|e| e.to_string(), |_| "ok".into()),
+                    y.as_ref().map_or_else(|e| e.to_string(), |_| "ok".into())
+                ),
+            )),
+        }
+        if let (Some(a), Some(b)) = (a, b) {
+            if format!("{a:?}") != format!("{b:?}") {
+                out.violations
+                    .push(("takeoff summary = simulate summary", diff(a, b)));
+            }
+        }
+    }
+
+    /// The resting summary's contact log; quiet resting shoes are captive ones (and quiet
+    /// only where the captive forces stay >= 0); the cost of resting against captive.
+    fn check_resting(&self, rest: &Params, out: &mut Outcome) {
+        let (c, r) = (&self.captive, &self.resting);
+        let Some(s) = summary_of(r) else { return };
+        check_log(rest, s, out);
+        let Some(cs) = summary_of(c) else { return };
+        if s.contact.is_quiet() {
+            if format!("{s:?}") != format!("{cs:?}") {
+                out.violations
+                    .push(("quiet resting = captive", diff(cs, s)));
+            }
+            // Quiet although the captive launch loads a resting shoe negatively.
+            for (k, m) in [(0, cs.min_lambda_1), (1, cs.min_lambda_2)] {
+                if rest.shoes.kind(k) == ShoeKind::Resting && m.value < 0.0 {
+                    out.violations.push((
+                        "quiet only if the captive force stays >= 0",
+                        format!("captive shoe {k} min {:e} N at t {}", m.value, m.t),
+                    ));
+                }
+            }
+        }
+        if r.is_ok() && c.is_ok() {
+            let steps = |s: &Summary| s.stats().steps as f64;
+            let wall = self.t_resting / self.t_captive;
+            out.cost = Some((steps(s) / steps(cs), wall, !s.contact.is_quiet()));
+        }
+    }
+
+    /// The resting history (also of an out-of-regime launch that reached `t_R`).
+    fn check_resting_history(&self, rest: &Params, out: &mut Outcome) {
+        match &self.sim {
+            Ok(sol) => check_history(rest, sol, out),
+            Err(e) => {
+                if let Some(o) = e.out_of_regime() {
+                    if o.summary.is_some() {
+                        let sol = Solution {
+                            summary: o.summary.clone().unwrap(),
+                            history: o.history.clone(),
+                        };
+                        check_history(rest, &sol, out);
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// The first differing line of two summaries' pretty Debug texts.
@@ -712,15 +824,39 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
 
 /// Hand-made corners: (name, parameters, shoes are part of them).
 fn corners() -> Vec<(String, Params)> {
-    let base = |m_r: f64, r_r: f64| {
-        let mut p = Params {
-            shoes: Shoes::RESTING,
-            ..Params::default()
-        };
-        p.rho_g_a_g = p.m_v() / (m_r * p.l_g);
-        p.e_g_i_g = p.e_v_i_v / r_r;
-        p
+    [
+        bounces(),
+        event_caps(),
+        thrust_offsets(),
+        soft_guideways(),
+        yao_zhang(),
+        output_grids(),
+        burnouts(),
+        solver_corners(),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// Resting shoes on a point of the Figs. 17-18 grid: only the guideway changes.
+fn base(m_r: f64, r_r: f64) -> Params {
+    let mut p = Params {
+        shoes: Shoes::RESTING,
+        ..Params::default()
     };
+    p.rho_g_a_g = p.m_v() / (m_r * p.l_g);
+    p.e_g_i_g = p.e_v_i_v / r_r;
+    p
+}
+
+/// Truly rigid R.R. (captive shoes).
+fn rigid_rr() -> Params {
+    Params::case3().with_model(Model::RigidRigid, Rigid::True)
+}
+
+/// Elastic and near-elastic bounces, with and without a chattering speed.
+fn bounces() -> Vec<(String, Params)> {
     let mut v = Vec::new();
     for e in [1.0, 0.999, 0.5] {
         let mut p = base(0.1, 0.1);
@@ -731,13 +867,25 @@ fn corners() -> Vec<(String, Params)> {
         q.solver.chatter_speed = 0.0;
         v.push((format!("M_r=R_r=0.1, e={e}, chatter_speed 0"), q));
     }
+    v
+}
+
+/// No event allowed at all.
+fn event_caps() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
     for e in [0.0, 0.5] {
         let mut p = base(0.1, 0.1);
         p.restitution = e;
         p.solver.max_events = 0;
         v.push((format!("max_events 0, e={e}"), p));
     }
-    let rigid = Params::case3().with_model(Model::RigidRigid, Rigid::True);
+    v
+}
+
+/// Thrust offsets both ways, plastic and elastic, on rigid and elastic bodies.
+fn thrust_offsets() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
+    let rigid = rigid_rr();
     for (off, e) in [
         (0.5, 0.0),
         (2.0, 0.0),
@@ -762,7 +910,12 @@ fn corners() -> Vec<(String, Params)> {
         q.shoes = Shoes::RESTING;
         v.push((format!("E.E., thrust_offset {off}, e={e}"), q));
     }
-    // A very soft, light guideway: both shoes may lose contact in the two-shoe phase.
+    v
+}
+
+/// A very soft, light guideway: both shoes may lose contact in the two-shoe phase.
+fn soft_guideways() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
     for (m_r, r_r) in [(5.0, 100.0), (10.0, 1000.0), (0.05, 0.05)] {
         for e in [0.0, 0.8] {
             let mut p = base(m_r, r_r);
@@ -771,7 +924,12 @@ fn corners() -> Vec<(String, Params)> {
             v.push((format!("M_r {m_r}, R_r {r_r}, e={e}, regime unchecked"), p));
         }
     }
-    // Yao & Zhang's R.R.: the rear shoe lifts off before t_R.
+    v
+}
+
+/// Yao & Zhang's R.R.: the rear shoe lifts off before t_R.
+fn yao_zhang() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
     for e in [0.0, 0.5, 1.0] {
         let p = Params {
             shoes: Shoes::RESTING,
@@ -780,13 +938,25 @@ fn corners() -> Vec<(String, Params)> {
         };
         v.push((format!("Yao-Zhang R.R., e={e}"), p));
     }
+    v
+}
+
+/// Output grids from far finer than the steps to coarser than the launch.
+fn output_grids() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
     for dt in [1e-7, 1e-6, 0.01, 0.2, 10.0] {
         let mut p = base(0.1, 0.1);
         p.restitution = 0.5;
         p.output_dt = dt;
         v.push((format!("M_r=R_r=0.1, e=0.5, output_dt {dt}"), p));
     }
-    // Thrust curves with burnout on the rail (coast), resting shoes.
+    v
+}
+
+/// Thrust curves with burnout on the rail (coast), resting shoes.
+fn burnouts() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
+    let rigid = rigid_rr();
     for (burn, e) in [(0.3, 0.0), (0.45, 0.5), (0.55, 1.0)] {
         let mut p = base(0.1, 0.1);
         p.restitution = e;
@@ -805,14 +975,19 @@ fn corners() -> Vec<(String, Params)> {
             q,
         ));
     }
-    // A tiny chatter speed with elastic bounces and a tight tolerance.
+    v
+}
+
+/// A tiny chatter speed with elastic bounces and a tight tolerance; every method on the
+/// bouncing design.
+fn solver_corners() -> Vec<(String, Params)> {
+    let mut v = Vec::new();
     let mut p = base(0.1, 0.1);
     p.restitution = 0.9;
     p.solver.chatter_speed = 1e-12;
     p.solver.rtol = 1e-10;
     p.solver.atol = 1e-12;
     v.push(("e=0.9, chatter 1e-12, rtol 1e-10".into(), p));
-    // Every method on the bouncing design.
     for m in [
         Method::Bdf,
         Method::TrBdf2,
@@ -970,59 +1145,109 @@ fn dump(seed: u64, i: u64) {
     println!("history violations: {:?}", o.violations);
 }
 
-fn main() {
-    let mut points = 2000usize;
-    let mut seed = 13u64;
-    let mut jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut corners_on = true;
-    let mut show = 3usize;
-    let mut only: Option<u64> = None;
-    let mut strict = false;
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut i = 0;
-    while i < args.len() {
-        let val = || args.get(i + 1).expect("a value after the flag");
-        match args[i].as_str() {
-            "--points" => points = val().parse().expect("--points N"),
-            "--seed" => seed = val().parse().expect("--seed S"),
-            "--jobs" => jobs = val().parse().expect("--jobs J"),
-            "--show" => show = val().parse().expect("--show K"),
-            "--point" => only = Some(val().parse().expect("--point I")),
-            "--no-corners" => {
-                corners_on = false;
-                i += 1;
-                continue;
+/// The command line (module docs).
+struct Args {
+    points: usize,
+    seed: u64,
+    jobs: usize,
+    corners: bool,
+    show: usize,
+    only: Option<u64>,
+    strict: bool,
+}
+
+impl Args {
+    fn parse() -> Self {
+        let mut a = Args {
+            points: 2000,
+            seed: 13,
+            jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            corners: true,
+            show: 3,
+            only: None,
+            strict: false,
+        };
+        let args: Vec<String> = std::env::args().skip(1).collect();
+        let mut i = 0;
+        while i < args.len() {
+            let val = || args.get(i + 1).expect("a value after the flag");
+            match args[i].as_str() {
+                "--points" => a.points = val().parse().expect("--points N"),
+                "--seed" => a.seed = val().parse().expect("--seed S"),
+                "--jobs" => a.jobs = val().parse().expect("--jobs J"),
+                "--show" => a.show = val().parse().expect("--show K"),
+                "--point" => a.only = Some(val().parse().expect("--point I")),
+                "--no-corners" => {
+                    a.corners = false;
+                    i += 1;
+                    continue;
+                }
+                "--strict" => {
+                    a.strict = true;
+                    i += 1;
+                    continue;
+                }
+                other => panic!("unknown argument {other}; use --points N --seed S [--jobs J] [--show K] [--no-corners] [--strict]"),
             }
-            "--strict" => {
-                strict = true;
-                i += 1;
-                continue;
-            }
-            other => panic!("unknown argument {other}; use --points N --seed S [--jobs J] [--show K] [--no-corners] [--strict]"),
+            i += 2;
         }
-        i += 2;
+        a
     }
+}
+
+fn main() {
+    let args = Args::parse();
     std::panic::set_hook(Box::new(|info| {
         let msg = info.to_string();
         PANIC.with(|m| *m.borrow_mut() = msg);
     }));
 
-    if let Some(i) = only {
-        dump(seed, i);
+    if let Some(i) = args.only {
+        dump(args.seed, i);
         return;
     }
+    let (points, seed, jobs) = (args.points, args.seed, args.jobs);
     println!("shoe_probe: {points} points, seed {seed}, {jobs} threads");
     let start = Instant::now();
+    let results = run_points(&args);
+    println!("{:.1} s", start.elapsed().as_secs_f64());
+
+    let report = Report {
+        results: &results,
+        seed,
+        show: args.show,
+    };
+    report.outcomes();
+    let by_inv = report.violations();
+    report.events_and_extremes();
+    report.costs();
+    report.methods();
+    report.costliest();
+    let capped = report.too_many_events();
+
+    if args.corners {
+        println!("\nCorners:");
+        for (name, p) in corners() {
+            run_corner(&name, &p);
+        }
+    }
+    if args.strict {
+        strict_verdict(&by_inv, &results, capped);
+    }
+}
+
+/// Probe every point on `args.jobs` threads; the outcomes in point order.
+fn run_points(args: &Args) -> Vec<(usize, Outcome)> {
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, Outcome)>> = Mutex::new(Vec::new());
     std::thread::scope(|sc| {
-        for _ in 0..jobs.max(1) {
+        for _ in 0..args.jobs.max(1) {
             sc.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= points {
+                if i >= args.points {
                     break;
                 }
-                let (p, shoes) = draw(seed, i as u64);
+                let (p, shoes) = draw(args.seed, i as u64);
                 let o = probe(&p, shoes);
                 results.lock().unwrap().push((i, o));
             });
@@ -1030,233 +1255,282 @@ fn main() {
     });
     let mut results = results.into_inner().unwrap();
     results.sort_by_key(|r| r.0);
-    println!("{:.1} s", start.elapsed().as_secs_f64());
+    results
+}
 
-    let mut table: BTreeMap<(String, &'static str), usize> = BTreeMap::new();
-    for (_, o) in &results {
-        for (what, k) in &o.outcomes {
-            *table.entry((k.clone(), what)).or_default() += 1;
-        }
-    }
-    println!("\n| outcome | captive | resting |\n|---|---|---|");
-    let keys: std::collections::BTreeSet<String> = table.keys().map(|k| k.0.clone()).collect();
-    for k in keys {
-        let c = table.get(&(k.clone(), "captive")).copied().unwrap_or(0);
-        let r = table.get(&(k.clone(), "resting")).copied().unwrap_or(0);
-        println!("| {k} | {c} | {r} |");
-    }
+/// Invariant violations by invariant: (point, detail) each.
+type ByInvariant = BTreeMap<&'static str, Vec<(usize, String)>>;
 
-    let mut by_inv: BTreeMap<&'static str, Vec<(usize, String)>> = BTreeMap::new();
-    for (i, o) in &results {
-        for (inv, d) in &o.violations {
-            by_inv.entry(inv).or_default().push((*i, d.clone()));
+/// The resting launch reached `t_R` (`ok`).
+fn ok_resting(o: &Outcome) -> bool {
+    o.outcomes.iter().any(|x| x.0 == "resting" && x.1 == "ok")
+}
+
+/// The printed report of a probe's outcomes.
+struct Report<'a> {
+    results: &'a [(usize, Outcome)],
+    seed: u64,
+    /// How many examples to show of each kind.
+    show: usize,
+}
+
+impl Report<'_> {
+    /// The outcome table, captive against resting.
+    fn outcomes(&self) {
+        let mut table: BTreeMap<(String, &'static str), usize> = BTreeMap::new();
+        for (_, o) in self.results {
+            for (what, k) in &o.outcomes {
+                *table.entry((k.clone(), what)).or_default() += 1;
+            }
         }
-    }
-    println!("\nInvariant violations: {} kinds", by_inv.len());
-    for (inv, list) in &by_inv {
-        let mut distinct: Vec<usize> = list.iter().map(|x| x.0).collect();
-        distinct.dedup();
-        let ok = list
-            .iter()
-            .filter(|x| x.1.starts_with("[resting ok]"))
-            .map(|x| x.0)
-            .collect::<std::collections::BTreeSet<_>>()
-            .len();
-        println!(
-            "\n* {inv}: {} cases in {} points ({ok} of them ok resting launches)",
-            list.len(),
-            distinct.len()
-        );
-        for (i, d) in list.iter().take(show) {
-            let (p, shoes) = draw(seed, *i as u64);
-            let p = Params { shoes, ..p };
-            println!("  point {i}: {d}\n    {}", literal(&p));
+        println!("\n| outcome | captive | resting |\n|---|---|---|");
+        let keys: std::collections::BTreeSet<String> = table.keys().map(|k| k.0.clone()).collect();
+        for k in keys {
+            let c = table.get(&(k.clone(), "captive")).copied().unwrap_or(0);
+            let r = table.get(&(k.clone(), "resting")).copied().unwrap_or(0);
+            println!("| {k} | {c} | {r} |");
         }
     }
 
-    let with_events = results.iter().filter(|(_, o)| o.events > 0).count();
-    let most = results.iter().map(|(_, o)| o.events).max().unwrap_or(0);
-    println!("\nResting launches with events: {with_events} (most events in one: {most})");
-    let mut forces: Vec<(f64, f64)> = results.iter().filter_map(|(_, o)| o.min_force).collect();
-    forces.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some(f) = forces.first() {
-        println!(
-            "most negative resting min_lambda: {:e} N (m_v g {:.0} N)",
-            f.0, f.1
-        );
+    /// The invariant violations by invariant, with examples as Rust expressions.
+    fn violations(&self) -> ByInvariant {
+        let mut by_inv = ByInvariant::new();
+        for (i, o) in self.results {
+            for (inv, d) in &o.violations {
+                by_inv.entry(inv).or_default().push((*i, d.clone()));
+            }
+        }
+        println!("\nInvariant violations: {} kinds", by_inv.len());
+        for (inv, list) in &by_inv {
+            let mut distinct: Vec<usize> = list.iter().map(|x| x.0).collect();
+            distinct.dedup();
+            let ok = list
+                .iter()
+                .filter(|x| x.1.starts_with("[resting ok]"))
+                .map(|x| x.0)
+                .collect::<std::collections::BTreeSet<_>>()
+                .len();
+            println!(
+                "\n* {inv}: {} cases in {} points ({ok} of them ok resting launches)",
+                list.len(),
+                distinct.len()
+            );
+            for (i, d) in list.iter().take(self.show) {
+                println!("  point {i}: {d}\n    {}", self.literal(*i));
+            }
+        }
+        by_inv
     }
-    let fold = |f: &dyn Fn(&Outcome) -> f64, min: bool| {
-        results
-            .iter()
-            .map(|(_, o)| f(o))
-            .fold(if min { f64::INFINITY } else { 0.0 }, |a, b| {
+
+    /// Point `i` with its resting shoes, as a Rust expression.
+    fn literal(&self, i: usize) -> String {
+        let (p, shoes) = draw(self.seed, i as u64);
+        literal(&Params { shoes, ..p })
+    }
+
+    /// The extreme of one number over every point: the smallest (from `inf`) or the largest
+    /// (from 0).
+    fn fold(&self, f: &dyn Fn(&Outcome) -> f64, min: bool) -> f64 {
+        self.results.iter().map(|(_, o)| f(o)).fold(
+            if min { f64::INFINITY } else { 0.0 },
+            |a, b| {
                 if min {
                     a.min(b)
                 } else {
                     a.max(b)
                 }
-            })
-    };
-    println!(
-        "largest restitution-law error (rel): {:e}",
-        fold(&|o| o.restitution_err, false)
-    );
-    println!(
-        "largest |velocity after| of a closure: {:e} m/s",
-        fold(&|o| o.closure_v, false)
-    );
-    println!(
-        "most negative energy lost in an impact: {:e} J",
-        fold(&|o| o.energy_gain, true)
-    );
-    let ok_gain = results
-        .iter()
-        .filter(|(_, o)| o.outcomes.iter().any(|x| x.0 == "resting" && x.1 == "ok"))
-        .map(|(_, o)| o.energy_gain)
-        .fold(0.0, f64::min);
-    println!("  the same over ok resting launches only: {ok_gain:e} J");
-    println!(
-        "most negative gap while off in a history: {:e} m",
-        fold(&|o| o.min_gap, true)
-    );
-    println!(
-        "largest separating velocity before an impact: {:e} m/s",
-        fold(&|o| o.separating, false)
-    );
-    println!(
-        "most negative impact impulse / m_v: {:e} m/s",
-        fold(&|o| o.pulling, true)
-    );
-    let ok_only = |o: &Outcome| o.outcomes.iter().any(|x| x.0 == "resting" && x.1 == "ok");
-    let neg_gap = |o: &Outcome, lim: f64| o.min_gap < lim;
-    for lim in [-1e-8, -1e-6, -1e-4, -1e-2] {
-        let all = results.iter().filter(|(_, o)| neg_gap(o, lim)).count();
-        let ok = results
-            .iter()
-            .filter(|(_, o)| ok_only(o) && neg_gap(o, lim))
-            .count();
-        println!(
-            "  histories with a gap below {lim:e} m while off: {all} ({ok} of them ok launches)"
-        );
+            },
+        )
     }
 
-    for (label, want) in [
-        ("all", None),
-        ("quiet", Some(false)),
-        ("with events", Some(true)),
-    ] {
-        let sel: Vec<(f64, f64)> = results
+    /// The events, the shoe forces, and the extremes of the impact laws and the gaps.
+    fn events_and_extremes(&self) {
+        let results = self.results;
+        let with_events = results.iter().filter(|(_, o)| o.events > 0).count();
+        let most = results.iter().map(|(_, o)| o.events).max().unwrap_or(0);
+        println!("\nResting launches with events: {with_events} (most events in one: {most})");
+        let mut forces: Vec<(f64, f64)> = results.iter().filter_map(|(_, o)| o.min_force).collect();
+        forces.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(f) = forces.first() {
+            println!(
+                "most negative resting min_lambda: {:e} N (m_v g {:.0} N)",
+                f.0, f.1
+            );
+        }
+        println!(
+            "largest restitution-law error (rel): {:e}",
+            self.fold(&|o| o.restitution_err, false)
+        );
+        println!(
+            "largest |velocity after| of a closure: {:e} m/s",
+            self.fold(&|o| o.closure_v, false)
+        );
+        println!(
+            "most negative energy lost in an impact: {:e} J",
+            self.fold(&|o| o.energy_gain, true)
+        );
+        let ok_gain = results
             .iter()
-            .filter_map(|(_, o)| o.cost)
-            .filter(|c| want.is_none_or(|w| c.2 == w))
-            .map(|c| (c.0, c.1))
-            .collect();
-        let (mut s, mut t): (Vec<f64>, Vec<f64>) = sel.iter().copied().unzip();
+            .filter(|(_, o)| ok_resting(o))
+            .map(|(_, o)| o.energy_gain)
+            .fold(0.0, f64::min);
+        println!("  the same over ok resting launches only: {ok_gain:e} J");
         println!(
-            "cost resting/captive, {label} ({} launches): steps median {:.3} p90 {:.3} max {:.3}; wall median {:.3} p90 {:.3} max {:.3}",
-            s.len(),
-            quantile(&mut s, 0.5),
-            quantile(&mut s, 0.9),
-            quantile(&mut s, 1.0),
-            quantile(&mut t, 0.5),
-            quantile(&mut t, 0.9),
-            quantile(&mut t, 1.0)
+            "most negative gap while off in a history: {:e} m",
+            self.fold(&|o| o.min_gap, true)
         );
-    }
-    println!("\nresting outcomes by method (ok / TooManyEvents incl. after leaving the regime / launches with events / all):");
-    for m in [
-        Method::Bdf,
-        Method::TrBdf2,
-        Method::Esdirk34,
-        Method::Esdirk436,
-        Method::Esdirk547,
-    ] {
-        let of: Vec<&Outcome> = results
-            .iter()
-            .map(|r| &r.1)
-            .filter(|o| o.method == Some(m))
-            .collect();
-        let has = |o: &Outcome, f: &dyn Fn(&str) -> bool| {
-            o.outcomes.iter().any(|x| x.0 == "resting" && f(&x.1))
-        };
         println!(
-            "  {m:?}: {} / {} / {} / {}",
-            of.iter().filter(|o| has(o, &|k| k == "ok")).count(),
-            of.iter()
-                .filter(|o| has(o, &|k| k.contains("TooManyEvents")))
-                .count(),
-            of.iter().filter(|o| o.events > 0).count(),
-            of.len()
+            "largest separating velocity before an impact: {:e} m/s",
+            self.fold(&|o| o.separating, false)
         );
-    }
-    let mut costly: Vec<(usize, f64, usize)> = results
-        .iter()
-        .filter_map(|(i, o)| o.cost.map(|c| (*i, c.0, o.events)))
-        .collect();
-    costly.sort_by(|a, b| b.1.total_cmp(&a.1));
-    for (i, ratio, events) in costly.iter().take(show) {
-        println!("  costliest: point {i}, {ratio:.2}x the captive steps, {events} events");
-    }
-    let mut gains: Vec<(usize, f64)> = results
-        .iter()
-        .filter(|(_, o)| ok_only(o))
-        .map(|(i, o)| (*i, o.energy_gain))
-        .collect();
-    gains.sort_by(|a, b| a.1.total_cmp(&b.1));
-    for (i, g) in gains.iter().take(show) {
         println!(
-            "  largest energy gained at an impact of an ok launch: point {i}, {:e} J",
-            -g
+            "most negative impact impulse / m_v: {:e} m/s",
+            self.fold(&|o| o.pulling, true)
         );
-    }
-    let many: Vec<_> = results
-        .iter()
-        .filter(|(_, o)| o.too_many.is_some())
-        .collect();
-    let stuck = many.iter().filter(|(_, o)| o.stuck).count();
-    println!("\nTooManyEvents at the default cap: {} ({stuck} stuck at one instant: a cap of 50 ends within 1e-6 s of it)", many.len());
-    for (i, o) in many.iter().take(show) {
-        let (p, shoes) = draw(seed, *i as u64);
-        let p = Params { shoes, ..p };
-        println!(
-            "  point {i}: {}\n    {}",
-            o.too_many.as_ref().unwrap(),
-            literal(&p)
-        );
+        let neg_gap = |o: &Outcome, lim: f64| o.min_gap < lim;
+        for lim in [-1e-8, -1e-6, -1e-4, -1e-2] {
+            let all = results.iter().filter(|(_, o)| neg_gap(o, lim)).count();
+            let ok = results
+                .iter()
+                .filter(|(_, o)| ok_resting(o) && neg_gap(o, lim))
+                .count();
+            println!(
+                "  histories with a gap below {lim:e} m while off: {all} ({ok} of them ok launches)"
+            );
+        }
     }
 
-    if corners_on {
-        println!("\nCorners:");
-        for (name, p) in corners() {
-            run_corner(&name, &p);
+    /// The cost of resting shoes against captive ones, in steps and wall time.
+    fn costs(&self) {
+        for (label, want) in [
+            ("all", None),
+            ("quiet", Some(false)),
+            ("with events", Some(true)),
+        ] {
+            let sel: Vec<(f64, f64)> = self
+                .results
+                .iter()
+                .filter_map(|(_, o)| o.cost)
+                .filter(|c| want.is_none_or(|w| c.2 == w))
+                .map(|c| (c.0, c.1))
+                .collect();
+            let (mut s, mut t): (Vec<f64>, Vec<f64>) = sel.iter().copied().unzip();
+            println!(
+                "cost resting/captive, {label} ({} launches): steps median {:.3} p90 {:.3} max {:.3}; wall median {:.3} p90 {:.3} max {:.3}",
+                s.len(),
+                quantile(&mut s, 0.5),
+                quantile(&mut s, 0.9),
+                quantile(&mut s, 1.0),
+                quantile(&mut t, 0.5),
+                quantile(&mut t, 0.9),
+                quantile(&mut t, 1.0)
+            );
         }
     }
-    // `--strict` (CI): every invariant is hard but the two that carry a tolerance of the
-    // integration -- a lifted shoe's gap (resolved to the positions' tolerance; TR-BDF2's
-    // dense output and rtol = 1e-3 go beyond `atol`) and the restitution law at a tiny `e`
-    // (round-off of a velocity of 1e-7 m/s) -- and the event cap may be reached by at most
-    // 1 % of the valid resting launches (measured: 0.4 % at seed 13).
-    if strict {
-        let soft = [
-            "gap >= -(atol + 1e-8) while off",
-            "impact v_after = -e v_before",
-        ];
-        let hard: Vec<_> = by_inv.keys().filter(|k| !soft.contains(k)).collect();
-        let valid = results
+
+    /// The resting outcomes by integrator.
+    fn methods(&self) {
+        println!("\nresting outcomes by method (ok / TooManyEvents incl. after leaving the regime / launches with events / all):");
+        for m in [
+            Method::Bdf,
+            Method::TrBdf2,
+            Method::Esdirk34,
+            Method::Esdirk436,
+            Method::Esdirk547,
+        ] {
+            let of: Vec<&Outcome> = self
+                .results
+                .iter()
+                .map(|r| &r.1)
+                .filter(|o| o.method == Some(m))
+                .collect();
+            let has = |o: &Outcome, f: &dyn Fn(&str) -> bool| {
+                o.outcomes.iter().any(|x| x.0 == "resting" && f(&x.1))
+            };
+            println!(
+                "  {m:?}: {} / {} / {} / {}",
+                of.iter().filter(|o| has(o, &|k| k == "ok")).count(),
+                of.iter()
+                    .filter(|o| has(o, &|k| k.contains("TooManyEvents")))
+                    .count(),
+                of.iter().filter(|o| o.events > 0).count(),
+                of.len()
+            );
+        }
+    }
+
+    /// The costliest resting launches, and the largest energy gained at an impact of an ok
+    /// one.
+    fn costliest(&self) {
+        let mut costly: Vec<(usize, f64, usize)> = self
+            .results
             .iter()
-            .filter(|(_, o)| {
-                o.outcomes
-                    .iter()
-                    .any(|(w, k)| *w == "resting" && !k.starts_with("Param"))
-            })
-            .count();
-        let capped = many.len();
-        if !hard.is_empty() || 100 * capped > valid {
-            eprintln!("shoe_probe --strict: FAIL: invariants {hard:?}; TooManyEvents {capped} of {valid} valid resting launches");
-            std::process::exit(1);
+            .filter_map(|(i, o)| o.cost.map(|c| (*i, c.0, o.events)))
+            .collect();
+        costly.sort_by(|a, b| b.1.total_cmp(&a.1));
+        for (i, ratio, events) in costly.iter().take(self.show) {
+            println!("  costliest: point {i}, {ratio:.2}x the captive steps, {events} events");
         }
-        println!(
-            "\nshoe_probe --strict: ok ({valid} valid resting launches, {capped} at the event cap)"
-        );
+        let mut gains: Vec<(usize, f64)> = self
+            .results
+            .iter()
+            .filter(|(_, o)| ok_resting(o))
+            .map(|(i, o)| (*i, o.energy_gain))
+            .collect();
+        gains.sort_by(|a, b| a.1.total_cmp(&b.1));
+        for (i, g) in gains.iter().take(self.show) {
+            println!(
+                "  largest energy gained at an impact of an ok launch: point {i}, {:e} J",
+                -g
+            );
+        }
     }
+
+    /// The launches that reached the default event cap (and how many were stuck at one
+    /// instant); returns their number.
+    fn too_many_events(&self) -> usize {
+        let many: Vec<_> = self
+            .results
+            .iter()
+            .filter(|(_, o)| o.too_many.is_some())
+            .collect();
+        let stuck = many.iter().filter(|(_, o)| o.stuck).count();
+        println!("\nTooManyEvents at the default cap: {} ({stuck} stuck at one instant: a cap of 50 ends within 1e-6 s of it)", many.len());
+        for (i, o) in many.iter().take(self.show) {
+            println!(
+                "  point {i}: {}\n    {}",
+                o.too_many.as_ref().unwrap(),
+                self.literal(*i)
+            );
+        }
+        many.len()
+    }
+}
+
+/// `--strict` (CI): every invariant is hard but the two that carry a tolerance of the
+/// integration -- a lifted shoe's gap (resolved to the positions' tolerance; TR-BDF2's
+/// dense output and rtol = 1e-3 go beyond `atol`) and the restitution law at a tiny `e`
+/// (round-off of a velocity of 1e-7 m/s) -- and the event cap may be reached by at most
+/// 1 % of the valid resting launches (measured: 0.4 % at seed 13). Exits 1 on a failure.
+fn strict_verdict(by_inv: &ByInvariant, results: &[(usize, Outcome)], capped: usize) {
+    let soft = [
+        "gap >= -(atol + 1e-8) while off",
+        "impact v_after = -e v_before",
+    ];
+    let hard: Vec<_> = by_inv.keys().filter(|k| !soft.contains(k)).collect();
+    let valid = results
+        .iter()
+        .filter(|(_, o)| {
+            o.outcomes
+                .iter()
+                .any(|(w, k)| *w == "resting" && !k.starts_with("Param"))
+        })
+        .count();
+    if !hard.is_empty() || 100 * capped > valid {
+        eprintln!("shoe_probe --strict: FAIL: invariants {hard:?}; TooManyEvents {capped} of {valid} valid resting launches");
+        std::process::exit(1);
+    }
+    println!(
+        "\nshoe_probe --strict: ok ({valid} valid resting launches, {capped} at the event cap)"
+    );
 }
