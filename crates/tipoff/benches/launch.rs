@@ -31,7 +31,7 @@ fn bench(c: &mut Criterion, group: &str, samples: usize, cases: Vec<(String, Par
 }
 
 fn launches(c: &mut Criterion) {
-    // The issue's three: E.E. N = 10, E.E. N = 50, pseudo-rigid (EI = 1.2e15) -- Case 2 (R.E.)
+    // The three of the targets: E.E. N = 10, E.E. N = 50, pseudo-rigid (EI = 1.2e15) -- Case 2 (R.E.)
     // and Case 1 (R.R.) -- all with the default method; and the truly rigid R.R. for scale.
     bench(
         c,
@@ -87,7 +87,7 @@ fn launches(c: &mut Criterion) {
         ));
     }
     bench(c, "method", 10, cases);
-    // Resting shoes (issue 13) against captive ones on the same designs of the Figs. 17-18
+    // Resting shoes against captive ones on the same designs of the Figs. 17-18
     // grid: M_r = R_r = 5 (the rear shoe lifts off in tip-off and stays off), M_r = R_r =
     // 0.1 (two lift-offs and two plastic closures), the same with restitution 0.5 (14
     // impacts: bounces until the chattering closure).

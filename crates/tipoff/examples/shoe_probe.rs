@@ -1,4 +1,4 @@
-//! A hostile, seeded random probe of resting shoes (issue 13): random parameter sets over wide
+//! A hostile, seeded random probe of resting shoes: random parameter sets over wide
 //! physical ranges (those of `scripts/probe.py`, plus restitution, thrust offset, rigid bodies,
 //! per-shoe kinds, tolerances, methods, thrust curves), each launched captive and resting with
 //! [`tipoff::takeoff`] and resting with [`tipoff::simulate`], every call under

@@ -1,4 +1,4 @@
-//! Contact events of resting shoes (issue 13; docs/MODEL.md, "Shoes that lift off"): what
+//! Contact events of resting shoes (docs/MODEL.md, "Shoes that lift off"): what
 //! a segment watches (a bearing shoe's force, a lifted shoe's gap), the location of the first
 //! event in a step by bisection on the dense output, and what an event does (lift-off: the
 //! constraint goes; impact: Newton's law through the mass matrix, [`System::impulse`];

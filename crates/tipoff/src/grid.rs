@@ -10,7 +10,7 @@
 //!
 //! **Screening** (summary-only launches). The summary's shoe-force extrema (`min`/`max` of
 //! `lambda_1`, `lambda_2`) are taken over the output grid, and evaluating the contact forces
-//! at each of a launch's ~7 000 grid points was a third of its work. The pitch and the
+//! at each of a launch's ~7 000 grid points is a third of its work. The pitch and the
 //! constraint values need only the coordinates and stay exact at every grid point
 //! (`System::theta_and_g`; the drift is a small difference of large terms, which no
 //! interpolant follows to its own size). The shoe forces of a step with [`NODES`] or more grid
@@ -40,7 +40,7 @@
 //! unit tests audit the bound at every grid point of every screened step on the benchmark
 //! cases (`solve.rs`, `screening_bound_holds_on_the_benchmark_cases`): the largest error is
 //! 0.18 of `w` (Case 1 with ESDIRK34), 1e-3 of `w` on Case 3. Without the stop at `t_b` the
-//! errors in the step over it reached 7x a fixed margin (found in review).
+//! errors in the step over it reach 7x a fixed margin.
 //!
 //! Where a force is flat to within `w` (the two-shoe phase of pseudo-rigid bodies), most
 //! steps are evaluated and the extremum, decided by round-off and stiff jitter, is still found

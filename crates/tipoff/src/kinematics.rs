@@ -733,8 +733,8 @@ mod tests {
         out
     }
 
-    /// t_F, t_R of the non-trivial curve against the RK4 integration, to 1e-9 s (the issue's
-    /// acceptance), in both conventions, free and with the rail stop.
+    /// t_F, t_R of the non-trivial curve against the RK4 integration, to 1e-9 s (the acceptance
+    /// tolerance), in both conventions, free and with the rail stop.
     #[test]
     fn curve_times_match_an_independent_integration() {
         for times in [TimeConvention::Paper, TimeConvention::Geometric] {

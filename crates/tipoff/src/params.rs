@@ -259,7 +259,7 @@ impl ThrustCurve {
     }
 }
 
-/// How one shoe holds the vehicle on the guideway (issue 13, docs/MODEL.md "Shoes that lift off").
+/// How one shoe holds the vehicle on the guideway (docs/MODEL.md "Shoes that lift off").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(
     feature = "serde",

@@ -234,7 +234,7 @@ impl Params {
         }
         rule!(t_f.is_finite() && t_r.is_finite() && t_r > t_f, field, peak,
               "gives no valid switch times (t_F = {}, t_R = {})", Num(t_f), Num(t_r));
-        let slid_off = min_zeta < 0.0; // (a NaN min_zeta passes, as it always has)
+        let slid_off = min_zeta < 0.0; // (a NaN min_zeta passes)
         rule!(!slid_off, "zeta_r", zeta_r,
               "the vehicle slides back {} m while the thrust builds up, off the guideway's \
                lower end; zeta_r must exceed that", Num(zeta_r - min_zeta));

@@ -61,7 +61,7 @@ fn case3_elastic_elastic_matches_paper() {
 }
 
 /// Sec. 3.3, R.R. at t_R: -2.5546 deg, -30.410 deg/s, the Yao & Zhang rigid model (full pivot
-/// term, truly rigid bodies). Tolerance 0.5 % (the issue's acceptance; docs/MODEL.md reports ~0.1 %).
+/// term, truly rigid bodies). Tolerance 0.5 % (the acceptance tolerance; docs/MODEL.md reports ~0.1 %).
 #[test]
 fn yao_zhang_rigid_rigid_matches_paper() {
     let s = run(&Params::case3().with_model(Model::YaoZhang, Rigid::True));
@@ -509,7 +509,7 @@ fn screened_summary_equals_full_grid_summary() {
         p.solver.method = method;
         cases.push(("method", p));
     }
-    // Resting shoes (issue 13): segments cut at events, whose steps are evaluated exactly.
+    // Resting shoes: segments cut at events, whose steps are evaluated exactly.
     // M_r = R_r = 0.1 (lift-offs and closures in tip-off), the same with bounces, and the
     // pseudo-rigid Case 1 (a lift-off 8 us after t_F).
     let grid_point = |m_r: f64, r_r: f64, e: f64| {

@@ -2,17 +2,17 @@
 //! `SolveError::OutOfRegime`, naming the check, the value, the limit and the instant, and a
 //! NaN never comes back as a result.
 //!
-//! The parameter sets are the reproducers of issue 9 (random probing over wide ranges); the
-//! hand estimates in the comments use the simply supported beam under a central load `P`:
+//! The parameter sets come from random probing over wide ranges; the hand estimates in the comments use the simply supported beam under a central load `P`:
 //! `w_max = P L^3 / (48 E I)`, support slope `P L^2 / (16 E I)`.
 
 use tipoff::regime::{Beam, Check, Instant};
 use tipoff::{simulate, takeoff, Params, Phase, Regime, SolveError};
 
-/// Issue 9, part 1: returned NaN pitch outputs under `ok` (arcsine argument beyond 1).
-/// Guideway E I = 3.7e5 N m^2 over 13.1 m carrying a 3 660 kg vehicle: `P L^2 / (16 E I)` with
-/// `P = m_v g cos(theta_E)` = 31 kN gives a support slope near 0.9 rad, far past 0.15.
-fn nan_reproducer() -> Params {
+/// A design whose launch computes NaN pitch outputs (an arcsine argument beyond 1): it must be
+/// out of regime, never `ok`. Guideway E I = 3.7e5 N m^2 over 13.1 m carrying a 3 660 kg
+/// vehicle: `P L^2 / (16 E I)` with `P = m_v g cos(theta_E)` = 31 kN gives a support slope
+/// near 0.9 rad, far past 0.15.
+fn nan_pitch_design() -> Params {
     Params {
         e_v_i_v: 121392.0,
         e_g_i_g: 372190.0,
@@ -32,8 +32,9 @@ fn nan_reproducer() -> Params {
     }
 }
 
-/// Issue 9, part 2: (a) step budget, (b) static equilibrium, (c) error-test failures.
-fn failure_reproducers() -> [(&'static str, Params); 3] {
+/// Designs whose launches fail outside the regime: (a) step budget, (b) static equilibrium,
+/// (c) error-test failures.
+fn failing_designs() -> [(&'static str, Params); 3] {
     [
         (
             "a (step budget)",
@@ -106,8 +107,8 @@ fn out_of_regime(r: Result<impl std::fmt::Debug, SolveError>, name: &str) -> tip
 }
 
 #[test]
-fn nan_reproducer_is_out_of_regime_from_its_static_sag() {
-    let p = nan_reproducer();
+fn nan_pitch_design_is_out_of_regime_from_its_static_sag() {
+    let p = nan_pitch_design();
     for o in [
         out_of_regime(takeoff(&p), "takeoff"),
         out_of_regime(simulate(&p).map(|s| s.summary), "simulate"),
@@ -132,8 +133,8 @@ fn nan_reproducer_is_out_of_regime_from_its_static_sag() {
 /// integrated and no step budget is spent. (c): P = 2 190 kg g cos(0.84) = 14.3 kN on
 /// E I = 1.76e5 over 12.4 m: support slope about 0.8 rad by the central-load formula.
 #[test]
-fn failure_reproducers_are_out_of_regime_before_integration() {
-    for (name, p) in failure_reproducers() {
+fn failing_designs_are_out_of_regime_before_integration() {
+    for (name, p) in failing_designs() {
         let o = out_of_regime(takeoff(&p), name);
         let v = &o.violation;
         assert_eq!(v.at, Instant::StaticEquilibrium, "{name}: {v}");
@@ -149,13 +150,13 @@ fn failure_reproducers_are_out_of_regime_before_integration() {
     }
 }
 
-/// Only the arcsine's domain checked: the NaN reproducer must still never give `Ok` with a
+/// Only the arcsine's domain checked: the NaN-pitch design must still never give `Ok` with a
 /// non-finite output; its guideway chord arcsine (or a non-finite output) is reported.
 #[test]
 fn without_limits_a_nan_is_still_never_a_result() {
     let p = Params {
         regime: Regime::unchecked(),
-        ..nan_reproducer()
+        ..nan_pitch_design()
     };
     let o = out_of_regime(takeoff(&p), "unchecked");
     assert!(
@@ -218,8 +219,8 @@ fn the_paper_cases_are_inside_the_regime() {
     }
 }
 
-/// Issue 9, part 2: a step budget exhausted by a small `solver.max_steps` says so (it used to
-/// blame the problem's stiffness). Case 3 takes ~570 steps; 5 run out at t ~ 5e-6 s with steps
+/// A step budget exhausted by a small `solver.max_steps` says so (and does not blame the
+/// problem's stiffness). Case 3 takes ~570 steps; 5 run out at t ~ 5e-6 s with steps
 /// near the 1e-6 s start, so ~1e5 more steps of that size are "needed": not a collapse.
 #[test]
 fn a_small_step_budget_is_named_as_such() {

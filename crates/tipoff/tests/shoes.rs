@@ -1,4 +1,4 @@
-//! Resting shoes (issue 13): shoes that lift off where their force reaches zero, move freely
+//! Resting shoes: shoes that lift off where their force reaches zero, move freely
 //! while the gap is open and strike the guideway again (docs/MODEL.md, "Shoes that lift
 //! off"). Every expected number names its source; every tolerance says why. The impact law
 //! itself (a hand-computed rigid vehicle, the energy lost against the restitution law) is
@@ -30,7 +30,7 @@ fn resting(p: &Params) -> Params {
 }
 
 /// Resting shoes on designs whose shoe forces never go negative are captive shoes: the same
-/// launch to 1e-12 (the issue's bound; nothing differs but the watching of the forces, which
+/// launch to 1e-12 (the acceptance bound; nothing differs but the watching of the forces, which
 /// does not touch the integration, so the numbers are in fact the same bits). Case 3 (E.E.,
 /// smallest rear-shoe force 160 N), the pseudo-rigid R.E. of Case 2 and the truly rigid
 /// R.R. with the printed pivot term; the full histories too. (Not Yao & Zhang's R.R.: with the
@@ -81,8 +81,8 @@ fn resting_shoes_that_never_unload_are_captive_shoes() {
 /// thrust offset's moment; the printed pivot term vanishes at `theta_r = 0`), so `lambda_2 =
 /// (r_1 d m g cos(theta_E) - P(t) e) / d`. On the ramp `P = P_max t / t_b` the front shoe
 /// unloads at `t* = t_b r_1 d m g cos(theta_E) / (e P_max)`: 0.0983895 s for Table 1 with
-/// `e` = 0.5 m (34 436 N m against 35 000 N m at the plateau). The issue asks 1e-8 s; the
-/// event is bracketed to 1e-12 s and the forces are exact here (statics), so 1e-8 s holds with
+/// `e` = 0.5 m (34 436 N m against 35 000 N m at the plateau). The acceptance bound is 1e-8 s;
+/// the event is bracketed to 1e-12 s and the forces are exact here (statics), so 1e-8 s holds with
 /// the default tolerances. After it the vehicle turns nose-up about the rear shoe (the
 /// moment keeps growing to `t_b`, then stays above the weight's), so the front never
 /// returns: one lift-off, no impact, the front off from `t*` to `t_F`.
@@ -362,10 +362,10 @@ fn per_shoe_kinds() {
     assert!(same(&front_only, &run(&p)));
 }
 
-/// Regressions found by the random probe (`examples/shoe_probe.rs`, seed 13, with its first
-/// generator, SplitMix64, since replaced by ChaCha8: the point numbers are that run's; each
-/// design as it drew it). Each was a wrong answer or a spurious failure before its fix.
-mod probe_regressions {
+/// Hard designs the random probe (`examples/shoe_probe.rs`) turned up, each given by its
+/// parameters and named by its point number in the seeded run that drew it: the contact
+/// sequence it sets up and what must hold through it.
+mod probe_designs {
     use super::*;
     use tipoff::{Method, Solution, SolverOptions};
 
@@ -392,9 +392,10 @@ mod probe_regressions {
         }
     }
 
-    /// Point 188: the front lifted off while the rear was off and closing; the rear's gap
-    /// reference was reset at that event and its impact never seen (it sank 2.8 cm into the
-    /// guideway). The reference now stays where the shoe lifted off.
+    /// Point 188: the front lifts off while the rear is off and closing. The rear's gap
+    /// reference stays where it lifted off across the front's event, so its impact is seen
+    /// (with the reference reset at that event the rear would sink 2.8 cm into the guideway
+    /// unseen).
     #[test]
     fn a_lifted_shoe_is_watched_across_the_other_shoes_events() {
         let p = Params {
@@ -430,9 +431,9 @@ mod probe_regressions {
         check_gaps("point 188", &sol, &p);
     }
 
-    /// Point 584: a resting rear shoe's closure would have pulled the captive front, which
-    /// was then lifted off and never watched again (it ended 7.2 cm inside the guideway). A
-    /// captive shoe keeps its contact through every impact.
+    /// Point 584: a closure of the resting rear shoe would pull the captive front. A captive
+    /// shoe keeps its contact through every impact (lifted off, it would be watched by
+    /// nothing and end 7.2 cm inside the guideway).
     #[test]
     fn a_captive_shoe_is_never_lifted() {
         let p = Params {
@@ -481,8 +482,8 @@ mod probe_regressions {
 
     /// Point 179: the static equilibrium needs the resting rear shoe to pull with 229 N (the
     /// CG sits 3.8 cm behind the front shoe on a soft, heavy guideway). There is no state
-    /// for such a launch to start from: a clear error, where the launch used to start with a
-    /// negative force and lift off at t = 0.
+    /// for such a launch to start from: a clear error (not a start with a negative force and
+    /// a lift-off at t = 0).
     #[test]
     fn a_vehicle_that_does_not_rest_on_its_shoes_is_refused() {
         let p = Params {
@@ -530,10 +531,10 @@ mod probe_regressions {
         assert!(run(&captive).at_t_f.lambda_1.is_finite());
     }
 
-    /// Point 57 (TR-BDF2): a lift-off at the drift level was followed by "closures" of a
-    /// shoe moving away (the dense output's gap and velocity disagree at 1e-9) and lift-offs
-    /// again, every 1e-12 s, until the event cap. A gap found closed while the shoe moves
-    /// away is now a touch-down (if the shoe would bear) or a graze (no event).
+    /// Point 57 (TR-BDF2): after a lift-off at the drift level the dense output's gap and
+    /// velocity disagree at 1e-9, and the gap is found closed while the shoe moves away. That
+    /// is a touch-down (if the shoe would bear) or a graze (no event); taken for closures,
+    /// they would alternate with lift-offs every 1e-12 s until the event cap.
     #[test]
     fn grazing_contact_does_not_chatter() {
         let p = Params {
@@ -568,8 +569,9 @@ mod probe_regressions {
     }
 
     /// Point 19: a rocking vehicle -- the rear closes and the front lifts, the front closes
-    /// and the rear lifts, ever slower -- reached the event cap within 2e-4 s. When the shoe
-    /// a slow closure would lift leaves slower than the chattering speed too, both close.
+    /// and the rear lifts, ever slower. When the shoe a slow closure would lift leaves slower
+    /// than the chattering speed too, both close (resolved one strike at a time, the rocking
+    /// reaches the event cap within 2e-4 s).
     #[test]
     fn rocking_chatter_closes_both_shoes() {
         let p = Params {

@@ -30,7 +30,7 @@ fn values(s: &Sample) -> [(&'static str, f64); 8] {
     ]
 }
 
-/// Issue 12's acceptance: the curve (0, 0), (t_b, P_max), P_max held past t_R (to 5 s)
+/// The acceptance test of thrust curves: the curve (0, 0), (t_b, P_max), P_max held past t_R (to 5 s)
 /// reproduces the built-in ramp: t_F, t_R to 1e-12 s and the take-off values to 1e-9
 /// relative, for Case 3 (E.E., printed forms), the Lagrangian vehicle form with the full pivot
 /// term (both use P(t) in the equations) and Yao & Zhang's truly rigid R.R. The integrator

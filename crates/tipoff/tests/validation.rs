@@ -739,7 +739,7 @@ fn with_curve(points: Vec<[f64; 2]>) -> Params {
     }
 }
 
-/// Issue 12: the rules of a thrust curve, each naming the point (from 0) and the value.
+/// The rules of a thrust curve, each naming the point (from 0) and the value.
 #[test]
 fn thrust_curve_rules() {
     let ok = vec![[0.0, 0.0], [0.1, 7.0e4], [2.0, 7.0e4]];
@@ -873,7 +873,7 @@ fn thrust_scale_and_heading_rules() {
     );
 }
 
-/// Resting shoes (issue 13): the restitution lies in [0, 1], the chattering speed is >= 0,
+/// Resting shoes: the restitution lies in [0, 1], the chattering speed is >= 0,
 /// both finite; the thrust offset is any finite number.
 #[test]
 fn restitution_chatter_speed_and_thrust_offset_rules() {
