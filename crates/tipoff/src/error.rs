@@ -2,6 +2,8 @@
 //!
 //! Every variant carries the numbers a user needs to act on it: the offending field and value
 //! and the rule it breaks, or the time, step size and phase where the integrator gave up.
+//! [`ParamError`] lives in a leaf module below the regime (which validates its limits with it)
+//! and is re-exported here.
 
 use crate::output::{Phase, Sample, Shoe, Summary};
 pub use crate::param_error::ParamError;

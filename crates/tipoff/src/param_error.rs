@@ -1,8 +1,10 @@
 //! The error of a parameter set that breaks a rule of the model, and the way every message
 //! of the crate writes numbers (shortest round-trip digits).
 //!
-//! A leaf module: [`crate::params`] and [`crate::regime`] (which validate) and
-//! [`crate::error`] (whose [`crate::SolveError::Param`] wraps it) all sit above it.
+//! A leaf module: the rules that produce the error ([`crate::Params::validate`],
+//! [`crate::Regime::validate`]), the messages that write numbers ([`crate::regime`]) and
+//! [`crate::error`] (whose [`crate::SolveError::Param`] wraps it, and which re-exports it)
+//! all sit above it.
 
 /// A parameter set that breaks a rule of the model.
 ///

@@ -1,8 +1,9 @@
 //! The rules of the model: [`Params::validate`], which every launch calls before any work,
 //! and its checks, in steps that each assume the ones before hold.
 //!
-//! Above [`crate::params`] (the values checked) and [`crate::kinematics`] (the axial motion
-//! that gives `t_R`, needed by the rules of the output grid).
+//! Above [`crate::params`] (the values checked) and [`crate::kinematics`] (the axial motion,
+//! whose switch times the rules check and whose `t_R` bounds the output grid): the parameters
+//! themselves know nothing of the motion they give.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -263,7 +264,7 @@ impl Params {
         Ok(())
     }
 
-    /// The integrator settings ([`SolverOptions`]).
+    /// The integrator settings ([`crate::SolverOptions`]).
     #[rustfmt::skip]
     fn check_solver(&self) -> Result<(), ParamError> {
         let s = &self.solver;
