@@ -540,15 +540,9 @@ fn sample_or_err(
         .ok_or(SolveError::SingularContact { t, phase })
 }
 
-fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
-    let z0 = static_start(sys)?;
-    let mut scratch = sys.scratch();
-    let t_f = sys.kin.t_f();
-    let t_r = sys.kin.t_r();
-    let mut shoes = ShoeLog::new(params);
-    let start = sample_or_err(sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)?;
-    // The launch starts from the static equilibrium on both shoes: a resting shoe that it
-    // needs to pull means the vehicle does not rest on its shoes at all.
+/// The launch starts from the static equilibrium on both shoes: a resting shoe that it needs
+/// to pull means the vehicle does not rest on its shoes at all.
+fn check_at_rest(params: &Params, start: &Sample) -> Result<(), SolveError> {
     for (k, lambda) in [start.lambda_1, start.lambda_2].into_iter().enumerate() {
         if params.shoes.kind(k) == crate::params::ShoeKind::Resting && lambda < 0.0 {
             return Err(SolveError::NotAtRest {
@@ -557,22 +551,56 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
             });
         }
     }
+    Ok(())
+}
+
+impl<'s> PhaseRun<'s> {
+    /// The two-shoe phase, from the static equilibrium to `t_F`.
+    fn two_shoe(params: &Params, sys: &'s System, t_f: f64) -> Self {
+        PhaseRun {
+            sys,
+            stage: Stage::captive(Phase::TwoShoe),
+            t_end: t_f,
+            dt: params.output_dt,
+            next: 1,
+            max_steps: params.solver.max_steps,
+            steps_before: 0,
+            first_step: INITIAL_STEP,
+            last_step: INITIAL_STEP,
+            own_dense: hermite_dense(params.solver.method),
+            violation: None,
+            watch: [Watch::Nothing; 2],
+        }
+    }
+
+    /// On to the tip-off phase, until `t_R`: the front shoe gone, the rear as it is at `t_F`.
+    fn start_tip_off(&mut self, t_r: f64) {
+        self.stage = Stage {
+            phase: Phase::TipOff,
+            on: Contacts {
+                rear: self.stage.on.rear,
+                front: false,
+            },
+        };
+        self.t_end = t_r;
+        self.steps_before = 0;
+        self.first_step = INITIAL_STEP;
+    }
+}
+
+/// One launch: the static start, the two-shoe phase to `t_F`, the tip-off phase to `t_R`,
+/// the summary, the regime's verdict on all of it.
+fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
+    let z0 = static_start(sys)?;
+    let mut scratch = sys.scratch();
+    let t_f = sys.kin.t_f();
+    let t_r = sys.kin.t_r();
+    let mut shoes = ShoeLog::new(params);
+    let start = sample_or_err(sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)?;
+    check_at_rest(params, &start)?;
     rec.record(start);
 
-    let mut pr = PhaseRun {
-        sys,
-        stage: Stage::captive(Phase::TwoShoe),
-        t_end: t_f,
-        dt: params.output_dt,
-        next: 1,
-        max_steps: params.solver.max_steps,
-        steps_before: 0,
-        first_step: INITIAL_STEP,
-        last_step: INITIAL_STEP,
-        own_dense: hermite_dense(params.solver.method),
-        violation: None,
-        watch: [Watch::Nothing; 2],
-    };
+    let mut pr = PhaseRun::two_shoe(params, sys, t_f);
     // An error at or after the instant the launch left the regime is explained by that: out
     // of regime. (`takeoff` evaluates some two-shoe grid points only after the tip-off phase:
     // an error there is dated by its own time, as `simulate` meets it.)
@@ -592,16 +620,7 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     rec.record(at_t_f);
     shoes.leaves(1, t_f);
 
-    pr.stage = Stage {
-        phase: Phase::TipOff,
-        on: Contacts {
-            rear: pr.stage.on.rear,
-            front: false,
-        },
-    };
-    pr.t_end = t_r;
-    pr.steps_before = 0;
-    pr.first_step = INITIAL_STEP;
+    pr.start_tip_off(t_r);
     let (z_r, stats_tip_off) =
         run_phase(params, &mut pr, &mut shoes, t_f, z_f, rec).map_err(|e| after(&pr, rec, e))?;
     let at_t_r =
