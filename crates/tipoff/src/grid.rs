@@ -10,7 +10,7 @@
 //!
 //! **Screening** (summary-only launches). The summary's shoe-force extrema (`min`/`max` of
 //! `lambda_1`, `lambda_2`) are taken over the output grid, and evaluating the contact forces
-//! at each of a launch's ~7 000 grid points was a third of its work. The pitch and the
+//! at each of a launch's ~7 000 grid points is a third of its work. The pitch and the
 //! constraint values need only the coordinates and stay exact at every grid point
 //! (`System::theta_and_g`; the drift is a small difference of large terms, which no
 //! interpolant follows to its own size). The shoe forces of a step with [`NODES`] or more grid
@@ -40,7 +40,7 @@
 //! unit tests audit the bound at every grid point of every screened step on the benchmark
 //! cases (`solve.rs`, `screening_bound_holds_on_the_benchmark_cases`): the largest error is
 //! 0.18 of `w` (Case 1 with ESDIRK34), 1e-3 of `w` on Case 3. Without the stop at `t_b` the
-//! errors in the step over it reached 7x a fixed margin (found in review).
+//! errors in the step over it reach 7x a fixed margin.
 //!
 //! Where a force is flat to within `w` (the two-shoe phase of pseudo-rigid bodies), most
 //! steps are evaluated and the extremum, decided by round-off and stiff jitter, is still found
@@ -85,6 +85,15 @@ impl Hermite<'_> {
             *o = c * q + (1.0 - s) * u0 + s * u1;
         }
     }
+}
+
+/// The output grid points `t_i = i dt` of one step, `i` in `first..first + count`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GridPoints {
+    pub first: usize,
+    pub count: usize,
+    /// The grid spacing, s.
+    pub dt: f64,
 }
 
 /// Exact shoe forces at one instant.
@@ -190,18 +199,14 @@ impl Screen {
         }
     }
 
-    /// Screen one step with `count` grid points from index `first` (grid spacing `dt`):
-    /// evaluate the shoe forces at the nodes, interpolate them to the grid, keep the Hermite
-    /// data for [`Screen::finish`]. `eval` gives the exact forces at a state, or the error
-    /// to return.
-    #[allow(clippy::too_many_arguments)]
+    /// Screen one step and its grid points `grid`: evaluate the shoe forces at the nodes,
+    /// interpolate them to the grid, keep the Hermite data for [`Screen::finish`]. `eval`
+    /// gives the exact forces at a state, or the error to return.
     pub fn screen_step<E, R>(
         &mut self,
         h: &Hermite<'_>,
         stage: Stage,
-        first: usize,
-        count: usize,
-        dt: f64,
+        grid: GridPoints,
         buf: &mut [f64],
         mut eval: E,
     ) -> Result<(), R>
@@ -230,6 +235,7 @@ impl Screen {
             let r3 = 0.25 * v0 - v1 + 1.5 * v2 + 0.25 * v4 - v3;
             *e = r1.abs().max(r2.abs()).max(r3.abs());
         }
+        let GridPoints { first, count, dt } = grid;
         let interp = self.interp.len();
         let mut max = [f64::NEG_INFINITY; Q];
         for i in 0..count {
@@ -443,16 +449,13 @@ mod tests {
                 data: &data,
             };
             let first = 100 * k + 1;
+            let grid = GridPoints {
+                first,
+                count: 99,
+                dt,
+            };
             screen
-                .screen_step(
-                    &h,
-                    Stage::captive(Phase::TipOff),
-                    first,
-                    99,
-                    dt,
-                    &mut buf,
-                    eval,
-                )
+                .screen_step(&h, Stage::captive(Phase::TipOff), grid, &mut buf, eval)
                 .unwrap();
             brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
         }

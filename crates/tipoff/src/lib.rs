@@ -80,11 +80,13 @@ mod linsolve;
 mod model;
 pub mod modes;
 pub mod output;
+mod param_error;
 pub mod params;
 pub mod reference;
 pub mod regime;
 mod solve;
 mod tableaus;
+mod validate;
 
 pub use error::{OutOfRegime, ParamError, SolveError};
 pub use kinematics::Kinematics;
@@ -95,7 +97,7 @@ pub use output::{
 };
 pub use params::{
     Method, Model, Params, PivotTerm, Rigid, ShoeKind, Shoes, SolverOptions, ThrustCurve,
-    TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS,
+    TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS, MAX_SAMPLES,
 };
 pub use regime::{Regime, Violation};
-pub use solve::{simulate, takeoff, MAX_SAMPLES};
+pub use solve::{simulate, takeoff};

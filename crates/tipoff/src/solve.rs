@@ -10,6 +10,8 @@
 //! straight into diffsol's matrix by our own equations type ([`Equations`]).
 
 use std::cell::{Cell, RefCell};
+use std::marker::PhantomData;
+use std::ops::Range;
 
 use diffsol::{
     ConstantOp, NalgebraMat, NonLinearOp, NonLinearOpJacobian, OdeBuilder, OdeEquations,
@@ -17,9 +19,9 @@ use diffsol::{
 };
 use diffsol_la::{Matrix, Vector};
 
-use crate::contact::{Found, ShoeLog, Watch, Watcher};
+use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
 use crate::error::{OutOfRegime, SolveError};
-use crate::grid::{self, Forces, Hermite, Screen};
+use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
 use crate::output::{Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary};
 use crate::params::{Method, Params};
@@ -41,10 +43,6 @@ const INITIAL_STEP: f64 = 1e-6;
 /// the tolerance test). Measured in ARCHITECTURE.md "Integrator"; 1.1 and 1.3 are within 2 %,
 /// 1.1 with more rejected steps.
 const MIN_STEP_GROWTH: f64 = 1.2;
-
-/// Largest number of output-grid samples a full history may hold (contact events of resting
-/// shoes add at most `solver.max_events` more).
-pub const MAX_SAMPLES: usize = 20_000_000;
 
 /// The Jacobian of the right-hand side at the last `(t, x)` it was asked for.
 struct JacobianCache {
@@ -287,7 +285,7 @@ fn hermite_dense(method: Method) -> bool {
     }
 }
 
-/// Samples of a full history on the output grid (at most [`MAX_SAMPLES`]:
+/// Samples of a full history on the output grid (at most [`crate::params::MAX_SAMPLES`]:
 /// [`Params::validate`] refuses a finer grid).
 fn expected_samples(params: &Params, sys: &System) -> usize {
     ((sys.kin.t_r() / params.output_dt).ceil() + 3.0) as usize
@@ -542,15 +540,9 @@ fn sample_or_err(
         .ok_or(SolveError::SingularContact { t, phase })
 }
 
-fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
-    let z0 = static_start(sys)?;
-    let mut scratch = sys.scratch();
-    let t_f = sys.kin.t_f();
-    let t_r = sys.kin.t_r();
-    let mut shoes = ShoeLog::new(params);
-    let start = sample_or_err(sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)?;
-    // The launch starts from the static equilibrium on both shoes: a resting shoe that it
-    // needs to pull means the vehicle does not rest on its shoes at all.
+/// The launch starts from the static equilibrium on both shoes: a resting shoe that it needs
+/// to pull means the vehicle does not rest on its shoes at all.
+fn check_at_rest(params: &Params, start: &Sample) -> Result<(), SolveError> {
     for (k, lambda) in [start.lambda_1, start.lambda_2].into_iter().enumerate() {
         if params.shoes.kind(k) == crate::params::ShoeKind::Resting && lambda < 0.0 {
             return Err(SolveError::NotAtRest {
@@ -559,22 +551,56 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
             });
         }
     }
+    Ok(())
+}
+
+impl<'s> PhaseRun<'s> {
+    /// The two-shoe phase, from the static equilibrium to `t_F`.
+    fn two_shoe(params: &Params, sys: &'s System, t_f: f64) -> Self {
+        PhaseRun {
+            sys,
+            stage: Stage::captive(Phase::TwoShoe),
+            t_end: t_f,
+            dt: params.output_dt,
+            next: 1,
+            max_steps: params.solver.max_steps,
+            steps_before: 0,
+            first_step: INITIAL_STEP,
+            last_step: INITIAL_STEP,
+            own_dense: hermite_dense(params.solver.method),
+            violation: None,
+            watch: [Watch::Nothing; 2],
+        }
+    }
+
+    /// On to the tip-off phase, until `t_R`: the front shoe gone, the rear as it is at `t_F`.
+    fn start_tip_off(&mut self, t_r: f64) {
+        self.stage = Stage {
+            phase: Phase::TipOff,
+            on: Contacts {
+                rear: self.stage.on.rear,
+                front: false,
+            },
+        };
+        self.t_end = t_r;
+        self.steps_before = 0;
+        self.first_step = INITIAL_STEP;
+    }
+}
+
+/// One launch: the static start, the two-shoe phase to `t_F`, the tip-off phase to `t_R`,
+/// the summary, the regime's verdict on all of it.
+fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, SolveError> {
+    let z0 = static_start(sys)?;
+    let mut scratch = sys.scratch();
+    let t_f = sys.kin.t_f();
+    let t_r = sys.kin.t_r();
+    let mut shoes = ShoeLog::new(params);
+    let start = sample_or_err(sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)?;
+    check_at_rest(params, &start)?;
     rec.record(start);
 
-    let mut pr = PhaseRun {
-        sys,
-        stage: Stage::captive(Phase::TwoShoe),
-        t_end: t_f,
-        dt: params.output_dt,
-        next: 1,
-        max_steps: params.solver.max_steps,
-        steps_before: 0,
-        first_step: INITIAL_STEP,
-        last_step: INITIAL_STEP,
-        own_dense: hermite_dense(params.solver.method),
-        violation: None,
-        watch: [Watch::Nothing; 2],
-    };
+    let mut pr = PhaseRun::two_shoe(params, sys, t_f);
     // An error at or after the instant the launch left the regime is explained by that: out
     // of regime. (`takeoff` evaluates some two-shoe grid points only after the tip-off phase:
     // an error there is dated by its own time, as `simulate` meets it.)
@@ -594,16 +620,7 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
     rec.record(at_t_f);
     shoes.leaves(1, t_f);
 
-    pr.stage = Stage {
-        phase: Phase::TipOff,
-        on: Contacts {
-            rear: pr.stage.on.rear,
-            front: false,
-        },
-    };
-    pr.t_end = t_r;
-    pr.steps_before = 0;
-    pr.first_step = INITIAL_STEP;
+    pr.start_tip_off(t_r);
     let (z_r, stats_tip_off) =
         run_phase(params, &mut pr, &mut shoes, t_f, z_f, rec).map_err(|e| after(&pr, rec, e))?;
     let at_t_r =
@@ -800,8 +817,7 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
 /// The check only a finished summary allows: every number of it finite (the pitch on the
 /// output grid and at every step end was checked as the launch went).
 fn summary_violation(s: &Summary) -> Option<Violation> {
-    summary_values(s)
-        .into_iter()
+    s.fields()
         .find(|(_, v)| !v.is_finite())
         .map(|(name, _)| Violation {
             check: Check::NonFinite,
@@ -811,44 +827,6 @@ fn summary_violation(s: &Summary) -> Option<Violation> {
             x: None,
             detail: Detail::Output(name.to_string()),
         })
-}
-
-/// Every number of a summary that must be finite, by name (the guideway-formulation pitch is
-/// undefined in tip-off by design, NaN at `t_R`, and not among them).
-fn summary_values(s: &Summary) -> [(&'static str, f64); 30] {
-    let (a, b) = (&s.at_t_f, &s.at_t_r);
-    [
-        ("theta at t_F", a.theta),
-        ("theta_dot at t_F", a.theta_dot),
-        ("theta_dot_plain at t_F", a.theta_dot_plain),
-        ("theta_r at t_F", a.theta_r),
-        ("theta_r_dot at t_F", a.theta_r_dot),
-        ("w_cg at t_F", a.w_cg),
-        ("w_cg_dot at t_F", a.w_cg_dot),
-        ("lambda_1 at t_F", a.lambda_1),
-        ("lambda_2 at t_F", a.lambda_2),
-        ("zeta_dot at t_F", a.zeta_dot),
-        ("theta_guideway at t_F", a.theta_guideway),
-        ("theta_guideway_dot at t_F", a.theta_guideway_dot),
-        ("theta at t_R", b.theta),
-        ("theta_dot at t_R", b.theta_dot),
-        ("theta_dot_plain at t_R", b.theta_dot_plain),
-        ("theta_r at t_R", b.theta_r),
-        ("theta_r_dot at t_R", b.theta_r_dot),
-        ("w_cg at t_R", b.w_cg),
-        ("w_cg_dot at t_R", b.w_cg_dot),
-        ("lambda_1 at t_R", b.lambda_1),
-        ("lambda_2 at t_R", b.lambda_2),
-        ("zeta_dot at t_R", b.zeta_dot),
-        ("t_F", s.t_f),
-        ("t_R", s.t_r),
-        ("max |theta|", s.max_abs_theta.value),
-        ("min lambda_1", s.min_lambda_1.value),
-        ("max lambda_1", s.max_lambda_1.value),
-        ("min lambda_2", s.min_lambda_2.value),
-        ("max lambda_2", s.max_lambda_2.value),
-        ("max drift", s.max_drift),
-    ]
 }
 
 fn out_of_regime(v: Violation, summary: Option<Summary>, then: Option<SolveError>) -> SolveError {
@@ -978,8 +956,12 @@ fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String)
     }
 }
 
+/// Integrate one segment with `solver` (a fresh integrator at the segment's start), step by
+/// step ([`Driver`]): take the step's Hermite data, scan it for a watched event, check the
+/// regime at its end, sample the output grid points it passes, move the stop time on, until
+/// the phase end or the event. Returns the state at the end, the statistics and the event.
 fn drive<'a, Eqn, S>(
-    mut solver: S,
+    solver: S,
     pr: &mut PhaseRun<'_>,
     rec: &mut Recorder,
 ) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError>
@@ -987,112 +969,276 @@ where
     Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
-    let sys = pr.sys;
-    let phase = pr.stage.phase;
-    let stage = pr.stage;
-    let watcher = Watcher {
-        stage,
-        watch: pr.watch,
-        t_end: pr.t_end,
+    let mut d = Driver::new(solver, pr, rec)?;
+    let mut buffer = {
+        let st = d.solver.state();
+        StepBuffer::new(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
     };
-    // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the weighted
-    // state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and atol <= 1e-11
-    // that is ~1e-17 s, below the minimum step. Start every phase from a fixed trial step
-    // instead; the error control shrinks it where needed.
-    *solver.state_mut().h = pr.first_step;
-    let mut scratch = sys.scratch();
-    let n = sys.nstates();
-    let nq = n / 2;
-    let mut buf = vec![0.0; n];
-    let mut dense = solver.state().y.clone();
-    let mut psi = sys.psi_buffer();
-    // The step's Hermite data [u0, u1, h y0', h y1'] (module `grid`) and y0'.
-    let mut hermite = vec![0.0; 4 * n];
-    let mut dy0 = solver.state().dy.inner().as_slice().to_vec();
-    let mut t0 = solver.state().t;
-    hermite[..n].copy_from_slice(solver.state().y.inner().as_slice());
-    // Stop at every kink of the thrust (the end of the ramp `t_b`, a curve's points, the rail
-    // stop's release) that falls inside the phase: the right-hand side has a kink or a jump
-    // in `t` there, which a step should not straddle (the error control would shrink the step
-    // around it anyway, and a screened step must be smooth; module `grid`).
-    let t_end = pr.t_end;
-    let next_stop = |after: f64| {
-        sys.kin
+    let event = loop {
+        let reason = d.step()?;
+        let step = d.take_step(&mut buffer);
+        // A watched event in the step ends the segment there (resting shoes only).
+        let event = d.scan_events(&step);
+        d.check_regime(event.as_ref());
+        let t_cut = event.as_ref().map_or(step.t1, |(found, _)| found.t);
+        let points = d.pass_grid(t_cut);
+        #[cfg(test)]
+        if d.pr.own_dense {
+            check_dense_output(&d.solver, &step);
+        }
+        d.sample_grid(&step, points, event.is_some())?;
+        if event.is_some() {
+            break event;
+        }
+        // The end of this step starts the next.
+        buffer.advance(d.solver.state().dy.inner().as_slice());
+        if d.next_stop(reason)? {
+            break None;
+        }
+        d.check_budget()?;
+    };
+    Ok(d.finish(event))
+}
+
+/// The Hermite data of the step just taken, `[u0, u1, h y0', h y1']` (module `grid`), kept
+/// while the integrator moves on; the end of one step is the start of the next.
+struct StepBuffer {
+    n: usize,
+    t0: f64,
+    t1: f64,
+    data: Vec<f64>,
+    /// `y'` at the step's start.
+    dy0: Vec<f64>,
+}
+
+impl StepBuffer {
+    /// At the segment's start `(t0, y0, y0')`.
+    fn new(t0: f64, y0: &[f64], dy0: &[f64]) -> Self {
+        let n = y0.len();
+        let mut data = vec![0.0; 4 * n];
+        data[..n].copy_from_slice(y0);
+        Self {
+            n,
+            t0,
+            t1: t0,
+            data,
+            dy0: dy0.to_vec(),
+        }
+    }
+
+    /// The step from the buffer's start to `(t1, y1, y1')`.
+    fn take(&mut self, t1: f64, y1: &[f64], dy1: &[f64]) -> Hermite<'_> {
+        let n = self.n;
+        let h = t1 - self.t0;
+        let (_, rest) = self.data.split_at_mut(n);
+        let (u1, rest) = rest.split_at_mut(n);
+        let (f0, f1) = rest.split_at_mut(n);
+        u1.copy_from_slice(y1);
+        for (f, d) in f0.iter_mut().zip(&self.dy0) {
+            *f = h * d;
+        }
+        for (f, d) in f1.iter_mut().zip(dy1) {
+            *f = h * d;
+        }
+        self.t1 = t1;
+        Hermite {
+            t0: self.t0,
+            t1,
+            data: &self.data,
+        }
+    }
+
+    /// The next step starts where the one taken ends, with `y1'` there.
+    fn advance(&mut self, dy1: &[f64]) {
+        let n = self.n;
+        self.t0 = self.t1;
+        self.data.copy_within(n..2 * n, 0);
+        self.dy0.copy_from_slice(dy1);
+    }
+}
+
+/// One segment's integration ([`drive`]): the integrator, the phase run it advances, the
+/// recorder it samples into, and the work space of a step.
+struct Driver<'a, 'p, 's, Eqn, S> {
+    solver: S,
+    pr: &'p mut PhaseRun<'s>,
+    rec: &'p mut Recorder,
+    /// The phase and the bearing shoes of the segment.
+    stage: Stage,
+    /// The events watched in the segment.
+    watcher: Watcher,
+    scratch: Scratch,
+    /// Room for one state (interpolated states: event scan, grid samples).
+    buf: Vec<f64>,
+    /// diffsol's dense output at one instant (methods we do not interpolate ourselves).
+    dense: diffsol::NalgebraVec<f64>,
+    psi: Vec<f64>,
+    /// Steps taken in the segment.
+    steps: usize,
+    /// The integrator's stop time: the next kink of the thrust, or the phase end.
+    stop: f64,
+    eqn: PhantomData<&'a Eqn>,
+}
+
+impl<'a, 'p, 's, Eqn, S> Driver<'a, 'p, 's, Eqn, S>
+where
+    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    /// The first trial step set and the first stop time.
+    fn new(
+        mut solver: S,
+        pr: &'p mut PhaseRun<'s>,
+        rec: &'p mut Recorder,
+    ) -> Result<Self, SolveError> {
+        let sys = pr.sys;
+        // diffsol's initial-step heuristic (Hairer's) takes h = 0.01 |y| / |y'| once the
+        // weighted state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and
+        // atol <= 1e-11 that is ~1e-17 s, below the minimum step. Start every phase from a
+        // fixed trial step instead; the error control shrinks it where needed.
+        *solver.state_mut().h = pr.first_step;
+        let scratch = sys.scratch();
+        let buf = vec![0.0; sys.nstates()];
+        let dense = solver.state().y.clone();
+        let psi = sys.psi_buffer();
+        let watcher = Watcher {
+            stage: pr.stage,
+            watch: pr.watch,
+            t_end: pr.t_end,
+        };
+        let mut d = Driver {
+            stage: pr.stage,
+            solver,
+            pr,
+            rec,
+            watcher,
+            scratch,
+            buf,
+            dense,
+            psi,
+            steps: 0,
+            stop: f64::NAN,
+            eqn: PhantomData,
+        };
+        d.stop = d.kink_after(d.solver.state().t);
+        d.set_stop()?;
+        Ok(d)
+    }
+
+    /// The first kink of the thrust after `after` inside the phase (the end of the ramp
+    /// `t_b`, a curve's points, the rail stop's release), else the phase end. The right-hand
+    /// side has a kink or a jump in `t` there, which a step should not straddle (the error
+    /// control would shrink the step around it anyway, and a screened step must be smooth;
+    /// module `grid`): the integrator stops at each.
+    fn kink_after(&self, after: f64) -> f64 {
+        let t_end = self.pr.t_end;
+        self.pr
+            .sys
+            .kin
             .kinks()
             .iter()
             .copied()
             .find(|&k| after < k && k < t_end - 1e-12)
             .unwrap_or(t_end)
-    };
-    let mut stop = next_stop(t0);
-    solver.set_stop_time(stop).map_err(|e| {
-        integration_error(solver.state().t, solver.state().h, 0, phase, e.to_string())
-    })?;
-    let mut steps = 0usize;
-    // The segment's end when a watched event cuts it: the instant and the state there.
-    let mut event: Option<(Found, Vec<f64>)> = None;
-    loop {
+    }
+
+    /// Hand the stop time to the integrator.
+    fn set_stop(&mut self) -> Result<(), SolveError> {
+        let (phase, steps) = (self.stage.phase, self.steps);
+        let solver = &mut self.solver;
+        solver.set_stop_time(self.stop).map_err(|e| {
+            integration_error(
+                solver.state().t,
+                solver.state().h,
+                steps,
+                phase,
+                e.to_string(),
+            )
+        })
+    }
+
+    /// One integrator step.
+    fn step(&mut self) -> Result<OdeSolverStopReason<f64>, SolveError> {
+        let (phase, steps) = (self.stage.phase, self.steps);
+        let solver = &mut self.solver;
         let reason = solver.step().map_err(|e| {
             let st = solver.state();
             integration_error(st.t, st.h, steps, phase, e.to_string())
         })?;
-        steps += 1;
-        let (t1, y1, dy1) = {
-            let st = solver.state();
-            (st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
-        };
-        let h = t1 - t0;
-        pr.last_step = h;
-        {
-            let (_, rest) = hermite.split_at_mut(n);
-            let (u1, rest) = rest.split_at_mut(n);
-            let (f0, f1) = rest.split_at_mut(n);
-            u1.copy_from_slice(y1);
-            for (f, d) in f0.iter_mut().zip(&dy0) {
-                *f = h * d;
-            }
-            for (f, d) in f1.iter_mut().zip(dy1) {
-                *f = h * d;
-            }
+        self.steps += 1;
+        Ok(reason)
+    }
+
+    /// The step just taken, into `buffer`; its size is the phase run's last step.
+    fn take_step<'b>(&mut self, buffer: &'b mut StepBuffer) -> Hermite<'b> {
+        let st = self.solver.state();
+        let step = buffer.take(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice());
+        self.pr.last_step = step.t1 - step.t0;
+        step
+    }
+
+    /// The first watched event in the step and the state there, interpolated; `None` if
+    /// nothing is watched or nothing happens.
+    fn scan_events(&mut self, step: &Hermite<'_>) -> Option<(Found, Vec<f64>)> {
+        if !self.watcher.watching() {
+            return None;
         }
-        let step = Hermite {
-            t0,
-            t1,
-            data: &hermite,
-        };
-        // A watched event in the step ends the segment there (resting shoes only).
-        if watcher.watching() {
-            let mut interp = |t: f64, out: &mut [f64]| {
-                if pr.own_dense {
-                    step.eval(t, out);
-                } else if solver.interpolate_inplace(t, &mut dense).is_ok() {
-                    out.copy_from_slice(dense.inner().as_slice());
-                } else {
-                    out.fill(f64::NAN);
-                }
-            };
-            let span = (t0, t1);
-            let dt = pr.dt;
-            let grid = (pr.next..).map(|i| i as f64 * dt).take_while(|&t| t < t1);
-            if let Some(found) =
-                watcher.scan(sys, span, y1, grid, &mut interp, &mut buf, &mut scratch)
-            {
-                let mut z = vec![0.0; n];
-                interp(found.t, &mut z);
-                event = Some((found, z));
+        let own_dense = self.pr.own_dense;
+        let (solver, dense) = (&self.solver, &mut self.dense);
+        let mut interp = |t: f64, out: &mut [f64]| {
+            if own_dense {
+                step.eval(t, out);
+            } else if solver.interpolate_inplace(t, dense).is_ok() {
+                out.copy_from_slice(dense.inner().as_slice());
+            } else {
+                out.fill(f64::NAN);
             }
-        }
-        let (t_cut, y_cut) = match &event {
+        };
+        let (dt, t1) = (self.pr.dt, step.t1);
+        let grid = (self.pr.next..)
+            .map(|i| i as f64 * dt)
+            .take_while(|&t| t < t1);
+        let y1 = solver.state().y.inner().as_slice();
+        let sys = self.pr.sys;
+        let mut probe = StepProbe {
+            sys,
+            interp: &mut interp,
+            buf: &mut self.buf,
+            scratch: &mut self.scratch,
+        };
+        let found = self
+            .watcher
+            .scan(&mut probe, (step.t0, step.t1), y1, grid)?;
+        let mut z = vec![0.0; sys.nstates()];
+        interp(found.t, &mut z);
+        Some((found, z))
+    }
+
+    /// The regime at the step's end, or at the event that cuts it (until the first
+    /// violation, which the launch keeps going past, for a look).
+    fn check_regime(&mut self, event: Option<&(Found, Vec<f64>)>) {
+        let (t_cut, y_cut) = match event {
             Some((found, z)) => (found.t, z.as_slice()),
-            None => (t1, y1),
+            None => {
+                let st = self.solver.state();
+                (st.t, st.y.inner().as_slice())
+            }
         };
-        if pr.violation.is_none() {
+        if self.pr.violation.is_none() {
+            let sys = self.pr.sys;
+            let phase = self.stage.phase;
+            let nq = sys.nstates() / 2;
             let at = Instant::Step { t: t_cut, phase };
-            pr.violation = sys.regime_check(t_cut, &y_cut[..nq], phase, at, &mut psi);
+            self.pr.violation = sys.regime_check(t_cut, &y_cut[..nq], phase, at, &mut self.psi);
         }
-        // Grid points passed by this step (up to the event that cuts it), strictly before
-        // the phase end (t_F and t_R are recorded exactly by the caller; a grid point within
-        // 1e-12 s of them is the same instant).
+    }
+
+    /// The output grid points the step passes up to `t_cut` (its end, or the event that cuts
+    /// it), strictly before the phase end (`t_F` and `t_R` are recorded exactly by the
+    /// caller; a grid point within 1e-12 s of them is the same instant): their indices, the
+    /// phase run's next point moved past them.
+    fn pass_grid(&mut self, t_cut: f64) -> Range<usize> {
+        let pr = &mut *self.pr;
         let first = pr.next;
         while {
             let tg = pr.next as f64 * pr.dt;
@@ -1100,99 +1246,160 @@ where
         } {
             pr.next += 1;
         }
-        let count = pr.next - first;
-        #[cfg(test)]
-        if pr.own_dense {
-            check_dense_output(&solver, &step);
+        first..pr.next
+    }
+
+    /// Record the step's grid points `points`: the shoe forces screened where the launch
+    /// screens and the step allows it ([`Driver::screen_forces`]), else every point sampled.
+    fn sample_grid(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+        cut: bool,
+    ) -> Result<(), SolveError> {
+        match self.screen_forces(step, &points, cut) {
+            Some(screened) => self.record_screened(step, points, screened),
+            None => self.sample_points(step, points),
         }
-        match rec.screen.as_mut() {
-            // A step whose nodes cannot be evaluated (a non-finite state, a singular contact
-            // matrix) is sampled exactly instead (below), which fails where `simulate` would;
-            // so is a step an event cuts (the forces change their law at the event).
-            Some(screen) if count >= grid::NODES && event.is_none() => {
-                let screened = screen
-                    .screen_step(&step, stage, first, count, pr.dt, &mut buf, |t, z| {
-                        extrema_or_err(sys, t, z, stage, &mut scratch).map(|(_, lambda, _)| lambda)
-                    })
-                    .is_ok();
-                for i in first..pr.next {
-                    let tg = i as f64 * pr.dt;
-                    if screened {
-                        step.eval(tg, &mut buf[..nq]);
-                        rec.record_theta_g(sys, tg, &buf[..nq], stage, &mut psi)?;
-                    } else {
-                        step.eval(tg, &mut buf);
-                        rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
-                    }
-                }
+    }
+
+    /// Screen the shoe forces of the step's grid points (summary-only launches, module
+    /// `grid`): `None` where the launch keeps no screen, the step has fewer than
+    /// [`grid::NODES`] grid points or an event cuts it (the forces change their law at the
+    /// event); else whether its nodes could be evaluated (a step whose nodes cannot be -- a
+    /// non-finite state, a singular contact matrix -- is sampled exactly instead, which
+    /// fails where `simulate` would).
+    fn screen_forces(
+        &mut self,
+        step: &Hermite<'_>,
+        points: &Range<usize>,
+        cut: bool,
+    ) -> Option<bool> {
+        let screen = self.rec.screen.as_mut()?;
+        if points.len() < grid::NODES || cut {
+            return None;
+        }
+        let (sys, stage) = (self.pr.sys, self.stage);
+        let grid = GridPoints {
+            first: points.start,
+            count: points.len(),
+            dt: self.pr.dt,
+        };
+        let scratch = &mut self.scratch;
+        let screened = screen
+            .screen_step(step, stage, grid, &mut self.buf, |t, z| {
+                extrema_or_err(sys, t, z, stage, scratch).map(|(_, lambda, _)| lambda)
+            })
+            .is_ok();
+        Some(screened)
+    }
+
+    /// The grid points of a screened step: the pitch and the constraint values from the
+    /// coordinates alone (or every number, if the screening could not evaluate its nodes).
+    fn record_screened(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+        screened: bool,
+    ) -> Result<(), SolveError> {
+        let (sys, stage, dt) = (self.pr.sys, self.stage, self.pr.dt);
+        let nq = sys.nstates() / 2;
+        for i in points {
+            let tg = i as f64 * dt;
+            if screened {
+                step.eval(tg, &mut self.buf[..nq]);
+                self.rec
+                    .record_theta_g(sys, tg, &self.buf[..nq], stage, &mut self.psi)?;
+            } else {
+                step.eval(tg, &mut self.buf);
+                self.rec
+                    .record_state(sys, tg, &self.buf, stage, &mut self.scratch)?;
             }
-            _ => {
-                for i in first..pr.next {
-                    let tg = i as f64 * pr.dt;
-                    if pr.own_dense {
-                        step.eval(tg, &mut buf);
-                    } else {
-                        solver.interpolate_inplace(tg, &mut dense).map_err(|e| {
-                            integration_error(tg, solver.state().h, steps, phase, e.to_string())
-                        })?;
-                        buf.copy_from_slice(dense.inner().as_slice());
-                    }
-                    rec.record_state(sys, tg, &buf, stage, &mut scratch)?;
-                }
+        }
+        Ok(())
+    }
+
+    /// The grid points of a step, each sampled exactly from the dense output (ours or
+    /// diffsol's).
+    fn sample_points(
+        &mut self,
+        step: &Hermite<'_>,
+        points: Range<usize>,
+    ) -> Result<(), SolveError> {
+        let (sys, stage, dt) = (self.pr.sys, self.stage, self.pr.dt);
+        let (phase, steps) = (stage.phase, self.steps);
+        for i in points {
+            let tg = i as f64 * dt;
+            if self.pr.own_dense {
+                step.eval(tg, &mut self.buf);
+            } else {
+                let solver = &self.solver;
+                solver
+                    .interpolate_inplace(tg, &mut self.dense)
+                    .map_err(|e| {
+                        integration_error(tg, solver.state().h, steps, phase, e.to_string())
+                    })?;
+                self.buf.copy_from_slice(self.dense.inner().as_slice());
             }
+            self.rec
+                .record_state(sys, tg, &self.buf, stage, &mut self.scratch)?;
         }
-        if event.is_some() {
-            break;
-        }
-        // The end of this step starts the next.
-        t0 = t1;
-        hermite.copy_within(n..2 * n, 0);
-        dy0.copy_from_slice(solver.state().dy.inner().as_slice());
+        Ok(())
+    }
+
+    /// At a stop the integrator reached: true at the phase end, else the next stop set.
+    fn next_stop(&mut self, reason: OdeSolverStopReason<f64>) -> Result<bool, SolveError> {
         if let OdeSolverStopReason::TstopReached = reason {
-            if stop == pr.t_end {
-                break;
+            if self.stop == self.pr.t_end {
+                return Ok(true);
             }
-            stop = next_stop(stop);
-            solver.set_stop_time(stop).map_err(|e| {
-                integration_error(
-                    solver.state().t,
-                    solver.state().h,
-                    steps,
-                    phase,
-                    e.to_string(),
-                )
-            })?;
+            self.stop = self.kink_after(self.stop);
+            self.set_stop()?;
         }
-        if pr.steps_before + steps >= pr.max_steps {
-            let st = solver.state();
+        Ok(false)
+    }
+
+    /// The phase's step budget (`solver.max_steps`, over all its segments).
+    fn check_budget(&self) -> Result<(), SolveError> {
+        if self.pr.steps_before + self.steps >= self.pr.max_steps {
+            let st = self.solver.state();
             return Err(SolveError::StepBudget {
                 t: st.t,
                 h: st.h,
-                max_steps: pr.max_steps,
-                phase,
-                t_end: pr.t_end,
+                max_steps: self.pr.max_steps,
+                phase: self.stage.phase,
+                t_end: self.pr.t_end,
             });
         }
+        Ok(())
     }
-    // Skip grid points that coincide with the phase end.
-    if event.is_none() {
-        while (pr.next as f64 * pr.dt) <= pr.t_end + 1e-12 {
-            pr.next += 1;
+
+    /// The segment's end: the grid points at the phase end skipped (unless an event cut the
+    /// segment), the statistics, the state there.
+    fn finish(self, event: Option<(Found, Vec<f64>)>) -> (Vec<f64>, Stats, Option<Found>) {
+        if event.is_none() {
+            while (self.pr.next as f64 * self.pr.dt) <= self.pr.t_end + 1e-12 {
+                self.pr.next += 1;
+            }
+        }
+        let st = self.solver.get_statistics();
+        let stats = Stats {
+            steps: st.number_of_steps,
+            error_test_failures: st.number_of_error_test_failures,
+            newton_iterations: st.number_of_nonlinear_solver_iterations,
+            newton_failures: st.number_of_nonlinear_solver_fails,
+            linear_setups: st.number_of_linear_solver_setups,
+            rhs_evals: 0,
+        };
+        match event {
+            Some((found, z)) => (z, stats, Some(found)),
+            None => (
+                self.solver.state().y.inner().as_slice().to_vec(),
+                stats,
+                None,
+            ),
         }
     }
-    let st = solver.get_statistics();
-    let stats = Stats {
-        steps: st.number_of_steps,
-        error_test_failures: st.number_of_error_test_failures,
-        newton_iterations: st.number_of_nonlinear_solver_iterations,
-        newton_failures: st.number_of_nonlinear_solver_fails,
-        linear_setups: st.number_of_linear_solver_setups,
-        rhs_evals: 0,
-    };
-    Ok(match event {
-        Some((found, z)) => (z, stats, Some(found)),
-        None => (solver.state().y.inner().as_slice().to_vec(), stats, None),
-    })
 }
 
 #[cfg(test)]
