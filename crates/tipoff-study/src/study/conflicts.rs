@@ -1,0 +1,337 @@
+//! What a study must not pin or set twice, checked before anything is expanded: no field set
+//! by two axes (a set's fields count as its axis's), a derived ratio axis owns its guideway
+//! field, `[couplings] r1_d = "follows_d"` alone sets `r1_d`, the defaults that follow other
+//! fields (`d_r`, `j`) are not pinned while what they follow varies, axis names are free
+//! columns; and an uncertain quantity is neither an axis nor pinned, nor a thrust-ramp
+//! parameter where the thrust is a motor curve.
+
+use super::check::Builder;
+use super::grid::{has, Axis, AxisKind, AxisValue};
+use super::names::RESERVED;
+use super::plan::Point;
+use super::sampled::{Sampling, Target};
+use super::schema::{Couplings, R1Coupling};
+use crate::error::StudyError;
+use crate::outputs;
+use crate::text::excerpt;
+
+impl Builder<'_> {
+    /// Structural checks: what a study must not pin or set twice.
+    pub(super) fn conflicts(
+        &self,
+        axes: &[Axis],
+        base_fields: &[String],
+        couplings: Couplings,
+    ) -> Result<(), StudyError> {
+        self.ratio_axes_own_their_fields(axes, base_fields)?;
+        self.one_axis_per_field(axes)?;
+        self.r1_d_follows_d_alone(axes, couplings)?;
+        self.followers_not_pinned(axes, base_fields)
+    }
+
+    /// A derived ratio axis owns its guideway field: one such axis, and neither `[base]` nor
+    /// another axis sets the field.
+    fn ratio_axes_own_their_fields(
+        &self,
+        axes: &[Axis],
+        base_fields: &[String],
+    ) -> Result<(), StudyError> {
+        for (kind, field, what) in [
+            (
+                AxisKind::MassRatio,
+                "rho_g_a_g",
+                "rho_g_a_g = m_v / (M_r l_g)",
+            ),
+            (
+                AxisKind::RigidityRatio,
+                "e_g_i_g",
+                "e_g_i_g = e_v_i_v / R_r",
+            ),
+        ] {
+            let owners: Vec<usize> = (0..axes.len()).filter(|&a| axes[a].kind == kind).collect();
+            let Some(&owner) = owners.first() else {
+                continue;
+            };
+            if owners.len() > 1 {
+                return Err(self.err(
+                    format!("axis[{}].param", owners[1]),
+                    format!("a second `{}` axis", axes[owner].name),
+                ));
+            }
+            let reason = format!(
+                "`{field}` is set by the {} axis (axis[{owner}]: {what}); remove it here",
+                axes[owner].name
+            );
+            if has(base_fields, field) {
+                return Err(self.err(format!("base.{field}"), reason));
+            }
+            for (a, ax) in axes.iter().enumerate() {
+                if a != owner && has(&ax.fields, field) {
+                    return Err(self.err(self.field_key(a, ax, field), reason));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// No field is set by two axes: the later would override the earlier at every point, and
+    /// the earlier's column would show values that no launch uses. The fields of a
+    /// categorical axis (any set's, a `model` preset's included) count as that axis's.
+    fn one_axis_per_field(&self, axes: &[Axis]) -> Result<(), StudyError> {
+        for (b, bx) in axes.iter().enumerate() {
+            for field in &bx.fields {
+                let Some(a) = axes[..b].iter().position(|ax| has(&ax.fields, field)) else {
+                    continue;
+                };
+                let (first, second) = (excerpt(&axes[a].name), excerpt(&bx.name));
+                return Err(self.err(
+                    self.field_key(b, bx, field),
+                    format!("`{field}` is set by two axes, axis[{a}] `{first}` and axis[{b}] `{second}`: every launch would take axis[{b}]'s value while the column `{first}` shows axis[{a}]'s; vary `{field}` on one axis only (to pair its values with another axis's, give both the same `group`)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[couplings] r1_d = "follows_d"` sets `r1_d` from `d`: no axis may also set it.
+    fn r1_d_follows_d_alone(&self, axes: &[Axis], couplings: Couplings) -> Result<(), StudyError> {
+        if couplings.r1_d != R1Coupling::FollowsD {
+            return Ok(());
+        }
+        match axes.iter().enumerate().find(|(_, ax)| has(&ax.fields, "r1_d")) {
+            Some((a, ax)) => Err(self.err(
+                self.field_key(a, ax, "r1_d"),
+                "[couplings] r1_d = \"follows_d\" sets r1_d from d; remove it here (set the ratio through r1_d and d in [base])",
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Defaults that follow other fields (`d_r`, `j`) must not be pinned in `[base]` or a set
+    /// while an axis varies what they follow.
+    fn followers_not_pinned(
+        &self,
+        axes: &[Axis],
+        base_fields: &[String],
+    ) -> Result<(), StudyError> {
+        for (field, follows, rule) in [
+            (
+                "d_r",
+                ["d", "l_v"],
+                "d_r = (l_v - d)/2 (docs/MODEL.md, Section 4)",
+            ),
+            ("j", ["rho_v_a_v", "l_v"], "j = m_v l_v^2 / 12"),
+        ] {
+            let varies = |except: Option<usize>| {
+                axes.iter().enumerate().find(|(a, ax)| {
+                    Some(*a) != except && follows.iter().any(|f| has(&ax.fields, f))
+                })
+            };
+            if has(base_fields, field) {
+                if let Some((a, ax)) = varies(None) {
+                    return Err(self.err(
+                        format!("base.{field}"),
+                        format!("pins `{field}` while axis[{a}] `{}` varies {}; leave it unset so that it follows them ({rule}), or vary it on an axis", ax.name, follows.join("/")),
+                    ));
+                }
+            }
+            for (a, ax) in axes.iter().enumerate() {
+                if ax.kind == AxisKind::Sets && has(&ax.fields, field) {
+                    if let Some((b, bx)) = varies(Some(a)) {
+                        return Err(self.err(
+                            self.field_key(a, ax, field),
+                            format!("pins `{field}` while axis[{b}] `{}` varies {}; leave it unset so that it follows them ({rule})", bx.name, follows.join("/")),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The key where an axis sets a field (the first set member that does, for sets).
+    fn field_key(&self, a: usize, ax: &Axis, field: &str) -> String {
+        if ax.kind == AxisKind::Sets {
+            for (i, v) in ax.values.iter().enumerate() {
+                if let AxisValue::Set { fields, .. } = v {
+                    if fields.iter().any(|f| f == field) {
+                        return format!("axis[{a}].sets[{i}].{field}");
+                    }
+                }
+            }
+        }
+        format!("axis[{a}].param")
+    }
+
+    /// Axis names are table columns: none reserved, none twice.
+    pub(super) fn axis_names(&self, axes: &[Axis]) -> Result<(), StudyError> {
+        for (a, ax) in axes.iter().enumerate() {
+            let name = excerpt(&ax.name);
+            let reserved = format!("`{name}` is a column name the table reserves for an output or its own use; name the axis otherwise");
+            let twin = axes[..a].iter().position(|b| b.name == ax.name);
+            let twice = format!(
+                "axis[{}] is named `{name}` too; give one a `name`",
+                twin.unwrap_or_default()
+            );
+            let key = format!("axis[{a}].name");
+            let taken = RESERVED.contains(&ax.name.as_str()) || outputs::find(&ax.name).is_some();
+            self.refuse_first(&[(taken, key.clone(), reserved), (twin.is_some(), key, twice)])?;
+        }
+        Ok(())
+    }
+}
+
+impl Builder<'_> {
+    /// What an uncertain quantity must not meet: an axis that sets the same field, a
+    /// `[base]` value or coupling that pins it (or what it follows).
+    pub(super) fn sampled_conflicts(
+        &self,
+        sm: &Sampling,
+        axes: &[Axis],
+        base_fields: &[String],
+        couplings: Couplings,
+    ) -> Result<(), StudyError> {
+        let has = |fields: &[String], f: &str| fields.iter().any(|x| x == f);
+        for (j, q) in sm.uncertain.iter().enumerate() {
+            let key = format!("uncertain[{j}].param");
+            let field = match &q.target {
+                Target::Field(f) => f.as_str(),
+                Target::MassRatio => "rho_g_a_g",
+                Target::RigidityRatio => "e_g_i_g",
+            };
+            if let Some((a, ax)) = axes
+                .iter()
+                .enumerate()
+                .find(|(_, ax)| has(&ax.fields, field))
+            {
+                return Err(self.err(
+                    key,
+                    format!("`{field}` is set by axis[{a}] `{}` as well: a quantity is either an axis or uncertain; sample it at every grid point by removing it from the axis", ax.name),
+                ));
+            }
+            if q.target != Target::Field(field.into()) && has(base_fields, field) {
+                return Err(self.err(
+                    key,
+                    format!("the uncertain {} sets `{field}`, which [base] pins (base.{field}); remove base.{field}", q.param),
+                ));
+            }
+            if field == "r1_d" && couplings.r1_d == R1Coupling::FollowsD {
+                return Err(self.err(
+                    key,
+                    "[couplings] r1_d = \"follows_d\" sets r1_d from d at every point; sample d (r1_d follows it) or drop the coupling",
+                ));
+            }
+            // d_r and j follow other fields unless pinned: sampling them pins them, so what
+            // they follow must not vary; a [base] pin must not hold them while it does.
+            for (follower, follows) in [("d_r", ["d", "l_v"]), ("j", ["rho_v_a_v", "l_v"])] {
+                let varied = |f: &str| {
+                    axes.iter().any(|ax| has(&ax.fields, f))
+                        || sm
+                            .uncertain
+                            .iter()
+                            .any(|u| u.target == Target::Field(f.into()))
+                };
+                if field == follower {
+                    if let Some(f) = follows.iter().find(|f| varied(f)) {
+                        return Err(self.err(
+                            key,
+                            format!("sampling `{follower}` pins it while `{f}` varies, which it follows by default; sample `{f}` alone"),
+                        ));
+                    }
+                }
+                if follows.contains(&field) && has(base_fields, follower) {
+                    return Err(self.err(
+                        key,
+                        format!("base.{follower} pins `{follower}` while `{field}` is sampled, which it follows by default; remove base.{follower}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A sampled `p_max` or `t_b` where a point's thrust is a motor curve
+    /// (`thrust_curve`): the ramp they describe is not used there, so the samples would be
+    /// silently ignored. Sample `thrust_scale` instead.
+    pub(super) fn no_ramp_under_a_curve(
+        &self,
+        sm: &Sampling,
+        points: &[Point],
+    ) -> Result<(), StudyError> {
+        let Some(curve) = points.iter().find(|p| p.params.thrust_curve.is_some()) else {
+            return Ok(());
+        };
+        for (j, q) in sm.uncertain.iter().enumerate() {
+            if matches!(q.param.as_str(), "p_max" | "t_b") {
+                return Err(self.err(
+                    format!("uncertain[{j}].param"),
+                    format!("`{}` describes the thrust ramp, and point {} (at least) takes its thrust from a `thrust_curve`: sample `thrust_scale` (a factor on the curve) instead", q.param, curve.index),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::study::testing::{key_of, plan};
+
+    #[test]
+    fn shoe_distance_couplings() {
+        let p = plan(
+            "[couplings]\nr1_d = \"follows_d\"\n[[axis]]\nparam = \"d\"\nfrom = 2.0\nto = 3.7\nsteps = 17\n",
+        )
+        .unwrap();
+        for x in &p.points {
+            assert!((x.params.r1_d / x.params.d - 2.5 / 3.7).abs() < 1e-15);
+            assert_eq!(x.params.d_r(), (4.0 - x.params.d) / 2.0);
+            assert_eq!(x.params.zeta_f(), 8.0 - x.params.d - 0.1);
+        }
+        assert_eq!(p.points[17].params.r1_d, 2.5);
+        assert_eq!(p.points[3].params.d, 2.3);
+        let e = plan("[base]\nd_r = 0.15\n[[axis]]\nparam = \"d\"\nvalues = [3.0]\n").unwrap_err();
+        let (k, r) = key_of(e);
+        assert_eq!(k, "base.d_r");
+        assert!(r.contains("axis[0]"), "{r}");
+        let e = plan("[base]\nzeta_f = 4.2\n").unwrap_err();
+        assert_eq!(key_of(e).0, "base.zeta_f");
+        let e = plan("[[axis]]\nparam = \"zeta_f\"\nvalues = [4.2]\n").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[0].param");
+        let e =
+            plan("[couplings]\nr1_d = \"follows_d\"\n[[axis]]\nparam = \"r1_d\"\nvalues = [2.0]\n")
+                .unwrap_err();
+        assert_eq!(key_of(e).0, "axis[0].param");
+        // d_r on its own axis is explicit and allowed.
+        assert!(plan("[[axis]]\nparam = \"d_r\"\nvalues = [0.1, 0.15]\n").is_ok());
+    }
+
+    #[test]
+    fn one_field_is_set_by_one_axis_only() {
+        // Column `a` would show 6/7 while every launch used 8/9.
+        let (k, r) = key_of(plan("[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n").unwrap_err());
+        assert_eq!(k, "axis[1].param");
+        assert!(
+            r.starts_with("`l_g` is set by two axes, axis[0] `a` and axis[1] `b`"),
+            "{r}"
+        );
+        // Zipped is no different.
+        let e = plan("[study]\ncombine = \"zip\"\n[[axis]]\nparam = \"l_g\"\nname = \"a\"\nvalues = [6, 7]\n[[axis]]\nparam = \"l_g\"\nname = \"b\"\nvalues = [8, 9]\n").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[1].param");
+        // A set's field counts as its axis's, whichever axis comes first.
+        let l_g = "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n";
+        let sets =
+            "[[axis]]\nname = \"s\"\nsets = [{ label = \"x\" }, { label = \"y\", l_g = 9 }]\n";
+        let (k, r) = key_of(plan(&format!("{l_g}{sets}")).unwrap_err());
+        assert_eq!(k, "axis[1].sets[1].l_g");
+        assert!(r.contains("axis[0] `l_g` and axis[1] `s`"), "{r}");
+        let (k, r) = key_of(plan(&format!("{sets}{l_g}")).unwrap_err());
+        assert_eq!(k, "axis[1].param");
+        assert!(r.contains("axis[0] `s` and axis[1] `l_g`"), "{r}");
+        // So do the fields of a `model` preset.
+        let e = plan("[[axis]]\nparam = \"model\"\nvalues = [\"elastic_elastic\", \"rigid_elastic\"]\n[[axis]]\nname = \"ei\"\nsets = [{ label = \"soft\", e_v_i_v = 1.2e6 }]\n").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[1].sets[0].e_v_i_v");
+        // Different fields, or [base] and an axis, are fine.
+        assert!(plan(&format!("[base]\nl_g = 10.0\n{l_g}[[axis]]\nname = \"s\"\nsets = [{{ label = \"x\", d = 3.0 }}]\n")).is_ok());
+    }
+}
