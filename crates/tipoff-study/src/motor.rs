@@ -92,11 +92,53 @@ pub type Parsed = (Option<EngHeader>, Vec<[f64; 2]>, Vec<usize>);
 
 /// Parse a motor file's text; `eng`: RASP, else CSV.
 pub fn parse(text: &str, eng: bool) -> Result<Parsed, MotorError> {
-    let mut header = None;
-    let mut points: Vec<[f64; 2]> = Vec::new();
-    let mut lines = Vec::new();
+    let mut reader = Reader {
+        eng,
+        header: None,
+        points: Vec::new(),
+        lines: Vec::new(),
+    };
     for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
+        reader.line(i + 1, raw)?;
+    }
+    reader.finish()
+}
+
+/// What [`parse`] has read so far.
+struct Reader {
+    /// RASP (else CSV).
+    eng: bool,
+    header: Option<EngHeader>,
+    points: Vec<[f64; 2]>,
+    /// The line of each point; a 0 first while a CSV header is the only line read.
+    lines: Vec<usize>,
+}
+
+impl Reader {
+    /// Line `line` (from 1): skipped (blank, a comment), the header, or a point.
+    fn line(&mut self, line: usize, raw: &str) -> Result<(), MotorError> {
+        let Some(fields) = self.fields(raw) else {
+            return Ok(());
+        };
+        if self.eng && self.header.is_none() {
+            self.header = Some(rasp_header(&fields, line)?);
+            return Ok(());
+        }
+        if !self.eng
+            && self.points.is_empty()
+            && self.lines.is_empty()
+            && fields.iter().any(|f| f.parse::<f64>().is_err())
+        {
+            // The CSV header (time_s,thrust_n).
+            self.lines.push(0);
+            return Ok(());
+        }
+        self.point(&fields, line)
+    }
+
+    /// The fields of a line, `None` for one without any (blank, or a comment).
+    fn fields<'t>(&self, raw: &'t str) -> Option<Vec<&'t str>> {
+        let eng = self.eng;
         let body = if eng {
             raw.split(';').next().unwrap_or("")
         } else {
@@ -104,40 +146,17 @@ pub fn parse(text: &str, eng: bool) -> Result<Parsed, MotorError> {
         }
         .trim();
         if body.is_empty() || (!eng && body.starts_with('#')) {
-            continue;
+            return None;
         }
-        let fields: Vec<&str> = if eng {
+        Some(if eng {
             body.split_whitespace().collect()
         } else {
             body.split(',').map(str::trim).collect()
-        };
-        if eng && header.is_none() {
-            if fields.len() != 7 {
-                return Err(err(line, format!(
-                    "the RASP header must have 7 fields (name diameter_mm length_mm delays propellant_kg total_kg maker), not {}",
-                    fields.len()
-                )));
-            }
-            header = Some(EngHeader {
-                name: fields[0].to_string(),
-                diameter_mm: number(fields[1], line, "the diameter")?,
-                length_mm: number(fields[2], line, "the length")?,
-                delays: fields[3].to_string(),
-                propellant_kg: number(fields[4], line, "the propellant mass")?,
-                total_kg: number(fields[5], line, "the total mass")?,
-                maker: fields[6].to_string(),
-            });
-            continue;
-        }
-        if !eng
-            && points.is_empty()
-            && lines.is_empty()
-            && fields.iter().any(|f| f.parse::<f64>().is_err())
-        {
-            // The CSV header (time_s,thrust_n).
-            lines.push(0);
-            continue;
-        }
+        })
+    }
+
+    /// A `time thrust` line: two finite numbers, neither negative, the time after the last.
+    fn point(&mut self, fields: &[&str], line: usize) -> Result<(), MotorError> {
         if fields.len() != 2 {
             return Err(err(
                 line,
@@ -155,7 +174,7 @@ pub fn parse(text: &str, eng: bool) -> Result<Parsed, MotorError> {
         if f < 0.0 {
             return Err(err(line, format!("negative thrust {f} N at t = {t} s")));
         }
-        if let Some(&[before, _]) = points.last() {
+        if let Some(&[before, _]) = self.points.last() {
             if t <= before {
                 return Err(err(
                     line,
@@ -163,34 +182,65 @@ pub fn parse(text: &str, eng: bool) -> Result<Parsed, MotorError> {
                 ));
             }
         }
-        points.push([t, f]);
-        lines.push(line);
+        self.points.push([t, f]);
+        self.lines.push(line);
+        Ok(())
     }
-    if !eng && lines.first() == Some(&0) {
-        lines.remove(0);
-    }
-    if eng && header.is_none() {
-        return Err(err(
-            0,
-            "no RASP header line (name diameter_mm length_mm delays propellant_kg total_kg maker)",
-        ));
-    }
-    if let Some(&[t0, _]) = points.first() {
-        if t0 > 0.0 {
-            points.insert(0, [0.0, 0.0]);
-            lines.insert(0, 0);
+
+    /// The file read: a RASP file has its header, the curve starts at `t = 0` (a `(0, 0)`
+    /// inserted) and has at least two points.
+    fn finish(self) -> Result<Parsed, MotorError> {
+        let Reader {
+            eng,
+            header,
+            mut points,
+            mut lines,
+        } = self;
+        if !eng && lines.first() == Some(&0) {
+            lines.remove(0);
         }
+        if eng && header.is_none() {
+            return Err(err(
+                0,
+                "no RASP header line (name diameter_mm length_mm delays propellant_kg total_kg maker)",
+            ));
+        }
+        if let Some(&[t0, _]) = points.first() {
+            if t0 > 0.0 {
+                points.insert(0, [0.0, 0.0]);
+                lines.insert(0, 0);
+            }
+        }
+        if points.len() < 2 {
+            return Err(err(
+                0,
+                format!(
+                    "a thrust curve needs at least 2 points, the file has {}",
+                    points.len()
+                ),
+            ));
+        }
+        Ok((header, points, lines))
     }
-    if points.len() < 2 {
-        return Err(err(
-            0,
-            format!(
-                "a thrust curve needs at least 2 points, the file has {}",
-                points.len()
-            ),
-        ));
+}
+
+/// The RASP header at `line`: `name diameter_mm length_mm delays propellant_kg total_kg maker`.
+fn rasp_header(fields: &[&str], line: usize) -> Result<EngHeader, MotorError> {
+    if fields.len() != 7 {
+        return Err(err(line, format!(
+            "the RASP header must have 7 fields (name diameter_mm length_mm delays propellant_kg total_kg maker), not {}",
+            fields.len()
+        )));
     }
-    Ok((header, points, lines))
+    Ok(EngHeader {
+        name: fields[0].to_string(),
+        diameter_mm: number(fields[1], line, "the diameter")?,
+        length_mm: number(fields[2], line, "the length")?,
+        delays: fields[3].to_string(),
+        propellant_kg: number(fields[4], line, "the propellant mass")?,
+        total_kg: number(fields[5], line, "the total mass")?,
+        maker: fields[6].to_string(),
+    })
 }
 
 /// Read and check the motor file `given`, relative to `dir`.
