@@ -50,22 +50,22 @@ pub fn to_json(p: &Params) -> Json {
 }
 
 /// The parameters the solver leaves out of its JSON while they hold their defaults (so that
-/// the JSON, and the resume keys, of launches without them stay as they were), with those
-/// defaults: an override table may still set them.
+/// the JSON, and the resume key, of a launch that leaves them at their defaults does not
+/// name them), with those defaults: an override table may still set them.
 fn optional_defaults() -> [(&'static str, Json); 7] {
     [
         (crate::motor::KEY, Json::Null),
         ("thrust_scale", Json::from(1.0)),
         ("rail_stop", Json::Bool(false)),
         ("heading", Json::from(0.0)),
-        // Issue 13: resting shoes, their restitution, a thrust-line offset.
+        // Resting shoes, their restitution, a thrust-line offset.
         ("thrust_offset", Json::from(0.0)),
         (SHOES_KEY, Json::from("captive")),
         ("restitution", Json::from(0.0)),
     ]
 }
 
-/// The `solver.*` options the solver leaves out of its JSON at their defaults (issue 13).
+/// The `solver.*` options the solver leaves out of its JSON at their defaults.
 fn optional_solver_defaults() -> [(&'static str, Json); 2] {
     [
         ("max_events", Json::from(tipoff::DEFAULT_MAX_EVENTS)),
@@ -660,7 +660,7 @@ mod tests {
         assert_eq!(e.key, "axis[0].values[2]");
     }
 
-    /// Issue 13: `shoes` as one word or a per-shoe table (later tables keep the other
+    /// `shoes` as one word or a per-shoe table (later tables keep the other
     /// shoe's kind), the other optional parameters, and the words a bad value is told.
     #[test]
     fn shoes_and_the_contact_options() {
