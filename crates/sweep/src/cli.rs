@@ -1,0 +1,274 @@
+//! The command line of `sweep`: the clap types of every subcommand, their help texts and the
+//! parsers of the values clap cannot check by type (`--jobs`, `--shard`, `--shards`).
+//!
+//! Nothing here runs anything: [`crate::commands`] takes a parsed [`Command`] and does it.
+
+use std::num::NonZeroUsize;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use tipoff_study::run::Shard;
+
+const RUN_EXAMPLES: &str = "\
+Examples:
+  sweep run studies/mass_rigidity.toml
+  sweep run studies/guideway_length.toml --jobs 1 --out /tmp/gl
+  sweep run studies/shoe_distance.toml --force     # discard earlier results, start over
+  sweep run studies/mass_rigidity.toml --plot      # and draw the figures into <out>/figures
+
+Results go to results/<study name>/ (relative to the current directory) unless --out is
+given: points.jsonl (one record per point, appended as points finish), table.csv and
+table.json (grid order, deterministic bytes), <output>.csv contour matrices for two-axis
+studies, run.json (dates, wall times, threads). Rerunning resumes: finished points are
+skipped. --plot draws the figures afterwards, as `sweep plot <out>` does. Exit codes: 0 all
+points ok, 1 some points failed (tables complete), 2 bad input.
+
+On a cluster (README, \"On a cluster\"; scripts/slurm/):
+  sweep run studies/big.toml --shard 3/100 --jobs 4   # shard 3 of 100: indices i % 100 == 3
+  sweep merge studies/big.toml --shards 100           # tables of the whole study
+A shard writes points.K-of-N.jsonl and run.K-of-N.json into the results directory, no tables,
+and exits 0 once each of its points has a record (failed ones included). Without --shard,
+inside a SLURM array task, K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN and
+N = SLURM_ARRAY_TASK_COUNT; --shards N takes K from JOB_COMPLETION_INDEX (Kubernetes Indexed
+Job), AWS_BATCH_JOB_ARRAY_INDEX or SLURM_ARRAY_TASK_ID. A plain run folds the shard files into
+points.jsonl and launches only the points still missing.";
+
+const MERGE_EXAMPLES: &str = "\
+Examples:
+  sweep merge studies/big.toml --shards 100
+  sweep merge studies/big.toml --out /scratch/big
+
+Folds every points.K-of-N.jsonl of the results directory into points.jsonl (each point once;
+the shard files are then deleted, run.K-of-N.json kept) and writes table.csv, table.json and
+the matrices, byte for byte those of a single-machine run. Launches nothing. Idempotent.
+When points have no record, writes no tables, lists them by shard (of --shards N, or of the
+run.K-of-N.json files) with what each shard's run file says, and exits 1; rerun those shards,
+or a plain `sweep run` launches just them. Exit codes: 0 every point present and ok, 1 points
+missing or some failed (tables then complete), 2 bad input.";
+
+const PLOT_EXAMPLES: &str = "\
+Examples:
+  sweep plot results/mass_rigidity                 # contour maps -> results/mass_rigidity/figures/
+  sweep plot results/guideway_length --out /tmp/gl # one curve per EI set
+  sweep plot results/case3                         # a launch's time histories
+  sweep plot results                               # overlay every launch directory in results/
+  sweep plot results/resting_shoes --compare results/mass_rigidity   # and the differences
+
+What is drawn depends on what the directory holds: table.json of a two-axis study: one filled
+contour map per <output>.csv matrix (log axes where the axis is log-spaced), or one line chart
+per matrix with a curve per set; a one-axis study: a line chart per output; history.json (a
+launch): pitch angle, pitch rate and shoe forces against time with t_F and t_R marked (and the
+contact events of resting shoes, with a figure of the gaps while they are off);
+subdirectories holding history.json: pitch angle and rate overlaid. --compare BASE_DIR adds
+compare_<output>: each contour matrix minus BASE_DIR's on the same grid. Each figure is written as
+<name>.svg and <name>.png. Exit codes: 0 ok, 2 nothing to plot or bad input.";
+
+const LAUNCH_EXAMPLES: &str = "\
+Examples:
+  sweep launch studies/case3.toml                  # -> results/case3/history.{csv,json}
+  sweep launch studies/case1.toml --out /tmp/c1.csv
+
+The parameter file holds [base]-style overrides of Table 1 at its top level (Params fields,
+`model`, `rigid`). Exit codes: 0 ok, 1 the launch failed, 2 bad input.";
+
+const REPRODUCE_EXAMPLES: &str = "\
+Examples:
+  sweep reproduce                 # full run -> results/REPRODUCTION.md, results/figures/
+  sweep reproduce --quick         # coarse grids -> results/quick/
+
+Runs the validation launches of Sec. 3 and the studies guideway_length, shoe_distance and
+mass_rigidity (resumable, as `sweep run`), draws Figs. 5-18, and writes REPRODUCTION.md: every
+published number beside ours with its tolerance, every textual claim of Secs. 3-4 with PASS,
+FAIL or REPORTED and the numbers behind it. Exit codes: 0 every published number within its
+tolerance (claims may fail: they are findings), 1 a published number outside its tolerance,
+2 the reproduction could not run.";
+
+const CHECK_EXAMPLES: &str = "\
+Examples:
+  sweep check studies/mass_rigidity.toml
+  sweep check studies/shoe_distance.toml --list    # every point's axis values";
+
+/// `sweep --version`: `0.1.0 (abc1234 2026-12-16)`, the commit as build.rs found it.
+const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("SWEEP_COMMIT"), ")");
+
+/// Design-space sweeps of the tipoff launch solver.
+#[derive(Parser)]
+#[command(
+    name = "sweep",
+    version = VERSION,
+    about,
+    long_about = "Design-space sweeps of the tipoff launch solver (Chou, Cheng & Huang 2013): run \
+study files over grids of launch parameters in parallel and resumably, one launch with its full \
+time history, check a study without running it, or plot results as SVG and PNG. Study files are \
+documented in studies/README.md.",
+    after_help = "Examples:\n  sweep run studies/mass_rigidity.toml --plot\n  sweep launch studies/case3.toml\n  sweep check studies/guideway_length.toml\n  sweep plot results/case3"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run a study: check every point, launch the ones not done yet, write the tables.
+    #[command(after_help = RUN_EXAMPLES)]
+    Run(RunArgs),
+    /// One launch with its full time history (CSV and JSON).
+    #[command(after_help = LAUNCH_EXAMPLES)]
+    Launch(LaunchArgs),
+    /// Reproduce the paper: validation cases, Section 4 studies, figures, REPRODUCTION.md.
+    #[command(after_help = REPRODUCE_EXAMPLES)]
+    Reproduce(ReproduceArgs),
+    /// Draw the figures of a results directory (a study's, a launch's, or a directory of
+    /// launches) as SVG and PNG.
+    #[command(after_help = PLOT_EXAMPLES)]
+    Plot(PlotArgs),
+    /// Fold the shards' records of a study and write its tables (launches nothing).
+    #[command(after_help = MERGE_EXAMPLES)]
+    Merge(MergeArgs),
+    /// Check a study and print its plan without running anything.
+    #[command(after_help = CHECK_EXAMPLES)]
+    Check(CheckArgs),
+}
+
+/// The arguments of `sweep run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Study file (TOML).
+    pub study: PathBuf,
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
+    pub jobs: Option<NonZeroUsize>,
+    /// Results directory (default: results/<study name>).
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// No progress bar and no summary lines (errors are still printed).
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Discard the results already in the directory and start over.
+    #[arg(long)]
+    pub force: bool,
+    /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
+    #[arg(long)]
+    pub plot: bool,
+    /// If another run is writing into the results directory, wait for it to finish and
+    /// resume from its results (default: refuse at once, exit 2).
+    #[arg(long)]
+    pub wait: bool,
+    /// Run only shard K of N (0-based): the grid indices i with i % N == K, records into
+    /// points.K-of-N.jsonl, no tables (merge them with `sweep merge`).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with_all = ["shards", "plot"])]
+    pub shard: Option<Shard>,
+    /// Run shard K of N, K from JOB_COMPLETION_INDEX (Kubernetes Indexed Job),
+    /// AWS_BATCH_JOB_ARRAY_INDEX or SLURM_ARRAY_TASK_ID, the first set.
+    #[arg(long, value_name = "N", value_parser = parse_shards, conflicts_with = "plot")]
+    pub shards: Option<usize>,
+}
+
+/// The arguments of `sweep merge`.
+#[derive(Args)]
+pub struct MergeArgs {
+    /// Study file (TOML), the one the shards ran.
+    pub study: PathBuf,
+    /// Results directory (default: results/<study name>).
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Group missing points by the shards of this count (default: the count of the
+    /// run.K-of-N.json files, if they agree).
+    #[arg(long, value_name = "N", value_parser = parse_shards)]
+    pub shards: Option<usize>,
+    /// No summary lines (errors and missing points are still printed).
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// If a run or shards are writing into the directory, wait for them to finish.
+    #[arg(long)]
+    pub wait: bool,
+}
+
+/// The arguments of `sweep launch`.
+#[derive(Args)]
+pub struct LaunchArgs {
+    /// Parameter file (TOML: overrides of Table 1 at the top level).
+    pub params: PathBuf,
+    /// History CSV file; the JSON goes beside it with extension .json
+    /// (default: results/<file stem>/history.csv).
+    #[arg(short, long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Do not print the summary.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The arguments of `sweep reproduce`.
+#[derive(Args)]
+pub struct ReproduceArgs {
+    /// Coarse Section 4 grids (a quarter of the steps): seconds after the build (README, "Timings").
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory (default: results, or results/quick with --quick).
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Directory of the study files.
+    #[arg(long, value_name = "DIR", default_value = "studies")]
+    pub studies: PathBuf,
+    /// Worker threads (default: all cores; at most the available parallelism).
+    #[arg(short, long, value_parser = parse_jobs)]
+    pub jobs: Option<NonZeroUsize>,
+    /// No progress bars and no summary lines.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Discard earlier study results in the output directory and start over.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The arguments of `sweep plot`.
+#[derive(Args)]
+pub struct PlotArgs {
+    /// Results directory.
+    pub results: PathBuf,
+    /// Where the figures go (default: RESULTS/figures).
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Do not print the files written.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Also draw `compare_<output>`: each contour matrix minus the one of this other study's
+    /// results directory on the same grid (e.g. results/mass_rigidity).
+    #[arg(long, value_name = "BASE_DIR")]
+    pub compare: Option<PathBuf>,
+}
+
+/// The arguments of `sweep check`.
+#[derive(Args)]
+pub struct CheckArgs {
+    /// Study file (TOML).
+    pub study: PathBuf,
+    /// List every point's axis values.
+    #[arg(long)]
+    pub list: bool,
+}
+
+/// `--shard K/N`.
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
+}
+
+/// `--shards N`: a positive shard count.
+fn parse_shards(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("expected a number of shards, at least 1, not `{s}`"))?;
+    if n == 0 {
+        return Err("the shard count must be at least 1, not 0".into());
+    }
+    Ok(n)
+}
+
+/// `--jobs N`: a positive thread count (clap's own message for 0 is about Rust types).
+fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("expected a number of threads, at least 1, not `{s}`"))?;
+    NonZeroUsize::new(n).ok_or_else(|| "must be at least 1".to_string())
+}

@@ -1,0 +1,357 @@
+//! The handlers of `sweep`'s subcommands: each takes its parsed arguments, does the work
+//! through the `tipoff_study` engine (or [`crate::reproduce`], [`crate::figures`],
+//! [`crate::check`]), prints its summary and says whether everything was ok.
+//!
+//! `Ok(true)` is exit 0, `Ok(false)` exit 1 (some points or the launch failed, or a published
+//! number is outside its tolerance), `Err` exit 2; [`crate::main`] maps them.
+
+use std::num::NonZeroUsize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use tipoff_study::run::{run_part, shard, Part};
+use tipoff_study::{launch, Plan, RunOptions, RunReport};
+
+use crate::check;
+use crate::cli::{CheckArgs, Command, LaunchArgs, MergeArgs, PlotArgs, ReproduceArgs, RunArgs};
+use crate::figures;
+use crate::reproduce;
+
+/// `Ok(true)`: everything ok; `Ok(false)`: some points (or the launch) failed.
+pub fn dispatch(command: Command) -> Result<bool> {
+    match command {
+        Command::Run(args) => run_study(args),
+        Command::Launch(args) => launch_one(args),
+        Command::Reproduce(args) => reproduce(args),
+        Command::Plot(args) => plot_results(args),
+        Command::Check(args) => check_study(args),
+        Command::Merge(args) => merge_study(args),
+    }
+}
+
+/// `--jobs`, or every core; more than the available parallelism is capped there, with a
+/// warning (the launches are CPU-bound: extra threads only cost time and memory).
+fn jobs_or_all(jobs: Option<NonZeroUsize>) -> usize {
+    let cores = std::thread::available_parallelism().ok();
+    match (jobs, cores) {
+        (Some(j), Some(c)) if j > c => {
+            eprintln!(
+                "sweep: warning: --jobs {j} capped at {c}, the available parallelism: the \
+                 launches are CPU-bound, so more threads than cores only slow the run and cost memory"
+            );
+            c.get()
+        }
+        (Some(j), _) => j.get(),
+        (None, c) => c.map_or(1, NonZeroUsize::get),
+    }
+}
+
+/// The rate part of the run summary: launches per second and threads, or why there is none.
+fn rate_text(report: &RunReport) -> String {
+    if report.computed > 0 {
+        let wall = report.wall.as_secs_f64();
+        format!(
+            "{:.1} launches/s, {} thread(s)",
+            report.computed as f64 / wall.max(1e-9),
+            report.jobs
+        )
+    } else if report.resumed > 0 {
+        "all resumed, nothing launched".into()
+    } else {
+        "nothing launched".into()
+    }
+}
+
+/// `sweep run`: check the study, run it into `--out` or its results directory, summarise,
+/// and with `--plot` draw the figures.
+fn run_study(args: RunArgs) -> Result<bool> {
+    let RunArgs {
+        study,
+        jobs,
+        out,
+        quiet,
+        force,
+        plot: draw,
+        wait,
+        shard: flag,
+        shards,
+    } = args;
+    let selected = shard::select(flag, shards, |v| std::env::var(v).ok())
+        .map_err(anyhow::Error::msg)
+        .context("cannot tell which shard to run")?;
+    if let (Some((s, from)), true) = (&selected, draw) {
+        anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
+    }
+    let plan = Plan::from_file(&study)?;
+    let part = selected
+        .as_ref()
+        .map_or(Part::Whole, |(s, _)| Part::Shard(*s));
+    let report = run_part(
+        &plan,
+        &RunOptions {
+            jobs: jobs_or_all(jobs),
+            out_dir: out.unwrap_or_else(|| plan.results_dir()),
+            force,
+            progress: !quiet,
+            verbose: !quiet,
+            wait,
+        },
+        part,
+    )
+    .with_context(|| format!("study {} did not complete", study.display()))?;
+    if let Some((s, from)) = selected {
+        if !quiet {
+            eprintln!(
+                "sweep: {}: shard {s} ({from}): {} launches: {}; {} launched, {} resumed; {:.1} s ({}); records in {}",
+                plan.name,
+                report.totals.points,
+                report.totals.counts_text(),
+                report.computed,
+                report.resumed,
+                report.wall.as_secs_f64(),
+                rate_text(&report),
+                report.out_dir.join(s.points_file()).display()
+            );
+        }
+        // Done once every point has a record: failed launches are rows of the merged table
+        // (whose exit code says so), not a failed shard (which would block `afterok`).
+        return Ok(true);
+    }
+    if !quiet {
+        let t = &report.totals;
+        eprintln!(
+            "sweep: {}: {} points: {}; {} launched, {} resumed; {:.1} s ({}); tables in {}",
+            plan.name,
+            t.points,
+            t.counts_text(),
+            report.computed,
+            report.resumed,
+            report.wall.as_secs_f64(),
+            rate_text(&report),
+            report.out_dir.display()
+        );
+    }
+    if draw {
+        plot_study(&study, &report, quiet)?;
+    }
+    Ok(report.all_ok())
+}
+
+/// `sweep run --plot`: the figures of the study just run, into `<out>/figures`.
+fn plot_study(study: &Path, report: &RunReport, quiet: bool) -> Result<()> {
+    let figures = report.out_dir.join("figures");
+    let written = figures::plot_dir(&report.out_dir, &figures).with_context(|| {
+        format!(
+            "study {} ran (tables in {}), but its results cannot be plotted",
+            study.display(),
+            report.out_dir.display()
+        )
+    })?;
+    if !quiet {
+        eprintln!(
+            "sweep: {} figure files in {}",
+            written.len(),
+            figures.display()
+        );
+    }
+    Ok(())
+}
+
+/// `sweep merge`: fold the shard files and write the tables; points missing is exit 1.
+fn merge_study(args: MergeArgs) -> Result<bool> {
+    let MergeArgs {
+        study,
+        out,
+        shards,
+        quiet,
+        wait,
+    } = args;
+    let plan = Plan::from_file(&study)?;
+    let report = run_part(
+        &plan,
+        &RunOptions {
+            jobs: jobs_or_all(None),
+            out_dir: out.unwrap_or_else(|| plan.results_dir()),
+            force: false,
+            progress: false,
+            verbose: !quiet,
+            wait,
+        },
+        Part::Merge { shards },
+    )
+    .with_context(|| format!("cannot merge study {}", study.display()))?;
+    if let Some(m) = &report.missing {
+        eprintln!(
+            "error: {}: no tables written: {}",
+            report.out_dir.display(),
+            m.text(&study)
+        );
+        return Ok(false);
+    }
+    if !quiet {
+        let t = &report.totals;
+        eprintln!(
+            "sweep: {}: merged {} points: {}; {} shard file(s) folded ({} records); tables in {}",
+            plan.name,
+            t.points,
+            t.counts_text(),
+            report.folded.files,
+            report.folded.records,
+            report.out_dir.display()
+        );
+    }
+    Ok(report.all_ok())
+}
+
+/// `sweep launch`: one launch with its full history; a failed launch is exit 1.
+fn launch_one(args: LaunchArgs) -> Result<bool> {
+    let LaunchArgs { params, out, quiet } = args;
+    let input = launch::load(&params)?;
+    let sol = match tipoff::simulate(&input.params) {
+        Ok(s) => s,
+        Err(e @ tipoff::SolveError::OutOfRegime(_)) => {
+            // Not a failure of the solver: the design is outside what the model can answer.
+            eprintln!("error: {}: {e}", params.display());
+            return Ok(false);
+        }
+        Err(e) => {
+            eprintln!("error: {}: the launch failed: {e}", params.display());
+            return Ok(false);
+        }
+    };
+    let (csv, json) = launch::out_paths(&params, out.as_deref());
+    launch::write(&input, &sol, &csv, &json)
+        .with_context(|| format!("cannot write the history of {}", params.display()))?;
+    if !quiet {
+        write_stdout(&format!(
+            "{}\n{}wrote {} samples to {} and {}, the take-off state to {}\n",
+            params.display(),
+            launch::launch_text(&input, &sol),
+            sol.history.len(),
+            csv.display(),
+            json.display(),
+            launch::takeoff_path(&json).display()
+        ))?;
+    }
+    Ok(true)
+}
+
+/// `sweep reproduce`: the validation launches, the Section 4 studies, the figures and the
+/// report; a published number outside its tolerance is exit 1.
+fn reproduce(args: ReproduceArgs) -> Result<bool> {
+    let ReproduceArgs {
+        quick,
+        out,
+        studies,
+        jobs,
+        quiet,
+        force,
+    } = args;
+    let out_dir = out.unwrap_or_else(|| {
+        if quick {
+            PathBuf::from("results").join("quick")
+        } else {
+            PathBuf::from("results")
+        }
+    });
+    let start = Instant::now();
+    let outcome = reproduce::reproduce(&reproduce::Options {
+        out_dir,
+        studies_dir: studies,
+        quick,
+        jobs: jobs_or_all(jobs),
+        progress: !quiet,
+        force,
+    })
+    .context("the reproduction did not complete")?;
+    if !quiet {
+        write_stdout(&outcome_text(&outcome, start))?;
+    }
+    if !outcome.published_ok() {
+        eprintln!(
+            "error: a published number is outside its tolerance (see {})",
+            outcome.report.display()
+        );
+    }
+    Ok(outcome.published_ok())
+}
+
+/// The summary `sweep reproduce` prints: one line per published number, then the claim counts,
+/// the figures, the report and the time since `start`.
+fn outcome_text(outcome: &reproduce::Outcome, start: Instant) -> String {
+    use reproduce::claims::Verdict;
+    let mut text = String::new();
+    for c in &outcome.checks {
+        text.push_str(&format!(
+            "{:<8} {}: published {} {}, ours {:.6} ({:+.2} %)\n",
+            c.verdict().word(),
+            c.quantity,
+            c.published,
+            c.unit,
+            c.ours,
+            100.0 * c.relative()
+        ));
+    }
+    let n = |v: Verdict| outcome.claims.iter().filter(|c| c.verdict == v).count();
+    text.push_str(&format!(
+        "claims: {} PASS, {} FAIL, {} REPORTED; {} figure files; report {} ({:.1} s)\n",
+        n(Verdict::Pass),
+        n(Verdict::Fail),
+        n(Verdict::Reported),
+        outcome.figures.len(),
+        outcome.report.display(),
+        start.elapsed().as_secs_f64()
+    ));
+    text
+}
+
+/// `sweep plot`: the figures of a results directory.
+fn plot_results(args: PlotArgs) -> Result<bool> {
+    let PlotArgs {
+        results,
+        out,
+        quiet,
+        compare,
+    } = args;
+    let out = out.unwrap_or_else(|| results.join("figures"));
+    let mut written = figures::plot_dir(&results, &out)
+        .with_context(|| format!("cannot plot {}", results.display()))?;
+    if let Some(base) = compare {
+        written.extend(
+            figures::compare_dirs(&results, &base, &out).with_context(|| {
+                format!(
+                    "cannot compare {} with {}",
+                    results.display(),
+                    base.display()
+                )
+            })?,
+        );
+    }
+    if !quiet {
+        let text: String = written
+            .iter()
+            .map(|p| format!("{}\n", p.display()))
+            .collect();
+        write_stdout(&text)?;
+    }
+    Ok(true)
+}
+
+/// `sweep check`: the report of [`check::report`] on stdout.
+fn check_study(args: CheckArgs) -> Result<bool> {
+    let CheckArgs { study, list } = args;
+    write_stdout(&check::report(&study, list)?)?;
+    Ok(true)
+}
+
+/// Write to stdout; a closed pipe (`sweep check --list STUDY | head`) is not an error.
+fn write_stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::Error::new(e).context("cannot write to stdout"))
+        }
+        _ => Ok(()),
+    }
+}
