@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use tipoff::{simulate, Model, Params, Rigid, Sample, Solution};
 
 use super::claims::{GridRun, ToleranceRun};
-use super::ReproduceError;
+use super::error::ReproduceError;
 
 /// A named launch of the reproduction.
 #[derive(Clone, Debug)]

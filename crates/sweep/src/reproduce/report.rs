@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use super::cases::CaseRuns;
 use super::claims::{Check, Claim, Tolerance, Verdict};
-use super::StudyRun;
+use super::outcome::StudyRun;
 
 /// Everything the report shows.
 pub struct Input<'a> {
@@ -30,6 +30,19 @@ fn count(v: impl Iterator<Item = Verdict>, which: Verdict) -> usize {
 /// Render the report.
 pub fn markdown(inp: &Input<'_>) -> String {
     let mut s = String::new();
+    header(&mut s, inp);
+    summary(&mut s, inp);
+    conventions(&mut s);
+    published(&mut s, inp);
+    claims(&mut s, inp);
+    launches(&mut s, inp);
+    studies(&mut s, inp);
+    figures(&mut s, inp);
+    s
+}
+
+/// The title and how the report was generated (tool, solver fingerprint, quick or full).
+fn header(s: &mut String, inp: &Input<'_>) {
     let id = tipoff_study::record::solver_id();
     let _ = writeln!(s, "# Reproduction of Chou, Cheng & Huang (2013)\n");
     let _ = writeln!(
@@ -47,6 +60,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
             "Full run: the Section 4 studies on the grids of `studies/*.toml`."
         }
     );
+}
+
+/// The counts of verdicts, published numbers and claims.
+fn summary(s: &mut String, inp: &Input<'_>) {
     let checks = inp.checks.iter().map(Check::verdict);
     let claims = inp.claims.iter().map(|c| c.verdict);
     let _ = writeln!(
@@ -63,7 +80,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
         count(claims.clone(), Verdict::Fail),
         count(claims, Verdict::Reported),
     );
+}
 
+/// The reading notes the verdicts rely on.
+fn conventions(s: &mut String) {
     let _ = writeln!(s, "## Conventions\n");
     let _ = writeln!(
         s,
@@ -88,6 +108,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
          read a verdict on a set with many such points as a statement about the two-sided \
          model, not about a real launcher.\n"
     );
+}
+
+/// The published numbers beside ours, and why the R.E. ones are only reported.
+fn published(s: &mut String, inp: &Input<'_>) {
     let _ = writeln!(s, "## Published numbers\n");
     let _ = writeln!(
         s,
@@ -122,7 +146,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
          itself there too: its largest angle difference (0.5780 deg) is smaller than the \
          difference of its own end values (|-2.9886 - -2.3622| = 0.6264 deg).\n"
     );
+}
 
+/// Every textual claim with its verdict, reading and evidence.
+fn claims(s: &mut String, inp: &Input<'_>) {
     let _ = writeln!(s, "## Claims of Sections 3-4\n");
     let _ = writeln!(
         s,
@@ -149,7 +176,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
             c.evidence
         );
     }
+}
 
+/// The validation launches, one row each.
+fn launches(s: &mut String, inp: &Input<'_>) {
     let _ = writeln!(s, "## Runs\n");
     let _ = writeln!(
         s,
@@ -171,6 +201,11 @@ pub fn markdown(inp: &Input<'_>) -> String {
             m.stats().steps
         );
     }
+}
+
+/// The Section 4 studies: points, ok, out of regime, pulled contacts; the out-of-regime
+/// reasons.
+fn studies(s: &mut String, inp: &Input<'_>) {
     let _ = writeln!(
         s,
         "\nSection 4 studies (tables in `<study>/table.csv`, contour-ready matrices in \
@@ -216,7 +251,10 @@ pub fn markdown(inp: &Input<'_>) -> String {
             oor.join("; ")
         );
     }
+}
 
+/// Every figure with its caption.
+fn figures(s: &mut String, inp: &Input<'_>) {
     let _ = writeln!(s, "## Figures\n");
     let _ = writeln!(
         s,
@@ -229,5 +267,4 @@ pub fn markdown(inp: &Input<'_>) -> String {
     for (path, caption) in inp.figures {
         let _ = writeln!(s, "### {caption}\n\n![{caption}]({path})\n");
     }
-    s
 }
