@@ -127,7 +127,7 @@ fn two_axis_grid_gives_tables_matrices_and_records() {
     assert_eq!(j["metadata"]["solver"]["name"], "tipoff");
     assert_eq!(j["metadata"]["model_options"]["solver.method"], "esdirk436");
     assert!(j["metadata"]["fixed"]["l_v"].is_number());
-    // table.csv is a plain CSV: the header on line 1 (issue 10), no metadata lines.
+    // table.csv is a plain CSV: the header on line 1, no metadata lines.
     let meta = read(&out, "table.csv");
     assert!(
         meta.starts_with("index,l_g,d,"),
@@ -638,7 +638,8 @@ fn assert_check_refuses_as_run_does(dir: &Path, study: &Path, needles: &[&str]) 
 #[test]
 fn check_refuses_a_study_name_that_cannot_name_the_results_directory() {
     let t = TempDir::new().unwrap();
-    // A 10 MB name: `run` used to fail creating results/<name> ("File name too long").
+    // A 10 MB name cannot name results/<name> ("File name too long"): check and run refuse
+    // it alike.
     let study = write(
         t.path(),
         "long.toml",
@@ -698,7 +699,7 @@ fn check_refuses_two_axes_on_one_parameter_as_run_does() {
 
 /// The output-sample cap (at most 20,000,000 samples up to t_R) is a rule of
 /// `tipoff::Params::validate`, which `check` applies to every point: `check` refuses the study
-/// as `run` does (before issue 9, `run` recorded the point as failed and `check` passed it).
+/// as `run` does.
 #[test]
 fn check_refuses_an_output_step_that_gives_too_many_samples() {
     let t = TempDir::new().unwrap();
@@ -1184,7 +1185,7 @@ fn version_names_the_commit() {
     }
 }
 
-/// Issue 10, item 7: `sweep check` reads a launch parameter file as well as a study (they
+/// `sweep check` reads a launch parameter file as well as a study (they
 /// share `studies/`): valid, with the switch times of Table 1 (0.5136 / 0.6876 s, as the
 /// paper publishes them); a bad value is exit 2 naming the key, as `sweep launch` says it.
 #[test]

@@ -1,4 +1,4 @@
-//! Motor files through the real `sweep` binary (issue 12): a launch file naming a `.eng`
+//! Motor files through the real `sweep` binary: a launch file naming a `.eng`
 //! curve, a categorical set of motors in a study, resume keys that follow the file's curve,
 //! and bad files refused with exit 2 naming the file and the line.
 

@@ -89,8 +89,8 @@ fn out_of_regime_points_are_counted_apart_and_never_tabulated() {
     assert!(!csv.contains("NaN"), "{csv}");
 }
 
-/// The NaN reproducer of issue 9 (guideway deflection -21 m on a 13 m span): `sweep launch`
-/// exits 1 with the reason, writes no history, prints no NaN.
+/// A design whose guideway deflects -21 m on a 13 m span (NaN without the regime check):
+/// `sweep launch` exits 1 with the reason, writes no history, prints no NaN.
 #[test]
 fn launch_out_of_regime_exits_1_with_the_reason() {
     let tmp = TempDir::new().unwrap();

@@ -1,4 +1,4 @@
-//! Resting shoes (issue 13) through the real `sweep` binary: a 2 x 2 grid with four modes per
+//! Resting shoes through the real `sweep` binary: a 2 x 2 grid with four modes per
 //! beam against its captive twin, a `shoes` axis and set, `sweep launch`'s events, bad
 //! values, and 1 vs 2 threads.
 

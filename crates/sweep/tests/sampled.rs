@@ -1,4 +1,4 @@
-//! Sampled studies (issue 11) through the real `sweep` binary: determinism across thread
+//! Sampled studies through the real `sweep` binary: determinism across thread
 //! counts, extension (N then 2N resumes the first N), the statistics files against the
 //! per-launch table they summarise, and bad input (exit 2, the key named).
 
@@ -253,7 +253,7 @@ fn plot_draws_histograms_scatters_and_index_bars() {
     assert!(bars.contains("ST (total)") && bars.contains("of 8 base samples used"));
 }
 
-/// A sampled study shards as a grid does (issue 14): three shards and a merge write the
+/// A sampled study shards as a grid does: three shards and a merge write the
 /// same tables and statistics, byte for byte, as one run.
 #[test]
 fn a_sharded_sampled_study_merges_to_the_single_run() {

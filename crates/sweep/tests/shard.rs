@@ -1,4 +1,4 @@
-//! Sharded runs through the real `sweep` binary (issue 14): the round-robin partition (every
+//! Sharded runs through the real `sweep` binary: the round-robin partition (every
 //! point in exactly one shard, for several N, N above the point count included), the merge's
 //! tables byte for byte those of a single run, a missing shard (exit 1, its points listed by
 //! shard, no tables), resume after a merge, the shard taken from SLURM and Kubernetes
