@@ -3,18 +3,15 @@
 
 use serde_json::Value as Json;
 
-/// A number as messages (and `sweep check`) print it: the shortest decimal that reads back
-/// as the same `f64` -- plain for moderate magnitudes (`2.5`, `12`, `0.001`), in exponent
-/// form outside `1e-5 <= |x| < 1e16` (`1e308`, `5e-324`, `1.2e-7`), where the plain form runs
-/// to hundreds of digits. The switch points are those of the JSON numbers of the tables
-/// (serde_json's); unlike JSON, a whole number has no `.0` (`12`, as it is written) and a
-/// positive exponent no `+` (`1e308`, where JSON writes `1e+308`).
+/// A number as messages (and `sweep check`) print it: [`tipoff::Num`], the solver's form of
+/// the numbers in its parameter errors -- the shortest decimal that reads back as the same
+/// `f64`, plain for moderate magnitudes (`2.5`, `12`, `0.001`), in exponent form outside
+/// `1e-5 <= |x| < 1e16` (`1e308`, `5e-324`, `1.2e-7`), where the plain form runs to hundreds
+/// of digits. The switch points are those of the JSON numbers of the tables (serde_json's);
+/// unlike JSON, a whole number has no `.0` (`12`, as it is written) and a positive exponent
+/// no `+` (`1e308`, where JSON writes `1e+308`).
 pub fn num(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    tipoff::Num(x).to_string()
 }
 
 /// A TOML value as messages print it: numbers through [`num`], strings quoted and shortened

@@ -95,6 +95,7 @@ pub use output::{
     ContactEvent, ContactLog, Contacts, EventKind, Extremum, Phase, Sample, Shoe, Solution, Stats,
     Summary,
 };
+pub use param_error::Num;
 pub use params::{
     Method, Model, Params, PivotTerm, Rigid, ShoeKind, Shoes, SolverOptions, ThrustCurve,
     TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS, MAX_SAMPLES,

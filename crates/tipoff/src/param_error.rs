@@ -57,7 +57,16 @@ impl Shown for usize {
 /// exponent otherwise (`1e308`, `5e-324`, `1.2e-14`), without a trailing `.0` (`4`, not
 /// `4.0`: integers read as `Display` writes them); `NaN`, `inf`, `-inf` as `Display` does.
 /// Rust's `Display` for `f64` never uses an exponent, so it writes 1e308 with 309 digits.
-pub(crate) struct Num(pub(crate) f64);
+///
+/// The one home of number-to-text in messages: the study engine's messages and `sweep check`
+/// print numbers through it too.
+///
+/// ```
+/// assert_eq!(tipoff::Num(2.5).to_string(), "2.5");
+/// assert_eq!(tipoff::Num(1e308).to_string(), "1e308");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
 
 impl std::fmt::Display for Num {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
