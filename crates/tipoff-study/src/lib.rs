@@ -44,6 +44,7 @@ pub mod motor;
 pub mod outputs;
 pub mod overrides;
 pub mod record;
+pub mod results;
 pub mod run;
 pub mod study;
 pub mod table;
