@@ -16,11 +16,13 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::chart::ContourMap;
+use super::format::Fixed;
+use super::frame::{outline, Captions, Chart, Layout, PlotArea};
 use super::marching::{band_polygons, isolines};
 use super::render::{self, Figure};
-use super::rich;
+use super::rich::Label;
 use super::style::{err, text, viridis};
-use super::ticks::{multiples, nice_step, nice_step_near, Axis, Format};
+use super::ticks::{multiples, nice_step, nice_step_near, Axis};
 use crate::error::PlotError;
 
 const SIZE: (u32, u32) = (1100, 800);
@@ -38,7 +40,7 @@ struct ContourFigure<'a> {
     zmax: f64,
     /// Sorted levels strictly inside (zmin, zmax) (the ones that cut the field).
     levels: Vec<f64>,
-    format: Format,
+    format: Fixed,
 }
 
 /// About ten nice levels over `[lo, hi]` (the nice step giving the count nearest 10), and
@@ -115,7 +117,7 @@ pub(crate) fn draw(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotEr
         zmin,
         zmax,
         levels,
-        format: Format::new(step, zmin.abs().max(zmax.abs())),
+        format: Fixed::new(step, zmin.abs().max(zmax.abs())),
     };
     render::write(&fig, stem)
 }
@@ -137,70 +139,54 @@ impl Figure for ContourFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (x, y) = (&self.x, &self.y);
         let (w, _) = root.dim_in_pixel();
-        let (main, bar) = root.split_horizontally(w as i32 - 190);
-        let mut ch = ChartBuilder::on(&main)
-            .margin_top(52)
-            .margin_left(16)
-            .margin_right(24)
-            .margin_bottom(12)
-            .x_label_area_size(64)
-            .y_label_area_size(96)
-            .build_cartesian_2d(x.clone(), y.clone())
+        let (main, bar) = root.split_horizontally(w as i32 - BAR_WIDTH);
+        // No grid (the bands fill the area), and less room on the right: the colour bar follows.
+        let layout = Layout {
+            right: 24,
+            grid: false,
+            ..Layout::chart(0)
+        };
+        let mut ch = layout.build(&main, &self.x, &self.y)?;
+        let plot = PlotArea::of(&main, &ch);
+        let captions = Captions {
+            title: &self.map.title,
+            notes: Vec::new(),
+            x_label: &self.map.x_label,
+            y_label: &self.map.y_label,
+        };
+        captions.draw(&main, &plot, &layout)?;
+        self.draw_bands(&mut ch)?;
+        let lines = self.draw_isolines(&mut ch)?;
+        self.label_isolines(root, &ch, &plot, &lines)?;
+        outline(&main, &plot)?;
+        if self.map.z.iter().flatten().any(|v| !v.is_finite()) {
+            root.draw(&Text::new(
+                "blank: missing points",
+                (plot.x.end - 4, plot.y.end + 44),
+                text(15.0).pos(Pos::new(HPos::Right, VPos::Center)),
+            ))
             .map_err(err)?;
-        ch.configure_mesh()
-            .x_label_formatter(&|v| x.label(*v))
-            .y_label_formatter(&|v| y.label(*v))
-            .label_style(text(18.0))
-            .disable_mesh()
-            .draw()
-            .map_err(err)?;
-        {
-            let (px, py) = ch.plotting_area().get_pixel_range();
-            let black = RGBColor(0, 0, 0);
-            let (mw, _) = main.dim_in_pixel();
-            rich::draw(
-                &main,
-                &self.map.title,
-                (mw as i32 / 2, 30),
-                26.0,
-                HPos::Center,
-                VPos::Center,
-                false,
-                black,
-            )?;
-            rich::draw(
-                &main,
-                &self.map.x_label,
-                ((px.start + px.end) / 2, py.end + 44),
-                22.0,
-                HPos::Center,
-                VPos::Center,
-                false,
-                black,
-            )?;
-            rich::draw(
-                &main,
-                &self.map.y_label,
-                (px.start - 76, (py.start + py.end) / 2),
-                22.0,
-                HPos::Center,
-                VPos::Center,
-                true,
-                black,
-            )?;
         }
+        self.draw_colour_bar(root, &bar, &plot)
+    }
+}
 
-        // Filled bands.
-        let z = &self.map.z;
-        let bands = band_polygons(&self.gx, &self.gy, z, &self.levels);
+/// Width of the colour bar's area, right of the map (px).
+const BAR_WIDTH: i32 = 190;
+
+/// A label's box on the map: left, top, right, bottom (px).
+type LabelBox = (i32, i32, i32, i32);
+
+impl ContourFigure<'_> {
+    /// The filled bands. Every piece also gets an outline in its colour: the rasteriser can
+    /// leave the last pixel row of a thin polygon empty, and SVG viewers show hairline seams
+    /// between anti-aliased neighbours.
+    fn draw_bands<DB: DrawingBackend>(&self, ch: &mut Chart<'_, DB>) -> Result<(), String> {
+        let bands = band_polygons(&self.gx, &self.gy, &self.map.z, &self.levels);
         let nb = bands.len();
         for (i, polys) in bands.into_iter().enumerate() {
             let colour = Self::band_colour(i, nb);
-            // Every piece also gets an outline in its colour: the rasteriser can leave the
-            // last pixel row of a thin polygon empty, and SVG viewers show hairline seams
-            // between anti-aliased neighbours.
             for p in polys {
                 let mut outline = p.clone();
                 outline.push(p[0]);
@@ -210,13 +196,20 @@ impl Figure for ContourFigure<'_> {
                     .map_err(err)?;
             }
         }
+        Ok(())
+    }
 
-        // Iso-lines, then their labels (so no line crosses a label).
+    /// The iso-lines of every level (their labels come after, so no line crosses a label);
+    /// returns them, per level.
+    fn draw_isolines<DB: DrawingBackend>(
+        &self,
+        ch: &mut Chart<'_, DB>,
+    ) -> Result<Vec<(f64, Vec<Polyline>)>, String> {
         let line_style = BLACK.mix(0.7).stroke_width(1);
         let lines: Vec<(f64, Vec<Polyline>)> = self
             .levels
             .iter()
-            .map(|&l| (l, isolines(&self.gx, &self.gy, z, l)))
+            .map(|&l| (l, isolines(&self.gx, &self.gy, &self.map.z, l)))
             .collect();
         for (_, ls) in &lines {
             for l in ls {
@@ -224,108 +217,73 @@ impl Figure for ContourFigure<'_> {
                     .map_err(err)?;
             }
         }
-        let (px_range, py_range) = ch.plotting_area().get_pixel_range();
+        Ok(lines)
+    }
+
+    /// Each iso-line long enough gets its level written on it, on a light box, where no other
+    /// label is.
+    fn label_isolines<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ch: &Chart<'_, DB>,
+        plot: &PlotArea,
+        lines: &[(f64, Vec<Polyline>)],
+    ) -> Result<(), String> {
         let font = text(16.0);
-        let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+        let mut boxes: Vec<LabelBox> = Vec::new();
         for (li, (level, ls)) in lines.iter().enumerate() {
             let label = self.format.text(*level);
             // Neighbouring levels put their labels at different places along their lines,
             // so that near-parallel lines do not get a row of labels.
             let stagger = 0.24 * ((li % 3) as f64 - 1.0);
-            let (tw, th) = main.estimate_text_size(&label, &font).map_err(err)?;
-            let (tw, th) = (tw as i32 + 6, th as i32 + 4);
+            let (tw, th) = root.estimate_text_size(&label, &font).map_err(err)?;
+            let size = (tw as i32 + 6, th as i32 + 4);
             for l in ls {
                 let px: Vec<(i32, i32)> = l.iter().map(|p| ch.backend_coord(p)).collect();
-                let mut cum = vec![0.0f64];
-                for w in px.windows(2) {
-                    let d = f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1));
-                    cum.push(cum.last().unwrap() + d);
-                }
-                let len = *cum.last().unwrap();
-                if len < 2.5 * f64::from(tw) {
-                    continue;
-                }
-                // Try positions along the line, near the (staggered) middle first.
-                let n_labels = if len > 700.0 { 2 } else { 1 };
-                let targets: Vec<f64> = (0..n_labels)
-                    .map(|k| (k as f64 + 0.5 + stagger) / n_labels as f64)
-                    .collect();
-                for t in targets {
-                    let candidates = [t, t - 0.15, t + 0.15, t - 0.3, t + 0.3];
-                    for f in candidates.into_iter().filter(|f| (0.05..=0.95).contains(f)) {
-                        let s = f * len;
-                        let k = cum.partition_point(|&c| c < s).min(px.len() - 1);
-                        let (cx, cy) = px[k];
-                        let b = (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2);
-                        let inside = b.0 > px_range.start
-                            && b.2 < px_range.end
-                            && b.1 > py_range.start
-                            && b.3 < py_range.end;
-                        let free = boxes.iter().all(|o| {
-                            b.2 + 4 < o.0 || o.2 + 4 < b.0 || b.3 + 4 < o.1 || o.3 + 4 < b.1
-                        });
-                        if inside && free {
-                            boxes.push(b);
-                            root.draw(&Rectangle::new(
-                                [(b.0, b.1), (b.2, b.3)],
-                                WHITE.mix(0.8).filled(),
-                            ))
-                            .map_err(err)?;
-                            root.draw(&Text::new(
-                                label.clone(),
-                                (cx, cy),
-                                font.clone().pos(Pos::new(HPos::Center, VPos::Center)),
-                            ))
-                            .map_err(err)?;
-                            break;
-                        }
-                    }
+                for (cx, cy) in label_spots(&px, size, stagger, plot, &mut boxes) {
+                    let (w, h) = (size.0 / 2, size.1 / 2);
+                    root.draw(&Rectangle::new(
+                        [(cx - w, cy - h), (cx + w, cy + h)],
+                        WHITE.mix(0.8).filled(),
+                    ))
+                    .map_err(err)?;
+                    root.draw(&Text::new(
+                        label.clone(),
+                        (cx, cy),
+                        font.clone().pos(Pos::new(HPos::Center, VPos::Center)),
+                    ))
+                    .map_err(err)?;
                 }
             }
         }
+        Ok(())
+    }
 
-        // A frame around the map, and a note when cells are blank.
-        main.draw(&Rectangle::new(
-            [
-                (px_range.start - 1, py_range.start - 1),
-                (px_range.end, py_range.end),
-            ],
-            BLACK.mix(0.8),
-        ))
-        .map_err(err)?;
-        if z.iter().flatten().any(|v| !v.is_finite()) {
-            root.draw(&Text::new(
-                "blank: missing points",
-                (px_range.end - 4, py_range.end + 44),
-                text(15.0).pos(Pos::new(HPos::Right, VPos::Center)),
-            ))
-            .map_err(err)?;
-        }
-
-        // Colour bar, aligned with the plotting area: one equal step per band, the levels at
-        // the boundaries.
+    /// The colour bar in `bar`, aligned with the plotting area: one equal step per band, the
+    /// levels at the boundaries, `z_label` beside it.
+    fn draw_colour_bar<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        bar: &DrawingArea<DB, Shift>,
+        plot: &PlotArea,
+    ) -> Result<(), String> {
         let (bx0, _) = bar.get_base_pixel();
         let (x0, x1) = (bx0 + 14, bx0 + 44);
-        let (top, bottom) = (py_range.start, py_range.end);
+        let (top, bottom) = (plot.y.start, plot.y.end);
         let nbands = self.levels.len() + 1;
         let edge = |i: usize| bar_edge(i, nbands, top, bottom);
         for i in 0..nbands {
             root.draw(&Rectangle::new(
                 [(x0, edge(i + 1)), (x1, edge(i))],
-                Self::band_colour(i, nb.max(1)).filled(),
+                Self::band_colour(i, nbands).filled(),
             ))
             .map_err(err)?;
         }
         root.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.mix(0.8)))
             .map_err(err)?;
         let tick_font = text(16.0);
-        for (yy, label) in bar_ticks(
-            &self.levels,
-            (self.zmin, self.zmax),
-            top,
-            bottom,
-            &self.format,
-        ) {
+        let range = (self.zmin, self.zmax);
+        for (yy, label) in bar_ticks(&self.levels, range, top, bottom, &self.format) {
             root.draw(&PathElement::new(vec![(x1, yy), (x1 + 6, yy)], BLACK))
                 .map_err(err)?;
             root.draw(&Text::new(
@@ -335,18 +293,55 @@ impl Figure for ContourFigure<'_> {
             ))
             .map_err(err)?;
         }
-        rich::draw(
-            root,
-            &self.map.z_label,
-            (bx0 + 150, (top + bottom) / 2),
-            20.0,
-            HPos::Center,
-            VPos::Center,
-            true,
-            RGBColor(0, 0, 0),
-        )?;
-        Ok(())
+        Label::new(&self.map.z_label, (bx0 + 150, (top + bottom) / 2), 20.0)
+            .rotated()
+            .draw(root)
     }
+}
+
+/// Where the labels of one iso-line (`px`, pixels) go: one, or two on a line longer than
+/// 700 px, near the (staggered) middle first, then at 15 % and 30 % of the length either side;
+/// each box of `size` inside the plotting area and clear of the `boxes` already placed (to
+/// which it is added). A line shorter than 2.5 labels gets none.
+fn label_spots(
+    px: &[(i32, i32)],
+    (tw, th): (i32, i32),
+    stagger: f64,
+    plot: &PlotArea,
+    boxes: &mut Vec<LabelBox>,
+) -> Vec<(i32, i32)> {
+    let mut cum = vec![0.0f64];
+    for w in px.windows(2) {
+        let d = f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1));
+        cum.push(cum.last().unwrap() + d);
+    }
+    let len = *cum.last().unwrap();
+    if len < 2.5 * f64::from(tw) {
+        return Vec::new();
+    }
+    let n_labels = if len > 700.0 { 2 } else { 1 };
+    let mut spots = Vec::new();
+    for k in 0..n_labels {
+        let t = (k as f64 + 0.5 + stagger) / n_labels as f64;
+        let candidates = [t, t - 0.15, t + 0.15, t - 0.3, t + 0.3];
+        for f in candidates.into_iter().filter(|f| (0.05..=0.95).contains(f)) {
+            let s = f * len;
+            let k = cum.partition_point(|&c| c < s).min(px.len() - 1);
+            let (cx, cy) = px[k];
+            let b = (cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2);
+            let inside =
+                b.0 > plot.x.start && b.2 < plot.x.end && b.1 > plot.y.start && b.3 < plot.y.end;
+            let free = boxes
+                .iter()
+                .all(|o| b.2 + 4 < o.0 || o.2 + 4 < b.0 || b.3 + 4 < o.1 || o.3 + 4 < b.1);
+            if inside && free {
+                boxes.push(b);
+                spots.push((cx, cy));
+                break;
+            }
+        }
+    }
+    spots
 }
 
 /// The pixel row of boundary `i` (0 = bottom) of `n` equal bands between `bottom` and `top`.
@@ -363,7 +358,7 @@ pub(crate) fn bar_ticks(
     (zmin, zmax): (f64, f64),
     top: i32,
     bottom: i32,
-    format: &Format,
+    format: &Fixed,
 ) -> Vec<(i32, String)> {
     if levels.is_empty() {
         let v = if zmax > zmin {
@@ -396,7 +391,7 @@ mod tests {
         let levels = [
             -2.45, -2.4, -2.35, -2.3, -2.25, -2.0, -1.75, -1.5, -1.25, -1.0, -0.75, -0.5, -0.25,
         ];
-        let format = Format::new(0.05, 2.47);
+        let format = Fixed::new(0.05, 2.47);
         let (top, bottom) = (64, 704);
         let ticks = bar_ticks(&levels, (-2.47, -0.1), top, bottom, &format);
         assert_eq!(ticks.len(), levels.len(), "every level labelled: {ticks:?}");
@@ -412,12 +407,12 @@ mod tests {
 
         // Forty levels do not fit at 16 px each: every other one, still evenly spaced.
         let many: Vec<f64> = (1..=40).map(|k| f64::from(k) * 0.1).collect();
-        let ticks = bar_ticks(&many, (0.0, 4.1), top, bottom, &Format::new(0.1, 4.1));
+        let ticks = bar_ticks(&many, (0.0, 4.1), top, bottom, &Fixed::new(0.1, 4.1));
         assert_eq!(ticks.len(), 20);
         let gaps: Vec<i32> = ticks.windows(2).map(|w| w[0].0 - w[1].0).collect();
         assert!(gaps.iter().all(|&g| (30..=33).contains(&g)), "{gaps:?}");
         // A constant field: one tick, its value.
-        let one = bar_ticks(&[], (1.5, 1.5), top, bottom, &Format::new(0.1, 1.5));
+        let one = bar_ticks(&[], (1.5, 1.5), top, bottom, &Fixed::new(0.1, 1.5));
         assert_eq!(one, [(384, "1.5".to_string())]);
     }
 }

@@ -70,7 +70,7 @@ pub fn label(name: &str) -> String {
         "max_impact_impulse" => "largest impact impulse",
         "time_off_rear" => "time the rear shoe is off",
         "time_off_front" => "time the front shoe is off",
-        // Parameters of resting shoes (issue 13).
+        // Parameters of resting shoes.
         "restitution" => "restitution e",
         "thrust_offset" => "thrust-line offset e_{P}",
         "shoes" => "shoes",
@@ -191,36 +191,8 @@ pub fn typeset(text: &str) -> String {
     out.replace("^2", "²").replace("^3", "³")
 }
 
-/// A number for a legend: shortest form, powers of ten as `×10ⁿ` (1.2e6 -> 1.2×10⁶, 1e15 ->
-/// 10¹⁵).
-pub fn number(v: f64) -> String {
-    let s = super::ticks::shortest(v);
-    let Some((mant, exp)) = s.split_once('e') else {
-        return s;
-    };
-    let sup: String = exp
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            '9' => '⁹',
-            c => c,
-        })
-        .collect();
-    match mant {
-        "1" => format!("10{sup}"),
-        "-1" => format!("-10{sup}"),
-        m => format!("{m}×10{sup}"),
-    }
-}
+/// A number for a legend: [`crate::format::typeset_number`] (1.2e6 -> 1.2×10⁶).
+pub use crate::format::typeset_number as number;
 
 /// The unit of a parameter a set may assign (for legends), when we know it.
 pub fn param_unit(name: &str) -> &'static str {
@@ -258,7 +230,7 @@ pub fn set_legend(label: &str, assigns: &[(String, f64)]) -> String {
         .iter()
         .zip(&units)
         .map(|((k, v), u)| {
-            let value = number(*v);
+            let value = crate::format::typeset_number(*v);
             if shared || u.is_empty() {
                 format!("{} = {value}", symbol(k))
             } else {

@@ -21,6 +21,7 @@
 //!   labelled with their level, colour bar, optional log axes; NaN cells are left blank.
 //! - [`isolines`]: marching squares on a rectilinear grid (the iso-lines the map draws).
 //! - [`labels`]: our names and free text as display labels (Greek letters, subscripts).
+//! - [`format`]: numbers as figures write them (tick labels, legends, notes).
 //! - [`histogram`], [`scatter_panels`], [`index_bars`]: the charts of sampled studies.
 //!
 //! ```no_run
@@ -47,6 +48,8 @@ mod chart;
 mod contour;
 mod error;
 mod font;
+pub mod format;
+mod frame;
 pub mod labels;
 mod line;
 mod marching;

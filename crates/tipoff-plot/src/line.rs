@@ -7,13 +7,13 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::chart::LineChart;
+use super::frame::{outline, Captions, Chart, Layout, PlotArea};
 use super::render::{self, Figure};
-use super::rich;
-use super::style::{err, series_colour, text};
+use super::rich::{self, Label};
+use super::style::{err, series_colour};
 use super::ticks::Axis;
 use crate::error::PlotError;
 
@@ -391,72 +391,32 @@ impl Figure for LineFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (x, y) = (&self.x, &self.y);
-        let note = !self.chart.note.is_empty();
-        let mut ch = ChartBuilder::on(root)
-            .margin_top(if note { 78 } else { 52 })
-            .margin_left(16)
-            .margin_right(36)
-            .margin_bottom(12)
-            .x_label_area_size(64)
-            .y_label_area_size(104)
-            .build_cartesian_2d(x.clone(), y.clone())
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_label_formatter(&|v| x.label(*v))
-            .y_label_formatter(&|v| y.label(*v))
-            .label_style(text(18.0))
-            .bold_line_style(RGBColor(225, 225, 225))
-            .light_line_style(TRANSPARENT)
-            .axis_style(BLACK.mix(0.8))
-            .draw()
-            .map_err(err)?;
-        let (px_range, py_range) = ch.plotting_area().get_pixel_range();
-        let black = RGBColor(0, 0, 0);
-        rich::draw(
-            root,
-            &self.chart.title,
-            (SIZE.0 as i32 / 2, 30),
-            26.0,
-            HPos::Center,
-            VPos::Center,
-            false,
-            black,
-        )?;
-        if note {
-            rich::draw(
-                root,
-                &self.chart.note,
-                (SIZE.0 as i32 / 2, 60),
-                17.0,
-                HPos::Center,
-                VPos::Center,
-                false,
-                RGBColor(70, 70, 70),
-            )?;
+        let note = &self.chart.note;
+        let layout = Layout::chart(usize::from(!note.is_empty()));
+        let mut ch = layout.build(root, &self.x, &self.y)?;
+        let plot = PlotArea::of(root, &ch);
+        let captions = Captions {
+            title: &self.chart.title,
+            notes: vec![note],
+            x_label: &self.chart.x_label,
+            y_label: &self.chart.y_label,
+        };
+        captions.draw(root, &plot, &layout)?;
+        self.draw_zero_line(&mut ch)?;
+        self.draw_series(root, &ch, &plot)?;
+        outline(root, &plot)?;
+        self.draw_markers(root, &mut ch, &plot)?;
+        if !self.chart.series.is_empty() {
+            self.draw_legend(root, &plot)?;
         }
-        rich::draw(
-            root,
-            &self.chart.x_label,
-            ((px_range.start + px_range.end) / 2, py_range.end + 44),
-            22.0,
-            HPos::Center,
-            VPos::Center,
-            false,
-            black,
-        )?;
-        rich::draw(
-            root,
-            &self.chart.y_label,
-            (px_range.start - 84, (py_range.start + py_range.end) / 2),
-            22.0,
-            HPos::Center,
-            VPos::Center,
-            true,
-            black,
-        )?;
+        Ok(())
+    }
+}
 
-        // A zero line when the range straddles zero.
+impl LineFigure<'_> {
+    /// A zero line when the y range straddles zero.
+    fn draw_zero_line<DB: DrawingBackend>(&self, ch: &mut Chart<'_, DB>) -> Result<(), String> {
+        let (x, y) = (&self.x, &self.y);
         if y.lo < 0.0 && y.hi > 0.0 {
             ch.draw_series(LineSeries::new(
                 [(x.lo, 0.0), (x.hi, 0.0)],
@@ -464,16 +424,23 @@ impl Figure for LineFigure<'_> {
             ))
             .map_err(err)?;
         }
+        Ok(())
+    }
 
-        // Each series in its colour, dash pattern and marker shape, so that curves lying on
-        // top of each other all stay visible (the later one's gaps and markers show the
-        // earlier).
+    /// Each series in its colour, dash pattern and marker shape, so that curves lying on top
+    /// of each other all stay visible (the later one's gaps and markers show the earlier).
+    fn draw_series<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ch: &Chart<'_, DB>,
+        plot: &PlotArea,
+    ) -> Result<(), String> {
         let n = self.chart.series.len();
         let to_px = |p: &(f64, f64)| {
             let (a, b) = ch.backend_coord(p);
             (f64::from(a), f64::from(b))
         };
-        let xs = (f64::from(px_range.start), f64::from(px_range.end));
+        let xs = (f64::from(plot.x.start), f64::from(plot.x.end));
         for (i, (s, runs)) in self.chart.series.iter().zip(&self.runs).enumerate() {
             let style = series_colour(i).stroke_width(2);
             let px: Vec<Vec<(f64, f64)>> =
@@ -491,18 +458,18 @@ impl Figure for LineFigure<'_> {
                 draw_marker(root, shape(i), p, series_colour(i))?;
             }
         }
+        Ok(())
+    }
 
-        root.draw(&Rectangle::new(
-            [
-                (px_range.start - 1, py_range.start - 1),
-                (px_range.end, py_range.end),
-            ],
-            BLACK.mix(0.8),
-        ))
-        .map_err(err)?;
-
-        // Markers: dashed vertical lines, labels at the top (left of the line near the right
-        // edge; staggered down when two are close).
+    /// The vertical markers: dashed lines, their labels at the top (left of the line near the
+    /// right edge; staggered down when two are close).
+    fn draw_markers<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ch: &mut Chart<'_, DB>,
+        plot: &PlotArea,
+    ) -> Result<(), String> {
+        let y = &self.y;
         let marker_style = BLACK.mix(0.75).stroke_width(2);
         for (mx, _) in &self.markers {
             ch.draw_series(DashedLineSeries::new(
@@ -520,7 +487,7 @@ impl Figure for LineFigure<'_> {
         for (mx, label) in sorted {
             let (w, h) = (rich::width(root, label, size)?, size as i32);
             let (px, _) = ch.backend_coord(&(*mx, y.hi));
-            let x0 = if px + 8 + w > px_range.end - 4 {
+            let x0 = if px + 8 + w > plot.x.end - 4 {
                 px - 8 - w
             } else {
                 px + 8
@@ -533,26 +500,15 @@ impl Figure for LineFigure<'_> {
                 row += 1;
             }
             placed.push((x0, x0 + w, row));
-            let top = py_range.start + 8 + row * (h + 12);
+            let top = plot.y.start + 8 + row * (h + 12);
             root.draw(&Rectangle::new(
                 [(x0 - 3, top - 2), (x0 + w + 3, top + h + 6)],
                 WHITE.mix(0.85).filled(),
             ))
             .map_err(err)?;
-            rich::draw(
-                root,
-                label,
-                (x0, top),
-                size,
-                HPos::Left,
-                VPos::Top,
-                false,
-                black,
-            )?;
-        }
-
-        if n > 0 {
-            self.draw_legend(root, (&px_range, &py_range))?;
+            Label::new(label, (x0, top), size)
+                .anchor(HPos::Left, VPos::Top)
+                .draw(root)?;
         }
         Ok(())
     }
@@ -564,8 +520,9 @@ impl LineFigure<'_> {
     fn draw_legend<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
-        (px, py): (&std::ops::Range<i32>, &std::ops::Range<i32>),
+        plot: &PlotArea,
     ) -> Result<(), String> {
+        let (px, py) = (&plot.x, &plot.y);
         let (pad, row, sample, gap, size, margin) = LEGEND;
         // Series with nothing drawn (every point missing) get no legend row.
         let shown: Vec<(usize, &crate::chart::Series)> = self
@@ -625,16 +582,9 @@ impl LineFigure<'_> {
                 )?;
             }
             draw_marker(root, shape(i), ((a + b) / 2.0, f64::from(cy)), colour)?;
-            rich::draw(
-                root,
-                &s.label,
-                (x0 + pad + sample + gap, cy),
-                size,
-                HPos::Left,
-                VPos::Center,
-                false,
-                RGBColor(0, 0, 0),
-            )?;
+            Label::new(&s.label, (x0 + pad + sample + gap, cy), size)
+                .anchor(HPos::Left, VPos::Center)
+                .draw(root)?;
         }
         Ok(())
     }

@@ -107,48 +107,95 @@ pub(crate) fn width<DB: DrawingBackend>(
     Ok(w.round() as i32)
 }
 
-/// Draw `markup` at `pos` with text size `size` in `colour`: `h` places the start, middle or
-/// end of the text at `pos`, `v` its top, middle or bottom (the text box is one `size` high);
-/// `rotated` turns it a quarter turn counter-clockwise (reading upwards).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    markup: &str,
-    pos: (i32, i32),
-    size: f64,
-    h: HPos,
-    v: VPos,
-    rotated: bool,
-    colour: RGBColor,
-) -> Result<(), String> {
-    let total = f64::from(width(area, markup, size)?);
-    let mut along = match h {
-        HPos::Left => 0.0,
-        HPos::Center => -total / 2.0,
-        HPos::Right => -total,
-    };
-    // Offset (down the text) of the main run's bottom anchor from `pos`.
-    let down0 = match v {
-        VPos::Top => size,
-        VPos::Center => size / 2.0,
-        VPos::Bottom => 0.0,
-    };
-    for (t, s, drop, gap) in runs(markup, size) {
-        // Same baseline (plus the drop) for every run: anchor = baseline + BASE * its size.
-        let down = down0 - BASE * size + drop + BASE * s;
-        let mut style = text(s)
-            .color(&colour)
-            .pos(Pos::new(HPos::Left, VPos::Bottom));
-        let at = if rotated {
-            style = style.transform(FontTransform::Rotate270);
-            (pos.0 + down.round() as i32, pos.1 - along.round() as i32)
-        } else {
-            (pos.0 + along.round() as i32, pos.1 + down.round() as i32)
-        };
-        area.draw(&Text::new(t.clone(), at, style)).map_err(err)?;
-        along += advance(area, &t, s)? + gap;
+/// A text of a figure, as it is drawn: markup (`_{...}` a subscript), where, how large, anchored
+/// how, which way and in which colour. [`Label::new`] is centred on its position, horizontal
+/// and black; the other builders change one thing each.
+#[derive(Clone, Copy)]
+pub(crate) struct Label<'a> {
+    /// The markup.
+    pub text: &'a str,
+    /// The anchor point (pixels of the area it is drawn on).
+    pub at: (i32, i32),
+    /// Text size (px).
+    pub size: f64,
+    /// Which point of the text sits at `at`: its start, middle or end along the text ...
+    pub h: HPos,
+    /// ... and its top, middle or bottom across it (the text box is one `size` high).
+    pub v: VPos,
+    /// Turned a quarter turn counter-clockwise (reading upwards: y-axis labels).
+    pub rotated: bool,
+    /// Colour.
+    pub colour: RGBColor,
+}
+
+impl<'a> Label<'a> {
+    /// `text` at `size` px, centred on `at`, horizontal, black.
+    pub(crate) fn new(text: &'a str, at: (i32, i32), size: f64) -> Self {
+        Label {
+            text,
+            at,
+            size,
+            h: HPos::Center,
+            v: VPos::Center,
+            rotated: false,
+            colour: RGBColor(0, 0, 0),
+        }
     }
-    Ok(())
+
+    /// Anchored at its `h` and `v` point instead of its centre.
+    pub(crate) fn anchor(self, h: HPos, v: VPos) -> Self {
+        Label { h, v, ..self }
+    }
+
+    /// Reading upwards.
+    pub(crate) fn rotated(self) -> Self {
+        Label {
+            rotated: true,
+            ..self
+        }
+    }
+
+    /// In `colour`.
+    pub(crate) fn colour(self, colour: RGBColor) -> Self {
+        Label { colour, ..self }
+    }
+
+    /// Draw it on `area`, run by run.
+    pub(crate) fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), String> {
+        let size = self.size;
+        let total = f64::from(width(area, self.text, size)?);
+        let mut along = match self.h {
+            HPos::Left => 0.0,
+            HPos::Center => -total / 2.0,
+            HPos::Right => -total,
+        };
+        // Offset (down the text) of the main run's bottom anchor from `at`.
+        let down0 = match self.v {
+            VPos::Top => size,
+            VPos::Center => size / 2.0,
+            VPos::Bottom => 0.0,
+        };
+        let pos = self.at;
+        for (t, s, drop, gap) in runs(self.text, size) {
+            // Same baseline (plus the drop) for every run: anchor = baseline + BASE * its size.
+            let down = down0 - BASE * size + drop + BASE * s;
+            let mut style = text(s)
+                .color(&self.colour)
+                .pos(Pos::new(HPos::Left, VPos::Bottom));
+            let at = if self.rotated {
+                style = style.transform(FontTransform::Rotate270);
+                (pos.0 + down.round() as i32, pos.1 - along.round() as i32)
+            } else {
+                (pos.0 + along.round() as i32, pos.1 + down.round() as i32)
+            };
+            area.draw(&Text::new(t.clone(), at, style)).map_err(err)?;
+            along += advance(area, &t, s)? + gap;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

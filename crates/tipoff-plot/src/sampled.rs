@@ -5,10 +5,10 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
+use super::frame::{legend, outline, title, Captions, Chart, Layout, PlotArea};
 use super::render::Figure;
-use super::rich;
+use super::rich::Label;
 use super::style::{err, series_colour, text};
 use super::ticks::Axis;
 
@@ -106,12 +106,19 @@ fn histogram(values: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<usize> {
     c
 }
 
-impl Figure for Histogram {
-    fn size(&self) -> (u32, u32) {
-        (1000, 700)
-    }
+/// A histogram's geometry: the data range and its bins, the counts of every sample in them,
+/// and the axes (the x axis also reaches the markers within a span of the data).
+struct Bins {
+    lo: f64,
+    hi: f64,
+    bins: usize,
+    counts: Vec<Vec<usize>>,
+    x: Axis,
+    y: Axis,
+}
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+impl Histogram {
+    fn bins(&self) -> Result<Bins, String> {
         let all = || self.samples.iter().flat_map(|(_, v)| v.iter().copied());
         let (lo, hi) = widened(range(all()).ok_or("no values")?);
         let span = (hi - lo).max(lo.abs() * 1e-9).max(1e-300);
@@ -126,52 +133,39 @@ impl Figure for Histogram {
             .map(|(_, v)| histogram(v, lo, hi, bins))
             .collect();
         let peak = counts.iter().flatten().copied().max().unwrap_or(1) as f64;
-        let x = Axis::new(false, xlo, xhi, 0.03, 8);
-        let y = Axis::new(false, 0.0, peak * 1.08, 0.0, 6);
-        // The note, one clause a line (`; ` separates them), under the title.
-        let lines: Vec<&str> = self.note.split("; ").collect();
-        let mut ch = ChartBuilder::on(root)
-            .margin_top(56 + 20 * lines.len() as u32)
-            .margin_left(16)
-            .margin_right(30)
-            .margin_bottom(12)
-            .x_label_area_size(64)
-            .y_label_area_size(96)
-            .build_cartesian_2d(x.clone(), y.clone())
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_label_formatter(&|v| x.label(*v))
-            .y_label_formatter(&|v| y.label(*v))
-            .label_style(text(17.0))
-            .bold_line_style(RGBColor(230, 230, 230))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(err)?;
-        decorate(
-            root,
-            &ch,
-            &self.title,
-            &lines,
-            &self.x_label,
-            "launches per bin",
-        )?;
-        let w = (hi - lo) / bins as f64;
+        Ok(Bins {
+            lo,
+            hi,
+            bins,
+            counts,
+            x: Axis::new(false, xlo, xhi, 0.03, 8),
+            y: Axis::new(false, 0.0, peak * 1.08, 0.0, 6),
+        })
+    }
+
+    /// One sample: filled bars; several: an outline each, with a legend entry.
+    fn draw_counts<DB: DrawingBackend>(
+        &self,
+        ch: &mut Chart<'_, DB>,
+        b: &Bins,
+    ) -> Result<(), String> {
+        let w = (b.hi - b.lo) / b.bins as f64;
         let one = self.samples.len() == 1;
-        for (k, ((label, _), c)) in self.samples.iter().zip(&counts).enumerate() {
+        for (k, ((label, _), c)) in self.samples.iter().zip(&b.counts).enumerate() {
             let colour = series_colour(k);
             if one {
                 ch.draw_series(c.iter().enumerate().map(|(i, &n)| {
-                    let x0 = lo + i as f64 * w;
+                    let x0 = b.lo + i as f64 * w;
                     Rectangle::new([(x0, 0.0), (x0 + w, n as f64)], colour.mix(0.55).filled())
                 }))
                 .map_err(err)?;
             } else {
-                let mut outline = vec![(lo, 0.0)];
+                let mut outline = vec![(b.lo, 0.0)];
                 for (i, &n) in c.iter().enumerate() {
-                    let x0 = lo + i as f64 * w;
+                    let x0 = b.lo + i as f64 * w;
                     outline.extend([(x0, n as f64), (x0 + w, n as f64)]);
                 }
-                outline.push((hi, 0.0));
+                outline.push((b.hi, 0.0));
                 ch.draw_series(LineSeries::new(outline, colour.stroke_width(2)))
                     .map_err(err)?
                     .label(label.as_str())
@@ -180,6 +174,18 @@ impl Figure for Histogram {
                     });
             }
         }
+        Ok(())
+    }
+
+    /// The percentiles (dashed grey) and limits (solid red) on the axis, labelled at the top
+    /// (staggered over four rows).
+    fn draw_marks<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ch: &mut Chart<'_, DB>,
+        b: &Bins,
+    ) -> Result<(), String> {
+        let (x, y) = (&b.x, &b.y);
         let grey = BLACK.mix(0.6).stroke_width(2);
         let red = RGBColor(200, 30, 30).stroke_width(3);
         let mut row = 0;
@@ -204,14 +210,34 @@ impl Figure for Histogram {
                 row += 1;
             }
         }
-        if !one {
-            ch.configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font(text(15.0))
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK.mix(0.5))
-                .draw()
-                .map_err(err)?;
+        Ok(())
+    }
+}
+
+impl Figure for Histogram {
+    fn size(&self) -> (u32, u32) {
+        (1000, 700)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let b = self.bins()?;
+        // The note, one clause a line (`; ` separates them), under the title.
+        let notes: Vec<&str> = self.note.split("; ").filter(|l| !l.is_empty()).collect();
+        let layout = Layout::chart(notes.len());
+        let mut ch = layout.build(root, &b.x, &b.y)?;
+        let plot = PlotArea::of(root, &ch);
+        let captions = Captions {
+            title: &self.title,
+            notes,
+            x_label: &self.x_label,
+            y_label: "launches per bin",
+        };
+        captions.draw(root, &plot, &layout)?;
+        self.draw_counts(&mut ch, &b)?;
+        self.draw_marks(root, &mut ch, &b)?;
+        outline(root, &plot)?;
+        if self.samples.len() > 1 {
+            legend(&mut ch)?;
         }
         Ok(())
     }
@@ -223,18 +249,7 @@ impl Figure for Scatter {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (w, _) = root.dim_in_pixel();
-        let centre = (w as i32 / 2, 24);
-        rich::draw(
-            root,
-            &self.title,
-            centre,
-            24.0,
-            HPos::Center,
-            VPos::Center,
-            false,
-            BLACK,
-        )?;
+        title(root, &self.title)?;
         let body = root.margin(48, 0, 0, 0);
         let k = self.panels.len().max(1);
         let cols = (k as f64).sqrt().ceil() as usize;
@@ -243,59 +258,30 @@ impl Figure for Scatter {
         let ys = self.panels.iter().flat_map(|(_, p)| p.iter().map(|q| q.1));
         let (ylo, yhi) = range(ys).ok_or("no values")?;
         let y = Axis::new(false, ylo, yhi, 0.05, 5);
-        let (ox, oy) = root.get_base_pixel();
+        let layout = Layout::panel();
         for ((label, points), area) in self.panels.iter().zip(areas) {
             let Some((xlo, xhi)) = range(points.iter().map(|p| p.0)) else {
                 continue;
             };
             let x = Axis::new(false, xlo, xhi, 0.05, 4);
-            let mut ch = ChartBuilder::on(&area)
-                .margin(8)
-                .margin_left(30)
-                .margin_bottom(20)
-                .x_label_area_size(40)
-                .y_label_area_size(56)
-                .build_cartesian_2d(x.clone(), y.clone())
-                .map_err(err)?;
-            ch.configure_mesh()
-                .x_label_formatter(&|v| x.label(*v))
-                .y_label_formatter(&|v| y.label(*v))
-                .x_labels(4)
-                .label_style(text(12.0))
-                .bold_line_style(RGBColor(235, 235, 235))
-                .light_line_style(TRANSPARENT)
-                .draw()
-                .map_err(err)?;
+            let mut ch = layout.build(&area, &x, &y)?;
             let dot = series_colour(0).mix(0.35).filled();
             ch.draw_series(points.iter().map(|&p| Circle::new(p, 1, dot)))
                 .map_err(err)?;
-            // Panel labels in root coordinates (pixel ranges are absolute).
-            let (px, py) = ch.plotting_area().get_pixel_range();
-            let at = |a: i32, b: i32| (a - ox, b - oy);
-            let xl = at((px.start + px.end) / 2, py.end + 44);
-            rich::draw(
-                root,
-                label,
-                xl,
-                15.0,
-                HPos::Center,
-                VPos::Center,
-                false,
-                BLACK,
-            )?;
-            if px.start - ox < 150 {
-                let yl = at(px.start - 62, (py.start + py.end) / 2);
-                rich::draw(
-                    root,
-                    &self.y_label,
-                    yl,
-                    14.0,
-                    HPos::Center,
-                    VPos::Center,
-                    true,
-                    BLACK,
-                )?;
-            }
+            // The panel's texts on the whole figure (they reach beyond the panel's area); the
+            // y label on the panels of the first column only.
+            let plot = PlotArea::of(root, &ch);
+            outline(root, &plot)?;
+            let captions = Captions {
+                x_label: label,
+                y_label: if plot.x.start < 150 {
+                    &self.y_label
+                } else {
+                    ""
+                },
+                ..Captions::default()
+            };
+            captions.draw(root, &plot, &layout)?;
         }
         Ok(())
     }
@@ -307,55 +293,35 @@ impl Figure for IndexBars {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let n = self.bars.len();
         let ends = self
             .bars
             .iter()
             .flat_map(|b| [b.1, b.2 .0, b.2 .1, b.3, b.4 .0, b.4 .1]);
         let (lo, hi) = range(ends.chain([0.0, 1.0])).expect("finite");
         let y = Axis::new(false, lo.min(0.0), hi, 0.03, 6);
-        let mut ch = ChartBuilder::on(root)
-            .margin_top(76)
-            .margin_left(16)
-            .margin_right(30)
-            .margin_bottom(12)
-            .x_label_area_size(70)
-            .y_label_area_size(96)
-            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y.clone())
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_labels(0)
-            .y_label_formatter(&|v| y.label(*v))
-            .label_style(text(15.0))
-            .disable_x_mesh()
-            .bold_line_style(RGBColor(230, 230, 230))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(err)?;
-        let note = [self.note.as_str()];
-        decorate(
-            root,
-            &ch,
-            &self.title,
-            &note,
-            "uncertain quantity",
-            "Sobol' index",
-        )?;
-        let (_, py) = ch.plotting_area().get_pixel_range();
+        let layout = Layout::chart(1);
+        let mut ch = layout.build(root, &Axis::categories(self.bars.len()), &y)?;
+        let plot = PlotArea::of(root, &ch);
+        let captions = Captions {
+            title: &self.title,
+            notes: vec![&self.note],
+            x_label: "uncertain quantity",
+            y_label: "Sobol' index",
+        };
+        captions.draw(root, &plot, &layout)?;
         for (i, b) in self.bars.iter().enumerate() {
             let (px, _) = ch.backend_coord(&(i as f64, y.lo));
-            let at = (px, py.end + 18);
-            rich::draw(
-                root,
-                &b.0,
-                at,
-                17.0,
-                HPos::Center,
-                VPos::Center,
-                false,
-                BLACK,
-            )?;
+            Label::new(&b.0, (px, plot.y.end + 18), layout.ticks).draw(root)?;
         }
+        self.draw_bars(&mut ch)?;
+        outline(root, &plot)?;
+        legend(&mut ch)
+    }
+}
+
+impl IndexBars {
+    /// The S1 and ST bars of every quantity side by side, each with its interval's whisker.
+    fn draw_bars<DB: DrawingBackend>(&self, ch: &mut Chart<'_, DB>) -> Result<(), String> {
         let w = 0.36;
         for (k, label) in ["S1 (first order)", "ST (total)"].iter().enumerate() {
             let colour = series_colour(k);
@@ -377,45 +343,8 @@ impl Figure for IndexBars {
             }))
             .map_err(err)?;
         }
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(text(16.0))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.5))
-            .draw()
-            .map_err(err)?;
         Ok(())
     }
-}
-
-/// The title, the note lines under it, and the axis labels of a chart (all markup, drawn by
-/// [`rich::draw`]) around its plotting area.
-fn decorate<DB, X, Y>(
-    root: &DrawingArea<DB, Shift>,
-    ch: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    title: &str,
-    note: &[&str],
-    x_label: &str,
-    y_label: &str,
-) -> Result<(), String>
-where
-    DB: DrawingBackend,
-    X: plotters::coord::ranged1d::Ranged,
-    Y: plotters::coord::ranged1d::Ranged,
-{
-    let (w, _) = root.dim_in_pixel();
-    let (px, py) = ch.plotting_area().get_pixel_range();
-    let (c, grey) = (w as i32 / 2, RGBColor(70, 70, 70));
-    let (h, v) = (HPos::Center, VPos::Center);
-    rich::draw(root, title, (c, 26), 24.0, h, v, false, BLACK)?;
-    for (i, l) in note.iter().enumerate() {
-        rich::draw(root, l, (c, 56 + 20 * i as i32), 16.0, h, v, false, grey)?;
-    }
-    let xl = ((px.start + px.end) / 2, py.end + 46);
-    rich::draw(root, x_label, xl, 20.0, h, v, false, BLACK)?;
-    let yl = (px.start - 78, (py.start + py.end) / 2);
-    rich::draw(root, y_label, yl, 20.0, h, v, true, BLACK)?;
-    Ok(())
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
-//! Axis ticks and number formatting: "nice" steps (1, 2, 2.5, 5 x 10^k), log-axis ticks at
-//! 1, 2, 5 x 10^k, and labels printed with the decimals the step needs (0.3, never
-//! 0.30000000000000004).
+//! Axis ticks: "nice" steps (1, 2, 2.5, 5 x 10^k), log-axis ticks at 1, 2, 5 x 10^k, and the
+//! axis as a plotters coordinate; the tick labels are [`crate::format`]'s.
+
+use crate::format::{shortest, Fixed};
 
 /// A nice step near `span / target`: 1, 2, 2.5 or 5 times a power of ten.
 pub(crate) fn nice_step(span: f64, target: usize) -> f64 {
@@ -59,62 +60,6 @@ pub(crate) fn multiples(lo: f64, hi: f64, step: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Decimals needed to print multiples of `step` exactly (at most 12).
-pub(crate) fn decimals(step: f64) -> usize {
-    (0..12)
-        .find(|&d| {
-            let s = step * 10f64.powi(d as i32);
-            (s - s.round()).abs() < 1e-6 * s.abs().max(1.0)
-        })
-        .unwrap_or(12)
-}
-
-/// `v` rounded to 10 significant digits, printed in shortest form.
-pub(crate) fn shortest(v: f64) -> String {
-    let r: f64 = format!("{v:.9e}").parse().unwrap_or(v);
-    let a = r.abs();
-    if a != 0.0 && !(1e-4..1e6).contains(&a) {
-        let s = format!("{r:e}");
-        return s;
-    }
-    let s = format!("{r}");
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
-    }
-}
-
-/// Formats values on a linear axis whose ticks are multiples of `step`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Format {
-    decimals: usize,
-    scientific: bool,
-}
-
-impl Format {
-    /// For ticks (or levels) `step` apart, on values up to `max_abs` in magnitude.
-    pub(crate) fn new(step: f64, max_abs: f64) -> Self {
-        Format {
-            decimals: decimals(step),
-            scientific: max_abs >= 1e6 || (step < 1e-4 && step > 0.0),
-        }
-    }
-
-    /// The label of `v`.
-    pub(crate) fn text(&self, v: f64) -> String {
-        if self.scientific {
-            return shortest(v);
-        }
-        let s = format!("{v:.*}", self.decimals);
-        if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-            s[1..].to_string()
-        } else {
-            s
-        }
-    }
-}
-
 /// One axis as drawn: the coordinate space (log10 of the data for a log axis), its range and
 /// its tick positions, and how to label them.
 #[derive(Clone, Debug)]
@@ -127,7 +72,7 @@ pub(crate) struct Axis {
     pub hi: f64,
     /// Tick positions in axis coordinates.
     pub ticks: Vec<f64>,
-    format: Format,
+    format: Fixed,
 }
 
 impl Axis {
@@ -191,7 +136,7 @@ impl Axis {
                 lo,
                 hi,
                 ticks,
-                format: Format::new(1.0, 1.0),
+                format: Fixed::new(1.0, 1.0),
             }
         } else {
             let step = nice_step_near(hi - lo, target);
@@ -200,8 +145,20 @@ impl Axis {
                 lo,
                 hi,
                 ticks: multiples(lo, hi, step),
-                format: Format::new(step, lo.abs().max(hi.abs())),
+                format: Fixed::new(step, lo.abs().max(hi.abs())),
             }
+        }
+    }
+
+    /// An axis of `n` categories at 0, 1, ..., n - 1, half a step of room at each end, without
+    /// ticks (the chart labels the categories itself).
+    pub(crate) fn categories(n: usize) -> Self {
+        Axis {
+            log: false,
+            lo: -0.5,
+            hi: n as f64 - 0.5,
+            ticks: Vec::new(),
+            format: Fixed::new(1.0, 1.0),
         }
     }
 
@@ -259,16 +216,16 @@ mod tests {
         let t = multiples(-0.05, 0.72, 0.1);
         assert_eq!(t.len(), 8);
         assert_eq!(t[0], 0.0);
-        let f = Format::new(0.1, 0.7);
+        let f = Fixed::new(0.1, 0.7);
         let labels: Vec<String> = t.iter().map(|v| f.text(*v)).collect();
         assert_eq!(
             labels,
             ["0.0", "0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7"]
         );
-        assert_eq!(Format::new(2.5, 10.0).text(7.5), "7.5");
-        assert_eq!(Format::new(5.0, 10.0).text(-0.0), "0");
-        assert_eq!(Format::new(2e4, 1e5).text(60000.0), "60000");
-        assert_eq!(Format::new(2e5, 2e6).text(1.2e6), "1.2e6");
+        assert_eq!(Fixed::new(2.5, 10.0).text(7.5), "7.5");
+        assert_eq!(Fixed::new(5.0, 10.0).text(-0.0), "0");
+        assert_eq!(Fixed::new(2e4, 1e5).text(60000.0), "60000");
+        assert_eq!(Fixed::new(2e5, 2e6).text(1.2e6), "1.2e6");
         assert_eq!(shortest(0.30000000000000004), "0.3");
         let a = Axis::new(true, -1.0, 1.0, 0.0, 7);
         let labels: Vec<String> = a.ticks.iter().map(|t| a.label(*t)).collect();
