@@ -8,48 +8,47 @@
 
 use std::path::{Path, PathBuf};
 
-use super::dir::{axis_label, is_log, numbers, read_json, table_columns, Matrix};
+use super::study::{axis_label, is_log, numbers, read_table, Matrix};
 use tipoff_plot::labels::{label, typeset};
 use tipoff_plot::{contour_map, ContourMap, PlotError};
+use tipoff_study::results::Column;
 
 /// A study's results directory as the comparison reads it.
 struct Side {
     dir: PathBuf,
     name: String,
-    columns: Vec<super::dir::Column>,
+    columns: Vec<Column>,
     /// The matrices its `table.json` lists (or every output's, for older tables).
     matrices: Vec<String>,
 }
 
 impl Side {
     fn load(dir: &Path) -> Result<Side, PlotError> {
-        let table = dir.join("table.json");
-        if !table.is_file() {
+        if !dir.join("table.json").is_file() {
             return Err(PlotError::NothingToPlot {
                 dir: dir.to_path_buf(),
                 expected: "table.json (a two-axis study's results, `sweep run`) to compare".into(),
             });
         }
-        let doc = read_json(&table)?;
-        let columns = table_columns(&doc, &table)?;
-        let meta = &doc["metadata"];
-        let matrices = match meta["matrices"].as_array() {
-            Some(a) => a
-                .iter()
-                .filter_map(|v| v.as_str().map(String::from))
-                .collect(),
-            None => columns
-                .iter()
-                .filter(|c| c.kind == "output")
-                .map(|c| c.name.clone())
-                .collect(),
+        let table = read_table(dir)?;
+        let matrices = match table.metadata.matrices.clone() {
+            Some(listed) => listed,
+            None => table.outputs().map(|c| c.name.clone()).collect(),
         };
         Ok(Side {
             dir: dir.to_path_buf(),
-            name: meta["study"].as_str().unwrap_or("study").to_string(),
-            columns,
+            name: table.metadata.study,
+            columns: table.columns,
             matrices,
         })
+    }
+
+    /// The unit of column `name` (empty when it has none or is not there).
+    fn unit(&self, name: &str) -> &str {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map_or("", Column::unit_text)
     }
 }
 
@@ -86,19 +85,6 @@ pub fn compare_dirs(dir: &Path, base: &Path, out: &Path) -> Result<Vec<PathBuf>,
         let (Some(r), Some(c)) = (numbers(&ma.rows), numbers(&ma.cols)) else {
             continue;
         };
-        let unit = a
-            .columns
-            .iter()
-            .find(|col| col.name == *o)
-            .map(|col| col.unit.clone())
-            .unwrap_or_default();
-        let axis_unit = |n: &str| {
-            a.columns
-                .iter()
-                .find(|col| col.name == n)
-                .map(|col| col.unit.clone())
-                .unwrap_or_default()
-        };
         let z: Vec<Vec<f64>> =
             ma.z.iter()
                 .zip(&mb.z)
@@ -109,9 +95,9 @@ pub fn compare_dirs(dir: &Path, base: &Path, out: &Path) -> Result<Vec<PathBuf>,
         }
         let map = ContourMap {
             title: format!("{}: {} − {}", label(o), typeset(&a.name), typeset(&b.name)),
-            x_label: axis_label(&ma.col_axis, &axis_unit(&ma.col_axis)),
-            y_label: axis_label(&ma.row_axis, &axis_unit(&ma.row_axis)),
-            z_label: format!("difference of {}", axis_label(o, &unit)),
+            x_label: axis_label(&ma.col_axis, a.unit(&ma.col_axis)),
+            y_label: axis_label(&ma.row_axis, a.unit(&ma.row_axis)),
+            z_label: format!("difference of {}", axis_label(o, a.unit(o))),
             log_x: is_log(&a.columns, &ma.col_axis, &c),
             log_y: is_log(&a.columns, &ma.row_axis, &r),
             x: c,

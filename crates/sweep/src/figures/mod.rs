@@ -8,12 +8,14 @@
 
 mod compare;
 mod dir;
+mod launch;
 mod sampled;
+mod study;
 
 use std::path::{Path, PathBuf};
 
 pub use compare::compare_dirs;
-pub use dir::set_assigns;
+pub use study::set_assigns;
 use tipoff_plot::PlotError;
 
 /// What `sweep plot DIR` does: draw every chart the directory's contents support into `out`
@@ -37,11 +39,6 @@ use tipoff_plot::PlotError;
 /// A study's figure whose points are all missing is skipped. Anything else is
 /// [`PlotError::NothingToPlot`], naming the directory.
 pub fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    if dir.is_dir() {
-        if let Some(table) = sampled::sampled_table(dir)? {
-            return sampled::plot_sampled(dir, out, &table);
-        }
-    }
     dir::plot_dir(dir, out)
 }
 

@@ -12,7 +12,9 @@
 use std::path::{Path, PathBuf};
 
 use serde_json::Value as Json;
+use tipoff_plot::format::four_digits;
 use tipoff_plot::{labels, Histogram, IndexBars, PlotError, Scatter, SCATTER_POINTS};
+use tipoff_study::results::{Row, Table};
 
 /// The short symbol of a quantity for a bar's tick (`p_max` -> `P_{max}`, `mass_ratio` ->
 /// `M_{r}`): the last word of its display label, before any ` = `.
@@ -22,6 +24,7 @@ fn symbol(name: &str) -> String {
     l.rsplit(' ').next().unwrap_or(l).to_string()
 }
 
+/// `path` parsed as JSON, `None` when there is no such file.
 fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
     if !path.is_file() {
         return Ok(None);
@@ -35,206 +38,34 @@ fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
         })
 }
 
-fn num_text(x: f64) -> String {
-    tipoff_study::text::num(x)
-}
-
-/// `dir/table.json` parsed, when it is a sampled study's (its `metadata.design` an object).
-pub(crate) fn sampled_table(dir: &Path) -> Result<Option<Json>, PlotError> {
-    let Some(doc) = read_json(&dir.join("table.json"))? else {
-        return Ok(None);
-    };
-    Ok(doc["metadata"]["design"].is_object().then_some(doc))
-}
-
-/// Every figure of a sampled study's directory (`table` is its parsed `table.json`).
+/// Every figure of a sampled study's directory (`table` is its `table.json`, a sampled
+/// design's).
 pub(crate) fn plot_sampled(
     dir: &Path,
     out: &Path,
-    table: &Json,
+    table: &Table,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let bad = |reason: String| PlotError::Format {
-        path: dir.join("table.json"),
-        reason,
-    };
-    let meta = &table["metadata"];
-    let design = &meta["design"];
-    let columns = table["columns"]
-        .as_array()
-        .ok_or_else(|| bad("no `columns`".into()))?;
-    let rows = table["rows"]
-        .as_array()
-        .ok_or_else(|| bad("no `rows`".into()))?;
-    let axes: Vec<String> = meta["axes"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|x| x["name"].as_str().map(String::from))
-                .collect()
-        })
-        .unwrap_or_default();
-    let uncertain: Vec<String> = design["uncertain"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|u| u["param"].as_str().map(String::from))
-                .collect()
-        })
-        .unwrap_or_default();
-    let stats = read_json(&dir.join("stats.json"))?;
-    let sensitivity = read_json(&dir.join("sensitivity.json"))?;
-    let outputs: Vec<(String, String)> = columns
-        .iter()
-        .filter(|c| c["kind"] == "output" && c["unit"].is_string())
-        .map(|c| {
-            (
-                c["name"].as_str().unwrap_or_default().to_string(),
-                c["unit"].as_str().unwrap_or_default().to_string(),
-            )
-        })
-        .collect();
-    let ok = |r: &&Json| r["status"] == "ok";
-    let value = |r: &Json, name: &str| r[name].as_f64();
-    let group_key = |r: &Json| -> String {
-        axes.iter()
-            .map(|a| format!("{a} = {}", tipoff_study::text::json_text(&r[a])))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let study = meta["study"].as_str().unwrap_or("study").to_string();
-    let mut written = Vec::new();
-    for (name, unit) in &outputs {
-        let label = labels::with_unit(&labels::label(name), unit);
-        // Histograms: one sample per grid point, in table order.
-        let mut samples: Vec<(String, Vec<f64>)> = Vec::new();
-        for r in rows.iter().filter(ok) {
-            let Some(v) = value(r, name) else { continue };
-            let key = group_key(r);
-            match samples.last_mut() {
-                Some((k, vs)) if *k == key => vs.push(v),
-                _ => samples.push((key, vec![v])),
-            }
-        }
-        if samples.is_empty() {
-            continue;
-        }
-        let s = stats
-            .as_ref()
-            .filter(|_| axes.is_empty())
-            .map(|s| &s[name.as_str()]);
-        let mut percentiles = Vec::new();
-        let mut limits = Vec::new();
-        let mut note = format!(
-            "{} ok launches",
-            samples.iter().map(|s| s.1.len()).sum::<usize>()
-        );
-        if let Some(s) = s {
-            for p in ["1", "50", "99"] {
-                if let Some(x) = s["percentiles"][p]["value"].as_f64() {
-                    percentiles.push((format!("P{p} = {}", short(x)), x));
-                }
-            }
-            let l = &s["limit"];
-            if let Some(m) = l["abs_max"].as_f64() {
-                limits.push((format!("-{}", short(m)), -m));
-                limits.push((format!("+{}", short(m)), m));
-            }
-            for k in ["min", "max"] {
-                if let Some(m) = l[k].as_f64() {
-                    limits.push((format!("{k} {}", short(m)), m));
-                }
-            }
-            if let (Some(ev), Some(p)) = (l["event"].as_str(), l["p"].as_f64()) {
-                let ci = &l["ci"];
-                note.push_str(&format!(
-                    "; P({ev}) = {} [{}, {}] (95 % Wilson)",
-                    short(p),
-                    short(ci[0].as_f64().unwrap_or(f64::NAN)),
-                    short(ci[1].as_f64().unwrap_or(f64::NAN))
-                ));
-            }
-            if let (Some(m), Some(sd)) = (s["mean"].as_f64(), s["sd"].as_f64()) {
-                note.push_str(&format!("; mean {}, sd {}", short(m), short(sd)));
-            }
-        }
-        let hist = Histogram {
-            title: format!("{}: {label}", labels::typeset(&study)),
-            note,
-            x_label: label.clone(),
-            samples,
-            percentiles,
-            limits,
-        };
-        written.extend(tipoff_plot::histogram(
-            &hist,
-            &out.join(format!("hist_{name}")),
-        )?);
-        if !axes.is_empty() {
-            continue;
-        }
-        let ok_count = rows.iter().filter(ok).count();
-        let panels: Vec<(String, Vec<(f64, f64)>)> = uncertain
+    let study = Sampled {
+        out,
+        table,
+        axes: table
+            .metadata
+            .axes
             .iter()
-            .map(|u| {
-                let pts = rows
-                    .iter()
-                    .filter(ok)
-                    .filter_map(|r| Some((value(r, u)?, value(r, name)?)))
-                    .take(SCATTER_POINTS)
-                    .collect();
-                (labels::label(u), pts)
-            })
-            .collect();
-        if !panels.is_empty() {
-            let sc = Scatter {
-                title: format!(
-                    "{}: {} against each uncertain input{}",
-                    labels::typeset(&study),
-                    labels::label(name),
-                    match ok_count > SCATTER_POINTS {
-                        true => format!(" (the first {SCATTER_POINTS} of {ok_count} launches)"),
-                        false => String::new(),
-                    }
-                ),
-                y_label: label.clone(),
-                panels,
-            };
-            written.extend(tipoff_plot::scatter_panels(
-                &sc,
-                &out.join(format!("scatter_{name}")),
-            )?);
-        }
-        if let Some(sj) = sensitivity
-            .as_ref()
-            .map(|s| &s[name.as_str()])
-            .filter(|s| s.is_object())
-        {
-            let f = |v: &Json| v.as_f64().unwrap_or(f64::NAN);
-            let bars: Vec<_> = uncertain
-                .iter()
-                .map(|u| {
-                    let i = &sj[u.as_str()];
-                    (
-                        symbol(u),
-                        f(&i["S1"]),
-                        (f(&i["S1_ci"][0]), f(&i["S1_ci"][1])),
-                        f(&i["ST"]),
-                        (f(&i["ST_ci"][0]), f(&i["ST_ci"][1])),
-                    )
-                })
-                .collect();
-            let used = sj[uncertain[0].as_str()]["n_used"].as_u64().unwrap_or(0);
-            let base = sj[uncertain[0].as_str()]["n_base"].as_u64().unwrap_or(0);
-            let b = IndexBars {
-                title: format!("{}: Sobol' indices of the {}", labels::typeset(&study), labels::label(name)),
-                note: format!("{used} of {base} base samples used; bars: estimate, whiskers: bootstrap 95 % interval"),
-                bars,
-            };
-            written.extend(tipoff_plot::index_bars(
-                &b,
-                &out.join(format!("sobol_{name}")),
-            )?);
-        }
+            .map(|a| a.name.as_str())
+            .collect(),
+        uncertain: table
+            .metadata
+            .design
+            .sampled()
+            .map(|d| d.uncertain.iter().map(|u| u.param.as_str()).collect())
+            .unwrap_or_default(),
+        stats: read_json(&dir.join("stats.json"))?,
+        sensitivity: read_json(&dir.join("sensitivity.json"))?,
+    };
+    let mut written = Vec::new();
+    for o in table.outputs().filter(|c| c.unit.is_some()) {
+        written.extend(study.figures(&o.name, o.unit_text())?);
     }
     if written.is_empty() {
         return Err(PlotError::NothingToPlot {
@@ -245,28 +76,192 @@ pub(crate) fn plot_sampled(
     Ok(written)
 }
 
-/// Four significant digits, for notes and marker labels.
-fn short(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return num_text(x);
+/// A sampled study's results as its figures read them.
+struct Sampled<'a> {
+    /// Where the figures go.
+    out: &'a Path,
+    table: &'a Table,
+    /// The grid axes (none: one sample).
+    axes: Vec<&'a str>,
+    /// The uncertain quantities.
+    uncertain: Vec<&'a str>,
+    /// `stats.json`, when there.
+    stats: Option<Json>,
+    /// `sensitivity.json`, when there (Saltelli designs).
+    sensitivity: Option<Json>,
+}
+
+impl Sampled<'_> {
+    /// The typeset study name, for titles.
+    fn name(&self) -> String {
+        labels::typeset(&self.table.metadata.study)
     }
-    let digits = 4 - 1 - x.abs().log10().floor() as i32;
-    if (-4..=8).contains(&digits) {
-        format!("{:.*}", digits.max(0) as usize, x)
-    } else {
-        format!("{x:.3e}")
+
+    /// The ok rows.
+    fn ok_rows(&self) -> impl Iterator<Item = &Row> {
+        self.table.rows.iter().filter(|r| r.is_ok())
+    }
+
+    /// The figures of output `name` (in `unit`): its histogram and, for a study without grid
+    /// axes, its scatter panels and Sobol' indices; none when no launch produced it.
+    fn figures(&self, name: &str, unit: &str) -> Result<Vec<PathBuf>, PlotError> {
+        let label = labels::with_unit(&labels::label(name), unit);
+        let samples = self.samples(name);
+        if samples.is_empty() {
+            return Ok(Vec::new());
+        }
+        let hist = self.histogram(name, &label, samples);
+        let mut written = tipoff_plot::histogram(&hist, &self.out.join(format!("hist_{name}")))?;
+        if !self.axes.is_empty() {
+            return Ok(written);
+        }
+        if let Some(sc) = self.scatter(name, &label) {
+            let stem = self.out.join(format!("scatter_{name}"));
+            written.extend(tipoff_plot::scatter_panels(&sc, &stem)?);
+        }
+        if let Some(b) = self.sobol(name) {
+            let stem = self.out.join(format!("sobol_{name}"));
+            written.extend(tipoff_plot::index_bars(&b, &stem)?);
+        }
+        Ok(written)
+    }
+
+    /// The values of `name` over the ok launches: one sample per grid point (labelled by its
+    /// axis values), in table order.
+    fn samples(&self, name: &str) -> Vec<(String, Vec<f64>)> {
+        let group_key = |r: &Row| -> String {
+            self.axes
+                .iter()
+                .map(|a| format!("{a} = {}", tipoff_study::text::json_text(&r[a])))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut samples: Vec<(String, Vec<f64>)> = Vec::new();
+        for r in self.ok_rows() {
+            let Some(v) = r.number(name) else { continue };
+            let key = group_key(r);
+            match samples.last_mut() {
+                Some((k, vs)) if *k == key => vs.push(v),
+                _ => samples.push((key, vec![v])),
+            }
+        }
+        samples
+    }
+
+    /// The histogram of `name`; for a study without grid axes, its percentiles, limits and
+    /// statistics from `stats.json`.
+    fn histogram(&self, name: &str, label: &str, samples: Vec<(String, Vec<f64>)>) -> Histogram {
+        let launches: usize = samples.iter().map(|s| s.1.len()).sum();
+        let mut hist = Histogram {
+            title: format!("{}: {label}", self.name()),
+            note: format!("{launches} ok launches"),
+            x_label: label.to_string(),
+            samples,
+            percentiles: Vec::new(),
+            limits: Vec::new(),
+        };
+        if let Some(s) = self.stats.as_ref().filter(|_| self.axes.is_empty()) {
+            mark(&mut hist, &s[name]);
+        }
+        hist
+    }
+
+    /// `name` against each uncertain input (the first [`SCATTER_POINTS`] ok launches).
+    fn scatter(&self, name: &str, label: &str) -> Option<Scatter> {
+        let ok_count = self.ok_rows().count();
+        let panels: Vec<(String, Vec<(f64, f64)>)> = self
+            .uncertain
+            .iter()
+            .map(|u| {
+                let pts = self
+                    .ok_rows()
+                    .filter_map(|r| Some((r.number(u)?, r.number(name)?)))
+                    .take(SCATTER_POINTS)
+                    .collect();
+                (labels::label(u), pts)
+            })
+            .collect();
+        let subset = match ok_count > SCATTER_POINTS {
+            true => format!(" (the first {SCATTER_POINTS} of {ok_count} launches)"),
+            false => String::new(),
+        };
+        (!panels.is_empty()).then(|| Scatter {
+            title: format!(
+                "{}: {} against each uncertain input{subset}",
+                self.name(),
+                labels::label(name),
+            ),
+            y_label: label.to_string(),
+            panels,
+        })
+    }
+
+    /// The Sobol' indices of `name` from `sensitivity.json`, when it has them.
+    fn sobol(&self, name: &str) -> Option<IndexBars> {
+        let sj = self
+            .sensitivity
+            .as_ref()
+            .map(|s| &s[name])
+            .filter(|s| s.is_object())?;
+        let f = |v: &Json| v.as_f64().unwrap_or(f64::NAN);
+        let bars: Vec<_> = self
+            .uncertain
+            .iter()
+            .map(|u| {
+                let i = &sj[u];
+                (
+                    symbol(u),
+                    f(&i["S1"]),
+                    (f(&i["S1_ci"][0]), f(&i["S1_ci"][1])),
+                    f(&i["ST"]),
+                    (f(&i["ST_ci"][0]), f(&i["ST_ci"][1])),
+                )
+            })
+            .collect();
+        let first = &sj[self.uncertain[0]];
+        let used = first["n_used"].as_u64().unwrap_or(0);
+        let base = first["n_base"].as_u64().unwrap_or(0);
+        Some(IndexBars {
+            title: format!("{}: Sobol' indices of the {}", self.name(), labels::label(name)),
+            note: format!("{used} of {base} base samples used; bars: estimate, whiskers: bootstrap 95 % interval"),
+            bars,
+        })
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn short_numbers_keep_four_significant_digits() {
-        assert_eq!(short(-27.8787), "-27.88");
-        assert_eq!(short(0.0001), "0.0001000");
-        assert_eq!(short(12345.0), "12345");
-        assert_eq!(short(1.5e-7), "1.500e-7");
+/// An output's entry of `stats.json` on its histogram: the P1, P50 and P99 percentiles, the
+/// limits, and in the note the limit's exceedance with its interval, the mean and the sd.
+fn mark(hist: &mut Histogram, s: &Json) {
+    for p in ["1", "50", "99"] {
+        if let Some(x) = s["percentiles"][p]["value"].as_f64() {
+            hist.percentiles
+                .push((format!("P{p} = {}", four_digits(x)), x));
+        }
+    }
+    let l = &s["limit"];
+    if let Some(m) = l["abs_max"].as_f64() {
+        hist.limits.push((format!("-{}", four_digits(m)), -m));
+        hist.limits.push((format!("+{}", four_digits(m)), m));
+    }
+    for k in ["min", "max"] {
+        if let Some(m) = l[k].as_f64() {
+            hist.limits.push((format!("{k} {}", four_digits(m)), m));
+        }
+    }
+    if let (Some(ev), Some(p)) = (l["event"].as_str(), l["p"].as_f64()) {
+        let ci = &l["ci"];
+        hist.note.push_str(&format!(
+            "; P({ev}) = {} [{}, {}] (95 % Wilson)",
+            four_digits(p),
+            four_digits(ci[0].as_f64().unwrap_or(f64::NAN)),
+            four_digits(ci[1].as_f64().unwrap_or(f64::NAN))
+        ));
+    }
+    if let (Some(m), Some(sd)) = (s["mean"].as_f64(), s["sd"].as_f64()) {
+        hist.note.push_str(&format!(
+            "; mean {}, sd {}",
+            four_digits(m),
+            four_digits(sd)
+        ));
     }
 }

@@ -146,49 +146,46 @@ struct Table {
     axes: Vec<(String, Vec<Json>)>,
     rows: Vec<Json>,
     /// `metadata` (what each set assigns, for the legends).
-    meta: Json,
+    meta: tipoff_study::results::Metadata,
 }
 
 fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
-    let path = dir.join("table.json");
-    let bad = |what: &str| ReproduceError::Table {
-        path: path.clone(),
-        what: what.to_string(),
-    };
-    let text = std::fs::read_to_string(&path).map_err(|source| ReproduceError::Io {
-        path: path.clone(),
-        what: "read the table",
-        source,
+    use tipoff_study::results::{self, ReadError};
+    let doc = results::read(dir).map_err(|e| match e {
+        ReadError::Io { path, source } => ReproduceError::Io {
+            path,
+            what: "read the table",
+            source,
+        },
+        ReadError::Json { path, source } => ReproduceError::Table {
+            path,
+            what: source.to_string(),
+        },
+        ReadError::Format { path, reason } => ReproduceError::Table { path, what: reason },
     })?;
-    let v: Json = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
-    let axes = v["metadata"]["axes"]
-        .as_array()
-        .ok_or_else(|| bad("no metadata.axes"))?
+    let axes = doc
+        .metadata
+        .axes
         .iter()
-        .map(|a| {
-            let name = a["name"].as_str().unwrap_or_default().to_string();
-            let values = a["values"].as_array().cloned().unwrap_or_default();
-            (name, values)
-        })
+        .map(|a| (a.name.clone(), a.values.clone()))
         .collect();
-    let rows = v["rows"]
-        .as_array()
-        .cloned()
-        .ok_or_else(|| bad("no rows"))?;
     let table = Table {
         axes,
-        rows,
-        meta: v["metadata"].clone(),
+        rows: doc.rows.into_iter().map(|r| Json::Object(r.0)).collect(),
+        meta: doc.metadata,
     };
     // Every row must sit on the grid of the axes (curves and grids are indexed by value: a
     // row that matched nothing would silently become a missing point).
     for (k, r) in table.rows.iter().enumerate() {
         for (name, values) in &table.axes {
             if !values.contains(&r[name]) {
-                return Err(bad(&format!(
-                    "row {k}: {name} = {} is not one of the axis values",
-                    r[name]
-                )));
+                return Err(ReproduceError::Table {
+                    path: dir.join("table.json"),
+                    what: format!(
+                        "row {k}: {name} = {} is not one of the axis values",
+                        r[name]
+                    ),
+                });
             }
         }
     }
