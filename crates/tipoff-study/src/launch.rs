@@ -16,12 +16,13 @@ use serde::Serialize;
 use serde_json::{json, Map, Value as Json};
 use tipoff::{Params, Phase, Sample, Solution};
 
+use crate::atomic::write_atomic;
+use crate::cell::number;
 use crate::digest::sha256_hex;
 use crate::error::{RunError, StudyError};
 use crate::motor::{self, Motor};
 use crate::overrides;
 use crate::record::{self, solver_id};
-use crate::table::write_atomic;
 
 /// A parsed parameter file.
 #[derive(Clone, Debug)]
@@ -315,7 +316,7 @@ fn event_cells(e: &tipoff::ContactEvent) -> [Cell; 7] {
 fn cell_json(c: Cell) -> Json {
     match c {
         Cell::Text(s) => Json::from(s),
-        Cell::Number(x) => serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number),
+        Cell::Number(x) => number(x),
         Cell::Flag(b) => Json::Bool(b),
     }
 }
@@ -366,7 +367,8 @@ fn rows(input: &LaunchInput, sol: &Solution) -> Vec<Vec<Cell>> {
         .collect()
 }
 
-/// Write the history as CSV and JSON, and the take-off state as `takeoff.json` beside them.
+/// Write the history as CSV and JSON, the contact events as `events.csv` beside them, and the
+/// take-off state as `takeoff.json`.
 pub fn write(
     input: &LaunchInput,
     sol: &Solution,
@@ -379,39 +381,69 @@ pub fn write(
         }
     }
     let rows = rows(input, sol);
-    let fmt_err = |e: csv::Error| RunError::Io {
-        action: "format",
-        path: csv_path.to_path_buf(),
-        source: std::io::Error::other(e),
-    };
-    let mut csv_bytes = Vec::new();
-    {
-        let mut w = csv::Writer::from_writer(&mut csv_bytes);
-        w.write_record(COLUMNS.iter().map(|c| c.name))
-            .map_err(fmt_err)?;
-        for row in &rows {
-            w.serialize(row).map_err(fmt_err)?;
-        }
-        w.flush().map_err(RunError::io("write", csv_path))?;
-    }
-    write_atomic(csv_path, &csv_bytes)?;
+    let header = COLUMNS.iter().map(|c| c.name);
+    write_atomic(csv_path, &csv_bytes(header, &rows, csv_path, csv_path)?)?;
 
     // The contact events (a header alone for captive shoes, or resting ones that never lift),
     // always written so that an earlier launch's events never stay beside this history.
     let events = &sol.summary.contact.events;
     let events_csv = events_path(csv_path);
-    let mut ev_bytes = Vec::new();
-    {
-        let mut w = csv::Writer::from_writer(&mut ev_bytes);
-        w.write_record(EVENT_COLUMNS.iter().map(|c| c.0))
-            .map_err(fmt_err)?;
-        for e in events {
-            w.serialize(event_cells(e)).map_err(fmt_err)?;
+    let header = EVENT_COLUMNS.iter().map(|c| c.0);
+    let cells = events.iter().map(event_cells);
+    write_atomic(
+        &events_csv,
+        &csv_bytes(header, cells, csv_path, &events_csv)?,
+    )?;
+    let mut bytes = serde_json::to_vec(&history_json(input, sol, &rows)).map_err(|source| {
+        RunError::Serialise {
+            what: "the launch",
+            source,
         }
-        w.flush().map_err(RunError::io("write", &events_csv))?;
+    })?;
+    bytes.push(b'\n');
+    write_atomic(json_path, &bytes)?;
+    let doc = crate::takeoff::document(&input.params, &sol.summary.at_t_r);
+    let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
+        what: "the take-off state",
+        source,
+    })?;
+    bytes.push(b'\n');
+    write_atomic(&takeoff_path(json_path), &bytes)
+}
+
+/// The CSV bytes of `header` and `rows`; a formatting error names `csv_path` (the history's
+/// CSV), a write error `path`.
+fn csv_bytes<R: Serialize>(
+    header: impl IntoIterator<Item = &'static str>,
+    rows: impl IntoIterator<Item = R>,
+    csv_path: &Path,
+    path: &Path,
+) -> Result<Vec<u8>, RunError> {
+    let fmt_err = |e: csv::Error| RunError::Io {
+        action: "format",
+        path: csv_path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
+    let mut bytes = Vec::new();
+    {
+        let mut w = csv::Writer::from_writer(&mut bytes);
+        w.write_record(header).map_err(fmt_err)?;
+        for row in rows {
+            w.serialize(row).map_err(fmt_err)?;
+        }
+        w.flush().map_err(RunError::io("write", path))?;
     }
-    write_atomic(&events_csv, &ev_bytes)?;
-    let events_json: Vec<Json> = events
+    Ok(bytes)
+}
+
+/// The history's JSON: metadata (with the column lists and units), parameters, derived
+/// quantities, summary, motor, the history as one array per column (NaN as null) and the
+/// contact events.
+fn history_json(input: &LaunchInput, sol: &Solution, rows: &[Vec<Cell>]) -> Json {
+    let events_json: Vec<Json> = sol
+        .summary
+        .contact
+        .events
         .iter()
         .map(|e| {
             let obj: Map<String, Json> = EVENT_COLUMNS
@@ -429,8 +461,6 @@ pub fn write(
             json!({"name": name, "unit": unit, "description": description})
         })
         .collect();
-
-    // The history as one array per column, in column order (NaN as null).
     let mut columns: Map<String, Json> = Map::new();
     for (j, c) in COLUMNS.iter().enumerate() {
         let a = rows.iter().map(|r| cell_json(r[j])).collect();
@@ -445,7 +475,7 @@ pub fn write(
             json!({"name": c.name, "unit": unit, "description": c.description})
         })
         .collect();
-    let doc = json!({
+    json!({
         "format": "tipoff-launch/3",
         "metadata": {
             "params_file": input.path.file_name().map(|s| s.to_string_lossy().into_owned()),
@@ -463,20 +493,7 @@ pub fn write(
         "motor": input.motor.as_ref().map(|m| motor_json(m, &input.params, sol.summary.t_r)),
         "history": columns,
         "events": events_json,
-    });
-    let mut bytes = serde_json::to_vec(&doc).map_err(|source| RunError::Serialise {
-        what: "the launch",
-        source,
-    })?;
-    bytes.push(b'\n');
-    write_atomic(json_path, &bytes)?;
-    let doc = crate::takeoff::document(&input.params, &sol.summary.at_t_r);
-    let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
-        what: "the take-off state",
-        source,
-    })?;
-    bytes.push(b'\n');
-    write_atomic(&takeoff_path(json_path), &bytes)
+    })
 }
 
 /// `takeoff.json` beside the history's JSON (module [`crate::takeoff`]).

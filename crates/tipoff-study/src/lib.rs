@@ -1,17 +1,33 @@
-//! # sweep
+//! # tipoff-study
 //!
-//! Design-space exploration for the [`tipoff`] solver: thousands of launches over design
-//! grids, in parallel, resumable, with deterministic tables, and their figures. The `sweep`
-//! binary is the user interface (`sweep run | merge | launch | check | plot`); this library is what it is made of, and what the
-//! benchmark and tests drive directly.
+//! The study engine of tipoff: design-space exploration for the [`tipoff`] solver. Thousands of
+//! launches over design grids and sampled designs, in parallel, resumable, with deterministic
+//! tables and statistics files. The `sweep` binary is its command line (`sweep run | merge |
+//! launch | check | plot`); this library is what it is made of, and what an optimizer, a
+//! binding, the benchmarks and the tests call directly.
 //!
-//! Pipeline: a study file (TOML, `studies/README.md`) is parsed and checked into a
-//! [`Plan`] (every point resolved to `tipoff::Params` and validated before anything runs),
-//! [`run::run`] computes the points not already in `points.jsonl` across a local rayon pool
-//! and writes `table.csv`, `table.json` and the contour matrices; [`plot::plot_dir`] draws them
-//! (and launch histories) as SVG and PNG. [`run::run_part`] runs one shard of a study (its
-//! own record file, no tables) or merges the shards' records into the same tables
-//! ([`run::shard`]).
+//! ## Entry points
+//!
+//! - **Reading a study**: [`Plan::from_file`] / [`Plan::from_str`] parse a study file (TOML,
+//!   `studies/README.md`) and check it into a [`Plan`]: every [`Point`] resolved to
+//!   `tipoff::Params` and validated before anything runs.
+//! - **Running a plan**: [`run()`] computes the points not already in the results directory's
+//!   `points.jsonl` across a local rayon pool ([`RunOptions`]) and writes `table.csv`,
+//!   `table.json`, the contour matrices and, for sampled designs, the statistics files;
+//!   [`run_part`] runs one shard of a study or merges the shards' records ([`Part`],
+//!   [`run::shard`]). Both return a [`RunReport`] (what was resumed, computed, counted:
+//!   [`Totals`] of each [`Status`]).
+//! - **The evaluator seam**: [`run_with`] runs the same engine (records, resume, threads,
+//!   shards, tables) with the points evaluated by any [`Evaluate`] (an [`Evaluation`] per
+//!   point, the evaluator's [`SolverId`] in the resume keys) instead of the solver
+//!   ([`Solver`]); see [`evaluate`].
+//! - **Launch files**: [`launch`] reads a parameter file and writes one launch's history
+//!   (`sweep launch`).
+//! - **Errors**: [`StudyError`] (bad input, nothing ran) and [`RunError`] (a run that cannot
+//!   proceed).
+//!
+//! The output catalogue a study selects its columns from is [`outputs::CATALOG`]; the point
+//! records are [`record`]'s.
 //!
 //! ```
 //! use std::path::Path;
@@ -35,21 +51,27 @@
 //! # Ok::<(), tipoff_study::StudyError>(())
 //! ```
 
-pub mod axis;
-pub mod digest;
+mod atomic;
+mod axis;
+mod cell;
+mod design;
+mod digest;
 pub mod error;
-pub mod export;
+pub mod evaluate;
+mod export;
 pub mod launch;
-pub mod motor;
+mod motor;
 pub mod outputs;
-pub mod overrides;
+mod overrides;
 pub mod record;
 pub mod run;
 pub mod study;
-pub mod table;
-pub mod takeoff;
+mod table;
+mod takeoff;
 pub mod text;
 
 pub use error::{RunError, StudyError};
-pub use run::{run, RunOptions, RunReport};
-pub use study::{Plan, Sampling};
+pub use evaluate::{Evaluate, Evaluation, Solver};
+pub use record::{solver_id, SolverId, Status, Totals};
+pub use run::{run, run_part, run_with, Part, RunOptions, RunReport};
+pub use study::{Plan, Point, Sampling};

@@ -69,8 +69,8 @@ pub const CATALOG: &[Output] = &[
     num("newton_failures", "-", "Newton convergence failures, both phases"),
     num("linear_setups", "-", "Jacobian/LU set-ups, both phases"),
     num("rhs_evals", "-", "right-hand-side evaluations, both phases"),
-    // The take-off state in the world (issue 12; `takeoff.json` and crate::takeoff): the CG
-    // in east-north-up, origin at the guideway's lower support, the rail at theta_e towards
+    // The take-off state in the world (`takeoff.json` and crate::takeoff): the CG in
+    // east-north-up, origin at the guideway's lower support, the rail at theta_e towards
     // `heading`.
     num("x_enu_t_r", "m", "CG east of the guideway's lower support at t_R"),
     num("y_enu_t_r", "m", "CG north of the guideway's lower support at t_R"),
@@ -80,7 +80,7 @@ pub const CATALOG: &[Output] = &[
     num("vz_enu_t_r", "m/s", "CG velocity up at t_R"),
     num("cg_speed_t_r", "m/s", "CG speed at t_R (axial and transverse motion, rigid-body rotation about the rear shoe)"),
     num("attitude_deg_t_r", "deg", "rigid-body attitude above the horizontal at t_R: theta_e + theta_r (RocketPy's inclination of the body axis)"),
-    // Resting shoes (issue 13; `tipoff::ContactLog`): all zero (t_first_lift_off empty) for
+    // Resting shoes (`tipoff::ContactLog`): all zero (t_first_lift_off empty) for
     // captive shoes and for resting shoes that never lift.
     num("lift_offs", "-", "lift-offs of resting shoes (a shoe force reaching zero)"),
     num("impacts", "-", "impacts and closures of resting shoes on the guideway"),
@@ -114,8 +114,9 @@ pub fn find(name: &str) -> Option<&'static Output> {
     CATALOG.iter().find(|o| o.name == name)
 }
 
+/// A number of the record ([`crate::cell::number`]: `null` when not finite).
 fn f(v: f64) -> Json {
-    serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number)
+    crate::cell::number(v)
 }
 
 /// All quantities of the summary of a launch with parameters `p`, in catalog order

@@ -1,8 +1,10 @@
-//! Point records (`points.jsonl`), resume keys and the solver's identity.
+//! Point records (`points.jsonl`), their counts ([`Totals`]), resume keys and the identity of
+//! what computes them ([`SolverId`]).
 //!
 //! A record is one JSON object on one line, written and flushed as its launch finishes. The key
 //! of a point is the SHA-256 of the solver's identity and the point's resolved parameters (their
-//! canonical JSON), so a rerun can skip the points already computed by the same solver. The
+//! canonical JSON), so a rerun can skip the points already computed by the same solver (or the
+//! same evaluator, [`crate::evaluate`], whose identity takes the solver's place). The
 //! solver's identity is its crate version and a fingerprint: the hash of the complete outcomes
 //! of three cheap reference launches (one truly rigid, one elastic with two modes per beam, one
 //! outside the validity regime), which changes whenever the solver's numbers or its regime
@@ -21,6 +23,7 @@ use serde_json::value::RawValue;
 use serde_json::{Map, Value as Json};
 use tipoff::{Model, Params, Rigid};
 
+use crate::cell::number;
 use crate::digest::sha256_hex;
 use crate::error::RunError;
 use crate::outputs::Output;
@@ -30,23 +33,45 @@ use crate::study::Plan;
 /// (`version.workspace = true` in both manifests; a test checks it), so this is the solver's.
 pub const SOLVER_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// Identity of the solver build that computes the launches.
+/// Identity of what computes the records: the solver build ([`solver_id`]) or another
+/// evaluator ([`crate::evaluate::Evaluate`], [`SolverId::new`]). It enters every resume key
+/// ([`point_key`]), so records of another evaluator, or of another build of it, are never
+/// resumed; `run.json`, `table.json` and the statistics files name it as their `solver`.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct SolverId {
-    /// Crate name.
-    pub name: &'static str,
-    /// Crate version.
-    pub version: &'static str,
-    /// First 16 hex digits of the hash of three reference launches' outcomes.
+    /// Name: `tipoff` for the solver.
+    pub name: String,
+    /// Version.
+    pub version: String,
+    /// For the solver, the first 16 hex digits of the hash of three reference launches'
+    /// outcomes; for another evaluator, whatever tells its builds apart.
     pub fingerprint: String,
-    /// The same of a reference launch with resting shoes that lift off (issue 13): part of
-    /// the resume key of points with resting shoes only ([`point_key_of`]), so that the
-    /// identity, the keys and the tables of captive launches stand as they were.
+    /// The same of a reference launch with resting shoes that lift off: part of the resume
+    /// key of points with resting shoes only ([`point_key_of`]), so that the identity and the
+    /// keys of captive launches do not depend on the contact model. Empty for another
+    /// evaluator.
     #[serde(skip)]
     pub contact: String,
 }
 
 impl SolverId {
+    /// The identity of an evaluator other than the solver. Panics if `name` is `tipoff`, the
+    /// solver's name: records of another evaluator must never pass for the solver's.
+    pub fn new(
+        name: impl Into<String>,
+        version: impl Into<String>,
+        fingerprint: impl Into<String>,
+    ) -> SolverId {
+        let name = name.into();
+        assert_ne!(name, SOLVER_NAME, "`{SOLVER_NAME}` names the solver only");
+        SolverId {
+            name,
+            version: version.into(),
+            fingerprint: fingerprint.into(),
+            contact: String::new(),
+        }
+    }
+
     /// `tipoff 0.1.0 (fingerprint 0123456789abcdef)`.
     pub fn text(&self) -> String {
         format!(
@@ -55,6 +80,9 @@ impl SolverId {
         )
     }
 }
+
+/// The solver's name in its identity.
+const SOLVER_NAME: &str = "tipoff";
 
 /// The solver's identity, computed once per process (two launches, ~5 ms).
 pub fn solver_id() -> &'static SolverId {
@@ -76,9 +104,9 @@ pub fn solver_id() -> &'static SolverId {
             n_g: 2,
             ..Params::default()
         };
-        // The outcomes' text without the contact log of these captive launches (always
-        // quiet): the text, and so the identity, they had before resting shoes existed.
-        // (`Sample::on` and `Summary::contact`, issue 13, the fields they did not have).
+        // The outcomes' text without the contact fields of these captive launches (always
+        // quiet, [`captive_text`]): the fingerprint of captive launches does not depend on
+        // the contact model, which the contact identity below covers.
         let mut text = String::new();
         for p in [rigid, elastic, soft] {
             text.push_str(&captive_text(&format!("{:?}\n", tipoff::takeoff(&p))));
@@ -96,16 +124,17 @@ pub fn solver_id() -> &'static SolverId {
         };
         let contact = format!("{:?}\n", tipoff::takeoff(&resting));
         SolverId {
-            name: "tipoff",
-            version: SOLVER_VERSION,
+            name: SOLVER_NAME.to_string(),
+            version: SOLVER_VERSION.to_string(),
             fingerprint: sha256_hex(text.as_bytes())[..16].to_string(),
             contact: sha256_hex(contact.as_bytes())[..16].to_string(),
         }
     })
 }
 
-/// The debug text of a captive launch's outcome without what issue 13 added to it: the
-/// quiet contact log and the contacts of each sample (those of the phase, for captive shoes).
+/// The debug text of a captive launch's outcome without its contact fields: the quiet contact
+/// log and the contacts of each sample (those of the phase, for captive shoes), which the
+/// fingerprint leaves to the contact identity ([`SolverId::contact`]).
 fn captive_text(outcome: &str) -> String {
     let mut t = outcome.replace(&format!(", contact: {:?}", tipoff::ContactLog::quiet()), "");
     for rear in [true, false] {
@@ -118,8 +147,8 @@ fn captive_text(outcome: &str) -> String {
 }
 
 /// The record format, in every resume key: raised when the output catalogue grows, so that
-/// records without the new outputs are recomputed (2: the take-off state in ENU, issue 12;
-/// 3: the contact log of resting shoes, issue 13).
+/// records without the new outputs are recomputed (3: the catalogue with the take-off state
+/// in ENU and the contact log of resting shoes).
 pub const RECORDS: &str = "records/3";
 
 /// Resume key of a point: SHA-256 of the solver identity, the sweep version and the record
@@ -195,6 +224,68 @@ impl Status {
     }
 }
 
+/// Counts over points, one field per [`Status`] (serialised in this order into `table.json`
+/// and `run.json`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Totals {
+    /// Points.
+    pub points: usize,
+    /// Computed.
+    pub ok: usize,
+    /// Failed launches.
+    pub failed: usize,
+    /// Launches outside the model's validity regime (`tipoff::Regime`).
+    pub out_of_regime: usize,
+    /// Invalid parameters (recorded).
+    pub invalid: usize,
+}
+
+impl Totals {
+    /// The counts of `statuses`.
+    pub fn of(statuses: impl IntoIterator<Item = Status>) -> Totals {
+        let mut t = Totals::default();
+        statuses.into_iter().for_each(|s| t.add(s));
+        t
+    }
+
+    /// The counter of `status`: the one place a status is mapped to its field, so a new status
+    /// is a field above and an arm here.
+    fn counter(&mut self, status: Status) -> &mut usize {
+        match status {
+            Status::Ok => &mut self.ok,
+            Status::Failed => &mut self.failed,
+            Status::OutOfRegime => &mut self.out_of_regime,
+            Status::Invalid => &mut self.invalid,
+        }
+    }
+
+    /// Count one more point, of `status`.
+    pub fn add(&mut self, status: Status) {
+        self.points += 1;
+        *self.counter(status) += 1;
+    }
+
+    /// The number of points of `status`.
+    pub fn get(&self, status: Status) -> usize {
+        let mut copy = *self;
+        *copy.counter(status)
+    }
+
+    /// Every status with its count, in [`Status::ALL`] order.
+    pub fn counts(&self) -> impl Iterator<Item = (Status, usize)> + '_ {
+        Status::ALL.into_iter().map(|s| (s, self.get(s)))
+    }
+
+    /// `3 ok, 1 failed, 0 invalid`: every status, in [`Status::ALL`] order.
+    pub fn counts_text(&self) -> String {
+        let parts: Vec<String> = self
+            .counts()
+            .map(|(s, n)| format!("{n} {}", s.as_str()))
+            .collect();
+        parts.join(", ")
+    }
+}
+
 /// One line of `points.jsonl`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -227,7 +318,6 @@ pub struct PointRecord {
 
 /// Derived quantities of a parameter set, as recorded and tabulated.
 pub fn derived(p: &Params) -> Map<String, Json> {
-    let f = |v: f64| serde_json::Number::from_f64(v).map_or(Json::Null, Json::Number);
     [
         ("d_r", p.d_r()),
         ("j", p.j()),
@@ -238,7 +328,7 @@ pub fn derived(p: &Params) -> Map<String, Json> {
         ("rigidity_ratio", p.rigidity_ratio()),
     ]
     .into_iter()
-    .map(|(k, v)| (k.to_string(), f(v)))
+    .map(|(k, v)| (k.to_string(), number(v)))
     .collect()
 }
 
@@ -502,6 +592,48 @@ mod tests {
             Status::choices_text(),
             "ok, failed, out_of_regime or invalid"
         );
+    }
+
+    #[test]
+    fn totals_count_each_status_and_list_them_in_order() {
+        let mut t = Totals::default();
+        for s in [
+            Status::Ok,
+            Status::Invalid,
+            Status::Ok,
+            Status::Failed,
+            Status::OutOfRegime,
+            Status::Ok,
+        ] {
+            t.add(s);
+        }
+        assert_eq!(
+            t,
+            Totals {
+                points: 6,
+                ok: 3,
+                failed: 1,
+                out_of_regime: 1,
+                invalid: 1
+            }
+        );
+        assert_eq!(t.get(Status::Ok), 3);
+        assert_eq!(t.get(Status::OutOfRegime), 1);
+        assert_eq!(
+            t.counts_text(),
+            "3 ok, 1 failed, 1 out_of_regime, 1 invalid"
+        );
+        // The serialised order: points, then Status::ALL.
+        assert_eq!(
+            serde_json::to_string(&t).unwrap(),
+            r#"{"points":6,"ok":3,"failed":1,"out_of_regime":1,"invalid":1}"#
+        );
+        let statuses = [Status::Failed, Status::Ok, Status::Failed];
+        assert_eq!(Totals::of(statuses), {
+            let mut u = Totals::default();
+            statuses.into_iter().for_each(|s| u.add(s));
+            u
+        });
     }
 
     fn record(i: usize) -> PointRecord {

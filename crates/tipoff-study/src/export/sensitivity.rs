@@ -13,9 +13,13 @@
 
 use serde_json::{json, Map, Value as Json};
 
-use super::{csv_bytes, json_bytes, metadata, number, pair, Export, Finished, Group};
+use super::exporter::{Export, Finished, Group};
+use super::format::{csv_bytes, json_bytes, pair};
+use crate::cell::number;
+use crate::design::metadata;
 use crate::error::RunError;
 use crate::outputs::Output;
+use crate::study::{DesignKind, Plan};
 use tipoff_stats::{sobol_indices, SobolIndices};
 
 /// Bootstrap replicates of the intervals (SALib's default is 100; 1000 halves the noise of
@@ -30,6 +34,12 @@ pub struct Sensitivity;
 impl Export for Sensitivity {
     fn files(&self) -> &'static [&'static str] {
         &["sensitivity.csv", "sensitivity.json"]
+    }
+
+    fn applies(&self, plan: &Plan) -> bool {
+        plan.sampling
+            .as_ref()
+            .is_some_and(|s| s.kind == DesignKind::Saltelli)
     }
 
     fn render(&self, run: &Finished<'_>) -> Result<Vec<Vec<u8>>, RunError> {

@@ -16,11 +16,14 @@
 
 use serde_json::{json, Map, Value as Json};
 
-use super::{csv_bytes, json_bytes, metadata, number, pair, percent_key, Export, Finished, Group};
+use super::exporter::{Export, Finished, Group};
+use super::format::{csv_bytes, json_bytes, pair, percent_key};
+use crate::cell::number;
+use crate::design::metadata;
 use crate::error::RunError;
 use crate::outputs::Output;
+use crate::record::Totals;
 use crate::study::{Limit, Plan};
-use crate::table::Totals;
 use tipoff_stats::{self as stats, Description, PERCENTILES, Z95};
 
 /// The `stats.*` exporter.
@@ -29,6 +32,10 @@ pub struct Stats;
 impl Export for Stats {
     fn files(&self) -> &'static [&'static str] {
         &["stats.csv", "stats.json"]
+    }
+
+    fn applies(&self, plan: &Plan) -> bool {
+        plan.sampling.is_some()
     }
 
     fn render(&self, run: &Finished<'_>) -> Result<Vec<Vec<u8>>, RunError> {

@@ -31,6 +31,7 @@ use std::str::FromStr;
 
 use serde_json::Value as Json;
 
+use crate::atomic::{remove_if_exists, AtomicFile};
 use crate::error::RunError;
 use crate::record::{self, Kept, LineAt};
 use crate::study::Plan;
@@ -299,12 +300,7 @@ pub fn fold(
     }
     write_records(points_path, records)?;
     for (_, path) in &shard_files {
-        match std::fs::remove_file(path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(RunError::io("remove", path)(e))
-            }
-            _ => {}
-        }
+        remove_if_exists(path)?;
     }
     Ok(out)
 }
@@ -312,38 +308,19 @@ pub fn fold(
 /// Write the records held in `records` to `path` atomically, one line each, in grid order
 /// (then key order), streamed: each record is read back from where its line is
 /// ([`Kept::line`]; `path` itself may be one of those files, it is replaced only at the end)
-/// and serialised again, one at a time. The temporary file beside `path` is named as
-/// [`crate::table::write_atomic`] names its own, so a whole run's start removes one a kill
-/// left; it is flushed to disk and renamed over `path`. Each record's `line` then points into
+/// and serialised again, one at a time, into an [`AtomicFile`] (so a whole run's start removes
+/// the temporary a kill left), which then replaces `path`. Each record's `line` then points into
 /// the new file. A 10^6-point study's records are ~2 GB of JSON, never held in memory.
 pub fn write_records(path: &Path, records: &mut HashMap<String, Kept>) -> Result<(), RunError> {
     use std::io::Write;
     let mut kept: Vec<(&String, &mut Kept)> = records.iter_mut().collect();
     kept.sort_by(|a, b| (a.1.index, a.0).cmp(&(b.1.index, b.0)));
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map_or_else(|| "points".into(), |n| n.to_string_lossy().into_owned());
-    let prefix = format!("{}{name}.", crate::table::TEMP_PREFIX);
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(crate::table::TEMP_SUFFIX);
-    #[cfg(unix)]
-    {
-        // The permissions `std::fs::write` gives (0666 less the umask), as write_atomic's.
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut tmp = builder
-        .tempfile_in(dir)
-        .map_err(RunError::io("create a temporary file in", dir))?;
+    let mut out = AtomicFile::create(path)?;
     let mut sources = Sources::default();
     let new_file: std::sync::Arc<Path> = std::sync::Arc::from(path);
     let mut moved: Vec<LineAt> = Vec::with_capacity(kept.len());
     {
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, out.file());
         let mut offset = 0u64;
         let mut line = Vec::new();
         for (_, held) in &kept {
@@ -364,11 +341,7 @@ pub fn write_records(path: &Path, records: &mut HashMap<String, Kept>) -> Result
         }
         w.flush().map_err(RunError::io("write", path))?;
     }
-    tmp.as_file()
-        .sync_all()
-        .map_err(RunError::io("write", path))?;
-    tmp.persist(path)
-        .map_err(|e| RunError::io("rename a temporary file into", path)(e.error))?;
+    out.commit()?;
     for ((_, held), at) in kept.into_iter().zip(moved) {
         held.line = at;
     }

@@ -1,0 +1,79 @@
+//! What a run is asked to do ([`RunOptions`], [`Part`]) and what it did ([`RunReport`]).
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use super::shard::{self, Shard};
+use crate::record::Totals;
+
+/// How to run a plan.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Threads of the local pool (>= 1).
+    pub jobs: usize,
+    /// Results directory.
+    pub out_dir: PathBuf,
+    /// Discard earlier results in `out_dir` and start over.
+    pub force: bool,
+    /// Show a progress bar (only drawn when stderr is a terminal).
+    pub progress: bool,
+    /// Print what is about to run to stderr.
+    pub verbose: bool,
+    /// If another run holds the results directory, wait for it to finish (and then resume
+    /// what it wrote) instead of refusing.
+    pub wait: bool,
+}
+
+/// What a run did.
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    /// Results directory.
+    pub out_dir: PathBuf,
+    /// Grid points.
+    pub points: usize,
+    /// Distinct parameter sets among them.
+    pub unique: usize,
+    /// Records taken over from an earlier run.
+    pub resumed: usize,
+    /// Records computed now.
+    pub computed: usize,
+    /// Records of another solver build (or another evaluator) that were ignored.
+    pub stale: usize,
+    /// Whether an incomplete last line (an interrupted run) was dropped.
+    pub truncated_tail: bool,
+    /// Counts over the grid points.
+    pub totals: Totals,
+    /// Wall time of the whole run.
+    pub wall: Duration,
+    /// Threads used.
+    pub jobs: usize,
+    /// The part of the work this run did.
+    pub part: Part,
+    /// What folding the shards' record files into `points.jsonl` found (whole runs, merges).
+    pub folded: shard::Folded,
+    /// A merge that found points without a record: which, by shard (no tables written).
+    pub missing: Option<shard::Missing>,
+}
+
+/// The part of a study's work a run does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// Every point: fold the shard files, launch what has no record, write the tables.
+    Whole,
+    /// Fold the shard files and write the tables, launching nothing (`sweep merge`); with
+    /// points missing, write no tables and report them, grouped by `shards` (or by the count
+    /// of the `run.K-of-N.json` files).
+    Merge {
+        /// The shard count to group missing points by.
+        shards: Option<usize>,
+    },
+    /// One shard: its points only, records into `points.K-of-N.jsonl`, no tables.
+    Shard(Shard),
+}
+
+impl RunReport {
+    /// Whether every point is ok (exit code 0).
+    pub fn all_ok(&self) -> bool {
+        self.totals.ok == self.totals.points
+    }
+}

@@ -1,0 +1,83 @@
+//! Resuming: what an earlier run left in `points.jsonl` that this run can use, and the points
+//! still to launch.
+
+use std::collections::{HashMap, HashSet};
+use std::fs::OpenOptions;
+use std::path::Path;
+
+use super::shard;
+use crate::error::RunError;
+use crate::record::{self, Kept};
+use crate::study::Plan;
+
+/// What an earlier run left in `points.jsonl` that this run can use.
+pub(super) struct Resumed {
+    /// The records of this plan and solver build, by key (the first of each key).
+    pub(super) records: HashMap<String, Kept>,
+    /// Records of another solver build, dropped from the file.
+    pub(super) stale: usize,
+    /// Whether an incomplete last line was cut off.
+    pub(super) truncated_tail: bool,
+}
+
+/// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones (what a
+/// run needs of them, [`Kept`]), cut off an incomplete last line, and rewrite the file without
+/// the records of another solver build.
+pub(super) fn resume(
+    plan: &Plan,
+    keys: &[String],
+    points_path: &Path,
+) -> Result<Resumed, RunError> {
+    let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
+    let mut out = Resumed {
+        records: HashMap::new(),
+        stale: 0,
+        truncated_tail: false,
+    };
+    let mut other_plan: Option<(String, String)> = None;
+    let scanned = record::scan_points(points_path, |rec, at| {
+        if rec.plan != plan.resume_sha256 {
+            other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
+        } else if !wanted.contains(rec.key.as_str()) {
+            out.stale += 1;
+        } else if !out.records.contains_key(&rec.key) {
+            let key = rec.key.clone();
+            out.records.insert(key, Kept::of(rec, plan, at));
+        }
+    })?;
+    if let Some((study, found)) = other_plan {
+        return Err(RunError::StudyChanged {
+            path: points_path.to_path_buf(),
+            study,
+            found: found.chars().take(16).collect(),
+            expected: plan.resume_sha256[..16].to_string(),
+        });
+    }
+    let Some(scanned) = scanned else {
+        return Ok(out);
+    };
+    if scanned.truncated_tail {
+        out.truncated_tail = true;
+        let f = OpenOptions::new()
+            .write(true)
+            .open(points_path)
+            .map_err(RunError::io("open", points_path))?;
+        f.set_len(scanned.valid_len)
+            .map_err(RunError::io("truncate", points_path))?;
+    }
+    if out.stale > 0 {
+        // Keep only the records of this solver build.
+        shard::write_records(points_path, &mut out.records)?;
+    }
+    Ok(out)
+}
+
+/// The grid indices to launch (the first point of each key without a record), and the number
+/// of distinct keys.
+pub(super) fn to_do(keys: &[String], records: &HashMap<String, Kept>) -> (Vec<usize>, usize) {
+    let mut seen = HashSet::new();
+    let todo: Vec<usize> = (0..keys.len())
+        .filter(|&i| seen.insert(keys[i].as_str()) && !records.contains_key(&keys[i]))
+        .collect();
+    (todo, seen.len())
+}
