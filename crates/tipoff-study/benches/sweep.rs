@@ -6,7 +6,7 @@
 //! `rigid` (the Yao & Zhang R.R. model, truly rigid bodies, ~1 ms a launch) and `elastic_n2`
 //! (E.E. with two modes per beam, ~2-3 ms). 1000 distinct guideway lengths 6..10 m.
 //!
-//! Run: `cargo bench -p sweep --bench sweep`; results in `benches/README.md`.
+//! Run: `cargo bench -p tipoff-study --bench sweep`; results in `benches/README.md`.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
@@ -61,8 +61,8 @@ fn sweep_1000(c: &mut Criterion) {
     g.finish();
 }
 
-/// Launches of the sampled-against-grid comparison (issue 11: 10,000 sampled launches within
-/// 1.2x the time of 10,000 grid launches of similar points).
+/// Launches of the sampled-against-grid comparison (the bound it checks: 10,000 sampled
+/// launches within 1.2x the time of 10,000 grid launches of similar points).
 const DESIGN_LAUNCHES: u64 = 10_000;
 
 /// The same rigid launcher, its guideway length either on a 10,000-point grid (6..10 m) or

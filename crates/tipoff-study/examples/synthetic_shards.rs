@@ -1,5 +1,5 @@
-//! Synthetic shard files for scale measurements of a study too large to launch here
-//! (issue 14): `cargo run --release -p sweep --example synthetic_shards -- STUDY OUT N [SKIP]`
+//! Synthetic shard files for scale measurements of a study too large to launch here:
+//! `cargo run --release -p tipoff-study --example synthetic_shards -- STUDY OUT N [SKIP]`
 //! writes, for every point of STUDY that launches (the first index of each key), the record a
 //! shard would write -- the real key, index, axes, parameters and derived quantities, and the
 //! outputs of one real launch of the first point -- into `OUT/points.K-of-N.jsonl` for
@@ -13,9 +13,9 @@ use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use tipoff_study::record::{derived, point_key, solver_id};
+use tipoff_study::record::derived;
 use tipoff_study::run::{compute, shard};
-use tipoff_study::Plan;
+use tipoff_study::{Evaluate, Plan, Solver};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -34,13 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         plan.len(),
         t.elapsed().as_secs_f64()
     );
-    let id = solver_id();
     let t = Instant::now();
-    let keys: Vec<String> = plan
-        .points
-        .iter()
-        .map(|p| point_key(id, &p.params_sha256))
-        .collect();
+    let keys: Vec<String> = plan.points.iter().map(|p| Solver.key(p)).collect();
     let first = shard::first_of_key(&keys);
     eprintln!("keys: {:.2} s", t.elapsed().as_secs_f64());
     let template = compute(&plan, &plan.points[0], &keys[0]);
