@@ -1,4 +1,4 @@
-//! Typed errors of the sweep library.
+//! Typed errors of the study engine.
 //!
 //! [`StudyError`] is bad input: a study or parameter file that cannot be read, parsed, or
 //! expanded into valid launches. Every variant names the file, and the key and the reason where
