@@ -68,7 +68,7 @@ fn col(t: &(Vec<String>, Vec<Vec<String>>), name: &str) -> Vec<String> {
     t.1.iter().map(|r| r[i].clone()).collect()
 }
 
-fn num(s: &str) -> f64 {
+fn parse_f64(s: &str) -> f64 {
     s.parse()
         .unwrap_or_else(|_| panic!("`{s}` is not a number"))
 }
@@ -97,18 +97,18 @@ fn resting_shoes_lift_off_where_captive_ones_pull_and_change_nothing_elsewhere()
         assert_eq!(col(&c, "lift_offs")[i], "0");
         assert_eq!(col(&c, "t_first_lift_off")[i], "", "empty when none");
         assert_eq!(col(&c, "max_gap")[i], "0.0");
-        if num(&c_min[i]) < 0.0 {
+        if parse_f64(&c_min[i]) < 0.0 {
             lifting += 1;
             assert_eq!(c_pulled[i], "true");
-            assert!(num(&lifts[i]) > 0.0, "point {i}: {:?}", r.1[i]);
+            assert!(parse_f64(&lifts[i]) > 0.0, "point {i}: {:?}", r.1[i]);
             assert_eq!(
                 pulled[i], "false",
                 "a resting shoe never pulls: {:?}",
                 r.1[i]
             );
-            assert!(num(&col(&r, "time_off_rear")[i]) > 0.0);
-            assert!(num(&col(&r, "max_gap")[i]) > 0.0);
-            assert!(num(&col(&r, "t_first_lift_off")[i]) > 0.0);
+            assert!(parse_f64(&col(&r, "time_off_rear")[i]) > 0.0);
+            assert!(parse_f64(&col(&r, "max_gap")[i]) > 0.0);
+            assert!(parse_f64(&col(&r, "t_first_lift_off")[i]) > 0.0);
         } else {
             // The captive forces stay positive: the resting launch is the captive one.
             assert_eq!(lifts[i], "0", "point {i}");
@@ -199,10 +199,16 @@ fn shoes_as_an_axis_and_as_sets() {
     assert_eq!(col(&r, "restitution"), ["0.0", "0.5", "0.0", "0.5"]);
     let (lifts, impacts) = (col(&r, "lift_offs"), col(&r, "impacts"));
     assert_eq!(&lifts[..2], ["0", "0"]);
-    assert!(num(&lifts[2]) > 0.0 && num(&lifts[3]) > 0.0, "{lifts:?}");
+    assert!(
+        parse_f64(&lifts[2]) > 0.0 && parse_f64(&lifts[3]) > 0.0,
+        "{lifts:?}"
+    );
     // Restitution 0.5: the resting shoe bounces, more impacts than the plastic one; captive
     // shoes ignore it.
-    assert!(num(&impacts[3]) > num(&impacts[2]), "{impacts:?}");
+    assert!(
+        parse_f64(&impacts[3]) > parse_f64(&impacts[2]),
+        "{impacts:?}"
+    );
     assert_eq!(col(&r, "theta_deg")[0], col(&r, "theta_deg")[1]);
     assert_eq!(
         col(&r, "contact_pulled"),
@@ -228,7 +234,7 @@ fn shoes_as_an_axis_and_as_sets() {
         ]
     );
     let lifts = col(&r, "lift_offs");
-    assert!(num(&lifts[0]) > 0.0 && lifts[1] == "0", "{lifts:?}");
+    assert!(parse_f64(&lifts[0]) > 0.0 && lifts[1] == "0", "{lifts:?}");
     assert_eq!(lifts[0], lifts[2]);
     assert_eq!(col(&r, "theta_deg")[0], col(&r, "theta_deg")[2]);
 }

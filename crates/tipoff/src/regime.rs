@@ -240,11 +240,6 @@ pub enum Detail {
     Output(String),
 }
 
-/// Shortest round-trip text of a number ([`Num`], as every message writes them).
-fn num(v: f64) -> String {
-    Num(v).to_string()
-}
-
 /// A time to the picosecond, without the binary artifacts of a grid time `i dt`
 /// (`0.46900000000000003` reads `0.469`): `{:.12}` with the trailing zeros cut.
 fn time_text(t: f64) -> String {
@@ -292,7 +287,7 @@ impl fmt::Display for Violation {
                     b.name(),
                     sig(self.value),
                     b.length_symbol(),
-                    num(self.limit),
+                    Num(self.limit),
                 )?;
                 over(f)?;
             }
@@ -302,7 +297,7 @@ impl fmt::Display for Violation {
                     "{} elastic slope |dw/dx| = {} rad exceeds {field} = {}",
                     b.name(),
                     sig(self.value),
-                    num(self.limit)
+                    Num(self.limit)
                 )?;
                 over(f)?;
             }
@@ -311,7 +306,7 @@ impl fmt::Display for Violation {
                     f,
                     "the arcsine argument of the pitch (Eq. 2.27, (w_F - w_R) / d) = {} exceeds {field} = {}",
                     sig(self.value),
-                    num(self.limit)
+                    Num(self.limit)
                 )?;
                 over(f)?;
             }
@@ -320,7 +315,7 @@ impl fmt::Display for Violation {
                     f,
                     "the arcsine argument of the guideway chord between the shoes = {} exceeds {field} = {}",
                     sig(self.value),
-                    num(self.limit)
+                    Num(self.limit)
                 )?;
                 over(f)?;
             }
@@ -329,7 +324,7 @@ impl fmt::Display for Violation {
                     f,
                     "|theta| = {} deg exceeds {field} = {} rad = {} deg",
                     sig(self.value.to_degrees()),
-                    num(self.limit),
+                    Num(self.limit),
                     sig(self.limit.to_degrees())
                 )?;
                 over(f)?;

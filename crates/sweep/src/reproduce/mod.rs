@@ -147,7 +147,7 @@ fn read_table(dir: &Path) -> Result<Table, ReproduceError> {
     Ok(table)
 }
 
-fn num(v: &Json) -> f64 {
+fn json_f64(v: &Json) -> f64 {
     v.as_f64().unwrap_or(f64::NAN)
 }
 
@@ -222,11 +222,11 @@ impl Table {
             let i = xs.iter().position(|x| *x == r[xa]);
             let k = labels.iter().position(|l| r[sa].as_str() == Some(l));
             if let (Some(i), Some(k)) = (i, k) {
-                y[k][i] = num(&r[output]);
+                y[k][i] = json_f64(&r[output]);
             }
         }
         Curves {
-            x: xs.iter().map(num).collect(),
+            x: xs.iter().map(json_f64).collect(),
             labels,
             y,
         }
@@ -241,12 +241,12 @@ impl Table {
             let i = rs.iter().position(|x| *x == r[ra]);
             let j = cs.iter().position(|x| *x == r[ca]);
             if let (Some(i), Some(j)) = (i, j) {
-                z[i][j] = num(&r[output]);
+                z[i][j] = json_f64(&r[output]);
             }
         }
         Grid {
-            rows: rs.iter().map(num).collect(),
-            cols: cs.iter().map(num).collect(),
+            rows: rs.iter().map(json_f64).collect(),
+            cols: cs.iter().map(json_f64).collect(),
             z,
         }
     }
