@@ -2,13 +2,17 @@
 //! [`tipoff::Summary`].
 //!
 //! Every point record in `points.jsonl` carries all of them; the study's `[outputs]` table
-//! selects which go into `table.csv`/`table.json` and which get contour matrices.
+//! selects which go into `table.csv`/`table.json` and which get contour matrices. A quantity
+//! is either a field of the solver's own list ([`tipoff::fields::FIELDS`], angles converted to
+//! degrees) or derived from the launch (integrator statistics, the take-off state in the
+//! world, what resting shoes did).
 
 use serde_json::{Map, Value as Json};
-use tipoff::{Params, Summary};
+use tipoff::fields::{self as field, Field, Unit};
+use tipoff::{Params, Stats, Summary};
 
 /// One tabulated quantity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug)]
 pub struct Output {
     /// Column name.
     pub name: &'static str,
@@ -18,77 +22,173 @@ pub struct Output {
     pub description: &'static str,
     /// Whether the value is a flag (true/false) rather than a number.
     pub flag: bool,
+    /// Where the value comes from.
+    pub source: Source,
 }
 
-const fn quantity(name: &'static str, unit: &'static str, description: &'static str) -> Output {
+impl PartialEq for Output {
+    /// Quantities are equal when their names are (each name is in [`CATALOG`] once).
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+/// Where a quantity's value comes from.
+#[derive(Clone, Copy, Debug)]
+pub enum Source {
+    /// A field of the summary, in its SI unit, or in degrees (deg, deg/s) for an angle.
+    Field(Field),
+    /// Computed from the launch.
+    Derived(fn(&Launch) -> Json),
+}
+
+/// What a derived quantity is computed from: one launch.
+pub struct Launch<'a> {
+    /// Its parameters.
+    pub params: &'a Params,
+    /// Its summary.
+    pub summary: &'a Summary,
+    /// The integrator statistics of both phases.
+    pub stats: Stats,
+    /// The take-off state in the world ([`crate::takeoff::initial_solution`]).
+    pub world: [f64; 14],
+}
+
+/// The catalogue's unit of a field: degrees for angles, the SI symbol otherwise.
+const fn unit_of(f: &Field) -> &'static str {
+    match f.unit {
+        Unit::Rad => "deg",
+        Unit::RadPerS => "deg/s",
+        u => u.symbol(),
+    }
+}
+
+const fn summary(name: &'static str, f: Field, description: &'static str) -> Output {
+    Output {
+        name,
+        unit: unit_of(&f),
+        description,
+        flag: false,
+        source: Source::Field(f),
+    }
+}
+
+const fn derived(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    get: fn(&Launch) -> Json,
+) -> Output {
     Output {
         name,
         unit,
         description,
         flag: false,
+        source: Source::Derived(get),
     }
 }
 
 /// Every quantity, in record order.
 pub const CATALOG: &[Output] = &[
-    quantity("t_f", "s", "end of the two-shoe phase t_F"),
-    quantity("t_r", "s", "take-off time t_R (rear shoe leaves)"),
-    quantity("theta_deg", "deg", "pitch angle at t_R, vehicle formulation (Eq. 2.27)"),
-    quantity("theta_dot_deg", "deg/s", "pitch rate at t_R, Eq. 2.28 as printed"),
-    quantity("theta_dot_plain_deg", "deg/s", "pitch rate at t_R, plain time derivative of Eq. 2.27"),
-    quantity("theta_r_deg", "deg", "rigid-body pitch theta_r at t_R"),
-    quantity("theta_r_dot_deg", "deg/s", "rigid-body pitch rate at t_R"),
-    quantity("theta_t_f_deg", "deg", "pitch angle at t_F, vehicle formulation (Eq. 2.27)"),
-    quantity("theta_dot_t_f_deg", "deg/s", "pitch rate at t_F, Eq. 2.28"),
-    quantity(
+    summary("t_f", field::T_F, "end of the two-shoe phase t_F"),
+    summary("t_r", field::T_R, "take-off time t_R (rear shoe leaves)"),
+    summary("theta_deg", field::THETA_T_R, "pitch angle at t_R, vehicle formulation (Eq. 2.27)"),
+    summary("theta_dot_deg", field::THETA_DOT_T_R, "pitch rate at t_R, Eq. 2.28 as printed"),
+    summary("theta_dot_plain_deg", field::THETA_DOT_PLAIN_T_R, "pitch rate at t_R, plain time derivative of Eq. 2.27"),
+    summary("theta_r_deg", field::THETA_R_T_R, "rigid-body pitch theta_r at t_R"),
+    summary("theta_r_dot_deg", field::THETA_R_DOT_T_R, "rigid-body pitch rate at t_R"),
+    summary("theta_t_f_deg", field::THETA_T_F, "pitch angle at t_F, vehicle formulation (Eq. 2.27)"),
+    summary("theta_dot_t_f_deg", field::THETA_DOT_T_F, "pitch rate at t_F, Eq. 2.28"),
+    summary(
         "theta_guideway_t_f_deg",
-        "deg",
+        field::THETA_GUIDEWAY_T_F,
         "pitch angle at t_F, guideway formulation (chord of the guideway between the shoes; undefined in tip-off, so taken at t_F)",
     ),
-    quantity("theta_guideway_dot_t_f_deg", "deg/s", "rate of the guideway-formulation pitch angle at t_F"),
-    quantity("speed_t_f", "m/s", "axial speed zeta' at t_F"),
-    quantity("speed_t_r", "m/s", "axial speed zeta' at t_R (take-off speed)"),
-    quantity("w_cg_t_r", "m", "transverse displacement of the centre of gravity at t_R (Eq. 2.25)"),
-    quantity("w_cg_dot_t_r", "m/s", "transverse velocity of the centre of gravity at t_R (Eq. 2.26)"),
-    quantity("min_lambda_1", "N", "smallest rear-shoe force (negative: the contact pulled)"),
-    quantity("max_lambda_1", "N", "largest rear-shoe force"),
-    quantity("min_lambda_2", "N", "smallest front-shoe force over the two-shoe phase"),
-    quantity("max_lambda_2", "N", "largest front-shoe force over the two-shoe phase"),
+    summary("theta_guideway_dot_t_f_deg", field::THETA_GUIDEWAY_DOT_T_F, "rate of the guideway-formulation pitch angle at t_F"),
+    summary("speed_t_f", field::ZETA_DOT_T_F, "axial speed zeta' at t_F"),
+    summary("speed_t_r", field::ZETA_DOT_T_R, "axial speed zeta' at t_R (take-off speed)"),
+    summary("w_cg_t_r", field::W_CG_T_R, "transverse displacement of the centre of gravity at t_R (Eq. 2.25)"),
+    summary("w_cg_dot_t_r", field::W_CG_DOT_T_R, "transverse velocity of the centre of gravity at t_R (Eq. 2.26)"),
+    summary("min_lambda_1", field::MIN_LAMBDA_1, "smallest rear-shoe force (negative: the contact pulled)"),
+    summary("max_lambda_1", field::MAX_LAMBDA_1, "largest rear-shoe force"),
+    summary("min_lambda_2", field::MIN_LAMBDA_2, "smallest front-shoe force over the two-shoe phase"),
+    summary("max_lambda_2", field::MAX_LAMBDA_2, "largest front-shoe force over the two-shoe phase"),
     Output {
         name: "contact_pulled",
         unit: "",
         description: "a shoe force went negative: the rigid contact pulled, where a real shoe would lift off",
         flag: true,
+        source: Source::Derived(|l| Json::Bool(l.summary.contact_pulled())),
     },
-    quantity("max_abs_theta_deg", "deg", "largest |pitch angle| over the launch"),
-    quantity("t_max_abs_theta", "s", "time of the largest |pitch angle|"),
-    quantity("max_drift", "m", "largest constraint residual max(|G_1|, |G_2|)"),
-    quantity("steps", "-", "accepted integrator steps, both phases"),
-    quantity("error_test_failures", "-", "rejected steps, both phases"),
-    quantity("newton_iterations", "-", "Newton iterations, both phases"),
-    quantity("newton_failures", "-", "Newton convergence failures, both phases"),
-    quantity("linear_setups", "-", "Jacobian/LU set-ups, both phases"),
-    quantity("rhs_evals", "-", "right-hand-side evaluations, both phases"),
+    summary("max_abs_theta_deg", field::MAX_ABS_THETA, "largest |pitch angle| over the launch"),
+    derived("t_max_abs_theta", "s", "time of the largest |pitch angle|", |l| f(l.summary.max_abs_theta.t)),
+    summary("max_drift", field::MAX_DRIFT, "largest constraint residual max(|G_1|, |G_2|)"),
+    derived("steps", "-", "accepted integrator steps, both phases", |l| Json::from(l.stats.steps)),
+    derived("error_test_failures", "-", "rejected steps, both phases", |l| Json::from(l.stats.error_test_failures)),
+    derived("newton_iterations", "-", "Newton iterations, both phases", |l| Json::from(l.stats.newton_iterations)),
+    derived("newton_failures", "-", "Newton convergence failures, both phases", |l| Json::from(l.stats.newton_failures)),
+    derived("linear_setups", "-", "Jacobian/LU set-ups, both phases", |l| Json::from(l.stats.linear_setups)),
+    derived("rhs_evals", "-", "right-hand-side evaluations, both phases", |l| Json::from(l.stats.rhs_evals)),
     // The take-off state in the world (`takeoff.json` and crate::takeoff): the CG in
     // east-north-up, origin at the guideway's lower support, the rail at theta_e towards
     // `heading`.
-    quantity("x_enu_t_r", "m", "CG east of the guideway's lower support at t_R"),
-    quantity("y_enu_t_r", "m", "CG north of the guideway's lower support at t_R"),
-    quantity("z_enu_t_r", "m", "CG height above the guideway's lower support at t_R"),
-    quantity("vx_enu_t_r", "m/s", "CG velocity east at t_R"),
-    quantity("vy_enu_t_r", "m/s", "CG velocity north at t_R"),
-    quantity("vz_enu_t_r", "m/s", "CG velocity up at t_R"),
-    quantity("cg_speed_t_r", "m/s", "CG speed at t_R (axial and transverse motion, rigid-body rotation about the rear shoe)"),
-    quantity("attitude_deg_t_r", "deg", "rigid-body attitude above the horizontal at t_R: theta_e + theta_r (RocketPy's inclination of the body axis)"),
+    derived("x_enu_t_r", "m", "CG east of the guideway's lower support at t_R", |l| f(l.world[1])),
+    derived("y_enu_t_r", "m", "CG north of the guideway's lower support at t_R", |l| f(l.world[2])),
+    derived("z_enu_t_r", "m", "CG height above the guideway's lower support at t_R", |l| f(l.world[3])),
+    derived("vx_enu_t_r", "m/s", "CG velocity east at t_R", |l| f(l.world[4])),
+    derived("vy_enu_t_r", "m/s", "CG velocity north at t_R", |l| f(l.world[5])),
+    derived("vz_enu_t_r", "m/s", "CG velocity up at t_R", |l| f(l.world[6])),
+    derived(
+        "cg_speed_t_r",
+        "m/s",
+        "CG speed at t_R (axial and transverse motion, rigid-body rotation about the rear shoe)",
+        |l| {
+            let v = &l.world[4..7];
+            f((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        },
+    ),
+    derived(
+        "attitude_deg_t_r",
+        "deg",
+        "rigid-body attitude above the horizontal at t_R: theta_e + theta_r (RocketPy's inclination of the body axis)",
+        |l| f((l.params.theta_e + l.summary.at_t_r.theta_r).to_degrees()),
+    ),
     // Resting shoes (`tipoff::ContactLog`): all zero (t_first_lift_off empty) for
     // captive shoes and for resting shoes that never lift.
-    quantity("lift_offs", "-", "lift-offs of resting shoes (a shoe force reaching zero)"),
-    quantity("impacts", "-", "impacts and closures of resting shoes on the guideway"),
-    quantity("t_first_lift_off", "s", "time of the first lift-off (empty: none)"),
-    quantity("max_gap", "m", "largest gap between a lifted shoe and the guideway (0: none lifted)"),
-    quantity("max_impact_impulse", "N s", "largest impact impulse of a resting shoe (0: none)"),
-    quantity("time_off_rear", "s", "time the rear shoe spent off the guideway's surface before t_R"),
-    quantity("time_off_front", "s", "time the front shoe spent off the guideway's surface before t_F"),
+    derived("lift_offs", "-", "lift-offs of resting shoes (a shoe force reaching zero)", |l| Json::from(l.summary.contact.lift_offs)),
+    derived("impacts", "-", "impacts and closures of resting shoes on the guideway", |l| Json::from(l.summary.contact.impacts)),
+    derived("t_first_lift_off", "s", "time of the first lift-off (empty: none)", |l| {
+        f(l.summary.contact.t_first_lift_off.unwrap_or(f64::NAN))
+    }),
+    derived("max_gap", "m", "largest gap between a lifted shoe and the guideway (0: none lifted)", |l| {
+        f(l.summary.contact.max_gap.map_or(0.0, |g| g.value))
+    }),
+    derived("max_impact_impulse", "N s", "largest impact impulse of a resting shoe (0: none)", |l| {
+        f(l.summary.contact.max_impact_impulse)
+    }),
+    derived("time_off_rear", "s", "time the rear shoe spent off the guideway's surface before t_R", |l| {
+        f(l.summary.contact.time_off[0])
+    }),
+    derived("time_off_front", "s", "time the front shoe spent off the guideway's surface before t_F", |l| {
+        f(l.summary.contact.time_off[1])
+    }),
+];
+
+/// The summary fields no catalogue quantity tabulates, and why: the record keeps the
+/// take-off values and the t_F pitch; the rest is in a launch's history (`sweep launch`).
+pub const NOT_TABULATED: &[(Field, &str)] = &[
+    (field::THETA_DOT_PLAIN_T_F, "t_F: the history has it"),
+    (field::THETA_R_T_F, "t_F: the history has it"),
+    (field::THETA_R_DOT_T_F, "t_F: the history has it"),
+    (field::W_CG_T_F, "t_F: the history has it"),
+    (field::W_CG_DOT_T_F, "t_F: the history has it"),
+    (field::LAMBDA_1_T_F, "t_F: the history has it"),
+    (field::LAMBDA_2_T_F, "t_F: the history has it"),
+    (
+        field::LAMBDA_1_T_R,
+        "the shoe forces' extrema are tabulated",
+    ),
+    (field::LAMBDA_2_T_R, "zero: the front shoe has left at t_F"),
 ];
 
 /// The default selection of `[outputs] columns`.
@@ -119,65 +219,29 @@ fn f(v: f64) -> Json {
     crate::cell::number(v)
 }
 
+impl Output {
+    /// This quantity's value in a launch.
+    pub fn value(&self, launch: &Launch) -> Json {
+        match self.source {
+            Source::Field(fd) if fd.unit.is_angular() => f(fd.of(launch.summary).to_degrees()),
+            Source::Field(fd) => f(fd.of(launch.summary)),
+            Source::Derived(get) => get(launch),
+        }
+    }
+}
+
 /// All quantities of the summary of a launch with parameters `p`, in catalog order
 /// (non-finite numbers become `null`).
 pub fn extract(p: &Params, s: &Summary) -> Map<String, Json> {
-    let st = s.stats();
-    let (a, b) = (&s.at_t_f, &s.at_t_r);
-    let sol = crate::takeoff::initial_solution(p, b);
-    let speed = (sol[4] * sol[4] + sol[5] * sol[5] + sol[6] * sol[6]).sqrt();
-    let c = &s.contact;
-    let values: [Json; 44] = [
-        f(s.t_f),
-        f(s.t_r),
-        f(b.theta.to_degrees()),
-        f(b.theta_dot.to_degrees()),
-        f(b.theta_dot_plain.to_degrees()),
-        f(b.theta_r.to_degrees()),
-        f(b.theta_r_dot.to_degrees()),
-        f(a.theta.to_degrees()),
-        f(a.theta_dot.to_degrees()),
-        f(a.theta_guideway.to_degrees()),
-        f(a.theta_guideway_dot.to_degrees()),
-        f(a.zeta_dot),
-        f(b.zeta_dot),
-        f(b.w_cg),
-        f(b.w_cg_dot),
-        f(s.min_lambda_1.value),
-        f(s.max_lambda_1.value),
-        f(s.min_lambda_2.value),
-        f(s.max_lambda_2.value),
-        Json::Bool(s.contact_pulled()),
-        f(s.max_abs_theta.value.to_degrees()),
-        f(s.max_abs_theta.t),
-        f(s.max_drift),
-        Json::from(st.steps),
-        Json::from(st.error_test_failures),
-        Json::from(st.newton_iterations),
-        Json::from(st.newton_failures),
-        Json::from(st.linear_setups),
-        Json::from(st.rhs_evals),
-        f(sol[1]),
-        f(sol[2]),
-        f(sol[3]),
-        f(sol[4]),
-        f(sol[5]),
-        f(sol[6]),
-        f(speed),
-        f((p.theta_e + b.theta_r).to_degrees()),
-        Json::from(c.lift_offs),
-        Json::from(c.impacts),
-        f(c.t_first_lift_off.unwrap_or(f64::NAN)),
-        f(c.max_gap.map_or(0.0, |g| g.value)),
-        f(c.max_impact_impulse),
-        f(c.time_off[0]),
-        f(c.time_off[1]),
-    ];
-    debug_assert_eq!(values.len(), CATALOG.len());
+    let launch = Launch {
+        params: p,
+        summary: s,
+        stats: s.stats(),
+        world: crate::takeoff::initial_solution(p, &s.at_t_r),
+    };
     CATALOG
         .iter()
-        .zip(values)
-        .map(|(o, v)| (o.name.to_string(), v))
+        .map(|o| (o.name.to_string(), o.value(&launch)))
         .collect()
 }
 
@@ -192,6 +256,25 @@ mod tests {
         }
         for n in DEFAULT_COLUMNS {
             assert!(find(n).is_some(), "{n}");
+        }
+    }
+
+    /// The solver's list is the one home of the summary fields: each is tabulated by exactly
+    /// one quantity or listed, with its reason, as not tabulated.
+    #[test]
+    fn every_summary_field_is_tabulated_once_or_said_not_to_be() {
+        for fd in tipoff::fields::FIELDS {
+            let uses = CATALOG
+                .iter()
+                .filter(|o| matches!(o.source, Source::Field(g) if g == fd))
+                .count();
+            let skipped = NOT_TABULATED.iter().any(|(g, _)| *g == fd);
+            assert_eq!(
+                (uses, skipped),
+                if skipped { (0, true) } else { (1, false) },
+                "{}: tabulated {uses} times, listed as not tabulated: {skipped}",
+                fd.name
+            );
         }
     }
 

@@ -74,6 +74,7 @@
 
 mod contact;
 pub mod error;
+pub mod fields;
 mod grid;
 pub mod kinematics;
 mod linsolve;

@@ -378,52 +378,6 @@ impl Summary {
     pub fn stats(&self) -> Stats {
         self.stats_two_shoe + self.stats_tip_off
     }
-
-    /// Every number of the summary that must be finite, by name, in a fixed order (30 of
-    /// them): the response at `t_F` (every number of [`Sample`] but its time, `zeta` and the
-    /// constraint values `g_1`, `g_2`), the same at `t_R` less the guideway-formulation pitch
-    /// and its rate (NaN in tip-off by design), then `t_F`, `t_R`, the values of the extrema
-    /// and the drift. Integrator statistics and the contact log are not among them.
-    ///
-    /// The one list of these names: the regime's finite-output check reports the first
-    /// non-finite one by it ([`crate::regime::Detail::Output`], e.g. `"theta at t_R"`,
-    /// `"max drift"`), and tests compare summaries field by field with it.
-    pub fn fields(&self) -> impl Iterator<Item = (&'static str, f64)> {
-        let (a, b) = (&self.at_t_f, &self.at_t_r);
-        let fields = [
-            ("theta at t_F", a.theta),
-            ("theta_dot at t_F", a.theta_dot),
-            ("theta_dot_plain at t_F", a.theta_dot_plain),
-            ("theta_r at t_F", a.theta_r),
-            ("theta_r_dot at t_F", a.theta_r_dot),
-            ("w_cg at t_F", a.w_cg),
-            ("w_cg_dot at t_F", a.w_cg_dot),
-            ("lambda_1 at t_F", a.lambda_1),
-            ("lambda_2 at t_F", a.lambda_2),
-            ("zeta_dot at t_F", a.zeta_dot),
-            ("theta_guideway at t_F", a.theta_guideway),
-            ("theta_guideway_dot at t_F", a.theta_guideway_dot),
-            ("theta at t_R", b.theta),
-            ("theta_dot at t_R", b.theta_dot),
-            ("theta_dot_plain at t_R", b.theta_dot_plain),
-            ("theta_r at t_R", b.theta_r),
-            ("theta_r_dot at t_R", b.theta_r_dot),
-            ("w_cg at t_R", b.w_cg),
-            ("w_cg_dot at t_R", b.w_cg_dot),
-            ("lambda_1 at t_R", b.lambda_1),
-            ("lambda_2 at t_R", b.lambda_2),
-            ("zeta_dot at t_R", b.zeta_dot),
-            ("t_F", self.t_f),
-            ("t_R", self.t_r),
-            ("max |theta|", self.max_abs_theta.value),
-            ("min lambda_1", self.min_lambda_1.value),
-            ("max lambda_1", self.max_lambda_1.value),
-            ("min lambda_2", self.min_lambda_2.value),
-            ("max lambda_2", self.max_lambda_2.value),
-            ("max drift", self.max_drift),
-        ];
-        fields.into_iter()
-    }
 }
 
 /// A full launch: the summary and the time history on the regular output grid, with `t_F` and
