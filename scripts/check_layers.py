@@ -345,9 +345,11 @@ FORBIDDEN = [
     ("tipoff-plot", "tipoff"), ("tipoff-plot", "tipoff-study"),
     ("tipoff", "tipoff-study"), ("tipoff", "tipoff-plot"), ("tipoff", "clap"), ("tipoff", "plotters"),
     ("tipoff-study", "plotters"), ("tipoff-study", "clap"), ("tipoff-study", "tipoff-plot"),
+    ("tipoff-study", "tipoff-optimize"), ("tipoff-study", "cobyla"),
+    ("tipoff-optimize", "plotters"), ("tipoff-optimize", "clap"), ("tipoff-optimize", "tipoff-plot"),
 ]
 # (dependency, the only workspace crate that may name it directly)
-ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep")]
+ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep"), ("cobyla", "tipoff-optimize")]
 # (crate, dependencies it must not name directly): the solver does no parallelism, file formats,
 # progress display (rayon reaches it only inside faer, through diffsol's linear algebra).
 NOT_DIRECT = [("tipoff", ("rayon", "toml", "serde_json", "indicatif", "csv"))]

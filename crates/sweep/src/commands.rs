@@ -84,6 +84,26 @@ fn run_study(args: RunArgs) -> Result<bool> {
         anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
     }
     let plan = Plan::from_file(&study)?;
+    if plan.optimization.is_some() {
+        if let Some((s, _)) = &selected {
+            anyhow::bail!(
+                "study {} is an optimization: its search runs in one process, not as shard {s}",
+                study.display()
+            );
+        }
+        let opts = RunOptions {
+            jobs: jobs_or_all(jobs),
+            out_dir: out.unwrap_or_else(|| plan.results_dir()),
+            force,
+            progress: !quiet,
+            verbose: !quiet,
+            wait,
+        };
+        if draw {
+            eprintln!("sweep: warning: --plot: the figures of an optimization are not drawn yet; evaluations.csv has every design");
+        }
+        return crate::optimize::run(&plan, &opts, quiet);
+    }
     let part = selected
         .as_ref()
         .map_or(Part::Whole, |(s, _)| Part::Shard(*s));

@@ -12,6 +12,7 @@ mod check;
 mod cli;
 mod commands;
 mod figures;
+mod optimize;
 mod reproduce;
 
 use std::process::ExitCode;

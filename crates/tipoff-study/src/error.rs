@@ -156,6 +156,13 @@ pub enum RunError {
         shards: usize,
     },
 
+    /// An optimization study given to the run of a grid: its designs are a search's.
+    #[error("study `{study}` is an optimization (design = \"optimize\"): a search evaluates its designs (`sweep run` does, through tipoff-optimize), not a run of its points")]
+    Optimization {
+        /// The study.
+        study: String,
+    },
+
     /// The thread pool could not be built.
     #[error("cannot start the thread pool")]
     Pool(#[from] rayon::ThreadPoolBuildError),

@@ -21,6 +21,10 @@
 //!   shards, tables) with the points evaluated by any [`Evaluate`] (an [`Evaluation`] per
 //!   point, the evaluator's [`SolverId`] in the resume keys) instead of the solver
 //!   ([`Solver`]); see [`evaluate`].
+//! - **Searches**: an optimization study (`design = "optimize"`) checks into a [`Plan`] with
+//!   its problem ([`study::Optimization`]); a search evaluates the designs it proposes
+//!   ([`Plan::design`]) through a [`Session`] on the results directory (records, resume,
+//!   threads as a run's). The search methods are the `tipoff-optimize` crate's.
 //! - **Launch files**: [`launch`] reads a parameter file and writes one launch's history
 //!   (`sweep launch`).
 //! - **Errors**: [`StudyError`] (bad input, nothing ran) and [`RunError`] (a run that cannot
@@ -51,9 +55,9 @@
 //! # Ok::<(), tipoff_study::StudyError>(())
 //! ```
 
-mod atomic;
+pub mod atomic;
 mod axis;
-mod cell;
+pub mod cell;
 mod design;
 mod digest;
 pub mod error;
@@ -74,5 +78,5 @@ pub mod text;
 pub use error::{RunError, StudyError};
 pub use evaluate::{Evaluate, Evaluation, Solver};
 pub use record::{solver_id, SolverId, Status, Totals};
-pub use run::{run, run_part, run_with, Part, RunOptions, RunReport};
+pub use run::{run, run_part, run_with, Part, RunOptions, RunReport, Session};
 pub use study::{Plan, Point, Sampling};

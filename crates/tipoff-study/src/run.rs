@@ -27,6 +27,7 @@ pub mod lock;
 mod meta;
 mod options;
 mod resume;
+mod session;
 pub mod shard;
 
 use std::collections::{HashMap, HashSet};
@@ -45,6 +46,7 @@ use launches::{LaunchTimes, Launches};
 use lock::DirLock;
 use meta::RunMeta;
 pub use options::{Part, RunOptions, RunReport};
+pub use session::Session;
 pub use shard::Shard;
 
 fn now_text() -> String {
@@ -80,6 +82,11 @@ pub fn run_with<E: Evaluate + ?Sized>(
     part: Part,
     evaluator: &E,
 ) -> Result<RunReport, RunError> {
+    if plan.optimization.is_some() {
+        return Err(RunError::Optimization {
+            study: plan.name.clone(),
+        });
+    }
     let dir = &opts.out_dir;
     std::fs::create_dir_all(dir).map_err(RunError::io("create", dir))?;
     // Held until this function returns, on every path. The run (its wall time, `started`)

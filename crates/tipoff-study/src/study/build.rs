@@ -13,9 +13,11 @@ use super::expand::{resume_sha256, Expansion};
 use super::grid::{Axis, Dim};
 use super::invalid::on_invalid;
 use super::names::{name_rule_broken, ZETA_F_DERIVED};
+use super::optimization::OPTIMIZE;
 use super::plan::Plan;
 use super::sampled::Sampling;
 use super::schema::{OnInvalid, StudyFile, StudySection};
+use super::search::{as_variable_error, optimization_sha256};
 use crate::digest::sha256_hex;
 use crate::error::StudyError;
 use crate::overrides;
@@ -73,8 +75,34 @@ impl Plan {
 }
 
 impl Builder<'_> {
-    /// Check and expand a parsed study, in the order the errors are reported.
+    /// Check and expand a parsed study: an optimization ([`Builder::build_optimization`]), or
+    /// a grid or sampled study, which has no optimization keys.
     fn build(&self, file: StudyFile, text: &str) -> Result<Plan, StudyError> {
+        if file.study.design.as_deref() == Some(OPTIMIZE) {
+            return self.build_optimization(file, text);
+        }
+        self.no_search_keys(&file)?;
+        self.build_plan(file, text)
+    }
+
+    /// An optimization: its problem checked, its variables as the axes of the box's two
+    /// corners (all low, all high; zipped), the plan built as any other, its variables' keys
+    /// in the messages, and its resume identity.
+    fn build_optimization(&self, mut file: StudyFile, text: &str) -> Result<Plan, StudyError> {
+        let optimization = self.search_problem(&mut file)?;
+        let mut plan = self.build_plan(file, text).map_err(as_variable_error)?;
+        plan.resume_sha256 = optimization_sha256(&plan, &optimization);
+        for o in optimization.outputs() {
+            if !plan.columns.contains(&o) {
+                plan.columns.push(o);
+            }
+        }
+        plan.optimization = Some(optimization);
+        Ok(plan)
+    }
+
+    /// Check and expand a parsed grid or sampled study, in the order the errors are reported.
+    fn build_plan(&self, file: StudyFile, text: &str) -> Result<Plan, StudyError> {
         let name = self.study_name(&file.study)?;
         let (base, base_fields) = self.base(&file.base)?;
         let (axes, dims) = self.grid(&file, &base, &base_fields)?;
@@ -129,6 +157,7 @@ impl Builder<'_> {
             columns,
             matrices,
             sampling,
+            optimization: None,
             points,
         })
     }

@@ -51,7 +51,11 @@
 //! - The checks of the file's parts: `ranges` and `axes` (one `[[axis]]`), `dims` (product,
 //!   zip, groups), `columns` (`[outputs]`), `design` (`[[uncertain]]`), `limits`
 //!   (`[limits]`), `conflicts` (what no two parts may set), `invalid` (`on_invalid`).
+//! - `optimization`: an optimization's problem ([`Optimization`]: `[[variable]]`,
+//!   `[objective]`, `[[constraint]]`) and its checks.
 //! - `expand`: every point resolved, and the plan's hashes.
+//! - `search`: an optimization study as a plan (its variables as axes of their bounds) and
+//!   the plan of one design a search proposes ([`Plan::design`]).
 //! - `build`: [`Plan::from_file`], [`Plan::from_str`]: the file read, the checks in the order
 //!   the errors are reported, the expansion.
 
@@ -68,16 +72,22 @@ mod grid;
 mod invalid;
 mod limits;
 mod names;
+pub mod optimization;
 mod plan;
 mod ranges;
 pub mod sampled;
 mod schema;
+mod search;
 #[cfg(test)]
 mod testing;
 
 pub use caps::{DEFAULT_MAX_POINTS, HARD_MAX_POINTS, SHARDED_MAX_POINTS};
 pub use grid::{Axis, AxisKind, AxisValue, Dim};
 pub use names::{name_rule_broken, results_dir, MASS_RATIO, MAX_NAME_BYTES, RIGIDITY_RATIO};
+pub use optimization::{
+    allowed_exceedances, min_samples, Bound, Constraint, Objective, Optimization, Quantity, Sense,
+    Statistic, Variable, METHODS, OPTIMIZE, PROBABILITY_CONFIDENCE,
+};
 pub use plan::{Plan, Point};
 pub use sampled::{DesignKind, Limit, Sampling, Target, Uncertain};
 pub use schema::{Combine, Couplings, OnInvalid, R1Coupling};

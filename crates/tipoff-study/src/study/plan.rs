@@ -8,6 +8,7 @@ use tipoff::{ParamError, Params};
 
 use super::grid::{coords_text, has, shape_text, Axis, Dim};
 use super::names::results_dir;
+use super::optimization::Optimization;
 use super::sampled::{DesignKind, Sampling};
 use super::schema::{Combine, Couplings, OnInvalid};
 use crate::outputs::Output;
@@ -70,8 +71,13 @@ pub struct Plan {
     pub columns: Vec<&'static Output>,
     /// Outputs that get contour matrices (two-dimensional studies).
     pub matrices: Vec<&'static Output>,
-    /// The sampled design (`None`: a grid study).
+    /// The sampled design (`None`: a grid study); for an optimization, its inner samples.
     pub sampling: Option<Sampling>,
+    /// The optimization problem (`design = "optimize"`); its variables are the plan's axes,
+    /// each with two values, `low` and `high`, zipped: the points are the box's two corners
+    /// (`sweep check` validates them); the designs a search proposes are
+    /// [`Plan::design`]'s.
+    pub optimization: Option<Optimization>,
     /// Every point, in grid order (the sample rows of a grid point together).
     pub points: Vec<Point>,
 }

@@ -1,5 +1,6 @@
 //! The study file as serde reads it: one type per table of the TOML (`[study]`, `[[axis]]`,
-//! `[couplings]`, `[outputs]`, `[[uncertain]]`), unknown keys refused. No rule beyond the
+//! `[couplings]`, `[outputs]`, `[[uncertain]]`, and an optimization's `[[variable]]`,
+//! `[objective]`, `[[constraint]]`), unknown keys refused. No rule beyond the
 //! types is checked here; the checks are the builder's (`build.rs` and the modules it calls).
 
 use serde::Deserialize;
@@ -24,6 +25,11 @@ pub(super) struct StudyFile {
     pub(super) uncertain: Vec<UncertainSpec>,
     #[serde(default)]
     pub(super) limits: toml::Table,
+    #[serde(default)]
+    pub(super) variable: Vec<VariableSpec>,
+    pub(super) objective: Option<ObjectiveSpec>,
+    #[serde(default)]
+    pub(super) constraint: Vec<ConstraintSpec>,
 }
 
 /// `[study]`.
@@ -39,6 +45,9 @@ pub(super) struct StudySection {
     pub(super) design: Option<String>,
     pub(super) samples: Option<i64>,
     pub(super) seed: Option<u64>,
+    pub(super) method: Option<String>,
+    pub(super) max_evaluations: Option<i64>,
+    pub(super) batch: Option<i64>,
 }
 
 /// How axes without a `group` combine.
@@ -130,4 +139,36 @@ pub(super) struct UncertainSpec {
     pub(super) high: Option<f64>,
     pub(super) mode: Option<f64>,
     pub(super) tolerance: Option<f64>,
+}
+
+/// One `[[variable]]` of an optimization.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct VariableSpec {
+    pub(super) param: Option<String>,
+    pub(super) low: Option<toml::Value>,
+    pub(super) high: Option<toml::Value>,
+    pub(super) scale: Option<Scale>,
+    pub(super) integer: Option<bool>,
+}
+
+/// An optimization's `[objective]`.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ObjectiveSpec {
+    pub(super) minimize: Option<String>,
+    pub(super) maximize: Option<String>,
+    pub(super) statistic: Option<String>,
+}
+
+/// One `[[constraint]]` of an optimization.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ConstraintSpec {
+    pub(super) output: Option<String>,
+    pub(super) max: Option<f64>,
+    pub(super) min: Option<f64>,
+    pub(super) abs_max: Option<f64>,
+    pub(super) probability_max: Option<f64>,
+    pub(super) statistic: Option<String>,
 }

@@ -1,0 +1,103 @@
+//! `sweep run` of an optimization study (`design = "optimize"`): the search
+//! ([`tipoff_optimize::optimize`] with the solver), its summary lines, and the exit status:
+//! an optimum found and not refuted by its verification.
+
+use anyhow::{Context, Result};
+use serde_json::Value as Json;
+use tipoff_study::text::num;
+use tipoff_study::{Plan, RunOptions, Solver};
+
+/// Search `plan` into `opts.out_dir`; `Ok(true)` when an optimum was found and its
+/// verification confirms it.
+pub fn run(plan: &Plan, opts: &RunOptions, quiet: bool) -> Result<bool> {
+    let report = tipoff_optimize::optimize(plan, opts, &Solver)
+        .with_context(|| format!("optimization {} did not complete", plan.name))?;
+    let o = plan.optimization.as_ref().expect("an optimization");
+    if !quiet {
+        eprintln!(
+            "sweep: {}: {} designs evaluated ({} launched, {} resumed; {:.1} s, {} thread(s)); {}",
+            plan.name,
+            report.designs.len(),
+            report.computed,
+            report.resumed,
+            report.wall.as_secs_f64(),
+            opts.jobs,
+            report.stop
+        );
+    }
+    let Some(b) = report.best else {
+        eprintln!(
+            "sweep: {}: no feasible design among {} evaluated (evaluations.csv in {} says why)",
+            plan.name,
+            report.designs.len(),
+            opts.out_dir.display()
+        );
+        return Ok(false);
+    };
+    if !quiet {
+        let best = &report.designs[b];
+        let design: Vec<String> = o
+            .variables
+            .iter()
+            .zip(&best.values)
+            .map(|(v, &x)| format!("{} = {}", v.param, num(x)))
+            .collect();
+        eprintln!(
+            "sweep: optimum (evaluation {b}): {}; {} = {}",
+            design.join(", "),
+            o.objective.text(&o.variables),
+            num(best.objective)
+        );
+        for (c, v) in o.constraints.iter().zip(&best.constraints) {
+            eprintln!(
+                "sweep:   {}: {} (margin {})",
+                c.text(),
+                num(v.value),
+                num(-v.excess)
+            );
+        }
+        eprintln!(
+            "sweep:   verification: {}",
+            verification_text(report.verification.as_ref())
+        );
+        eprintln!(
+            "sweep: evaluations.csv and optimum.json in {}",
+            opts.out_dir.display()
+        );
+    }
+    Ok(report.confirmed != Some(false))
+}
+
+/// `deterministic, confirmed`, `2000 fresh samples: P = 0.0125 (upper 0.0171): confirmed`.
+fn verification_text(v: Option<&Json>) -> String {
+    let Some(v) = v else {
+        return "none".into();
+    };
+    let verdict = match v["confirmed"].as_bool() {
+        Some(true) => "confirmed",
+        _ => "NOT confirmed",
+    };
+    if v["kind"] == "deterministic" {
+        return format!("deterministic (no sampling error), {verdict}");
+    }
+    let parts: Vec<String> = v["constraints"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|c| match c.get("probability") {
+            Some(p) => format!(
+                "{}: P = {} (one-sided 95 % upper bound {})",
+                c["constraint"].as_str().unwrap_or(""),
+                p,
+                c["upper_95_one_sided"]
+            ),
+            None => format!("{}: {}", c["constraint"].as_str().unwrap_or(""), c["value"]),
+        })
+        .collect();
+    format!(
+        "{} fresh samples (seed {}): {}; {verdict}",
+        v["samples"],
+        v["seed"],
+        parts.join("; ")
+    )
+}
