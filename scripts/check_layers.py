@@ -400,7 +400,37 @@ def check_dependencies(workspace: Path) -> list[str]:
         ["cargo", "metadata", "--format-version", "1", "--locked", "--filter-platform", triple],
         cwd=workspace, check=True, capture_output=True, text=True,
     ).stdout
-    return dependency_violations(json.loads(text))
+    return dependency_violations(json.loads(text)) + feature_mismatches(workspace)
+
+
+def features_of(workspace: Path, args: list[str]) -> dict[str, str]:
+    """Each package's enabled features in the build `cargo tree ARGS` shows."""
+    import subprocess
+
+    text = subprocess.run(
+        ["cargo", "tree", "--locked", "--prefix", "none", "-f", "{p}|{f}", *args],
+        cwd=workspace, check=True, capture_output=True, text=True,
+    ).stdout
+    out = {}
+    for line in text.splitlines():
+        if "|" in line:
+            pkg, feats = line.split("|", 1)
+            out[pkg.split(" (")[0].strip()] = feats.replace(" (*)", "").strip()
+    return out
+
+
+def feature_mismatches(workspace: Path) -> list[str]:
+    """Packages built with other features by the README's main job (`cargo run --bin sweep`)
+    than by its test command (`cargo test --workspace`, dev-dependencies included): each such
+    package, and everything above it, is compiled twice (Cargo.toml's feature alignment)."""
+    # Without -p, Cargo resolves a virtual workspace's features over every member (the main
+    # job's `cargo run --bin sweep` as much as the tests'); only the dev-dependencies differ.
+    main = features_of(workspace, ["--workspace", "-e", "normal,build"])
+    tests = features_of(workspace, ["--workspace", "-e", "normal,build,dev"])
+    return [
+        f"features: {pkg} is built with [{main[pkg]}] by `cargo run --bin sweep` but [{tests[pkg]}] by `cargo test --workspace`"
+        for pkg in sorted(main) if pkg in tests and main[pkg] != tests[pkg]
+    ]
 
 
 # ---------------------------------------------------------------------------------------------

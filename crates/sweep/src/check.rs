@@ -96,10 +96,15 @@ fn describe(plan: &Plan) -> String {
     if let Some(d) = &plan.description {
         s.line("about", d.replace('\n', " "));
     }
-    s.line("points", format!("{} = {}", plan.len(), plan.shape_text()));
-    for a in &plan.axes {
-        let what = axis_varies(&a.name, &a.kind);
-        s.line("axis", format!("{}{what}: {}", a.name, a.spec));
+    match &plan.optimization {
+        Some(o) => search_lines(&mut s, o, plan.len()),
+        None => {
+            s.line("points", format!("{} = {}", plan.len(), plan.shape_text()));
+            for a in &plan.axes {
+                let what = axis_varies(&a.name, &a.kind);
+                s.line("axis", format!("{}{what}: {}", a.name, a.spec));
+            }
+        }
     }
     if let Some(sm) = &plan.sampling {
         design_lines(&mut s, sm, plan.axes.is_empty());
@@ -116,6 +121,34 @@ fn describe(plan: &Plan) -> String {
         format!("{}/ (or --out)", plan.results_dir().display()),
     );
     s.0
+}
+
+/// An optimization's lines: the search, each variable, the objective and the constraints;
+/// the points checked are the box's corners.
+fn search_lines(s: &mut Lines, o: &tipoff_study::study::Optimization, corners: usize) {
+    s.line(
+        "search",
+        format!(
+            "{}, at most {} designs, batch {}, seed {}",
+            o.method, o.max_evaluations, o.batch, o.seed
+        ),
+    );
+    for v in &o.variables {
+        let start = v
+            .start
+            .map_or("the middle".to_string(), |x| format!("{} ([base])", num(x)));
+        s.line("variable", format!("{}, from {start}", v.text()));
+    }
+    s.line("objective", o.objective.text(&o.variables));
+    for c in &o.constraints {
+        s.line("constraint", c.text());
+    }
+    s.line(
+        "points",
+        format!(
+            "{corners} checked: the box's corners (all low, all high), each a design's launches"
+        ),
+    );
 }
 
 /// What an axis named `name` varies, when its name does not say it: ` [field]`, or the
