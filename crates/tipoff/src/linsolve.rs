@@ -422,13 +422,19 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
             let nonzero = |part: &[f64]| part.iter().fold(false, |a, &x| a | (x != 0.0));
             !(nonzero(&col[..j]) | nonzero(&col[j + 1..]))
         };
-        let structured = n % 2 == 0
-            && nq > 0
-            && (0..nq).all(|j| {
-                let left = &av[j * n..j * n + nq];
-                let right = &av[(nq + j) * n..(nq + j) * n + nq];
-                left[j] == 1.0 && right[j] == -c && off_zero(left, j) && off_zero(right, j)
-            });
+        // A matrix from the Jacobian this solver already verified (no Jacobian published on
+        // this thread since) differs only in `c`: its top blocks are `I + (-c) [0, I]`, exact
+        // for every finite `c`, so the scan below would pass again and is skipped.
+        let generation = LOW_RANK.with(|cell| cell.borrow().0);
+        let same_jacobian = self.verified == Some(generation) && c.is_finite();
+        let structured = same_jacobian
+            || n % 2 == 0
+                && nq > 0
+                && (0..nq).all(|j| {
+                    let left = &av[j * n..j * n + nq];
+                    let right = &av[(nq + j) * n..(nq + j) * n + nq];
+                    left[j] == 1.0 && right[j] == -c && off_zero(left, j) && off_zero(right, j)
+                });
         if structured {
             let woodbury = &mut self.woodbury;
             let verified = &mut self.verified;
