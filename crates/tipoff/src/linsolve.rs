@@ -11,8 +11,10 @@
 //!
 //! Eliminating `x = a + c y` leaves the half-size system `(B22 + c B21) y = b - B21 a` with
 //! `B21 = -c A_q`, `B22 = I - c A_v`: one `n/2` LU instead of an `n` LU (8x fewer flops to
-//! factorise, ~2.5x fewer per solve). The structure is checked exactly on every factorisation;
-//! a matrix without it falls back to a full LU, so the solver is correct for any matrix.
+//! factorise, ~2.5x fewer per solve). The structure is checked exactly on every factorisation
+//! of a new Jacobian (a matrix of the Jacobian already verified differs only in `c`, and its
+//! top blocks `I - c [0, I]` are exact for any finite `c`); a matrix without it falls back to
+//! a full LU, so the solver is correct for any matrix.
 //!
 //! # Diagonal plus low rank
 //! The contact multipliers make `A = [A_q, A_v] = [D_q, D_v] + sum_k b_k l_k^T`: diagonal (every
