@@ -11,8 +11,10 @@
 //!
 //! Eliminating `x = a + c y` leaves the half-size system `(B22 + c B21) y = b - B21 a` with
 //! `B21 = -c A_q`, `B22 = I - c A_v`: one `n/2` LU instead of an `n` LU (8x fewer flops to
-//! factorise, ~2.5x fewer per solve). The structure is checked exactly on every factorisation;
-//! a matrix without it falls back to a full LU, so the solver is correct for any matrix.
+//! factorise, ~2.5x fewer per solve). The structure is checked exactly on every factorisation
+//! of a new Jacobian (a matrix of the Jacobian already verified differs only in `c`, and its
+//! top blocks `I - c [0, I]` are exact for any finite `c`); a matrix without it falls back to
+//! a full LU, so the solver is correct for any matrix.
 //!
 //! # Diagonal plus low rank
 //! The contact multipliers make `A = [A_q, A_v] = [D_q, D_v] + sum_k b_k l_k^T`: diagonal (every
@@ -422,13 +424,19 @@ impl LinearSolver<NalgebraMat<f64>> for SecondOrderLu {
             let nonzero = |part: &[f64]| part.iter().fold(false, |a, &x| a | (x != 0.0));
             !(nonzero(&col[..j]) | nonzero(&col[j + 1..]))
         };
-        let structured = n % 2 == 0
-            && nq > 0
-            && (0..nq).all(|j| {
-                let left = &av[j * n..j * n + nq];
-                let right = &av[(nq + j) * n..(nq + j) * n + nq];
-                left[j] == 1.0 && right[j] == -c && off_zero(left, j) && off_zero(right, j)
-            });
+        // A matrix from the Jacobian this solver already verified (no Jacobian published on
+        // this thread since) differs only in `c`: its top blocks are `I + (-c) [0, I]`, exact
+        // for every finite `c`, so the scan below would pass again and is skipped.
+        let generation = LOW_RANK.with(|cell| cell.borrow().0);
+        let same_jacobian = self.verified == Some(generation) && c.is_finite();
+        let structured = same_jacobian
+            || n % 2 == 0
+                && nq > 0
+                && (0..nq).all(|j| {
+                    let left = &av[j * n..j * n + nq];
+                    let right = &av[(nq + j) * n..(nq + j) * n + nq];
+                    left[j] == 1.0 && right[j] == -c && off_zero(left, j) && off_zero(right, j)
+                });
         if structured {
             let woodbury = &mut self.woodbury;
             let verified = &mut self.verified;
