@@ -10,7 +10,8 @@
    descendants (the facade of a module is not a dependency of it).
 2. The crate graph (from `cargo metadata`, normal dependencies, transitively): the statistics
    and plotting crates depend on neither the solver nor the study engine; only the plotting
-   crate depends on `plotters` and only the binary on `clap`; the solver names no crate of
+   crate depends on `plotters`, only the binary on `clap` and only the Python extension
+   (`tipoff-py`, which reaches neither the CLI nor plotting) on `pyo3`; the solver names no crate of
    parallelism, file formats or user interface (rayon, toml, serde_json, csv, indicatif).
 3. No non-test function over MAX_LINES lines, counted from the line of its `fn` keyword to
    the line of its closing brace, both included (blank and comment lines inside count), in
@@ -345,9 +346,11 @@ FORBIDDEN = [
     ("tipoff-plot", "tipoff"), ("tipoff-plot", "tipoff-study"),
     ("tipoff", "tipoff-study"), ("tipoff", "tipoff-plot"), ("tipoff", "clap"), ("tipoff", "plotters"),
     ("tipoff-study", "plotters"), ("tipoff-study", "clap"), ("tipoff-study", "tipoff-plot"),
+    # The Python extension is the engine's other front end: no CLI, no plotting.
+    ("tipoff-py", "sweep"), ("tipoff-py", "clap"), ("tipoff-py", "tipoff-plot"), ("tipoff-py", "plotters"),
 ]
 # (dependency, the only workspace crate that may name it directly)
-ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep")]
+ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep"), ("pyo3", "tipoff-py")]
 # (crate, dependencies it must not name directly): the solver does no parallelism, file formats,
 # progress display (rayon reaches it only inside faer, through diffsol's linear algebra).
 NOT_DIRECT = [("tipoff", ("rayon", "toml", "serde_json", "indicatif", "csv"))]

@@ -66,17 +66,50 @@ pub fn parse(text: &str, path: &Path) -> Result<LaunchInput, StudyError> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let motor = motor::resolve_table(&mut table, dir, "")
         .map_err(|(key, reason)| StudyError::key(path, key, reason))?;
-    let mut params = Params::default();
-    overrides::apply_table(&mut params, &table, "", &[])
-        .map_err(|e| StudyError::key(path, e.key, e.reason))?;
+    let params = validated(Params::default(), &table, motor.as_ref())
+        .map_err(|(key, reason)| StudyError::key(path, key, reason))?;
+    Ok(LaunchInput {
+        path: path.to_path_buf(),
+        sha256: sha256_hex(text.as_bytes()),
+        params,
+        motor,
+    })
+}
+
+/// Apply an override table to `base` as a parameter file's top level is applied to Table 1:
+/// a `thrust_curve` naming a motor file (relative to `dir`) is read, then the presets, every
+/// key and the model's rules, with a parameter file's messages. A `thrust_curve` given inline
+/// (`{ points = [[t, P], ...] }`) is taken as it is. `Err((key, reason))` names the key.
+pub fn resolve(
+    base: Params,
+    table: &toml::Table,
+    dir: &Path,
+) -> Result<(Params, Option<Motor>), (String, String)> {
+    let mut table = table.clone();
+    let motor = match table.get(motor::KEY) {
+        Some(v) if v.is_str() => motor::resolve_table(&mut table, dir, "")?,
+        _ => None,
+    };
+    let params = validated(base, &table, motor.as_ref())?;
+    Ok((params, motor))
+}
+
+/// `table` applied to `base` and validated (motor files already resolved): the parameters,
+/// or the key and the reason.
+fn validated(
+    base: Params,
+    table: &toml::Table,
+    motor: Option<&Motor>,
+) -> Result<Params, (String, String)> {
+    let mut params = base;
+    overrides::apply_table(&mut params, table, "", &[]).map_err(|e| (e.key, e.reason))?;
     if let Err(e) = params.validate() {
-        if let (Some(m), motor::KEY) = (&motor, e.field) {
-            return Err(StudyError::key(path, e.field, motor::explain(&e, m)));
+        if let (Some(m), motor::KEY) = (motor, e.field) {
+            return Err((e.field.to_string(), motor::explain(&e, m)));
         }
-        let set = overrides::fields_set_by(&table, &[]).contains(&e.field.to_string());
-        return Err(StudyError::key(
-            path,
-            e.field,
+        let set = overrides::fields_set_by(table, &[]).contains(&e.field.to_string());
+        return Err((
+            e.field.to_string(),
             format!(
                 "{e}{}",
                 if set {
@@ -87,12 +120,13 @@ pub fn parse(text: &str, path: &Path) -> Result<LaunchInput, StudyError> {
             ),
         ));
     }
-    Ok(LaunchInput {
-        path: path.to_path_buf(),
-        sha256: sha256_hex(text.as_bytes()),
-        params,
-        motor,
-    })
+    Ok(params)
+}
+
+/// Every parameter of `p` as JSON, the optional ones at their defaults included: what
+/// [`resolve`] reads back (an inline `thrust_curve`) to the same parameters.
+pub fn params_json(p: &Params) -> Json {
+    overrides::full_json(p)
 }
 
 /// Where the CSV and JSON go for `--out FILE` (extension replaced by `csv` / `json`), or by

@@ -68,7 +68,7 @@ pub mod results;
 pub mod run;
 pub mod study;
 mod table;
-mod takeoff;
+pub mod takeoff;
 pub mod text;
 
 pub use error::{RunError, StudyError};

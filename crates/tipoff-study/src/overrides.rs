@@ -147,6 +147,14 @@ fn with_optional(obj: &mut Map<String, Json>) {
     }
 }
 
+/// The JSON object form of a parameter set with every parameter present: the
+/// [`optional_defaults`] it leaves out added at their defaults (last, in their order).
+pub(crate) fn full_json(p: &Params) -> Json {
+    let mut j = to_json(p);
+    with_optional(j.as_object_mut().expect("Params is a JSON object"));
+    j
+}
+
 /// Whether a parameter set holds any of the [`optional_defaults`] away from its default.
 pub(crate) fn has_optional(p: &Params) -> bool {
     p.thrust_curve.is_some()

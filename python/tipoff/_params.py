@@ -1,0 +1,153 @@
+"""Launch parameters: :class:`Params`."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, Mapping
+
+from . import _native
+
+_PRESETS = ("model", "rigid")
+
+
+def _plain(value: Any) -> Any:
+    """A value as the engine reads it: numpy scalars and arrays as Python numbers and lists,
+    paths as strings, mappings and sequences element by element."""
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        return value.tolist()
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _curve(value: Any) -> Any:
+    """A thrust curve as the engine reads it: a motor file's path (``.eng`` RASP or ``.csv``,
+    relative to the working directory), ``{"points": [[t, P], ...]}``, a sequence of
+    ``(t, P)`` pairs, or two sequences ``(times, thrusts)`` of equal length."""
+    value = _plain(value)
+    if value is None or isinstance(value, (str, dict)):
+        return value
+    if (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, list) for v in value)
+        and len(value[0]) != 2
+        and len(value[0]) == len(value[1])
+    ):
+        value = [list(p) for p in zip(value[0], value[1])]
+    return {"points": value}
+
+
+def _prepare(changes: Mapping[str, Any]) -> Dict[str, Any]:
+    out = {}
+    for k, v in changes.items():
+        out[k] = _curve(v) if k == "thrust_curve" else _plain(v)
+    return out
+
+
+class Params:
+    """One launch's parameters: Table 1 of Chou, Cheng & Huang (2013) unless changed.
+
+    Keywords are the study-file keys, SI units: ``Params(l_g=10.0, d=3.0)``, nested tables as
+    dicts or dotted keys (``Params(**{"solver.rtol": 1e-8})``, ``solver={"rtol": 1e-8}``), the
+    presets ``model="elastic_elastic" | "rigid_elastic" | "rigid_rigid" | "yao_zhang"`` and
+    ``rigid="pseudo" | "true"`` applied first, ``thrust_curve`` a motor file (``.eng``/``.csv``,
+    relative to the working directory) or the curve's points (``[(t, P), ...]`` or
+    ``(times, thrusts)``). ``None`` leaves a parameter at its default.
+
+    Invalid values raise ``ValueError`` naming the key, the value and the rule, with the
+    message a parameter file gets from ``sweep launch``. Instances are immutable, compare
+    equal field by field, pickle, and read every parameter as an attribute (``p.l_g``,
+    ``p.solver["rtol"]``); the resolved optional ones (``d_r``, ``j``, ``zeta_f``), the masses
+    and the ratios are in :attr:`derived`.
+    """
+
+    __slots__ = ("_native", "_dict")
+
+    def __init__(self, **params: Any) -> None:
+        native = _native.resolve(_prepare(params), None, os.getcwd())
+        object.__setattr__(self, "_native", native)
+        object.__setattr__(self, "_dict", None)
+
+    @classmethod
+    def _wrap(cls, native: Any) -> "Params":
+        p = cls.__new__(cls)
+        object.__setattr__(p, "_native", native)
+        object.__setattr__(p, "_dict", None)
+        return p
+
+    @classmethod
+    def case1(cls) -> "Params":
+        """The paper's Case 1: rigid vehicle on a rigid guideway (R.R., pseudo-rigid EI)."""
+        return cls._wrap(_native.case(1))
+
+    @classmethod
+    def case2(cls) -> "Params":
+        """The paper's Case 2: rigid vehicle on an elastic guideway (R.E.)."""
+        return cls._wrap(_native.case(2))
+
+    @classmethod
+    def case3(cls) -> "Params":
+        """The paper's Case 3: elastic vehicle on an elastic guideway (E.E.), Table 1."""
+        return cls._wrap(_native.case(3))
+
+    @classmethod
+    def from_dict(cls, params: Mapping[str, Any]) -> "Params":
+        """Parameters from a mapping of study-file keys (what :meth:`to_dict` gives, or any
+        part of it): ``Params.from_dict(p.to_dict()) == p``."""
+        return cls(**dict(params))
+
+    def replace(self, **changes: Any) -> "Params":
+        """A copy with ``changes`` applied over these parameters (the same keywords as the
+        constructor; a preset applies to these parameters, then the other keys)."""
+        return Params._wrap(_native.resolve(_prepare(changes), self._native, os.getcwd()))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Every parameter by its study-file key (``solver`` and ``regime`` as nested dicts,
+        ``None`` for an unset optional one, the thrust curve as ``{"points": [...]}``)."""
+        return self._native.to_dict()
+
+    @property
+    def derived(self) -> Dict[str, float]:
+        """The derived quantities a study records: resolved ``d_r``, ``j``, ``zeta_f``, the
+        masses ``m_v``, ``m_g``, ``mass_ratio`` and ``rigidity_ratio``."""
+        return self._native.derived()
+
+    def _fields(self) -> Dict[str, Any]:
+        if self._dict is None:
+            object.__setattr__(self, "_dict", self._native.to_dict())
+        return self._dict
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        fields = self._fields()
+        if name in fields:
+            return fields[name]
+        raise AttributeError(f"Params has no parameter `{name}`")
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Params is immutable: use p.replace(%s=...)" % name)
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(self._fields()))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Params):
+            return NotImplemented
+        return self._native.same(other._native)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce__(self):
+        return (Params.from_dict, (self.to_dict(),))
+
+    def __repr__(self) -> str:
+        default = _native.resolve({}, None, os.getcwd()).to_dict()
+        changed = {k: v for k, v in self._fields().items() if default.get(k) != v}
+        inner = ", ".join(f"{k}={v!r}" for k, v in changed.items())
+        return f"Params({inner})"
