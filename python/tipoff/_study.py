@@ -34,6 +34,14 @@ def _number(cell: str) -> float:
     return float(cell) if cell else float("nan")
 
 
+def _axis(cells: List[str]) -> np.ndarray:
+    """An axis's values: numbers, or the labels of a categorical axis."""
+    try:
+        return np.array([_number(c) for c in cells])
+    except ValueError:
+        return np.array(cells, dtype=object)
+
+
 def _read_matrix(path: Path) -> Matrix:
     with open(path, newline="") as f:
         lines = list(csv.reader(f))
@@ -43,9 +51,9 @@ def _read_matrix(path: Path) -> Matrix:
     return Matrix(
         output=path.stem,
         row_axis=row_axis,
-        rows=np.array([_number(r[0]) for r in body]),
+        rows=_axis([r[0] for r in body]),
         column_axis=column_axis,
-        columns=np.array([_number(c) for c in across]),
+        columns=_axis(across),
         values=np.array([[_number(c) for c in r[1:]] for r in body]),
     )
 

@@ -30,6 +30,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .map(|o| o.name)
         .collect();
     m.add("OUTPUTS", names)?;
+    let catalog: Vec<(&str, &str, &str, bool)> = tipoff_study::outputs::CATALOG
+        .iter()
+        .map(|o| (o.name, o.unit, o.description, o.flag))
+        .collect();
+    m.add("CATALOG", catalog)?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

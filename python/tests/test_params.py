@@ -1,0 +1,161 @@
+"""Params: Table 1 defaults, keywords, replace, dicts, the paper's cases, pickling, and bad
+input rejected with the parameter file's message."""
+
+from __future__ import annotations
+
+import pickle
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pytest
+
+import tipoff
+from conftest import REPO, sweep
+
+
+def test_defaults_are_table_1():
+    # Table 1 of Chou, Cheng & Huang (2013), as crates/tipoff/src/params.rs documents each field.
+    p = tipoff.Params()
+    assert (p.e_v_i_v, p.rho_v_a_v, p.xi_v, p.l_v) == (1.2e7, 400.0, 0.03, 4.0)
+    assert (p.e_g_i_g, p.rho_g_a_g, p.xi_g, p.l_g) == (1.2e7, 150.0, 0.03, 8.0)
+    assert (p.theta_e, p.d, p.r1_d, p.zeta_r, p.t_b, p.p_max) == (0.5, 3.7, 2.5, 0.1, 0.1, 7.0e4)
+    assert (p.n_v, p.n_g, p.g) == (10, 10, 9.81)
+    # Unstated in the paper (docs/MODEL.md): symmetric overhang, uniform-beam inertia.
+    assert p.d_r is None and p.j is None and p.zeta_f is None
+    assert p.derived["d_r"] == pytest.approx(0.15, rel=1e-15)
+    assert p.derived["j"] == pytest.approx(1600.0 * 16.0 / 12.0, rel=1e-15)
+    assert p == tipoff.Params.case3()
+
+
+def test_every_parameter_is_an_attribute_and_a_key():
+    p = tipoff.Params()
+    d = p.to_dict()
+    for k, v in d.items():
+        assert getattr(p, k) == v
+    assert d["solver"]["rtol"] == 1e-6 and d["regime"]["max_slope"] == 0.15
+    # The optional parameters are there at their defaults.
+    for k in ("thrust_curve", "thrust_scale", "rail_stop", "heading", "thrust_offset", "shoes", "restitution"):
+        assert k in d
+    with pytest.raises(AttributeError, match="no parameter `lg`"):
+        p.lg
+
+
+def test_keywords_nested_and_dotted():
+    a = tipoff.Params(l_g=10.0, d=3.0, solver={"rtol": 1e-8})
+    b = tipoff.Params(**{"l_g": 10, "d": 3.0, "solver.rtol": 1e-8})
+    assert a == b
+    assert (a.l_g, a.d, a.solver["rtol"]) == (10.0, 3.0, 1e-8)
+    assert a.solver["atol"] == 1e-8  # untouched
+    assert tipoff.Params(l_g=np.float64(10.0), n_v=np.int64(4)).n_v == 4
+
+
+def test_presets_apply_first():
+    rr = tipoff.Params(model="rigid_rigid", rigid="true", l_g=9.0)
+    assert rr.rigid_vehicle and rr.rigid_guideway and rr.l_g == 9.0
+    assert tipoff.Params(model="yao_zhang").pivot == "full"
+
+
+def test_replace_and_immutability():
+    p = tipoff.Params(l_g=10.0)
+    q = p.replace(d=3.0)
+    assert (q.l_g, q.d, p.d) == (10.0, 3.0, 3.7)
+    # A preset applies to these parameters: l_g stays.
+    r = p.replace(model="rigid_rigid", rigid="true")
+    assert r.rigid_vehicle and r.l_g == 10.0
+    with pytest.raises(AttributeError, match="immutable"):
+        p.l_g = 3.0
+
+
+@pytest.mark.parametrize(
+    "p",
+    [
+        tipoff.Params.case1(),
+        tipoff.Params.case2(),
+        tipoff.Params.case3(),
+        tipoff.Params(shoes={"rear": "resting"}, restitution=0.3, heading=1.0, thrust_offset=0.01),
+        tipoff.Params(thrust_curve=[(0.0, 0.0), (0.1, 7.0e4), (2.0, 7.0e4)], rail_stop=True),
+    ],
+    ids=["case1", "case2", "case3", "resting", "curve"],
+)
+def test_dict_and_pickle_round_trips(p):
+    assert tipoff.Params.from_dict(p.to_dict()) == p
+    assert tipoff.Params(**p.to_dict()).to_dict() == p.to_dict()
+    q = pickle.loads(pickle.dumps(p))
+    assert q == p and q.to_dict() == p.to_dict()
+
+
+def test_cases_are_the_papers_models():
+    c1, c2 = tipoff.Params.case1(), tipoff.Params.case2()
+    # Cases 1-2: pseudo-rigid EI = 1.2e15 (the paper's Sec. 3), for the vehicle and for both.
+    assert c1.e_v_i_v == c1.e_g_i_g == 1.2e15
+    assert c2.e_v_i_v == 1.2e15 and c2.e_g_i_g == 1.2e7
+    assert tipoff.Params.case1() != tipoff.Params.case3()
+
+
+def _theta_dot(p):
+    return tipoff.takeoff(p).theta_dot_deg
+
+
+def test_params_cross_processes():
+    # What multiprocessing and joblib do: pickle to a worker, launch there.
+    ps = [tipoff.Params.case3(), tipoff.Params(l_g=10.0)]
+    with ProcessPoolExecutor(max_workers=1) as ex:
+        remote = list(ex.map(_theta_dot, ps))
+    assert remote == [_theta_dot(p) for p in ps]
+
+
+def test_thrust_curve_from_arrays_and_from_a_motor_file(tmp_path):
+    t = np.array([0.0, 0.1, 2.0])
+    f = np.array([0.0, 7.0e4, 7.0e4])
+    a = tipoff.Params(thrust_curve=(t, f))
+    b = tipoff.Params(thrust_curve=list(zip(t, f)))
+    assert a == b and a.thrust_curve == {"points": [[0.0, 0.0], [0.1, 7.0e4], [2.0, 7.0e4]]}
+    motors = sorted((REPO / "motors").glob("*.eng"))
+    assert motors, "the repository ships .eng motor files"
+    m = tipoff.Params(thrust_curve=motors[0])
+    assert len(m.thrust_curve["points"]) >= 2
+    with pytest.raises(ValueError, match="`thrust_curve`"):
+        tipoff.Params(thrust_curve=str(tmp_path / "missing.eng"))
+
+
+def _cli_message(tmp_path, text):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    out = sweep("launch", str(f), "--out", str(tmp_path / "h"), check=False)
+    assert out.returncode == 2, out.stderr
+    return out.stderr
+
+
+@pytest.mark.parametrize(
+    "kwargs, toml",
+    [
+        ({"l_g": -1.0}, "l_g = -1.0"),
+        ({"xi_v": 1.5}, "xi_v = 1.5"),
+        ({"lg": 8.0}, "lg = 8.0"),
+        ({"n_v": 2.5}, "n_v = 2.5"),
+        ({"shoes": "hooked"}, 'shoes = "hooked"'),
+        ({"model": "elastic"}, 'model = "elastic"'),
+        ({"p_max": 1000.0}, "p_max = 1000.0"),
+        ({"solver.rtol": -1.0}, "solver.rtol = -1.0"),
+    ],
+)
+def test_bad_values_raise_the_parameter_files_message(tmp_path, kwargs, toml):
+    with pytest.raises(ValueError) as e:
+        tipoff.Params(**kwargs)
+    msg = str(e.value)
+    key = next(iter(kwargs)).split(".")[0]
+    assert msg.startswith("`"), msg
+    assert key in msg
+    # `sweep launch` prints `<file>: <the same message>`.
+    assert f"{tmp_path / 'bad.toml'}: {msg}" in _cli_message(tmp_path, toml + "\n")
+
+
+def test_bad_types_and_names():
+    with pytest.raises(ValueError, match="did you mean `l_g`"):
+        tipoff.Params(l_gg=1.0)
+    with pytest.raises(ValueError, match="`l_g`"):
+        tipoff.Params(l_g="long")
+    with pytest.raises(ValueError, match="`l_g`: expected a number"):
+        tipoff.Params(l_g=object())
+    with pytest.raises(ValueError, match="case 4"):
+        tipoff.Params._wrap(tipoff._native.case(4))
