@@ -12,10 +12,14 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import tipoff
-from tipoff import _native
+HERE = Path(__file__).resolve().parent
+# The installed package, not the sources beside this script (they lack the extension).
+sys.path = [p for p in sys.path if Path(p or ".").resolve() != HERE]
 
-OUT = Path(__file__).resolve().parent / "tipoff" / "__init__.pyi"
+import tipoff  # noqa: E402
+from tipoff import _native  # noqa: E402
+
+OUT = HERE / "tipoff" / "__init__.pyi"
 
 PARAM_TYPES = {
     "d_r": "Optional[float]",
