@@ -1,5 +1,6 @@
-"""SciPy's minimize over takeoff: the shoe spacing d and the rear shoe's distance to the CG
-r_1 d that bring the take-off pitch rate of Table 1's launcher closest to zero.
+"""SciPy's minimize over takeoff: the shoe spacing d (2-4 m, the paper's Sec. 4.2 range) and
+the rear shoe's distance to the CG r_1 d (1-3 m) that bring the take-off pitch rate of Table
+1's launcher closest to zero.
 
     python examples/python/optimize.py [OUT_DIR]         # writes OUT_DIR/optimize.png
 
@@ -35,8 +36,8 @@ def cost(x):
     return s.theta_dot_deg**2
 
 
-res = minimize(cost, x0=[base.d, base.r1_d], method="Nelder-Mead",
-               options={"xatol": 1e-4, "fatol": 1e-6, "maxfev": 200})
+res = minimize(cost, x0=[base.d, base.r1_d], method="Powell",
+               bounds=[(2.0, 4.0), (1.0, 3.0)], options={"xtol": 1e-4, "maxfev": 300})
 d, r1_d = res.x
 best = tipoff.takeoff(base.replace(d=float(d), r1_d=float(r1_d)))
 print(f"Table 1: d = {base.d} m, r1_d = {base.r1_d} m -> {tipoff.takeoff(base).theta_dot_deg:.3f} deg/s")
