@@ -85,6 +85,8 @@ def test_data_frame_in_and_out():
     assert isinstance(out, pd.DataFrame) and list(out.index) == ["a", "b", "c"]
     assert list(out.columns) == ["status", *tipoff.OUTPUTS, "error"]
     assert out.loc["b", "theta_deg"] == tipoff.takeoff(tipoff.Params(l_g=9.0, d=3.5)).theta_deg
+    gaps = tipoff.takeoff_many(pd.DataFrame({"l_g": [9.0, np.nan]}), pandas=False)
+    assert gaps["theta_deg"][1] == tipoff.takeoff(tipoff.Params()).theta_deg  # NaN: the default
     bad = pd.DataFrame({"l_g": [8.0, -1.0]})
     with pytest.raises(ValueError, match=r"^row 1: `l_g`: invalid parameter"):
         tipoff.takeoff_many(bad)

@@ -167,9 +167,15 @@ def _designs(designs: Any):
     return out, None
 
 
+def _missing(v: Any) -> bool:
+    return v is None or (isinstance(v, float) and v != v)
+
+
 def _row(index: Any, row: Mapping[str, Any]) -> Params:
+    """The design of one row; an empty cell (``None``, ``NaN``) leaves its parameter at the
+    default."""
     try:
-        return Params(**{str(k): v for k, v in row.items()})
+        return Params(**{str(k): v for k, v in row.items() if not _missing(v)})
     except ValueError as e:
         raise ValueError(f"row {index}: {e}") from None
 
@@ -191,8 +197,8 @@ def takeoff_many(designs: Design, jobs: Optional[int] = None, pandas: Optional[b
     """Launch many designs in parallel on the Rust side, with the interpreter released.
 
     ``designs``: a list (or iterable) of :class:`Params`, a pandas DataFrame whose columns
-    are parameter keys (one design per row, e.g. ``e_g_i_g``, ``rho_g_a_g``), or a dict of
-    such columns. ``jobs``: threads (default: every core). Returns the study table's
+    are parameter keys (one design per row, e.g. ``e_g_i_g``, ``rho_g_a_g``; an empty cell,
+    ``NaN`` or ``None``, keeps the default), or a dict of such columns. ``jobs``: threads (default: every core). Returns the study table's
     columns -- ``status`` (``ok``, ``failed``, ``out_of_regime``, ``invalid``), every output
     of ``tipoff.OUTPUTS`` (for ok rows; ``NaN`` otherwise, as the table leaves them empty),
     ``error`` (why a row is not ok, else ``None``) -- as a pandas DataFrame (indexed as the
