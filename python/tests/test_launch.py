@@ -188,3 +188,32 @@ def test_a_design_that_does_not_rest_on_its_shoes_is_a_value_error():
 def test_not_params_is_a_type_error():
     with pytest.raises(TypeError, match="tipoff.Params"):
         tipoff.takeoff({"l_g": 8.0})
+
+
+def test_rocketpy_flight_starts_from_the_take_off_state():
+    # With the real RocketPy, where it is installed (scripts/rocketpy_handoff.py's checks, in
+    # short): a Flight given our initial_solution starts from it, bit for bit.
+    rocketpy = pytest.importorskip("rocketpy")
+    import warnings
+
+    warnings.filterwarnings("ignore", message=".*static margin.*")
+    launch = tipoff.simulate(tipoff.Params(thrust_curve=REPO / "motors" / "progressive.eng"))
+    rp = launch.takeoff_state["rocketpy"]
+    env = rocketpy.Environment(latitude=0.0, longitude=0.0, elevation=rp["elevation_m"])
+    motor = rocketpy.GenericMotor(
+        thrust_source=[(0.0, 42000.0), (2.0, 78000.0)], burn_time=2.0, chamber_radius=0.18,
+        chamber_height=1.8, chamber_position=0.9, propellant_initial_mass=50.0,
+        nozzle_radius=0.1, dry_mass=10.0, dry_inertia=(10.0, 10.0, 1.0),
+        center_of_dry_mass_position=0.9, nozzle_position=0.0,
+    )
+    j = 1600.0 * 16.0 / 12.0
+    rocket = rocketpy.Rocket(radius=0.2, mass=1540.0, inertia=(j, j, 30.0), power_off_drag=0.5,
+                             power_on_drag=0.5, center_of_mass_without_motor=0.0,
+                             coordinate_system_orientation="tail_to_nose")
+    rocket.add_motor(motor, position=-2.0)
+    init = launch.rocketpy_initial_solution()
+    flight = rocketpy.Flight(
+        rocket, env, rail_length=8.0, inclination=rp["inclination_deg"], heading=rp["heading_deg"],
+        initial_solution=init, max_time=init[0] + 0.2, max_time_step=1e-3, terminate_on_apogee=False,
+    )
+    assert list(flight.solution[0]) == init
