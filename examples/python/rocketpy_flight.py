@@ -6,7 +6,9 @@ the take-off state. `launch.rocketpy_initial_solution()` goes straight into
 
 The vehicle is Table 1's (1600 kg, 4 m) with the motor motors/progressive.eng; its RocketPy
 model (radius, drag, motor geometry) is illustrative, as in scripts/rocketpy_handoff.py (which
-checks the hand-off). Needs tipoff, rocketpy 1.x, matplotlib; run from the repository root.
+checks the hand-off). It has no fins: RocketPy's rocket is statically unstable, tumbles off the
+rail's take-off pitch rate and falls back within 4 s -- the figure shows the hand-off working,
+not a design. Needs tipoff, rocketpy 1.x (1.13 tried), matplotlib; run from the repository root.
 """
 
 import math
