@@ -53,6 +53,12 @@ pub fn run_study<'py>(
     let plan = py
         .detach(|| Plan::from_file(&path))
         .map_err(|e| PyValueError::new_err(chain(&e)))?;
+    if plan.optimization.is_some() {
+        return Err(PyValueError::new_err(format!(
+            "{}: an optimization study (design = \"optimize\") is searched by `sweep run`; run_study runs grid and sampled studies",
+            path.display()
+        )));
+    }
     let opts = RunOptions {
         jobs: jobs
             .or_else(|| std::thread::available_parallelism().ok().map(|n| n.get()))
