@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import _thread
 import csv
+import signal
 import threading
 import time
 
@@ -130,13 +131,20 @@ def test_the_interpreter_is_released_while_launches_run():
 
 def test_ctrl_c_stops_the_launches():
     ps = [tipoff.Params(l_g=8.0 + 0.001 * i) for i in range(2000)]  # ~10 s of launches on 1 thread
-    timer = threading.Timer(0.2, _thread.interrupt_main)
-    timer.start()
-    t0 = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt):
-        tipoff.takeoff_many(ps, jobs=1, pandas=False)
-    elapsed = time.perf_counter() - t0
-    timer.join()
+    # A process started in the background by a non-interactive shell (`cmd &`, as CI may start
+    # the suite) inherits SIGINT ignored, and then Python installs no handler for it and
+    # `interrupt_main` does nothing: install Python's own handler for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        timer = threading.Timer(0.2, _thread.interrupt_main)
+        timer.start()
+        t0 = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            tipoff.takeoff_many(ps, jobs=1, pandas=False)
+        elapsed = time.perf_counter() - t0
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     # Stopped after the launch in flight, long before the 2000 were done (a generous bound,
     # not a speed figure: 2000 launches take ~10 s on one thread here); the pool is not
     # left running, and the next call works.
