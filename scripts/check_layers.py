@@ -430,9 +430,12 @@ def feature_mismatches(workspace: Path) -> list[str]:
     # job's `cargo run --bin sweep` as much as the tests'); only the dev-dependencies differ.
     main = features_of(workspace, ["--workspace", "-e", "normal,build"])
     tests = features_of(workspace, ["--workspace", "-e", "normal,build,dev"])
+    # maturin builds the Python extension's crate alone (`--manifest-path`).
+    wheel = features_of(workspace, ["-p", "tipoff-py", "-e", "normal,build"])
     return [
-        f"features: {pkg} is built with [{main[pkg]}] by `cargo run --bin sweep` but [{tests[pkg]}] by `cargo test --workspace`"
-        for pkg in sorted(main) if pkg in tests and main[pkg] != tests[pkg]
+        f"features: {pkg} is built with [{a[pkg]}] by {what} but [{tests[pkg]}] by `cargo test --workspace`"
+        for a, what in [(main, "`cargo run --bin sweep`"), (wheel, "maturin (crates/tipoff-py alone)")]
+        for pkg in sorted(a) if pkg in tests and a[pkg] != tests[pkg]
     ]
 
 
