@@ -84,6 +84,14 @@ fn run_study(args: RunArgs) -> Result<bool> {
         anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
     }
     let plan = Plan::from_file(&study)?;
+    let opts = RunOptions {
+        jobs: jobs_or_all(jobs),
+        out_dir: out.unwrap_or_else(|| plan.results_dir()),
+        force,
+        progress: !quiet,
+        verbose: !quiet,
+        wait,
+    };
     if plan.optimization.is_some() {
         if let Some((s, _)) = &selected {
             anyhow::bail!(
@@ -91,14 +99,6 @@ fn run_study(args: RunArgs) -> Result<bool> {
                 study.display()
             );
         }
-        let opts = RunOptions {
-            jobs: jobs_or_all(jobs),
-            out_dir: out.unwrap_or_else(|| plan.results_dir()),
-            force,
-            progress: !quiet,
-            verbose: !quiet,
-            wait,
-        };
         if draw {
             eprintln!("sweep: warning: --plot: the figures of an optimization are not drawn yet; evaluations.csv has every design");
         }
@@ -107,19 +107,8 @@ fn run_study(args: RunArgs) -> Result<bool> {
     let part = selected
         .as_ref()
         .map_or(Part::Whole, |(s, _)| Part::Shard(*s));
-    let report = run_part(
-        &plan,
-        &RunOptions {
-            jobs: jobs_or_all(jobs),
-            out_dir: out.unwrap_or_else(|| plan.results_dir()),
-            force,
-            progress: !quiet,
-            verbose: !quiet,
-            wait,
-        },
-        part,
-    )
-    .with_context(|| format!("study {} did not complete", study.display()))?;
+    let report = run_part(&plan, &opts, part)
+        .with_context(|| format!("study {} did not complete", study.display()))?;
     if let Some((s, from)) = selected {
         if !quiet {
             eprintln!(
