@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use tipoff_study::study::{AxisKind, AxisValue, R1Coupling};
+use tipoff_study::study::{AxisKind, AxisValue, R1Coupling, StiffnessCoupling};
 use tipoff_study::text::num;
 use tipoff_study::{launch, Plan, Sampling};
 
@@ -109,6 +109,7 @@ fn describe(plan: &Plan) -> String {
     if let Some(sm) = &plan.sampling {
         design_lines(&mut s, sm, plan.axes.is_empty());
     }
+    limit_lines(&mut s, plan);
     s.line("couplings", couplings_text(plan));
     s.line("outputs", names(plan.columns.iter().map(|o| o.name)));
     if plan.dims.len() == 2 {
@@ -163,7 +164,7 @@ fn axis_varies(name: &str, kind: &AxisKind) -> String {
     }
 }
 
-/// The `design`, `uncertain` and `limit` lines of a sampled study (`grid_free`: no grid axes,
+/// The `design` and `uncertain` lines of a sampled study (`grid_free`: no grid axes,
 /// the sample is the whole study).
 fn design_lines(s: &mut Lines, sm: &Sampling, grid_free: bool) {
     let extend = if sm.kind.extendable() {
@@ -187,11 +188,28 @@ fn design_lines(s: &mut Lines, sm: &Sampling, grid_free: bool) {
     for u in &sm.uncertain {
         s.line(
             "uncertain",
-            format!("{}: {} (nominal {})", u.param, u.spec, num(u.nominal)),
+            match (u.about_design, u.relative) {
+                (false, _) => format!("{}: {} (nominal {})", u.param, u.spec, num(u.nominal)),
+                (true, true) => format!("{}: {} (nominal {}), a design variable: each sample the design's value times sample / nominal", u.param, u.spec, num(u.nominal)),
+                (true, false) => format!("{}: {} (nominal {}), a design variable: each sample the design's value plus (sample - nominal)", u.param, u.spec, num(u.nominal)),
+            },
         );
     }
-    for l in &sm.limits {
-        s.line("limit", format!("P({}) in stats.csv", l.text()));
+}
+
+/// The `limit` lines: counted by a sampled design, drawn on a two-dimensional grid's maps.
+fn limit_lines(s: &mut Lines, plan: &Plan) {
+    for l in &plan.limits {
+        match plan.sampling.is_some() {
+            true => s.line("limit", format!("P({}) in stats.csv", l.text())),
+            false => s.line(
+                "limit",
+                format!(
+                    "{} greyed on the contour maps (two-dimensional studies)",
+                    l.text()
+                ),
+            ),
+        }
     }
 }
 
@@ -209,8 +227,16 @@ fn couplings_text(plan: &Plan) -> String {
             num(plan.base.d)
         ),
     };
+    let stiffness = match plan.couplings.e_g_i_g {
+        StiffnessCoupling::Fixed => String::new(),
+        StiffnessCoupling::FollowsRhoGAG => format!(
+            "; e_g_i_g follows rho_g_a_g (e_g_i_g / rho_g_a_g = {} / {})",
+            num(plan.base.e_g_i_g),
+            num(plan.base.rho_g_a_g)
+        ),
+    };
     format!(
-        "zeta_f = l_g - d - zeta_r; d_r {}; r1_d {}",
+        "zeta_f = l_g - d - zeta_r; d_r {}; r1_d {}{stiffness}",
         field_source(plan, "d_r", d_r),
         field_source(plan, "r1_d", r1_d)
     )

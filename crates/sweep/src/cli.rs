@@ -7,6 +7,7 @@ use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use tipoff_study::results::LimitBounds;
 use tipoff_study::run::Shard;
 
 const RUN_EXAMPLES: &str = "\
@@ -53,6 +54,7 @@ Examples:
   sweep plot results/case3                         # a launch's time histories
   sweep plot results                               # overlay every launch directory in results/
   sweep plot results/resting_shoes --compare results/mass_rigidity   # and the differences
+  sweep plot results/mass_rigidity --limit theta_dot_deg:abs_max=20 --out /tmp/f  # where |rate| <= 20 holds
 
 What is drawn depends on what the directory holds: table.json of a two-axis study: one filled
 contour map per <output>.csv matrix (log axes where the axis is log-spaced), or one line chart
@@ -237,6 +239,54 @@ pub struct PlotArgs {
     /// results directory on the same grid (e.g. results/mass_rigidity).
     #[arg(long, value_name = "BASE_DIR")]
     pub compare: Option<PathBuf>,
+    /// Draw a limit on every contour map of a two-dimensional study (beside its [limits]):
+    /// the region beyond greyed, its boundary in red. OUTPUT:KEY=VALUE[,KEY=VALUE], keys
+    /// abs_max, min, max (e.g. theta_dot_deg:abs_max=20); repeatable.
+    #[arg(long = "limit", value_name = "LIMIT", value_parser = parse_limit)]
+    pub limits: Vec<LimitBounds>,
+}
+
+/// `--limit OUTPUT:KEY=VALUE[,KEY=VALUE]`: an output of the catalogue with at least one of
+/// `abs_max`, `min`, `max`, finite, `min < max`.
+fn parse_limit(s: &str) -> Result<LimitBounds, String> {
+    let form = "expected OUTPUT:KEY=VALUE[,KEY=VALUE] with keys abs_max, min, max (e.g. theta_dot_deg:abs_max=20)";
+    let (name, bounds) = s.split_once(':').ok_or_else(|| format!("`{s}`: {form}"))?;
+    let o = tipoff_study::outputs::find(name)
+        .filter(|o| !o.flag)
+        .ok_or_else(|| format!("`{name}` is not a numeric output (the names are the table's columns, e.g. theta_dot_deg)"))?;
+    let mut l = LimitBounds {
+        output: o.name.to_string(),
+        min: None,
+        max: None,
+        abs_max: None,
+    };
+    for kv in bounds.split(',') {
+        let (k, v) = kv
+            .split_once('=')
+            .ok_or_else(|| format!("`{kv}`: {form}"))?;
+        let x: f64 = v
+            .trim()
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite())
+            .ok_or_else(|| format!("{name}: {k} = `{v}` is not a finite number"))?;
+        let slot = match k.trim() {
+            "abs_max" if x > 0.0 => &mut l.abs_max,
+            "abs_max" => return Err(format!("{name}: abs_max must be > 0, not {v}")),
+            "min" => &mut l.min,
+            "max" => &mut l.max,
+            other => return Err(format!("{name}: unknown key `{other}`; {form}")),
+        };
+        if slot.replace(x).is_some() {
+            return Err(format!("{name}: {k} given twice"));
+        }
+    }
+    if let (Some(lo), Some(hi)) = (l.min, l.max) {
+        if lo >= hi {
+            return Err(format!("{name}: min ({lo}) must be below max ({hi})"));
+        }
+    }
+    Ok(l)
 }
 
 /// The arguments of `sweep check`.

@@ -99,10 +99,11 @@ fn run_study(args: RunArgs) -> Result<bool> {
                 study.display()
             );
         }
+        let confirmed = crate::optimize::run(&plan, &opts, quiet)?;
         if draw {
-            eprintln!("sweep: warning: --plot: the figures of an optimization are not drawn yet; evaluations.csv has every design");
+            plot_study(&study, &opts.out_dir, quiet)?;
         }
-        return crate::optimize::run(&plan, &opts, quiet);
+        return Ok(confirmed);
     }
     let part = selected
         .as_ref()
@@ -142,19 +143,19 @@ fn run_study(args: RunArgs) -> Result<bool> {
         );
     }
     if draw {
-        plot_study(&study, &report, quiet)?;
+        plot_study(&study, &report.out_dir, quiet)?;
     }
     Ok(report.all_ok())
 }
 
 /// `sweep run --plot`: the figures of the study just run, into `<out>/figures`.
-fn plot_study(study: &Path, report: &RunReport, quiet: bool) -> Result<()> {
-    let figures = report.out_dir.join("figures");
-    let written = figures::plot_dir(&report.out_dir, &figures).with_context(|| {
+fn plot_study(study: &Path, out_dir: &Path, quiet: bool) -> Result<()> {
+    let figures = out_dir.join("figures");
+    let written = figures::plot_dir(out_dir, &figures, &[]).with_context(|| {
         format!(
-            "study {} ran (tables in {}), but its results cannot be plotted",
+            "study {} ran (results in {}), but its results cannot be plotted",
             study.display(),
-            report.out_dir.display()
+            out_dir.display()
         )
     })?;
     if !quiet {
@@ -322,9 +323,10 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
         out,
         quiet,
         compare,
+        limits,
     } = args;
     let out = out.unwrap_or_else(|| results.join("figures"));
-    let mut written = figures::plot_dir(&results, &out)
+    let mut written = figures::plot_dir(&results, &out, &limits)
         .with_context(|| format!("cannot plot {}", results.display()))?;
     if let Some(base) = compare {
         written.extend(

@@ -334,3 +334,165 @@ fn failed_points_leave_gaps_and_keep_the_run_exit_code() {
         stderr(&o)
     );
 }
+
+/// A two-dimensional grid's `[limits]` on every contour map (the region beyond hatched, its
+/// boundary in red, a note saying so), `--limit` adding one to an existing directory, and
+/// `--limit` refused where there is no contour map to draw it on.
+#[test]
+fn limits_are_drawn_on_the_contour_maps() {
+    let t = TempDir::new().unwrap();
+    // Rigid launches on l_g 4..12 m: the take-off rate falls with the rail's length, so
+    // |theta_dot_deg| <= 40 holds on the long side of the map only.
+    let grid = format!(
+        "{RIGID}[[axis]]\nparam = \"l_g\"\nvalues = [4.0, 6.0, 8.0, 12.0]\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n[outputs]\ncolumns = [\"theta_deg\", \"theta_dot_deg\"]\n"
+    );
+    let with_limit = write(
+        t.path(),
+        "limited.toml",
+        &format!("{grid}[limits]\ntheta_dot_deg = {{ abs_max = 40.0 }}\n"),
+    );
+    let o = sweep(t.path(), &["check", with_limit.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("|theta_dot_deg| > 40 greyed on the contour maps"),
+        "{}",
+        stdout(&o)
+    );
+    let o = sweep(
+        t.path(),
+        &[
+            "run",
+            with_limit.to_str().unwrap(),
+            "--out",
+            "lim",
+            "--plot",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = fs::read_to_string(t.path().join("lim/table.json")).unwrap();
+    assert!(table.contains("\"abs_max\": 40.0"), "metadata.limits");
+    for name in ["theta_deg", "theta_dot_deg"] {
+        let svg_path = t.path().join(format!("lim/figures/{name}.svg"));
+        let texts = svg_texts(&svg_path);
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.starts_with("hatched, beyond the red line: |")),
+            "{name}: {texts:?}"
+        );
+        let svg = fs::read_to_string(&svg_path).unwrap();
+        assert!(
+            svg.contains("#C81414") && svg.contains("#282828"),
+            "{name}: no boundary or hatching"
+        );
+    }
+    // An existing directory without [limits]: --limit draws one.
+    let plain = write(t.path(), "plain.toml", &grid);
+    let o = sweep(
+        t.path(),
+        &["run", plain.to_str().unwrap(), "--out", "plain", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = sweep(
+        t.path(),
+        &[
+            "plot",
+            "plain",
+            "--out",
+            "f",
+            "--limit",
+            "theta_dot_deg:abs_max=40",
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = fs::read_to_string(t.path().join("f/theta_deg.svg")).unwrap();
+    assert!(svg.contains("#C81414"), "--limit drawn");
+    let o = sweep(t.path(), &["plot", "plain", "--out", "g", "--quiet"]);
+    let svg = fs::read_to_string(t.path().join("g/theta_deg.svg")).unwrap();
+    assert!(
+        o.status.success() && !svg.contains("#C81414"),
+        "none without a limit"
+    );
+    // Bad --limit values and directories without contour maps: exit 2, saying why.
+    for (args, why) in [
+        (
+            vec!["plot", "plain", "--limit", "theta_dot_dg:abs_max=40"],
+            "not a numeric output",
+        ),
+        (
+            vec!["plot", "plain", "--limit", "theta_dot_deg:abs_max=-1"],
+            "abs_max must be > 0",
+        ),
+        (
+            vec!["plot", "plain", "--limit", "theta_dot_deg:min=2,max=1"],
+            "must be below max",
+        ),
+        (
+            vec!["plot", "plain", "--limit", "theta_dot_deg"],
+            "expected OUTPUT:KEY=VALUE",
+        ),
+        (
+            vec!["plot", "plain", "--limit", "steps:max=10"],
+            "contour matrix",
+        ),
+    ] {
+        let o = sweep(t.path(), &args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(why), "{args:?}: {}", stderr(&o));
+    }
+    let one_d = write(
+        t.path(),
+        "one.toml",
+        &format!("{RIGID}[[axis]]\nparam = \"l_g\"\nvalues = [4.0, 8.0]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", one_d.to_str().unwrap(), "--out", "one", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = sweep(
+        t.path(),
+        &["plot", "one", "--limit", "theta_dot_deg:abs_max=40"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("a one-dimensional study"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// An optimization's figures: the convergence and, for two variables, the designs.
+#[test]
+fn an_optimization_plots_its_convergence_and_its_designs() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "opt.toml",
+        &format!("{RIGID}[study]\ndesign = \"optimize\"\nmethod = \"random\"\nmax_evaluations = 8\nseed = 3\n\
+            [[variable]]\nparam = \"l_g\"\nlow = 4.0\nhigh = 12.0\n[[variable]]\nparam = \"d\"\nlow = 3.0\nhigh = 3.7\n\
+            [objective]\nminimize = \"l_g\"\n[[constraint]]\noutput = \"theta_dot_deg\"\nabs_max = 40.0\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", study.to_str().unwrap(), "--out", "o", "--plot"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fig = t.path().join("o/figures");
+    assert_png(&fig.join("convergence.png"), (1000, 700));
+    let texts = svg_texts(&fig.join("convergence.svg"));
+    for s in [
+        "best feasible so far",
+        "feasible design",
+        "infeasible design",
+    ] {
+        assert!(has(&texts, s), "{s}: {texts:?}");
+    }
+    let texts = svg_texts(&fig.join("designs_l_g_d.svg"));
+    assert!(has(&texts, "optimum"), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.starts_with("optimum (evaluation ")),
+        "{texts:?}"
+    );
+}

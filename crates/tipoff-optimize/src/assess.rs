@@ -17,6 +17,7 @@
 //!   `k / N` is reported beside it;
 //! - a design with fewer than half its samples `ok` is not assessed (infeasible).
 
+use tipoff::Params;
 use tipoff_study::record::{Kept, Status, Totals};
 use tipoff_study::study::{allowed_exceedances, Bound, Constraint, Optimization, Quantity};
 
@@ -55,14 +56,15 @@ pub struct Assessed {
     pub reason: Option<String>,
 }
 
-/// Assess the design `values` of problem `o` from its launches' records (one, or one per
-/// inner sample).
-pub fn assess(o: &Optimization, values: &[f64], records: &[Kept]) -> Assessed {
+/// Assess the design `values` of problem `o`, whose nominal parameters are `nominal`, from
+/// its launches' records (one, or one per inner sample).
+pub fn assess(o: &Optimization, values: &[f64], nominal: &Params, records: &[Kept]) -> Assessed {
     let launches = Totals::of(records.iter().map(|r| r.status));
     let ok: Vec<&Kept> = records.iter().filter(|r| r.status == Status::Ok).collect();
     let sampled = records.len() > 1 || o.objective.statistic.is_some();
     let objective_value = |ok: &[&Kept]| match o.objective.quantity {
         Quantity::Variable(i) => values[i],
+        q @ Quantity::Design(_) => q.of_design(nominal).unwrap_or(f64::NAN),
         Quantity::Output(out) => {
             let xs = numbers(ok, out.name);
             match o.objective.statistic {
@@ -83,6 +85,7 @@ pub fn assess(o: &Optimization, values: &[f64], records: &[Kept]) -> Assessed {
             launches,
             objective: match o.objective.quantity {
                 Quantity::Variable(i) => values[i],
+                q @ Quantity::Design(_) => q.of_design(nominal).unwrap_or(f64::NAN),
                 Quantity::Output(_) => f64::NAN,
             },
             constraints: o.constraints.iter().map(|_| unknown()).collect(),

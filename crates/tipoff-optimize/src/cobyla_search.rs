@@ -8,8 +8,9 @@
 //! to 1e-4 of it. It evaluates one design at a time (`batch` does not apply; the inner samples
 //! of a design run in parallel). Each variable is searched on [0, 1] (its range, or its
 //! logarithm's); the objective is scaled to that of the start design (a variable: its unit
-//! coordinate), each constraint's excess to its limit (1 for a zero limit). A design that
-//! cannot be assessed is infeasible by 10 limits, and its objective the worst seen.
+//! coordinate), each constraint's excess to its limit (1 for a zero limit), searched
+//! [`CONSTRAINT_MARGIN`] inside it. A design that cannot be assessed is infeasible by 10
+//! limits, and its objective the worst seen.
 
 use std::cell::RefCell;
 
@@ -25,6 +26,12 @@ pub const RHO_BEGIN: f64 = 0.25;
 pub const RHO_END: f64 = 1e-4;
 /// The normalised violation of a design that cannot be assessed.
 const UNASSESSED: f64 = 10.0;
+/// The margin COBYLA keeps inside each constraint, in units of its limit: its iterates
+/// converge onto a constraint's boundary from either side, and the last ones, from outside,
+/// would leave the best *feasible* design where the search last crossed into the region
+/// (measured on robust_launcher: 0.1 m of guideway short of the boundary). Searched 0.1 %
+/// inside (0.03 deg/s of a 30 deg/s limit), they end inside.
+pub const CONSTRAINT_MARGIN: f64 = 1e-3;
 
 /// What a search evaluates: a design by its variables' values, assessed.
 pub type Evaluator<'e> = dyn FnMut(&[f64]) -> Result<Assessed, OptimizeError> + 'e;
@@ -120,7 +127,7 @@ impl State<'_, '_> {
         let raw = match (o.objective.quantity, self.at(o, u)) {
             (_, None) => return 0.0,
             (Quantity::Variable(i), Some(_)) => return sign * u[i],
-            (Quantity::Output(_), Some(a)) => a.objective,
+            (Quantity::Output(_) | Quantity::Design(_), Some(a)) => a.objective,
         };
         if !raw.is_finite() {
             return if self.worst.is_finite() {
@@ -149,7 +156,7 @@ impl State<'_, '_> {
             Some(a) => {
                 let e = a.constraints[j].excess;
                 match e.is_finite() && a.reason.is_none() {
-                    true => (-e / scale).max(-UNASSESSED),
+                    true => (-e / scale).max(-UNASSESSED) - CONSTRAINT_MARGIN,
                     false => -UNASSESSED,
                 }
             }

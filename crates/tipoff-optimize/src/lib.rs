@@ -12,6 +12,7 @@
 //! - [`assess`]: a design from its launches' records (the rules for failed and
 //!   out-of-regime launches, probabilities searched as quantiles);
 //! - [`cobyla_search`]: the cheap method, COBYLA;
+//! - [`random_search`]: the baseline, a Latin hypercube of the same number of designs;
 //! - [`log`] and [`optimum`]: the two files;
 //! - [`verify`]: the optimum on a fresh, larger sample;
 //! - [`search`]: the run that ties them.
@@ -23,6 +24,7 @@ pub mod cobyla_search;
 mod error;
 pub mod log;
 pub mod optimum;
+pub mod random_search;
 pub mod search;
 pub mod verify;
 

@@ -4,7 +4,7 @@
 use serde_json::{json, Value as Json};
 use tipoff_study::atomic::write_atomic;
 use tipoff_study::cell::number;
-use tipoff_study::study::{Optimization, Quantity, Sense};
+use tipoff_study::study::{Optimization, Sense};
 
 use crate::assess::Assessed;
 use crate::error::OptimizeError;
@@ -39,10 +39,7 @@ impl Summary<'_> {
     /// The document.
     pub fn to_json(&self) -> Json {
         let o = self.problem;
-        let objective_name = match o.objective.quantity {
-            Quantity::Variable(i) => o.variables[i].param.clone(),
-            Quantity::Output(out) => out.name.to_string(),
-        };
+        let objective_name = o.objective.quantity.name(&o.variables);
         let sense = match o.objective.sense {
             Sense::Minimize => "minimize",
             Sense::Maximize => "maximize",

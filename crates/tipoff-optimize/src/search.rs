@@ -12,7 +12,7 @@ use crate::assess::{assess, Assessed};
 use crate::error::OptimizeError;
 use crate::log::{Log, EVALUATIONS_CSV};
 use crate::optimum::{Summary, OPTIMUM_JSON};
-use crate::{cobyla_search, verify};
+use crate::{cobyla_search, random_search, verify};
 
 /// The files a search writes beside the engine's (`--force` deletes them too).
 pub const FILES: [&str; 2] = [EVALUATIONS_CSV, OPTIMUM_JSON];
@@ -63,14 +63,16 @@ pub fn optimize<E: Evaluate + ?Sized>(
             }
             let first = log.designs.len() * rows;
             let design = plan.design(values, None, first).expect("an optimization")?;
+            let nominal = plan.nominal(values).expect("an optimization")?;
             let records = session.evaluate(&design)?;
-            let a = assess(o, values, &records);
+            let a = assess(o, values, &nominal, &records);
             log.designs.push(a.clone());
             log.write(&dir)?;
             Ok(a)
         };
         match o.method.as_str() {
             "cobyla" => cobyla_search::search(o, &mut eval)?,
+            "random" => random_search::search(o, &mut eval)?,
             m => {
                 return Err(OptimizeError::MethodUnavailable {
                     study: plan.name.clone(),
@@ -126,8 +128,9 @@ fn verification<E: Evaluate + ?Sized>(
         return Ok(verify::deterministic(best));
     };
     let fresh = fresh?;
+    let nominal = plan.nominal(&best.values).expect("an optimization")?;
     let records = session.evaluate(&fresh)?;
-    let a = verify::assessed(o, &best.values, &records);
+    let a = assess(o, &best.values, &nominal, &records);
     let sm = fresh.sampling.as_ref().expect("a sampled verification");
     Ok(verify::verdict(o, &a, sm.samples, sm.seed))
 }

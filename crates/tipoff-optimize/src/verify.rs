@@ -11,7 +11,7 @@ use tipoff_stats::{clopper_pearson, wilson};
 use tipoff_study::cell::number;
 use tipoff_study::study::{Optimization, Plan};
 
-use crate::assess::{assess, Assessed};
+use crate::assess::Assessed;
 
 /// The verification sample's size, in inner samples.
 pub const FACTOR: usize = 10;
@@ -100,13 +100,4 @@ pub fn deterministic(a: &Assessed) -> Json {
         "confirmed": a.feasible,
         "rule": "one launch per design, no sampling error: the optimum's evaluation is its verification (to the solver's tolerance)",
     })
-}
-
-/// The fresh-sample assessment of design `values` from its records.
-pub fn assessed(
-    o: &Optimization,
-    values: &[f64],
-    records: &[tipoff_study::record::Kept],
-) -> Assessed {
-    assess(o, values, records)
 }

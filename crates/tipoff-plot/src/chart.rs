@@ -69,4 +69,22 @@ pub struct ContourMap {
     pub log_y: bool,
     /// Contour levels; `None`: about 10 "nice" levels over the finite range of `z`.
     pub levels: Option<Vec<f64>>,
+    /// Limits on the map's grid (of this quantity or another): the region beyond each is
+    /// greyed and its boundary drawn as a thick red iso-line; a note under the title says
+    /// what is grey.
+    pub limits: Vec<LimitRegion>,
+}
+
+/// A limit drawn on a [`ContourMap`]: the values of a quantity on the same grid, and the
+/// interval within which a design holds (`None`: unbounded on that side).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LimitRegion {
+    /// What lies beyond, for the note (markup): `|theta_dot| > 20 deg/s`.
+    pub label: String,
+    /// The limited quantity, `z[iy][ix]` on the map's grid (NaN: unknown, not greyed).
+    pub z: Vec<Vec<f64>>,
+    /// Beyond when below.
+    pub min: Option<f64>,
+    /// Beyond when above.
+    pub max: Option<f64>,
 }

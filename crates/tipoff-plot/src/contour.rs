@@ -70,9 +70,10 @@ pub(crate) fn draw(map: &ContourMap, stem: &Path) -> Result<Vec<PathBuf>, PlotEr
             map.title
         )));
     }
-    if map.z.len() != gy.len() || map.z.iter().any(|r| r.len() != gx.len()) {
+    let shaped = |z: &[Vec<f64>]| z.len() == gy.len() && z.iter().all(|r| r.len() == gx.len());
+    if !shaped(&map.z) || !map.limits.iter().all(|l| shaped(&l.z)) {
         return Err(bad(format!(
-            "`{}`: z must have {} rows of {} values",
+            "`{}`: z (and every limit's z) must have {} rows of {} values",
             map.title,
             gy.len(),
             gx.len()
@@ -142,22 +143,29 @@ impl Figure for ContourFigure<'_> {
         let (w, _) = root.dim_in_pixel();
         let (main, bar) = root.split_horizontally(w as i32 - BAR_WIDTH);
         // No grid (the bands fill the area), and less room on the right: the colour bar follows.
+        let notes: Vec<String> = self
+            .map
+            .limits
+            .iter()
+            .map(|l| format!("hatched, beyond the red line: {}", l.label))
+            .collect();
         let layout = Layout {
             right: 24,
             grid: false,
-            ..Layout::chart(0)
+            ..Layout::chart(notes.len())
         };
         let mut ch = layout.build(&main, &self.x, &self.y)?;
         let plot = PlotArea::of(&main, &ch);
         let captions = Captions {
             title: &self.map.title,
-            notes: Vec::new(),
+            notes: notes.iter().map(String::as_str).collect(),
             x_label: &self.map.x_label,
             y_label: &self.map.y_label,
         };
         captions.draw(&main, &plot, &layout)?;
         self.draw_bands(&mut ch)?;
         let lines = self.draw_isolines(&mut ch)?;
+        self.draw_limits(root, &mut ch)?;
         self.label_isolines(root, &ch, &plot, &lines)?;
         outline(&main, &plot)?;
         if self.map.z.iter().flatten().any(|v| !v.is_finite()) {
@@ -194,6 +202,51 @@ impl ContourFigure<'_> {
                     .map_err(err)?;
                 ch.draw_series(std::iter::once(Polygon::new(p, colour.filled())))
                     .map_err(err)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Each limit: the region beyond it hatched (the bands below `min` and above `max` of the
+    /// limited quantity), and its boundary as a thick red line.
+    fn draw_limits<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ch: &mut Chart<'_, DB>,
+    ) -> Result<(), String> {
+        let hatch = RGBColor(40, 40, 40).stroke_width(1);
+        let red = RGBColor(200, 20, 20).stroke_width(3);
+        for l in &self.map.limits {
+            let bounds: Vec<f64> = [l.min, l.max].into_iter().flatten().collect();
+            let bands = band_polygons(&self.gx, &self.gy, &l.z, &bounds);
+            let beyond = |i: usize| match (l.min.is_some(), l.max.is_some()) {
+                (true, true) => i != 1,
+                (true, false) => i == 0,
+                (false, _) => i == 1,
+            };
+            for (i, polys) in bands.into_iter().enumerate() {
+                if !beyond(i) {
+                    continue;
+                }
+                for p in polys {
+                    let px: Vec<(f64, f64)> = p
+                        .iter()
+                        .map(|q| {
+                            let (x, y) = ch.backend_coord(q);
+                            (x as f64, y as f64)
+                        })
+                        .collect();
+                    for (a, b) in hatch_segments(&px, HATCH_SPACING) {
+                        root.draw(&PathElement::new(vec![a, b], hatch))
+                            .map_err(err)?;
+                    }
+                }
+            }
+            for b in bounds {
+                for line in isolines(&self.gx, &self.gy, &l.z, b) {
+                    ch.draw_series(std::iter::once(PathElement::new(line, red)))
+                        .map_err(err)?;
+                }
             }
         }
         Ok(())
@@ -342,6 +395,50 @@ fn label_spots(
         }
     }
     spots
+}
+
+/// Pixels between the hatch lines of the region beyond a limit.
+const HATCH_SPACING: f64 = 14.0;
+
+/// The pieces of the 45-degree hatch lines `x + y = k spacing` (pixels) inside polygon `p`
+/// (any simple polygon, even-odd rule), rounded to pixels. The lines are the same for every
+/// polygon, so the hatching runs on across the cells of a region.
+pub(crate) fn hatch_segments(p: &[(f64, f64)], spacing: f64) -> Vec<((i32, i32), (i32, i32))> {
+    let sums: Vec<f64> = p.iter().map(|q| q.0 + q.1).collect();
+    let (lo, hi) = sums
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &s| {
+            (a.min(s), b.max(s))
+        });
+    let mut out = Vec::new();
+    if p.len() < 3 || !lo.is_finite() || !hi.is_finite() {
+        return out;
+    }
+    let mut k = (lo / spacing).ceil();
+    while k * spacing <= hi {
+        let c = k * spacing;
+        // Where the line crosses each edge (half-open in the sum, so a vertex on the line
+        // counts once), by x.
+        let mut xs: Vec<f64> = Vec::new();
+        for i in 0..p.len() {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            let (fa, fb) = (sums[i] - c, sums[(i + 1) % p.len()] - c);
+            if (fa < 0.0) != (fb < 0.0) {
+                let t = fa / (fa - fb);
+                xs.push(a.0 + t * (b.0 - a.0));
+            }
+        }
+        xs.sort_by(f64::total_cmp);
+        for w in xs.chunks_exact(2) {
+            let at = |x: f64| (x.round() as i32, (c - x).round() as i32);
+            // A line through a vertex alone crosses two edges at one point: no piece.
+            if at(w[0]) != at(w[1]) {
+                out.push((at(w[0]), at(w[1])));
+            }
+        }
+        k += 1.0;
+    }
+    out
 }
 
 /// The pixel row of boundary `i` (0 = bottom) of `n` equal bands between `bottom` and `top`.

@@ -63,7 +63,7 @@ mod ticks;
 
 use std::path::{Path, PathBuf};
 
-pub use chart::{ContourMap, LineChart, Marker, Series};
+pub use chart::{ContourMap, LimitRegion, LineChart, Marker, Series};
 pub use error::PlotError;
 pub use marching::isolines;
 pub use sampled::{Bar, Histogram, IndexBars, Scatter, SCATTER_POINTS};

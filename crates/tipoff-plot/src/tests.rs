@@ -7,6 +7,7 @@ use std::path::Path;
 
 use image::RgbImage;
 
+use super::contour::hatch_segments;
 use super::line::{dash, dash_pattern, marker_points, runs, shape};
 use super::render::with_ext;
 use super::style::series_colour;
@@ -257,7 +258,90 @@ fn sample_map(hole: bool) -> ContourMap {
         log_x: true,
         log_y: true,
         levels: None,
+        limits: Vec::new(),
     }
+}
+
+#[test]
+fn hatch_segments_fill_a_square_and_stop_at_its_edges() {
+    // The unit square scaled to 100 px: the lines x + y = 10 k, k = 1..19, each one segment
+    // from (0, c) to (c, 0) up to the diagonal c = 100, then from (c - 100, 100) to
+    // (100, c - 100) (the corners, sums 0 and 200, touch a line at a point: no piece).
+    let sq = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0), (0.0, 100.0)];
+    let segs = hatch_segments(&sq, 10.0);
+    assert_eq!(segs.len(), 19, "{segs:?}");
+    for (a, b) in &segs {
+        for p in [a, b] {
+            assert!(
+                (0..=100).contains(&p.0) && (0..=100).contains(&p.1),
+                "{p:?} outside"
+            );
+        }
+        assert_eq!(
+            a.0 + a.1,
+            b.0 + b.1,
+            "not on one 45-degree line: {a:?} {b:?}"
+        );
+    }
+    assert!(segs.contains(&((0, 50), (50, 0))), "{segs:?}");
+    // A concave L (the square's top-right 60 x 60 cut away): the line x + y = 120 leaves the
+    // bottom arm at (80, 40), crosses the notch, and enters the left arm at (40, 80): two
+    // pieces, by the even-odd rule.
+    let l = [
+        (0.0, 0.0),
+        (100.0, 0.0),
+        (100.0, 40.0),
+        (40.0, 40.0),
+        (40.0, 100.0),
+        (0.0, 100.0),
+    ];
+    let mut at_120: Vec<_> = hatch_segments(&l, 40.0)
+        .into_iter()
+        .filter(|(a, _)| a.0 + a.1 == 120)
+        .collect();
+    at_120.sort();
+    assert_eq!(at_120, vec![((20, 100), (40, 80)), ((80, 40), (100, 20))]);
+}
+
+#[test]
+fn contour_map_hatches_the_region_beyond_a_limit_and_draws_its_boundary() {
+    let dir = tempfile::TempDir::new().unwrap();
+    let plain = contour_map(&sample_map(false), &dir.path().join("plain")).unwrap();
+    let plain = std::fs::read_to_string(&plain[0]).unwrap();
+    // z = 2 log10 x - log10 y spans [-3, 3] on the sample grid; |z| <= 1 holds in a band
+    // about the line log10 y = 2 log10 x, so both sides of it are beyond.
+    let mut map = sample_map(false);
+    map.limits = vec![LimitRegion {
+        label: "|z| > 1".into(),
+        z: map.z.clone(),
+        min: Some(-1.0),
+        max: Some(1.0),
+    }];
+    let limited = contour_map(&map, &dir.path().join("limited")).unwrap();
+    let svg = std::fs::read_to_string(&limited[0]).unwrap();
+    let texts = svg_texts(&svg);
+    assert!(
+        // (SVG escapes `>`.)
+        texts
+            .iter()
+            .any(|t| t == "hatched, beyond the red line: |z| &gt; 1"),
+        "{texts:?}"
+    );
+    // The hatching (RGB 40, 40, 40) and the red boundary (200, 20, 20): absent without limits.
+    for colour in ["#282828", "#C81414"] {
+        assert!(!plain.contains(colour), "{colour} without a limit");
+        assert!(svg.contains(colour), "{colour} missing with a limit");
+    }
+    // Two boundaries (z = -1 and z = +1), each one line across the grid.
+    let red_lines = svg.matches("stroke=\"#C81414\"").count();
+    assert_eq!(
+        red_lines, 2,
+        "red boundary lines: got {red_lines}, expected 2"
+    );
+    // A limit's z must have the map's shape.
+    map.limits[0].z.pop();
+    let e = contour_map(&map, &dir.path().join("bad")).unwrap_err();
+    assert!(e.to_string().contains("every limit's z"), "{e}");
 }
 
 #[test]

@@ -80,3 +80,4 @@ pub use evaluate::{Evaluate, Evaluation, Solver};
 pub use record::{solver_id, SolverId, Status, Totals};
 pub use run::{run, run_part, run_with, Part, RunOptions, RunReport, Session};
 pub use study::{Plan, Point, Sampling};
+pub use table::quantity_unit;

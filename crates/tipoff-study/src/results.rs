@@ -121,6 +121,26 @@ pub struct Metadata {
     /// The design: a grid, or the sampled design's description.
     #[serde(default)]
     pub design: Design,
+    /// The study's `[limits]` (empty: none, or a table written before the field).
+    #[serde(default)]
+    pub limits: Vec<LimitBounds>,
+}
+
+/// One entry of `metadata.limits`: an output's bounds (a value outside them is beyond the
+/// limit).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct LimitBounds {
+    /// The output (a column of the table).
+    pub output: String,
+    /// Beyond when the value is below.
+    #[serde(default)]
+    pub min: Option<f64>,
+    /// Beyond when the value is above.
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// Beyond when the magnitude is above.
+    #[serde(default)]
+    pub abs_max: Option<f64>,
 }
 
 impl Metadata {

@@ -27,6 +27,7 @@ use crate::record::{Kept, SolverId, Totals};
 use crate::study::Plan;
 use columns::{columns, Rows};
 use matrix::{matrices, matrix_csv, matrix_file, matrix_files, remove_stale_matrices};
+pub use metadata::unit as quantity_unit;
 use quantities::Quantities;
 use stream::{table_json_head, write_table_csv, write_table_json};
 pub use stream::{TABLE_CSV, TABLE_JSON};

@@ -104,6 +104,7 @@ pub fn compare_dirs(dir: &Path, base: &Path, out: &Path) -> Result<Vec<PathBuf>,
             y: r,
             z,
             levels: None,
+            limits: Vec::new(),
         };
         written.extend(contour_map(&map, &out.join(format!("compare_{o}")))?);
     }

@@ -9,6 +9,7 @@
 mod compare;
 mod dir;
 mod launch;
+mod optimization;
 mod sampled;
 mod study;
 
@@ -17,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub use compare::compare_dirs;
 pub use study::set_assigns;
 use tipoff_plot::PlotError;
+use tipoff_study::results::LimitBounds;
 
 /// What `sweep plot DIR` does: draw every chart the directory's contents support into `out`
 /// (created if needed); returns the paths written.
@@ -36,10 +38,18 @@ use tipoff_plot::PlotError;
 ///   intervals, from `sensitivity.json`); with grid axes, the histograms only, one outline per
 ///   grid point.
 ///
+/// - an optimization's directory (`optimum.json`, `evaluations.csv`): `convergence` (the best
+///   feasible objective after each evaluation, every evaluation's objective) and, per pair of
+///   variables, `designs_<a>_<b>` (the designs evaluated, feasible and not, the optimum, the
+///   search path).
+///
+/// A two-dimensional grid study's contour maps carry its `[limits]` (`metadata.limits`) and
+/// `limits` (`sweep plot --limit`): the region beyond each greyed, its boundary in red.
+///
 /// A study's figure whose points are all missing is skipped. Anything else is
 /// [`PlotError::NothingToPlot`], naming the directory.
-pub fn plot_dir(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    dir::plot_dir(dir, out)
+pub fn plot_dir(dir: &Path, out: &Path, limits: &[LimitBounds]) -> Result<Vec<PathBuf>, PlotError> {
+    dir::plot_dir(dir, out, limits)
 }
 
 #[cfg(test)]

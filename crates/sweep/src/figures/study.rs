@@ -15,8 +15,9 @@
 use std::path::{Path, PathBuf};
 
 use tipoff_plot::labels::{label, set_legend, typeset, with_unit};
-use tipoff_plot::{contour_map, line_chart, ContourMap, LineChart, PlotError, Series};
-use tipoff_study::results::{self, Column, ColumnKind, Metadata, ReadError, Table};
+use tipoff_plot::{contour_map, line_chart, ContourMap, LimitRegion, LineChart, PlotError, Series};
+use tipoff_study::results::{self, Column, ColumnKind, LimitBounds, Metadata, ReadError, Table};
+use tipoff_study::text::num;
 
 /// `dir/table.json`, read; the reader's errors as plot errors, naming the file.
 pub(super) fn read_table(dir: &Path) -> Result<Table, PlotError> {
@@ -74,6 +75,27 @@ pub(super) fn is_log(columns: &[Column], axis: &str, values: &[f64]) -> bool {
     values.len() >= 3 && values.iter().all(|&v| v > 0.0) && even(&logs) && !even(values)
 }
 
+/// What lies beyond limit `l` of an output in `unit`, as markup: `|θ̇| > 20 deg/s`,
+/// `θ < -3 deg or θ > 3 deg`.
+pub(super) fn limit_label(l: &LimitBounds, unit: &str) -> String {
+    let name = label(&l.output);
+    let with = |x: f64| match unit {
+        "" | "-" => num(x),
+        u => format!("{} {u}", num(x)),
+    };
+    let mut parts = Vec::new();
+    if let Some(a) = l.abs_max {
+        parts.push(format!("|{name}| > {}", with(a)));
+    }
+    if let Some(m) = l.min {
+        parts.push(format!("{name} < {}", with(m)));
+    }
+    if let Some(m) = l.max {
+        parts.push(format!("{name} > {}", with(m)));
+    }
+    parts.join(" or ")
+}
+
 /// A study's results directory and its table, and where its figures go.
 pub(super) struct Study<'a> {
     /// The results directory.
@@ -82,6 +104,9 @@ pub(super) struct Study<'a> {
     pub(super) out: &'a Path,
     /// Its `table.json`.
     pub(super) table: &'a Table,
+    /// The limits drawn on its contour maps: `metadata.limits` (the study's `[limits]`) and
+    /// those `sweep plot --limit` adds.
+    pub(super) limits: Vec<LimitBounds>,
 }
 
 impl Study<'_> {
@@ -130,7 +155,7 @@ impl Study<'_> {
             let m = Matrix::read(&path)?;
             let stem = self.out.join(&o.name);
             let drawn = match (numbers(&m.rows), numbers(&m.cols)) {
-                (Some(r), Some(c)) => contour_map(&self.contour(o, m, r, c), &stem),
+                (Some(r), Some(c)) => contour_map(&self.contour(o, m, r, c)?, &stem),
                 (Some(r), None) => line_chart(&self.set_curves(o, &m, &r), &stem),
                 (None, Some(c)) => line_chart(&self.set_curves(o, &m.transposed(), &c), &stem),
                 (None, None) => continue,
@@ -149,9 +174,21 @@ impl Study<'_> {
         Ok(written)
     }
 
-    /// The contour map of output `o`'s matrix `m` on its numeric rows `r` and columns `c`.
-    fn contour(&self, o: &Column, m: Matrix, r: Vec<f64>, c: Vec<f64>) -> ContourMap {
-        ContourMap {
+    /// The contour map of output `o`'s matrix `m` on its numeric rows `r` and columns `c`,
+    /// with the study's limits.
+    fn contour(
+        &self,
+        o: &Column,
+        m: Matrix,
+        r: Vec<f64>,
+        c: Vec<f64>,
+    ) -> Result<ContourMap, PlotError> {
+        let limits = self
+            .limits
+            .iter()
+            .map(|l| self.limit_region(l, &m))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(ContourMap {
             title: self.title(o),
             x_label: self.label(&m.col_axis),
             y_label: self.label(&m.row_axis),
@@ -162,7 +199,46 @@ impl Study<'_> {
             y: r,
             z: m.z,
             levels: None,
+            limits,
+        })
+    }
+
+    /// Limit `l` on the grid of matrix `m`: its output's own matrix (`<output>.csv`, the same
+    /// rows and columns).
+    fn limit_region(&self, l: &LimitBounds, m: &Matrix) -> Result<LimitRegion, PlotError> {
+        let path = self.dir.join(format!("{}.csv", l.output));
+        if !path.is_file() {
+            return Err(PlotError::Format {
+                path,
+                reason: format!(
+                    "the limit on `{}` is drawn from its contour matrix, which the study did not write (add it to outputs.matrices)",
+                    l.output
+                ),
+            });
         }
+        let lm = Matrix::read(&path)?;
+        if lm.rows != m.rows || lm.cols != m.cols {
+            return Err(PlotError::Format {
+                path,
+                reason: "not on the same grid as the other matrices".into(),
+            });
+        }
+        let (min, max) = match l.abs_max {
+            Some(a) => (
+                Some(l.min.map_or(-a, |m| m.max(-a))),
+                Some(l.max.map_or(a, |m| m.min(a))),
+            ),
+            None => (l.min, l.max),
+        };
+        Ok(LimitRegion {
+            label: limit_label(
+                l,
+                self.table.column(&l.output).map_or("", Column::unit_text),
+            ),
+            z: lm.z,
+            min,
+            max,
+        })
     }
 
     /// One curve per column (a set) of output `o`'s matrix `m` against its numeric rows `r`,

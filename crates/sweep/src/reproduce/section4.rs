@@ -248,6 +248,7 @@ pub fn contour_figures(mr: &RatioMaps) -> Vec<(String, ContourMap)> {
         log_x: true,
         log_y: true,
         levels,
+        limits: Vec::new(),
     };
     // The take-off angle is flat (-2.47 .. -2.25 deg) over half the map: finer levels there.
     let angle_levels = vec![

@@ -66,7 +66,7 @@ struct GroupStats {
 impl GroupStats {
     fn of(run: &Finished<'_>, g: &Group<'_>) -> Self {
         let plan = run.plan;
-        let limits = &plan.sampling.as_ref().expect("sampled").limits;
+        let limits = &plan.limits;
         let outputs = numeric_outputs(plan)
             .map(|o| {
                 let values: Vec<f64> = g
@@ -256,9 +256,6 @@ fn stats_json(run: &Finished<'_>, groups: &[GroupStats]) -> Json {
     let plan = run.plan;
     let mut meta = metadata(plan, run.id);
     let limits: Vec<Json> = plan
-        .sampling
-        .as_ref()
-        .expect("sampled")
         .limits
         .iter()
         .map(|l| json!({"output": l.output.name, "event": l.text()}))

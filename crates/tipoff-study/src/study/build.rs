@@ -82,7 +82,7 @@ impl Builder<'_> {
             return self.build_optimization(file, text);
         }
         self.no_search_keys(&file)?;
-        self.build_plan(file, text)
+        self.build_plan(file, text, false)
     }
 
     /// An optimization: its problem checked, its variables as the axes of the box's two
@@ -90,7 +90,9 @@ impl Builder<'_> {
     /// in the messages, and its resume identity.
     fn build_optimization(&self, mut file: StudyFile, text: &str) -> Result<Plan, StudyError> {
         let optimization = self.search_problem(&mut file)?;
-        let mut plan = self.build_plan(file, text).map_err(as_variable_error)?;
+        let mut plan = self
+            .build_plan(file, text, true)
+            .map_err(as_variable_error)?;
         plan.resume_sha256 = optimization_sha256(&plan, &optimization);
         for o in optimization.outputs() {
             if !plan.columns.contains(&o) {
@@ -101,8 +103,9 @@ impl Builder<'_> {
         Ok(plan)
     }
 
-    /// Check and expand a parsed grid or sampled study, in the order the errors are reported.
-    fn build_plan(&self, file: StudyFile, text: &str) -> Result<Plan, StudyError> {
+    /// Check and expand a parsed grid or sampled study, in the order the errors are reported
+    /// (`search`: an optimization's, whose axes are its variables).
+    fn build_plan(&self, file: StudyFile, text: &str, search: bool) -> Result<Plan, StudyError> {
         let name = self.study_name(&file.study)?;
         let (base, base_fields) = self.base(&file.base)?;
         let (axes, dims) = self.grid(&file, &base, &base_fields)?;
@@ -112,9 +115,10 @@ impl Builder<'_> {
             samples: file.study.samples,
             seed: file.study.seed,
         };
-        let sampling = self.sampling(design, &file.uncertain, &file.limits, &base, &columns)?;
-        if let Some(sm) = &sampling {
-            self.sampled_conflicts(sm, &axes, &base_fields, file.couplings)?;
+        let mut sampling = self.sampling(design, &file.uncertain, &base)?;
+        let limits = self.limits(&file.limits, &columns)?;
+        if let Some(sm) = &mut sampling {
+            self.sampled_conflicts(sm, &axes, &base_fields, file.couplings, search)?;
         }
         let rows = sampling.as_ref().map(Sampling::rows);
         let total = self.grid_size(&axes, &dims, rows, file.study.max_points)?;
@@ -157,6 +161,7 @@ impl Builder<'_> {
             columns,
             matrices,
             sampling,
+            limits,
             optimization: None,
             points,
         })

@@ -10,7 +10,7 @@ use super::grid::{has, Axis, AxisKind, AxisValue};
 use super::names::RESERVED;
 use super::plan::Point;
 use super::sampled::{Sampling, Target};
-use super::schema::{Couplings, R1Coupling};
+use super::schema::{Couplings, R1Coupling, StiffnessCoupling};
 use crate::error::StudyError;
 use crate::outputs;
 use crate::text::excerpt;
@@ -26,6 +26,7 @@ impl Builder<'_> {
         self.ratio_axes_own_their_fields(axes, base_fields)?;
         self.one_axis_per_field(axes)?;
         self.r1_d_follows_d_alone(axes, couplings)?;
+        self.stiffness_follows_mass_alone(axes, couplings)?;
         self.followers_not_pinned(axes, base_fields)
     }
 
@@ -107,6 +108,25 @@ impl Builder<'_> {
         }
     }
 
+    /// `[couplings] e_g_i_g = "follows_rho_g_a_g"` sets `e_g_i_g` from `rho_g_a_g`: no axis
+    /// may also set it (a rigidity-ratio axis included).
+    fn stiffness_follows_mass_alone(
+        &self,
+        axes: &[Axis],
+        couplings: Couplings,
+    ) -> Result<(), StudyError> {
+        if couplings.e_g_i_g != StiffnessCoupling::FollowsRhoGAG {
+            return Ok(());
+        }
+        match axes.iter().enumerate().find(|(_, ax)| has(&ax.fields, "e_g_i_g")) {
+            Some((a, ax)) => Err(self.err(
+                self.field_key(a, ax, "e_g_i_g"),
+                "[couplings] e_g_i_g = \"follows_rho_g_a_g\" sets e_g_i_g from rho_g_a_g; remove it here (set the reference stiffness in [base], or drop the coupling)",
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// Defaults that follow other fields (`d_r`, `j`) must not be pinned in `[base]` or a set
     /// while an axis varies what they follow.
     fn followers_not_pinned(
@@ -183,22 +203,33 @@ impl Builder<'_> {
 
 impl Builder<'_> {
     /// What an uncertain quantity must not meet: an axis that sets the same field, a
-    /// `[base]` value or coupling that pins it (or what it follows).
+    /// `[base]` value or coupling that pins it (or what it follows). In an optimization
+    /// (`search`), a variable that is also uncertain is not a conflict: its samples are taken
+    /// about the design ([`Uncertain::about`](super::sampled::Uncertain::about)), and marked so.
     pub(super) fn sampled_conflicts(
         &self,
-        sm: &Sampling,
+        sm: &mut Sampling,
         axes: &[Axis],
         base_fields: &[String],
         couplings: Couplings,
+        search: bool,
     ) -> Result<(), StudyError> {
         let has = |fields: &[String], f: &str| fields.iter().any(|x| x == f);
-        for (j, q) in sm.uncertain.iter().enumerate() {
+        for j in 0..sm.uncertain.len() {
+            let q = &sm.uncertain[j];
             let key = format!("uncertain[{j}].param");
             let field = match &q.target {
                 Target::Field(f) => f.as_str(),
                 Target::MassRatio => "rho_g_a_g",
                 Target::RigidityRatio => "e_g_i_g",
             };
+            let about_design = search
+                && matches!(q.target, Target::Field(_))
+                && axes.iter().any(|ax| ax.fields == [field]);
+            if about_design {
+                sm.uncertain[j].about_design = true;
+                continue;
+            }
             if let Some((a, ax)) = axes
                 .iter()
                 .enumerate()
@@ -219,6 +250,14 @@ impl Builder<'_> {
                 return Err(self.err(
                     key,
                     "[couplings] r1_d = \"follows_d\" sets r1_d from d at every point; sample d (r1_d follows it) or drop the coupling",
+                ));
+            }
+            if q.target == Target::RigidityRatio
+                && couplings.e_g_i_g == StiffnessCoupling::FollowsRhoGAG
+            {
+                return Err(self.err(
+                    key,
+                    "[couplings] e_g_i_g = \"follows_rho_g_a_g\" sets e_g_i_g from rho_g_a_g; sample e_g_i_g (the stiffness at [base]'s mass, scaled with it) instead of the rigidity ratio",
                 ));
             }
             // d_r and j follow other fields unless pinned: sampling them pins them, so what
@@ -276,6 +315,52 @@ impl Builder<'_> {
 #[cfg(test)]
 mod tests {
     use crate::study::testing::{key_of, plan};
+
+    #[test]
+    fn the_guideway_stiffness_follows_its_mass_per_length() {
+        // E_g I_g = 1.2e7 x rho_g_a_g / 150 (Table 1's section at Table 1's mass): 60 kg/m
+        // gives 4.8e6 N m^2, 300 kg/m 2.4e7; the rigidity ratio follows.
+        let c = "[couplings]\ne_g_i_g = \"follows_rho_g_a_g\"\n";
+        let p = plan(&format!(
+            "{c}[[axis]]\nparam = \"rho_g_a_g\"\nvalues = [60.0, 150.0, 300.0]\n"
+        ))
+        .unwrap();
+        let e: Vec<f64> = p.points.iter().map(|x| x.params.e_g_i_g).collect();
+        assert_eq!(e, [4.8e6, 1.2e7, 2.4e7]);
+        // A mass-ratio axis sets rho_g_a_g = m_v / (M_r l_g): M_r = 1600 / (150 x 8) = 4/3 at
+        // Table 1, so M_r = 2/3 doubles the mass per length, and the stiffness with it.
+        let p = plan(&format!(
+            "{c}[[axis]]\nparam = \"mass_ratio\"\nvalues = [0.6666666666666666]\n"
+        ))
+        .unwrap();
+        let q = &p.points[0].params;
+        assert!(
+            (q.rho_g_a_g - 300.0).abs() < 1e-9 && (q.e_g_i_g - 2.4e7).abs() < 1e-3,
+            "{} {}",
+            q.rho_g_a_g,
+            q.e_g_i_g
+        );
+        // Without the coupling, none of it.
+        let p = plan("[[axis]]\nparam = \"rho_g_a_g\"\nvalues = [60.0]\n").unwrap();
+        assert_eq!(p.points[0].params.e_g_i_g, 1.2e7);
+        // What sets e_g_i_g otherwise is refused, naming the coupling.
+        for (text, key) in [
+            (format!("{c}[[axis]]\nparam = \"e_g_i_g\"\nvalues = [1e6, 2e6]\n"), "axis[0].param"),
+            (format!("{c}[[axis]]\nparam = \"rigidity_ratio\"\nvalues = [1.0, 2.0]\n"), "axis[0].param"),
+            (format!("[study]\ndesign = \"monte_carlo\"\nsamples = 4\n{c}[[uncertain]]\nparam = \"rigidity_ratio\"\ntolerance = 0.1\n"), "uncertain[0].param"),
+        ] {
+            let (k, why) = key_of(plan(&text).unwrap_err());
+            assert_eq!(k, key, "{text}");
+            assert!(why.contains("follows_rho_g_a_g"), "{why}");
+        }
+        // A sampled stiffness is the one at [base]'s mass (1.2e7 +- 10 % at 75 kg/m here),
+        // scaled with the point's (x 2 at 150 kg/m).
+        let p = plan(&format!("[study]\ndesign = \"monte_carlo\"\nsamples = 4\n{c}[base]\nrho_g_a_g = 75.0\n[[axis]]\nparam = \"rho_g_a_g\"\nvalues = [150.0]\n[[uncertain]]\nparam = \"e_g_i_g\"\ntolerance = 0.1\n")).unwrap();
+        for x in &p.points {
+            let e = x.params.e_g_i_g;
+            assert!((2.16e7..=2.64e7).contains(&e), "2 x (1.2e7 +- 10 %): {e}");
+        }
+    }
 
     #[test]
     fn shoe_distance_couplings() {

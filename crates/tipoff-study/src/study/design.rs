@@ -9,7 +9,6 @@ use super::names::{MASS_RATIO, RIGIDITY_RATIO, ZETA_F_DERIVED};
 use super::sampled::{distribution_text, DesignKind, Sampling, Target, Uncertain, DEFAULT_SEED};
 use super::schema::UncertainSpec;
 use crate::error::StudyError;
-use crate::outputs::Output;
 use crate::overrides;
 use crate::text::{excerpt, num};
 
@@ -33,15 +32,13 @@ const DISTRIBUTIONS: [&str; 5] = [
 ];
 
 impl Builder<'_> {
-    /// The design of `[study]`, `[[uncertain]]` and `[limits]`: `None` for a grid study
-    /// (which must then have no uncertain quantities, limits, samples or seed).
+    /// The design of `[study]` and `[[uncertain]]`: `None` for a grid study (which must then
+    /// have no uncertain quantities, samples or seed).
     pub(super) fn sampling(
         &self,
         spec: DesignSpec<'_>,
         uncertain: &[UncertainSpec],
-        limits: &toml::Table,
         base: &tipoff::Params,
-        columns: &[&'static Output],
     ) -> Result<Option<Sampling>, StudyError> {
         let kind = self.design_kind(spec.design)?;
         if kind == DesignKind::Grid {
@@ -50,7 +47,6 @@ impl Builder<'_> {
                 (spec.samples.is_some(), "study.samples".to_string(), "applies to sampled designs; set `design` (monte_carlo, lhs, sobol, saltelli) or remove it"),
                 (spec.seed.is_some(), "study.seed".to_string(), "applies to sampled designs; set `design` (monte_carlo, lhs, sobol, saltelli) or remove it"),
                 (!uncertain.is_empty(), "uncertain[0]".to_string(), "uncertain quantities need a sampled design: set `design` in [study] (monte_carlo, lhs, sobol, saltelli)"),
-                (!limits.is_empty(), "limits".to_string(), "limits are exceedance probabilities of a sampled design: set `design` in [study] (monte_carlo, lhs, sobol, saltelli)"),
             ];
             self.refuse_first(&rules)?;
             return Ok(None);
@@ -77,13 +73,11 @@ impl Builder<'_> {
             .collect::<Result<Vec<_>, _>>()?;
         self.uncertain_rules(kind, &uncertain)?;
         self.sobol_capacity(kind, samples, uncertain.len())?;
-        let limits = self.limits(limits, columns)?;
         Ok(Some(Sampling {
             kind,
             samples,
             seed: spec.seed.unwrap_or(DEFAULT_SEED),
             uncertain,
-            limits,
         }))
     }
 
@@ -189,12 +183,16 @@ impl Builder<'_> {
         let (target, nominal) = self.uncertain_target(&key("param"), &param, base)?;
         let distribution = self.distribution(j, spec, nominal)?;
         let spec_text = distribution_text(&distribution);
+        let relative =
+            spec.tolerance.is_some() || matches!(distribution, Distribution::LogNormal { .. });
         Ok(Uncertain {
             param,
             target,
             distribution,
             nominal,
             spec: spec_text,
+            relative,
+            about_design: false,
         })
     }
 
@@ -445,7 +443,6 @@ mod tests {
             (format!("{}[limits]\ntheta_dot_deg = {{ abs_mx = 30.0 }}\n", mc("param = \"p_max\"\ntolerance = 0.1")), "limits.theta_dot_deg.abs_mx", "did you mean `abs_max`?"),
             (format!("{}[limits]\nt_max_abs_theta = {{ max = 1.0 }}\n", mc("param = \"p_max\"\ntolerance = 0.1")), "limits.t_max_abs_theta", "not among outputs.columns"),
             (format!("{}[limits]\ntheta_deg = {{ min = 1.0, max = 1.0 }}\n", mc("param = \"p_max\"\ntolerance = 0.1")), "limits.theta_deg.max", "must exceed min"),
-            ("[study]\n[limits]\ntheta_deg = { max = 1.0 }\n".into(), "limits", "sampled design"),
             (format!("{}[outputs]\nmatrices = [\"theta_deg\"]\n", mc("param = \"p_max\"\ntolerance = 0.1")), "outputs.matrices", "no contour matrices"),
             ("[study]\ndesign = \"sobol\"\nsamples = 70000\nmax_points = 200000\n[[uncertain]]\nparam = \"p_max\"\ntolerance = 0.1\n".into(), "study.samples", "65536 points"),
         ];

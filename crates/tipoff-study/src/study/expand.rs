@@ -13,7 +13,7 @@ use super::check::Builder;
 use super::grid::{grid_coords, Axis, AxisKind, AxisValue, Dim};
 use super::plan::Point;
 use super::sampled::{Sampling, Target};
-use super::schema::{Couplings, R1Coupling};
+use super::schema::{Couplings, R1Coupling, StiffnessCoupling};
 use crate::digest::{hex, sha256_hex};
 use crate::error::StudyError;
 use crate::overrides;
@@ -117,6 +117,10 @@ impl Builder<'_> {
                 let key = format!("uncertain[{j}].param");
                 match &q.target {
                     Target::Field(path) => {
+                        let x = match q.about_design {
+                            true => q.about(design_value(&json, path), x),
+                            false => x,
+                        };
                         overrides::set_path(&mut json, path, &toml::Value::Float(x), &key)
                             .map_err(|e| self.key_err(e))?
                     }
@@ -147,8 +151,21 @@ impl Builder<'_> {
                 _ => unreachable!(),
             }
         }
+        // After the ratios: a mass-ratio axis sets rho_g_a_g, which the stiffness follows.
+        if couplings.e_g_i_g == StiffnessCoupling::FollowsRhoGAG {
+            p.e_g_i_g *= p.rho_g_a_g / base.rho_g_a_g;
+        }
         Ok(p)
     }
+}
+
+/// The value a design variable's axis gave dotted field `path` (an uncertain quantity taken
+/// about the design).
+fn design_value(json: &Json, path: &str) -> f64 {
+    path.split('.')
+        .try_fold(json, |node, seg| node.get(seg))
+        .and_then(Json::as_f64)
+        .expect("a variable's axis sets its real-valued field")
 }
 
 /// What the records of a results directory must carry to be resumed

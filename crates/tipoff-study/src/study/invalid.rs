@@ -6,7 +6,7 @@
 use super::check::Builder;
 use super::grid::{coords_text, Axis, AxisValue};
 use super::plan::Point;
-use super::schema::{Couplings, OnInvalid, R1Coupling};
+use super::schema::{Couplings, OnInvalid, R1Coupling, StiffnessCoupling};
 use crate::error::StudyError;
 
 /// `[study] on_invalid`, or its default: sampled designs record invalid samples (one draw
@@ -71,6 +71,9 @@ fn source_of(
     }
     if field == "r1_d" && couplings.r1_d == R1Coupling::FollowsD {
         return Some("[couplings] r1_d = \"follows_d\"".into());
+    }
+    if field == "e_g_i_g" && couplings.e_g_i_g == StiffnessCoupling::FollowsRhoGAG {
+        return Some("[couplings] e_g_i_g = \"follows_rho_g_a_g\"".into());
     }
     if base_fields.iter().any(|f| f == field) {
         return Some(format!("base.{field}"));

@@ -1,5 +1,6 @@
 //! `[limits]`: `output = { abs_max = .., min = .., max = .. }`, each a [`Limit`] on a
-//! numeric output among the table's columns, whose exceedance a sampled design counts.
+//! numeric output among the table's columns, whose exceedance a sampled design counts and
+//! which a two-dimensional grid study's contour maps draw.
 
 use super::check::Builder;
 use super::sampled::Limit;
@@ -122,5 +123,22 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::study::testing::plan;
+
+    #[test]
+    fn a_grid_study_keeps_its_limits_for_the_maps() {
+        let p = plan(
+            "[[axis]]\nparam = \"l_g\"\nvalues = [6.0, 8.0]\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n[limits]\ntheta_dot_deg = { abs_max = 20.0 }\n",
+        )
+        .unwrap();
+        assert!(p.sampling.is_none());
+        assert_eq!(p.limits.len(), 1);
+        assert_eq!(p.limits[0].text(), "|theta_dot_deg| > 20");
+        assert!(p.limits[0].exceeded(-20.5) && !p.limits[0].exceeded(20.0));
     }
 }

@@ -86,8 +86,8 @@ pub use grid::{Axis, AxisKind, AxisValue, Dim};
 pub use names::{name_rule_broken, results_dir, MASS_RATIO, MAX_NAME_BYTES, RIGIDITY_RATIO};
 pub use optimization::{
     allowed_exceedances, min_samples, Bound, Constraint, Objective, Optimization, Quantity, Sense,
-    Statistic, Variable, METHODS, OPTIMIZE, PROBABILITY_CONFIDENCE,
+    Statistic, Variable, DESIGN_QUANTITIES, METHODS, OPTIMIZE, PROBABILITY_CONFIDENCE,
 };
 pub use plan::{Plan, Point};
 pub use sampled::{DesignKind, Limit, Sampling, Target, Uncertain};
-pub use schema::{Combine, Couplings, OnInvalid, R1Coupling};
+pub use schema::{Combine, Couplings, OnInvalid, R1Coupling, StiffnessCoupling};

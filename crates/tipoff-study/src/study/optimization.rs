@@ -23,9 +23,10 @@ use crate::text::{excerpt, num, toml_text};
 pub const OPTIMIZE: &str = "optimize";
 
 /// The search methods a study may name (`[study] method`), the default first: `cobyla`
-/// (cheap, local, one design at a time) and `ego` (a Kriging surrogate, global, batches; an
-/// optional part of the optimizer).
-pub const METHODS: [&str; 2] = ["cobyla", "ego"];
+/// (cheap, local, one design at a time), `ego` (a Kriging surrogate, global, batches; an
+/// optional part of the optimizer) and `random` (a Latin hypercube of `max_evaluations`
+/// designs over the box: the baseline a method is compared with).
+pub const METHODS: [&str; 3] = ["cobyla", "ego", "random"];
 
 /// `[study] max_evaluations` when absent.
 pub const DEFAULT_MAX_EVALUATIONS: usize = 100;
@@ -170,6 +171,54 @@ pub enum Quantity {
     Variable(usize),
     /// An output of the launch.
     Output(&'static Output),
+    /// A quantity of the design's parameters that is not one of them
+    /// ([`DESIGN_QUANTITIES`]: `m_g`, ...), computed at the design's nominal parameters
+    /// (without the `[[uncertain]]` tolerances).
+    Design(&'static str),
+}
+
+/// A quantity of a design's parameters: its name, what it is (with its unit), and how it is
+/// computed.
+pub type DesignQuantity = (&'static str, &'static str, fn(&tipoff::Params) -> f64);
+
+/// The quantities of a design's parameters an objective can read beside the variables and
+/// the outputs: the vehicle's and the guideway's masses (kg) and the paper's two ratios.
+pub const DESIGN_QUANTITIES: [DesignQuantity; 4] = [
+    ("m_v", "vehicle mass rho_v A_v L_v, kg", tipoff::Params::m_v),
+    (
+        "m_g",
+        "guideway mass rho_g A_g L_g, kg",
+        tipoff::Params::m_g,
+    ),
+    ("mass_ratio", "M_r = m_v / m_g", tipoff::Params::mass_ratio),
+    (
+        "rigidity_ratio",
+        "R_r = E_v I_v / E_g I_g",
+        tipoff::Params::rigidity_ratio,
+    ),
+];
+
+impl Quantity {
+    /// The name the study file gives it.
+    pub fn name(self, variables: &[Variable]) -> String {
+        match self {
+            Quantity::Variable(i) => variables[i].param.clone(),
+            Quantity::Output(o) => o.name.to_string(),
+            Quantity::Design(n) => n.to_string(),
+        }
+    }
+
+    /// Its value at the design's nominal parameters `p`, for a design quantity (`None`
+    /// otherwise).
+    pub fn of_design(self, p: &tipoff::Params) -> Option<f64> {
+        let Quantity::Design(n) = self else {
+            return None;
+        };
+        DESIGN_QUANTITIES
+            .iter()
+            .find(|(name, ..)| *name == n)
+            .map(|(.., f)| f(p))
+    }
 }
 
 /// A statistic of an output over a design's inner samples (`[[uncertain]]`).
@@ -247,10 +296,7 @@ impl Objective {
             Sense::Minimize => "minimize",
             Sense::Maximize => "maximize",
         };
-        let name = match self.quantity {
-            Quantity::Variable(i) => variables[i].param.clone(),
-            Quantity::Output(o) => o.name.to_string(),
-        };
+        let name = self.quantity.name(variables);
         match self.statistic {
             Some(s) => format!("{sense} {}({name})", s.text()),
             None => format!("{sense} {name}"),
@@ -513,7 +559,7 @@ impl Builder<'_> {
         let spec = spec.ok_or_else(|| {
             self.err(
                 "objective",
-                "an optimization needs an `[objective]`: minimize = \"...\" or maximize = \"...\" (a variable or an output)",
+                "an optimization needs an `[objective]`: minimize = \"...\" or maximize = \"...\" (a variable, an output, or m_g, m_v, mass_ratio, rigidity_ratio)",
             )
         })?;
         let (sense, name, key) =
@@ -525,12 +571,14 @@ impl Builder<'_> {
                 }
                 (None, None) => return Err(self.err(
                     "objective",
-                    "give `minimize = \"...\"` or `maximize = \"...\"` (a variable or an output)",
+                    "give `minimize = \"...\"` or `maximize = \"...\"` (a variable, an output, or m_g, m_v, mass_ratio, rigidity_ratio)",
                 )),
             };
-        let quantity = match variables.iter().position(|v| v.param == *name) {
-            Some(i) => Quantity::Variable(i),
-            None => Quantity::Output(self.numeric_output(key, name, variables)?),
+        let design = DESIGN_QUANTITIES.iter().find(|(n, ..)| n == name);
+        let quantity = match (variables.iter().position(|v| v.param == *name), design) {
+            (Some(i), _) => Quantity::Variable(i),
+            (None, Some((n, ..))) => Quantity::Design(n),
+            (None, None) => Quantity::Output(self.numeric_output(key, name, variables)?),
         };
         let statistic = match (&spec.statistic, quantity, uncertain) {
             (Some(_), _, false) => {
@@ -543,6 +591,12 @@ impl Builder<'_> {
                 return Err(self.err(
                     "objective.statistic",
                     "the objective is a design variable, the same in every sample",
+                ))
+            }
+            (Some(_), Quantity::Design(n), true) => {
+                return Err(self.err(
+                    "objective.statistic",
+                    format!("`{n}` is computed from the design's nominal parameters (without the tolerances), one value per design; remove `statistic`"),
                 ))
             }
             (Some(s), Quantity::Output(_), true) => Some(self.statistic("objective.statistic", s)?),
@@ -567,6 +621,12 @@ impl Builder<'_> {
             let names = variables
                 .iter()
                 .map(|v| v.param.as_str())
+                .chain(
+                    DESIGN_QUANTITIES
+                        .iter()
+                        .map(|(n, ..)| *n)
+                        .filter(|_| !variables.is_empty()),
+                )
                 .chain(outputs::CATALOG.iter().map(|o| o.name));
             let what = match variables.is_empty() {
                 true => "output",
@@ -736,6 +796,78 @@ mod tests {
             format!("{few}").contains("needs at least 299 inner samples"),
             "{few}"
         );
+    }
+
+    #[test]
+    fn a_variable_that_is_uncertain_keeps_its_tolerance_about_the_design() {
+        // d: uniform +-2 mm about Table 1's 3.7 m (a spread in metres: added); rho_g_a_g:
+        // +-2 % (a fraction: multiplied). At the design (d, rho) = (3.2, 60) every sample is
+        // moved by its own deviation from the nominal value, the same draws at every design.
+        let text = format!(
+            "{}probability_max = 0.01\n\
+             [[variable]]\nparam = \"d\"\nlow = 3.0\nhigh = 3.9\n\
+             [[variable]]\nparam = \"rho_g_a_g\"\nlow = 50.0\nhigh = 300.0\n\
+             [[uncertain]]\nparam = \"d\"\ndistribution = \"uniform\"\nlow = 3.698\nhigh = 3.702\n\
+             [[uncertain]]\nparam = \"rho_g_a_g\"\ntolerance = 0.02\n\
+             [[uncertain]]\nparam = \"p_max\"\ntolerance = 0.05\n",
+            SHORTEST.replace("[study]\n", "[study]\nsamples = 300\n")
+        );
+        let p = plan(&text).unwrap();
+        let sm = p.sampling.as_ref().unwrap();
+        let flags: Vec<(bool, bool)> = sm
+            .uncertain
+            .iter()
+            .map(|u| (u.about_design, u.relative))
+            .collect();
+        assert_eq!(flags, [(true, false), (true, true), (false, true)]);
+        let nominal = p.design(&[9.0, 3.7, 150.0], None, 0).unwrap().unwrap();
+        let moved = p.design(&[9.0, 3.2, 60.0], None, 0).unwrap().unwrap();
+        for (a, b) in nominal.points.iter().zip(&moved.points) {
+            // Within rounding of one addition / one multiplication and division (ulps of
+            // the values: 1e-15 relative).
+            let (dd, dr) = (
+                b.params.d - (3.2 + (a.params.d - 3.7)),
+                b.params.rho_g_a_g - 60.0 * a.params.rho_g_a_g / 150.0,
+            );
+            assert!(dd.abs() < 1e-14 && dr.abs() < 1e-13, "d {dd:e}, rho {dr:e}");
+            assert!((3.698..=3.702).contains(&a.params.d), "{}", a.params.d);
+            assert_eq!(
+                a.params.p_max, b.params.p_max,
+                "not a variable: the same draw"
+            );
+        }
+        // The nominal parameters: the variables, no tolerance.
+        let n = p.nominal(&[9.0, 3.2, 60.0]).unwrap().unwrap();
+        assert_eq!(
+            (n.l_g, n.d, n.rho_g_a_g, n.p_max),
+            (9.0, 3.2, 60.0, 70_000.0)
+        );
+        // Outside an optimization an axis and an uncertain quantity on one field still clash.
+        let (key, why) = refused(
+            "[study]\ndesign = \"monte_carlo\"\nsamples = 4\n[[axis]]\nparam = \"d\"\nvalues = [3.0, 3.5]\n[[uncertain]]\nparam = \"d\"\ntolerance = 0.01\n",
+        );
+        assert_eq!(key, "uncertain[0].param");
+        assert!(why.contains("either an axis or uncertain"), "{why}");
+    }
+
+    #[test]
+    fn a_design_quantity_is_an_objective_read_from_the_nominal_design() {
+        let text = SHORTEST.replace("minimize = \"l_g\"", "minimize = \"m_g\"");
+        let p = plan(&text).unwrap();
+        let o = p.optimization.as_ref().unwrap();
+        assert_eq!(o.objective.quantity, Quantity::Design("m_g"));
+        assert_eq!(o.objective.text(&o.variables), "minimize m_g");
+        // m_g = rho_g_a_g l_g = 150 kg/m x 9 m (Table 1's rail at 9 m).
+        let n = p.nominal(&[9.0]).unwrap().unwrap();
+        assert_eq!(o.objective.quantity.of_design(&n), Some(1350.0));
+        let under = "[study]\ndesign = \"optimize\"\nsamples = 10\n\
+            [[variable]]\nparam = \"l_g\"\nlow = 4.0\nhigh = 14.0\n\
+            [objective]\nminimize = \"m_g\"\nstatistic = \"mean\"\n\
+            [[constraint]]\noutput = \"theta_dot_deg\"\nabs_max = 25.0\n\
+            [[uncertain]]\nparam = \"p_max\"\ntolerance = 0.05\n";
+        let (key, why) = refused(under);
+        assert_eq!(key, "objective.statistic");
+        assert!(why.contains("nominal parameters"), "{why}");
     }
 
     #[test]

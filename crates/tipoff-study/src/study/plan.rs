@@ -9,7 +9,7 @@ use tipoff::{ParamError, Params};
 use super::grid::{coords_text, has, shape_text, Axis, Dim};
 use super::names::results_dir;
 use super::optimization::Optimization;
-use super::sampled::{DesignKind, Sampling};
+use super::sampled::{DesignKind, Limit, Sampling};
 use super::schema::{Combine, Couplings, OnInvalid};
 use crate::outputs::Output;
 
@@ -73,6 +73,9 @@ pub struct Plan {
     pub matrices: Vec<&'static Output>,
     /// The sampled design (`None`: a grid study); for an optimization, its inner samples.
     pub sampling: Option<Sampling>,
+    /// `[limits]`, in output-name order: counted by a sampled design, drawn on a
+    /// two-dimensional study's contour maps (none in an optimization).
+    pub limits: Vec<Limit>,
     /// The optimization problem (`design = "optimize"`); its variables are the plan's axes,
     /// each with two values, `low` and `high`, zipped: the points are the box's two corners
     /// (`sweep check` validates them); the designs a search proposes are

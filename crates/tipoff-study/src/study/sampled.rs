@@ -88,9 +88,31 @@ pub struct Uncertain {
     pub nominal: f64,
     /// How it was given, for `sweep check` and the metadata (`normal(mean = 70000, sd = 1750)`).
     pub spec: String,
+    /// Whether its spread is a fraction of the value (`tolerance`, `lognormal`) rather than
+    /// in the parameter's units: how a tolerance moves with the design ([`Uncertain::about`]).
+    pub relative: bool,
+    /// In an optimization, whether it is also a design variable: each sample is then the
+    /// design's value moved by the sample's deviation from `nominal` ([`Uncertain::about`]).
+    pub about_design: bool,
 }
 
-/// One `[limits]` entry: the values of an output the flight control takes.
+impl Uncertain {
+    /// Sample `x` of this quantity moved to a design whose value is `design`: multiplied by
+    /// `x / nominal` when the spread is relative (a `tolerance` or a log-normal stays that
+    /// fraction of the design's value, and a positive quantity positive), else `design +
+    /// (x - nominal)` (a spread in the parameter's units stays in them). The same random
+    /// numbers at every design, so the statistics are smooth in it.
+    pub fn about(&self, design: f64, x: f64) -> f64 {
+        match self.relative && self.nominal != 0.0 {
+            true => design * (x / self.nominal),
+            false => design + (x - self.nominal),
+        }
+    }
+}
+
+/// One `[limits]` entry: the values of an output the flight control takes. A sampled design
+/// counts the launches beyond it (`stats.csv`); a two-dimensional study's contour maps draw
+/// it and grey the side beyond.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Limit {
     /// The output.
@@ -139,8 +161,6 @@ pub struct Sampling {
     pub seed: u64,
     /// The uncertain quantities, in file order (their index is the stream / dimension).
     pub uncertain: Vec<Uncertain>,
-    /// The `[limits]`, in output-name order.
-    pub limits: Vec<Limit>,
 }
 
 impl Sampling {

@@ -106,6 +106,32 @@ pub struct Couplings {
     /// How `r1_d` (rear shoe to centre of gravity) behaves when `d` varies.
     #[serde(default)]
     pub r1_d: R1Coupling,
+    /// How `e_g_i_g` (the guideway's bending stiffness) behaves when `rho_g_a_g` varies
+    /// (written in the tables' metadata only when it follows, so older tables read alike).
+    #[serde(default, skip_serializing_if = "StiffnessCoupling::is_fixed")]
+    pub e_g_i_g: StiffnessCoupling,
+}
+
+/// See [`Couplings::e_g_i_g`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+pub enum StiffnessCoupling {
+    /// `e_g_i_g` keeps its value (default).
+    #[default]
+    #[serde(rename = "fixed")]
+    Fixed,
+    /// `e_g_i_g = e_g_i_g * (rho_g_a_g / rho_g_a_g of [base])`: the guideway's section keeps
+    /// its shape and depth while its walls thicken or thin, so its bending stiffness goes
+    /// with its mass per length (a thin-walled section: both proportional to the wall
+    /// thickness). A sampled `e_g_i_g` is the stiffness at `[base]`'s mass, scaled alike.
+    #[serde(rename = "follows_rho_g_a_g")]
+    FollowsRhoGAG,
+}
+
+impl StiffnessCoupling {
+    /// The default: no coupling.
+    pub fn is_fixed(&self) -> bool {
+        *self == StiffnessCoupling::Fixed
+    }
 }
 
 /// See [`Couplings::r1_d`].

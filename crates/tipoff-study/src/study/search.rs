@@ -7,7 +7,7 @@ use sha2::{Digest, Sha256};
 
 use super::check::Builder;
 use super::expand::Expansion;
-use super::grid::{AxisKind, AxisValue, Dim};
+use super::grid::{Axis, AxisKind, AxisValue, Dim};
 use super::optimization::{min_samples, Optimization, Quantity, SearchSpec, Variable, OPTIMIZE};
 use super::plan::Plan;
 use super::sampled::{Sampling, DEFAULT_SEED};
@@ -52,6 +52,10 @@ impl Builder<'_> {
         file.study.combine = Combine::Zip;
         file.study.on_invalid = Some(OnInvalid::Record);
         file.study.design = uncertain.then(|| "monte_carlo".to_string());
+        // A deterministic problem's seed is the search's alone (random, ego), not a sample's.
+        if !uncertain {
+            file.study.seed = None;
+        }
         match file.study.samples {
             None if uncertain => {
                 return Err(self.err(
@@ -211,20 +215,7 @@ impl Plan {
         sampling: Option<&Sampling>,
         first_index: usize,
     ) -> Option<Result<Plan, StudyError>> {
-        let o = self.optimization.as_ref()?;
-        let mut axes = self.axes.clone();
-        for ((ax, v), &x) in axes.iter_mut().zip(&o.variables).zip(values) {
-            let value = match (&ax.kind, v.integer) {
-                (AxisKind::MassRatio | AxisKind::RigidityRatio, _) => AxisValue::Ratio(x),
-                (_, true) => AxisValue::Value(toml::Value::Integer(x.round() as i64)),
-                (_, false) => AxisValue::Value(toml::Value::Float(x)),
-            };
-            ax.values = vec![value];
-        }
-        let dims = vec![Dim {
-            axes: (0..axes.len()).collect(),
-            len: 1,
-        }];
+        let (axes, dims) = self.design_axes(values)?;
         let sampling = sampling.or(self.sampling.as_ref());
         let expansion = Expansion {
             base: &self.base,
@@ -260,10 +251,51 @@ impl Plan {
                         columns: self.columns.clone(),
                         matrices: Vec::new(),
                         sampling: sampling.cloned(),
+                        limits: Vec::new(),
                         optimization: self.optimization.clone(),
                         points,
                     }
                 }),
         )
+    }
+
+    /// The nominal parameters of the design `values` of an optimization: `[base]` and the
+    /// variables, without the inner samples' tolerances (what [`Quantity::Design`] reads).
+    /// `None` if the plan is no optimization.
+    pub fn nominal(&self, values: &[f64]) -> Option<Result<tipoff::Params, StudyError>> {
+        let (axes, dims) = self.design_axes(values)?;
+        let expansion = Expansion {
+            base: &self.base,
+            axes: &axes,
+            dims: &dims,
+            couplings: self.couplings,
+            sampling: None,
+        };
+        let builder = Builder { path: &self.path };
+        Some(
+            builder
+                .expand(&expansion, 1)
+                .map_err(as_variable_error)
+                .map(|(mut points, _)| points.swap_remove(0).params),
+        )
+    }
+
+    /// The axes of the design `values` (each variable's axis at its one value), zipped.
+    fn design_axes(&self, values: &[f64]) -> Option<(Vec<Axis>, Vec<Dim>)> {
+        let o = self.optimization.as_ref()?;
+        let mut axes = self.axes.clone();
+        for ((ax, v), &x) in axes.iter_mut().zip(&o.variables).zip(values) {
+            let value = match (&ax.kind, v.integer) {
+                (AxisKind::MassRatio | AxisKind::RigidityRatio, _) => AxisValue::Ratio(x),
+                (_, true) => AxisValue::Value(toml::Value::Integer(x.round() as i64)),
+                (_, false) => AxisValue::Value(toml::Value::Float(x)),
+            };
+            ax.values = vec![value];
+        }
+        let dims = vec![Dim {
+            axes: (0..axes.len()).collect(),
+            len: 1,
+        }];
+        Some((axes, dims))
     }
 }

@@ -9,12 +9,12 @@ use super::quantities::Quantities;
 use crate::design;
 use crate::overrides::toml_to_json;
 use crate::record::{SolverId, Status, Totals};
-use crate::study::{Axis, AxisKind, AxisValue, Plan};
+use crate::study::{Axis, AxisKind, AxisValue, Limit, Plan};
 
 /// The unit of a parameter or derived quantity: `-` for a dimensionless number (the one
 /// convention of every table and history file), `None` for what is not a number (flags,
 /// choices such as `roots`, set labels), which `table.json` writes as `null`.
-fn unit(name: &str) -> Option<&'static str> {
+pub fn unit(name: &str) -> Option<&'static str> {
     Some(match name {
         "e_v_i_v" | "e_g_i_g" => "N m^2",
         "rho_v_a_v" | "rho_g_a_g" => "kg/m",
@@ -91,7 +91,7 @@ pub(super) fn metadata(
     matrix_names: &[&str],
 ) -> Json {
     let model_options = model_options(&quantities.fixed());
-    json!({
+    let mut m = json!({
         "study": plan.name,
         "description": plan.description,
         "study_file": plan.file_name,
@@ -111,6 +111,23 @@ pub(super) fn metadata(
             Some(_) => design::metadata(plan, id),
             None => json!("grid"),
         },
+    });
+    if !plan.limits.is_empty() {
+        let limits: Vec<Json> = plan.limits.iter().map(limit_metadata).collect();
+        m["limits"] = Json::Array(limits);
+    }
+    m
+}
+
+/// One entry of `metadata.limits` (a study with `[limits]`): the output and its bounds, and
+/// the event beyond them as text.
+fn limit_metadata(l: &Limit) -> Json {
+    json!({
+        "output": l.output.name,
+        "min": l.min,
+        "max": l.max,
+        "abs_max": l.abs_max,
+        "event": l.text(),
     })
 }
 
