@@ -710,6 +710,12 @@ mod tests {
         assert_eq!(wider.resume_sha256, p.resume_sha256);
         let other = plan(&format!("{SHORTEST}[base]\nd = 3.5\n")).unwrap();
         assert_ne!(other.resume_sha256, p.resume_sha256);
+        // Without [[uncertain]] the seed is the search's (ego's) alone: accepted, kept in the
+        // problem, and neither a sampled design nor in the resume identity.
+        let seeded = plan(&SHORTEST.replace("[study]\n", "[study]\nseed = 9\n")).unwrap();
+        assert_eq!(seeded.optimization.as_ref().unwrap().seed, 9);
+        assert!(seeded.sampling.is_none());
+        assert_eq!(seeded.resume_sha256, p.resume_sha256);
     }
 
     #[test]

@@ -37,6 +37,10 @@ impl Builder<'_> {
             seed: file.study.seed.unwrap_or(DEFAULT_SEED),
         };
         let uncertain = !file.uncertain.is_empty();
+        if !uncertain {
+            // Without inner samples the seed is the search's alone (ego's): not a design's.
+            file.study.seed = None;
+        }
         let problem = self.optimization(
             search,
             &file.variable,
