@@ -12,7 +12,10 @@
    and plotting crates depend on neither the solver nor the study engine; only the plotting
    crate depends on `plotters`, only the binary on `clap` and only the Python extension
    (`tipoff-py`, which reaches neither the CLI nor plotting) on `pyo3`; the solver names no crate of
-   parallelism, file formats or user interface (rayon, toml, serde_json, csv, indicatif).
+   parallelism, file formats or user interface (rayon, toml, serde_json, csv, indicatif);
+   egobox-ego (the optimizer's optional `ego` feature) is named only by `tipoff-optimize` and
+   is in no crate's default build: the rules are checked on the default graph and on the
+   graph with `--features tipoff-optimize/ego`.
 3. No non-test function over MAX_LINES lines, counted from the line of its `fn` keyword to
    the line of its closing brace, both included (blank and comment lines inside count), in
    the crates' `src/`, `examples/`, `benches/` and `build.rs`; `tests/` and `#[cfg(test)]`
@@ -346,20 +349,27 @@ FORBIDDEN = [
     ("tipoff-plot", "tipoff"), ("tipoff-plot", "tipoff-study"),
     ("tipoff", "tipoff-study"), ("tipoff", "tipoff-plot"), ("tipoff", "clap"), ("tipoff", "plotters"),
     ("tipoff-study", "plotters"), ("tipoff-study", "clap"), ("tipoff-study", "tipoff-plot"),
-    ("tipoff-study", "tipoff-optimize"), ("tipoff-study", "cobyla"),
+    ("tipoff-study", "tipoff-optimize"), ("tipoff-study", "cobyla"), ("tipoff-study", "egobox-ego"),
     ("tipoff-optimize", "plotters"), ("tipoff-optimize", "clap"), ("tipoff-optimize", "tipoff-plot"),
     # The Python extension is the engine's other front end: no CLI, no plotting.
     ("tipoff-py", "sweep"), ("tipoff-py", "clap"), ("tipoff-py", "tipoff-plot"), ("tipoff-py", "plotters"),
 ]
 # (dependency, the only workspace crate that may name it directly)
-ONLY = [("plotters", "tipoff-plot"), ("clap", "sweep"), ("cobyla", "tipoff-optimize"), ("pyo3", "tipoff-py")]
+ONLY = [
+    ("plotters", "tipoff-plot"), ("clap", "sweep"), ("cobyla", "tipoff-optimize"), ("pyo3", "tipoff-py"),
+    ("egobox-ego", "tipoff-optimize"),
+]
+# Optional dependencies no crate's default build may reach (behind a cargo feature, and the
+# feature that brings them in: the graph checked with it too).
+NOT_DEFAULT = [("egobox-ego", "tipoff-optimize/ego")]
 # (crate, dependencies it must not name directly): the solver does no parallelism, file formats,
 # progress display (rayon reaches it only inside faer, through diffsol's linear algebra).
 NOT_DIRECT = [("tipoff", ("rayon", "toml", "serde_json", "indicatif", "csv"))]
 
 
-def dependency_violations(metadata: dict) -> list[str]:
-    """The crate-graph rules broken by `cargo metadata`'s resolved graph."""
+def dependency_violations(metadata: dict, opaque: frozenset[str] = frozenset()) -> list[str]:
+    """The crate-graph rules broken by `cargo metadata`'s resolved graph; the transitive rules
+    do not descend into the crates `opaque` (a dependency's own dependencies)."""
     names = {p["id"]: p["name"] for p in metadata["packages"]}
     members = {names[m] for m in metadata["workspace_members"]}
     normal: dict[str, set[str]] = {}
@@ -372,7 +382,8 @@ def dependency_violations(metadata: dict) -> list[str]:
     def closure(name: str) -> set[str]:
         seen, todo = set(), [name]
         while todo:
-            for d in normal.get(todo.pop(), ()):
+            n = todo.pop()
+            for d in () if n in opaque else normal.get(n, ()):
                 if d not in seen:
                     seen.add(d)
                     todo.append(d)
@@ -399,11 +410,31 @@ def check_dependencies(workspace: Path) -> list[str]:
 
     host = subprocess.run(["rustc", "-vV"], check=True, capture_output=True, text=True).stdout
     triple = next(line.split(": ", 1)[1] for line in host.splitlines() if line.startswith("host: "))
-    text = subprocess.run(
-        ["cargo", "metadata", "--format-version", "1", "--locked", "--filter-platform", triple],
-        cwd=workspace, check=True, capture_output=True, text=True,
-    ).stdout
-    return dependency_violations(json.loads(text)) + feature_mismatches(workspace)
+    def metadata(*features: str) -> dict:
+        text = subprocess.run(
+            ["cargo", "metadata", "--format-version", "1", "--locked", "--filter-platform", triple,
+             *features],
+            cwd=workspace, check=True, capture_output=True, text=True,
+        ).stdout
+        return json.loads(text)
+
+    default = metadata()
+    out = dependency_violations(default) + default_violations(default)
+    # egobox-ego names clap (for its own command line), ctrlc and env_logger unconditionally:
+    # its dependencies are its own, the rules hold for what the workspace names.
+    for dep, feature in NOT_DEFAULT:
+        out += [f"{v} (with --features {feature})"
+                for v in dependency_violations(metadata("--features", feature), frozenset([dep]))]
+    return out + feature_mismatches(workspace)
+
+
+def default_violations(metadata: dict) -> list[str]:
+    """The members whose default build (`metadata` resolved without features) reaches a
+    dependency of NOT_DEFAULT."""
+    names = {p["id"]: p["name"] for p in metadata["packages"]}
+    present = {names[n["id"]] for n in metadata["resolve"]["nodes"]}
+    return [f"crate graph: {dep} is in the default build (only `--features {feature}` may bring it)"
+            for dep, feature in NOT_DEFAULT if dep in present]
 
 
 def features_of(workspace: Path, args: list[str]) -> dict[str, str]:
@@ -581,6 +612,11 @@ def self_test() -> int:
     bad["resolve"]["nodes"][4] = node("sweep", "tipoff-plot")
     if dependency_violations(bad):
         print(f"self-test FAILED: the layered graph broke a rule: {dependency_violations(bad)}")
+        return 1
+    with_ego = {"packages": [pkg("tipoff-optimize"), pkg("egobox-ego")],
+                "resolve": {"nodes": [node("tipoff-optimize", "egobox-ego"), node("egobox-ego")]}}
+    if not default_violations(with_ego) or default_violations(bad):
+        print("self-test FAILED: egobox-ego in the default graph not found, or found where absent")
         return 1
     print("self-test ok: the check fails on a cycle, a long function and a forbidden crate edge, passes without")
     return 0

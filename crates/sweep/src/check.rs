@@ -19,6 +19,7 @@ pub fn report(study: &Path, list: bool) -> Result<String> {
         return parameter_file(study);
     }
     let plan = Plan::from_file(study)?;
+    crate::optimize::refuse_unavailable(&plan)?;
     let mut text = describe(&plan);
     if list {
         text.push_str(&point_list(&plan));

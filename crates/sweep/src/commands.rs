@@ -84,6 +84,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
         anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
     }
     let plan = Plan::from_file(&study)?;
+    crate::optimize::refuse_unavailable(&plan)?;
     let opts = RunOptions {
         jobs: jobs_or_all(jobs),
         out_dir: out.unwrap_or_else(|| plan.results_dir()),

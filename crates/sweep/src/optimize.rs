@@ -1,16 +1,37 @@
 //! `sweep run` of an optimization study (`design = "optimize"`): the search
 //! ([`tipoff_optimize::optimize`] with the solver), its summary lines, and the exit status:
-//! an optimum found and not refuted by its verification.
+//! an optimum found and not refuted by its verification; and the refusal, before anything
+//! runs, of a method this build lacks.
 
 use anyhow::{Context, Result};
 use serde_json::Value as Json;
 use tipoff_study::text::num;
 use tipoff_study::{Plan, RunOptions, Solver};
 
+/// An optimization study whose `[study] method` this build lacks (`ego` without the cargo
+/// feature `ego`): the error `sweep check` and `sweep run` exit 2 with.
+pub fn refuse_unavailable(plan: &Plan) -> Result<()> {
+    match &plan.optimization {
+        Some(o) if !tipoff_optimize::available(&o.method) => anyhow::bail!(
+            "{}: `study.method`: `{}` is not in this build of sweep; {}",
+            plan.path.display(),
+            o.method,
+            tipoff_optimize::UNAVAILABLE
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Search `plan` into `opts.out_dir`; `Ok(true)` when an optimum was found and its
-/// verification confirms it.
+/// verification confirms it. The search runs on a pool of `opts.jobs` threads, so a method's
+/// own parallel loops (egobox-ego's surrogate fits) use no more than the launches do.
 pub fn run(plan: &Plan, opts: &RunOptions, quiet: bool) -> Result<bool> {
-    let report = tipoff_optimize::optimize(plan, opts, &Solver)
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs)
+        .build()
+        .context("cannot start the search's threads")?;
+    let report = pool
+        .install(|| tipoff_optimize::optimize(plan, opts, &Solver))
         .with_context(|| format!("optimization {} did not complete", plan.name))?;
     let o = plan.optimization.as_ref().expect("an optimization");
     if !quiet {

@@ -157,3 +157,29 @@ fn bad_optimization_input_exits_2_naming_the_key() {
         }
     }
 }
+
+/// Without the cargo feature `ego`, `method = "ego"` is refused by `check` and `run` before
+/// anything runs (no results directory), exit 2, saying how to build it.
+#[cfg(not(feature = "ego"))]
+#[test]
+fn the_ego_method_without_its_feature_exits_2_saying_how_to_build_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "[study]\nname = \"needs_ego\"\ndesign = \"optimize\"\nmethod = \"ego\"\n\
+        [[variable]]\nparam = \"l_g\"\nlow = 4.0\nhigh = 14.0\n[objective]\nminimize = \"l_g\"\n";
+    let f = write(dir.path(), "needs_ego.toml", text);
+    let out = dir.path().join("out");
+    for args in [
+        vec!["check", f.to_str().unwrap()],
+        vec!["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+    ] {
+        let o = sweep(dir.path(), &args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}\n{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("`study.method`: `ego` is not in this build")
+                && e.contains("--features ego"),
+            "{args:?}: {e}"
+        );
+    }
+    assert!(!out.exists(), "nothing ran");
+}

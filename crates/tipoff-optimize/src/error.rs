@@ -1,4 +1,5 @@
-//! What stops a search: the engine's errors, and a method this build does not have.
+//! What stops a search: the engine's errors, a method this build does not have, egobox's errors
+//! and an interruption.
 
 use tipoff_study::{RunError, StudyError};
 
@@ -23,6 +24,20 @@ pub enum OptimizeError {
         method: String,
         /// How to get it.
         how: &'static str,
+    },
+
+    /// egobox-ego refused the problem or failed (its message).
+    #[error("egobox-ego stopped the search: {message}")]
+    Ego {
+        /// egobox's error.
+        message: String,
+    },
+
+    /// The search was interrupted (Ctrl-C, caught by egobox-ego between its iterations).
+    #[error("the search was interrupted (Ctrl-C) after {evaluations} designs; their records are kept: rerun to resume")]
+    Interrupted {
+        /// Designs evaluated.
+        evaluations: usize,
     },
 
     /// The plan is not an optimization study.

@@ -12,6 +12,8 @@
 //! - [`assess`]: a design from its launches' records (the rules for failed and
 //!   out-of-regime launches, probabilities searched as quantiles);
 //! - [`cobyla_search`]: the cheap method, COBYLA;
+//! - `ego_search` (the cargo feature `ego`): the surrogate-based method, egobox-ego's EGO;
+//! - [`batch`]: several designs as one plan, their launches run together;
 //! - [`log`] and [`optimum`]: the two files;
 //! - [`verify`]: the optimum on a fresh, larger sample;
 //! - [`search`]: the run that ties them.
@@ -19,7 +21,10 @@
 //! Failed, invalid and out-of-regime designs are infeasible, never optima.
 
 pub mod assess;
+pub mod batch;
 pub mod cobyla_search;
+#[cfg(feature = "ego")]
+pub mod ego_search;
 mod error;
 pub mod log;
 pub mod optimum;
@@ -27,4 +32,4 @@ pub mod search;
 pub mod verify;
 
 pub use error::OptimizeError;
-pub use search::{optimize, Report, FILES};
+pub use search::{available, optimize, Report, FILES, UNAVAILABLE};

@@ -31,14 +31,18 @@ impl<'a> Log<'a> {
 
     /// The assessment of the design `values`, if it was evaluated (bit for bit the same).
     pub fn find(&self, values: &[f64]) -> Option<&Assessed> {
-        let same = |a: &Assessed| {
-            a.values.len() == values.len()
-                && a.values
-                    .iter()
-                    .zip(values)
-                    .all(|(x, y)| x.to_bits() == y.to_bits())
-        };
-        self.designs.iter().find(|a| same(a))
+        self.designs.iter().find(|a| same(&a.values, values))
+    }
+
+    /// The designs among `designs` not evaluated yet, each once, in order.
+    pub fn unseen(&self, designs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut new: Vec<Vec<f64>> = Vec::new();
+        for d in designs {
+            if self.find(d).is_none() && !new.iter().any(|n| same(n, d)) {
+                new.push(d.clone());
+            }
+        }
+        new
     }
 
     /// Whether `a` beats `b` (both feasible): a better objective, or the earlier on a tie.
@@ -138,6 +142,11 @@ impl<'a> Log<'a> {
         write_atomic(&dir.join(EVALUATIONS_CSV), &bytes)?;
         Ok(())
     }
+}
+
+/// The same design, bit for bit.
+fn same(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 fn csv_writer() -> csv::Writer<Vec<u8>> {

@@ -12,10 +12,20 @@ use crate::assess::{assess, Assessed};
 use crate::error::OptimizeError;
 use crate::log::{Log, EVALUATIONS_CSV};
 use crate::optimum::{Summary, OPTIMUM_JSON};
-use crate::{cobyla_search, verify};
+use crate::{batch, cobyla_search, verify};
 
 /// The files a search writes beside the engine's (`--force` deletes them too).
 pub const FILES: [&str; 2] = [EVALUATIONS_CSV, OPTIMUM_JSON];
+
+/// How to get a method this build lacks (the only one: `ego` without the `ego` feature).
+pub const UNAVAILABLE: &str = "the surrogate-based method (ego) is an optional part of tipoff: \
+    build with `--features ego` (`cargo run --release --features ego --bin sweep -- run STUDY`), \
+    or use method = \"cobyla\"";
+
+/// Whether this build has method `m` (one of `tipoff_study::study::METHODS`).
+pub fn available(m: &str) -> bool {
+    m == "cobyla" || (m == "ego" && cfg!(feature = "ego"))
+}
 
 /// What a search did and found.
 #[derive(Debug)]
@@ -57,26 +67,32 @@ pub fn optimize<E: Evaluate + ?Sized>(
     let rows = plan.sampling.as_ref().map_or(1, |s| s.rows());
     let mut log = Log::new(o);
     let stop = {
-        let mut eval = |values: &[f64]| -> Result<Assessed, OptimizeError> {
-            if let Some(a) = log.find(values) {
-                return Ok(a.clone());
+        let mut eval = |designs: &[Vec<f64>]| -> Result<Vec<Assessed>, OptimizeError> {
+            let new = log.unseen(designs);
+            if !new.is_empty() {
+                let first = log.designs.len() * rows;
+                let records = session.evaluate(&batch::plan(plan, &new, first, rows)?)?;
+                for (values, records) in new.iter().zip(records.chunks(rows)) {
+                    log.designs.push(assess(o, values, records));
+                }
+                log.write(&dir)?;
             }
-            let first = log.designs.len() * rows;
-            let design = plan.design(values, None, first).expect("an optimization")?;
-            let records = session.evaluate(&design)?;
-            let a = assess(o, values, &records);
-            log.designs.push(a.clone());
-            log.write(&dir)?;
-            Ok(a)
+            Ok(designs
+                .iter()
+                .map(|d| log.find(d).expect("evaluated").clone())
+                .collect())
         };
         match o.method.as_str() {
-            "cobyla" => cobyla_search::search(o, &mut eval)?,
+            "cobyla" => {
+                cobyla_search::search(o, &mut |v: &[f64]| Ok(eval(&[v.to_vec()])?.remove(0)))?
+            }
+            #[cfg(feature = "ego")]
+            "ego" => crate::ego_search::search(o, &mut eval)?,
             m => {
                 return Err(OptimizeError::MethodUnavailable {
                     study: plan.name.clone(),
                     method: m.to_string(),
-                    how:
-                        "the surrogate-based method (ego) is not built yet; use method = \"cobyla\"",
+                    how: UNAVAILABLE,
                 })
             }
         }
