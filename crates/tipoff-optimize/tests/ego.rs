@@ -196,3 +196,30 @@ fn batches_give_the_same_files_on_1_or_2_threads_and_a_killed_search_resumes() {
     assert_eq!(resumed.computed, full.computed - kept);
     assert_eq!(files(three.path()), written, "the same search");
 }
+
+/// An integer variable (egobox's integers): minimise n_v in 2..=40 subject to
+/// 100 / n_v <= 13, i.e. n_v >= 7.69, whose least integer solution is n_v = 8 (the boundary
+/// between integers, so that the constraint's surrogate decides 7 and 8 by margins of
+/// 0.04 and 0.10 limits, not by zero); every design tried an integer.
+#[test]
+fn an_integer_variable_ends_on_its_least_feasible_integer() {
+    let text = "[study]\ndesign = \"optimize\"\nmethod = \"ego\"\nseed = 2\nmax_evaluations = 15\n\
+        [[variable]]\nparam = \"n_v\"\nlow = 2\nhigh = 40\ninteger = true\n\
+        [objective]\nminimize = \"n_v\"\n\
+        [[constraint]]\noutput = \"theta_dot_deg\"\nmax = 13.0\n";
+    let plan = Plan::from_str(text, Path::new("modes.toml")).unwrap();
+    let e = Analytic {
+        id: SolverId::new("modes", "1", "100 / n_v"),
+        f: |p| Ok(vec![("theta_dot_deg", 100.0 / p.params.n_v as f64)]),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let r = run(&plan, dir.path(), 1, &e);
+    assert!(r.designs.iter().all(|a| a.values[0].fract() == 0.0));
+    let tried: Vec<f64> = r.designs.iter().map(|a| a.values[0]).collect();
+    assert_eq!(
+        r.designs[r.best.unwrap()].values[0],
+        8.0,
+        "{tried:?}: {}",
+        r.stop
+    );
+}
