@@ -223,3 +223,67 @@ fn an_integer_variable_ends_on_its_least_feasible_integer() {
         r.stop
     );
 }
+
+/// Breaks the records file after `after` launches (a directory where `points.jsonl` was), so
+/// the engine cannot append the next batch's records.
+struct BreaksTheRecords {
+    inner: Analytic,
+    dir: std::path::PathBuf,
+    after: usize,
+    count: std::sync::atomic::AtomicUsize,
+}
+
+impl Evaluate for BreaksTheRecords {
+    fn id(&self) -> &SolverId {
+        self.inner.id()
+    }
+    fn evaluate(&self, p: &Point) -> Evaluation {
+        use std::sync::atomic::Ordering;
+        if self.count.fetch_add(1, Ordering::SeqCst) + 1 == self.after {
+            let f = self.dir.join("points.jsonl");
+            std::fs::remove_file(&f).unwrap();
+            std::fs::create_dir(&f).unwrap();
+        }
+        self.inner.evaluate(p)
+    }
+}
+
+/// An engine error (here: the records file cannot be opened for the first iteration's
+/// design, after the 5 of the initial design) stops the search and is returned, not folded
+/// into egobox's failsafe; nothing is reported as an optimum.
+#[test]
+fn an_engine_error_stops_the_search_and_is_returned() {
+    let plan = Plan::from_str(MONOTONE, Path::new("monotone.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let e = BreaksTheRecords {
+        inner: Analytic {
+            id: SolverId::new("monotone", "1", "100 / l_g, failing below 6"),
+            f: monotone,
+        },
+        dir: dir.path().to_path_buf(),
+        after: 5,
+        count: Default::default(),
+    };
+    let opts = RunOptions {
+        jobs: 1,
+        out_dir: dir.path().to_path_buf(),
+        force: false,
+        progress: false,
+        verbose: false,
+        wait: false,
+    };
+    let err = optimize(&plan, &opts, &e).unwrap_err();
+    assert!(
+        matches!(err, tipoff_optimize::OptimizeError::Run(_)),
+        "{err:?}"
+    );
+    assert!(format!("{err}").contains("points.jsonl"), "{err}");
+    assert_eq!(e.count.load(std::sync::atomic::Ordering::SeqCst), 5);
+    assert!(!dir.path().join("optimum.json").exists());
+    let csv = std::fs::read_to_string(dir.path().join("evaluations.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 5,
+        "the initial design logged: {csv}"
+    );
+}
