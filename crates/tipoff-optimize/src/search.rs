@@ -22,9 +22,10 @@ pub const UNAVAILABLE: &str = "the surrogate-based method (ego) is an optional p
     build with `--features ego` (`cargo run --release --features ego --bin sweep -- run STUDY`), \
     or use method = \"cobyla\"";
 
-/// Whether this build has method `m` (one of `tipoff_study::study::METHODS`).
+/// Whether this build has method `m` (one of `tipoff_study::study::METHODS`): every one but
+/// `ego` without the `ego` feature.
 pub fn available(m: &str) -> bool {
-    m == "cobyla" || (m == "ego" && cfg!(feature = "ego"))
+    m != "ego" || cfg!(feature = "ego")
 }
 
 /// What a search did and found.
