@@ -37,6 +37,10 @@ impl Builder<'_> {
             seed: file.study.seed.unwrap_or(DEFAULT_SEED),
         };
         let uncertain = !file.uncertain.is_empty();
+        if !uncertain {
+            // Without inner samples the seed is the search's alone (random, ego): not a design's.
+            file.study.seed = None;
+        }
         let problem = self.optimization(
             search,
             &file.variable,
@@ -52,10 +56,6 @@ impl Builder<'_> {
         file.study.combine = Combine::Zip;
         file.study.on_invalid = Some(OnInvalid::Record);
         file.study.design = uncertain.then(|| "monte_carlo".to_string());
-        // A deterministic problem's seed is the search's alone (random, ego), not a sample's.
-        if !uncertain {
-            file.study.seed = None;
-        }
         match file.study.samples {
             None if uncertain => {
                 return Err(self.err(
