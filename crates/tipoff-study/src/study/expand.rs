@@ -43,7 +43,7 @@ impl Builder<'_> {
         let rows = e.sampling.map_or(1, Sampling::rows);
         // The sample rows are the same at every grid point: drawn once.
         let draws: Vec<Vec<f64>> = match e.sampling {
-            Some(sm) => (0..rows).map(|r| sm.values(r)).collect(),
+            Some(sm) => sm.draws(),
             None => vec![Vec::new()],
         };
         for index in 0..total {

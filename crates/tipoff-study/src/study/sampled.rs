@@ -153,6 +153,9 @@ impl Sampling {
     }
 
     /// The uncertain values of row `r`, in [`Sampling::uncertain`] order.
+    ///
+    /// One row alone: for the Latin hypercube this draws the permutation of every quantity
+    /// (O(N k)) on each call, so a whole design is [`Sampling::draws`], O(N k) in all.
     pub fn values(&self, r: usize) -> Vec<f64> {
         let k = self.uncertain.len();
         let u: Vec<f64> = match self.kind {
@@ -172,6 +175,28 @@ impl Sampling {
             .iter()
             .zip(u)
             .map(|(q, u)| q.distribution.quantile(u))
+            .collect()
+    }
+
+    /// Every row's uncertain values, row `r` at index `r` for `r` in `0..rows()`: equal to
+    /// [`Sampling::values`]`(r)` row by row, the Latin hypercube's permutations drawn once
+    /// ([`tipoff_stats::LatinHypercube`], `k N` words) rather than once a row, so the whole
+    /// design costs O(N k) for every kind (it was O(N^2 k) for the Latin hypercube).
+    pub fn draws(&self) -> Vec<Vec<f64>> {
+        let rows = self.rows();
+        if self.kind != DesignKind::Lhs {
+            return (0..rows).map(|r| self.values(r)).collect();
+        }
+        let k = self.uncertain.len();
+        let lhs = sample::LatinHypercube::new(self.seed, self.samples as u64, k as u32);
+        (0..rows)
+            .map(|r| {
+                self.uncertain
+                    .iter()
+                    .enumerate()
+                    .map(|(j, q)| q.distribution.quantile(lhs.u(r as u64, j as u32)))
+                    .collect()
+            })
             .collect()
     }
 
@@ -251,7 +276,67 @@ pub fn distribution_text(d: &Distribution) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::{DesignKind, Sampling, Target, Uncertain};
     use crate::study::testing::{mc, p_max, plan};
+    use tipoff_stats::Distribution;
+
+    /// A design of `n` rows over two quantities (a normal and a uniform(0, 1)), no limits.
+    fn sampling(kind: DesignKind, n: usize) -> Sampling {
+        let q = |param: &str, distribution| Uncertain {
+            param: param.into(),
+            target: Target::Field(param.into()),
+            distribution,
+            nominal: 0.0,
+            spec: String::new(),
+        };
+        Sampling {
+            kind,
+            samples: n,
+            seed: 7,
+            uncertain: vec![
+                q("p_max", Distribution::normal(70_000.0, 1_750.0).unwrap()),
+                q("theta_e", Distribution::uniform(0.0, 1.0).unwrap()),
+            ],
+            limits: Vec::new(),
+        }
+    }
+
+    /// `draws` (the permutations drawn once) is `values` (row by row, the code that drew
+    /// every committed table) exactly, for every design: at a small N for every row, at a
+    /// large N (10^5, where row by row would take minutes) for rows at both ends and inside,
+    /// each of those `values(r)` calls O(N) alone. Exact equality: the same ChaCha8 words and
+    /// the same arithmetic, so no tolerance.
+    #[test]
+    fn draws_are_the_rows_one_by_one() {
+        for kind in [
+            DesignKind::MonteCarlo,
+            DesignKind::Lhs,
+            DesignKind::Sobol,
+            DesignKind::Saltelli,
+        ] {
+            let sm = sampling(kind, 50);
+            let all = sm.draws();
+            assert_eq!(all.len(), sm.rows(), "{kind:?}");
+            for (r, row) in all.iter().enumerate() {
+                assert_eq!(*row, sm.values(r), "{kind:?} row {r}");
+            }
+        }
+        let n = 100_000;
+        let sm = sampling(DesignKind::Lhs, n);
+        let all = sm.draws();
+        assert_eq!(all.len(), n);
+        for r in [0, 1, 2, 12_345, n / 2, n - 2, n - 1] {
+            assert_eq!(all[r], sm.values(r), "row {r} of {n}");
+        }
+        // Still a Latin hypercube at that N: the uniform(0, 1) quantity is its u itself, and
+        // each of the N strata of width 1 / N holds exactly one sample.
+        let mut seen = vec![false; n];
+        for row in &all {
+            let stratum = (row[1] * n as f64) as usize;
+            assert!(!seen[stratum], "stratum {stratum} twice");
+            seen[stratum] = true;
+        }
+    }
 
     /// Row r depends on (seed, r, quantity) only: raising `samples` keeps every earlier row
     /// (Monte Carlo, Sobol', Saltelli); a Latin hypercube of another size is another set.
