@@ -113,3 +113,84 @@ fn launch_out_of_regime_exits_1_with_the_reason() {
     assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}{out}");
     assert!(!dir.join("h.csv").exists());
 }
+
+/// `inf` switches a regime check off (docs/REGIME.md), and only a regime limit takes it.
+/// The guideway of 3e5 N m^2 leaves the slope limit during the launch (0.1504 rad > 0.15,
+/// [`STUDY`]) and, later, the deflection limit (0.05006 l_g at t = 0.421 s, measured with
+/// the slope check off); with `regime.max_deflection_ratio = inf` in `[base]` and
+/// `regime.max_slope = inf` on an axis the same design is `ok`, and the axis value is `inf`
+/// in the table. `inf` elsewhere, `-inf` for a limit and `inf` for the
+/// arcsine limit (at most 1) are bad input: exit 2 naming the key, nothing run.
+#[test]
+fn inf_switches_a_regime_check_off() {
+    let tmp = TempDir::new().unwrap();
+    let dir = tmp.path();
+    fs::write(
+        dir.join("s.toml"),
+        "[base]\nn_v = 2\nn_g = 2\ne_g_i_g = 3e5\nregime.max_deflection_ratio = inf\n\n[[axis]]\nparam = \"regime.max_slope\"\nvalues = [0.15, inf]\n",
+    )
+    .unwrap();
+    let o = sweep(dir, &["check", "s.toml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "1"]);
+    let err = common::stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("1 ok, 0 failed, 1 out_of_regime, 0 invalid"),
+        "{err}"
+    );
+    let table: Json =
+        serde_json::from_str(&fs::read_to_string(dir.join("r/table.json")).unwrap()).unwrap();
+    let rows = table["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["status"], "out_of_regime", "{}", rows[0]);
+    assert!(
+        rows[0]["error"].as_str().unwrap().contains("slope"),
+        "{}",
+        rows[0]
+    );
+    assert_eq!(rows[1]["status"], "ok", "{}", rows[1]);
+    assert!(rows[1]["theta_deg"].is_f64(), "{}", rows[1]);
+    let csv = fs::read_to_string(dir.join("r/table.csv")).unwrap();
+    let ok = csv.lines().find(|l| l.contains(",ok,")).unwrap();
+    assert!(ok.split(',').any(|c| c == "inf"), "{csv}");
+    // A rerun resumes both records (the key of an infinite limit reads back).
+    let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "1"]);
+    assert_eq!(o.status.code(), Some(1), "{}", common::stderr(&o));
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(dir.join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(run["resumed"], 2, "{run}");
+
+    for (line, key, rule) in [
+        ("p_max = inf", "base.p_max", "only the regime limits"),
+        (
+            "regime.max_slope = -inf",
+            "base.regime.max_slope",
+            "not a finite number",
+        ),
+        (
+            "regime.max_asin_argument = inf",
+            "regime.max_asin_argument",
+            "<= 1",
+        ),
+        (
+            "regime.max_abs_theta = nan",
+            "base.regime.max_abs_theta",
+            "not a finite number",
+        ),
+    ] {
+        fs::write(dir.join("bad.toml"), format!("[base]\n{line}\n")).unwrap();
+        for args in [
+            &["check", "bad.toml"][..],
+            &["run", "bad.toml", "--out", "bad"],
+        ] {
+            let o = sweep(dir, args);
+            let err = common::stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{args:?} {line}: {err}");
+            assert!(
+                err.contains(key) && err.contains(rule),
+                "{args:?} {line}: {err}"
+            );
+            assert!(!dir.join("bad").exists(), "{line}: nothing run");
+        }
+    }
+}

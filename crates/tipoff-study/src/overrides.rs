@@ -332,13 +332,15 @@ pub(crate) fn model_preset(
     }
 }
 
-/// Merge a TOML table into a JSON object of parameters, checking every key.
+/// Merge a TOML table into a JSON object of parameters, checking every key. `path` is the
+/// dotted parameter path of `obj` (empty at the top), `prefix` its key for messages.
 fn merge(
     obj: &mut Map<String, Json>,
     table: &toml::Table,
     prefix: &str,
-    top: bool,
+    path: &str,
 ) -> Result<(), KeyError> {
+    let top = path.is_empty();
     if top {
         with_optional(obj);
     }
@@ -382,7 +384,7 @@ fn merge(
                     format!("expected a table of {}", fields.join(", ")),
                 ));
             };
-            merge(inner, t, &key, false)?;
+            merge(inner, t, &key, &join(path, k))?;
         } else {
             if v.is_table() || v.is_array() {
                 return Err(KeyError::new(
@@ -390,10 +392,36 @@ fn merge(
                     "expected a single value, not a table or array",
                 ));
             }
-            *slot = toml_to_json(v, &key)?;
+            *slot = param_value(&join(path, k), v, &key)?;
         }
     }
     Ok(())
+}
+
+/// The parameters that take `inf`: the regime limits, where it switches the check off
+/// (docs/REGIME.md). Every other number must be finite.
+pub(crate) const INF_PARAMS: [&str; 4] = [
+    "regime.max_deflection_ratio",
+    "regime.max_slope",
+    "regime.max_asin_argument",
+    "regime.max_abs_theta",
+];
+
+/// The JSON of a single value for the parameter at dotted `path`: [`toml_to_json`], except
+/// that `+inf` at one of [`INF_PARAMS`] is the string `"inf"` (how the solver writes an
+/// infinite regime limit in JSON); `-inf` and NaN stay refused as not finite. (`inf` for
+/// `regime.max_asin_argument` is then refused by the solver's rule, at most 1.)
+fn param_value(path: &str, v: &toml::Value, key: &str) -> Result<Json, KeyError> {
+    match v {
+        toml::Value::Float(f) if *f == f64::INFINITY && INF_PARAMS.contains(&path) => {
+            Ok(Json::from("inf"))
+        }
+        toml::Value::Float(f) if *f == f64::INFINITY => Err(KeyError::new(
+            key,
+            "inf is not a finite number (only the regime limits, regime.*, take inf: it switches their check off)",
+        )),
+        _ => toml_to_json(v, key),
+    }
 }
 
 /// Merge an override table without presets into the JSON form of parameters.
@@ -403,7 +431,7 @@ pub(crate) fn merge_table(
     prefix: &str,
 ) -> Result<(), KeyError> {
     let obj = json.as_object_mut().expect("Params is a JSON object");
-    merge(obj, table, prefix, true)
+    merge(obj, table, prefix, "")
 }
 
 /// Set one dotted parameter in the JSON form of parameters (no presets).
@@ -434,7 +462,7 @@ pub(crate) fn set_path(
             format!("`{path}` is a table, not a value"),
         ));
     }
-    *slot = toml_to_json(value, key)?;
+    *slot = param_value(path, value, key)?;
     Ok(())
 }
 
@@ -461,13 +489,13 @@ pub fn apply_table(
     let mut json = to_json(p);
     let obj = json.as_object_mut().expect("Params is a JSON object");
     if ignore.is_empty() {
-        merge(obj, table, prefix, true)?;
+        merge(obj, table, prefix, "")?;
     } else {
         let mut t = table.clone();
         for k in ignore {
             t.remove(*k);
         }
-        merge(obj, &t, prefix, true)?;
+        merge(obj, &t, prefix, "")?;
     }
     *p = from_json(json, prefix)?;
     Ok(())

@@ -57,14 +57,68 @@ use crate::param_error::{Num, ParamError};
 pub struct Regime {
     /// Largest elastic deflection of either beam relative to its length, `|w| / L` (-).
     /// Default 0.05.
+    #[cfg_attr(feature = "serde", serde(with = "limit"))]
     pub max_deflection_ratio: f64,
     /// Largest elastic slope `|dw/dx|` of either beam (rad). Default 0.15.
+    #[cfg_attr(feature = "serde", serde(with = "limit"))]
     pub max_slope: f64,
     /// Largest `|argument|` of the arcsines of the pitch formulations (-), in (0, 1] (1: only
     /// the arcsine's domain). Default 0.15.
+    #[cfg_attr(feature = "serde", serde(with = "limit"))]
     pub max_asin_argument: f64,
     /// Largest `|theta|`, the pitch angle of Eq. 2.27 (rad). Default 15 deg (0.2618 rad).
+    #[cfg_attr(feature = "serde", serde(with = "limit"))]
     pub max_abs_theta: f64,
+}
+
+/// A regime limit in serde formats without infinity (JSON): a finite limit is its number
+/// (so the JSON, and every resume key, of a finite limit is what it always was); `+inf`, the
+/// check switched off, is the string `"inf"` (JSON has no infinity: `serde_json` would write
+/// `null`, which reads back as no number). Reads a number or `"inf"`.
+#[cfg(feature = "serde")]
+mod limit {
+    use serde::{de, Deserializer, Serializer};
+    use std::fmt;
+
+    /// The string of an infinite limit.
+    pub(super) const INF: &str = "inf";
+
+    pub(super) fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if *v == f64::INFINITY {
+            s.serialize_str(INF)
+        } else {
+            s.serialize_f64(*v)
+        }
+    }
+
+    struct Limit;
+
+    impl de::Visitor<'_> for Limit {
+        type Value = f64;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a number or \"inf\" (the check switched off)")
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<f64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<f64, E> {
+            if v == INF {
+                Ok(f64::INFINITY)
+            } else {
+                Err(E::invalid_value(de::Unexpected::Str(v), &self))
+            }
+        }
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        d.deserialize_any(Limit)
+    }
 }
 
 impl Default for Regime {

@@ -40,9 +40,11 @@ pub enum AxisValue {
 }
 
 impl AxisValue {
-    /// The value as it appears in the table (number, string, or the set's label).
+    /// The value as it appears in the table (number, string, or the set's label; `inf`, a
+    /// regime check switched off, as the string `inf`, the parameters' JSON form of it).
     pub fn label(&self) -> Json {
         match self {
+            AxisValue::Value(toml::Value::Float(f)) if *f == f64::INFINITY => Json::from("inf"),
             AxisValue::Value(v) => overrides::toml_to_json(v, "").unwrap_or(Json::Null),
             AxisValue::Ratio(r) => {
                 serde_json::Number::from_f64(*r).map_or(Json::Null, Json::Number)
