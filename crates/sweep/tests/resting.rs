@@ -353,15 +353,16 @@ fn bad_resting_values_exit_2_naming_the_key() {
 }
 
 /// A design whose static equilibrium needs a resting shoe to pull (the CG 3.8 cm behind the
-/// front shoe on a soft, heavy guideway; `tipoff`'s tests/shoes.rs) is recorded as invalid
-/// with the solver's reason, beside a point that runs, and the run exits 1.
+/// front shoe on a soft, heavy guideway; `tipoff`'s tests/shoes.rs) breaks a rule of the
+/// model, found before anything runs (issue 23, item 4): with the default `on_invalid =
+/// "error"` both `sweep check` and `sweep run` refuse the study, exit 2, naming the point and
+/// where `shoes` was set, nothing run; with `on_invalid = "record"` check counts it invalid
+/// (as run will) and run records it as an invalid row with the solver's reason beside a point
+/// that runs, exit 1.
 #[test]
-fn a_design_that_does_not_rest_on_its_shoes_is_an_invalid_row() {
+fn a_design_that_does_not_rest_on_its_shoes_is_invalid_in_check_and_run() {
     let dir = TempDir::new().unwrap();
-    let study = write(
-        dir.path(),
-        "s.toml",
-        r#"
+    let body = r#"
 [base]
 e_v_i_v = 8939226.384278798
 rho_v_a_v = 200.73919526779252
@@ -384,8 +385,32 @@ values = [1.3476554039295918, 0.7]
 
 [outputs]
 columns = ["theta_deg", "lift_offs"]
-"#,
+"#;
+    let study = write(dir.path(), "s.toml", body);
+    let s = study.to_str().unwrap();
+    for args in [&["check", s][..], &["run", s, "--out", "out", "--quiet"]] {
+        let o = sweep(dir.path(), args);
+        let e = stderr(&o);
+        let cmd = args[0];
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {e}");
+        assert!(
+            e.contains("point 0 (r1_d = 1.3476554039295918) is invalid")
+                && e.contains("`shoes` set by base.shoes")
+                && e.contains("1 of 2 points are invalid"),
+            "{cmd}: {e}"
+        );
+        assert!(!dir.path().join("out").exists(), "{cmd}: nothing run");
+    }
+
+    let study = write(
+        dir.path(),
+        "r.toml",
+        &format!("[study]\non_invalid = \"record\"\n{body}"),
     );
+    let o = sweep(dir.path(), &["check", study.to_str().unwrap()]);
+    let e = format!("{}{}", stderr(&o), String::from_utf8_lossy(&o.stdout));
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(e.contains("1 of 2 points invalid"), "{e}");
     let o = sweep(
         dir.path(),
         &["run", study.to_str().unwrap(), "--out", "out", "--quiet"],

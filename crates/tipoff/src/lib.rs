@@ -102,4 +102,4 @@ pub use params::{
     TimeConvention, VehicleForm, DEFAULT_CHATTER_SPEED, DEFAULT_MAX_EVENTS, MAX_SAMPLES,
 };
 pub use regime::{Regime, Violation};
-pub use solve::{simulate, takeoff};
+pub use solve::{check_rest, simulate, takeoff};

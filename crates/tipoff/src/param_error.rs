@@ -46,6 +46,12 @@ impl Shown for f64 {
     }
 }
 
+impl Shown for String {
+    fn shown(self) -> String {
+        self
+    }
+}
+
 impl Shown for usize {
     fn shown(self) -> String {
         self.to_string()

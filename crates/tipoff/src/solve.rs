@@ -20,7 +20,7 @@ use diffsol::{
 use diffsol_la::{Matrix, Vector};
 
 use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
-use crate::error::{OutOfRegime, SolveError};
+use crate::error::{OutOfRegime, ParamError, SolveError};
 use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
 use crate::output::{Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary};
@@ -274,6 +274,37 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
         .then(|| Screen::new(sys.nstates()));
     let mut rec = Recorder::new(None, screen, params.regime.max_abs_theta);
     run(params, &sys, &mut rec)
+}
+
+/// Whether a launch of `params` (valid: [`Params::validate`] passed) can start on its shoes:
+/// with a resting shoe ([`crate::ShoeKind::Resting`]), the static initial equilibrium
+/// (Sec. 2.2) must not need that shoe to pull the vehicle onto the guideway -- the rule
+/// whose breach [`takeoff`] reports as [`SolveError::NotAtRest`], here as the
+/// [`ParamError`] of field `shoes` without integrating anything (the modes and the static
+/// balance only; at most a few milliseconds for N = 10 modes a beam). Always `Ok` with
+/// captive shoes (nothing computed), and when the static start itself fails (the launch
+/// reports that as it always did: out of regime, or an equilibrium that does not converge).
+pub fn check_rest(params: &Params) -> Result<(), ParamError> {
+    if !params.shoes.any_resting() {
+        return Ok(());
+    }
+    let sys = System::new(params);
+    let Ok(z0) = static_start(&sys) else {
+        return Ok(());
+    };
+    let mut scratch = sys.scratch();
+    let Ok(start) = sample_or_err(&sys, 0.0, &z0, Stage::captive(Phase::TwoShoe), &mut scratch)
+    else {
+        return Ok(());
+    };
+    match check_at_rest(params, &start) {
+        Err(e @ SolveError::NotAtRest { shoe, .. }) => Err(ParamError::new(
+            "shoes",
+            format!("resting ({shoe} shoe)"),
+            e.to_string(),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// True for the methods whose dense output is diffsol's cubic Hermite (no continuous

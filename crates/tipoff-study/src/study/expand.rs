@@ -54,7 +54,12 @@ impl Builder<'_> {
             let params_json = serde_json::to_string(&params).expect("Params serialises");
             let params_sha256 = sha256_hex(params_json.as_bytes());
             plan_hasher.update(params_sha256.as_bytes());
-            let invalid = params.validate().err();
+            // The parameters' rules, then (resting shoes) the rule of the static start:
+            // the vehicle rests on its shoes. Both are found here, before anything runs.
+            let invalid = params
+                .validate()
+                .and_then(|()| tipoff::check_rest(&params))
+                .err();
             points.push(Point {
                 index,
                 sample: e.sampling.map(|_| row),
