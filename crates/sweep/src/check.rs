@@ -41,7 +41,8 @@ impl Lines {
 /// `[outputs]`): a parameter file for `sweep launch`. Unreadable or malformed files are left
 /// to the study reader, whose errors name the problem.
 fn is_parameter_file(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(text) = tipoff_study::input::read_text(path, tipoff_study::input::MAX_STUDY_BYTES)
+    else {
         return false;
     };
     let Ok(table) = text.parse::<toml::Table>() else {

@@ -233,3 +233,113 @@ fn bad_motor_files_exit_2_naming_file_and_line() {
         "{e}"
     );
 }
+
+/// `sweep ARGS` in `cwd` under a 2 GB address-space limit (`ulimit -v`), killed after
+/// `secs` seconds: `None` if it was still running then (it hung), else its exit code and
+/// stderr. Before issue 23 a FIFO named `x.eng` hung `sweep check` forever and a `.eng`
+/// symlinked to `/dev/zero` read until memory ran out.
+fn bounded(cwd: &std::path::Path, args: &[&str], secs: u64) -> Option<(Option<i32>, String)> {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let mut child = Command::new("bash")
+        .arg("-c")
+        .arg("ulimit -v 2000000 && exec \"$0\" \"$@\"")
+        .arg(common::BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("RUST_BACKTRACE")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let end = Instant::now() + Duration::from_secs(secs);
+    while Instant::now() < end {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+            return Some((status.code(), err));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    None
+}
+
+/// Only regular files are read, within caps (issue 23, item 1): a FIFO named `.eng`, a `.eng`
+/// that is a symlink to `/dev/zero`, a motor file above the byte cap (1 MiB) or with
+/// more than 10,000 points, and a study file that is a FIFO or `/dev/zero`: each refused with
+/// exit 2 naming the file and the rule, within 20 s (a refusal takes milliseconds; the
+/// margin is for a loaded machine) and under a 2 GB memory limit, nothing run.
+#[cfg(unix)]
+#[test]
+fn motor_and_study_files_are_regular_files_within_caps() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    let mkfifo = |name: &str| {
+        let s = std::process::Command::new("mkfifo")
+            .arg(d.join(name))
+            .status()
+            .unwrap();
+        assert!(s.success());
+    };
+    mkfifo("fifo.eng");
+    std::os::unix::fs::symlink("/dev/zero", d.join("zero.eng")).unwrap();
+    // 1 MiB of comment lines after a valid curve: one byte too many.
+    let mut big = ENG.to_string();
+    while big.len() < (1 << 20) + 1 {
+        big.push_str(";  padding padding padding padding padding padding padding padding\n");
+    }
+    big.truncate((1 << 20) + 1);
+    big.push('\n');
+    write(d, "big.eng", &big);
+    // 10,001 points in 10,001 short lines (~130 KB, under the byte cap).
+    let mut many = String::from("T1 100 500 0 20.0 30.0 test\n");
+    for i in 0..=10_000 {
+        many.push_str(&format!("{} 60000\n", 0.001 * f64::from(i + 1)));
+    }
+    write(d, "many.eng", &many);
+    for (file, rule) in [
+        ("fifo.eng", "not a regular file (a FIFO)"),
+        ("zero.eng", "not a regular file (a character device)"),
+        ("big.eng", "above the cap of 1048576 bytes"),
+        ("many.eng", "line 10002: more than 10000 points"),
+    ] {
+        write(
+            d,
+            "s.toml",
+            &format!("[base]\n{SMALL}thrust_curve = \"{file}\"\n"),
+        );
+        for args in [&["check", "s.toml"][..], &["run", "s.toml", "--out", "r"]] {
+            let cmd = args[0];
+            let (code, err) = bounded(d, args, 20)
+                .unwrap_or_else(|| panic!("{cmd} with {file}: still running after 20 s"));
+            assert_eq!(code, Some(2), "{cmd} {file}: {err}");
+            assert!(
+                err.contains("base.thrust_curve") && err.contains(file) && err.contains(rule),
+                "{cmd} {file}: {err}"
+            );
+            assert!(!d.join("r").exists(), "{cmd} {file}: nothing run");
+        }
+    }
+    // The study file itself.
+    mkfifo("fifo.toml");
+    std::os::unix::fs::symlink("/dev/zero", d.join("zero.toml")).unwrap();
+    for (file, rule) in [
+        ("fifo.toml", "not a regular file (a FIFO)"),
+        ("zero.toml", "not a regular file (a character device)"),
+    ] {
+        for args in [
+            vec!["check", file],
+            vec!["run", file, "--out", "r"],
+            vec!["launch", file, "--out", "h.csv"],
+        ] {
+            let (code, err) = bounded(d, &args, 20)
+                .unwrap_or_else(|| panic!("{args:?}: still running after 20 s"));
+            assert_eq!(code, Some(2), "{args:?}: {err}");
+            assert!(err.contains(file) && err.contains(rule), "{args:?}: {err}");
+        }
+    }
+    assert!(!d.join("r").exists() && !d.join("h.csv").exists());
+}

@@ -39,9 +39,11 @@ pub struct LaunchInput {
 
 /// Read, resolve and validate a parameter file.
 pub fn load(path: &Path) -> Result<LaunchInput, StudyError> {
-    let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-        path: path.to_path_buf(),
-        source,
+    let text = crate::input::read_text(path, crate::input::MAX_STUDY_BYTES).map_err(|source| {
+        StudyError::Read {
+            path: path.to_path_buf(),
+            source,
+        }
     })?;
     parse(&text, path)
 }

@@ -63,6 +63,7 @@ mod digest;
 pub mod error;
 pub mod evaluate;
 mod export;
+pub mod input;
 pub mod launch;
 mod motor;
 pub mod outputs;

@@ -11,7 +11,9 @@
 //! A curve whose first point is later than `t = 0` starts at `(0, 0)` (inserted). Refused,
 //! naming the file and the line: a line that is not two numbers, a negative time or thrust,
 //! times not increasing, fewer than two points; and, in the table naming the file, `p_max` or
-//! `t_b` (they describe the ramp a curve replaces). The resolved table holds the curve itself
+//! `t_b` (they describe the ramp a curve replaces); a file that is not a regular file (a FIFO,
+//! a device such as `/dev/zero` behind a symlink: [`crate::input`]), larger than
+//! [`MAX_MOTOR_BYTES`] or with more than [`MAX_MOTOR_POINTS`] points. The resolved table holds the curve itself
 //! (`thrust_curve = { points = [[t, P], ...] }`), so the parameters' JSON, and with it a
 //! sweep's resume key, changes when the file's curve does. The thrust factor
 //! `thrust_scale` and the rail stop `rail_stop` are ordinary parameters
@@ -26,6 +28,15 @@ use crate::text::join;
 
 /// The parameter key naming a motor file.
 pub const KEY: &str = "thrust_curve";
+
+/// The largest motor file read (bytes): 1 MiB. A static-fire curve of 3,001 points is
+/// ~50 KB; the cap leaves twenty times that, comments included.
+pub const MAX_MOTOR_BYTES: u64 = 1 << 20;
+
+/// The most points a motor curve may have: 10,000 (a 3,001-point static-fire curve, sampled
+/// at 1 kHz over 3 s, is the largest realistic one). Every point of a study carries the curve
+/// in its parameters, so the cap bounds what a study holds per point.
+pub const MAX_MOTOR_POINTS: usize = 10_000;
 
 /// The RASP header of an `.eng` file.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -182,6 +193,12 @@ impl Reader {
                 ));
             }
         }
+        if self.points.len() >= MAX_MOTOR_POINTS {
+            return Err(err(
+                line,
+                format!("more than {MAX_MOTOR_POINTS} points, the cap of a motor curve"),
+            ));
+        }
         self.points.push([t, f]);
         self.lines.push(line);
         Ok(())
@@ -260,7 +277,7 @@ pub fn load(given: &str, dir: &Path) -> Result<Motor, String> {
             ))
         }
     };
-    let bytes = std::fs::read(&path)
+    let bytes = crate::input::read_bytes(&path, MAX_MOTOR_BYTES)
         .map_err(|e| format!("cannot read motor file {}: {e}", path.display()))?;
     let text = String::from_utf8_lossy(&bytes);
     let (header, points, lines) =

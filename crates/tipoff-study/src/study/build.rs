@@ -26,10 +26,13 @@ use crate::text::excerpt;
 impl Plan {
     /// Read, check and expand a study file.
     pub fn from_file(path: &Path) -> Result<Plan, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::input::read_text(path, crate::input::MAX_STUDY_BYTES).map_err(|source| {
+                StudyError::Read {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
         Plan::from_str(&text, path)
     }
 
