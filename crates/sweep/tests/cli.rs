@@ -638,19 +638,19 @@ fn assert_check_refuses_as_run_does(dir: &Path, study: &Path, needles: &[&str]) 
 #[test]
 fn check_refuses_a_study_name_that_cannot_name_the_results_directory() {
     let t = TempDir::new().unwrap();
-    // A 10 MB name cannot name results/<name> ("File name too long"): check and run refuse
-    // it alike.
+    // A 4 MB name (under the 8 MiB cap of a study file) cannot name results/<name> ("File
+    // name too long"): check and run refuse it alike.
     let study = write(
         t.path(),
         "long.toml",
-        &format!("[study]\nname = \"{}\"\n{SMALL}", "n".repeat(10 << 20)),
+        &format!("[study]\nname = \"{}\"\n{SMALL}", "n".repeat(4 << 20)),
     );
     assert_check_refuses_as_run_does(
         t.path(),
         &study,
         &[
             "long.toml: `study.name`: `[study] name` `nnnn",
-            "... (10485760 bytes)` has 10485760 bytes, at most 255 are allowed",
+            "... (4194304 bytes)` has 4194304 bytes, at most 255 are allowed",
         ],
     );
     let check = sweep(t.path(), &["check", study.to_str().unwrap()]);
@@ -1211,4 +1211,131 @@ fn check_reads_a_parameter_file() {
     let l = sweep(t.path(), &["launch", bad.to_str().unwrap()]);
     assert_eq!(l.status.code(), Some(2));
     assert_eq!(stderr(&l), err, "check and launch refuse it alike");
+}
+
+/// Oversized input is refused before it is worked through (issue 23, item 5): a study file
+/// above the 8 MiB cap (`tipoff_study::input::MAX_STUDY_BYTES`) is not parsed at all; an
+/// axis listing more values than the study's cap on points is refused before any value is
+/// type-checked (2 x 10^6 values: 19.9 s before, 3.4 s after, the TOML parse; measured, not
+/// asserted); an unknown key of 1 MiB gets its "unknown parameter" without a suggestion
+/// search over its whole length (1.66 s before, 0.07 s after; measured) and a message that
+/// does not repeat it. Each exit 2 naming the key or file, under a 1 GB address-space limit.
+#[test]
+fn oversized_input_is_refused_early() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    let limited = |args: &[&str]| {
+        let o = Command::new("bash")
+            .arg("-c")
+            .arg("ulimit -v 1000000 && exec \"$0\" \"$@\"")
+            .arg(BIN)
+            .args(args)
+            .current_dir(d)
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .unwrap();
+        (o.status.code(), stderr(&o))
+    };
+    let values = |n: usize| vec!["8.0"; n].join(", ");
+    // 8 MiB + ~1 MB: two axes of 500,000 values each would pass the cap on points only
+    // sharded; the file is refused by its size first.
+    let big = format!(
+        "[study]\nmax_points = 1000000\n[[axis]]\nparam = \"l_g\"\nvalues = [{}]\n",
+        values(1_800_000)
+    );
+    assert!(big.len() > 8 << 20);
+    write(d, "big.toml", &big);
+    let (code, err) = limited(&["check", "big.toml"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("big.toml") && err.contains("above the cap of 8388608 bytes"),
+        "{err}"
+    );
+
+    write(
+        d,
+        "long.toml",
+        &format!("[[axis]]\nparam = \"l_g\"\nvalues = [{}]\n", values(20_001)),
+    );
+    for args in [
+        &["check", "long.toml"][..],
+        &["run", "long.toml", "--out", "r"],
+    ] {
+        let (code, err) = limited(args);
+        assert_eq!(code, Some(2), "{err}");
+        assert!(
+            err.contains("`axis[0].values`")
+                && err.contains("20001 values, more than the study's cap of 20000 points"),
+            "{err}"
+        );
+    }
+
+    write(
+        d,
+        "key.toml",
+        &format!("[base]\n{} = 1\n", "a".repeat(1 << 20)),
+    );
+    let (code, err) = limited(&["check", "key.toml"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("unknown parameter") && err.len() < 2000,
+        "{} bytes",
+        err.len()
+    );
+    assert!(!d.join("r").exists());
+}
+
+/// A study name that a command line would read as an option (`--force`, from `name` or the
+/// file stem) is refused, exit 2 naming `study.name` (issue 23, item 7): it would name the
+/// results directory `results/--force`.
+#[test]
+fn a_study_name_may_not_start_with_a_dash() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "s.toml",
+        &format!("[study]\nname = \"--force\"\n{SMALL}"),
+    );
+    write(d, "-x.toml", SMALL);
+    for args in [
+        &["check", "s.toml"][..],
+        &["run", "s.toml"],
+        &["check", "--", "-x.toml"],
+    ] {
+        let o = sweep(d, args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("must not start with `-`"), "{args:?}: {err}");
+    }
+    assert!(!d.join("results").exists());
+}
+
+/// Set labels that a spreadsheet would run as formulas go into `table.csv` with a `'` before
+/// them (OWASP, "CSV Injection"; issue 23, item 7); `table.json` keeps them as given, and a
+/// label without a formula start is untouched.
+#[test]
+fn csv_cells_that_look_like_formulas_are_neutralised() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    let study = write(
+        d,
+        "s.toml",
+        &format!(
+            "{SMALL}[[axis]]\nname = \"variant\"\nsets = [{{ label = \"=HYPERLINK(\\\"http://x\\\")\", l_g = 8.0 }}, {{ label = \"@SUM(A1)\", l_g = 9.0 }}, {{ label = \"plain\", l_g = 10.0 }}]\n"
+        ),
+    );
+    let o = run_study(d, &study, "r", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = fs::read_to_string(d.join("r/table.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(csv.as_bytes());
+    let labels: Vec<String> = r.records().map(|x| x.unwrap()[1].to_string()).collect();
+    assert_eq!(
+        labels,
+        ["'=HYPERLINK(\"http://x\")", "'@SUM(A1)", "plain"],
+        "{csv}"
+    );
+    let table: Json =
+        serde_json::from_str(&fs::read_to_string(d.join("r/table.json")).unwrap()).unwrap();
+    assert_eq!(table["rows"][0]["variant"], "=HYPERLINK(\"http://x\")");
 }

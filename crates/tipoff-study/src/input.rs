@@ -18,9 +18,12 @@ use std::fs::File;
 use std::io::{self, Read};
 use std::path::Path;
 
-/// The largest study or parameter file read (bytes): 16 MiB, a thousand times the largest
-/// shipped study and room for explicit `values` arrays far beyond the point caps.
-pub const MAX_STUDY_BYTES: u64 = 16 << 20;
+/// The largest study or parameter file read (bytes): 8 MiB, five hundred times the largest
+/// shipped study, room for an explicit `values` array of 200 000 numbers of 17 digits
+/// (the most points one process launches), and a bound on what parsing costs: the TOML of
+/// a 10 MB `values` array takes ~0.5 GB and ~3 s to parse (measured, issue 23), so 8 MiB
+/// keeps a study file's parse under ~0.4 GB whatever it holds.
+pub const MAX_STUDY_BYTES: u64 = 8 << 20;
 
 /// Why a file is not read.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

@@ -19,7 +19,7 @@ use std::sync::OnceLock;
 use serde_json::{Map, Value as Json};
 use tipoff::{Model, Params, Rigid};
 
-use crate::text::{join, num};
+use crate::text::{excerpt, join, num};
 
 /// Preset key: one of the paper's models.
 pub const MODEL_KEY: &str = "model";
@@ -248,14 +248,27 @@ pub(crate) fn parameter_names() -> Vec<String> {
     out
 }
 
-/// The closest of `candidates` to `name`, if reasonably close.
+/// The most edits a suggestion may be from the name given.
+const SUGGEST_MAX_DISTANCE: usize = 3;
+
+/// The closest of `candidates` to `name`, if reasonably close (at most 2 edits, or 3 for a
+/// name longer than 5 characters: Damerau-Levenshtein).
+///
+/// Bounded: a candidate whose length differs from the name's by more than 3 characters is
+/// more than 3 edits away (each edit changes the length by at most one), so it is not
+/// compared at all, and the distance of the others costs at most `(m + 3) m` steps for a
+/// candidate of `m` characters, whatever the name's length (a 10 MB key took 19 s before).
 pub(crate) fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let len = name.chars().count();
     let best = candidates
         .into_iter()
+        .filter(|c| c.chars().count().abs_diff(len) <= SUGGEST_MAX_DISTANCE)
         .map(|c| (strsim::damerau_levenshtein(name, c), c))
         .min();
     match best {
-        Some((d, c)) if d <= 2 || (d <= 3 && name.len() > 5) => format!(" (did you mean `{c}`?)"),
+        Some((d, c)) if d <= 2 || (d <= SUGGEST_MAX_DISTANCE && name.len() > 5) => {
+            format!(" (did you mean `{c}`?)")
+        }
         _ => String::new(),
     }
 }
@@ -372,7 +385,7 @@ fn merge(
                 names.extend([MODEL_KEY, RIGID_KEY]);
             }
             return Err(KeyError::new(
-                &key,
+                excerpt(&key),
                 format!("unknown parameter{}", suggest(k, names)),
             ));
         };

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use tipoff::Params;
 
+use super::caps::{DEFAULT_MAX_POINTS, SHARDED_MAX_POINTS};
 use super::check::Builder;
 use super::design::DesignSpec;
 use super::expand::{resume_sha256, Expansion};
@@ -172,6 +173,7 @@ impl Builder<'_> {
         base: &Params,
         base_fields: &[String],
     ) -> Result<(Vec<Axis>, Vec<Dim>), StudyError> {
+        self.axis_lengths(file)?;
         let axes = file
             .axis
             .iter()
@@ -182,6 +184,40 @@ impl Builder<'_> {
         self.axis_names(&axes)?;
         let dims = self.dims(&file.axis, &axes, file.study.combine)?;
         Ok((axes, dims))
+    }
+
+    /// Refuse an axis that lists more values or sets than the study's cap on points, before
+    /// any value is checked: such an axis alone puts the grid above the cap (every other
+    /// axis has at least one value), which [`Builder::grid_size`] would refuse only after
+    /// every value had been type-checked (50 MB of `values` took 88 s and 2.6 GB). An invalid
+    /// `max_points` is left to `grid_size`, which names it.
+    fn axis_lengths(&self, file: &StudyFile) -> Result<(), StudyError> {
+        let cap = match file.study.max_points {
+            Some(m) if m == 0 || m > SHARDED_MAX_POINTS => return Ok(()),
+            Some(m) => m,
+            None => DEFAULT_MAX_POINTS,
+        };
+        for (a, spec) in file.axis.iter().enumerate() {
+            let lists = [
+                (
+                    "values",
+                    spec.values
+                        .as_ref()
+                        .and_then(|v| v.as_array())
+                        .map(Vec::len),
+                ),
+                ("sets", spec.sets.as_ref().map(Vec::len)),
+            ];
+            for (what, n) in lists {
+                if let Some(n) = n.filter(|&n| n > cap) {
+                    return Err(self.err(
+                        format!("axis[{a}].{what}"),
+                        format!("{n} {what}, more than the study's cap of {cap} points (study.max_points) allows: the grid would exceed it"),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// `[study] name`, or the file stem; it must pass [`name_rule_broken`].

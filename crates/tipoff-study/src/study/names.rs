@@ -29,6 +29,7 @@ pub fn name_rule_broken(name: &str) -> Option<String> {
         (name.is_empty(), format!("must not be empty ({why})")),
         (!name.chars().all(portable), format!("must be letters, digits, `_`, `-`, `.` ({why})")),
         (name.starts_with('.'), format!("must not start with `.` ({why}: `.`, `..` or hidden)")),
+        (name.starts_with('-'), format!("must not start with `-` ({why}, which a command line would read as an option: `results/--force`)")),
         (name.len() > MAX_NAME_BYTES, format!("has {} bytes, at most {MAX_NAME_BYTES} are allowed ({why}, and a file name has at most {MAX_NAME_BYTES} bytes)", name.len())),
     ];
     rules
