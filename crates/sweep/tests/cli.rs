@@ -1339,3 +1339,58 @@ fn csv_cells_that_look_like_formulas_are_neutralised() {
         serde_json::from_str(&fs::read_to_string(d.join("r/table.json")).unwrap()).unwrap();
     assert_eq!(table["rows"][0]["variant"], "=HYPERLINK(\"http://x\")");
 }
+
+/// A resumed `ok` record is re-checked (issue 23, item 6): one edited to theta = 123 deg and
+/// t_r = -5 s (outside the regime's 15 deg, and before t_f) is not tabulated; the rerun says
+/// so, counts it in `run.json` (`rejected_records`), drops it from `points.jsonl` and
+/// launches its point again, whose row then equals the first run's.
+#[test]
+fn an_edited_ok_record_is_rechecked_on_resume() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    let study = write(
+        d,
+        "s.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0]\n"),
+    );
+    let o = run_study(d, &study, "r", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first = fs::read_to_string(d.join("r/table.csv")).unwrap();
+    let points = fs::read_to_string(d.join("r/points.jsonl")).unwrap();
+    let edited: Vec<String> = points
+        .lines()
+        .map(|l| {
+            let mut r: Json = serde_json::from_str(l).unwrap();
+            if r["index"] == 1 {
+                r["outputs"]["theta_deg"] = Json::from(123.0);
+                r["outputs"]["t_r"] = Json::from(-5.0);
+            }
+            r.to_string()
+        })
+        .collect();
+    fs::write(d.join("r/points.jsonl"), edited.join("\n") + "\n").unwrap();
+    let o = sweep(
+        d,
+        &["run", study.to_str().unwrap(), "--out", "r", "--jobs", "1"],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("WARNING: 1 record(s) read back break the model's rules")
+            && err.contains("point 1: theta_deg = 123 is outside the regime (|theta| <= 15 deg)"),
+        "{err}"
+    );
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(d.join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(
+        (&run["rejected_records"], &run["resumed"]),
+        (&Json::from(1), &Json::from(1)),
+        "{run}"
+    );
+    assert_eq!(fs::read_to_string(d.join("r/table.csv")).unwrap(), first);
+    let points = fs::read_to_string(d.join("r/points.jsonl")).unwrap();
+    assert!(
+        !points.contains("123.0") && points.lines().count() == 2,
+        "{points}"
+    );
+}

@@ -316,6 +316,84 @@ pub struct PointRecord {
     pub derived: Map<String, Json>,
 }
 
+/// Why an `ok` record read back from a points file cannot be an `ok` result, if it cannot:
+/// the checks a launch passed when the record was written, redone on what the record says
+/// (an edited or damaged line, issue 23). Other statuses are not results and pass.
+///
+/// Of the outputs the record holds (an evaluator other than the solver may give others):
+/// - `|theta_deg|` and `max_abs_theta_deg` within the point's `regime.max_abs_theta` (in
+///   degrees, with a relative margin of 1e-12 for the radian-to-degree rounding of a value
+///   the regime check passed at its limit);
+/// - `0 < t_f <= t_r` (the front shoe leaves before the rear; both times positive).
+///
+/// JSON holds no NaN or infinity, so every number read is finite already.
+pub fn recheck(rec: &PointRecord, plan: &Plan) -> Option<String> {
+    if rec.status != Status::Ok {
+        return None;
+    }
+    let out = rec.outputs.as_ref()?;
+    let get = |name: &str| out.get(name).and_then(Json::as_f64);
+    let limit = plan
+        .points
+        .get(rec.index)
+        .map_or(tipoff::Regime::default().max_abs_theta, |p| {
+            p.params.regime.max_abs_theta
+        })
+        .to_degrees()
+        * (1.0 + 1e-12);
+    for (name, v) in [
+        ("theta_deg", get("theta_deg")),
+        ("max_abs_theta_deg", get("max_abs_theta_deg")),
+    ] {
+        if let Some(v) = v.filter(|v| v.abs() > limit) {
+            return Some(format!(
+                "{name} = {} is outside the regime (|theta| <= {} deg)",
+                crate::text::num(v),
+                crate::text::num(crate::axis::round15(limit / (1.0 + 1e-12)))
+            ));
+        }
+    }
+    if let (Some(t_f), Some(t_r)) = (get("t_f"), get("t_r")) {
+        if !(t_f > 0.0 && t_f <= t_r) {
+            return Some(format!(
+                "t_f = {} s and t_r = {} s break 0 < t_f <= t_r",
+                crate::text::num(t_f),
+                crate::text::num(t_r)
+            ));
+        }
+    }
+    None
+}
+
+/// Records read back that fail [`recheck`]: how many, and the first one's reason.
+#[derive(Clone, Debug, Default)]
+pub struct Rejected {
+    /// How many.
+    pub count: usize,
+    /// The first one: its grid index and why.
+    pub first: Option<(usize, String)>,
+}
+
+impl Rejected {
+    /// Whether `rec` passes [`recheck`]; counted here if not.
+    pub fn passes(&mut self, rec: &PointRecord, plan: &Plan) -> bool {
+        let Some(why) = recheck(rec, plan) else {
+            return true;
+        };
+        self.count += 1;
+        self.first.get_or_insert((rec.index, why));
+        false
+    }
+
+    /// Add the rejections of another file.
+    pub fn add(&mut self, other: Rejected) {
+        self.count += other.count;
+        if self.first.is_none() {
+            self.first = other.first;
+        }
+    }
+}
+
 /// Derived quantities of a parameter set, as recorded and tabulated.
 pub fn derived(p: &Params) -> Map<String, Json> {
     [

@@ -38,7 +38,7 @@ use crate::atomic::{remove_if_exists, write_atomic};
 use crate::error::RunError;
 use crate::evaluate::{self, Evaluate, Solver};
 use crate::export;
-use crate::record::{Kept, PointRecord, Totals};
+use crate::record::{Kept, PointRecord, Rejected, Totals};
 use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table;
 pub use files::{results_files, POINTS_FILE, RUN_FILE};
@@ -159,6 +159,8 @@ struct Found {
     stale: usize,
     /// Whether an incomplete last line was cut off.
     truncated_tail: bool,
+    /// Records read back that failed the re-check (`record::recheck`), not resumed.
+    rejected: Rejected,
     /// What folding the shards' record files found.
     folded: shard::Folded,
 }
@@ -286,6 +288,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             records: resumed.records,
             stale: resumed.stale,
             truncated_tail: resumed.truncated_tail,
+            rejected: resumed.rejected,
             folded: shard::Folded::default(),
         };
         match self.part {
@@ -295,12 +298,17 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
                 let wanted: HashSet<&str> =
                     self.own.iter().map(|&i| self.keys[i].as_str()).collect();
                 let merged = dir.join(POINTS_FILE);
-                shard::read_into(self.plan, &wanted, &merged, &mut found.records)?;
+                let (_, _, rejected) =
+                    shard::read_into(self.plan, &wanted, &merged, &mut found.records)?;
+                found.rejected.add(rejected);
             }
             _ => {
                 let (plan, keys) = (self.plan, &self.keys);
                 found.folded = shard::fold(plan, keys, dir, &self.points_path, &mut found.records)?;
                 found.stale += found.folded.stale;
+                found
+                    .rejected
+                    .add(std::mem::take(&mut found.folded.rejected));
             }
         }
         Ok(found)
@@ -351,6 +359,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             to_compute: work.todo.len(),
             stale: found.stale,
             truncated_tail: found.truncated_tail,
+            rejected: found.rejected.clone(),
             part: self.part,
             folded: found.folded.files,
         }

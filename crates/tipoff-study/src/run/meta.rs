@@ -7,7 +7,7 @@ use super::files::POINTS_FILE;
 use super::launches::LaunchTimes;
 use super::lock;
 use super::options::{Part, RunOptions};
-use crate::record::{SolverId, Totals};
+use crate::record::{Rejected, SolverId, Totals};
 use crate::study::Plan;
 
 /// The contents of `run.json`: what this run found and, once it is done, what it did.
@@ -21,6 +21,8 @@ pub(super) struct RunMeta<'a> {
     pub(super) to_compute: usize,
     pub(super) stale: usize,
     pub(super) truncated_tail: bool,
+    /// Records read back that failed the re-check, not resumed.
+    pub(super) rejected: Rejected,
     pub(super) part: Part,
     /// Shard record files folded into `points.jsonl`.
     pub(super) folded: usize,
@@ -40,6 +42,12 @@ impl RunMeta<'_> {
         let mut notes = String::new();
         if self.truncated_tail {
             notes.push_str("; dropped the incomplete last line of an interrupted run");
+        }
+        if let Some((index, why)) = &self.rejected.first {
+            notes.push_str(&format!(
+                "; WARNING: {} record(s) read back break the model's rules (edited or damaged; the first, point {index}: {why}): dropped, their points run again",
+                self.rejected.count
+            ));
         }
         if self.stale > 0 {
             notes.push_str(&format!(
@@ -88,6 +96,7 @@ impl RunMeta<'_> {
             "to_compute": self.to_compute,
             "stale_ignored": self.stale,
             "truncated_tail_dropped": self.truncated_tail,
+            "rejected_records": self.rejected.count,
             "finished": null,
         });
         match self.part {

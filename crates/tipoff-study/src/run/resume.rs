@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::shard;
 use crate::error::RunError;
-use crate::record::{self, Kept};
+use crate::record::{self, Kept, Rejected};
 use crate::study::Plan;
 
 /// What an earlier run left in `points.jsonl` that this run can use.
@@ -18,11 +18,15 @@ pub(super) struct Resumed {
     pub(super) stale: usize,
     /// Whether an incomplete last line was cut off.
     pub(super) truncated_tail: bool,
+    /// `ok` records that fail [`record::recheck`] (edited or damaged), dropped from the file:
+    /// their points run again.
+    pub(super) rejected: Rejected,
 }
 
 /// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones (what a
-/// run needs of them, [`Kept`]), cut off an incomplete last line, and rewrite the file without
-/// the records of another solver build.
+/// run needs of them, [`Kept`]) that pass [`record::recheck`], cut off an incomplete last
+/// line, and rewrite the file without the records of another solver build and the rejected
+/// ones (their points run again; the run says so, and `run.json` counts them).
 pub(super) fn resume(
     plan: &Plan,
     keys: &[String],
@@ -33,6 +37,7 @@ pub(super) fn resume(
         records: HashMap::new(),
         stale: 0,
         truncated_tail: false,
+        rejected: Rejected::default(),
     };
     let mut other_plan: Option<(String, String)> = None;
     let scanned = record::scan_points(points_path, |rec, at| {
@@ -40,7 +45,7 @@ pub(super) fn resume(
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
         } else if !wanted.contains(rec.key.as_str()) {
             out.stale += 1;
-        } else if !out.records.contains_key(&rec.key) {
+        } else if !out.records.contains_key(&rec.key) && out.rejected.passes(&rec, plan) {
             let key = rec.key.clone();
             out.records.insert(key, Kept::of(rec, plan, at));
         }
@@ -65,8 +70,8 @@ pub(super) fn resume(
         f.set_len(scanned.valid_len)
             .map_err(RunError::io("truncate", points_path))?;
     }
-    if out.stale > 0 {
-        // Keep only the records of this solver build.
+    if out.stale > 0 || out.rejected.count > 0 {
+        // Keep only the records of this solver build that pass the re-check.
         shard::write_records(points_path, &mut out.records)?;
     }
     Ok(out)

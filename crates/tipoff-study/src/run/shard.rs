@@ -33,7 +33,7 @@ use serde_json::Value as Json;
 
 use crate::atomic::{remove_if_exists, AtomicFile};
 use crate::error::RunError;
-use crate::record::{self, Kept, LineAt};
+use crate::record::{self, Kept, LineAt, Rejected};
 use crate::study::Plan;
 
 /// Shard `index` of `count` (0-based).
@@ -200,16 +200,18 @@ pub fn first_of_key(keys: &[String]) -> Vec<usize> {
 /// Add the wanted records of a points file to `records` without modifying the file (the first
 /// record of a key wins; a truncated last line is ignored; unwanted records are never held, and
 /// of the wanted ones only what a run needs, [`Kept`]). Records of another plan are an error;
-/// the others not wanted (another solver build's, or another shard's) are counted and skipped.
-/// Returns (read, skipped).
+/// the others not wanted (another solver build's, or another shard's) are counted and skipped,
+/// and so are `ok` records that fail [`record::recheck`] (their points run again).
+/// Returns (read, skipped, rejected).
 pub fn read_into(
     plan: &Plan,
     wanted: &HashSet<&str>,
     path: &Path,
     records: &mut HashMap<String, Kept>,
-) -> Result<(usize, usize), RunError> {
+) -> Result<(usize, usize, Rejected), RunError> {
     let mut other_plan: Option<(String, String)> = None;
     let (mut read, mut skipped) = (0, 0);
+    let mut rejected = Rejected::default();
     record::scan_points(path, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
@@ -220,7 +222,7 @@ pub fn read_into(
             return;
         }
         read += 1;
-        if !records.contains_key(&rec.key) {
+        if !records.contains_key(&rec.key) && rejected.passes(&rec, plan) {
             let key = rec.key.clone();
             records.insert(key, Kept::of(rec, plan, at));
         }
@@ -233,7 +235,7 @@ pub fn read_into(
             expected: plan.resume_sha256[..16].to_string(),
         });
     }
-    Ok((read, skipped))
+    Ok((read, skipped, rejected))
 }
 
 /// The files in `dir` named `<prefix>K-of-N<suffix>`, by shard.
@@ -274,6 +276,8 @@ pub struct Folded {
     pub records: usize,
     /// Records of another solver build in them, dropped.
     pub stale: usize,
+    /// `ok` records in them that fail [`record::recheck`], dropped (their points run again).
+    pub rejected: Rejected,
 }
 
 /// Fold every shard record file of `dir` into `records` and, if there was any, rewrite
@@ -293,10 +297,11 @@ pub fn fold(
     }
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     for (_, path) in &shard_files {
-        let (read, stale) = read_into(plan, &wanted, path, records)?;
+        let (read, stale, rejected) = read_into(plan, &wanted, path, records)?;
         out.files += 1;
         out.records += read;
         out.stale += stale;
+        out.rejected.add(rejected);
     }
     write_records(points_path, records)?;
     for (_, path) in &shard_files {
