@@ -507,3 +507,40 @@ fn above_200000_launches_a_study_runs_only_sharded() {
         stderr(&o)
     );
 }
+
+/// Shards of another count N on one directory at once are refused (issue 23, item 7): their
+/// partitions `i % N` overlap (0/2 and 1/3 share every sixth index), so points would be
+/// computed twice (166 of 1,000 in the issue's probe). A shard of 3 refuses while one of 2
+/// runs, exit 2 naming it; another shard of 2 runs beside it; the shard of 3 runs once the
+/// other count is gone.
+#[test]
+fn a_second_shard_count_on_one_directory_is_refused() {
+    let t = TempDir::new().unwrap();
+    let st = study(&t, STUDY);
+    let out = t.path().join("n");
+    fs::create_dir_all(&out).unwrap();
+    // This process holds shard 0/2, as a running `sweep run --shard 0/2` would.
+    let held = DirLock::acquire_shard(&out, ".sweep.0-of-2.lock", "sh", false, |_| ()).unwrap();
+    let o = sweep(
+        &["run", s(&st), "--out", s(&out), "--shard", "1/3", "--quiet"],
+        &[],
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("is in use by shard 0-of-2 of another shard count than this run's 3")
+            && e.contains(&format!("pid {}", std::process::id())),
+        "{e}"
+    );
+    assert!(!out.join("points.1-of-3.jsonl").exists(), "nothing ran");
+    // The same count runs beside it.
+    ok(sweep(
+        &["run", s(&st), "--out", s(&out), "--shard", "1/2", "--quiet"],
+        &[],
+    ));
+    drop(held);
+    ok(sweep(
+        &["run", s(&st), "--out", s(&out), "--shard", "1/3", "--quiet"],
+        &[],
+    ));
+}

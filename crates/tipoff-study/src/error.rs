@@ -141,6 +141,22 @@ pub enum RunError {
         holder: String,
     },
 
+    /// A shard of another shard count runs in the directory: the two partitions of the grid
+    /// overlap, so some points would be computed twice.
+    #[error("{} is in use by shard {other} of another shard count than this run's {count} ({holder}): shards of one directory must share N, or their partitions overlap and compute points twice; wait for them to finish (lock file {})", dir.display(), lock.display())]
+    ShardCount {
+        /// The results directory.
+        dir: PathBuf,
+        /// The other shard's lock file.
+        lock: PathBuf,
+        /// The other shard, `K-of-M`.
+        other: String,
+        /// This run's shard count N.
+        count: usize,
+        /// Who runs it, as its lock file says.
+        holder: String,
+    },
+
     /// More launches than one process makes (a study above the single-machine cap).
     #[error("study `{study}` ({points} points) has {launches} points to launch in one process, more than the {cap} one process launches: run it sharded, in at least {shards} shards (`sweep run STUDY --shard K/N`, scripts/slurm/submit.sh), then `sweep merge STUDY`")]
     TooManyLaunches {

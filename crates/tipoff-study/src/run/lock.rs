@@ -132,6 +132,7 @@ impl DirLock {
         let mut waiting = waiting;
         let shared = DirLock::take(dir, LOCK_FILE, None, wait, &mut waiting)?;
         let own = DirLock::take(dir, own_file, Some(study), wait, &mut waiting)?;
+        other_count_running(dir, own_file)?;
         Ok(ShardLock { dir: shared, own })
     }
 
@@ -215,6 +216,48 @@ impl Drop for DirLock {
             let _ = self.file.set_len(0);
         }
     }
+}
+
+/// The shard count `N` of a shard lock file name `.sweep.K-of-N.lock`, and its `K-of-N`.
+fn shard_count(name: &str) -> Option<(usize, &str)> {
+    let tag = name.strip_prefix(".sweep.")?.strip_suffix(".lock")?;
+    let (_, n) = tag.split_once("-of-")?;
+    Some((n.parse().ok()?, tag))
+}
+
+/// Refuse while a shard of another count than `own_file`'s runs in `dir` (its lock file held:
+/// a shared lock on it would block). Called holding the own lock, so of two shards of
+/// different counts starting together at least one sees the other (both may refuse).
+fn other_count_running(dir: &Path, own_file: &str) -> Result<(), RunError> {
+    let Some((count, _)) = shard_count(own_file) else {
+        return Ok(());
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for e in entries.filter_map(Result::ok) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some((n, tag)) = shard_count(&name) else {
+            continue;
+        };
+        if n == count {
+            continue;
+        }
+        let Ok(file) = File::open(e.path()) else {
+            continue;
+        };
+        if let Err(TryLockError::WouldBlock) = FileExt::try_lock_shared(&file) {
+            let path = e.path();
+            return Err(RunError::ShardCount {
+                dir: dir.to_path_buf(),
+                holder: holder_text(&path),
+                lock: path,
+                other: tag.to_string(),
+                count,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The holder's text from the lock file another process holds. It writes it just after

@@ -69,6 +69,7 @@ mod tests {
             ("", "must not be empty"),
             ("a/b", "must be letters, digits"),
             ("..", "must not start with `.`"),
+            ("--force", "must not start with `-`"),
         ] {
             let (k, r) = key_of(named(n).unwrap_err());
             assert_eq!(k, "study.name");
