@@ -281,7 +281,8 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
 /// (Sec. 2.2) must not need that shoe to pull the vehicle onto the guideway -- the rule
 /// whose breach [`takeoff`] reports as [`SolveError::NotAtRest`], here as the
 /// [`ParamError`] of field `shoes` without integrating anything (the modes and the static
-/// balance only; at most a few milliseconds for N = 10 modes a beam). Always `Ok` with
+/// balance only: ~0.1 ms for N = 10 modes a beam, `sweep check studies/resting_shoes.toml`
+/// taking 0.17 s of CPU for its 1 681 points against 0.01 s without it). Always `Ok` with
 /// captive shoes (nothing computed), and when the static start itself fails (the launch
 /// reports that as it always did: out of regime, or an equilibrium that does not converge).
 pub fn check_rest(params: &Params) -> Result<(), ParamError> {

@@ -523,11 +523,16 @@ mod probe_designs {
             }
             other => panic!("expected NotAtRest, got {other:?}"),
         }
+        // `check_rest` finds the same without integrating, as the shoes' parameter error.
+        let e = tipoff::check_rest(&p).unwrap_err();
+        assert_eq!(e.field, "shoes");
+        assert!(e.rule.contains("does not rest on its shoes"), "{e}");
         // The same design with a captive rear shoe is a launch.
         let captive = Params {
             shoes: Shoes::CAPTIVE,
             ..p
         };
+        assert_eq!(tipoff::check_rest(&captive), Ok(()));
         assert!(run(&captive).at_t_f.lambda_1.is_finite());
     }
 
