@@ -368,6 +368,10 @@ pub fn recheck(rec: &PointRecord, plan: &Plan) -> Option<String> {
 /// Records read back that fail [`recheck`]: how many, and the first one's reason.
 #[derive(Clone, Debug, Default)]
 pub struct Rejected {
+    /// Whether records are re-checked at all: only those of the tipoff solver
+    /// ([`solver_id`]), whose regime the checks are; another evaluator's outputs follow its
+    /// own rules.
+    pub checking: bool,
     /// How many.
     pub count: usize,
     /// The first one: its grid index and why.
@@ -375,8 +379,19 @@ pub struct Rejected {
 }
 
 impl Rejected {
-    /// Whether `rec` passes [`recheck`]; counted here if not.
+    /// None yet; re-checking records when `checking`.
+    pub fn new(checking: bool) -> Self {
+        Rejected {
+            checking,
+            ..Rejected::default()
+        }
+    }
+
+    /// Whether `rec` passes [`recheck`] (always, when not `checking`); counted here if not.
     pub fn passes(&mut self, rec: &PointRecord, plan: &Plan) -> bool {
+        if !self.checking {
+            return true;
+        }
         let Some(why) = recheck(rec, plan) else {
             return true;
         };

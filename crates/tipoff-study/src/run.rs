@@ -283,7 +283,9 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
     /// only); a whole run or a merge from `points.jsonl` and every shard file, folded into it.
     fn resume(&self) -> Result<Found, RunError> {
         let dir = &self.opts.out_dir;
-        let resumed = resume::resume(self.plan, &self.keys, &self.points_path)?;
+        // Records are re-checked against the solver's rules only when the solver made them.
+        let checking = self.evaluator.id() == crate::record::solver_id();
+        let resumed = resume::resume(self.plan, &self.keys, &self.points_path, checking)?;
         let mut found = Found {
             records: resumed.records,
             stale: resumed.stale,
@@ -299,12 +301,19 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
                     self.own.iter().map(|&i| self.keys[i].as_str()).collect();
                 let merged = dir.join(POINTS_FILE);
                 let (_, _, rejected) =
-                    shard::read_into(self.plan, &wanted, &merged, &mut found.records)?;
+                    shard::read_into(self.plan, &wanted, &merged, &mut found.records, checking)?;
                 found.rejected.add(rejected);
             }
             _ => {
                 let (plan, keys) = (self.plan, &self.keys);
-                found.folded = shard::fold(plan, keys, dir, &self.points_path, &mut found.records)?;
+                found.folded = shard::fold(
+                    plan,
+                    keys,
+                    dir,
+                    &self.points_path,
+                    &mut found.records,
+                    checking,
+                )?;
                 found.stale += found.folded.stale;
                 found
                     .rejected

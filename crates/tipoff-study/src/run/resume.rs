@@ -31,13 +31,14 @@ pub(super) fn resume(
     plan: &Plan,
     keys: &[String],
     points_path: &Path,
+    checking: bool,
 ) -> Result<Resumed, RunError> {
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     let mut out = Resumed {
         records: HashMap::new(),
         stale: 0,
         truncated_tail: false,
-        rejected: Rejected::default(),
+        rejected: Rejected::new(checking),
     };
     let mut other_plan: Option<(String, String)> = None;
     let scanned = record::scan_points(points_path, |rec, at| {

@@ -201,17 +201,19 @@ pub fn first_of_key(keys: &[String]) -> Vec<usize> {
 /// record of a key wins; a truncated last line is ignored; unwanted records are never held, and
 /// of the wanted ones only what a run needs, [`Kept`]). Records of another plan are an error;
 /// the others not wanted (another solver build's, or another shard's) are counted and skipped,
-/// and so are `ok` records that fail [`record::recheck`] (their points run again).
+/// and so are `ok` records that fail [`record::recheck`] when `checking` (records of the
+/// tipoff solver; their points run again).
 /// Returns (read, skipped, rejected).
 pub fn read_into(
     plan: &Plan,
     wanted: &HashSet<&str>,
     path: &Path,
     records: &mut HashMap<String, Kept>,
+    checking: bool,
 ) -> Result<(usize, usize, Rejected), RunError> {
     let mut other_plan: Option<(String, String)> = None;
     let (mut read, mut skipped) = (0, 0);
-    let mut rejected = Rejected::default();
+    let mut rejected = Rejected::new(checking);
     record::scan_points(path, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
@@ -289,6 +291,7 @@ pub fn fold(
     dir: &Path,
     points_path: &Path,
     records: &mut HashMap<String, Kept>,
+    checking: bool,
 ) -> Result<Folded, RunError> {
     let shard_files = points_files(dir)?;
     let mut out = Folded::default();
@@ -297,7 +300,7 @@ pub fn fold(
     }
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     for (_, path) in &shard_files {
-        let (read, stale, rejected) = read_into(plan, &wanted, path, records)?;
+        let (read, stale, rejected) = read_into(plan, &wanted, path, records, checking)?;
         out.files += 1;
         out.records += read;
         out.stale += stale;
