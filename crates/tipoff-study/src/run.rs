@@ -38,7 +38,7 @@ use crate::atomic::{remove_if_exists, write_atomic};
 use crate::error::RunError;
 use crate::evaluate::{self, Evaluate, Solver};
 use crate::export;
-use crate::record::{Kept, PointRecord, Totals};
+use crate::record::{Kept, PointRecord, Rejected, Totals};
 use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table;
 pub use files::{results_files, POINTS_FILE, RUN_FILE};
@@ -159,6 +159,8 @@ struct Found {
     stale: usize,
     /// Whether an incomplete last line was cut off.
     truncated_tail: bool,
+    /// Records read back that failed the re-check (`record::recheck`), not resumed.
+    rejected: Rejected,
     /// What folding the shards' record files found.
     folded: shard::Folded,
 }
@@ -281,11 +283,14 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
     /// only); a whole run or a merge from `points.jsonl` and every shard file, folded into it.
     fn resume(&self) -> Result<Found, RunError> {
         let dir = &self.opts.out_dir;
-        let resumed = resume::resume(self.plan, &self.keys, &self.points_path)?;
+        // Records are re-checked against the solver's rules only when the solver made them.
+        let checking = self.evaluator.id() == crate::record::solver_id();
+        let resumed = resume::resume(self.plan, &self.keys, &self.points_path, checking)?;
         let mut found = Found {
             records: resumed.records,
             stale: resumed.stale,
             truncated_tail: resumed.truncated_tail,
+            rejected: resumed.rejected,
             folded: shard::Folded::default(),
         };
         match self.part {
@@ -295,12 +300,24 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
                 let wanted: HashSet<&str> =
                     self.own.iter().map(|&i| self.keys[i].as_str()).collect();
                 let merged = dir.join(POINTS_FILE);
-                shard::read_into(self.plan, &wanted, &merged, &mut found.records)?;
+                let (_, _, rejected) =
+                    shard::read_into(self.plan, &wanted, &merged, &mut found.records, checking)?;
+                found.rejected.add(rejected);
             }
             _ => {
                 let (plan, keys) = (self.plan, &self.keys);
-                found.folded = shard::fold(plan, keys, dir, &self.points_path, &mut found.records)?;
+                found.folded = shard::fold(
+                    plan,
+                    keys,
+                    dir,
+                    &self.points_path,
+                    &mut found.records,
+                    checking,
+                )?;
                 found.stale += found.folded.stale;
+                found
+                    .rejected
+                    .add(std::mem::take(&mut found.folded.rejected));
             }
         }
         Ok(found)
@@ -351,6 +368,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             to_compute: work.todo.len(),
             stale: found.stale,
             truncated_tail: found.truncated_tail,
+            rejected: found.rejected.clone(),
             part: self.part,
             folded: found.folded.files,
         }

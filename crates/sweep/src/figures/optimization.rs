@@ -150,7 +150,7 @@ impl Evaluations {
         ];
         LineChart {
             title: format!("{}: convergence ({})", typeset(&self.study), self.method),
-            x_label: "evaluation (-)".into(),
+            x_label: "designs evaluated (-)".into(),
             y_label: Self::label(&self.objective),
             series,
             markers: Vec::new(),
@@ -167,7 +167,8 @@ impl Evaluations {
         }
     }
 
-    /// `optimum: l_g = 9.301, rho_g_a_g = 50 (evaluation 34)`, or that none was found.
+    /// `optimum (evaluation 34): l_g = 9.301, rho_g_a_g = 50.00; m_g = 465.1` (the evaluation
+    /// numbered as in `evaluations.csv` and `optimum.json`, from 0), or that none was found.
     fn best_note(&self) -> String {
         match self.best.and_then(|b| self.rows.get(b).map(|r| (b, r))) {
             None => "no feasible design".into(),
@@ -180,7 +181,7 @@ impl Evaluations {
                     .collect();
                 format!(
                     "optimum (evaluation {}): {}; {} = {}",
-                    b + 1,
+                    b,
                     design.join(", "),
                     self.objective,
                     four_digits(*f)

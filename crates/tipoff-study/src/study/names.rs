@@ -29,6 +29,7 @@ pub fn name_rule_broken(name: &str) -> Option<String> {
         (name.is_empty(), format!("must not be empty ({why})")),
         (!name.chars().all(portable), format!("must be letters, digits, `_`, `-`, `.` ({why})")),
         (name.starts_with('.'), format!("must not start with `.` ({why}: `.`, `..` or hidden)")),
+        (name.starts_with('-'), format!("must not start with `-` ({why}, which a command line would read as an option: `results/--force`)")),
         (name.len() > MAX_NAME_BYTES, format!("has {} bytes, at most {MAX_NAME_BYTES} are allowed ({why}, and a file name has at most {MAX_NAME_BYTES} bytes)", name.len())),
     ];
     rules
@@ -68,6 +69,7 @@ mod tests {
             ("", "must not be empty"),
             ("a/b", "must be letters, digits"),
             ("..", "must not start with `.`"),
+            ("--force", "must not start with `-`"),
         ] {
             let (k, r) = key_of(named(n).unwrap_err());
             assert_eq!(k, "study.name");
