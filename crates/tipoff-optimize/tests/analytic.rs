@@ -5,45 +5,14 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use serde_json::{json, Map, Value as Json};
+use serde_json::json;
 use tipoff_optimize::cobyla_search::CONSTRAINT_MARGIN;
 use tipoff_optimize::optimize;
 use tipoff_study::study::Point;
-use tipoff_study::{Evaluate, Evaluation, Plan, RunOptions, SolverId};
+use tipoff_study::{Plan, SolverId};
 
-/// An analytic evaluator: each output a function of the point's parameters.
-struct Analytic {
-    id: SolverId,
-    f: fn(&tipoff_study::study::Point) -> Vec<(&'static str, f64)>,
-}
-
-impl Evaluate for Analytic {
-    fn id(&self) -> &SolverId {
-        &self.id
-    }
-    fn evaluate(&self, p: &Point) -> Evaluation {
-        let m: Map<String, Json> = (self.f)(p)
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), json!(v)))
-            .collect();
-        Evaluation::ok(m)
-    }
-}
-
-fn options(dir: &Path, jobs: usize) -> RunOptions {
-    RunOptions {
-        jobs,
-        out_dir: dir.to_path_buf(),
-        force: false,
-        progress: false,
-        verbose: false,
-        wait: false,
-    }
-}
-
-fn optimum(dir: &Path) -> Json {
-    serde_json::from_slice(&std::fs::read(dir.join("optimum.json")).unwrap()).unwrap()
-}
+mod common;
+use common::{optimum, options, Analytic};
 
 /// Minimise l_g subject to 100 / l_g <= 12.5: the boundary l_g = 8 in closed form. COBYLA
 /// searches it [`CONSTRAINT_MARGIN`] (0.1 %) inside, 100 / l_g <= 12.5 (1 - m), whose boundary
@@ -65,7 +34,7 @@ fn a_monotone_constraint_is_met_on_its_closed_form_boundary() {
     let dir = tempfile::tempdir().unwrap();
     let e = Analytic {
         id: SolverId::new("monotone", "1", "100 / l_g"),
-        f: monotone,
+        f: |p| Ok(monotone(p)),
     };
     let r = optimize(&plan, &options(dir.path(), 1), &e).unwrap();
     let best = &r.designs[r.best.unwrap()];
@@ -112,7 +81,7 @@ fn branin_with_a_bound_ends_on_its_kkt_point() {
     let dir = tempfile::tempdir().unwrap();
     let e = Analytic {
         id: SolverId::new("branin", "1", "Branin"),
-        f: branin,
+        f: |p| Ok(branin(p)),
     };
     let r = optimize(&plan, &options(dir.path(), 2), &e).unwrap();
     let best = &r.designs[r.best.unwrap()];
@@ -140,7 +109,7 @@ fn a_killed_search_resumes_without_repeating_a_launch_and_threads_do_not_matter(
     let plan = Plan::from_str(BRANIN, Path::new("branin.toml")).unwrap();
     let e = Analytic {
         id: SolverId::new("branin", "1", "Branin"),
-        f: branin,
+        f: |p| Ok(branin(p)),
     };
     let one = tempfile::tempdir().unwrap();
     let full = optimize(&plan, &options(one.path(), 1), &e).unwrap();
@@ -182,10 +151,10 @@ fn a_probability_constraint_holds_with_confidence_and_the_fresh_sample_confirms_
     let e = Analytic {
         id: SolverId::new("robust", "1", "100 / l_g * p_max / 70000"),
         f: |p| {
-            vec![(
+            Ok(vec![(
                 "theta_dot_deg",
                 100.0 / p.params.l_g * p.params.p_max / 70000.0,
-            )]
+            )])
         },
     };
     let dir = tempfile::tempdir().unwrap();
@@ -224,7 +193,7 @@ fn the_random_baseline_finds_the_stratum_above_the_boundary() {
     let plan = Plan::from_str(&text, Path::new("random.toml")).unwrap();
     let e = Analytic {
         id: SolverId::new("monotone", "1", "100 / l_g"),
-        f: monotone,
+        f: |p| Ok(monotone(p)),
     };
     let dir = tempfile::tempdir().unwrap();
     let r = optimize(&plan, &options(dir.path(), 2), &e).unwrap();

@@ -7,58 +7,22 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use serde_json::{json, Map, Value as Json};
 use tipoff_optimize::{optimize, Report};
 use tipoff_study::study::Point;
-use tipoff_study::{Evaluate, Evaluation, Plan, RunOptions, SolverId};
+use tipoff_study::{Evaluate, Evaluation, Plan, SolverId};
 
-/// A launch's outputs by name, or why it failed.
-type Outputs = Result<Vec<(&'static str, f64)>, String>;
-
-/// An analytic evaluator: each output a function of the point's parameters, or a failure.
-struct Analytic {
-    id: SolverId,
-    f: fn(&Point) -> Outputs,
-}
-
-impl Evaluate for Analytic {
-    fn id(&self) -> &SolverId {
-        &self.id
-    }
-    fn evaluate(&self, p: &Point) -> Evaluation {
-        match (self.f)(p) {
-            Ok(outputs) => {
-                let m: Map<String, Json> = outputs
-                    .into_iter()
-                    .map(|(k, v)| (k.to_string(), json!(v)))
-                    .collect();
-                Evaluation::ok(m)
-            }
-            Err(e) => Evaluation::failed(e),
-        }
-    }
-}
+mod common;
+use common::{optimum, options, Analytic, Outputs};
 
 /// `optimize` on a pool of `threads` threads (egobox-ego's parallel loops run there) with
 /// `threads` launch threads.
 fn run(plan: &Plan, dir: &Path, threads: usize, e: &Analytic) -> Report {
-    let opts = RunOptions {
-        jobs: threads,
-        out_dir: dir.to_path_buf(),
-        force: false,
-        progress: false,
-        verbose: false,
-        wait: false,
-    };
+    let opts = options(dir, threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| optimize(plan, &opts, e)).unwrap()
-}
-
-fn optimum(dir: &Path) -> Json {
-    serde_json::from_slice(&std::fs::read(dir.join("optimum.json")).unwrap()).unwrap()
 }
 
 /// Branin (Dixon & Szego) on x1 in [-5, 10], x2 in [0, 15] (global minima 0.397887 at
@@ -264,15 +228,7 @@ fn an_engine_error_stops_the_search_and_is_returned() {
         after: 5,
         count: Default::default(),
     };
-    let opts = RunOptions {
-        jobs: 1,
-        out_dir: dir.path().to_path_buf(),
-        force: false,
-        progress: false,
-        verbose: false,
-        wait: false,
-    };
-    let err = optimize(&plan, &opts, &e).unwrap_err();
+    let err = optimize(&plan, &options(dir.path(), 1), &e).unwrap_err();
     assert!(
         matches!(err, tipoff_optimize::OptimizeError::Run(_)),
         "{err:?}"
