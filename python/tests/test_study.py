@@ -1,11 +1,14 @@
 """run_study: the same files as `sweep run`, byte for byte; resume; the table, matrices,
-statistics and sensitivity read back; bad study files."""
+statistics and sensitivity read back; bad study files; Ctrl-C keeps the records."""
 
 from __future__ import annotations
 
+import _thread
 import filecmp
 import json
 import shutil
+import signal
+import threading
 
 import numpy as np
 import pytest
@@ -127,3 +130,34 @@ def test_a_results_directory_of_another_study_is_refused(tmp_path):
     tipoff.run_study(tmp_path / "studies" / "shoe_distance.toml", out=tmp_path / "o", progress=False)
     with pytest.raises(RuntimeError):
         tipoff.run_study(tmp_path / "studies" / "guideway_length.toml", out=tmp_path / "o", progress=False)
+
+
+def test_ctrl_c_stops_a_run_keeping_its_records(tmp_path):
+    # mass_rigidity: 1681 launches, ~10 s on one thread here; Ctrl-C after 0.5 s. (Python's
+    # own SIGINT handler is installed for the test: a suite started in the background by a
+    # non-interactive shell inherits SIGINT ignored, and `interrupt_main` then does nothing.)
+    study = REPO / "studies" / "mass_rigidity.toml"
+    out = tmp_path / "o"
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        timer = threading.Timer(0.5, _thread.interrupt_main)
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            tipoff.run_study(study, out=out, jobs=1, progress=False)
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    # Stopped early: some launches recorded, whole lines only, no tables.
+    lines = (out / "points.jsonl").read_bytes().split(b"\n")
+    assert lines[-1] == b"", "the record file ends with a whole line"
+    done = len(lines) - 1
+    assert 0 < done < 1681, done
+    for line in lines[:-1]:
+        json.loads(line)
+    assert not (out / "table.csv").exists()
+    # The rerun resumes every record and launches only the rest; its tables are the
+    # committed ones, byte for byte.
+    r = tipoff.run_study(study, out=out, jobs=2, progress=False)
+    assert (r.report["resumed"], r.report["computed"]) == (done, 1681 - done)
+    for name in ("table.csv", "theta_deg.csv", "theta_dot_deg.csv"):
+        assert filecmp.cmp(out / name, REPO / "results" / "mass_rigidity" / name, shallow=False), name

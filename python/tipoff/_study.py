@@ -142,7 +142,9 @@ def run_study(
     directory, as ``sweep run``); ``jobs``: threads (default every core); ``progress``: a
     progress bar on a terminal's stderr; ``force``: discard earlier results and start over.
     A bad study file raises ``ValueError`` with ``sweep``'s message; a run that cannot proceed
-    (a results directory in use or of another study) ``RuntimeError``.
+    (a results directory in use or of another study) ``RuntimeError``. Ctrl-C stops the run
+    once the launches in flight are recorded and raises ``KeyboardInterrupt``; no tables are
+    written, and a rerun resumes from the records.
     """
     if jobs is not None and (int(jobs) != jobs or jobs < 1):
         raise ValueError(f"`jobs`: expected a number of threads, at least 1, not {jobs!r}")

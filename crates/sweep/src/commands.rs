@@ -92,6 +92,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
         progress: !quiet,
         verbose: !quiet,
         wait,
+        stop: Default::default(),
     };
     if plan.optimization.is_some() {
         if let Some((s, _)) = &selected {
@@ -188,6 +189,7 @@ fn merge_study(args: MergeArgs) -> Result<bool> {
             progress: false,
             verbose: !quiet,
             wait,
+            stop: Default::default(),
         },
         Part::Merge { shards },
     )

@@ -69,10 +69,12 @@ pub fn run_study<'py>(
         progress,
         verbose: false,
         wait: false,
+        stop: Default::default(),
     };
-    // The engine has no stop: Ctrl-C is raised once the run is done (its records and tables
-    // written).
-    let done = crate::detached::run(py, || tipoff_study::run(&plan, &opts), || ());
+    // Ctrl-C stops the run: no point starts after it, the launches in flight are recorded,
+    // and KeyboardInterrupt is raised once they are (no tables; a rerun resumes).
+    let stop = opts.stop.clone();
+    let done = crate::detached::run(py, || tipoff_study::run(&plan, &opts), || stop.stop());
     let r = done?.map_err(|e| PyRuntimeError::new_err(chain(&e)))?;
     report(py, &r)
 }

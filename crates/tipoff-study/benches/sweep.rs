@@ -48,6 +48,7 @@ fn sweep_1000(c: &mut Criterion) {
                 progress: false,
                 verbose: false,
                 wait: false,
+                stop: Default::default(),
             };
             g.bench_function(format!("{name}/jobs_{jobs}"), |b| {
                 b.iter(|| {
@@ -96,6 +97,7 @@ fn sampled_against_grid(c: &mut Criterion) {
             progress: false,
             verbose: false,
             wait: false,
+            stop: Default::default(),
         };
         g.bench_function(format!("{name}/jobs_2"), |b| {
             b.iter(|| {

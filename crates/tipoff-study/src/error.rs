@@ -157,6 +157,18 @@ pub enum RunError {
         holder: String,
     },
 
+    /// The run was asked to stop ([`crate::RunOptions::stop`]) before every point started:
+    /// the records of the launches done are in the record file; no tables were written.
+    #[error("stopped before the end: {done} launches recorded in {}, {left} not started; a rerun resumes from them", path.display())]
+    Stopped {
+        /// The record file the launches done were appended to.
+        path: PathBuf,
+        /// Points evaluated (and recorded) by this run before it stopped.
+        done: usize,
+        /// Points of the run not started.
+        left: usize,
+    },
+
     /// More launches than one process makes (a study above the single-machine cap).
     #[error("study `{study}` ({points} points) has {launches} points to launch in one process, more than the {cap} one process launches: run it sharded, in at least {shards} shards (`sweep run STUDY --shard K/N`, scripts/slurm/submit.sh), then `sweep merge STUDY`")]
     TooManyLaunches {

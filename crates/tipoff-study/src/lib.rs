@@ -79,6 +79,6 @@ pub mod text;
 pub use error::{RunError, StudyError};
 pub use evaluate::{Evaluate, Evaluation, Solver};
 pub use record::{solver_id, SolverId, Status, Totals};
-pub use run::{run, run_part, run_with, Part, RunOptions, RunReport, Session};
+pub use run::{run, run_part, run_with, Part, RunOptions, RunReport, Session, Stop};
 pub use study::{Plan, Point, Sampling};
 pub use table::quantity_unit;

@@ -465,6 +465,7 @@ mod tests {
             progress: false,
             verbose: false,
             wait: false,
+            stop: Default::default(),
         };
         run(&plan, &opts).unwrap();
         let table = read(&opts.out_dir).unwrap();

@@ -45,7 +45,7 @@ pub use files::{results_files, POINTS_FILE, RUN_FILE};
 use launches::{LaunchTimes, Launches};
 use lock::DirLock;
 use meta::RunMeta;
-pub use options::{Part, RunOptions, RunReport};
+pub use options::{Part, RunOptions, RunReport, Stop};
 pub use session::Session;
 pub use shard::Shard;
 
@@ -398,6 +398,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             evaluator: self.evaluator,
             points_path: &self.points_path,
             progress: self.opts.progress,
+            stop: &self.opts.stop,
         };
         launches.run(todo, pool, records)
     }

@@ -97,6 +97,7 @@ fn options(dir: &Path, jobs: usize) -> RunOptions {
         progress: false,
         verbose: false,
         wait: false,
+        stop: Default::default(),
     }
 }
 
@@ -308,4 +309,67 @@ fn the_solvers_records_and_the_evaluators_are_never_confused() {
     let again = run(&plan, &opts).unwrap();
     assert_eq!((again.computed, again.resumed, again.stale), (2, 0, 2));
     assert_eq!(std::fs::read(dir.join("table.csv")).unwrap(), solver_table);
+}
+
+/// [`Analytic`], stopping the run (its [`RunOptions::stop`]) at its `after`-th call.
+struct StoppingAfter {
+    inner: Analytic,
+    after: usize,
+    stop: tipoff_study::Stop,
+}
+
+impl Evaluate for StoppingAfter {
+    fn id(&self) -> &SolverId {
+        self.inner.id()
+    }
+
+    fn evaluate(&self, point: &Point) -> Evaluation {
+        let e = self.inner.evaluate(point);
+        if self.inner.calls() == self.after {
+            self.stop.stop();
+        }
+        e
+    }
+}
+
+#[test]
+fn a_stopped_run_keeps_its_records_and_a_rerun_resumes_them() {
+    let plan = plan(GRID);
+    let dir = tempfile::tempdir().unwrap();
+    let opts = options(dir.path(), 1);
+    let stopping = StoppingAfter {
+        inner: Analytic::new(),
+        after: 2,
+        stop: opts.stop.clone(),
+    };
+    // One thread: the points start one after the other, so the stop set during the second
+    // leaves the other four unstarted.
+    let err = run_with(&plan, &opts, Part::Whole, &stopping).unwrap_err();
+    match &err {
+        tipoff_study::RunError::Stopped { done, left, .. } => assert_eq!((*done, *left), (2, 4)),
+        e => panic!("expected Stopped, got {e}"),
+    }
+    assert!(err.to_string().contains("a rerun resumes"), "{err}");
+    assert!(
+        !dir.path().join("table.csv").exists(),
+        "no tables after a stop"
+    );
+    let lines = std::fs::read_to_string(dir.path().join("points.jsonl")).unwrap();
+    assert_eq!(lines.lines().count(), 2);
+
+    let again = Analytic::new();
+    let report = run_with(&plan, &options(dir.path(), 2), Part::Whole, &again).unwrap();
+    assert_eq!((again.calls(), report.resumed, report.computed), (4, 2, 4));
+    let whole = tempfile::tempdir().unwrap();
+    run_with(
+        &plan,
+        &options(whole.path(), 1),
+        Part::Whole,
+        &Analytic::new(),
+    )
+    .unwrap();
+    assert_eq!(
+        deterministic_files(dir.path()),
+        deterministic_files(whole.path())
+    );
 }

@@ -16,6 +16,7 @@ use std::sync::{mpsc, Arc};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 
+use super::options::Stop;
 use crate::error::RunError;
 use crate::evaluate::{self, Evaluate};
 use crate::record::{Kept, LineAt, PointRecord, Status, Totals};
@@ -36,12 +37,16 @@ pub(super) struct Launches<'a, E: ?Sized> {
     pub(super) points_path: &'a Path,
     /// Whether to show a progress bar.
     pub(super) progress: bool,
+    /// Set by another thread to stop: no point starts after it.
+    pub(super) stop: &'a Stop,
 }
 
 impl<E: Evaluate + ?Sized> Launches<'_, E> {
     /// Launch the points `todo` on `pool`, appending each record to the record file as it
     /// arrives and adding it to `records`. The first write error stops the launching of further
-    /// points and is returned once the points in flight are done.
+    /// points and is returned once the points in flight are done; so does a stop
+    /// ([`RunOptions::stop`](super::RunOptions::stop)) that leaves points not started
+    /// ([`RunError::Stopped`]).
     pub(super) fn run(
         &self,
         todo: &[usize],
@@ -64,7 +69,16 @@ impl<E: Evaluate + ?Sized> Launches<'_, E> {
                 records.insert(rec.key.clone(), Kept::of(rec, self.plan, at));
             }
         });
-        out.finish()
+        let done = out.launched.points;
+        let times = out.finish()?;
+        if done < todo.len() && self.stop.is_stopped() {
+            return Err(RunError::Stopped {
+                path: self.points_path.to_path_buf(),
+                done,
+                left: todo.len() - done,
+            });
+        }
+        Ok(times)
     }
 
     /// Evaluate the points `todo` on `pool`, sending each record to `tx`; once `abort` is set,
@@ -78,7 +92,7 @@ impl<E: Evaluate + ?Sized> Launches<'_, E> {
     ) {
         pool.install(|| {
             todo.par_iter().with_max_len(1).for_each_with(tx, |tx, &i| {
-                if abort.load(Ordering::Relaxed) {
+                if abort.load(Ordering::Relaxed) || self.stop.is_stopped() {
                     return;
                 }
                 let plan = self.plan;

@@ -1,6 +1,8 @@
 //! What a run is asked to do ([`RunOptions`], [`Part`]) and what it did ([`RunReport`]).
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 use super::shard::{self, Shard};
@@ -22,6 +24,26 @@ pub struct RunOptions {
     /// If another run holds the results directory, wait for it to finish (and then resume
     /// what it wrote) instead of refusing.
     pub wait: bool,
+    /// Stops the run early when set from another thread (Ctrl-C in a binding): no point
+    /// starts after it, the launches in flight finish and are recorded, and the run returns
+    /// [`crate::RunError::Stopped`] (no tables; a rerun resumes). Default: never set.
+    pub stop: Stop,
+}
+
+/// A flag another thread sets to stop a run ([`RunOptions::stop`]); clones share it.
+#[derive(Clone, Debug, Default)]
+pub struct Stop(Arc<AtomicBool>);
+
+impl Stop {
+    /// Ask the run to stop: no point starts after this call.
+    pub fn stop(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`Stop::stop`] was called.
+    pub fn is_stopped(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
 }
 
 /// What a run did.

@@ -100,6 +100,7 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
             evaluator: self.evaluator,
             points_path: &self.points_path,
             progress: false,
+            stop: &self.opts.stop,
         };
         let times = launches.run(&todo, &self.pool, &mut self.records)?;
         self.computed += times.count;
