@@ -85,6 +85,18 @@ FAIL or REPORTED and the numbers behind it. Exit codes: 0 every published number
 tolerance (claims may fail: they are findings), 1 a published number outside its tolerance,
 2 the reproduction could not run.";
 
+const REPORT_EXAMPLES: &str = "\
+Examples:
+  sweep report results/dispersion                 # -> results/dispersion/report.html
+  sweep run studies/guideway_length.toml --report # run, draw the figures, write the page
+
+One HTML file with nothing to fetch (figures embedded): the study file (checked against the
+tables' hashes), the plan, the fixed design with units, the counts of ok, out-of-regime,
+invalid and failed points, the statistics and Sobol' indices of a sampled design or the
+optimum of an optimization, every figure (drawn first if the directory has none), and the
+points that are not ok with their reasons. Exit codes: 0 written, 2 nothing to report or bad
+input.";
+
 const CHECK_EXAMPLES: &str = "\
 Examples:
   sweep check studies/mass_rigidity.toml
@@ -131,6 +143,26 @@ pub enum Command {
     /// Check a study and print its plan without running anything.
     #[command(after_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
+    /// Write one self-contained HTML page of a results directory (report.html).
+    #[command(after_help = REPORT_EXAMPLES)]
+    Report(ReportArgs),
+}
+
+/// The arguments of `sweep report`.
+#[derive(Args)]
+pub struct ReportArgs {
+    /// Results directory of a study (table.json) or an optimization (optimum.json).
+    pub results: PathBuf,
+    /// The study file, shown on the page and checked against the tables (default:
+    /// studies/<the tables' study file>, if it exists).
+    #[arg(long, value_name = "FILE")]
+    pub study: Option<PathBuf>,
+    /// The page's path (default: <results>/report.html).
+    #[arg(short, long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Do not print the page's path.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// The arguments of `sweep run`.
@@ -153,6 +185,9 @@ pub struct RunArgs {
     /// Draw the figures at the end, into <out>/figures (as `sweep plot`).
     #[arg(long)]
     pub plot: bool,
+    /// Draw the figures and write <out>/report.html at the end (as `sweep report`).
+    #[arg(long, conflicts_with_all = ["shard", "shards"])]
+    pub report: bool,
     /// If another run is writing into the results directory, wait for it to finish and
     /// resume from its results (default: refuse at once, exit 2).
     #[arg(long)]

@@ -14,8 +14,11 @@ use tipoff_study::run::{run_part, shard, Part};
 use tipoff_study::{launch, Plan, RunOptions, RunReport};
 
 use crate::check;
-use crate::cli::{CheckArgs, Command, LaunchArgs, MergeArgs, PlotArgs, ReproduceArgs, RunArgs};
+use crate::cli::{
+    CheckArgs, Command, LaunchArgs, MergeArgs, PlotArgs, ReportArgs, ReproduceArgs, RunArgs,
+};
 use crate::figures;
+use crate::report;
 use crate::reproduce;
 
 /// `Ok(true)`: everything ok; `Ok(false)`: some points (or the launch) failed.
@@ -27,6 +30,7 @@ pub fn dispatch(command: Command) -> Result<bool> {
         Command::Plot(args) => plot_results(args),
         Command::Check(args) => check_study(args),
         Command::Merge(args) => merge_study(args),
+        Command::Report(args) => write_report(args),
     }
 }
 
@@ -72,7 +76,8 @@ fn run_study(args: RunArgs) -> Result<bool> {
         out,
         quiet,
         force,
-        plot: draw,
+        plot,
+        report: page,
         wait,
         shard: flag,
         shards,
@@ -80,6 +85,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
     let selected = shard::select(flag, shards, |v| std::env::var(v).ok())
         .map_err(anyhow::Error::msg)
         .context("cannot tell which shard to run")?;
+    let draw = plot || page;
     if let (Some((s, from)), true) = (&selected, draw) {
         anyhow::bail!("--plot draws a study's tables, and shard {s} ({from}) writes none: plot after `sweep merge`");
     }
@@ -104,6 +110,9 @@ fn run_study(args: RunArgs) -> Result<bool> {
         let confirmed = crate::optimize::run(&plan, &opts, quiet)?;
         if draw {
             plot_study(&study, &opts.out_dir, quiet)?;
+        }
+        if page {
+            report_study(&study, &opts.out_dir, quiet)?;
         }
         return Ok(confirmed);
     }
@@ -147,6 +156,9 @@ fn run_study(args: RunArgs) -> Result<bool> {
     if draw {
         plot_study(&study, &report.out_dir, quiet)?;
     }
+    if page {
+        report_study(&study, &report.out_dir, quiet)?;
+    }
     Ok(report.all_ok())
 }
 
@@ -168,6 +180,37 @@ fn plot_study(study: &Path, out_dir: &Path, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `sweep run --report`: the page of the study just run, `<out>/report.html`.
+fn report_study(study: &Path, out_dir: &Path, quiet: bool) -> Result<()> {
+    let path = report::write(out_dir, Some(study), None).with_context(|| {
+        format!(
+            "study {} ran (results in {}), but its report cannot be written",
+            study.display(),
+            out_dir.display()
+        )
+    })?;
+    if !quiet {
+        eprintln!("sweep: report in {}", path.display());
+    }
+    Ok(())
+}
+
+/// `sweep report`: one HTML page of a results directory.
+fn write_report(args: ReportArgs) -> Result<bool> {
+    let ReportArgs {
+        results,
+        study,
+        out,
+        quiet,
+    } = args;
+    let path = report::write(&results, study.as_deref(), out.as_deref())
+        .with_context(|| format!("cannot report on {}", results.display()))?;
+    if !quiet {
+        write_stdout(&format!("{}\n", path.display()))?;
+    }
+    Ok(true)
 }
 
 /// `sweep merge`: fold the shard files and write the tables; points missing is exit 1.

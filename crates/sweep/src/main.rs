@@ -6,13 +6,14 @@
 //! The binary is glue over the `tipoff_study` engine: [`cli`] the command line (clap types,
 //! help texts, value parsers), [`commands`] one handler per subcommand, [`check`] the
 //! `sweep check` report, [`figures`] the figures of a results directory, [`reproduce`] the
-//! paper's reproduction.
+//! paper's reproduction, [`report`] the HTML page of a results directory.
 
 mod check;
 mod cli;
 mod commands;
 mod figures;
 mod optimize;
+mod report;
 mod reproduce;
 
 use std::process::ExitCode;
