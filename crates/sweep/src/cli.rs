@@ -192,6 +192,11 @@ pub struct RunArgs {
     /// resume from its results (default: refuse at once, exit 2).
     #[arg(long)]
     pub wait: bool,
+    /// Move damaged lines of the record files (not a record, or a checksum that does not
+    /// match: edited or damaged) to points.damaged.jsonl and go on without them, their
+    /// points run again (default: refuse the directory, exit 2).
+    #[arg(long)]
+    pub quarantine: bool,
     /// Run only shard K of N (0-based): the grid indices i with i % N == K, records into
     /// points.K-of-N.jsonl, no tables (merge them with `sweep merge`).
     #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with_all = ["shards", "plot"])]

@@ -79,6 +79,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
         plot,
         report: page,
         wait,
+        quarantine,
         shard: flag,
         shards,
     } = args;
@@ -98,6 +99,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
         progress: !quiet,
         verbose: !quiet,
         wait,
+        quarantine,
         stop: Default::default(),
     };
     if plan.optimization.is_some() {
@@ -121,6 +123,10 @@ fn run_study(args: RunArgs) -> Result<bool> {
         .map_or(Part::Whole, |(s, _)| Part::Shard(*s));
     let report = run_part(&plan, &opts, part)
         .with_context(|| format!("study {} did not complete", study.display()))?;
+    // Loud, even with --quiet: records were set aside.
+    if let Some(w) = report.quarantined.warning() {
+        eprintln!("sweep: {}: {w}", plan.name);
+    }
     if let Some((s, from)) = selected {
         if !quiet {
             eprintln!(
@@ -232,6 +238,7 @@ fn merge_study(args: MergeArgs) -> Result<bool> {
             progress: false,
             verbose: !quiet,
             wait,
+            quarantine: false,
             stop: Default::default(),
         },
         Part::Merge { shards },

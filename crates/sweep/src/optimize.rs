@@ -34,6 +34,9 @@ pub fn run(plan: &Plan, opts: &RunOptions, quiet: bool) -> Result<bool> {
         .install(|| tipoff_optimize::optimize(plan, opts, &Solver))
         .with_context(|| format!("optimization {} did not complete", plan.name))?;
     let o = plan.optimization.as_ref().expect("an optimization");
+    for w in &report.warnings {
+        eprintln!("sweep: {}: {w}", plan.name);
+    }
     if !quiet {
         eprintln!(
             "sweep: {}: {} designs evaluated ({} launched, {} resumed; {:.1} s, {} thread(s)); {}",

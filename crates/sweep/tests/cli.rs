@@ -986,6 +986,9 @@ fn records_of_another_solver_build_are_ignored_and_recomputed() {
     let stale = lines.iter_mut().find(|r| r["index"] == 1).unwrap();
     stale["key"] = Json::from("0".repeat(64));
     stale["outputs"]["theta_deg"] = Json::from(99.0);
+    // (Without its checksum, as an earlier build wrote records: with it, the edit would be
+    // refused as damage, tested in `a_damaged_record_line_is_refused_or_quarantined`.)
+    stale.as_object_mut().unwrap().remove("sum");
     let edited: String = lines.iter().map(|r| format!("{r}\n")).collect();
     fs::write(out.join("points.jsonl"), edited).unwrap();
     let o = run_study(t.path(), &study, "out", "1");
@@ -1342,7 +1345,9 @@ fn csv_cells_that_look_like_formulas_are_neutralised() {
 /// A resumed `ok` record is re-checked (issue 23, item 6): one edited to theta = 123 deg and
 /// t_r = -5 s (outside the regime's 15 deg, and before t_f) is not tabulated; the rerun says
 /// so, counts it in `run.json` (`rejected_records`), drops it from `points.jsonl` and
-/// launches its point again, whose row then equals the first run's.
+/// launches its point again, whose row then equals the first run's. The edited record has no
+/// checksum, as an earlier build's records (which are resumed without one): the re-check is
+/// what catches it (a record with its checksum is refused as damaged, the next test).
 #[test]
 fn an_edited_ok_record_is_rechecked_on_resume() {
     let dir = TempDir::new().unwrap();
@@ -1363,6 +1368,7 @@ fn an_edited_ok_record_is_rechecked_on_resume() {
             if r["index"] == 1 {
                 r["outputs"]["theta_deg"] = Json::from(123.0);
                 r["outputs"]["t_r"] = Json::from(-5.0);
+                r.as_object_mut().unwrap().remove("sum");
             }
             r.to_string()
         })
@@ -1392,4 +1398,106 @@ fn an_edited_ok_record_is_rechecked_on_resume() {
         !points.contains("123.0") && points.lines().count() == 2,
         "{points}"
     );
+}
+
+/// A record line edited or damaged since it was written no longer matches its checksum
+/// (issue 23, item 6): the rerun refuses the directory (exit 2), naming the file, the line
+/// and both remedies; `--quarantine` moves the line to `points.damaged.jsonl`, says so even
+/// with `--quiet`, launches its point again and writes the first run's table; records without
+/// a checksum (an earlier build's) are resumed as they are.
+#[test]
+fn a_damaged_record_line_is_refused_or_quarantined() {
+    let dir = TempDir::new().unwrap();
+    let d = dir.path();
+    let study = write(
+        d,
+        "s.toml",
+        &format!("{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [8.0, 9.0, 10.0]\n"),
+    );
+    let o = run_study(d, &study, "r", "1");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first = fs::read_to_string(d.join("r/table.csv")).unwrap();
+    let points = fs::read_to_string(d.join("r/points.jsonl")).unwrap();
+    assert!(
+        points.lines().all(|l| l.contains(",\"sum\":\"")),
+        "{points}"
+    );
+    // One digit of the second line's wall time changed: still a valid record, but not the
+    // one written.
+    let lines: Vec<&str> = points.lines().collect();
+    let at = lines[1].find("\"wall_ms\":").unwrap() + "\"wall_ms\":".len();
+    let digit = lines[1].as_bytes()[at];
+    let other = if digit == b'9' { '1' } else { '9' };
+    let edited = format!("{}{other}{}", &lines[1][..at], &lines[1][at + 1..]);
+    fs::write(
+        d.join("r/points.jsonl"),
+        format!("{}\n{edited}\n{}\n", lines[0], lines[2]),
+    )
+    .unwrap();
+    let args = [
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        "r",
+        "--jobs",
+        "1",
+        "--quiet",
+    ];
+    let o = sweep(d, &args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("points.jsonl: line 2 is damaged: its checksum")
+            && err.contains("--quarantine")
+            && err.contains("--force"),
+        "{err}"
+    );
+    let mut q = args.to_vec();
+    q.push("--quarantine");
+    let o = sweep(d, &q);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("WARNING: moved 1 damaged record line(s) to")
+            && err.contains("points.damaged.jsonl (the first, line 2 of"),
+        "{err}"
+    );
+    assert_eq!(
+        fs::read_to_string(d.join("r/points.damaged.jsonl")).unwrap(),
+        format!("{edited}\n")
+    );
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(d.join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(
+        (
+            &run["quarantined_lines"],
+            &run["resumed"],
+            &run["to_compute"]
+        ),
+        (&Json::from(1), &Json::from(2), &Json::from(1)),
+        "{run}"
+    );
+    assert_eq!(fs::read_to_string(d.join("r/table.csv")).unwrap(), first);
+
+    // Records without a checksum (an earlier build's) resume as they are.
+    let points = fs::read_to_string(d.join("r/points.jsonl")).unwrap();
+    let bare: Vec<String> = points
+        .lines()
+        .map(|l| {
+            let mut r: Json = serde_json::from_str(l).unwrap();
+            r.as_object_mut().unwrap().remove("sum");
+            r.to_string()
+        })
+        .collect();
+    fs::write(d.join("r/points.jsonl"), bare.join("\n") + "\n").unwrap();
+    let o = sweep(d, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(d.join("r/run.json")).unwrap()).unwrap();
+    assert_eq!(
+        (&run["resumed"], &run["to_compute"]),
+        (&Json::from(3), &Json::from(0)),
+        "{run}"
+    );
+    assert_eq!(fs::read_to_string(d.join("r/table.csv")).unwrap(), first);
 }

@@ -130,6 +130,49 @@ fn the_shipped_optimization_regenerates_and_resumes() {
             "{f}"
         );
     }
+    // An `ok` record edited to a pitch outside the regime (without its checksum, as an
+    // earlier build's record): the search's session re-checks what it reads back, drops it
+    // with a warning and launches that design again; the results are the committed ones.
+    let edited = dir.path().join("edited");
+    fs::create_dir_all(&edited).unwrap();
+    let mut done = 0;
+    let text: String = lines
+        .iter()
+        .map(|l| {
+            let mut r: serde_json::Value = serde_json::from_slice(l).unwrap();
+            if done == 0 && r["status"] == "ok" {
+                r["outputs"]["theta_deg"] = serde_json::Value::from(123.0);
+                r.as_object_mut().unwrap().remove("sum");
+                done += 1;
+            }
+            format!("{r}\n")
+        })
+        .collect();
+    fs::write(edited.join("points.jsonl"), text).unwrap();
+    let o = sweep(
+        dir.path(),
+        &[
+            "run",
+            study.to_str().unwrap(),
+            "--out",
+            edited.to_str().unwrap(),
+            "--quiet",
+        ],
+    );
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("WARNING: 1 record(s) read back break the model's rules")
+            && err.contains("theta_deg = 123 is outside the regime"),
+        "{err}"
+    );
+    for f in files {
+        assert_eq!(
+            fs::read(edited.join(f)).unwrap(),
+            fs::read(committed.join(f)).unwrap(),
+            "{f}"
+        );
+    }
 }
 
 #[test]

@@ -47,6 +47,9 @@ pub struct Report {
     pub computed: usize,
     /// Wall time.
     pub wall: Duration,
+    /// What opening the results directory found wrong with its records (edited or damaged
+    /// lines, dropped: their designs ran again), as warnings to print.
+    pub warnings: Vec<String>,
 }
 
 /// Run the optimization study `plan` into `opts.out_dir`, its designs evaluated by
@@ -64,6 +67,7 @@ pub fn optimize<E: Evaluate + ?Sized>(
             study: plan.name.clone(),
         })?;
     let mut session = Session::open(plan, opts, evaluator, &FILES)?;
+    let warnings = session_warnings(&session);
     let dir = opts.out_dir.clone();
     let rows = plan.sampling.as_ref().map_or(1, |s| s.rows());
     let mut log = Log::new(o);
@@ -130,7 +134,23 @@ pub fn optimize<E: Evaluate + ?Sized>(
         resumed: session.resumed(),
         computed: session.computed(),
         wall: t0.elapsed(),
+        warnings,
     })
+}
+
+/// The warnings of a session's opening: records that broke the model's rules, damaged lines
+/// moved aside.
+fn session_warnings<E: Evaluate + ?Sized>(session: &Session<'_, E>) -> Vec<String> {
+    let mut out = Vec::new();
+    let r = session.rejected();
+    if let Some((index, why)) = &r.first {
+        out.push(format!(
+            "WARNING: {} record(s) read back break the model's rules (edited or damaged; the first, point {index}: {why}): dropped, their designs run again",
+            r.count
+        ));
+    }
+    out.extend(session.quarantined().warning());
+    out
 }
 
 /// The verification of the optimum `best` ([`verify`]).

@@ -69,6 +69,7 @@ pub fn run_study<'py>(
         progress,
         verbose: false,
         wait: false,
+        quarantine: false,
         stop: Default::default(),
     };
     // Ctrl-C stops the run: no point starts after it, the launches in flight are recorded,

@@ -48,6 +48,7 @@ fn sweep_1000(c: &mut Criterion) {
                 progress: false,
                 verbose: false,
                 wait: false,
+                quarantine: false,
                 stop: Default::default(),
             };
             g.bench_function(format!("{name}/jobs_{jobs}"), |b| {
@@ -97,6 +98,7 @@ fn sampled_against_grid(c: &mut Criterion) {
             progress: false,
             verbose: false,
             wait: false,
+            quarantine: false,
             stop: Default::default(),
         };
         g.bench_function(format!("{name}/jobs_2"), |b| {

@@ -105,16 +105,18 @@ pub enum RunError {
         source: std::io::Error,
     },
 
-    /// A complete (newline-terminated) line of `points.jsonl` is not a point record.
-    #[error("{}: line {line} is not a point record; the file was edited or is not a sweep's (rerun with --force to start over)", path.display())]
+    /// A complete (newline-terminated) line of a points file is not a valid point record:
+    /// not a record, or its checksum does not match (edited or damaged).
+    #[error("{}: line {line} is damaged: {reason}. Rerun with --quarantine to move the damaged lines to {} and keep the other records (their points run again), or with --force to start over", path.display(), damaged.display())]
     Corrupt {
         /// The file.
         path: PathBuf,
         /// 1-based line number.
         line: usize,
-        /// The parser's error.
-        #[source]
-        source: serde_json::Error,
+        /// What is wrong with it.
+        reason: String,
+        /// Where `--quarantine` would move it (`crate::record::damaged_path`).
+        damaged: PathBuf,
     },
 
     /// `points.jsonl` was written for another plan: the study changed since.

@@ -36,6 +36,8 @@
 //!     progress: false,
 //!     verbose: false,
 //!     wait: false,
+//!     quarantine: false,
+//!     stop: Default::default(),
 //! };
 //! let square = Square(SolverId::new("square", "1", "l_g^2"));
 //! let report = run_with(&plan, &opts, Part::Whole, &square)?;
@@ -214,6 +216,7 @@ pub fn record<E: Evaluate + ?Sized>(
         params: serde_json::value::RawValue::from_string(point.params_json.clone())
             .expect("canonical JSON"),
         derived: record::derived(&point.params),
+        sum: None,
     }
 }
 

@@ -314,6 +314,42 @@ pub struct PointRecord {
     pub params: Box<RawValue>,
     /// Derived quantities: resolved `d_r`, `j`, `zeta_f`, masses, ratios.
     pub derived: Map<String, Json>,
+    /// The line's checksum ([`line`]): the first 16 hex digits of the SHA-256 of the
+    /// record's JSON without this field. Written last; `None` in records of earlier builds
+    /// (accepted without it) and in a record not yet written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sum: Option<String>,
+}
+
+/// The line of a record in a points file (newline included): its JSON with the checksum
+/// ([`PointRecord::sum`]) as the last field, so that [`scan_points`] finds a line edited or
+/// damaged since it was written. `rec.sum` is ignored (recomputed).
+pub fn line(rec: &PointRecord) -> Result<String, serde_json::Error> {
+    let mut text = if rec.sum.is_some() {
+        let mut bare = rec.clone();
+        bare.sum = None;
+        serde_json::to_string(&bare)?
+    } else {
+        serde_json::to_string(rec)?
+    };
+    let sum = sha256_hex(text.as_bytes());
+    text.pop(); // the closing brace
+    text.push_str(&format!(",\"sum\":\"{}\"}}\n", &sum[..16]));
+    Ok(text)
+}
+
+/// Why the line `text` (without its newline) of record `rec` does not match its checksum, if
+/// it does not. A record without one (an earlier build's) passes.
+fn checksum_mismatch(text: &[u8], rec: &PointRecord) -> Option<String> {
+    let sum = rec.sum.as_deref()?;
+    let suffix = format!(",\"sum\":\"{sum}\"}}");
+    let Some(body) = text.strip_suffix(suffix.as_bytes()) else {
+        return Some("its checksum is not its last field".to_string());
+    };
+    let mut bare = body.to_vec();
+    bare.push(b'}');
+    let expected = &sha256_hex(&bare)[..16];
+    (expected != sum).then(|| format!("its checksum {sum} does not match its content ({expected}): the line was edited or damaged"))
 }
 
 /// Why an `ok` record read back from a points file cannot be an `ok` result, if it cannot:
@@ -522,7 +558,7 @@ pub fn read_points_keeping(
     mut keep: impl FnMut(&PointRecord) -> bool,
 ) -> Result<Option<Loaded>, RunError> {
     let mut records = Vec::new();
-    let Some(scanned) = scan_points(path, |rec, _| {
+    let Some(scanned) = scan_points(path, Damage::Refuse, |rec, _| {
         if keep(&rec) {
             records.push(rec);
         }
@@ -544,13 +580,29 @@ pub struct Scanned {
     pub valid_len: u64,
     /// Whether the last line was incomplete (dropped).
     pub truncated_tail: bool,
+    /// The damaged lines skipped ([`Damage::Skip`]): each line's number, why, and its bytes
+    /// (newline included).
+    pub damaged: Vec<(usize, String, Vec<u8>)>,
+}
+
+/// What [`scan_points`] does with a complete line that is not a valid record (not a record,
+/// or its checksum does not match).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Damage {
+    /// Stop with [`RunError::Corrupt`].
+    Refuse,
+    /// Skip it and hand it back in [`Scanned::damaged`].
+    Skip,
 }
 
 /// Read a points file record by record, handing each to `each` with where its line is, in
 /// file order, holding one at a time; `Ok(None)` if the file does not exist. A last line
-/// without its newline is dropped (`truncated_tail`), blank lines are skipped.
+/// without its newline is dropped (`truncated_tail`), blank lines are skipped; a complete line
+/// that is not a record, or whose checksum does not match ([`line`]), is refused or skipped
+/// as `damage` says.
 pub fn scan_points(
     path: &Path,
+    damage: Damage,
     mut each: impl FnMut(PointRecord, LineAt),
 ) -> Result<Option<Scanned>, RunError> {
     let file = match File::open(path) {
@@ -579,22 +631,53 @@ pub fn scan_points(
         }
         let text = &buf[..buf.len() - 1];
         if !text.iter().all(u8::is_ascii_whitespace) {
-            let rec: PointRecord =
-                serde_json::from_slice(text).map_err(|source| RunError::Corrupt {
-                    path: path.to_path_buf(),
-                    line: line_no,
-                    source,
-                })?;
-            let at = LineAt {
-                file: Arc::clone(&shared),
-                offset: out.valid_len,
-                len: n as u64,
-            };
-            each(rec, at);
+            match parse_line(text) {
+                Ok(rec) => {
+                    let at = LineAt {
+                        file: Arc::clone(&shared),
+                        offset: out.valid_len,
+                        len: n as u64,
+                    };
+                    each(rec, at);
+                }
+                Err(reason) if damage == Damage::Skip => {
+                    out.damaged.push((line_no, reason, buf.clone()));
+                }
+                Err(reason) => {
+                    return Err(RunError::Corrupt {
+                        path: path.to_path_buf(),
+                        line: line_no,
+                        reason,
+                        damaged: damaged_path(path),
+                    })
+                }
+            }
         }
         out.valid_len += n as u64;
     }
     Ok(Some(out))
+}
+
+/// Where the damaged lines of the points file `path` are moved by `--quarantine`
+/// (`points.jsonl` -> `points.damaged.jsonl`, `points.3-of-4.jsonl` ->
+/// `points.3-of-4.damaged.jsonl`). Never deleted by a run, `--force` included: it is the
+/// evidence of what was damaged.
+pub fn damaged_path(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "points".into(), |n| n.to_string_lossy().into_owned());
+    let stem = name.strip_suffix(".jsonl").unwrap_or(&name);
+    path.with_file_name(format!("{stem}.damaged.jsonl"))
+}
+
+/// A complete line as a record, or why it is not one.
+fn parse_line(text: &[u8]) -> Result<PointRecord, String> {
+    let rec: PointRecord =
+        serde_json::from_slice(text).map_err(|e| format!("not a point record ({e})"))?;
+    match checksum_mismatch(text, &rec) {
+        Some(why) => Err(why),
+        None => Ok(rec),
+    }
 }
 
 /// Read the record whose line is at `at` in `file` (the file `at.file`, already open). The
@@ -746,6 +829,7 @@ mod tests {
             ),
             params: RawValue::from_string("{\"l_g\":8.0}".into()).unwrap(),
             derived: Map::new(),
+            sum: None,
         }
     }
 
@@ -775,5 +859,33 @@ mod tests {
             Err(RunError::Corrupt { line, .. }) => assert_eq!(line, 2),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_line_carries_its_checksum_and_an_edit_breaks_it() {
+        let l = line(&record(1)).unwrap();
+        assert!(l.ends_with("\"}\n") && l.contains(",\"sum\":\""), "{l}");
+        let text = l.trim_end().as_bytes();
+        let rec = parse_line(text).expect("the line as written passes");
+        assert!(rec.sum.is_some());
+        // Written again (with its sum set), the same line.
+        assert_eq!(line(&rec).unwrap(), l);
+        // One character of the content changed (the index 1 -> 2): still a record, but not the
+        // one the sum was made of.
+        let edited = l.replacen("\"index\":1", "\"index\":2", 1);
+        assert_ne!(edited, l);
+        let why = parse_line(edited.trim_end().as_bytes()).unwrap_err();
+        assert!(why.contains("does not match its content"), "{why}");
+        // Its sum moved from the end: refused too.
+        let v: Json = serde_json::from_str(&l).unwrap();
+        let mut obj = v.as_object().unwrap().clone();
+        obj.remove("sum");
+        let mut moved = serde_json::to_string(&obj).unwrap();
+        moved.insert_str(1, &format!("\"sum\":{},", v["sum"]));
+        assert!(parse_line(moved.as_bytes())
+            .unwrap_err()
+            .contains("not its last field"));
+        // Without a sum (an earlier build's record): accepted.
+        assert!(parse_line(serde_json::to_string(&obj).unwrap().as_bytes()).is_ok());
     }
 }

@@ -465,6 +465,7 @@ mod tests {
             progress: false,
             verbose: false,
             wait: false,
+            quarantine: false,
             stop: Default::default(),
         };
         run(&plan, &opts).unwrap();

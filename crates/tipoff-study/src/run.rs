@@ -26,6 +26,7 @@ mod launches;
 pub mod lock;
 mod meta;
 mod options;
+mod quarantine;
 mod resume;
 mod session;
 pub mod shard;
@@ -38,6 +39,7 @@ use crate::atomic::{remove_if_exists, write_atomic};
 use crate::error::RunError;
 use crate::evaluate::{self, Evaluate, Solver};
 use crate::export;
+pub use crate::record::damaged_path;
 use crate::record::{Kept, PointRecord, Rejected, Totals};
 use crate::study::{Plan, Point, HARD_MAX_POINTS};
 use crate::table;
@@ -46,6 +48,7 @@ use launches::{LaunchTimes, Launches};
 use lock::DirLock;
 use meta::RunMeta;
 pub use options::{Part, RunOptions, RunReport, Stop};
+pub use quarantine::Quarantined;
 pub use session::Session;
 pub use shard::Shard;
 
@@ -161,6 +164,8 @@ struct Found {
     truncated_tail: bool,
     /// Records read back that failed the re-check (`record::recheck`), not resumed.
     rejected: Rejected,
+    /// Damaged lines moved aside (`--quarantine`).
+    quarantined: Quarantined,
     /// What folding the shards' record files found.
     folded: shard::Folded,
 }
@@ -285,11 +290,19 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
         let dir = &self.opts.out_dir;
         // Records are re-checked against the solver's rules only when the solver made them.
         let checking = self.evaluator.id() == crate::record::solver_id();
-        let resumed = resume::resume(self.plan, &self.keys, &self.points_path, checking)?;
+        let quarantine = self.opts.quarantine;
+        let resumed = resume::resume(
+            self.plan,
+            &self.keys,
+            &self.points_path,
+            checking,
+            quarantine,
+        )?;
         let mut found = Found {
             records: resumed.records,
             stale: resumed.stale,
             truncated_tail: resumed.truncated_tail,
+            quarantined: resumed.quarantined,
             rejected: resumed.rejected,
             folded: shard::Folded::default(),
         };
@@ -300,8 +313,15 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
                 let wanted: HashSet<&str> =
                     self.own.iter().map(|&i| self.keys[i].as_str()).collect();
                 let merged = dir.join(POINTS_FILE);
-                let (_, _, rejected) =
-                    shard::read_into(self.plan, &wanted, &merged, &mut found.records, checking)?;
+                // Read only: a shard never rewrites the merged file, so its damage is refused.
+                let (_, _, rejected) = shard::read_into(
+                    self.plan,
+                    &wanted,
+                    &merged,
+                    &mut found.records,
+                    checking,
+                    None,
+                )?;
                 found.rejected.add(rejected);
             }
             _ => {
@@ -313,11 +333,15 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
                     &self.points_path,
                     &mut found.records,
                     checking,
+                    quarantine,
                 )?;
                 found.stale += found.folded.stale;
                 found
                     .rejected
                     .add(std::mem::take(&mut found.folded.rejected));
+                found
+                    .quarantined
+                    .add(std::mem::take(&mut found.folded.quarantined));
             }
         }
         Ok(found)
@@ -369,6 +393,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             stale: found.stale,
             truncated_tail: found.truncated_tail,
             rejected: found.rejected.clone(),
+            quarantined: found.quarantined.clone(),
             part: self.part,
             folded: found.folded.files,
         }
@@ -449,6 +474,7 @@ impl<'a, E: Evaluate + ?Sized> PartRun<'a, E> {
             computed: end.computed,
             stale: found.stale,
             truncated_tail: found.truncated_tail,
+            quarantined: found.quarantined,
             totals: end.totals,
             wall: end.wall,
             jobs: self.opts.jobs,

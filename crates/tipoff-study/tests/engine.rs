@@ -97,6 +97,7 @@ fn options(dir: &Path, jobs: usize) -> RunOptions {
         progress: false,
         verbose: false,
         wait: false,
+        quarantine: false,
         stop: Default::default(),
     }
 }

@@ -84,6 +84,7 @@ fn run_study(name: &str, plan: &Plan, opts: &Options) -> Result<StudyRun, Reprod
             progress: opts.progress,
             verbose: false,
             wait: false,
+            quarantine: false,
             stop: Default::default(),
         },
     )?;

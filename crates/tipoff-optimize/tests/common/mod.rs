@@ -46,6 +46,7 @@ pub fn options(dir: &Path, jobs: usize) -> RunOptions {
         progress: false,
         verbose: false,
         wait: false,
+        quarantine: false,
         stop: Default::default(),
     }
 }

@@ -97,10 +97,7 @@ impl<E: Evaluate + ?Sized> Launches<'_, E> {
                 }
                 let plan = self.plan;
                 let rec = evaluate::record(self.evaluator, plan, &plan.points[i], &self.keys[i]);
-                let line = serde_json::to_string(&rec).map(|mut l| {
-                    l.push('\n');
-                    l
-                });
+                let line = crate::record::line(&rec);
                 let _ = tx.send((line, rec));
             })
         })

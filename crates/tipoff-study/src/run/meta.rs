@@ -7,6 +7,7 @@ use super::files::POINTS_FILE;
 use super::launches::LaunchTimes;
 use super::lock;
 use super::options::{Part, RunOptions};
+use super::quarantine::Quarantined;
 use crate::record::{Rejected, SolverId, Totals};
 use crate::study::Plan;
 
@@ -23,6 +24,8 @@ pub(super) struct RunMeta<'a> {
     pub(super) truncated_tail: bool,
     /// Records read back that failed the re-check, not resumed.
     pub(super) rejected: Rejected,
+    /// Damaged lines moved aside (`--quarantine`).
+    pub(super) quarantined: Quarantined,
     pub(super) part: Part,
     /// Shard record files folded into `points.jsonl`.
     pub(super) folded: usize,
@@ -48,6 +51,9 @@ impl RunMeta<'_> {
                 "; WARNING: {} record(s) read back break the model's rules (edited or damaged; the first, point {index}: {why}): dropped, their points run again",
                 self.rejected.count
             ));
+        }
+        if let Some(w) = self.quarantined.warning() {
+            notes.push_str(&format!("; {w}"));
         }
         if self.stale > 0 {
             notes.push_str(&format!(
@@ -97,6 +103,7 @@ impl RunMeta<'_> {
             "stale_ignored": self.stale,
             "truncated_tail_dropped": self.truncated_tail,
             "rejected_records": self.rejected.count,
+            "quarantined_lines": self.quarantined.count,
             "finished": null,
         });
         match self.part {

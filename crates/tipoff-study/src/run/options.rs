@@ -5,6 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
+use super::quarantine::Quarantined;
 use super::shard::{self, Shard};
 use crate::record::Totals;
 
@@ -24,6 +25,10 @@ pub struct RunOptions {
     /// If another run holds the results directory, wait for it to finish (and then resume
     /// what it wrote) instead of refusing.
     pub wait: bool,
+    /// Move damaged lines of the record files (not a record, or a checksum that does not
+    /// match) to `<file>.damaged.jsonl` and go on without them (their points run again),
+    /// instead of refusing the directory ([`crate::RunError::Corrupt`]).
+    pub quarantine: bool,
     /// Stops the run early when set from another thread (Ctrl-C in a binding): no point
     /// starts after it, the launches in flight finish and are recorded, and the run returns
     /// [`crate::RunError::Stopped`] (no tables; a rerun resumes). Default: never set.
@@ -63,6 +68,8 @@ pub struct RunReport {
     pub stale: usize,
     /// Whether an incomplete last line (an interrupted run) was dropped.
     pub truncated_tail: bool,
+    /// Damaged record lines moved aside ([`RunOptions::quarantine`]).
+    pub quarantined: Quarantined,
     /// Counts over the grid points.
     pub totals: Totals,
     /// Wall time of the whole run.

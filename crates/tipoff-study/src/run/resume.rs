@@ -5,6 +5,7 @@ use std::collections::{HashMap, HashSet};
 use std::fs::OpenOptions;
 use std::path::Path;
 
+use super::quarantine::Quarantined;
 use super::shard;
 use crate::error::RunError;
 use crate::record::{self, Kept, Rejected};
@@ -21,17 +22,22 @@ pub(super) struct Resumed {
     /// `ok` records that fail [`record::recheck`] (edited or damaged), dropped from the file:
     /// their points run again.
     pub(super) rejected: Rejected,
+    /// Damaged lines moved to the damaged-lines file (`quarantine`), dropped from the file.
+    pub(super) quarantined: Quarantined,
 }
 
 /// Read `points.jsonl` (if any): refuse records of another plan, keep the wanted ones (what a
 /// run needs of them, [`Kept`]) that pass [`record::recheck`], cut off an incomplete last
 /// line, and rewrite the file without the records of another solver build and the rejected
-/// ones (their points run again; the run says so, and `run.json` counts them).
+/// ones (their points run again; the run says so, and `run.json` counts them). A damaged line
+/// is refused, or with `quarantine` moved to the damaged-lines file
+/// ([`super::files::damaged_path`]) and dropped from the file.
 pub(super) fn resume(
     plan: &Plan,
     keys: &[String],
     points_path: &Path,
     checking: bool,
+    quarantine: bool,
 ) -> Result<Resumed, RunError> {
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     let mut out = Resumed {
@@ -39,9 +45,15 @@ pub(super) fn resume(
         stale: 0,
         truncated_tail: false,
         rejected: Rejected::new(checking),
+        quarantined: Quarantined::default(),
     };
     let mut other_plan: Option<(String, String)> = None;
-    let scanned = record::scan_points(points_path, |rec, at| {
+    let damage = if quarantine {
+        record::Damage::Skip
+    } else {
+        record::Damage::Refuse
+    };
+    let scanned = record::scan_points(points_path, damage, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
         } else if !wanted.contains(rec.key.as_str()) {
@@ -59,9 +71,10 @@ pub(super) fn resume(
             expected: plan.resume_sha256[..16].to_string(),
         });
     }
-    let Some(scanned) = scanned else {
+    let Some(mut scanned) = scanned else {
         return Ok(out);
     };
+    out.quarantined.take(points_path, &mut scanned)?;
     if scanned.truncated_tail {
         out.truncated_tail = true;
         let f = OpenOptions::new()
@@ -71,7 +84,7 @@ pub(super) fn resume(
         f.set_len(scanned.valid_len)
             .map_err(RunError::io("truncate", points_path))?;
     }
-    if out.stale > 0 || out.rejected.count > 0 {
+    if out.stale > 0 || out.rejected.count > 0 || out.quarantined.count > 0 {
         // Keep only the records of this solver build that pass the re-check.
         shard::write_records(points_path, &mut out.records)?;
     }

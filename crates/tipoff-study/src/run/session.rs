@@ -14,10 +14,11 @@ use super::files::{self, POINTS_FILE};
 use super::launches::Launches;
 use super::lock::DirLock;
 use super::options::RunOptions;
+use super::quarantine::Quarantined;
 use super::resume;
 use crate::error::RunError;
 use crate::evaluate::Evaluate;
-use crate::record::{self, Kept};
+use crate::record::{self, Kept, Rejected};
 use crate::study::Plan;
 
 /// An open results directory, for a search ([module docs](self)).
@@ -32,6 +33,10 @@ pub struct Session<'a, E: ?Sized> {
     records: HashMap<String, Kept>,
     resumed: usize,
     computed: usize,
+    /// Records read back that failed the re-check, not resumed (their designs run again).
+    rejected: Rejected,
+    /// Damaged lines moved aside when the session opened (`quarantine`).
+    quarantined: Quarantined,
 }
 
 impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
@@ -65,7 +70,10 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
             }
         }
         let points_path = dir.join(POINTS_FILE);
-        let records = read_records(plan, &points_path)?;
+        // Records are re-checked against the solver's rules only when the solver made them.
+        let checking = evaluator.id() == record::solver_id();
+        let (records, rejected, quarantined) =
+            read_records(plan, &points_path, checking, opts.quarantine)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(opts.jobs)
             .build()?;
@@ -79,6 +87,8 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
             computed: 0,
             points_path,
             records,
+            rejected,
+            quarantined,
         })
     }
 
@@ -124,20 +134,42 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
     pub fn options(&self) -> &RunOptions {
         self.opts
     }
+
+    /// Records read back that broke the model's rules (edited or damaged) and were dropped
+    /// when the session opened: their designs' points run again.
+    pub fn rejected(&self) -> &Rejected {
+        &self.rejected
+    }
+
+    /// Damaged lines moved aside when the session opened ([`RunOptions::quarantine`]).
+    pub fn quarantined(&self) -> &Quarantined {
+        &self.quarantined
+    }
 }
 
-/// Every record of `plan`'s resume identity in `points_path` (the first of each key), an
-/// incomplete last line cut off; a record of another study refused.
+/// Every record of `plan`'s resume identity in `points_path` (the first of each key that
+/// passes [`record::recheck`] when `checking`: records of the tipoff solver), an incomplete
+/// last line cut off; a record of another study refused. A damaged line is refused, or with
+/// `quarantine` moved to the damaged-lines file and dropped from the file (its point is
+/// evaluated again).
 fn read_records(
     plan: &Plan,
     points_path: &std::path::Path,
-) -> Result<HashMap<String, Kept>, RunError> {
+    checking: bool,
+    quarantine: bool,
+) -> Result<(HashMap<String, Kept>, Rejected, Quarantined), RunError> {
     let mut records = HashMap::new();
     let mut other: Option<(String, String)> = None;
-    let scanned = record::scan_points(points_path, |rec, at| {
+    let mut rejected = Rejected::new(checking);
+    let damage = if quarantine {
+        record::Damage::Skip
+    } else {
+        record::Damage::Refuse
+    };
+    let scanned = record::scan_points(points_path, damage, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
-        } else if !records.contains_key(&rec.key) {
+        } else if !records.contains_key(&rec.key) && rejected.passes(&rec, plan) {
             let key = rec.key.clone();
             records.insert(key, Kept::of(rec, plan, at));
         }
@@ -150,13 +182,20 @@ fn read_records(
             expected: plan.resume_sha256[..16].to_string(),
         });
     }
-    if let Some(s) = scanned.filter(|s| s.truncated_tail) {
-        let f = std::fs::OpenOptions::new()
-            .write(true)
-            .open(points_path)
-            .map_err(RunError::io("open", points_path))?;
-        f.set_len(s.valid_len)
-            .map_err(RunError::io("truncate", points_path))?;
+    let mut quarantined = Quarantined::default();
+    if let Some(mut s) = scanned {
+        if s.truncated_tail {
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(points_path)
+                .map_err(RunError::io("open", points_path))?;
+            f.set_len(s.valid_len)
+                .map_err(RunError::io("truncate", points_path))?;
+        }
+        quarantined.take(points_path, &mut s)?;
+        if quarantined.count > 0 || rejected.count > 0 {
+            super::shard::write_records(points_path, &mut records)?;
+        }
     }
-    Ok(records)
+    Ok((records, rejected, quarantined))
 }

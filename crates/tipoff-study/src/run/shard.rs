@@ -31,6 +31,7 @@ use std::str::FromStr;
 
 use serde_json::Value as Json;
 
+use super::quarantine::Quarantined;
 use crate::atomic::{remove_if_exists, AtomicFile};
 use crate::error::RunError;
 use crate::record::{self, Kept, LineAt, Rejected};
@@ -203,6 +204,8 @@ pub fn first_of_key(keys: &[String]) -> Vec<usize> {
 /// the others not wanted (another solver build's, or another shard's) are counted and skipped,
 /// and so are `ok` records that fail [`record::recheck`] when `checking` (records of the
 /// tipoff solver; their points run again).
+/// A damaged line is refused, or with `quarantine` appended to the file's damaged-lines file
+/// ([`super::files::damaged_path`]) and counted there (the caller rewrites or deletes `path`).
 /// Returns (read, skipped, rejected).
 pub fn read_into(
     plan: &Plan,
@@ -210,11 +213,17 @@ pub fn read_into(
     path: &Path,
     records: &mut HashMap<String, Kept>,
     checking: bool,
+    quarantine: Option<&mut Quarantined>,
 ) -> Result<(usize, usize, Rejected), RunError> {
     let mut other_plan: Option<(String, String)> = None;
     let (mut read, mut skipped) = (0, 0);
     let mut rejected = Rejected::new(checking);
-    record::scan_points(path, |rec, at| {
+    let damage = if quarantine.is_some() {
+        record::Damage::Skip
+    } else {
+        record::Damage::Refuse
+    };
+    let scanned = record::scan_points(path, damage, |rec, at| {
         if rec.plan != plan.resume_sha256 {
             other_plan.get_or_insert_with(|| (rec.study.clone(), rec.plan.clone()));
             return;
@@ -236,6 +245,9 @@ pub fn read_into(
             found: found.chars().take(16).collect(),
             expected: plan.resume_sha256[..16].to_string(),
         });
+    }
+    if let (Some(q), Some(mut s)) = (quarantine, scanned) {
+        q.take(path, &mut s)?;
     }
     Ok((read, skipped, rejected))
 }
@@ -280,6 +292,8 @@ pub struct Folded {
     pub stale: usize,
     /// `ok` records in them that fail [`record::recheck`], dropped (their points run again).
     pub rejected: Rejected,
+    /// Damaged lines in them moved aside (`quarantine`).
+    pub quarantined: Quarantined,
 }
 
 /// Fold every shard record file of `dir` into `records` and, if there was any, rewrite
@@ -292,6 +306,7 @@ pub fn fold(
     points_path: &Path,
     records: &mut HashMap<String, Kept>,
     checking: bool,
+    quarantine: bool,
 ) -> Result<Folded, RunError> {
     let shard_files = points_files(dir)?;
     let mut out = Folded::default();
@@ -300,7 +315,8 @@ pub fn fold(
     }
     let wanted: HashSet<&str> = keys.iter().map(String::as_str).collect();
     for (_, path) in &shard_files {
-        let (read, stale, rejected) = read_into(plan, &wanted, path, records, checking)?;
+        let q = quarantine.then_some(&mut out.quarantined);
+        let (read, stale, rejected) = read_into(plan, &wanted, path, records, checking, q)?;
         out.files += 1;
         out.records += read;
         out.stale += stale;
@@ -334,11 +350,14 @@ pub fn write_records(path: &Path, records: &mut HashMap<String, Kept>) -> Result
         for (_, held) in &kept {
             let rec = sources.read(held)?;
             line.clear();
-            serde_json::to_writer(&mut line, &rec).map_err(|source| RunError::Serialise {
-                what: "a point record",
-                source,
-            })?;
-            line.push(b'\n');
+            line.extend_from_slice(
+                record::line(&rec)
+                    .map_err(|source| RunError::Serialise {
+                        what: "a point record",
+                        source,
+                    })?
+                    .as_bytes(),
+            );
             w.write_all(&line).map_err(RunError::io("write", path))?;
             moved.push(LineAt {
                 file: std::sync::Arc::clone(&new_file),

@@ -175,6 +175,7 @@ mod tests {
             outputs: (status != Status::Invalid).then_some(outputs),
             params: serde_json::value::RawValue::from_string("{}".into()).unwrap(),
             derived: Map::new(),
+            sum: None,
         };
         let at = record::LineAt {
             file: std::sync::Arc::from(Path::new("points.jsonl")),
