@@ -192,7 +192,7 @@ def main():
                    "--out", results, "--quiet"]
             if a.jobs:
                 cmd += ["--jobs", str(a.jobs)]
-            # Exit 1 (some points not ok) is expected here; 2 is not.
+            # Exit 1 (failed launches: the report below counts them) is expected here; 2 is not.
             rc = subprocess.call(cmd, cwd=ROOT)
             if rc not in (0, 1):
                 print(f"sweep exited {rc}", file=sys.stderr)

@@ -7,8 +7,12 @@
 #   scripts/reproduce.sh --quick    # coarse Section 4 grids into results/quick/ (seconds)
 #
 # Extra arguments go to `sweep reproduce` (see `sweep reproduce --help`: --out, --jobs,
-# --force, --quiet). Exit codes: 0 every published number within its tolerance, 1 one is
-# not (the report says which), 2 the reproduction could not run.
+# --force, --quiet). Exit codes: 0 every published number within its tolerance and every
+# textual claim's verdict the documented one (the 11 claims that FAIL are documented findings:
+# the paper's text this model does not reproduce, with the numbers in the report), 1 a
+# published number outside its tolerance or a claim whose verdict changed (a check that broke,
+# or a model that changed: the message names the claim; crates/sweep/src/reproduce/outcome.rs,
+# EXPECTED), 2 the reproduction could not run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --locked --bin sweep

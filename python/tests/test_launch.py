@@ -148,8 +148,12 @@ def test_out_of_regime_at_rest(tmp_path):
     assert err.takeoff is None  # a static equilibrium out of regime is not integrated
     f = tmp_path / "soft.toml"
     f.write_text("e_g_i_g = 1e5\n")
+    # The same message from `sweep launch`: a finding (exit 0, no history), 1 with --strict.
     out = sweep("launch", str(f), "--out", str(tmp_path / "h"), check=False)
+    assert out.returncode == 0 and f"{f}: {err}" in out.stderr
+    out = sweep("launch", str(f), "--out", str(tmp_path / "h"), "--strict", check=False)
     assert out.returncode == 1 and f"{f}: {err}" in out.stderr
+    assert not (tmp_path / "h").exists()
 
 
 def test_out_of_regime_in_flight_keeps_the_values_computed_anyway():

@@ -10,6 +10,23 @@ use clap::{Args, Parser, Subcommand};
 use tipoff_study::results::LimitBounds;
 use tipoff_study::run::Shard;
 
+/// `sweep --help`'s epilogue: examples and the exit-code rule every subcommand follows (each
+/// subcommand's help says what it means there).
+pub const TOP_HELP: &str = "\
+Examples:
+  sweep run studies/mass_rigidity.toml --plot
+  sweep launch studies/case3.toml
+  sweep check studies/guideway_length.toml
+  sweep plot results/case3
+
+Exit codes (every subcommand):
+  0  done: every point computed and classified -- out-of-regime and invalid points are
+     findings, counted in the summary line, not failures
+  1  launches failed (solver errors), points missing (merge), a published number outside
+     its tolerance or a claim's verdict changed (reproduce), no confirmed optimum
+     (optimization); with --strict (run, merge, launch) also any point that is not ok
+  2  bad input, nothing run (or the run could not proceed: a results directory in use)";
+
 const RUN_EXAMPLES: &str = "\
 Examples:
   sweep run studies/mass_rigidity.toml
@@ -21,8 +38,11 @@ Results go to results/<study name>/ (relative to the current directory) unless -
 given: points.jsonl (one record per point, appended as points finish), table.csv and
 table.json (grid order, deterministic bytes), <output>.csv contour matrices for two-axis
 studies, run.json (dates, wall times, threads). Rerunning resumes: finished points are
-skipped. --plot draws the figures afterwards, as `sweep plot <out>` does. Exit codes: 0 all
-points ok, 1 some points failed (tables complete), 2 bad input.
+skipped. --plot draws the figures afterwards, as `sweep plot <out>` does. Exit codes: 0 every
+point has its row (ok, out_of_regime or invalid: the last two are findings, counted in the
+summary line), 1 some launches failed (tables complete) or, with --strict, some point is not
+ok, 2 bad input. An optimization study exits 0 when an optimum was found and its
+verification confirms it, 1 otherwise (--strict is refused there).
 
 On a cluster (README, \"On a cluster\"; scripts/slurm/):
   sweep run studies/big.toml --shard 3/100 --jobs 4   # shard 3 of 100: indices i % 100 == 3
@@ -44,8 +64,9 @@ the shard files are then deleted, run.K-of-N.json kept) and writes table.csv, ta
 the matrices, byte for byte those of a single-machine run. Launches nothing. Idempotent.
 When points have no record, writes no tables, lists them by shard (of --shards N, or of the
 run.K-of-N.json files) with what each shard's run file says, and exits 1; rerun those shards,
-or a plain `sweep run` launches just them. Exit codes: 0 every point present and ok, 1 points
-missing or some failed (tables then complete), 2 bad input.";
+or a plain `sweep run` launches just them. Exit codes: 0 every point present (out_of_regime
+and invalid rows are findings), 1 points missing or some launches failed (tables then
+complete) or, with --strict, some point not ok, 2 bad input.";
 
 const PLOT_EXAMPLES: &str = "\
 Examples:
@@ -71,7 +92,9 @@ Examples:
   sweep launch studies/case1.toml --out /tmp/c1.csv
 
 The parameter file holds [base]-style overrides of Table 1 at its top level (Params fields,
-`model`, `rigid`). Exit codes: 0 ok, 1 the launch failed, 2 bad input.";
+`model`, `rigid`). Exit codes: 0 ok, or out of the model's regime (a finding: said on
+stderr, no history written), 1 the launch failed (a solver error) or, with --strict, is out of
+regime, 2 bad input (invalid parameters included).";
 
 const REPRODUCE_EXAMPLES: &str = "\
 Examples:
@@ -82,7 +105,9 @@ Runs the validation launches of Sec. 3 and the studies guideway_length, shoe_dis
 mass_rigidity (resumable, as `sweep run`), draws Figs. 5-18, and writes REPRODUCTION.md: every
 published number beside ours with its tolerance, every textual claim of Secs. 3-4 with PASS,
 FAIL or REPORTED and the numbers behind it. Exit codes: 0 every published number within its
-tolerance (claims may fail: they are findings), 1 a published number outside its tolerance,
+tolerance and every claim's verdict the documented one (11 claims FAIL: documented findings,
+the paper's text this model does not reproduce), 1 a published number outside its tolerance
+or a claim's verdict changed (a check broke, or the model did: the message names the claim),
 2 the reproduction could not run.";
 
 const CHECK_EXAMPLES: &str = "\
@@ -103,7 +128,7 @@ const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("SWEEP_COMMI
 study files over grids of launch parameters in parallel and resumably, one launch with its full \
 time history, check a study without running it, or plot results as SVG and PNG. Study files are \
 documented in studies/README.md.",
-    after_help = "Examples:\n  sweep run studies/mass_rigidity.toml --plot\n  sweep launch studies/case3.toml\n  sweep check studies/guideway_length.toml\n  sweep plot results/case3"
+    after_help = TOP_HELP
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -165,6 +190,10 @@ pub struct RunArgs {
     /// AWS_BATCH_JOB_ARRAY_INDEX or SLURM_ARRAY_TASK_ID, the first set.
     #[arg(long, value_name = "N", value_parser = parse_shards, conflicts_with = "plot")]
     pub shards: Option<usize>,
+    /// Exit 1 when any point is not `ok` (out_of_regime and invalid rows included; by default
+    /// they are findings and the run exits 0).
+    #[arg(long, conflicts_with_all = ["shard", "shards"])]
+    pub strict: bool,
 }
 
 /// The arguments of `sweep merge`.
@@ -185,6 +214,9 @@ pub struct MergeArgs {
     /// If a run or shards are writing into the directory, wait for them to finish.
     #[arg(long)]
     pub wait: bool,
+    /// Exit 1 when any point is not `ok` (out_of_regime and invalid rows included).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// The arguments of `sweep launch`.
@@ -199,6 +231,9 @@ pub struct LaunchArgs {
     /// Do not print the summary.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Exit 1 when the launch is out of the model's regime (by default a finding, exit 0).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// The arguments of `sweep reproduce`.

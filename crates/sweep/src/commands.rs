@@ -2,8 +2,12 @@
 //! through the `tipoff_study` engine (or [`crate::reproduce`], [`crate::figures`],
 //! [`crate::check`]), prints its summary and says whether everything was ok.
 //!
-//! `Ok(true)` is exit 0, `Ok(false)` exit 1 (some points or the launch failed, or a published
-//! number is outside its tolerance), `Err` exit 2; [`crate::main`] maps them.
+//! `Ok(true)` is exit 0, `Ok(false)` exit 1, `Err` exit 2; [`crate::main`] maps them. The rule
+//! ([`crate::cli::TOP_HELP`]): a study whose every point was computed and classified exits 0
+//! (out-of-regime and invalid points are findings, counted in the summary line); 1 when
+//! launches failed, points are missing, a published number leaves its tolerance or a claim's
+//! verdict changes, or an optimization finds no confirmed optimum; 2 bad input. `--strict`
+//! makes any point that is not `ok` exit 1 ([`points_ok`]).
 
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
@@ -11,7 +15,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use tipoff_study::run::{run_part, shard, Part};
-use tipoff_study::{launch, Plan, RunOptions, RunReport};
+use tipoff_study::{launch, Plan, RunOptions, RunReport, Status, Totals};
 
 use crate::check;
 use crate::cli::{CheckArgs, Command, LaunchArgs, MergeArgs, PlotArgs, ReproduceArgs, RunArgs};
@@ -76,6 +80,7 @@ fn run_study(args: RunArgs) -> Result<bool> {
         wait,
         shard: flag,
         shards,
+        strict,
     } = args;
     let selected = shard::select(flag, shards, |v| std::env::var(v).ok())
         .map_err(anyhow::Error::msg)
@@ -97,6 +102,13 @@ fn run_study(args: RunArgs) -> Result<bool> {
         if let Some((s, _)) = &selected {
             anyhow::bail!(
                 "study {} is an optimization: its search runs in one process, not as shard {s}",
+                study.display()
+            );
+        }
+        if strict {
+            anyhow::bail!(
+                "study {} is an optimization: --strict is about a study's points, and an \
+                 optimization's exit code is its optimum's (0 found and confirmed, 1 not)",
                 study.display()
             );
         }
@@ -146,7 +158,29 @@ fn run_study(args: RunArgs) -> Result<bool> {
     if draw {
         plot_study(&study, &report.out_dir, quiet)?;
     }
-    Ok(report.all_ok())
+    Ok(points_ok(&report.totals, strict, quiet))
+}
+
+/// The exit status of a study whose every point has a record: `true` (exit 0) unless a launch
+/// failed, or `strict` and a point is not `ok`. Out-of-regime and invalid points are findings:
+/// unless `quiet`, a line says how many and where their reasons are.
+fn points_ok(totals: &Totals, strict: bool, quiet: bool) -> bool {
+    let findings = totals.points - totals.ok - totals.failed;
+    if findings > 0 && !quiet {
+        let counts: Vec<String> = [Status::OutOfRegime, Status::Invalid]
+            .into_iter()
+            .filter(|&s| totals.get(s) > 0)
+            .map(|s| format!("{} {}", totals.get(s), s.as_str()))
+            .collect();
+        eprintln!(
+            "sweep: {} point(s) are findings, not failures ({}): their reasons are in the \
+             table's `error` column{}",
+            findings,
+            counts.join(", "),
+            if strict { "; --strict: exit 1" } else { "" }
+        );
+    }
+    totals.failed == 0 && (!strict || totals.ok == totals.points)
 }
 
 /// `sweep run --plot`: the figures of the study just run, into `<out>/figures`.
@@ -177,6 +211,7 @@ fn merge_study(args: MergeArgs) -> Result<bool> {
         shards,
         quiet,
         wait,
+        strict,
     } = args;
     let plan = Plan::from_file(&study)?;
     let report = run_part(
@@ -212,19 +247,35 @@ fn merge_study(args: MergeArgs) -> Result<bool> {
             report.out_dir.display()
         );
     }
-    Ok(report.all_ok())
+    Ok(points_ok(&report.totals, strict, quiet))
 }
 
-/// `sweep launch`: one launch with its full history; a failed launch is exit 1.
+/// `sweep launch`: one launch with its full history; a failed launch is exit 1, one out of
+/// the model's regime a finding (no history written; exit 0, or 1 with `--strict`).
 fn launch_one(args: LaunchArgs) -> Result<bool> {
-    let LaunchArgs { params, out, quiet } = args;
+    let LaunchArgs {
+        params,
+        out,
+        quiet,
+        strict,
+    } = args;
     let input = launch::load(&params)?;
     let sol = match tipoff::simulate(&input.params) {
         Ok(s) => s,
         Err(e @ tipoff::SolveError::OutOfRegime(_)) => {
             // Not a failure of the solver: the design is outside what the model can answer.
-            eprintln!("error: {}: {e}", params.display());
-            return Ok(false);
+            let what = if strict {
+                "error"
+            } else {
+                "sweep: a finding, not a failure"
+            };
+            eprintln!(
+                "{what}: {}: {e}; no history written (the values computed \
+                 anyway are not results){}",
+                params.display(),
+                if strict { " (--strict: exit 1)" } else { "" }
+            );
+            return Ok(!strict);
         }
         Err(e) => {
             eprintln!("error: {}: the launch failed: {e}", params.display());
@@ -249,7 +300,8 @@ fn launch_one(args: LaunchArgs) -> Result<bool> {
 }
 
 /// `sweep reproduce`: the validation launches, the Section 4 studies, the figures and the
-/// report; a published number outside its tolerance is exit 1.
+/// report; a published number outside its tolerance, or a claim whose verdict is not the
+/// documented one ([`reproduce::EXPECTED`]), is exit 1.
 fn reproduce(args: ReproduceArgs) -> Result<bool> {
     let ReproduceArgs {
         quick,
@@ -285,7 +337,18 @@ fn reproduce(args: ReproduceArgs) -> Result<bool> {
             outcome.report.display()
         );
     }
-    Ok(outcome.published_ok())
+    for d in outcome.deviations() {
+        let expected = d.expected.map_or("no claim", |v| v.word());
+        eprintln!(
+            "error: claim {} ({}): {}, expected {expected} (the documented verdict, \
+             reproduce::EXPECTED): a check broke or the model changed (see {})",
+            d.number,
+            d.source,
+            d.found.word(),
+            outcome.report.display()
+        );
+    }
+    Ok(outcome.ok())
 }
 
 /// The summary `sweep reproduce` prints: one line per published number, then the claim counts,
@@ -305,8 +368,15 @@ fn outcome_text(outcome: &reproduce::Outcome, start: Instant) -> String {
         ));
     }
     let n = |v: Verdict| outcome.claims.iter().filter(|c| c.verdict == v).count();
+    let findings = outcome
+        .claims
+        .iter()
+        .zip(reproduce::EXPECTED)
+        .filter(|(c, e)| c.verdict == Verdict::Fail && *e == Verdict::Fail)
+        .count();
     text.push_str(&format!(
-        "claims: {} PASS, {} FAIL, {} REPORTED; {} figure files; report {} ({:.1} s)\n",
+        "claims: {} PASS, {} FAIL ({findings} of them documented findings: the paper's text not \
+         reproduced, the numbers in the report), {} REPORTED; {} figure files; report {} ({:.1} s)\n",
         n(Verdict::Pass),
         n(Verdict::Fail),
         n(Verdict::Reported),

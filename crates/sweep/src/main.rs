@@ -1,7 +1,10 @@
 //! `sweep`: run design studies of the tipoff solver.
 //!
-//! Exit codes: 0 every point ok, 1 some points (or the launch) failed -- the tables are still
-//! complete, 2 bad input (or the run could not proceed); the error chain is printed in full.
+//! Exit codes (`sweep --help`, [`cli::TOP_HELP`]): 0 every point computed and classified
+//! (out-of-regime and invalid points are findings), 1 launches failed or points are missing
+//! (or a reproduction's check broke, an optimization found no confirmed optimum, or with
+//! `--strict` a point is not ok), 2 bad input (or the run could not proceed); the error chain
+//! is printed in full.
 //!
 //! The binary is glue over the `tipoff_study` engine: [`cli`] the command line (clap types,
 //! help texts, value parsers), [`commands`] one handler per subcommand, [`check`] the

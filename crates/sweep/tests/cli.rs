@@ -549,10 +549,74 @@ fn invalid_points_can_be_recorded_instead_of_refused() {
         &format!("[study]\non_invalid = \"record\"\n{body}"),
     );
     let o = run_study(t.path(), &study, "out", "1");
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // Every point computed or classified: the invalid row is a finding, exit 0.
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let rows = csv_rows(&t.path().join("out"));
     assert_eq!(col(&rows, "status"), ["invalid", "ok"]);
     assert!(col(&rows, "error")[0].contains("both shoes must start on the guideway"));
+}
+
+/// Issue 24's exit-code rule, the same for `run` and `merge`: 0 when every point has its row
+/// (an invalid one is a finding, said in a line of its own), 1 with `--strict` when a point is
+/// not ok; `--strict` is refused with a shard (a shard's exit says only that its points have
+/// records), exit 2 before anything runs; every help says the rule.
+#[test]
+fn the_exit_code_rule_findings_exit_0_and_strict_exits_1() {
+    let t = TempDir::new().unwrap();
+    let body = format!(
+        "[study]\non_invalid = \"record\"\n{SMALL}[[axis]]\nparam = \"l_g\"\nvalues = [3.5, 8.0]\n"
+    );
+    let study = write(t.path(), "inv.toml", &body);
+    let s = study.to_str().unwrap();
+    let o = sweep(t.path(), &["run", s, "--out", "out", "--jobs", "1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("1 point(s) are findings, not failures (1 invalid)"),
+        "{}",
+        stderr(&o)
+    );
+    // --strict: the same records (nothing launched), exit 1.
+    let o = sweep(t.path(), &["run", s, "--out", "out", "--strict"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("0 launched, 2 resumed"),
+        "{}",
+        stderr(&o)
+    );
+    for (strict, code) in [(false, 0), (true, 1)] {
+        let mut args = vec!["merge", s, "--out", "out"];
+        if strict {
+            args.push("--strict");
+        }
+        let o = sweep(t.path(), &args);
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "merge {strict}: {}",
+            stderr(&o)
+        );
+    }
+    let o = sweep(
+        t.path(),
+        &["run", s, "--out", "sh", "--shard", "0/2", "--strict"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!t.path().join("sh").exists(), "nothing runs on bad input");
+    let o = sweep(t.path(), &["--help"]);
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        help.contains("Exit codes (every subcommand):") && help.contains("--strict"),
+        "{help}"
+    );
+    for cmd in ["run", "merge", "launch", "reproduce"] {
+        let o = sweep(t.path(), &[cmd, "--help"]);
+        let help = String::from_utf8_lossy(&o.stdout);
+        assert!(help.contains("Exit codes: 0"), "{cmd}: {help}");
+        assert!(
+            help.contains("findings") || help.contains("a finding"),
+            "{cmd}: {help}"
+        );
+    }
 }
 
 #[test]
@@ -1030,7 +1094,7 @@ fn invalid_points_are_not_counted_as_launches() {
     );
     let study = write(t.path(), "inv.toml", &body);
     let o = run_study(t.path(), &study, "out", "1");
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let run: Json =
         serde_json::from_str(&fs::read_to_string(t.path().join("out/run.json")).unwrap()).unwrap();
     assert_eq!(run["totals"]["invalid"], 1, "{run}");

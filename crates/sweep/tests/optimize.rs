@@ -183,3 +183,31 @@ fn the_ego_method_without_its_feature_exits_2_saying_how_to_build_it() {
     }
     assert!(!out.exists(), "nothing ran");
 }
+
+/// `--strict` is about a study's points; an optimization's exit code is its optimum's, so
+/// `run --strict` on one is refused (exit 2, saying so) before anything runs.
+#[test]
+fn strict_is_refused_for_an_optimization() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "[study]\ndesign = \"optimize\"\n[[variable]]\nparam = \"l_g\"\nlow = 4.0\n\
+        high = 14.0\n[objective]\nminimize = \"l_g\"\n";
+    let f = write(dir.path(), "opt.toml", text);
+    let out = dir.path().join("out");
+    let o = sweep(
+        dir.path(),
+        &[
+            "run",
+            f.to_str().unwrap(),
+            "--strict",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--strict is about a study's points"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists(), "nothing ran");
+}

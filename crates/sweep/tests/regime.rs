@@ -28,10 +28,24 @@ fn out_of_regime_points_are_counted_apart_and_never_tabulated() {
     fs::write(dir.join("s.toml"), STUDY).unwrap();
     let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "2"]);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    // Every point computed and classified: out of regime is a finding, exit 0 (issue 24's
+    // exit-code rule), said in the summary and in a line of its own.
+    assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(
         err.contains("1 ok, 0 failed, 2 out_of_regime, 0 invalid"),
         "{err}"
+    );
+    assert!(
+        err.contains("2 point(s) are findings, not failures (2 out_of_regime)"),
+        "{err}"
+    );
+    // --strict: any point not ok exits 1; the rerun resumes all three and launches nothing.
+    let o = sweep(dir, &["run", "s.toml", "--out", "r", "--strict"]);
+    let strict = common::stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{strict}");
+    assert!(
+        strict.contains("0 launched, 3 resumed") && strict.contains("--strict: exit 1"),
+        "{strict}"
     );
 
     let recs: Vec<Json> = fs::read_to_string(dir.join("r/points.jsonl"))
@@ -90,9 +104,10 @@ fn out_of_regime_points_are_counted_apart_and_never_tabulated() {
 }
 
 /// A design whose guideway deflects -21 m on a 13 m span (NaN without the regime check):
-/// `sweep launch` exits 1 with the reason, writes no history, prints no NaN.
+/// `sweep launch` says so, writes no history, prints no NaN; a finding (exit 0), and exit 1
+/// with `--strict`.
 #[test]
-fn launch_out_of_regime_exits_1_with_the_reason() {
+fn launch_out_of_regime_is_a_finding_with_the_reason_and_strict_exits_1() {
     let tmp = TempDir::new().unwrap();
     let dir = tmp.path();
     fs::write(
@@ -102,16 +117,24 @@ fn launch_out_of_regime_exits_1_with_the_reason() {
          theta_e = 0.510845\nt_b = 0.0762325\np_max = 170091\nn_v = 16\nn_g = 18\n",
     )
     .unwrap();
-    let o = sweep(dir, &["launch", "p.toml", "--out", "h.csv"]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("out of regime: guideway elastic slope"),
-        "{err}"
-    );
-    assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}{out}");
-    assert!(!dir.join("h.csv").exists());
+    for (strict, code) in [(false, 0), (true, 1)] {
+        let mut args = vec!["launch", "p.toml", "--out", "h.csv"];
+        if strict {
+            args.push("--strict");
+        }
+        let o = sweep(dir, &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(code), "strict {strict}: {err}");
+        assert!(
+            err.contains("out of regime: guideway elastic slope")
+                && err.contains("no history written"),
+            "{err}"
+        );
+        assert_eq!(err.starts_with("error: "), strict, "{err}");
+        assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}{out}");
+        assert!(!dir.join("h.csv").exists());
+    }
 }
 
 /// `inf` switches a regime check off (docs/REGIME.md), and only a regime limit takes it.
@@ -134,7 +157,7 @@ fn inf_switches_a_regime_check_off() {
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
     let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "1"]);
     let err = common::stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(
         err.contains("1 ok, 0 failed, 1 out_of_regime, 0 invalid"),
         "{err}"
@@ -155,7 +178,7 @@ fn inf_switches_a_regime_check_off() {
     assert!(ok.split(',').any(|c| c == "inf"), "{csv}");
     // A rerun resumes both records (the key of an infinite limit reads back).
     let o = sweep(dir, &["run", "s.toml", "--out", "r", "--jobs", "1"]);
-    assert_eq!(o.status.code(), Some(1), "{}", common::stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
     let run: Json =
         serde_json::from_str(&fs::read_to_string(dir.join("r/run.json")).unwrap()).unwrap();
     assert_eq!(run["resumed"], 2, "{run}");

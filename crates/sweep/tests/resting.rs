@@ -415,7 +415,8 @@ columns = ["theta_deg", "lift_offs"]
         dir.path(),
         &["run", study.to_str().unwrap(), "--out", "out", "--quiet"],
     );
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // An invalid point recorded is a finding: exit 0 (issue 24's exit-code rule).
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let t = table(&dir.path().join("out"));
     let status = col(&t, "status");
     let error = col(&t, "error");

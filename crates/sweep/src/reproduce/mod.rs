@@ -14,7 +14,9 @@
 //! [`report`]; this module on top.
 //!
 //! A published number outside its tolerance makes [`Outcome::published_ok`] false (the binary
-//! exits 1); a failing textual claim is a finding, reported with what we found, not an error.
+//! exits 1); a failing textual claim is a finding, reported with what we found, not an error,
+//! as long as it is a documented one ([`EXPECTED`]): a claim whose verdict changes is a check
+//! that broke ([`Outcome::deviations`], exit 1 too).
 
 pub mod cases;
 pub mod claims;
@@ -31,7 +33,7 @@ use serde_json::Value as Json;
 
 use claims::{Curves, Grid};
 pub use error::ReproduceError;
-pub use outcome::{Options, Outcome, StudyRun};
+pub use outcome::{Options, Outcome, StudyRun, EXPECTED};
 use section4::{RatioMaps, SetCurves};
 use tipoff_plot::{self as plot, labels};
 use tipoff_study::{run, Plan, RunOptions};
