@@ -73,7 +73,7 @@ Examples:
   sweep plot results/mass_rigidity                 # contour maps -> results/mass_rigidity/figures/
   sweep plot results/guideway_length --out /tmp/gl # one curve per EI set
   sweep plot results/case3                         # a launch's time histories
-  sweep plot results                               # overlay every launch directory in results/
+  sweep plot results --out /tmp/launches          # overlay every launch directory in results/
   sweep plot results/resting_shoes --compare results/mass_rigidity   # and the differences
   sweep plot results/mass_rigidity --limit theta_dot_deg:abs_max=20 --out /tmp/f  # where |rate| <= 20 holds
 
@@ -84,7 +84,9 @@ launch): pitch angle, pitch rate and shoe forces against time with t_F and t_R m
 contact events of resting shoes, with a figure of the gaps while they are off);
 subdirectories holding history.json: pitch angle and rate overlaid. --compare BASE_DIR adds
 compare_<output>: each contour matrix minus BASE_DIR's on the same grid. Each figure is written as
-<name>.svg and <name>.png. Exit codes: 0 ok, 2 nothing to plot or bad input.";
+<name>.svg and <name>.png. Never into a reproduction's figures (a figures/ directory beside
+REPRODUCTION.md, as results/figures/: `sweep reproduce` draws those), so `sweep plot results`
+needs --out. Exit codes: 0 ok, 2 nothing to plot or bad input.";
 
 const LAUNCH_EXAMPLES: &str = "\
 Examples:

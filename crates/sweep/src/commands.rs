@@ -397,6 +397,7 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
         limits,
     } = args;
     let out = out.unwrap_or_else(|| results.join("figures"));
+    refuse_reproduction_figures(&out)?;
     let mut written = figures::plot_dir(&results, &out, &limits)
         .with_context(|| format!("cannot plot {}", results.display()))?;
     if let Some(base) = compare {
@@ -418,6 +419,27 @@ fn plot_results(args: PlotArgs) -> Result<bool> {
         write_stdout(&text)?;
     }
     Ok(true)
+}
+
+/// `sweep plot` never draws into a reproduction's figures directory (`results/figures/`, the
+/// committed Figs. 5-18): a directory named `figures` beside a `REPRODUCTION.md` is
+/// `sweep reproduce`'s alone. Bad input (exit 2), before anything is drawn.
+fn refuse_reproduction_figures(out: &Path) -> Result<()> {
+    let report = out
+        .parent()
+        .filter(|_| out.file_name() == Some("figures".as_ref()))
+        .map(|d| d.join(reproduce::REPORT_FILE));
+    match report {
+        Some(r) if r.is_file() => anyhow::bail!(
+            "{}: holds the reproduction's figures ({} beside it, written by `sweep reproduce`), \
+             and `sweep plot` never writes there; give another directory with --out DIR \
+             (e.g. `sweep plot {} --out /tmp/figures`)",
+            out.display(),
+            r.display(),
+            out.parent().map_or(Path::new("."), |p| p).display()
+        ),
+        _ => Ok(()),
+    }
 }
 
 /// `sweep check`: the report of [`check::report`] on stdout.

@@ -247,6 +247,29 @@ fn plot_a_launch_and_an_overlay_of_launches() {
     );
     assert_no_underscore(&texts);
     assert_png(&t.path().join("overlay/pitch_angle.png"), (1000, 700));
+
+    // Beside a REPRODUCTION.md, `figures/` is the reproduction's (results/figures/): `sweep
+    // plot` refuses to draw there (exit 2, nothing written, pointing to --out), whether the
+    // directory is the default or given; elsewhere (--out) it draws.
+    write(t.path(), "launches/REPRODUCTION.md", "# a reproduction\n");
+    for args in [
+        vec!["plot", "launches"],
+        vec!["plot", "launches", "--out", "launches/figures"],
+    ] {
+        let o = sweep(t.path(), &args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("holds the reproduction's figures") && e.contains("--out DIR"),
+            "{e}"
+        );
+    }
+    assert!(!t.path().join("launches/figures").exists(), "nothing drawn");
+    let o = sweep(
+        t.path(),
+        &["plot", "launches", "--out", "elsewhere", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]

@@ -38,6 +38,9 @@ use section4::{RatioMaps, SetCurves};
 use tipoff_plot::{self as plot, labels};
 use tipoff_study::{run, Plan, RunOptions};
 
+/// The report's file name in the output directory, beside `figures/`.
+pub const REPORT_FILE: &str = "REPRODUCTION.md";
+
 /// The three Section 4 studies, by file stem in `studies/`.
 pub const STUDIES: [&str; 3] = ["guideway_length", "shoe_distance", "mass_rigidity"];
 
@@ -290,7 +293,7 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
         figures.draw(&stem, &map.title, |p| plot::contour_map(&map, p))?;
     }
 
-    let report_path = opts.out_dir.join("REPRODUCTION.md");
+    let report_path = opts.out_dir.join(REPORT_FILE);
     let text = report::markdown(&report::Input {
         quick: opts.quick,
         checks: &checks,
