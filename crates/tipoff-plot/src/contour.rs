@@ -291,9 +291,19 @@ impl ContourFigure<'_> {
             let stagger = 0.24 * ((li % 3) as f64 - 1.0);
             let (tw, th) = root.estimate_text_size(&label, &font).map_err(err)?;
             let size = (tw as i32 + 6, th as i32 + 4);
+            let mut placed = 0;
             for l in ls {
+                if placed >= MAX_LABELS_PER_LEVEL {
+                    break;
+                }
                 let px: Vec<(i32, i32)> = l.iter().map(|p| ch.backend_coord(p)).collect();
-                for (cx, cy) in label_spots(&px, size, stagger, plot, &mut boxes) {
+                let mut spots = label_spots(&px, size, stagger, plot, &mut boxes);
+                // Labels past the cap are not drawn, and their boxes free their place.
+                let keep = spots.len().min(MAX_LABELS_PER_LEVEL - placed);
+                boxes.truncate(boxes.len() - (spots.len() - keep));
+                spots.truncate(keep);
+                placed += keep;
+                for (cx, cy) in spots {
                     let (w, h) = (size.0 / 2, size.1 / 2);
                     root.draw(&Rectangle::new(
                         [(cx - w, cy - h), (cx + w, cy + h)],
@@ -351,6 +361,11 @@ impl ContourFigure<'_> {
             .draw(root)
     }
 }
+
+/// The most labels one level gets over all its iso-lines, in the order marching squares
+/// finds them: a level that breaks into many small loops (the zero of a difference map, as
+/// resting minus captive shoes) would otherwise write its value on each of them.
+const MAX_LABELS_PER_LEVEL: usize = 3;
 
 /// Where the labels of one iso-line (`px`, pixels) go: one, or two on a line longer than
 /// 700 px, near the (staggered) middle first, then at 15 % and 30 % of the length either side;

@@ -464,3 +464,44 @@ fn the_embedded_font_has_every_glyph_the_labels_use() {
         );
     }
 }
+
+/// A level that breaks into many small loops (here 18 bumps of one sign on a 6 x 6
+/// checkerboard of sin x sin y) is written on at most three of them (issue 24: the
+/// resting-minus-captive map crowded with "0" labels), plus once on the colour bar.
+#[test]
+fn a_level_of_many_loops_gets_at_most_three_labels() {
+    let n = 121;
+    let x: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+    let y = x.clone();
+    let k = 6.0 * std::f64::consts::PI;
+    let z = y
+        .iter()
+        .map(|&yy| {
+            x.iter()
+                .map(|&xx| (k * xx).sin() * (k * yy).sin())
+                .collect()
+        })
+        .collect();
+    let map = ContourMap {
+        title: "bumps".into(),
+        x_label: "x (-)".into(),
+        y_label: "y (-)".into(),
+        z_label: "z (-)".into(),
+        x,
+        y,
+        z,
+        log_x: false,
+        log_y: false,
+        levels: Some(vec![-0.5, 0.0, 0.5]),
+        limits: Vec::new(),
+    };
+    let dir = tempfile::TempDir::new().unwrap();
+    let written = contour_map(&map, &dir.path().join("bumps")).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(&written[0]).unwrap());
+    let half = texts
+        .iter()
+        .filter(|t| t.parse::<f64>().ok() == Some(0.5))
+        .count();
+    // At least one line label and the bar's, at most three line labels and the bar's.
+    assert!((2..=4).contains(&half), "{half} labels of 0.5 in {texts:?}");
+}

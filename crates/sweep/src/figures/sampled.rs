@@ -24,6 +24,29 @@ fn symbol(name: &str) -> String {
     l.rsplit(' ').next().unwrap_or(l).to_string()
 }
 
+/// The display label of uncertain input `name` with its unit, and the factor its values are
+/// drawn with: angles in degrees (the tables' unit for every output angle), so `theta_e` in
+/// rad is drawn in deg (`elevation θ_{E} (deg)`, values x 180/π); other inputs in their unit.
+fn input_axis(name: &str) -> (String, f64) {
+    match labels::param_unit(name) {
+        "rad" => (
+            labels::with_unit(&labels::label(name), "deg"),
+            180.0 / std::f64::consts::PI,
+        ),
+        unit => (labels::with_unit(&labels::label(name), unit), 1.0),
+    }
+}
+
+/// A limit's event as `stats.json` writes it (`|theta_dot_deg| > 30`) for a reader: the
+/// output's symbol for its name and the unit after the number (`|θ′(t_{R})| > 30 deg/s`).
+fn event_text(event: &str, name: &str, unit: &str) -> String {
+    let text = event.replace(name, &symbol(name));
+    match unit.trim() {
+        "" | "-" => text,
+        u => format!("{text} {u}"),
+    }
+}
+
 /// `path` parsed as JSON, `None` when there is no such file.
 fn read_json(path: &Path) -> Result<Option<Json>, PlotError> {
     if !path.is_file() {
@@ -110,7 +133,7 @@ impl Sampled<'_> {
         if samples.is_empty() {
             return Ok(Vec::new());
         }
-        let hist = self.histogram(name, &label, samples);
+        let hist = self.histogram(name, (&label, unit), samples);
         let mut written = tipoff_plot::histogram(&hist, &self.out.join(format!("hist_{name}")))?;
         if !self.axes.is_empty() {
             return Ok(written);
@@ -150,7 +173,12 @@ impl Sampled<'_> {
 
     /// The histogram of `name`; for a study without grid axes, its percentiles, limits and
     /// statistics from `stats.json`.
-    fn histogram(&self, name: &str, label: &str, samples: Vec<(String, Vec<f64>)>) -> Histogram {
+    fn histogram(
+        &self,
+        name: &str,
+        (label, unit): (&str, &str),
+        samples: Vec<(String, Vec<f64>)>,
+    ) -> Histogram {
         let launches: usize = samples.iter().map(|s| s.1.len()).sum();
         let mut hist = Histogram {
             title: format!("{}: {label}", self.name()),
@@ -161,7 +189,7 @@ impl Sampled<'_> {
             limits: Vec::new(),
         };
         if let Some(s) = self.stats.as_ref().filter(|_| self.axes.is_empty()) {
-            mark(&mut hist, &s[name]);
+            mark(&mut hist, &s[name], name, unit);
         }
         hist
     }
@@ -173,12 +201,13 @@ impl Sampled<'_> {
             .uncertain
             .iter()
             .map(|u| {
+                let (axis, factor) = input_axis(u);
                 let pts = self
                     .ok_rows()
-                    .filter_map(|r| Some((r.number(u)?, r.number(name)?)))
+                    .filter_map(|r| Some((factor * r.number(u)?, r.number(name)?)))
                     .take(SCATTER_POINTS)
                     .collect();
-                (labels::label(u), pts)
+                (axis, pts)
             })
             .collect();
         let subset = match ok_count > SCATTER_POINTS {
@@ -231,7 +260,7 @@ impl Sampled<'_> {
 
 /// An output's entry of `stats.json` on its histogram: the P1, P50 and P99 percentiles, the
 /// limits, and in the note the limit's exceedance with its interval, the mean and the sd.
-fn mark(hist: &mut Histogram, s: &Json) {
+fn mark(hist: &mut Histogram, s: &Json, name: &str, unit: &str) {
     for p in ["1", "50", "99"] {
         if let Some(x) = s["percentiles"][p]["value"].as_f64() {
             hist.percentiles
@@ -251,7 +280,8 @@ fn mark(hist: &mut Histogram, s: &Json) {
     if let (Some(ev), Some(p)) = (l["event"].as_str(), l["p"].as_f64()) {
         let ci = &l["ci"];
         hist.note.push_str(&format!(
-            "; P({ev}) = {} [{}, {}] (95 % Wilson)",
+            "; P({}) = {} [{}, {}] (95 % Wilson)",
+            event_text(ev, name, unit),
             four_digits(p),
             four_digits(ci[0].as_f64().unwrap_or(f64::NAN)),
             four_digits(ci[1].as_f64().unwrap_or(f64::NAN))
@@ -263,5 +293,27 @@ fn mark(hist: &mut Histogram, s: &Json) {
             four_digits(m),
             four_digits(sd)
         ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scatter_inputs_carry_their_unit_and_angles_are_in_degrees() {
+        let (label, factor) = input_axis("theta_e");
+        assert_eq!(label, "elevation θ_{E} (deg)");
+        assert_eq!(factor * std::f64::consts::FRAC_PI_2, 90.0);
+        assert_eq!(input_axis("p_max"), ("thrust P_{max} (N)".to_string(), 1.0));
+    }
+
+    #[test]
+    fn a_limits_event_reads_with_the_outputs_symbol_and_unit() {
+        assert_eq!(
+            event_text("|theta_dot_deg| > 30", "theta_dot_deg", "deg/s"),
+            "|θ′(t_{R})| > 30 deg/s"
+        );
+        assert_eq!(event_text("steps > 900", "steps", "-"), "steps > 900");
     }
 }

@@ -40,10 +40,19 @@ pub(super) fn axis_label(name: &str, unit: &str) -> String {
     with_unit(&label(name), unit)
 }
 
-/// A short title: the study and the output's description up to its first parenthesis or
-/// semicolon when it is long, typeset.
+/// A short title: the study and the output's description without its equation reference
+/// (`, Eq. 2.28 as printed`, ` (Eq. 2.27)`, ` of Eq. 2.27`: the paper's numbering is the
+/// table's documentation, not a reader's), then up to its first parenthesis or semicolon when
+/// it is long, typeset.
 fn title(study: &str, description: &str) -> String {
     let mut d = description.to_string();
+    if let Some(i) = [", Eq.", " (Eq.", " of Eq."]
+        .iter()
+        .filter_map(|m| d.find(m))
+        .min()
+    {
+        d.truncate(i);
+    }
     if d.len() > 50 {
         if let Some(i) = d.find([';', '(']) {
             d.truncate(i);
@@ -457,6 +466,28 @@ pub fn set_assigns(meta: &Metadata, axis: &str, set: &str) -> Vec<(String, f64)>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Titles carry no equation numbers (issue 24 item 9); the catalogue's descriptions.
+    #[test]
+    fn titles_drop_the_papers_equation_references() {
+        for (description, shown) in [
+            (
+                "pitch rate at t_R, Eq. 2.28 as printed",
+                "s: pitch rate at t_{R}",
+            ),
+            (
+                "pitch angle at t_R, vehicle formulation (Eq. 2.27)",
+                "s: pitch angle at t_{R}, vehicle formulation",
+            ),
+            (
+                "pitch rate at t_R, plain time derivative of Eq. 2.27",
+                "s: pitch rate at t_{R}, plain time derivative",
+            ),
+            ("take-off time", "s: take-off time"),
+        ] {
+            assert_eq!(title("s", description), shown, "{description}");
+        }
+    }
 
     /// A table's metadata with `axes`, the other fields as the engine writes them.
     fn metadata(axes: serde_json::Value) -> Metadata {

@@ -216,6 +216,12 @@ impl Table {
 
     /// Curves of `output` over axis 0 (numeric), one per value of axis 1 (sets).
     fn curves(&self, output: &str) -> Curves {
+        self.curves_of(|r| json_f64(&r[output]))
+    }
+
+    /// Curves of `value(row)` over axis 0 (numeric), one per value of axis 1 (sets); `NaN`
+    /// where no row is.
+    fn curves_of(&self, value: impl Fn(&Json) -> f64) -> Curves {
         let (xa, xs) = &self.axes[0];
         let (sa, sets) = &self.axes[1];
         let labels: Vec<String> = sets
@@ -227,7 +233,7 @@ impl Table {
             let i = xs.iter().position(|x| *x == r[xa]);
             let k = labels.iter().position(|l| r[sa].as_str() == Some(l));
             if let (Some(i), Some(k)) = (i, k) {
-                y[k][i] = json_f64(&r[output]);
+                y[k][i] = value(r);
             }
         }
         Curves {
@@ -350,6 +356,7 @@ fn set_curves(t: &Table) -> SetCurves {
         t_r: t.curves("t_r"),
         theta,
         rate: t.curves("theta_dot_deg"),
+        out_of_regime: t.curves_of(|r| f64::from(u8::from(r["status"] == "out_of_regime"))),
         legends,
     }
 }

@@ -2,6 +2,7 @@
 //! Conclusions, and Figs. 13-18. Both read the studies' tables as [`SetCurves`] (a numeric
 //! axis by rigidity set) and [`RatioMaps`] (mass ratio x rigidity ratio).
 
+use tipoff_plot::format::four_digits;
 use tipoff_plot::{ContourMap, LineChart, Marker, Series};
 
 use super::claims::{self, Claim, Curves, Grid};
@@ -17,6 +18,8 @@ pub struct SetCurves {
     pub theta: Curves,
     /// The take-off pitch rate, deg/s.
     pub rate: Curves,
+    /// 1 where the point is out of the model's regime (no value on the other curves), else 0.
+    pub out_of_regime: Curves,
     /// The legend of each set (its label and what it assigns), in the order of the curves.
     pub legends: Vec<String>,
 }
@@ -163,7 +166,7 @@ fn mass_rigidity_claims(mr: &RatioMaps) -> Vec<Claim> {
 fn curve_chart(
     title: &str,
     (x_label, y_label): (&str, &str),
-    (c, legends): (&Curves, &[String]),
+    (c, legends, regime): (&Curves, &[String], &Curves),
     table1: f64,
 ) -> LineChart {
     LineChart {
@@ -185,8 +188,38 @@ fn curve_chart(
             label: "Table 1".into(),
         }],
         log_x: false,
-        note: String::new(),
+        note: regime_note(regime, "m"),
     }
+}
+
+/// Why a curve has gaps: `EI02: 14 point(s) out of the model's regime, 10.7 to 12 m (no
+/// value there; docs/REGIME.md)` per set with such points (`unit`: the x axis's), joined by
+/// `; `; empty when none.
+fn regime_note(regime: &Curves, unit: &str) -> String {
+    let parts: Vec<String> = regime
+        .labels
+        .iter()
+        .zip(&regime.y)
+        .filter_map(|(label, flags)| {
+            let xs: Vec<f64> = regime
+                .x
+                .iter()
+                .zip(flags)
+                .filter(|(_, f)| **f == 1.0)
+                .map(|(x, _)| *x)
+                .collect();
+            let (lo, hi) = (xs.first()?, xs.last()?);
+            let span = match xs.len() {
+                1 => format!("at {} {unit}", four_digits(*lo)),
+                _ => format!("{} to {} {unit}", four_digits(*lo), four_digits(*hi)),
+            };
+            Some(format!(
+                "{label}: {} point(s) out of the model's regime, {span} (no value there; docs/REGIME.md)",
+                xs.len()
+            ))
+        })
+        .collect();
+    parts.join("; ")
 }
 
 /// Figs. 13-16, `(file stem, chart)`: angle and rate against the guideway length and the
@@ -201,7 +234,7 @@ pub fn study_figures(lg: &SetCurves, sd: &SetCurves) -> Vec<(String, LineChart)>
             curve_chart(
                 "Fig. 13: take-off pitch angle vs guideway length",
                 ("guideway length L_{g} (m)", at),
-                (&lg.theta, &lg.legends),
+                (&lg.theta, &lg.legends, &lg.out_of_regime),
                 p.l_g,
             ),
         ),
@@ -210,7 +243,7 @@ pub fn study_figures(lg: &SetCurves, sd: &SetCurves) -> Vec<(String, LineChart)>
             curve_chart(
                 "Fig. 14: take-off pitch rate vs guideway length",
                 ("guideway length L_{g} (m)", rt),
-                (&lg.rate, &lg.legends),
+                (&lg.rate, &lg.legends, &lg.out_of_regime),
                 p.l_g,
             ),
         ),
@@ -219,7 +252,7 @@ pub fn study_figures(lg: &SetCurves, sd: &SetCurves) -> Vec<(String, LineChart)>
             curve_chart(
                 "Fig. 15: take-off pitch angle vs shoe distance",
                 ("distance between the shoes d (m)", at),
-                (&sd.theta, &sd.legends),
+                (&sd.theta, &sd.legends, &sd.out_of_regime),
                 p.d,
             ),
         ),
@@ -228,7 +261,7 @@ pub fn study_figures(lg: &SetCurves, sd: &SetCurves) -> Vec<(String, LineChart)>
             curve_chart(
                 "Fig. 16: take-off pitch rate vs shoe distance",
                 ("distance between the shoes d (m)", rt),
-                (&sd.rate, &sd.legends),
+                (&sd.rate, &sd.legends, &sd.out_of_regime),
                 p.d,
             ),
         ),
@@ -274,4 +307,28 @@ pub fn contour_figures(mr: &RatioMaps) -> Vec<(String, ContourMap)> {
             ),
         ),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The note says which set has points out of regime, how many and where (Fig. 13's EI02).
+    #[test]
+    fn the_regime_note_names_the_set_the_count_and_the_span() {
+        let c = Curves {
+            x: vec![10.5, 10.6, 10.7, 10.8],
+            labels: vec!["EI01".into(), "EI02".into()],
+            y: vec![vec![0.0; 4], vec![0.0, 0.0, 1.0, 1.0]],
+        };
+        assert_eq!(
+            regime_note(&c, "m"),
+            "EI02: 2 point(s) out of the model's regime, 10.7 to 10.8 m (no value there; docs/REGIME.md)"
+        );
+        let none = Curves {
+            y: vec![vec![0.0; 4]; 2],
+            ..c
+        };
+        assert_eq!(regime_note(&none, "m"), "");
+    }
 }
