@@ -245,8 +245,10 @@ fn plot_draws_histograms_scatters_and_index_bars() {
     }
     assert!(!fig.join("hist_contact_pulled.svg").exists());
     let svg = String::from_utf8(read(&fig, "hist_theta_dot_deg.svg")).unwrap();
+    // The limit's event in the note, read as a quantity (symbol and unit), not a column name.
     assert!(
-        svg.contains("|theta_dot_deg| &gt; 28") || svg.contains("|theta_dot_deg| > 28"),
+        (svg.contains("P(|θ′(t") && (svg.contains("&gt; 28 deg/s") || svg.contains("> 28 deg/s")))
+            && !svg.contains("theta_dot_deg|"),
         "the limit's event in the note"
     );
     let bars = String::from_utf8(read(&fig, "sobol_theta_dot_deg.svg")).unwrap();

@@ -471,9 +471,12 @@ fn the_embedded_font_has_every_glyph_the_labels_use() {
 #[test]
 fn a_level_of_many_loops_gets_at_most_three_labels() {
     let n = 121;
-    let x: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+    // Axes over 10..20 so that no tick reads 0.5.
+    let x: Vec<f64> = (0..n)
+        .map(|i| 10.0 + 10.0 * i as f64 / (n - 1) as f64)
+        .collect();
     let y = x.clone();
-    let k = 6.0 * std::f64::consts::PI;
+    let k = 0.6 * std::f64::consts::PI;
     let z = y
         .iter()
         .map(|&yy| {
@@ -502,6 +505,6 @@ fn a_level_of_many_loops_gets_at_most_three_labels() {
         .iter()
         .filter(|t| t.parse::<f64>().ok() == Some(0.5))
         .count();
-    // At least one line label and the bar's, at most three line labels and the bar's.
+    // The bar's label, and one to three on the lines (not one on each of the 18 loops).
     assert!((2..=4).contains(&half), "{half} labels of 0.5 in {texts:?}");
 }

@@ -192,7 +192,7 @@ fn curve_chart(
     }
 }
 
-/// Why a curve has gaps: `EI02: 14 point(s) out of the model's regime, 10.7 to 12 m (no
+/// Why a curve has gaps: `EI02: 14 point(s) out of the model's regime, 10.70 to 12.00 m (no
 /// value there; docs/REGIME.md)` per set with such points (`unit`: the x axis's), joined by
 /// `; `; empty when none.
 fn regime_note(regime: &Curves, unit: &str) -> String {
@@ -323,7 +323,7 @@ mod tests {
         };
         assert_eq!(
             regime_note(&c, "m"),
-            "EI02: 2 point(s) out of the model's regime, 10.7 to 10.8 m (no value there; docs/REGIME.md)"
+            "EI02: 2 point(s) out of the model's regime, 10.70 to 10.80 m (no value there; docs/REGIME.md)"
         );
         let none = Curves {
             y: vec![vec![0.0; 4]; 2],
