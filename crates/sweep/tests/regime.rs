@@ -1,7 +1,8 @@
 //! Launches outside the model's validity regime through the real `sweep` binary: status
 //! `out_of_regime` in `points.jsonl` (with the values computed anyway) and in the tables
-//! (without them), counted apart from `failed` in `run.json` and the summary, exit code 1;
-//! `sweep launch` exits 1 saying `out of regime` and why, and prints no NaN.
+//! (without them), counted apart from `failed` in `run.json` and the summary; a finding, not
+//! a failure: exit code 0 (1 with `--strict`); `sweep launch` says `out of regime` and why,
+//! writes no history and prints no NaN (exit 0, 1 with `--strict`).
 
 use std::fs;
 
@@ -216,4 +217,28 @@ fn inf_switches_a_regime_check_off() {
             assert!(!dir.join("bad").exists(), "{line}: nothing run");
         }
     }
+}
+
+/// Issue 24's acceptance: the README's `run studies/guideway_length.toml` exits 0 and says
+/// that 14 points are out of regime (EI02 past L_g = 10.6 m: README, "Known limits"; the
+/// committed table has them). 243 launches, about 1 s.
+#[test]
+fn the_shipped_guideway_length_study_exits_0_with_14_points_out_of_regime() {
+    let tmp = TempDir::new().unwrap();
+    let study =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/guideway_length.toml");
+    let o = sweep(
+        tmp.path(),
+        &["run", study.to_str().unwrap(), "--out", "gl", "--jobs", "2"],
+    );
+    let err = common::stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("243 points: 229 ok, 0 failed, 14 out_of_regime, 0 invalid"),
+        "{err}"
+    );
+    assert!(
+        err.contains("14 point(s) are findings, not failures (14 out_of_regime)"),
+        "{err}"
+    );
 }
