@@ -14,7 +14,9 @@
 //! [`report`]; this module on top.
 //!
 //! A published number outside its tolerance makes [`Outcome::published_ok`] false (the binary
-//! exits 1); a failing textual claim is a finding, reported with what we found, not an error.
+//! exits 1); a failing textual claim is a finding, reported with what we found, not an error,
+//! as long as it is a documented one ([`EXPECTED`]): a claim whose verdict changes is a check
+//! that broke ([`Outcome::deviations`], exit 1 too).
 
 pub mod cases;
 pub mod claims;
@@ -31,10 +33,13 @@ use serde_json::Value as Json;
 
 use claims::{Curves, Grid};
 pub use error::ReproduceError;
-pub use outcome::{Options, Outcome, StudyRun};
+pub use outcome::{Options, Outcome, StudyRun, EXPECTED};
 use section4::{RatioMaps, SetCurves};
 use tipoff_plot::{self as plot, labels};
 use tipoff_study::{run, Plan, RunOptions};
+
+/// The report's file name in the output directory, beside `figures/`.
+pub const REPORT_FILE: &str = "REPRODUCTION.md";
 
 /// The three Section 4 studies, by file stem in `studies/`.
 pub const STUDIES: [&str; 3] = ["guideway_length", "shoe_distance", "mass_rigidity"];
@@ -213,6 +218,12 @@ impl Table {
 
     /// Curves of `output` over axis 0 (numeric), one per value of axis 1 (sets).
     fn curves(&self, output: &str) -> Curves {
+        self.curves_of(|r| json_f64(&r[output]))
+    }
+
+    /// Curves of `value(row)` over axis 0 (numeric), one per value of axis 1 (sets); `NaN`
+    /// where no row is.
+    fn curves_of(&self, value: impl Fn(&Json) -> f64) -> Curves {
         let (xa, xs) = &self.axes[0];
         let (sa, sets) = &self.axes[1];
         let labels: Vec<String> = sets
@@ -224,7 +235,7 @@ impl Table {
             let i = xs.iter().position(|x| *x == r[xa]);
             let k = labels.iter().position(|l| r[sa].as_str() == Some(l));
             if let (Some(i), Some(k)) = (i, k) {
-                y[k][i] = json_f64(&r[output]);
+                y[k][i] = value(r);
             }
         }
         Curves {
@@ -290,7 +301,7 @@ pub fn reproduce(opts: &Options) -> Result<Outcome, ReproduceError> {
         figures.draw(&stem, &map.title, |p| plot::contour_map(&map, p))?;
     }
 
-    let report_path = opts.out_dir.join("REPRODUCTION.md");
+    let report_path = opts.out_dir.join(REPORT_FILE);
     let text = report::markdown(&report::Input {
         quick: opts.quick,
         checks: &checks,
@@ -347,6 +358,7 @@ fn set_curves(t: &Table) -> SetCurves {
         t_r: t.curves("t_r"),
         theta,
         rate: t.curves("theta_dot_deg"),
+        out_of_regime: t.curves_of(|r| f64::from(u8::from(r["status"] == "out_of_regime"))),
         legends,
     }
 }
