@@ -55,6 +55,7 @@
 //! # Ok::<(), tipoff_study::StudyError>(())
 //! ```
 
+pub mod alternatives;
 pub mod atomic;
 mod axis;
 pub mod cell;

@@ -19,6 +19,7 @@ use std::sync::OnceLock;
 use serde_json::{Map, Value as Json};
 use tipoff::{Model, Params, Rigid};
 
+use crate::alternatives::{self, Alternative};
 use crate::text::{excerpt, join, num};
 
 /// Preset key: one of the paper's models.
@@ -220,16 +221,41 @@ pub(crate) fn default_json() -> &'static Json {
     })
 }
 
-/// The default JSON value at a dotted path (`None`: no such parameter).
+/// [`default_json`] with every alternative input ([`crate::alternatives`]) beside its field at
+/// its default value (`m_v` = 1600 kg, `theta_e_deg`, ...): the names and types a study may
+/// give.
+fn input_json() -> &'static Json {
+    static D: OnceLock<Json> = OnceLock::new();
+    D.get_or_init(|| {
+        let mut j = default_json().clone();
+        let p = Params::default();
+        for a in &alternatives::ALTERNATIVES {
+            let x = a.value_of(&p);
+            let (parent, leaf) = match a.key.rsplit_once('.') {
+                Some((parent, leaf)) => (&mut j[parent], leaf),
+                None => (&mut j, a.key),
+            };
+            let obj = parent
+                .as_object_mut()
+                .expect("an alternative's parent is a table");
+            obj.insert(leaf.into(), Json::from(x));
+        }
+        j
+    })
+}
+
+/// The default JSON value at a dotted path (`None`: no such parameter); an alternative input
+/// (`m_v`, `theta_e_deg`) has its default value in its unit.
 pub(crate) fn default_at(path: &str) -> Option<&'static Json> {
-    let mut v = default_json();
+    let mut v = input_json();
     for part in path.split('.') {
         v = v.as_object()?.get(part)?;
     }
     Some(v)
 }
 
-/// Every parameter name, dotted (`l_g`, ..., `solver.method`, ...).
+/// Every parameter name, dotted (`l_g`, ..., `solver.method`, ...), the alternative inputs
+/// (`m_v`, `theta_e_deg`, ...) included.
 pub(crate) fn parameter_names() -> Vec<String> {
     fn walk(prefix: &str, v: &Json, out: &mut Vec<String>) {
         if let Some(o) = v.as_object() {
@@ -244,7 +270,7 @@ pub(crate) fn parameter_names() -> Vec<String> {
         }
     }
     let mut out = Vec::new();
-    walk("", default_json(), &mut out);
+    walk("", input_json(), &mut out);
     out
 }
 
@@ -379,15 +405,29 @@ fn merge(
             obj.insert(k.clone(), shoes_value(v, &key, &current)?);
             continue;
         }
+        let dotted = join(path, k);
+        if let Some(a) = alternatives::by_key(&dotted) {
+            if table.contains_key(a.field_leaf()) {
+                return Err(both_given(a, prefix));
+            }
+            obj.insert(k.clone(), alternative_value(a, v, &key)?);
+            continue;
+        }
+        if let Some(a) = alternatives::of_field(&dotted) {
+            // The field given: an earlier table's alternative of it no longer applies.
+            obj.shift_remove(a.leaf());
+        }
         let Some(slot) = obj.get_mut(k) else {
             let mut names: Vec<&str> = obj.keys().map(String::as_str).collect();
             if top {
                 names.extend([MODEL_KEY, RIGID_KEY]);
             }
-            return Err(KeyError::new(
-                excerpt(&key),
-                format!("unknown parameter{}", suggest(k, names)),
-            ));
+            for a in &alternatives::ALTERNATIVES {
+                if a.key.rsplit_once('.').map_or("", |(parent, _)| parent) == path {
+                    names.push(a.leaf());
+                }
+            }
+            return Err(KeyError::new(excerpt(&key), unknown_parameter(k, names)));
         };
         if let Json::Object(inner) = slot {
             let Some(t) = v.as_table() else {
@@ -410,6 +450,147 @@ fn merge(
     }
     Ok(())
 }
+
+/// `alternative` and its field given in the same table (`prefix`): refused, naming both.
+fn both_given(a: &Alternative, prefix: &str) -> KeyError {
+    KeyError::new(
+        join(prefix, a.leaf()),
+        format!(
+            "`{}` and `{}` are the same parameter ({}); give one of them, not both",
+            a.leaf(),
+            a.field_leaf(),
+            a.relation()
+        ),
+    )
+}
+
+/// The pending JSON of an alternative input's value (module [`crate::alternatives`]): a
+/// number, finite (or `inf` for a regime limit, the string `"inf"`).
+fn alternative_value(a: &Alternative, v: &toml::Value, key: &str) -> Result<Json, KeyError> {
+    let x = match v {
+        toml::Value::Float(f) => *f,
+        toml::Value::Integer(i) => *i as f64,
+        other => {
+            return Err(KeyError::new(
+                key,
+                format!(
+                    "expected a number ({}, {}), not {other}",
+                    a.unit,
+                    a.relation()
+                ),
+            ))
+        }
+    };
+    if x == f64::INFINITY && a.takes_inf {
+        return Ok(Json::from(limit_inf()));
+    }
+    match serde_json::Number::from_f64(x).filter(|_| x.is_finite()) {
+        Some(n) => Ok(Json::Number(n)),
+        None => Err(KeyError::new(
+            key,
+            format!(
+                "{} is not a finite number{}",
+                num(x),
+                if a.takes_inf && x.is_infinite() {
+                    " (only +inf switches a regime limit off)"
+                } else {
+                    ""
+                }
+            ),
+        )),
+    }
+}
+
+/// How the solver's JSON writes an infinite regime limit.
+const fn limit_inf() -> &'static str {
+    "inf"
+}
+
+/// Convert every pending alternative input of the parameters' JSON form into its field and
+/// remove it (module [`crate::alternatives`]): degrees to radians, `m_v` to `rho_v_a_v = m_v /
+/// l_v` with the JSON's own `l_v`.
+pub(crate) fn finish(json: &mut Json) -> Result<(), KeyError> {
+    for a in &alternatives::ALTERNATIVES {
+        let (parent, leaf) = match a.key.rsplit_once('.') {
+            Some((parent, leaf)) => (parent, leaf),
+            None => ("", a.key),
+        };
+        let l_v = json.get("l_v").and_then(Json::as_f64).unwrap_or(f64::NAN);
+        let obj = match parent {
+            "" => json.as_object_mut(),
+            p => json.get_mut(p).and_then(Json::as_object_mut),
+        };
+        let Some(obj) = obj else { continue };
+        let Some(pending) = obj.shift_remove(leaf) else {
+            continue;
+        };
+        let x = match &pending {
+            Json::String(s) if s == limit_inf() => f64::INFINITY,
+            v => v.as_f64().expect("a pending alternative is a number"),
+        };
+        let y = a.to_field(x, l_v);
+        let field = a.field_leaf();
+        let value = if y == f64::INFINITY && a.takes_inf {
+            Json::from(limit_inf())
+        } else {
+            let n = serde_json::Number::from_f64(y).filter(|_| y.is_finite());
+            Json::Number(n.ok_or_else(|| {
+                KeyError::new(
+                    a.key,
+                    format!(
+                        "{} = {} gives {} = {}, not a finite number (l_v = {})",
+                        a.key,
+                        num(x),
+                        a.field,
+                        num(y),
+                        num(l_v)
+                    ),
+                )
+            })?)
+        };
+        obj.insert(field.into(), value);
+    }
+    Ok(())
+}
+
+/// Why `name` (dotted) is not a parameter: a quantity derived from the parameters or an output
+/// of a launch says so and what to set instead; any other name gets the nearest of
+/// `candidates` and the pointer to the list of parameters.
+pub(crate) fn unknown_parameter<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> String {
+    if let Some((_, relation, set)) = DERIVED.iter().find(|(n, ..)| *n == name) {
+        return format!("`{name}` is derived ({name} = {relation}), not an input: set {set}");
+    }
+    if let Some(o) = crate::outputs::find(name) {
+        return format!(
+            "`{name}` is an output of a launch ({}), not an input; the inputs are listed in docs/PARAMETERS.md (`sweep params`)",
+            o.description
+        );
+    }
+    format!(
+        "unknown parameter{}; the parameters are listed in docs/PARAMETERS.md (`sweep params`)",
+        suggest(name, candidates)
+    )
+}
+
+/// The quantities derived from the parameters that are not inputs of a table: name, how it
+/// follows, and what to set instead (`mass_ratio` and `rigidity_ratio` are also axes and
+/// uncertain quantities of a study, where they set the guideway).
+pub(crate) const DERIVED: [(&str, &str, &str); 3] = [
+    ("m_g", "rho_g_a_g * l_g", "one of those (rho_g_a_g, the guideway's mass per length, kg/m)"),
+    (
+        "mass_ratio",
+        "m_v / m_g",
+        "m_v or rho_v_a_v and rho_g_a_g; or vary it on an axis, `param = \"mass_ratio\"`, which sets rho_g_a_g",
+    ),
+    (
+        "rigidity_ratio",
+        "e_v_i_v / e_g_i_g",
+        "e_v_i_v and e_g_i_g; or vary it on an axis, `param = \"rigidity_ratio\"`, which sets e_g_i_g",
+    ),
+];
 
 /// The parameters that take `inf`: the regime limits, where it switches the check off
 /// (docs/REGIME.md). Every other number must be finite.
@@ -454,6 +635,28 @@ pub(crate) fn set_path(
     value: &toml::Value,
     key: &str,
 ) -> Result<(), KeyError> {
+    if let Some(a) = alternatives::by_key(path) {
+        let v = alternative_value(a, value, key)?;
+        let slot = match a.key.rsplit_once('.') {
+            Some((parent, _)) => json.get_mut(parent),
+            None => Some(&mut *json),
+        };
+        let obj = slot
+            .and_then(Json::as_object_mut)
+            .expect("an alternative's parent is a table");
+        obj.insert(a.leaf().into(), v);
+        return Ok(());
+    }
+    if let Some(a) = alternatives::of_field(path) {
+        // The field given: an earlier alternative of it no longer applies.
+        let parent = match a.key.rsplit_once('.') {
+            Some((parent, _)) => json.get_mut(parent),
+            None => Some(&mut *json),
+        };
+        if let Some(o) = parent.and_then(Json::as_object_mut) {
+            o.shift_remove(a.leaf());
+        }
+    }
     if let Some(o) = json.as_object_mut() {
         with_optional(o);
         if path == SHOES_KEY {
@@ -479,8 +682,31 @@ pub(crate) fn set_path(
     Ok(())
 }
 
-/// Deserialise parameters from JSON, naming the failing key.
-pub(crate) fn from_json(v: Json, prefix: &str) -> Result<Params, KeyError> {
+/// The JSON form of `base` with the alternative inputs its table `table` gives still pending
+/// (module [`crate::alternatives`]): the start of every point's resolution, so that `[base]`'s
+/// `m_v` holds the mass while an axis varies `l_v`.
+pub(crate) fn pending_json(base: &Params, table: &toml::Table) -> Json {
+    let mut json = to_json(base);
+    for a in &alternatives::ALTERNATIVES {
+        let value = match a.key.rsplit_once('.') {
+            Some((parent, leaf)) => table
+                .get(parent)
+                .and_then(toml::Value::as_table)
+                .and_then(|t| t.get(leaf)),
+            None => table.get(a.key),
+        };
+        if let Some(v) = value {
+            // Checked when [base] was applied: the value is a number.
+            set_path(&mut json, a.key, v, a.key).expect("[base]'s alternative was checked");
+        }
+    }
+    json
+}
+
+/// Deserialise parameters from JSON, naming the failing key; pending alternative inputs are
+/// converted first ([`finish`]).
+pub(crate) fn from_json(mut v: Json, prefix: &str) -> Result<Params, KeyError> {
+    finish(&mut v)?;
     serde_path_to_error::deserialize::<_, Params>(v).map_err(|e| {
         let path = e.path().to_string();
         KeyError::new(join(prefix, &path), e.into_inner().to_string())
@@ -556,7 +782,8 @@ pub(crate) fn changed_fields(a: &Params, b: &Params) -> Vec<String> {
     out
 }
 
-/// The dotted parameter keys a table sets (presets resolved against the defaults).
+/// The dotted parameter keys a table sets (presets resolved against the defaults; an
+/// alternative input as the field it sets, `m_v` as `rho_v_a_v`).
 pub(crate) fn fields_set_by(table: &toml::Table, ignore: &[&str]) -> Vec<String> {
     fn walk(prefix: &str, t: &toml::Table, ignore: &[&str], out: &mut Vec<String>) {
         for (k, v) in t {
@@ -568,7 +795,7 @@ pub(crate) fn fields_set_by(table: &toml::Table, ignore: &[&str]) -> Vec<String>
             match v {
                 toml::Value::Table(_) if prefix.is_empty() && k == SHOES_KEY => out.push(k.clone()),
                 toml::Value::Table(inner) => walk(&join(prefix, k), inner, ignore, out),
-                _ => out.push(join(prefix, k)),
+                _ => out.push(alternatives::field_of(&join(prefix, k)).to_string()),
             }
         }
     }
@@ -769,6 +996,140 @@ mod tests {
         assert_eq!(j["shoes"], "rear:resting front:captive");
         let solver: Vec<&String> = j["solver"].as_object().unwrap().keys().collect();
         assert_eq!(solver[solver.len() - 2..], ["max_events", "chatter_speed"]);
+    }
+
+    /// The designer's inputs: `m_v` and the degree keys resolve to the fields, bit for bit
+    /// as the conversion of `crate::alternatives` computes them; both spellings in one table
+    /// are refused naming both; a later field replaces an earlier alternative.
+    #[test]
+    fn alternative_inputs() {
+        let mut p = Params::default();
+        apply_table(
+            &mut p,
+            &table(
+                "m_v = 80
+l_v = 3.0
+theta_e_deg = 85
+heading_deg = 90.0
+[regime]
+max_slope_deg = inf
+max_abs_theta_deg = 10",
+            ),
+            "",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(p.rho_v_a_v, 80.0 / 3.0);
+        assert_eq!(p.m_v(), 80.0);
+        assert_eq!(p.theta_e, 85f64.to_radians());
+        assert_eq!(p.heading, std::f64::consts::FRAC_PI_2);
+        assert_eq!(p.regime.max_slope, f64::INFINITY);
+        assert_eq!(p.regime.max_abs_theta, 10f64.to_radians());
+        // Dotted keys and the same through apply_value (axes).
+        let mut q = Params::default();
+        apply_value(
+            &mut q,
+            "regime.max_abs_theta_deg",
+            &toml::Value::Integer(10),
+            "a",
+        )
+        .unwrap();
+        assert_eq!(q.regime.max_abs_theta, 10f64.to_radians());
+        // m_v uses the table's l_v whatever the order of the keys.
+        let mut q = Params::default();
+        apply_table(
+            &mut q,
+            &table(
+                "l_v = 3.0
+m_v = 80",
+            ),
+            "",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(q.rho_v_a_v, p.rho_v_a_v);
+        for (text, key, other) in [
+            (
+                "m_v = 80
+rho_v_a_v = 20",
+                "base.m_v",
+                "rho_v_a_v",
+            ),
+            (
+                "theta_e = 0.5
+theta_e_deg = 30",
+                "base.theta_e_deg",
+                "theta_e",
+            ),
+            (
+                "regime.max_slope = 0.1
+regime.max_slope_deg = 5",
+                "base.regime.max_slope_deg",
+                "max_slope",
+            ),
+        ] {
+            let e = apply_table(&mut Params::default(), &table(text), "base", &[]).unwrap_err();
+            assert_eq!(e.key, key, "{text}");
+            assert!(
+                e.reason.contains(other) && e.reason.contains("not both"),
+                "{}",
+                e.reason
+            );
+        }
+        let e = apply_table(
+            &mut Params::default(),
+            &table("theta_e_deg = \"85 deg\""),
+            "base",
+            &[],
+        )
+        .unwrap_err();
+        assert_eq!(e.key, "base.theta_e_deg");
+        assert!(e.reason.contains("expected a number (deg"), "{}", e.reason);
+        let e = apply_table(&mut Params::default(), &table("m_v = inf"), "base", &[]).unwrap_err();
+        assert!(e.reason.contains("not a finite number"), "{}", e.reason);
+        // A later field replaces the pending alternative of an earlier table.
+        let mut j = to_json(&Params::default());
+        set_path(&mut j, "m_v", &toml::Value::Float(80.0), "a").unwrap();
+        set_path(&mut j, "rho_v_a_v", &toml::Value::Float(10.0), "b").unwrap();
+        assert_eq!(from_json(j, "").unwrap().rho_v_a_v, 10.0);
+        assert_eq!(
+            fields_set_by(
+                &table(
+                    "m_v = 1
+theta_e_deg = 2"
+                ),
+                &[]
+            ),
+            ["rho_v_a_v", "theta_e"]
+        );
+        assert_eq!(default_at("m_v"), Some(&Json::from(1600.0)));
+        assert!(parameter_names().contains(&"regime.max_abs_theta_deg".to_string()));
+    }
+
+    /// A derived name or an output given as a key says what it is; other unknown keys point
+    /// to the list of parameters.
+    #[test]
+    fn unknown_keys_explain_themselves() {
+        let reason = |t: &str| {
+            apply_table(&mut Params::default(), &table(t), "base", &[])
+                .unwrap_err()
+                .reason
+        };
+        let r = reason("m_g = 900");
+        assert!(
+            r.contains("`m_g` is derived (m_g = rho_g_a_g * l_g)"),
+            "{r}"
+        );
+        assert!(reason("mass_ratio = 2").contains("param = \"mass_ratio\""));
+        let r = reason("theta_deg = 1");
+        assert!(r.contains("is an output of a launch"), "{r}");
+        let r = reason("shoe_spacing = 2");
+        assert!(
+            r.contains("docs/PARAMETERS.md") && r.contains("`sweep params`"),
+            "{r}"
+        );
+        assert!(reason("m_vv = 2").contains("did you mean `m_v`?"));
+        assert!(reason("regime.max_slope_dg = 2").contains("did you mean `max_slope_deg`?"));
     }
 
     #[test]

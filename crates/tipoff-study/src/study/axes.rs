@@ -179,11 +179,7 @@ impl Builder<'_> {
                 all.extend([MASS_RATIO, RIGIDITY_RATIO, overrides::MODEL_KEY]);
                 Err(self.err(
                     key,
-                    format!(
-                        "unknown parameter `{}`{}",
-                        excerpt(p),
-                        overrides::suggest(p, all)
-                    ),
+                    format!("`{}`: {}", excerpt(p), overrides::unknown_parameter(p, all)),
                 ))
             }
         }
@@ -241,7 +237,9 @@ impl Builder<'_> {
             });
         }
         match kind {
-            AxisKind::Param(p) if p != overrides::MODEL_KEY => fields.push(p.clone()),
+            AxisKind::Param(p) if p != overrides::MODEL_KEY => {
+                fields.push(crate::alternatives::field_of(p).to_string())
+            }
             AxisKind::MassRatio => fields.push("rho_g_a_g".into()),
             AxisKind::RigidityRatio => fields.push("e_g_i_g".into()),
             _ => {}
@@ -262,7 +260,8 @@ impl Builder<'_> {
     ) -> Result<toml::Value, StudyError> {
         let mut j = base_json.clone();
         overrides::set_path(&mut j, p, v, key).map_err(|e| self.key_err(e))?;
-        if Params::deserialize(&j).is_err() {
+        let finished = overrides::finish(&mut j).is_ok();
+        if !finished || Params::deserialize(&j).is_err() {
             let mut check = base.clone();
             overrides::apply_value(&mut check, p, v, key).map_err(|e| self.key_err(e))?;
         }

@@ -130,6 +130,7 @@ impl Builder<'_> {
             self.matrices(file.outputs.matrices.as_ref(), &columns, sampling.is_some())?;
         let expansion = Expansion {
             base: &base,
+            base_table: &file.base,
             axes: &axes,
             dims: &dims,
             couplings: file.couplings,
@@ -157,6 +158,8 @@ impl Builder<'_> {
             plan_sha256,
             resume_sha256,
             base,
+            base_table: file.base,
+            base_fields,
             axes,
             dims,
             combine: file.study.combine,

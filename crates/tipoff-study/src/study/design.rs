@@ -216,6 +216,10 @@ impl Builder<'_> {
             "j" => return Ok((Target::Field(param.into()), base.j())),
             _ => {}
         }
+        if let Some(a) = crate::alternatives::by_key(param) {
+            // `m_v`, `theta_e_deg`, ...: sampled in its own unit, set through its field.
+            return Ok((Target::Field(param.into()), a.value_of(base)));
+        }
         match overrides::default_at(param) {
             Some(v) if v.is_f64() => {
                 // Optional fields (`thrust_scale`, `heading`) are absent from the JSON at
@@ -240,9 +244,9 @@ impl Builder<'_> {
                 Err(self.err(
                     key,
                     format!(
-                        "unknown parameter `{}`{}",
+                        "`{}`: {}",
                         excerpt(param),
-                        overrides::suggest(param, all)
+                        overrides::unknown_parameter(param, all)
                     ),
                 ))
             }

@@ -21,6 +21,9 @@ use crate::overrides;
 /// What [`Builder::expand`] resolves every point from.
 pub(super) struct Expansion<'a> {
     pub(super) base: &'a Params,
+    /// The `[base]` table as given: its alternative inputs (`m_v`, `theta_e_deg`) stay
+    /// pending until every axis has been applied ([`crate::alternatives`]).
+    pub(super) base_table: &'a toml::Table,
     pub(super) axes: &'a [Axis],
     pub(super) dims: &'a [Dim],
     pub(super) couplings: Couplings,
@@ -35,7 +38,7 @@ impl Builder<'_> {
         e: &Expansion<'_>,
         total: usize,
     ) -> Result<(Vec<Point>, String), StudyError> {
-        let base_json = overrides::to_json(e.base);
+        let base_json = overrides::pending_json(e.base, e.base_table);
         let mut plan_hasher = Sha256::new();
         plan_hasher.update(b"sweep plan v1\n");
         let mut points = Vec::with_capacity(total);
@@ -134,6 +137,7 @@ impl Builder<'_> {
                 }
             }
         }
+        overrides::finish(&mut json).map_err(|e| self.key_err(e))?;
         let mut p = match Params::deserialize(&json) {
             Ok(p) => p,
             Err(_) => overrides::from_json(json, "").map_err(|e| self.key_err(e))?,
@@ -165,7 +169,7 @@ impl Builder<'_> {
 }
 
 /// The value a design variable's axis gave dotted field `path` (an uncertain quantity taken
-/// about the design).
+/// about the design; an alternative input is pending at its own key, as the axis gave it).
 fn design_value(json: &Json, path: &str) -> f64 {
     path.split('.')
         .try_fold(json, |node, seg| node.get(seg))
@@ -275,6 +279,98 @@ mod tests {
         assert_eq!(key_of(e).0, "axis[0].values[1]");
         let e = plan("[[axis]]\nparam = \"rigidity_ratio\"\nvalues = [1.0]\n[[axis]]\nname = \"s\"\nsets = [{label = \"a\", model = \"rigid_rigid\"}]\n").unwrap_err();
         assert_eq!(key_of(e).0, "axis[1].sets[0].e_g_i_g");
+    }
+
+    /// A designer's inputs everywhere a key is read: `[base]`'s `m_v` holds the mass while an
+    /// axis varies `l_v` (`rho_v_a_v = m_v / l_v` at each point); an axis, a set and an
+    /// uncertain quantity over `m_v` or a degree key set the field; a later field wins.
+    #[test]
+    fn alternative_inputs_in_every_part_of_a_study() {
+        let p = plan(
+            r#"
+            [base]
+            m_v = 80
+            theta_e_deg = 85
+            d = 2.0
+            r1_d = 1.0
+            [[axis]]
+            param = "l_v"
+            values = [3.0, 4.0]
+        "#,
+        )
+        .unwrap();
+        let rho: Vec<f64> = p.points.iter().map(|x| x.params.rho_v_a_v).collect();
+        assert_eq!(rho, [80.0 / 3.0, 80.0 / 4.0]);
+        assert!(p
+            .points
+            .iter()
+            .all(|x| x.params.theta_e == 85f64.to_radians()));
+        assert_eq!(p.base_fields, ["d", "rho_v_a_v", "r1_d", "theta_e"]);
+        let p = plan(
+            r#"
+            [base]
+            l_v = 3.0
+            d = 2.0
+            r1_d = 1.0
+            [[axis]]
+            param = "m_v"
+            values = [80, 100]
+            [[axis]]
+            param = "theta_e_deg"
+            values = [80, 85]
+        "#,
+        )
+        .unwrap();
+        let got: Vec<(f64, f64)> = p
+            .points
+            .iter()
+            .map(|x| (x.params.rho_v_a_v, x.params.theta_e))
+            .collect();
+        let (a, b) = (80f64.to_radians(), 85f64.to_radians());
+        let (m80, m100) = (80.0 / 3.0, 100.0 / 3.0);
+        assert_eq!(got, [(m80, a), (m80, b), (m100, a), (m100, b)]);
+        assert_eq!(p.axes[0].fields, ["rho_v_a_v"]);
+        // An axis of the field replaces [base]'s alternative.
+        let p =
+            plan("[base]\nm_v = 80\n[[axis]]\nparam = \"rho_v_a_v\"\nvalues = [10.0]\n").unwrap();
+        assert_eq!(p.points[0].params.rho_v_a_v, 10.0);
+        let sets = |s: &str| {
+            plan(&format!(
+                "[[axis]]\nname = \"v\"\nsets = [{{ label = \"a\", {s} }}]\n"
+            ))
+        };
+        let set = sets("m_v = 80, l_v = 4.0").unwrap();
+        assert_eq!(set.points[0].params.rho_v_a_v, 20.0);
+        let e = sets("m_v = 80, rho_v_a_v = 2.0").unwrap_err();
+        assert_eq!(key_of(e).0, "axis[0].sets[0].m_v");
+        // Uncertain: the nominal in the key's unit, each sample set through the field.
+        let p = plan(
+            r#"
+            [study]
+            design = "monte_carlo"
+            samples = 4
+            [base]
+            m_v = 80
+            [[uncertain]]
+            param = "m_v"
+            tolerance = 0.1
+            [[uncertain]]
+            param = "theta_e_deg"
+            distribution = "normal"
+            sd = 1.0
+        "#,
+        )
+        .unwrap();
+        let sm = p.sampling.as_ref().unwrap();
+        assert_eq!(sm.uncertain[0].nominal, 80.0);
+        assert!((sm.uncertain[1].nominal - 0.5f64.to_degrees()).abs() < 1e-12);
+        for x in &p.points {
+            // tolerance 0.1: m_v within 80 +- 8 kg (the uniform's support).
+            let m = x.params.m_v();
+            assert!((72.0..=88.0).contains(&m), "{m}");
+        }
+        let e = plan("[[axis]]\nparam = \"m_g\"\nvalues = [1.0]\n").unwrap_err();
+        assert!(key_of(e).1.contains("is derived (m_g = rho_g_a_g * l_g)"));
     }
 
     #[test]

@@ -504,9 +504,9 @@ impl Builder<'_> {
             return Err(self.err(
                 key("param"),
                 format!(
-                    "unknown parameter `{}`{}",
+                    "`{}`: {}",
                     excerpt(&param),
-                    overrides::suggest(&param, all)
+                    overrides::unknown_parameter(&param, all)
                 ),
             ));
         }

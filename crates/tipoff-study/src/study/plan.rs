@@ -57,6 +57,14 @@ pub struct Plan {
     pub resume_sha256: String,
     /// `[base]` applied to the defaults.
     pub base: Params,
+    /// The `[base]` table as given (motor files resolved): its alternative inputs (`m_v`,
+    /// `theta_e_deg`, ...) are applied at every point after the axes, so that `m_v` holds the
+    /// mass while an axis varies `l_v` (`tipoff_study::alternatives`).
+    pub base_table: toml::Table,
+    /// The dotted fields `[base]` sets (an alternative input as its field, `m_v` as
+    /// `rho_v_a_v`; presets as the fields they change): every other field is Table 1's default
+    /// or derived (what `sweep check` marks).
+    pub base_fields: Vec<String>,
     /// The axes, in file order.
     pub axes: Vec<Axis>,
     /// The grid's dimensions.

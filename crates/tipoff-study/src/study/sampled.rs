@@ -229,6 +229,9 @@ impl Sampling {
             Target::RigidityRatio => p.rigidity_ratio(),
             Target::Field(f) if f == "d_r" => p.d_r(),
             Target::Field(f) if f == "j" => p.j(),
+            Target::Field(f) if crate::alternatives::by_key(f).is_some() => {
+                crate::alternatives::by_key(f).map_or(f64::NAN, |a| a.value_of(p))
+            }
             Target::Field(f) => f
                 .split('.')
                 .try_fold(&json, |node, seg| node.get(seg))

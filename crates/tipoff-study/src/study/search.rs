@@ -219,6 +219,7 @@ impl Plan {
         let sampling = sampling.or(self.sampling.as_ref());
         let expansion = Expansion {
             base: &self.base,
+            base_table: &self.base_table,
             axes: &axes,
             dims: &dims,
             couplings: self.couplings,
@@ -243,6 +244,8 @@ impl Plan {
                         plan_sha256,
                         resume_sha256: self.resume_sha256.clone(),
                         base: self.base.clone(),
+                        base_table: self.base_table.clone(),
+                        base_fields: self.base_fields.clone(),
                         axes,
                         dims,
                         combine: self.combine,
@@ -266,6 +269,7 @@ impl Plan {
         let (axes, dims) = self.design_axes(values)?;
         let expansion = Expansion {
             base: &self.base,
+            base_table: &self.base_table,
             axes: &axes,
             dims: &dims,
             couplings: self.couplings,
