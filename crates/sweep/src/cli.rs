@@ -90,6 +90,12 @@ Examples:
   sweep check studies/mass_rigidity.toml
   sweep check studies/shoe_distance.toml --list    # every point's axis values";
 
+const PARAMS_EXAMPLES: &str = "\
+Examples:
+  sweep params
+  sweep params --json
+  sweep params --markdown > docs/PARAMETERS.md    # regenerate the page";
+
 /// `sweep --version`: `0.1.0 (abc1234 2026-12-16)`, the commit as build.rs found it.
 const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("SWEEP_COMMIT"), ")");
 
@@ -131,6 +137,21 @@ pub enum Command {
     /// Check a study and print its plan without running anything.
     #[command(after_help = CHECK_EXAMPLES)]
     Check(CheckArgs),
+    /// List every input parameter: key, meaning, unit, default, rule, the paper's symbol
+    /// (docs/PARAMETERS.md).
+    #[command(after_help = PARAMS_EXAMPLES)]
+    Params(ParamsArgs),
+}
+
+/// The arguments of `sweep params`.
+#[derive(Args)]
+pub struct ParamsArgs {
+    /// As JSON: an array of objects (key, group, symbol, unit, meaning, default, rule).
+    #[arg(long, conflicts_with = "markdown")]
+    pub json: bool,
+    /// As Markdown: docs/PARAMETERS.md.
+    #[arg(long)]
+    pub markdown: bool,
 }
 
 /// The arguments of `sweep run`.

@@ -27,6 +27,23 @@ pub fn dispatch(command: Command) -> Result<bool> {
         Command::Plot(args) => plot_results(args),
         Command::Check(args) => check_study(args),
         Command::Merge(args) => merge_study(args),
+        Command::Params(args) => params(&args),
+    }
+}
+
+/// `sweep params`: the parameter reference as text, JSON or Markdown on stdout (a closed
+/// pipe, `sweep params | head`, ends it quietly).
+fn params(args: &crate::cli::ParamsArgs) -> Result<bool> {
+    use std::io::Write;
+    use tipoff_study::parameters;
+    let text = match (args.json, args.markdown) {
+        (true, _) => format!("{:#}\n", parameters::json()),
+        (_, true) => parameters::markdown(),
+        _ => parameters::text(),
+    };
+    match std::io::stdout().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(true),
     }
 }
 

@@ -115,9 +115,12 @@ fn validated(
             format!(
                 "{e}{}",
                 if set {
-                    ""
+                    String::new()
                 } else {
-                    " (a Table 1 default, or derived from the values set)"
+                    format!(
+                        " ({})",
+                        crate::parameters::default_note(e.field, "this file")
+                    )
                 }
             ),
         ));

@@ -69,6 +69,7 @@ pub mod launch;
 mod motor;
 pub mod outputs;
 mod overrides;
+pub mod parameters;
 pub mod record;
 pub mod results;
 pub mod run;

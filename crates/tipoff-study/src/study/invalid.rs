@@ -27,6 +27,7 @@ impl Builder<'_> {
         axes: &[Axis],
         base_fields: &[String],
         couplings: Couplings,
+        base: &tipoff::Params,
     ) -> Result<(), StudyError> {
         let mut invalid = points
             .iter()
@@ -34,9 +35,14 @@ impl Builder<'_> {
         let Some((p, e)) = invalid.next() else {
             return Ok(());
         };
-        let set_by = source_of(e.field, axes, &p.coords, base_fields, couplings)
-            .map(|s| format!(" (`{}` set by {s})", e.field))
-            .unwrap_or_default();
+        let set_by = match source_of(e.field, axes, &p.coords, base_fields, couplings) {
+            Some(s) => format!(" (`{}` set by {s})", e.field),
+            None => format!(
+                " ({}{})",
+                crate::parameters::default_note(e.field, "this study"),
+                fix(e.field, axes, base)
+            ),
+        };
         Err(StudyError::InvalidPoint {
             path: self.path.to_path_buf(),
             index: p.index,
@@ -47,6 +53,26 @@ impl Builder<'_> {
             source: Box::new(e.clone()),
         })
     }
+}
+
+/// What to do about a default that breaks a rule: set it in `[base]`; for `r1_d` while an
+/// axis varies `d`, or `[couplings] r1_d = "follows_d"` (which keeps `[base]`'s r1_d / d,
+/// so only when `[base]`'s own r1_d lies between its shoes).
+fn fix(field: &str, axes: &[Axis], base: &tipoff::Params) -> String {
+    let derived = crate::parameters::find(field).is_some_and(|p| p.derived_default.is_some());
+    let set = match derived {
+        true => format!("; set `{field}` in [base] if the derived value is not the design's"),
+        false => format!("; set `{field}` in [base] to the design's value"),
+    };
+    let d_varies = axes.iter().any(|a| a.fields.iter().any(|f| f == "d"));
+    if field == "r1_d" && d_varies && base.r1_d <= base.d {
+        return format!(
+            "{set}, or `[couplings] r1_d = \"follows_d\"` to keep r1_d / d = {} / {} as d varies",
+            crate::text::num(base.r1_d),
+            crate::text::num(base.d)
+        );
+    }
+    set
 }
 
 /// Where a field of a point was last set: an axis, the couplings, or `[base]`.
@@ -106,6 +132,14 @@ mod tests {
         let p = plan(&format!("[study]\non_invalid = \"record\"\n{text}")).unwrap();
         assert_eq!(p.invalid_count(), 1);
         assert!(p.points[1].invalid.is_none());
+        // A Table 1 default that breaks a rule says so, and how to fix it.
+        match plan("[[axis]]\nparam = \"d\"\nvalues = [2.0, 3.0]\n").unwrap_err() {
+            StudyError::InvalidPoint { set_by, .. } => assert_eq!(
+                set_by,
+                " (`r1_d` = 2.5 is Table 1's default, not set in this study; set `r1_d` in [base] to the design's value, or `[couplings] r1_d = \"follows_d\"` to keep r1_d / d = 2.5 / 3.7 as d varies)"
+            ),
+            e => panic!("{e:?}"),
+        }
         match plan("[base]\nxi_v = 1.5\n").unwrap_err() {
             StudyError::InvalidPoint { set_by, .. } => {
                 assert!(set_by.contains("base.xi_v"), "{set_by}")
