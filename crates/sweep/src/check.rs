@@ -6,6 +6,8 @@
 
 use std::path::Path;
 
+mod resolved;
+
 use anyhow::Result;
 use tipoff_study::study::{AxisKind, AxisValue, R1Coupling, StiffnessCoupling};
 use tipoff_study::text::num;
@@ -113,6 +115,9 @@ fn describe(plan: &Plan) -> String {
     }
     limit_lines(&mut s, plan);
     s.line("couplings", couplings_text(plan));
+    for (k, v) in resolved::lines(plan) {
+        s.line(k, v);
+    }
     s.line("outputs", names(plan.columns.iter().map(|o| o.name)));
     if plan.dims.len() == 2 {
         s.line("matrices", names(plan.matrices.iter().map(|o| o.name)));
@@ -293,13 +298,29 @@ fn regime_text(plan: &Plan) -> String {
 fn regime_of(p: &tipoff::Params) -> String {
     let r = &p.regime;
     format!(
-        "|w|/L <= {}, |dw/dx| <= {} rad, arcsine arguments <= {}, |theta| <= {} rad{} (docs/REGIME.md)",
+        "|w|/L <= {}, |dw/dx| <= {}, arcsine arguments <= {}, |theta| <= {}{} (docs/REGIME.md)",
         num(r.max_deflection_ratio),
-        num(r.max_slope),
+        degrees(r.max_slope),
         num(r.max_asin_argument),
-        num(r.max_abs_theta),
-        if *r == tipoff::Regime::default() { ", the defaults" } else { "" }
+        degrees(r.max_abs_theta),
+        if *r == tipoff::Regime::default() {
+            ", the defaults"
+        } else {
+            ""
+        }
     )
+}
+
+/// An angle limit in degrees to 7 significant digits (`15 deg`, `8.594367 deg`; the radians
+/// are in docs/PARAMETERS.md), or `inf` (the check off).
+fn degrees(rad: f64) -> String {
+    if rad.is_infinite() {
+        return "inf (off)".into();
+    }
+    let deg: f64 = format!("{:.6e}", rad.to_degrees())
+        .parse()
+        .expect("a number");
+    format!("{} deg", num(deg))
 }
 
 /// `--list`: one line per point, its index and axis values (and sample row), with why it is

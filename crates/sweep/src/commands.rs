@@ -34,17 +34,14 @@ pub fn dispatch(command: Command) -> Result<bool> {
 /// `sweep params`: the parameter reference as text, JSON or Markdown on stdout (a closed
 /// pipe, `sweep params | head`, ends it quietly).
 fn params(args: &crate::cli::ParamsArgs) -> Result<bool> {
-    use std::io::Write;
     use tipoff_study::parameters;
     let text = match (args.json, args.markdown) {
         (true, _) => format!("{:#}\n", parameters::json()),
         (_, true) => parameters::markdown(),
         _ => parameters::text(),
     };
-    match std::io::stdout().write_all(text.as_bytes()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(true),
-    }
+    write_stdout(&text)?;
+    Ok(true)
 }
 
 /// `--jobs`, or every core; more than the available parallelism is capped there, with a
