@@ -159,3 +159,34 @@ def test_bad_types_and_names():
         tipoff.Params(l_g=object())
     with pytest.raises(ValueError, match="case 4"):
         tipoff.Params._wrap(tipoff._native.case(4))
+
+
+def test_a_designers_inputs_equal_the_fields_bit_for_bit():
+    # m_v (kg) for rho_v_a_v = m_v / l_v, degrees for the radian keys (docs/PARAMETERS.md):
+    # the engine converts with m_v / l_v and Rust's f64::to_radians, x * (pi / 180), which is
+    # math.radians's formula too, so the parameters are equal field by field.
+    import math
+
+    p = tipoff.Params(m_v=80, l_v=3.0, theta_e_deg=85, heading_deg=90)
+    q = tipoff.Params(rho_v_a_v=80 / 3.0, l_v=3.0, theta_e=math.radians(85), heading=math.radians(90))
+    assert p == q
+    assert p.rho_v_a_v == 80 / 3.0 and p.derived["m_v"] == 80.0
+    assert p.theta_e == math.radians(85)
+    # The regime's angle limits in degrees, dotted or nested; inf switches a check off.
+    r = tipoff.Params(regime={"max_abs_theta_deg": 10, "max_slope_deg": float("inf")})
+    assert r.regime["max_abs_theta"] == math.radians(10) and r.regime["max_slope"] == float("inf")
+    assert tipoff.Params(**{"regime.max_abs_theta_deg": 10}) == r.replace(regime={"max_slope": 0.15})
+    # replace: m_v with the copy's own l_v.
+    assert p.replace(m_v=120).rho_v_a_v == 120 / 3.0
+    assert "m_v" not in p.to_dict()  # the dict holds the fields: rho_v_a_v, theta_e
+
+
+def test_a_designers_inputs_refused_with_their_field():
+    with pytest.raises(ValueError, match="`m_v` and `rho_v_a_v` are the same parameter .*not both"):
+        tipoff.Params(m_v=80, rho_v_a_v=20)
+    with pytest.raises(ValueError, match="`theta_e_deg` and `theta_e`"):
+        tipoff.Params(theta_e=0.5, theta_e_deg=30)
+    with pytest.raises(ValueError, match="expected a number"):
+        tipoff.Params(theta_e_deg="85 deg")
+    with pytest.raises(ValueError, match="`m_g` is derived"):
+        tipoff.Params(m_g=900)

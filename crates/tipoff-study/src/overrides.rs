@@ -427,7 +427,10 @@ fn merge(
                     names.push(a.leaf());
                 }
             }
-            return Err(KeyError::new(excerpt(&key), unknown_parameter(k, names)));
+            return Err(KeyError::new(
+                excerpt(&key),
+                unknown_parameter(k, false, names),
+            ));
         };
         if let Json::Object(inner) = slot {
             let Some(t) = v.as_table() else {
@@ -555,9 +558,11 @@ pub(crate) fn finish(json: &mut Json) -> Result<(), KeyError> {
 
 /// Why `name` (dotted) is not a parameter: a quantity derived from the parameters or an output
 /// of a launch says so and what to set instead; any other name gets the nearest of
-/// `candidates` and the pointer to the list of parameters.
+/// `candidates` and the pointer to the list of parameters (`named`: the message names it,
+/// where the key does not).
 pub(crate) fn unknown_parameter<'a>(
     name: &str,
+    named: bool,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> String {
     if let Some((_, relation, set)) = DERIVED.iter().find(|(n, ..)| *n == name) {
@@ -569,8 +574,12 @@ pub(crate) fn unknown_parameter<'a>(
             o.description
         );
     }
+    let shown = match named {
+        true => format!(" `{}`", excerpt(name)),
+        false => String::new(),
+    };
     format!(
-        "unknown parameter{}; the parameters are listed in docs/PARAMETERS.md (`sweep params`)",
+        "unknown parameter{shown}{}; the parameters are listed in docs/PARAMETERS.md (`sweep params`)",
         suggest(name, candidates)
     )
 }

@@ -179,7 +179,7 @@ impl Builder<'_> {
                 all.extend([MASS_RATIO, RIGIDITY_RATIO, overrides::MODEL_KEY]);
                 Err(self.err(
                     key,
-                    format!("`{}`: {}", excerpt(p), overrides::unknown_parameter(p, all)),
+                    overrides::unknown_parameter(p, true, all),
                 ))
             }
         }

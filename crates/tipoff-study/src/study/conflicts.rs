@@ -219,13 +219,18 @@ impl Builder<'_> {
             let q = &sm.uncertain[j];
             let key = format!("uncertain[{j}].param");
             let field = match &q.target {
-                Target::Field(f) => f.as_str(),
+                // An alternative input (`m_v`) as the field it sets (`rho_v_a_v`).
+                Target::Field(f) => crate::alternatives::field_of(f),
                 Target::MassRatio => "rho_g_a_g",
                 Target::RigidityRatio => "e_g_i_g",
             };
+            // About the design only when the variable is the same key (a variable `m_v` and an
+            // uncertain `rho_v_a_v` set one field in two units: a conflict).
             let about_design = search
                 && matches!(q.target, Target::Field(_))
-                && axes.iter().any(|ax| ax.fields == [field]);
+                && axes.iter().any(|ax| {
+                    ax.fields == [field] && matches!(&ax.kind, AxisKind::Param(p) if *p == q.param)
+                });
             if about_design {
                 sm.uncertain[j].about_design = true;
                 continue;
@@ -240,7 +245,8 @@ impl Builder<'_> {
                     format!("`{field}` is set by axis[{a}] `{}` as well: a quantity is either an axis or uncertain; sample it at every grid point by removing it from the axis", ax.name),
                 ));
             }
-            if q.target != Target::Field(field.into()) && has(base_fields, field) {
+            // A field's own [base] value (either spelling) is the nominal; a ratio's field is not.
+            if !matches!(q.target, Target::Field(_)) && has(base_fields, field) {
                 return Err(self.err(
                     key,
                     format!("the uncertain {} sets `{field}`, which [base] pins (base.{field}); remove base.{field}", q.param),

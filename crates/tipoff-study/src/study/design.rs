@@ -243,11 +243,7 @@ impl Builder<'_> {
                 all.extend([MASS_RATIO, RIGIDITY_RATIO]);
                 Err(self.err(
                     key,
-                    format!(
-                        "`{}`: {}",
-                        excerpt(param),
-                        overrides::unknown_parameter(param, all)
-                    ),
+                    overrides::unknown_parameter(param, true, all),
                 ))
             }
         }

@@ -503,11 +503,7 @@ impl Builder<'_> {
             all.extend([MASS_RATIO, RIGIDITY_RATIO]);
             return Err(self.err(
                 key("param"),
-                format!(
-                    "`{}`: {}",
-                    excerpt(&param),
-                    overrides::unknown_parameter(&param, all)
-                ),
+                overrides::unknown_parameter(&param, true, all),
             ));
         }
         let integer = v.integer.unwrap_or(false);
@@ -731,13 +727,56 @@ impl Builder<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::testing::{plan, refused};
+    use crate::study::testing::{key_of, plan, refused};
 
     /// The shortest-guideway problem: one variable, a deterministic constraint.
     const SHORTEST: &str = "[study]\ndesign = \"optimize\"\nmax_evaluations = 30\n\
         [[variable]]\nparam = \"l_g\"\nlow = 4.0\nhigh = 14.0\n\
         [objective]\nminimize = \"l_g\"\n\
         [[constraint]]\noutput = \"theta_dot_deg\"\nabs_max = 25.0\n";
+
+    /// A variable over a designer's input (`m_v`, `theta_e_deg`): the box's corners and a
+    /// proposed design set the field; an uncertain quantity about it in the same key is taken
+    /// about the design, in the other spelling it is a conflict.
+    #[test]
+    fn variables_over_a_designers_inputs() {
+        let text = "[study]\ndesign = \"optimize\"\nmax_evaluations = 30\n\
+            [base]\nm_v = 1500\n\
+            [[variable]]\nparam = \"m_v\"\nlow = 1400.0\nhigh = 1800.0\n\
+            [[variable]]\nparam = \"theta_e_deg\"\nlow = 20.0\nhigh = 40.0\n\
+            [objective]\nminimize = \"m_v\"\n\
+            [[constraint]]\noutput = \"theta_dot_deg\"\nabs_max = 25.0\n";
+        let p = plan(text).unwrap();
+        let o = p.optimization.as_ref().unwrap();
+        // [base]'s 1500 kg is the start: (1500 - 1400) / 400 = 0.25 of the box.
+        assert_eq!(o.variables[0].start_unit(), 0.25);
+        let corners: Vec<(f64, f64)> = p
+            .points
+            .iter()
+            .map(|x| (x.params.rho_v_a_v, x.params.theta_e))
+            .collect();
+        assert_eq!(
+            corners,
+            [
+                (1400.0 / 4.0, 20f64.to_radians()),
+                (1800.0 / 4.0, 40f64.to_radians())
+            ]
+        );
+        let d = p.design(&[1600.0, 30.0], None, 0).unwrap().unwrap();
+        assert_eq!(d.points[0].params.rho_v_a_v, 400.0);
+        assert_eq!(d.points[0].params.theta_e, 30f64.to_radians());
+        let uncertain = |param: &str| {
+            format!("{text}statistic = \"mean\"\n[[uncertain]]\nparam = \"{param}\"\ntolerance = 0.01\n").replace(
+                "max_evaluations = 30\n",
+                "max_evaluations = 30\nsamples = 4\n",
+            )
+        };
+        let p = plan(&uncertain("m_v")).unwrap();
+        assert!(p.sampling.unwrap().uncertain[0].about_design);
+        let (key, reason) = key_of(plan(&uncertain("rho_v_a_v")).unwrap_err());
+        assert_eq!(key, "uncertain[0].param");
+        assert!(reason.contains("`rho_v_a_v` is set by"), "{reason}");
+    }
 
     #[test]
     fn an_optimization_checks_into_its_problem_and_the_box_corners() {
