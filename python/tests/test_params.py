@@ -167,17 +167,17 @@ def test_a_designers_inputs_equal_the_fields_bit_for_bit():
     # math.radians's formula too, so the parameters are equal field by field.
     import math
 
-    p = tipoff.Params(m_v=80, l_v=3.0, theta_e_deg=85, heading_deg=90)
-    q = tipoff.Params(rho_v_a_v=80 / 3.0, l_v=3.0, theta_e=math.radians(85), heading=math.radians(90))
+    p = tipoff.Params(m_v=80, l_v=4.5, theta_e_deg=85, heading_deg=90)
+    q = tipoff.Params(rho_v_a_v=80 / 4.5, l_v=4.5, theta_e=math.radians(85), heading=math.radians(90))
     assert p == q
-    assert p.rho_v_a_v == 80 / 3.0 and p.derived["m_v"] == 80.0
+    assert p.rho_v_a_v == 80 / 4.5 and p.derived["m_v"] == 80.0
     assert p.theta_e == math.radians(85)
     # The regime's angle limits in degrees, dotted or nested; inf switches a check off.
     r = tipoff.Params(regime={"max_abs_theta_deg": 10, "max_slope_deg": float("inf")})
     assert r.regime["max_abs_theta"] == math.radians(10) and r.regime["max_slope"] == float("inf")
     assert tipoff.Params(**{"regime.max_abs_theta_deg": 10}) == r.replace(regime={"max_slope": 0.15})
     # replace: m_v with the copy's own l_v.
-    assert p.replace(m_v=120).rho_v_a_v == 120 / 3.0
+    assert p.replace(m_v=120).rho_v_a_v == 120 / 4.5
     assert "m_v" not in p.to_dict()  # the dict holds the fields: rho_v_a_v, theta_e
 
 

@@ -266,7 +266,9 @@ impl Builder<'_> {
             overrides::apply_value(&mut check, p, v, key).map_err(|e| self.key_err(e))?;
         }
         Ok(match v {
-            toml::Value::Integer(i) if is_float_field(base_json, p) => {
+            toml::Value::Integer(i)
+                if is_float_field(base_json, p) || crate::alternatives::by_key(p).is_some() =>
+            {
                 toml::Value::Float(*i as f64)
             }
             _ => v.clone(),

@@ -330,6 +330,8 @@ mod tests {
         let (m80, m100) = (80.0 / 3.0, 100.0 / 3.0);
         assert_eq!(got, [(m80, a), (m80, b), (m100, a), (m100, b)]);
         assert_eq!(p.axes[0].fields, ["rho_v_a_v"]);
+        // Integer values of an alternative are floats, as a float field's (one column format).
+        assert_eq!(p.axes[0].values[0].label(), Json::from(80.0));
         // An axis of the field replaces [base]'s alternative.
         let p =
             plan("[base]\nm_v = 80\n[[axis]]\nparam = \"rho_v_a_v\"\nvalues = [10.0]\n").unwrap();
