@@ -57,7 +57,10 @@ class Params:
     presets ``model="elastic_elastic" | "rigid_elastic" | "rigid_rigid" | "yao_zhang"`` and
     ``rigid="pseudo" | "true"`` applied first, ``thrust_curve`` a motor file (``.eng``/``.csv``,
     relative to the working directory) or the curve's points (``[(t, P), ...]`` or
-    ``(times, thrusts)``). ``None`` leaves a parameter at its default.
+    ``(times, thrusts)``). ``None`` leaves a parameter at its default. A designer's inputs
+    work as in a study file: ``m_v`` (kg) for ``rho_v_a_v = m_v / l_v``, and degrees for the
+    angles (``theta_e_deg``, ``heading_deg``, ``regime={"max_abs_theta_deg": 10}``), never
+    both spellings at once; every key is listed in docs/PARAMETERS.md (``sweep params``).
 
     Invalid values raise ``ValueError`` naming the key, the value and the rule, with the
     message a parameter file gets from ``sweep launch``. Instances are immutable, compare
