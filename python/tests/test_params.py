@@ -174,7 +174,8 @@ def test_a_designers_inputs_equal_the_fields_bit_for_bit():
     assert p.theta_e == math.radians(85)
     # The regime's angle limits in degrees, dotted or nested; inf switches a check off.
     r = tipoff.Params(regime={"max_abs_theta_deg": 10, "max_slope_deg": float("inf")})
-    assert r.regime["max_abs_theta"] == math.radians(10) and r.regime["max_slope"] == float("inf")
+    # (the dict writes an infinite limit as the JSON form does, "inf")
+    assert r.regime["max_abs_theta"] == math.radians(10) and r.regime["max_slope"] == "inf"
     assert tipoff.Params(**{"regime.max_abs_theta_deg": 10}) == r.replace(regime={"max_slope": 0.15})
     # replace: m_v with the copy's own l_v.
     assert p.replace(m_v=120).rho_v_a_v == 120 / 4.5
