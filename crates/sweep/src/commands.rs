@@ -35,7 +35,21 @@ pub fn dispatch(command: Command) -> Result<bool> {
         Command::Check(args) => check_study(args),
         Command::Merge(args) => merge_study(args),
         Command::Report(args) => write_report(args),
+        Command::Params(args) => params(&args),
     }
+}
+
+/// `sweep params`: the parameter reference as text, JSON or Markdown on stdout (a closed
+/// pipe, `sweep params | head`, ends it quietly).
+fn params(args: &crate::cli::ParamsArgs) -> Result<bool> {
+    use tipoff_study::parameters;
+    let text = match (args.json, args.markdown) {
+        (true, _) => format!("{:#}\n", parameters::json()),
+        (_, true) => parameters::markdown(),
+        _ => parameters::text(),
+    };
+    write_stdout(&text)?;
+    Ok(true)
 }
 
 /// `--jobs`, or every core; more than the available parallelism is capped there, with a
@@ -107,27 +121,16 @@ fn run_study(args: RunArgs) -> Result<bool> {
         quarantine,
         stop: Default::default(),
     };
+    let after = After {
+        study: &study,
+        draw,
+        page,
+        quiet,
+    };
     if plan.optimization.is_some() {
-        if let Some((s, _)) = &selected {
-            anyhow::bail!(
-                "study {} is an optimization: its search runs in one process, not as shard {s}",
-                study.display()
-            );
-        }
-        if strict {
-            anyhow::bail!(
-                "study {} is an optimization: --strict is about a study's points, and an \
-                 optimization's exit code is its optimum's (0 found and confirmed, 1 not)",
-                study.display()
-            );
-        }
+        refuse_for_optimization(&study, selected.as_ref().map(|s| &s.0), strict)?;
         let confirmed = crate::optimize::run(&plan, &opts, quiet)?;
-        if draw {
-            plot_study(&study, &opts.out_dir, quiet)?;
-        }
-        if page {
-            report_study(&study, &opts.out_dir, quiet)?;
-        }
+        after.run(&opts.out_dir)?;
         return Ok(confirmed);
     }
     let part = selected
@@ -171,13 +174,48 @@ fn run_study(args: RunArgs) -> Result<bool> {
             report.out_dir.display()
         );
     }
-    if draw {
-        plot_study(&study, &report.out_dir, quiet)?;
-    }
-    if page {
-        report_study(&study, &report.out_dir, quiet)?;
-    }
+    after.run(&report.out_dir)?;
     Ok(points_ok(&report.totals, strict, quiet))
+}
+
+/// What `sweep run` does once the study has run: `--plot` (or `--report`) draws the figures,
+/// `--report` writes the page.
+struct After<'a> {
+    study: &'a Path,
+    draw: bool,
+    page: bool,
+    quiet: bool,
+}
+
+impl After<'_> {
+    fn run(&self, out_dir: &Path) -> Result<()> {
+        if self.draw {
+            plot_study(self.study, out_dir, self.quiet)?;
+        }
+        if self.page {
+            report_study(self.study, out_dir, self.quiet)?;
+        }
+        Ok(())
+    }
+}
+
+/// The options of `sweep run` an optimization refuses: a shard (its search runs in one
+/// process) and `--strict` (its exit code is its optimum's).
+fn refuse_for_optimization(study: &Path, shard: Option<&shard::Shard>, strict: bool) -> Result<()> {
+    if let Some(s) = shard {
+        anyhow::bail!(
+            "study {} is an optimization: its search runs in one process, not as shard {s}",
+            study.display()
+        );
+    }
+    if strict {
+        anyhow::bail!(
+            "study {} is an optimization: --strict is about a study's points, and an \
+             optimization's exit code is its optimum's (0 found and confirmed, 1 not)",
+            study.display()
+        );
+    }
+    Ok(())
 }
 
 /// The exit status of a study whose every point has a record: `true` (exit 0) unless a launch

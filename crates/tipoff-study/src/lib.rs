@@ -55,6 +55,7 @@
 //! # Ok::<(), tipoff_study::StudyError>(())
 //! ```
 
+pub mod alternatives;
 pub mod atomic;
 mod axis;
 pub mod cell;
@@ -68,6 +69,7 @@ pub mod launch;
 mod motor;
 pub mod outputs;
 mod overrides;
+pub mod parameters;
 pub mod record;
 pub mod results;
 pub mod run;

@@ -130,6 +130,7 @@ impl Builder<'_> {
             self.matrices(file.outputs.matrices.as_ref(), &columns, sampling.is_some())?;
         let expansion = Expansion {
             base: &base,
+            base_table: &file.base,
             axes: &axes,
             dims: &dims,
             couplings: file.couplings,
@@ -142,7 +143,7 @@ impl Builder<'_> {
         let resume_sha256 = resume_sha256(sampling.as_ref(), &points, &plan_sha256);
         let on_invalid = on_invalid(file.study.on_invalid, sampling.is_some());
         if on_invalid == OnInvalid::Error {
-            self.refuse_invalid(&points, &axes, &base_fields, file.couplings)?;
+            self.refuse_invalid(&points, &axes, &base_fields, file.couplings, &base)?;
         }
         let path = self.path;
         Ok(Plan {
@@ -157,6 +158,8 @@ impl Builder<'_> {
             plan_sha256,
             resume_sha256,
             base,
+            base_table: file.base,
+            base_fields,
             axes,
             dims,
             combine: file.study.combine,
