@@ -110,10 +110,18 @@ def test_thrust_curve_from_arrays_and_from_a_motor_file(tmp_path):
     a = tipoff.Params(thrust_curve=(t, f))
     b = tipoff.Params(thrust_curve=list(zip(t, f)))
     assert a == b and a.thrust_curve == {"points": [[0.0, 0.0], [0.1, 7.0e4], [2.0, 7.0e4]]}
-    motors = sorted((REPO / "motors").glob("*.eng"))
-    assert motors, "the repository ships .eng motor files"
-    m = tipoff.Params(thrust_curve=motors[0])
+    # The synthetic motors are sized for Table 1's 1 600 kg vehicle; the published one for a
+    # sounding rocket of ~80 kg (studies/sounding_rocket.toml), too weak for Table 1's vehicle:
+    # refused, naming the peak and the weight it must exceed.
+    m = tipoff.Params(thrust_curve=REPO / "motors" / "progressive.eng")
     assert len(m.thrust_curve["points"]) >= 2
+    published = REPO / "motors" / "Cesaroni_8634M6400-P.eng"
+    rocket = tipoff.Params(
+        l_v=3.0, m_v=80.0, theta_e_deg=85.0, d=2.0, d_r=0.2, r1_d=1.0, thrust_curve=published
+    )
+    assert len(rocket.thrust_curve["points"]) == 13  # its 12 points and (0, 0) inserted
+    with pytest.raises(ValueError, match="peak must exceed the weight component"):
+        tipoff.Params(thrust_curve=published)
     with pytest.raises(ValueError, match="`thrust_curve`"):
         tipoff.Params(thrust_curve=str(tmp_path / "missing.eng"))
 
