@@ -42,14 +42,8 @@ fn sweep_1000(c: &mut Criterion) {
         for jobs in [1, 2] {
             let dir = tempfile::tempdir().expect("temporary directory");
             let opts = RunOptions {
-                jobs,
-                out_dir: dir.path().to_path_buf(),
                 force: true,
-                progress: false,
-                verbose: false,
-                wait: false,
-                quarantine: false,
-                stop: Default::default(),
+                ..RunOptions::new(dir.path(), jobs)
             };
             g.bench_function(format!("{name}/jobs_{jobs}"), |b| {
                 b.iter(|| {
@@ -92,14 +86,8 @@ fn sampled_against_grid(c: &mut Criterion) {
     for (name, text) in &studies {
         let dir = tempfile::tempdir().expect("temporary directory");
         let opts = RunOptions {
-            jobs: 2,
-            out_dir: dir.path().to_path_buf(),
             force: true,
-            progress: false,
-            verbose: false,
-            wait: false,
-            quarantine: false,
-            stop: Default::default(),
+            ..RunOptions::new(dir.path(), 2)
         };
         g.bench_function(format!("{name}/jobs_2"), |b| {
             b.iter(|| {

@@ -458,16 +458,7 @@ mod tests {
     fn run_and_read(study: &str) -> (tempfile::TempDir, Table) {
         let plan = Plan::from_str(study, Path::new("results_test.toml")).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let opts = RunOptions {
-            jobs: 1,
-            out_dir: dir.path().join("r"),
-            force: false,
-            progress: false,
-            verbose: false,
-            wait: false,
-            quarantine: false,
-            stop: Default::default(),
-        };
+        let opts = RunOptions::new(dir.path().join("r"), 1);
         run(&plan, &opts).unwrap();
         let table = read(&opts.out_dir).unwrap();
         (dir, table)

@@ -90,16 +90,7 @@ fn plan(text: &str) -> Plan {
 }
 
 fn options(dir: &Path, jobs: usize) -> RunOptions {
-    RunOptions {
-        jobs,
-        out_dir: dir.to_path_buf(),
-        force: false,
-        progress: false,
-        verbose: false,
-        wait: false,
-        quarantine: false,
-        stop: Default::default(),
-    }
+    RunOptions::new(dir, jobs)
 }
 
 /// The bytes of every file in `dir` but the run-specific ones (`points.jsonl`: wall times,

@@ -39,16 +39,7 @@ impl Evaluate for Analytic {
 
 /// A run into `dir` on `jobs` threads, quiet, not forced.
 pub fn options(dir: &Path, jobs: usize) -> RunOptions {
-    RunOptions {
-        jobs,
-        out_dir: dir.to_path_buf(),
-        force: false,
-        progress: false,
-        verbose: false,
-        wait: false,
-        quarantine: false,
-        stop: Default::default(),
-    }
+    RunOptions::new(dir, jobs)
 }
 
 /// `dir/optimum.json`.

@@ -35,6 +35,23 @@ pub struct RunOptions {
     pub stop: Stop,
 }
 
+impl RunOptions {
+    /// `jobs` threads into `out_dir`, every switch off: resume what is there, no progress bar,
+    /// no announcement, refuse a directory in use, refuse damaged records, never stopped.
+    pub fn new(out_dir: impl Into<PathBuf>, jobs: usize) -> RunOptions {
+        RunOptions {
+            jobs,
+            out_dir: out_dir.into(),
+            force: false,
+            progress: false,
+            verbose: false,
+            wait: false,
+            quarantine: false,
+            stop: Stop::default(),
+        }
+    }
+}
+
 /// A flag another thread sets to stop a run ([`RunOptions::stop`]); clones share it.
 #[derive(Clone, Debug, Default)]
 pub struct Stop(Arc<AtomicBool>);
