@@ -72,6 +72,7 @@
 //!
 //! The crate does no I/O: it computes. The `sweep` crate runs studies over design grids.
 
+pub mod aero;
 mod contact;
 pub mod error;
 pub mod fields;
@@ -89,6 +90,7 @@ mod solve;
 mod tableaus;
 mod validate;
 
+pub use aero::{Aero, WindComponents};
 pub use error::{OutOfRegime, ParamError, SolveError};
 pub use kinematics::Kinematics;
 pub use modes::RootChoice;

@@ -32,6 +32,7 @@
 //! positive-definite system
 //! `W lambda = r`, `W_kl = dG_k/dq . M^-1 dG_l/dq`, solved at every right-hand-side evaluation.
 
+use crate::aero::{AeroTerms, Plane};
 use crate::kinematics::Kinematics;
 use crate::linsolve::LowRank;
 use crate::modes::{FreeFreeModes, ModeValue, SimplySupportedModes};
@@ -106,6 +107,8 @@ pub(crate) struct System {
     w_vehicle: [[f64; 2]; 2],
     /// The validity-regime checks ([`crate::regime`]).
     pub(crate) monitor: Monitor,
+    /// The aerodynamic normal force in this system's plane ([`crate::aero`]), if any.
+    aero: Option<AeroTerms>,
 }
 
 /// Why the static equilibrium was not found: the iterations and last correction, the first
@@ -199,6 +202,9 @@ pub(crate) struct Scratch {
     tt: TimeTerms,
     /// The last Jacobian's acceleration rows as diagonal plus low rank (Jacobian only).
     low_rank: LowRank,
+    /// With aerodynamics: `dN/dz` and `b_a = M^-1 dy_cp/dq` (Jacobian only).
+    aero_grad: Vec<f64>,
+    aero_b: Vec<f64>,
 }
 
 impl Scratch {
@@ -227,11 +233,23 @@ struct TimeTerms {
     gd: [Vec<f64>; 2],
     /// `W_kl` without its rigid-body terms (vehicle + guideway modes).
     w_modes: [[f64; 2]; 2],
+    /// The axial airspeed `U` (m/s) and the aerodynamic force per unit cross-flow `c`
+    /// (kg/s), [`AeroTerms::coefficients`] (0 without aerodynamics).
+    aero_u: f64,
+    aero_c: f64,
 }
 
 impl System {
-    /// Assemble from validated parameters.
+    /// Assemble the pitch plane (the paper's model) from validated parameters.
     pub(crate) fn new(p: &Params) -> Self {
+        Self::new_in(p, Plane::Pitch)
+    }
+
+    /// Assemble the equations of `plane` from validated parameters. The yaw plane is the same
+    /// system without gravity across the rail (no static sag, no gravity load on the modes),
+    /// with the guideway's lateral stiffness and the crosswind (docs/MODEL.md, "Wind at the
+    /// rail").
+    pub(crate) fn new_in(p: &Params, plane: Plane) -> Self {
         let nv = p.vehicle_modes();
         let ng = p.guideway_modes();
         let l_v = p.l_v;
@@ -240,6 +258,15 @@ impl System {
         let d_g = d_r + p.r1_d;
         let modes = FreeFreeModes::new(l_v, nv, p.roots);
         let wv = (p.e_v_i_v / p.rho_v_a_v).sqrt();
+        // Gravity across the rail: `g cos(theta_E)` in the pitch plane, none in the yaw plane.
+        let g_cos = match plane {
+            Plane::Pitch => p.g * p.theta_e.cos(),
+            Plane::Yaw => 0.0,
+        };
+        let e_g_i_g = match plane {
+            Plane::Pitch => p.e_g_i_g,
+            Plane::Yaw => p.e_g_i_g_lateral.unwrap_or(p.e_g_i_g),
+        };
         let veh: Vec<VehicleMode> = (0..nv)
             .map(|j| {
                 let b = modes.beta(j);
@@ -253,7 +280,7 @@ impl System {
                     hb_ha: h.hb / h.ha,
                     hc_ha: h.hc / h.ha,
                     c_ha: h.c / h.ha,
-                    load: p.g * p.theta_e.cos() * h.hd / h.ha,
+                    load: g_cos * h.hd / h.ha,
                     k_lagrangian: p.e_v_i_v * h.d / (p.rho_v_a_v * h.ha),
                     ha: h.ha,
                     hd: h.hd,
@@ -265,7 +292,8 @@ impl System {
             .collect();
         let guide = SimplySupportedModes::new(p.l_g, ng);
         let monitor = Monitor::new(&p.regime, &modes, &guide);
-        let wg = (p.e_g_i_g / p.rho_g_a_g).sqrt();
+        let aero = AeroTerms::new(p, plane, &modes, nv);
+        let wg = (e_g_i_g / p.rho_g_a_g).sqrt();
         let omega_g: Vec<f64> = (0..ng)
             .map(|j| {
                 let b = guide.beta(j);
@@ -314,13 +342,14 @@ impl System {
             d: p.d,
             r1_d: p.r1_d,
             r2_d: p.d - p.r1_d,
-            g_cos: p.g * p.theta_e.cos(),
+            g_cos,
             g_sin: p.g * p.theta_e.sin(),
             thrust_offset: p.thrust_offset,
             form: p.vehicle_form,
             pivot: p.pivot,
             baumgarte: p.solver.baumgarte,
             monitor,
+            aero,
         }
     }
 
@@ -366,8 +395,12 @@ impl System {
                 gq: [vec![0.0; self.ng], vec![0.0; self.ng]],
                 gd: [vec![0.0; self.ng], vec![0.0; self.ng]],
                 w_modes: [[0.0; 2]; 2],
+                aero_u: 0.0,
+                aero_c: 0.0,
             },
             low_rank: LowRank::default(),
+            aero_grad: vec![0.0; self.nstates()],
+            aero_b: vec![0.0; self.nq()],
         }
     }
 
@@ -404,6 +437,9 @@ impl System {
         let thrust = self.kin.thrust(t);
         tt.zeta = zeta;
         tt.thrust = thrust;
+        if let Some(a) = &self.aero {
+            (tt.aero_u, tt.aero_c) = a.coefficients(zd);
+        }
         for (c, m) in tt.veh.iter_mut().zip(&self.veh) {
             *c = self.vehicle_coefficients(m, zd, zdd, thrust);
         }
@@ -458,6 +494,43 @@ impl System {
         }
         acc[self.iy()] = -self.g_cos;
         acc[self.ith()] = self.pitch_moment(tt.thrust, sin) / self.j;
+        self.add_aero_force(tt.aero_u, tt.aero_c, z, acc);
+    }
+
+    /// Add the aerodynamic normal force's accelerations `N M^-1 dy_cp/dq` to `acc`
+    /// (nothing without aerodynamics); `(u, c)` from [`AeroTerms::coefficients`]. Returns `N`.
+    fn add_aero_force(&self, u: f64, c: f64, z: &[f64], acc: &mut [f64]) -> f64 {
+        let Some(a) = &self.aero else {
+            return 0.0;
+        };
+        let (q, v) = z.split_at(self.nq());
+        let n = c * a.cross_flow(u, q, v);
+        for ((x, &phi), &inv_mass) in acc.iter_mut().zip(&a.phi).zip(&self.inv_mass_v) {
+            *x += n * phi * inv_mass;
+        }
+        acc[self.iy()] += n / self.m_v;
+        acc[self.ith()] += n * a.lever / self.j;
+        n
+    }
+
+    /// The aerodynamic normal force `N` at `(t, z)`, N (0 without aerodynamics).
+    pub(crate) fn aero_force(&self, t: f64, z: &[f64]) -> f64 {
+        let Some(a) = &self.aero else {
+            return 0.0;
+        };
+        let (q, v) = z.split_at(self.nq());
+        let (u, c) = a.coefficients(self.kin.zeta(t).1);
+        c * a.cross_flow(u, q, v)
+    }
+
+    /// The air at the centre of pressure at `(t, z)`: the axial airspeed `U` and the
+    /// cross-flow `w_n` (m/s), the normal force `N` (N); `None` without aerodynamics.
+    pub(crate) fn aero_state(&self, t: f64, z: &[f64]) -> Option<(f64, f64, f64)> {
+        let a = self.aero.as_ref()?;
+        let (q, v) = z.split_at(self.nq());
+        let (u, c) = a.coefficients(self.kin.zeta(t).1);
+        let w_n = a.cross_flow(u, q, v);
+        Some((u, w_n, c * w_n))
     }
 
     /// Free accelerations `a_0` (all lambdas zero) into `acc`.
@@ -479,6 +552,10 @@ impl System {
         }
         acc[self.iy()] = -self.g_cos;
         acc[self.ith()] = self.pitch_moment(thrust, q[self.ith()].sin()) / self.j;
+        if let Some(a) = &self.aero {
+            let (u, c) = a.coefficients(zeta_dot);
+            self.add_aero_force(u, c, z, acc);
+        }
     }
 
     /// Damping, stiffness and load coefficients of a vehicle mode's mass-normalised equation
@@ -730,13 +807,64 @@ impl System {
         for &k in terms.active() {
             self.residual_gradient(k, &terms, scratch);
         }
+        self.aero_gradients(&terms, scratch);
         self.multiplier_gradients(&terms, scratch);
         self.diagonal_part(&terms, &mut scratch.low_rank);
         for (j, col) in jac.chunks_exact_mut(self.nstates()).enumerate() {
             self.jacobian_column(&terms, scratch, j, col);
+            if self.aero.is_some() {
+                // The aerodynamic force's term `b_a dN/dz_j` of the acceleration rows.
+                let d = scratch.aero_grad[j];
+                for (x, &b) in col[self.nq()..].iter_mut().zip(&scratch.aero_b) {
+                    *x += b * d;
+                }
+            }
         }
         self.low_rank_factors(&terms, scratch);
+        if self.aero.is_some() {
+            // One rank more than the contacts' (linsolve.rs takes two): the reduced LU.
+            scratch.low_rank.rank = usize::MAX;
+        }
         true
+    }
+
+    /// With aerodynamics: `dN/dz` and `b_a = M^-1 [phi(x_cp), 0, 1, l_a]` into `scratch`, and
+    /// the force's share of each bearing shoe's `dr_k/dz`: `N b_a` is part of the free
+    /// accelerations, so `free_k` gains `(dG_k/dq . b_a) N` and `r_k` loses it.
+    fn aero_gradients(&self, jt: &JacobianTerms, scratch: &mut Scratch) {
+        let Some(a) = &self.aero else {
+            return;
+        };
+        let (nv, nq) = (self.nv, self.nq());
+        let (iy, it) = (self.iy(), self.ith());
+        let (u, c) = a.coefficients(jt.zd);
+        let grad = &mut scratch.aero_grad;
+        grad.fill(0.0);
+        // N = c (W_n - y_cp' + U theta_cp).
+        for (j, (&phi, &slope)) in a.phi.iter().zip(&a.slope).enumerate() {
+            grad[j] = c * u * slope;
+            grad[nq + j] = -c * phi;
+        }
+        grad[it] = c * u;
+        grad[nq + iy] = -c;
+        grad[nq + it] = -c * a.lever;
+        let b = &mut scratch.aero_b;
+        b.fill(0.0);
+        for ((x, &phi), &inv_mass) in b.iter_mut().zip(&a.phi).zip(&self.inv_mass_v) {
+            *x = phi * inv_mass;
+        }
+        b[iy] = 1.0 / self.m_v;
+        b[it] = a.lever / self.j;
+        for &k in jt.active() {
+            // dG_k/dq . b_a: the vehicle modes, y_r and theta_r (b_a has no guideway part).
+            let mut gb = b[iy] + jt.levers[k] * jt.cos * b[it];
+            for (&phi, &bj) in self.phi[k].iter().zip(&b[..nv]) {
+                gb += phi * bj;
+            }
+            for (r, &g) in scratch.dr[k].iter_mut().zip(grad.iter()) {
+                *r -= gb * g;
+            }
+        }
     }
 
     /// The terms every part of the Jacobian at `(t, z)` shares, with the multipliers `lambda`
@@ -1098,13 +1226,24 @@ impl System {
                 PivotTerm::Printed => self.m_v * self.g_sin * self.r1_d * sin,
                 PivotTerm::Full => 0.0,
             };
-            let wsum = self.m_v * self.g_cos;
-            // l1 L1 + l2 (W - L1) = -pivot / cos
-            let lam1 = (-pivot / cos - l2 * wsum) / (l1 - l2);
+            let mut wsum = self.m_v * self.g_cos;
+            let mut moment = -pivot / cos;
+            // The wind's normal force at rest (at the last iterate): `lambda_1 + lambda_2 = m g
+            // cos(theta_E) - N`, its moment `N l_a` beside the pivot term, its modal loads.
+            let aero = self.aero.as_ref().map(|a| (a, self.aero_force(0.0, &z)));
+            if let Some((a, n)) = aero {
+                wsum -= n;
+                moment = -(pivot + n * a.lever) / cos;
+            }
+            // l1 L1 + l2 (W - L1) = moment
+            let lam1 = (moment - l2 * wsum) / (l1 - l2);
             lambda = [lam1, wsum - lam1];
             // Static modal amplitudes.
             for (j, m) in self.veh.iter().enumerate() {
-                let load = lambda[0] * m.at_r.f + lambda[1] * m.at_f.f;
+                let mut load = lambda[0] * m.at_r.f + lambda[1] * m.at_f.f;
+                if let Some((a, n)) = aero {
+                    load += n * a.phi[j];
+                }
                 z[j] = (load * m.inv_mass - self.g_cos * m.hd / m.ha) / self.static_stiffness(m);
             }
             for j in 0..self.ng {
@@ -1359,8 +1498,28 @@ mod tests {
             },
             Params::default().with_model(crate::Model::YaoZhang, crate::Rigid::True),
         ];
-        for p in variants {
-            let sys = System::new(&p);
+        // With the wind: a strong one (the aerodynamic terms as large as the others), on a
+        // stable and an unstable vehicle, in both planes.
+        let windy = |cp_from_nose: f64| Params {
+            aero: Some(crate::Aero {
+                ref_area: 0.5,
+                c_n_alpha: 10.0,
+                cp_from_nose,
+            }),
+            wind_speed: 15.0,
+            wind_from: 2.0,
+            heading: 0.5,
+            n_v: 4,
+            n_g: 3,
+            ..Params::default()
+        };
+        let variants = variants.into_iter().map(|p| (p, Plane::Pitch)).chain([
+            (windy(3.5), Plane::Pitch),
+            (windy(3.5), Plane::Yaw),
+            (windy(0.5), Plane::Pitch),
+        ]);
+        for (p, plane) in variants {
+            let sys = System::new_in(&p, plane);
             let n = sys.nstates();
             let mut scratch = sys.scratch();
             // A state with every component non-zero: theta_r = 0.03 rad, theta_r' = -0.4.
@@ -1387,8 +1546,13 @@ mod tests {
                 // rows (round-off: 1e-12 of the column's largest entry).
                 let lr = scratch.low_rank();
                 let nq = sys.nq();
-                assert_eq!(lr.rank, on.active().1);
-                for col in 0..n {
+                if sys.aero.is_some() {
+                    // One rank more than the solver takes: none published (the reduced LU).
+                    assert_eq!(lr.rank, usize::MAX);
+                } else {
+                    assert_eq!(lr.rank, on.active().1);
+                }
+                for col in (0..n).filter(|_| sys.aero.is_none()) {
                     let column = &jac[col * n..(col + 1) * n];
                     let scale = column.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
                     for i in 0..nq {
@@ -1432,6 +1596,62 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    /// With a wind the static start includes its normal force at rest (`zeta' = 0`, so
+    /// `U = -W_x`: the head-wind component gives the force): held by the rail stop
+    /// (`zeta'' = 0`, `P = 0`), the state is at rest, every acceleration of the right-hand
+    /// side 0 to round-off (1e-9 of `g` for the rigid coordinates, of `omega^2 |Y|` for the
+    /// modes), in both planes; and the force is there (the shoe loads differ from the
+    /// windless lever rule by about `N`).
+    #[test]
+    fn static_equilibrium_with_wind_is_at_rest() {
+        let p = Params {
+            aero: Some(crate::Aero {
+                ref_area: 2.0,
+                c_n_alpha: 10.0,
+                cp_from_nose: 3.0,
+            }),
+            wind_speed: 20.0,
+            wind_from: 0.3,
+            rail_stop: true,
+            ..Params::default()
+        };
+        for plane in [Plane::Pitch, Plane::Yaw] {
+            let sys = System::new_in(&p, plane);
+            let (z, lambda) = sys.static_equilibrium().expect("converges");
+            let n = sys.aero_force(0.0, &z);
+            assert!(n.abs() > 10.0, "{plane:?}: a force at rest: {n} N");
+            let weight = match plane {
+                Plane::Pitch => p.m_v() * p.g * p.theta_e.cos(),
+                Plane::Yaw => 0.0,
+            };
+            let sum = lambda[0] + lambda[1] + n - weight;
+            assert!(sum.abs() <= 1e-9 * (weight + n.abs()), "{plane:?}: {sum} N");
+            let mut scratch = sys.scratch();
+            let mut dz = vec![0.0; sys.nstates()];
+            assert!(sys.rhs(
+                0.0,
+                &z,
+                Stage::captive(Phase::TwoShoe),
+                &mut scratch,
+                &mut dz
+            ));
+            let nq = sys.nq();
+            for (i, a) in dz[nq..].iter().enumerate() {
+                let scale = if i < sys.nv {
+                    sys.veh[i].omega2 * z[i].abs()
+                } else if i < sys.nv + sys.ng {
+                    sys.stiff_g[i - sys.nv] * z[i].abs()
+                } else {
+                    p.g
+                };
+                assert!(
+                    a.abs() <= 1e-9 * scale.max(1e-300),
+                    "{plane:?}: a_{i} = {a}"
+                );
             }
         }
     }

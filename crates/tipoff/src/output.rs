@@ -353,6 +353,100 @@ pub struct Summary {
         )
     )]
     pub contact: ContactLog,
+    /// What the wind did, with [`crate::Params::aero`] given ([`WindSummary`]); `None`
+    /// without aerodynamics (absent from the JSON then).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub wind: Option<WindSummary>,
+}
+
+/// The aerodynamics of a launch at take-off, in both planes (docs/MODEL.md, "Wind at the
+/// rail"). The yaw plane is solved beside the pitch plane when the wind has a crosswind
+/// component; without one it stays at rest (its equations are then homogeneous and start
+/// from rest) and its numbers are 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct WindSummary {
+    /// The axial airspeed at take-off `U = zeta' - W_x`, m/s.
+    pub airspeed: f64,
+    /// The air's velocity across the vehicle at its centre of pressure at take-off,
+    /// `w_n = W_n - y_cp' + U theta_cp`, in the pitch plane (away from the guideway
+    /// positive), m/s.
+    pub cross_flow_pitch: f64,
+    /// The same in the yaw plane (to the right of the heading positive), m/s.
+    pub cross_flow_yaw: f64,
+    /// The aerodynamic normal force at take-off in the pitch plane, N (away from the
+    /// guideway positive).
+    pub normal_force_pitch: f64,
+    /// The same in the yaw plane, N (to the right positive).
+    pub normal_force_yaw: f64,
+    /// The yaw angle at take-off `psi` (Eq. 2.27 in the yaw plane: positive to the right), rad.
+    pub psi: f64,
+    /// The yaw rate at take-off (Eq. 2.28 in the yaw plane), rad/s.
+    pub psi_dot: f64,
+    /// Largest `|psi|` over the launch, rad.
+    pub max_abs_psi: Extremum,
+    /// Smallest and largest lateral force of the rear shoe (to the right positive), N.
+    pub min_lateral_1: Extremum,
+    /// See [`WindSummary::min_lateral_1`].
+    pub max_lateral_1: Extremum,
+    /// Smallest and largest lateral force of the front shoe over the two-shoe phase, N.
+    pub min_lateral_2: Extremum,
+    /// See [`WindSummary::min_lateral_2`].
+    pub max_lateral_2: Extremum,
+}
+
+impl WindSummary {
+    /// Everything 0: no wind, no motion in the yaw plane.
+    pub const AT_REST: WindSummary = WindSummary {
+        airspeed: 0.0,
+        cross_flow_pitch: 0.0,
+        cross_flow_yaw: 0.0,
+        normal_force_pitch: 0.0,
+        normal_force_yaw: 0.0,
+        psi: 0.0,
+        psi_dot: 0.0,
+        max_abs_psi: Extremum { value: 0.0, t: 0.0 },
+        min_lateral_1: Extremum { value: 0.0, t: 0.0 },
+        max_lateral_1: Extremum { value: 0.0, t: 0.0 },
+        min_lateral_2: Extremum { value: 0.0, t: 0.0 },
+        max_lateral_2: Extremum { value: 0.0, t: 0.0 },
+    };
+
+    /// Take the yaw plane's values from its launch's summary (whose "pitch" is the yaw).
+    pub(crate) fn add_yaw(&mut self, yaw: &Summary) {
+        if let Some(w) = &yaw.wind {
+            self.cross_flow_yaw = w.cross_flow_pitch;
+            self.normal_force_yaw = w.normal_force_pitch;
+        }
+        self.psi = yaw.at_t_r.theta;
+        self.psi_dot = yaw.at_t_r.theta_dot;
+        self.max_abs_psi = yaw.max_abs_theta;
+        self.min_lateral_1 = yaw.min_lambda_1;
+        self.max_lateral_1 = yaw.max_lambda_1;
+        self.min_lateral_2 = yaw.min_lambda_2;
+        self.max_lateral_2 = yaw.max_lambda_2;
+    }
+
+    /// The angle of attack at take-off in the pitch plane, `atan2(w_y, U)`, rad.
+    pub fn aoa_pitch(&self) -> f64 {
+        self.cross_flow_pitch.atan2(self.airspeed)
+    }
+
+    /// The angle of attack at take-off in the yaw plane, `atan2(w_z, U)`, rad.
+    pub fn aoa_yaw(&self) -> f64 {
+        self.cross_flow_yaw.atan2(self.airspeed)
+    }
+
+    /// The total angle of attack at take-off, between the vehicle's axis and the relative
+    /// wind, `atan2(sqrt(w_y^2 + w_z^2), U)`, rad (in [0, pi]).
+    pub fn aoa(&self) -> f64 {
+        self.cross_flow_pitch
+            .hypot(self.cross_flow_yaw)
+            .atan2(self.airspeed)
+    }
 }
 
 impl Summary {

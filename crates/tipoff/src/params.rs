@@ -9,6 +9,7 @@
 //! every equation. All quantities are SI. The rules a parameter set must keep are checked by
 //! [`Params::validate`] (module `validate`).
 
+use crate::aero::{Aero, DEFAULT_AIR_DENSITY};
 use crate::modes::RootChoice;
 use crate::regime::Regime;
 
@@ -400,6 +401,11 @@ fn is_zero(x: &f64) -> bool {
 }
 
 #[cfg(feature = "serde")]
+fn is_sea_level(x: &f64) -> bool {
+    *x == DEFAULT_AIR_DENSITY
+}
+
+#[cfg(feature = "serde")]
 fn is_false(b: &bool) -> bool {
     !*b
 }
@@ -485,6 +491,31 @@ pub struct Params {
     /// (absent from the JSON then).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
     pub thrust_offset: f64,
+    /// The vehicle's aerodynamics ([`Aero`]): the normal force at its centre of pressure
+    /// from the relative wind, in the pitch and the yaw plane (docs/MODEL.md, "Wind at the
+    /// rail"). `None` (default, absent from the JSON then): no aerodynamic force, the paper's
+    /// model.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub aero: Option<Aero>,
+    /// The wind's horizontal speed at the rail, m/s, >= 0 (uniform and steady). It acts
+    /// through [`Params::aero`], which it needs when > 0. Default 0 (absent from the JSON
+    /// then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub wind_speed: f64,
+    /// The direction the wind blows from, rad, clockwise from north as weather reports give
+    /// it, in [0, 2 pi); against [`Params::heading`] it sets the head, tail and cross
+    /// components ([`crate::WindComponents`]). Default 0 (absent from the JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub wind_from: f64,
+    /// The air's density `rho`, kg/m^3, >= 0. Default 1.225 (ISA sea level; absent from the
+    /// JSON then).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_sea_level"))]
+    pub air_density: f64,
+    /// The guideway's bending stiffness in the yaw plane (sideways), N m^2, > 0. `None`
+    /// (default, absent from the JSON then): [`Params::e_g_i_g`], a rail as stiff sideways as
+    /// up and down.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub e_g_i_g_lateral: Option<f64>,
     /// How the shoes hold the vehicle ([`Shoes`]): captive (two-sided, the paper's model) or
     /// resting (one-sided: lift-off, free motion, impact). Default both captive (absent from
     /// the JSON then).
@@ -555,6 +586,11 @@ impl Default for Params {
             rail_stop: false,
             heading: 0.0,
             thrust_offset: 0.0,
+            aero: None,
+            wind_speed: 0.0,
+            wind_from: 0.0,
+            air_density: DEFAULT_AIR_DENSITY,
+            e_g_i_g_lateral: None,
             shoes: Shoes::CAPTIVE,
             restitution: 0.0,
             g: 9.81,

@@ -69,6 +69,23 @@ pub struct Regime {
     /// Largest `|theta|`, the pitch angle of Eq. 2.27 (rad). Default 15 deg (0.2618 rad).
     #[cfg_attr(feature = "serde", serde(with = "limit"))]
     pub max_abs_theta: f64,
+    /// Largest total angle of attack at take-off (rad), with aerodynamics
+    /// ([`crate::Params::aero`]): the normal force is linear in the angle (`sin alpha ~ alpha`,
+    /// `|V| ~ U`), as the pitch is, so the same 15 deg (`sin`: 1.1 %, `tan`: 2.3 % off the
+    /// angle). Default 15 deg (absent from the JSON then).
+    #[cfg_attr(
+        feature = "serde",
+        serde(with = "limit", skip_serializing_if = "is_default_aoa")
+    )]
+    pub max_aoa: f64,
+}
+
+/// Default [`Regime::max_aoa`], rad.
+pub const DEFAULT_MAX_AOA: f64 = 0.2617993877991494;
+
+#[cfg(feature = "serde")]
+fn is_default_aoa(x: &f64) -> bool {
+    *x == DEFAULT_MAX_AOA
 }
 
 /// A regime limit in serde formats without infinity (JSON): a finite limit is its number
@@ -128,6 +145,7 @@ impl Default for Regime {
             max_slope: 0.15,
             max_asin_argument: 0.15,
             max_abs_theta: 15f64.to_radians(),
+            max_aoa: DEFAULT_MAX_AOA,
         }
     }
 }
@@ -142,6 +160,7 @@ impl Regime {
             max_slope: f64::INFINITY,
             max_asin_argument: 1.0,
             max_abs_theta: f64::INFINITY,
+            max_aoa: f64::INFINITY,
         }
     }
 
@@ -152,6 +171,7 @@ impl Regime {
             ("regime.max_slope", self.max_slope),
             ("regime.max_asin_argument", self.max_asin_argument),
             ("regime.max_abs_theta", self.max_abs_theta),
+            ("regime.max_aoa", self.max_aoa),
         ];
         for (field, v) in positive {
             if v.is_nan() || v <= 0.0 {
@@ -227,6 +247,8 @@ pub enum Check {
     StaticPitch,
     /// An output of the launch is not finite.
     NonFinite,
+    /// The total angle of attack at take-off ([`Regime::max_aoa`]).
+    AngleOfAttack,
 }
 
 impl Check {
@@ -237,6 +259,7 @@ impl Check {
             Check::Slope(_) => Some("regime.max_slope"),
             Check::PitchArcsine | Check::GuidewayArcsine => Some("regime.max_asin_argument"),
             Check::Pitch => Some("regime.max_abs_theta"),
+            Check::AngleOfAttack => Some("regime.max_aoa"),
             Check::StaticPitch | Check::NonFinite => None,
         }
     }
@@ -280,6 +303,16 @@ pub struct Violation {
     pub x: Option<f64>,
     /// The length of the beam (m) for deflection checks, or the name of the non-finite output.
     pub detail: Detail,
+    /// True for a violation of the yaw plane's launch (a crosswind, [`crate::Params::aero`]):
+    /// its "pitch" is the yaw angle `psi`, its beams bend sideways. False (absent from the
+    /// JSON then): the pitch plane.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_false"))]
+    pub yaw: bool,
+}
+
+#[cfg(feature = "serde")]
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// Extra context of a [`Violation`].
@@ -329,6 +362,9 @@ impl fmt::Display for Violation {
             }
         };
         let field = self.check.field().unwrap_or("");
+        if self.yaw {
+            write!(f, "yaw plane: ")?;
+        }
         match (self.check, &self.detail) {
             (Check::Deflection(b), detail) => {
                 let len = match detail {
@@ -377,6 +413,16 @@ impl fmt::Display for Violation {
                 write!(
                     f,
                     "|theta| = {} deg exceeds {field} = {} rad = {} deg",
+                    sig(self.value.to_degrees()),
+                    Num(self.limit),
+                    sig(self.limit.to_degrees())
+                )?;
+                over(f)?;
+            }
+            (Check::AngleOfAttack, _) => {
+                write!(
+                    f,
+                    "the angle of attack = {} deg exceeds {field} = {} rad = {} deg",
                     sig(self.value.to_degrees()),
                     Num(self.limit),
                     sig(self.limit.to_degrees())
@@ -573,6 +619,7 @@ impl Monitor {
             } else {
                 Detail::Length(length)
             },
+            yaw: false,
         })
     }
 
@@ -591,6 +638,7 @@ impl Monitor {
             at,
             x: None,
             detail: Detail::None,
+            yaw: false,
         })
     }
 }
@@ -598,6 +646,11 @@ impl Monitor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn default_angle_of_attack_limit_is_15_degrees() {
+        assert_eq!(DEFAULT_MAX_AOA.to_bits(), 15f64.to_radians().to_bits());
+    }
 
     #[test]
     fn times_read_as_decimals() {

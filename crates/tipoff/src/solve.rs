@@ -19,12 +19,15 @@ use diffsol::{
 };
 use diffsol_la::{Matrix, Vector};
 
+use crate::aero::{Plane, WindComponents};
 use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
 use crate::error::{OutOfRegime, ParamError, SolveError};
 use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
-use crate::output::{Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary};
-use crate::params::{Method, Params};
+use crate::output::{
+    Contacts, Extremum, Phase, Sample, Shoe, Solution, Stats, Summary, WindSummary,
+};
+use crate::params::{Method, Params, Shoes};
 use crate::regime::{Check, Detail, Instant, Violation};
 use crate::tableaus;
 
@@ -241,7 +244,7 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
         None,
         params.regime.max_abs_theta,
     );
-    match run(params, &sys, &mut rec) {
+    match with_yaw(params, run(params, &sys, &mut rec)) {
         Ok(summary) => Ok(Solution {
             summary,
             history: rec.history.unwrap_or_default(),
@@ -273,7 +276,71 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     let screen = (hermite_dense(params.solver.method) && sys.nstates() > 4)
         .then(|| Screen::new(sys.nstates()));
     let mut rec = Recorder::new(None, screen, params.regime.max_abs_theta);
-    run(params, &sys, &mut rec)
+    let pitch = run(params, &sys, &mut rec);
+    with_yaw(params, pitch)
+}
+
+/// The yaw plane beside the pitch plane's result (docs/MODEL.md, "Wind at the rail"): with a
+/// crosswind, the same launch in the plane of the rail's horizontal normal, its take-off
+/// values into [`Summary::wind`]; then the angle of attack at take-off against
+/// [`crate::Regime::max_aoa`]. A yaw-plane launch that leaves the regime makes the launch
+/// out of regime (its violation marked [`Violation::yaw`], the pitch plane's summary kept).
+/// Without aerodynamics, or when the pitch plane failed, `pitch` as it is.
+fn with_yaw(params: &Params, pitch: Result<Summary, SolveError>) -> Result<Summary, SolveError> {
+    let mut summary = match pitch {
+        Ok(s) if params.aero.is_some() => s,
+        other => return other,
+    };
+    let Some(mut wind) = summary.wind else {
+        return Ok(summary);
+    };
+    if WindComponents::of(params).yaw != 0.0 {
+        match yaw_plane(params) {
+            Ok(yaw) => wind.add_yaw(&yaw),
+            Err(SolveError::OutOfRegime(mut o)) => {
+                o.violation.yaw = true;
+                if let Some(yaw) = o.summary.take() {
+                    wind.add_yaw(&yaw);
+                    summary.wind = Some(wind);
+                    o.summary = Some(summary);
+                }
+                return Err(SolveError::OutOfRegime(o));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    summary.wind = Some(wind);
+    let aoa = wind.aoa();
+    let limit = params.regime.max_aoa;
+    if aoa.is_nan() || aoa > limit {
+        let v = Violation {
+            check: Check::AngleOfAttack,
+            value: aoa,
+            limit,
+            at: Instant::Summary,
+            x: None,
+            detail: Detail::None,
+            yaw: false,
+        };
+        return Err(out_of_regime(v, Some(summary), None));
+    }
+    Ok(summary)
+}
+
+/// The yaw plane's launch of `params`: captive shoes (they hold the vehicle sideways), no
+/// thrust offset (it lies in the pitch plane), the crosswind ([`System::new_in`]).
+fn yaw_plane(params: &Params) -> Result<Summary, SolveError> {
+    let yaw = Params {
+        shoes: Shoes::CAPTIVE,
+        restitution: 0.0,
+        thrust_offset: 0.0,
+        ..params.clone()
+    };
+    let sys = System::new_in(&yaw, Plane::Yaw);
+    let screen =
+        (hermite_dense(yaw.solver.method) && sys.nstates() > 4).then(|| Screen::new(sys.nstates()));
+    let mut rec = Recorder::new(None, screen, yaw.regime.max_abs_theta);
+    run(&yaw, &sys, &mut rec)
 }
 
 /// Whether a launch of `params` (valid: [`Params::validate`] passed) can start on its shoes:
@@ -680,6 +747,12 @@ fn run(params: &Params, sys: &System, rec: &mut Recorder) -> Result<Summary, Sol
         stats_two_shoe,
         stats_tip_off,
         contact,
+        wind: sys.aero_state(t_r, &z_r).map(|(u, w_n, n)| WindSummary {
+            airspeed: u,
+            cross_flow_pitch: w_n,
+            normal_force_pitch: n,
+            ..WindSummary::AT_REST
+        }),
     };
     let first = first_violation(pr.violation, grid_violation(rec));
     match first.or_else(|| summary_violation(&summary)) {
@@ -752,6 +825,7 @@ fn grid_violation(rec: &Recorder) -> Option<Violation> {
             at,
             x: None,
             detail: Detail::Output("theta (Eq. 2.27) on the output grid".into()),
+            yaw: false,
         }
     } else {
         Violation {
@@ -761,6 +835,7 @@ fn grid_violation(rec: &Recorder) -> Option<Violation> {
             at,
             x: None,
             detail: Detail::None,
+            yaw: false,
         }
     })
 }
@@ -827,6 +902,7 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
                     at,
                     x: None,
                     detail: Detail::None,
+                    yaw: false,
                 })
             };
             // A balance that needs |sin(theta_r)| > 1 says so first: its iterate's pitch was
@@ -858,6 +934,7 @@ fn summary_violation(s: &Summary) -> Option<Violation> {
             at: Instant::Summary,
             x: None,
             detail: Detail::Output(name.to_string()),
+            yaw: false,
         })
 }
 
@@ -1478,6 +1555,7 @@ mod tests {
             },
             x: Some(0.0),
             detail: Detail::None,
+            yaw: false,
         };
         let first = |t| {
             first_violation(Some(step(t)), Some(grid.clone()))

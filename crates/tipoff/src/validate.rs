@@ -36,6 +36,7 @@ impl Params {
         self.check_finite()?;
         self.check_single_fields()?;
         self.check_vehicle()?;
+        self.check_wind()?;
         self.check_start_on_guideway()?;
         self.check_derived_masses()?;
         self.check_thrust_curve()?;
@@ -68,6 +69,13 @@ impl Params {
             ("heading", Some(self.heading)),
             ("thrust_offset", Some(self.thrust_offset)),
             ("restitution", Some(self.restitution)),
+            ("wind_speed", Some(self.wind_speed)),
+            ("wind_from", Some(self.wind_from)),
+            ("air_density", Some(self.air_density)),
+            ("e_g_i_g_lateral", self.e_g_i_g_lateral),
+            ("aero.ref_area", self.aero.map(|a| a.ref_area)),
+            ("aero.c_n_alpha", self.aero.map(|a| a.c_n_alpha)),
+            ("aero.cp_from_nose", self.aero.map(|a| a.cp_from_nose)),
             ("d_r", self.d_r),
             ("j", self.j),
             ("zeta_f", self.zeta_f),
@@ -161,6 +169,37 @@ impl Params {
         rule!((0.0..=d).contains(&r1_d), "r1_d", r1_d,
               "the centre of gravity must lie between the shoes (0 <= r1_d <= d = {})", Num(d));
         rule!(j > 0.0, "j", j, "the pitch inertia must be > 0");
+        Ok(())
+    }
+
+    /// The wind and the aerodynamics: a speed `>= 0` from a direction in [0, 2 pi), a density
+    /// `>= 0`, a positive lateral stiffness; a positive reference area, a normal-force slope
+    /// `>= 0` and the centre of pressure on the vehicle; a wind only with aerodynamics to act
+    /// through.
+    #[rustfmt::skip]
+    fn check_wind(&self) -> Result<(), ParamError> {
+        let (w, from, rho) = (self.wind_speed, self.wind_from, self.air_density);
+        rule!(w >= 0.0, "wind_speed", w, "a wind speed must be >= 0 m/s");
+        rule!((0.0..std::f64::consts::TAU).contains(&from), "wind_from", from,
+              "the wind's direction must lie in [0, 2 pi) rad (where it blows from, clockwise \
+               from north)");
+        rule!(rho >= 0.0, "air_density", rho, "an air density must be >= 0 kg/m^3");
+        if let Some(ei) = self.e_g_i_g_lateral {
+            rule!(self.rigid_guideway || ei > 0.0, "e_g_i_g_lateral", ei,
+                  "a flexural rigidity must be > 0");
+        }
+        let Some(a) = self.aero else {
+            rule!(w == 0.0, "wind_speed", w,
+                  "a wind needs the vehicle's aerodynamics to act through (set aero.ref_area, \
+                   aero.c_n_alpha and aero.cp_from_nose)");
+            return Ok(());
+        };
+        rule!(a.ref_area > 0.0, "aero.ref_area", a.ref_area, "a reference area must be > 0 m^2");
+        rule!(a.c_n_alpha >= 0.0, "aero.c_n_alpha", a.c_n_alpha,
+              "a normal-force slope must be >= 0 1/rad");
+        rule!((0.0..=self.l_v).contains(&a.cp_from_nose), "aero.cp_from_nose", a.cp_from_nose,
+              "the centre of pressure must lie on the vehicle (0 <= aero.cp_from_nose <= l_v = \
+               {})", Num(self.l_v));
         Ok(())
     }
 
