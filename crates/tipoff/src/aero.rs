@@ -2,7 +2,8 @@
 //! plane (ours, issue 25; the paper has no aerodynamics). docs/MODEL.md, "Wind at the rail",
 //! derives every term; this module holds the inputs ([`Aero`]), the wind's components in the
 //! launcher's planes ([`WindComponents`]) and the per-plane constants the equations use
-//! ([`AeroTerms`]).
+//! ([`AeroTerms`], which `crate::model` builds). A leaf module: [`crate::params`] holds its
+//! inputs, [`crate::model`] its terms.
 //!
 //! # The force (linear, per plane)
 //! In a plane with transverse axis `y` (the pitch plane's normal to the guideway, or the yaw
@@ -23,9 +24,6 @@
 //! is of second order in the angles). At the start (`zeta' ~ 0`) `alpha` is large but the
 //! force vanishes with `|U|`: the linear model neglects the cross-flow drag of the vehicle at
 //! rest, which the shoes carry (docs/MODEL.md gives its size).
-
-use crate::modes::FreeFreeModes;
-use crate::params::Params;
 
 /// The vehicle's aerodynamics, for the normal force at its centre of pressure. Absent
 /// (`Params::aero = None`, the default): no aerodynamic force at all, the paper's model.
@@ -76,20 +74,19 @@ pub struct WindComponents {
 }
 
 impl WindComponents {
-    /// The wind of `p`: `wind_speed` from `wind_from` (clockwise from north, where the wind
-    /// comes from), the guideway at `heading` and `theta_e`. With the wind's horizontal
+    /// The wind of `speed` (m/s) blowing from `from` (rad, clockwise from north), on a
+    /// guideway at `heading` (rad) inclined at `theta_e` (rad) ([`crate::Params::wind`]). With the wind's horizontal
     /// components along the heading, `W_h = -W cos(phi - h)`, and to its right,
     /// `W_c = -W sin(phi - h)`: `W_x = W_h cos(theta_E)`, `W_y = -W_h sin(theta_E)`,
     /// `W_z = W_c`. A head wind (`wind_from = heading`, `W_h = -W`) blows down the rail
     /// (`W_x < 0`: more airspeed) and pushes the vehicle away from the guideway
     /// (`W_y = W sin(theta_E) > 0`); a wind from the left (`wind_from = heading - 90 deg`)
     /// pushes it to the right (`W_z = W`).
-    pub fn of(p: &Params) -> Self {
-        let rel = p.wind_from - p.heading;
-        let (s, c) = rel.sin_cos();
-        let w_h = -p.wind_speed * c;
-        let w_c = -p.wind_speed * s;
-        let (se, ce) = p.theta_e.sin_cos();
+    pub fn new(speed: f64, from: f64, heading: f64, theta_e: f64) -> Self {
+        let (s, c) = (from - heading).sin_cos();
+        let w_h = -speed * c;
+        let w_c = -speed * s;
+        let (se, ce) = theta_e.sin_cos();
         Self {
             along: w_h * ce,
             pitch: -w_h * se,
@@ -115,31 +112,6 @@ pub(crate) struct AeroTerms {
 }
 
 impl AeroTerms {
-    /// The terms of `p` in `plane`, `None` without aerodynamics.
-    pub(crate) fn new(p: &Params, plane: Plane, modes: &FreeFreeModes, nv: usize) -> Option<Self> {
-        let a = p.aero?;
-        let wind = WindComponents::of(p);
-        let x_cp = p.l_v - a.cp_from_nose;
-        let x_g = p.d_r() + p.r1_d;
-        let (phi, slope) = (0..nv)
-            .map(|j| {
-                let m = modes.eval(j, x_cp);
-                (m.f, m.d1)
-            })
-            .unzip();
-        Some(Self {
-            k: 0.5 * p.air_density * a.ref_area * a.c_n_alpha,
-            w_x: wind.along,
-            w_n: match plane {
-                Plane::Pitch => wind.pitch,
-                Plane::Yaw => wind.yaw,
-            },
-            lever: x_cp - x_g,
-            phi,
-            slope,
-        })
-    }
-
     /// The axial airspeed `U = zeta' - W_x` (m/s) and the force per unit of `w_n`,
     /// `c = k |U|` (kg/s), at axial speed `zeta_dot`.
     pub(crate) fn coefficients(&self, zeta_dot: f64) -> (f64, f64) {

@@ -66,6 +66,61 @@ struct VehicleMode {
     at_g: ModeValue,
 }
 
+/// The per-mode constants of the vehicle of `p` with the gravity `g_cos` across the rail.
+fn vehicle_modes(p: &Params, modes: &FreeFreeModes, g_cos: f64) -> Vec<VehicleMode> {
+    let d_r = p.d_r();
+    let d_f = d_r + p.d;
+    let d_g = d_r + p.r1_d;
+    let wv = (p.e_v_i_v / p.rho_v_a_v).sqrt();
+    (0..p.vehicle_modes())
+        .map(|j| {
+            let b = modes.beta(j);
+            let h = modes.integrals(j);
+            let omega = b * b * wv;
+            VehicleMode {
+                inv_mass: 1.0 / (p.rho_v_a_v * h.ha),
+                omega,
+                damp0: 2.0 * p.xi_v * omega,
+                omega2: omega * omega,
+                hb_ha: h.hb / h.ha,
+                hc_ha: h.hc / h.ha,
+                c_ha: h.c / h.ha,
+                load: g_cos * h.hd / h.ha,
+                k_lagrangian: p.e_v_i_v * h.d / (p.rho_v_a_v * h.ha),
+                ha: h.ha,
+                hd: h.hd,
+                at_r: modes.eval(j, d_r),
+                at_f: modes.eval(j, d_f),
+                at_g: modes.eval(j, d_g),
+            }
+        })
+        .collect()
+}
+
+/// The aerodynamic terms of `p` in `plane` ([`AeroTerms`]), `None` without aerodynamics.
+fn aero_terms(p: &Params, plane: Plane, modes: &FreeFreeModes) -> Option<AeroTerms> {
+    let a = p.aero?;
+    let wind = p.wind();
+    let x_cp = p.l_v - a.cp_from_nose;
+    let (phi, slope) = (0..p.vehicle_modes())
+        .map(|j| {
+            let m = modes.eval(j, x_cp);
+            (m.f, m.d1)
+        })
+        .unzip();
+    Some(AeroTerms {
+        k: 0.5 * p.air_density * a.ref_area * a.c_n_alpha,
+        w_x: wind.along,
+        w_n: match plane {
+            Plane::Pitch => wind.pitch,
+            Plane::Yaw => wind.yaw,
+        },
+        lever: x_cp - (p.d_r() + p.r1_d),
+        phi,
+        slope,
+    })
+}
+
 /// The assembled model of one launch: all constants, ready to evaluate the right-hand side.
 #[derive(Clone, Debug)]
 pub(crate) struct System {
@@ -253,11 +308,7 @@ impl System {
         let nv = p.vehicle_modes();
         let ng = p.guideway_modes();
         let l_v = p.l_v;
-        let d_r = p.d_r();
-        let d_f = d_r + p.d;
-        let d_g = d_r + p.r1_d;
         let modes = FreeFreeModes::new(l_v, nv, p.roots);
-        let wv = (p.e_v_i_v / p.rho_v_a_v).sqrt();
         // Gravity across the rail: `g cos(theta_E)` in the pitch plane, none in the yaw plane.
         let g_cos = match plane {
             Plane::Pitch => p.g * p.theta_e.cos(),
@@ -267,32 +318,10 @@ impl System {
             Plane::Pitch => p.e_g_i_g,
             Plane::Yaw => p.e_g_i_g_lateral.unwrap_or(p.e_g_i_g),
         };
-        let veh: Vec<VehicleMode> = (0..nv)
-            .map(|j| {
-                let b = modes.beta(j);
-                let h = modes.integrals(j);
-                let omega = b * b * wv;
-                VehicleMode {
-                    inv_mass: 1.0 / (p.rho_v_a_v * h.ha),
-                    omega,
-                    damp0: 2.0 * p.xi_v * omega,
-                    omega2: omega * omega,
-                    hb_ha: h.hb / h.ha,
-                    hc_ha: h.hc / h.ha,
-                    c_ha: h.c / h.ha,
-                    load: g_cos * h.hd / h.ha,
-                    k_lagrangian: p.e_v_i_v * h.d / (p.rho_v_a_v * h.ha),
-                    ha: h.ha,
-                    hd: h.hd,
-                    at_r: modes.eval(j, d_r),
-                    at_f: modes.eval(j, d_f),
-                    at_g: modes.eval(j, d_g),
-                }
-            })
-            .collect();
+        let veh = vehicle_modes(p, &modes, g_cos);
         let guide = SimplySupportedModes::new(p.l_g, ng);
         let monitor = Monitor::new(&p.regime, &modes, &guide);
-        let aero = AeroTerms::new(p, plane, &modes, nv);
+        let aero = aero_terms(p, plane, &modes);
         let wg = (e_g_i_g / p.rho_g_a_g).sqrt();
         let omega_g: Vec<f64> = (0..ng)
             .map(|j| {

@@ -9,7 +9,7 @@
 //! every equation. All quantities are SI. The rules a parameter set must keep are checked by
 //! [`Params::validate`] (module `validate`).
 
-use crate::aero::{Aero, DEFAULT_AIR_DENSITY};
+use crate::aero::{Aero, WindComponents, DEFAULT_AIR_DENSITY};
 use crate::modes::RootChoice;
 use crate::regime::Regime;
 
@@ -504,7 +504,7 @@ pub struct Params {
     pub wind_speed: f64,
     /// The direction the wind blows from, rad, clockwise from north as weather reports give
     /// it, in [0, 2 pi); against [`Params::heading`] it sets the head, tail and cross
-    /// components ([`crate::WindComponents`]). Default 0 (absent from the JSON then).
+    /// components ([`Params::wind`]). Default 0 (absent from the JSON then).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
     pub wind_from: f64,
     /// The air's density `rho`, kg/m^3, >= 0. Default 1.225 (ISA sea level; absent from the
@@ -651,6 +651,11 @@ impl Params {
         apply(vehicle_rigid, &mut self.e_v_i_v, &mut self.rigid_vehicle);
         apply(guideway_rigid, &mut self.e_g_i_g, &mut self.rigid_guideway);
         self
+    }
+
+    /// The wind's components in the launcher's axes ([`WindComponents::new`]), m/s.
+    pub fn wind(&self) -> WindComponents {
+        WindComponents::new(self.wind_speed, self.wind_from, self.heading, self.theta_e)
     }
 
     /// Vehicle mass `m_v = rho_v A_v L_v`, kg.

@@ -19,7 +19,7 @@ use diffsol::{
 };
 use diffsol_la::{Matrix, Vector};
 
-use crate::aero::{Plane, WindComponents};
+use crate::aero::Plane;
 use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
 use crate::error::{OutOfRegime, ParamError, SolveError};
 use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
@@ -294,7 +294,7 @@ fn with_yaw(params: &Params, pitch: Result<Summary, SolveError>) -> Result<Summa
     let Some(mut wind) = summary.wind else {
         return Ok(summary);
     };
-    if WindComponents::of(params).yaw != 0.0 {
+    if params.wind().yaw != 0.0 {
         match yaw_plane(params) {
             Ok(yaw) => wind.add_yaw(&yaw),
             Err(SolveError::OutOfRegime(mut o)) => {

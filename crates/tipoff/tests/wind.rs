@@ -99,7 +99,7 @@ fn rigid_tip_off_in_a_wind_matches_an_independent_integration() {
     let mut p = tight(windy(6.0, 345.0)).with_model(Model::RigidRigid, Rigid::True);
     p.pivot = tipoff::PivotTerm::Printed;
     let s = run(&p);
-    let w = tipoff::WindComponents::of(&p);
+    let w = p.wind();
     assert!(w.along < 0.0 && w.pitch > 0.0 && w.yaw > 0.0, "{w:?}");
     let wind = s.wind.expect("aerodynamics give a wind summary");
     let g_n = p.g * p.theta_e.cos();
@@ -129,7 +129,7 @@ fn rigid_tip_off_in_a_wind_matches_an_independent_integration() {
 #[test]
 fn a_crosswind_turns_the_vehicle_downwind_on_the_rail() {
     let p = windy(5.0, 45.0 - 90.0 + 360.0);
-    let w = tipoff::WindComponents::of(&p);
+    let w = p.wind();
     assert_rel(w.yaw, 5.0, 1e-12, "a wind from the left blows to the right");
     let s = run(&p);
     let wind = s.wind.unwrap();
