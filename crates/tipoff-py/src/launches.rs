@@ -236,11 +236,11 @@ pub fn simulate<'py>(
     )?;
     d.set_item("history", history(py, &sol.history)?)?;
     d.set_item("events", events(py, &s.contact)?)?;
-    let init = tipoff_study::takeoff::initial_solution(&p, &s.at_t_r);
+    let init = tipoff_study::takeoff::initial_solution(&p, s);
     d.set_item("initial_solution", init.to_vec())?;
     d.set_item(
         "takeoff_state",
-        convert::to_py(py, &tipoff_study::takeoff::document(&p, &s.at_t_r))?,
+        convert::to_py(py, &tipoff_study::takeoff::document(&p, s))?,
     )?;
     Ok(d)
 }

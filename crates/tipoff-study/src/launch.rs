@@ -441,7 +441,7 @@ pub fn write(
     })?;
     bytes.push(b'\n');
     write_atomic(json_path, &bytes)?;
-    let doc = crate::takeoff::document(&input.params, &sol.summary.at_t_r);
+    let doc = crate::takeoff::document(&input.params, &sol.summary);
     let mut bytes = serde_json::to_vec_pretty(&doc).map_err(|source| RunError::Serialise {
         what: "the take-off state",
         source,

@@ -237,7 +237,7 @@ pub fn extract(p: &Params, s: &Summary) -> Map<String, Json> {
         params: p,
         summary: s,
         stats: s.stats(),
-        world: crate::takeoff::initial_solution(p, &s.at_t_r),
+        world: crate::takeoff::initial_solution(p, s),
     };
     CATALOG
         .iter()

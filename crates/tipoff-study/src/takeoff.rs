@@ -31,7 +31,7 @@
 //! `t = 0`, as ours.
 
 use serde_json::{json, Value as Json};
-use tipoff::{Params, Sample};
+use tipoff::{Params, Sample, Summary};
 
 /// `euler313_to_quaternions(phi, theta, psi)` exactly as RocketPy's `tools.py` writes it:
 /// spin `phi`, nutation `theta`, precession `psi`, rad; returns `[e0, e1, e2, e3]`.
@@ -69,8 +69,66 @@ pub fn rocketpy_quaternion(theta_e: f64, heading: f64, pitch: f64) -> [f64; 4] {
     euler313_to_quaternions(0.0, theta_e + pitch - std::f64::consts::FRAC_PI_2, -heading)
 }
 
-/// RocketPy's `initial_solution` for the take-off sample `s` of a launch with parameters `p`.
-pub fn initial_solution(p: &Params, s: &Sample) -> [f64; 14] {
+/// RocketPy's attitude quaternion as [`rocketpy_quaternion`], then yawed by `yaw` (rad, the
+/// axis turned to the right of the rail, about the body `y` axis, which points towards the
+/// guideway): `e_rail(pitch) * (cos(yaw/2), 0, sin(yaw/2), 0)`.
+pub fn rocketpy_attitude(theta_e: f64, heading: f64, pitch: f64, yaw: f64) -> [f64; 4] {
+    let [w, x, y, z] = rocketpy_quaternion(theta_e, heading, pitch);
+    let (s, c) = (yaw / 2.0).sin_cos();
+    // (w, x, y, z) * (c, 0, s, 0).
+    [w * c - y * s, x * c - z * s, y * c + w * s, z * c + x * s]
+}
+
+/// RocketPy's `initial_solution` for the take-off of a launch with parameters `p` and summary
+/// `s`: the pitch plane's sample at `t_R`, and the yaw plane's when a crosswind moved it
+/// ([`tipoff::WindSummary::yaw_at_t_r`]).
+pub fn initial_solution(p: &Params, s: &Summary) -> [f64; 14] {
+    let yaw = s.wind.and_then(|w| w.yaw_at_t_r);
+    match yaw {
+        None => pitch_initial_solution(p, &s.at_t_r),
+        Some(y) => yawed_initial_solution(p, &s.at_t_r, &y),
+    }
+}
+
+/// The state of a take-off in both planes: the CG at `x = zeta + r_1 d cos(theta_r)
+/// cos(psi_r)`, `y = w_cg`, `z` = the yaw plane's `w_cg`; the attitude [`rocketpy_attitude`];
+/// the body rates of `e_rail R_x(theta_r) R_y(psi_r)`, `[theta_r' cos(psi_r), psi_r',
+/// theta_r' sin(psi_r)]`.
+fn yawed_initial_solution(p: &Params, s: &Sample, y: &Sample) -> [f64; 14] {
+    let axes = guideway_axes(p.theta_e, p.heading);
+    let (st, ct) = s.theta_r.sin_cos();
+    let (sp, cp) = y.theta_r.sin_cos();
+    let (td, pd) = (s.theta_r_dot, y.theta_r_dot);
+    let x = s.zeta + p.r1_d * ct * cp;
+    let vx = s.zeta_dot - p.r1_d * (st * cp * td + ct * sp * pd);
+    let pos = enu3(&axes, [x, s.w_cg, y.w_cg]);
+    let vel = enu3(&axes, [vx, s.w_cg_dot, y.w_cg_dot]);
+    let e = rocketpy_attitude(p.theta_e, p.heading, s.theta_r, y.theta_r);
+    [
+        s.t,
+        pos[0],
+        pos[1],
+        pos[2],
+        vel[0],
+        vel[1],
+        vel[2],
+        e[0],
+        e[1],
+        e[2],
+        e[3],
+        td * cp,
+        pd,
+        td * sp,
+    ]
+}
+
+/// `a x + b y + c z` (guideway components) in ENU.
+fn enu3(axes: &[[f64; 3]; 3], [a, b, c]: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| a * axes[0][i] + b * axes[1][i] + c * axes[2][i])
+}
+
+/// RocketPy's `initial_solution` for the pitch plane's take-off sample `s` alone (no yaw).
+fn pitch_initial_solution(p: &Params, s: &Sample) -> [f64; 14] {
     let axes = guideway_axes(p.theta_e, p.heading);
     let (sn, cs) = s.theta_r.sin_cos();
     let pos = enu(&axes, s.zeta + p.r1_d * cs, s.w_cg);
@@ -94,13 +152,56 @@ pub fn initial_solution(p: &Params, s: &Sample) -> [f64; 14] {
     ]
 }
 
-/// The document `takeoff.json` holds for the take-off sample `s` (at `t_R`).
-pub fn document(p: &Params, s: &Sample) -> Json {
+/// The document `takeoff.json` holds for the take-off of a launch with parameters `p` and
+/// summary `summary` (at `t_R`): the pitch plane's state ([`pitch_document`]), and with
+/// aerodynamics the wind, the angles of attack and the yaw plane's state, the CG and the
+/// RocketPy state then in both planes.
+pub fn document(p: &Params, summary: &Summary) -> Json {
+    let mut doc = pitch_document(p, &summary.at_t_r);
+    let Some(w) = summary.wind else {
+        return doc;
+    };
+    let sol = initial_solution(p, summary);
+    let wind = p.wind();
+    doc["wind"] = json!({
+        "speed_m_s": p.wind_speed,
+        "from_deg": p.wind_from.to_degrees(),
+        "components_m_s": {"along_rail": wind.along, "pitch_plane": wind.pitch, "yaw_plane": wind.yaw},
+        "airspeed_m_s": w.airspeed,
+        "aoa_deg": w.aoa().to_degrees(),
+        "aoa_pitch_deg": w.aoa_pitch().to_degrees(),
+        "aoa_yaw_deg": w.aoa_yaw().to_degrees(),
+        "normal_force_n": {"pitch_plane": w.normal_force_pitch, "yaw_plane": w.normal_force_yaw},
+    });
+    if let Some(y) = w.yaw_at_t_r {
+        doc["yaw"] = json!({
+            "psi_r_rad": y.theta_r,
+            "psi_r_deg": y.theta_r.to_degrees(),
+            "psi_rad": y.theta,
+            "psi_deg": y.theta.to_degrees(),
+            "psi_r_dot_rad_s": y.theta_r_dot,
+            "psi_dot_rad_s": y.theta_dot,
+            "note": "the yaw plane (horizontal, to the right of the heading positive): psi_r the rigid-body yaw, psi Eq. 2.27 in that plane",
+        });
+        let g = &mut doc["cg"]["guideway"];
+        g["position_m"][2] = json!(y.w_cg);
+        g["velocity_m_s"][2] = json!(y.w_cg_dot);
+        doc["cg"]["enu"] = json!({"position_m": &sol[1..4], "velocity_m_s": &sol[4..7]});
+        doc["cg"]["speed_m_s"] = json!(sol[4..7].iter().map(|v| v * v).sum::<f64>().sqrt());
+        doc["rocketpy"]["initial_solution"] = json!(sol);
+        doc["rocketpy"]["conventions"] = json!("Flight(..., initial_solution=...): [t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3]; x, y, z: CG in ENU (z for a launch site at elevation 0: add env.elevation); e: euler313_to_quaternions(0, theta_e + theta_r - pi/2, -heading) * (cos(psi_r/2), 0, sin(psi_r/2), 0) (the rail attitude pitched by theta_r about body x, then yawed right by psi_r about body y); w: body rates [theta_r' cos(psi_r), psi_r', theta_r' sin(psi_r)]; rail_quaternion: the same with theta_r = psi_r = 0");
+    }
+    doc
+}
+
+/// The pitch plane's part of [`document`] for its take-off sample `s` (the whole document
+/// without aerodynamics).
+fn pitch_document(p: &Params, s: &Sample) -> Json {
     let axes = guideway_axes(p.theta_e, p.heading);
     let (sn, cs) = s.theta_r.sin_cos();
     let (gx, gy) = (s.zeta + p.r1_d * cs, s.w_cg);
     let (gvx, gvy) = (s.zeta_dot - p.r1_d * sn * s.theta_r_dot, s.w_cg_dot);
-    let sol = initial_solution(p, s);
+    let sol = pitch_initial_solution(p, s);
     json!({
         "format": "tipoff-takeoff/1",
         "units": "SI: m, m/s, rad, rad/s; *_deg in deg",
@@ -241,9 +342,9 @@ mod tests {
             n_g: 2,
             ..p.clone()
         })
-        .unwrap()
-        .at_t_r;
+        .unwrap();
         let sol = initial_solution(&p, &s);
+        let s = s.at_t_r;
         let v2 = sol[4] * sol[4] + sol[5] * sol[5] + sol[6] * sol[6];
         let g = s.zeta_dot - p.r1_d * s.theta_r.sin() * s.theta_r_dot;
         close(
@@ -253,5 +354,45 @@ mod tests {
             "speed",
         );
         assert_eq!((sol[0], sol[11], sol[12]), (s.t, s.theta_r_dot, 0.0));
+    }
+
+    /// With a yaw: the rocket's axis (body z) is `cos(psi) cos(theta) x + cos(psi) sin(theta) y
+    /// + sin(psi) z` in guideway axes, and the body rates of [`yawed_initial_solution`] are
+    /// the ones the attitude changes at: `e' = e (0, w) / 2` against a central difference of
+    /// the attitude along `theta_r + theta_r' t`, `psi_r + psi_r' t` (h = 1e-6 s: truncation
+    /// `h^2 |e'''| / 6` ~ 1e-13, round-off `1e-16 / h` = 1e-10): 1e-9.
+    #[test]
+    fn yawed_attitude_and_body_rates() {
+        let (te, h, th, ps, td, pd) = (1.3, 2.0, -0.03, 0.02, -0.4, 0.25);
+        let e = rocketpy_attitude(te, h, th, ps);
+        close(e.iter().map(|x| x * x).sum::<f64>(), 1.0, 1e-15, "unit");
+        let ax = guideway_axes(te, h);
+        let want = enu3(&ax, [ps.cos() * th.cos(), ps.cos() * th.sin(), ps.sin()]);
+        let axis = rotate(e, [0.0, 0.0, 1.0]);
+        for i in 0..3 {
+            close(axis[i], want[i], 1e-14, "rocket axis");
+        }
+        // The rates as yawed_initial_solution writes them.
+        let w = [td * ps.cos(), pd, td * ps.sin()];
+        let dt = 1e-6;
+        let at = |t: f64| rocketpy_attitude(te, h, th + td * t, ps + pd * t);
+        let (a, b) = (at(dt), at(-dt));
+        let [e0, e1, e2, e3] = e;
+        // e (0, w) / 2.
+        let prod = [
+            -(e1 * w[0] + e2 * w[1] + e3 * w[2]) / 2.0,
+            (e0 * w[0] + e2 * w[2] - e3 * w[1]) / 2.0,
+            (e0 * w[1] + e3 * w[0] - e1 * w[2]) / 2.0,
+            (e0 * w[2] + e1 * w[1] - e2 * w[0]) / 2.0,
+        ];
+        for i in 0..4 {
+            close((a[i] - b[i]) / (2.0 * dt), prod[i], 1e-9, "e' = e w / 2");
+        }
+        // No yaw: the pitch plane's quaternion.
+        let flat = rocketpy_attitude(te, h, th, 0.0);
+        let pitch = rocketpy_quaternion(te, h, th);
+        for i in 0..4 {
+            close(flat[i], pitch[i], 0.0, "psi = 0");
+        }
     }
 }

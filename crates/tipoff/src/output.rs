@@ -396,6 +396,14 @@ pub struct WindSummary {
     pub min_lateral_2: Extremum,
     /// See [`WindSummary::min_lateral_2`].
     pub max_lateral_2: Extremum,
+    /// The yaw plane's response at take-off (its "pitch" the yaw, its `w_cg` the CG's
+    /// displacement to the right): what a flight simulator's state needs. `None` without a
+    /// crosswind (the yaw plane at rest; absent from the JSON then).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub yaw_at_t_r: Option<Sample>,
 }
 
 impl WindSummary {
@@ -413,6 +421,7 @@ impl WindSummary {
         max_lateral_1: Extremum { value: 0.0, t: 0.0 },
         min_lateral_2: Extremum { value: 0.0, t: 0.0 },
         max_lateral_2: Extremum { value: 0.0, t: 0.0 },
+        yaw_at_t_r: None,
     };
 
     /// Take the yaw plane's values from its launch's summary (whose "pitch" is the yaw).
@@ -428,6 +437,7 @@ impl WindSummary {
         self.max_lateral_1 = yaw.max_lambda_1;
         self.min_lateral_2 = yaw.min_lambda_2;
         self.max_lateral_2 = yaw.max_lambda_2;
+        self.yaw_at_t_r = Some(yaw.at_t_r);
     }
 
     /// The angle of attack at take-off in the pitch plane, `atan2(w_y, U)`, rad.
