@@ -23,6 +23,7 @@ use crate::error::{RunError, StudyError};
 use crate::motor::{self, Motor};
 use crate::overrides;
 use crate::record::{self, solver_id};
+use crate::text::num;
 
 /// A parsed parameter file.
 #[derive(Clone, Debug)]
@@ -557,10 +558,12 @@ fn motor_json(m: &Motor, p: &Params, t_r: f64) -> Json {
     })
 }
 
-/// The text `sweep launch` prints: [`summary_text`], then the motor's lines if the launch
-/// names a motor file ([`motor::launch_text`]).
+/// The text `sweep launch` prints: [`summary_text`], the wind's lines with aerodynamics
+/// ([`wind_text`]), then the motor's lines if the launch names a motor file
+/// ([`motor::launch_text`]).
 pub fn launch_text(input: &LaunchInput, sol: &Solution) -> String {
     let mut out = summary_text(sol);
+    out.push_str(&wind_text(&input.params, &sol.summary));
     if let Some(m) = &input.motor {
         let burnout = tipoff::Kinematics::new(&input.params).burnout();
         out.push_str(&motor::launch_text(
@@ -570,6 +573,62 @@ pub fn launch_text(input: &LaunchInput, sol: &Solution) -> String {
             burnout,
         ));
     }
+    out
+}
+
+/// The wind at the rail and what it did (empty without aerodynamics): the wind and its
+/// components, the angle of attack at take-off (total and per plane), the normal force, the
+/// yaw at take-off and the lateral shoe loads.
+pub fn wind_text(p: &Params, s: &tipoff::Summary) -> String {
+    let Some(w) = &s.wind else {
+        return String::new();
+    };
+    let c = p.wind();
+    let mut out = String::new();
+    let mut line = |k: &str, v: String| out.push_str(&format!("{k:<44} {v}\n"));
+    line(
+        "wind",
+        format!(
+            "{} m/s from {} deg (along the rail {:.3}, across it {:.3}, crosswind {:.3} m/s)",
+            num(p.wind_speed),
+            num(p.wind_from.to_degrees()),
+            c.along,
+            c.pitch,
+            c.yaw
+        ),
+    );
+    line(
+        "angle of attack at t_R: total, pitch, yaw",
+        format!(
+            "{:.3} deg, {:.3} deg, {:.3} deg (airspeed {:.3} m/s)",
+            w.aoa().to_degrees(),
+            w.aoa_pitch().to_degrees(),
+            w.aoa_yaw().to_degrees(),
+            w.airspeed
+        ),
+    );
+    line(
+        "normal force at t_R: pitch, yaw plane",
+        format!("{:.2} N, {:.2} N", w.normal_force_pitch, w.normal_force_yaw),
+    );
+    line(
+        "yaw angle, rate at t_R (Eqs. 2.27-2.28)",
+        format!(
+            "{:.4} deg, {:.3} deg/s",
+            w.psi.to_degrees(),
+            w.psi_dot.to_degrees()
+        ),
+    );
+    line(
+        "lateral shoe loads: rear, front (min..max)",
+        format!(
+            "{:.1}..{:.1} N, {:.1}..{:.1} N",
+            w.min_lateral_1.value,
+            w.max_lateral_1.value,
+            w.min_lateral_2.value,
+            w.max_lateral_2.value
+        ),
+    );
     out
 }
 

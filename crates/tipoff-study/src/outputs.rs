@@ -172,7 +172,53 @@ pub const CATALOG: &[Output] = &[
     derived("time_off_front", "s", "time the front shoe spent off the guideway's surface before t_F", |l| {
         f(l.summary.contact.time_off[1])
     }),
+    // The wind at the rail (`tipoff::WindSummary`, docs/MODEL.md "Wind at the rail"): empty
+    // without aerodynamics (`aero`); the yaw plane's values 0 without a crosswind.
+    derived("psi_deg", "deg", "yaw angle at t_R (Eq. 2.27 in the yaw plane; to the right of the heading positive)", |l| {
+        wind(l, |w| w.psi.to_degrees())
+    }),
+    derived("psi_dot_deg", "deg/s", "yaw rate at t_R (Eq. 2.28 in the yaw plane)", |l| {
+        wind(l, |w| w.psi_dot.to_degrees())
+    }),
+    derived("max_abs_psi_deg", "deg", "largest |yaw angle| over the launch", |l| {
+        wind(l, |w| w.max_abs_psi.value.to_degrees())
+    }),
+    derived("aoa_t_r_deg", "deg", "total angle of attack at t_R: between the vehicle's axis and the relative wind at the centre of pressure", |l| {
+        wind(l, |w| w.aoa().to_degrees())
+    }),
+    derived("aoa_pitch_t_r_deg", "deg", "angle of attack at t_R in the pitch plane", |l| {
+        wind(l, |w| w.aoa_pitch().to_degrees())
+    }),
+    derived("aoa_yaw_t_r_deg", "deg", "angle of attack at t_R in the yaw plane", |l| {
+        wind(l, |w| w.aoa_yaw().to_degrees())
+    }),
+    derived("airspeed_t_r", "m/s", "axial airspeed at t_R, zeta' minus the wind along the rail", |l| {
+        wind(l, |w| w.airspeed)
+    }),
+    derived("normal_force_pitch_t_r", "N", "aerodynamic normal force at t_R in the pitch plane (away from the guideway positive)", |l| {
+        wind(l, |w| w.normal_force_pitch)
+    }),
+    derived("normal_force_yaw_t_r", "N", "aerodynamic normal force at t_R in the yaw plane (to the right positive)", |l| {
+        wind(l, |w| w.normal_force_yaw)
+    }),
+    derived("min_lateral_1", "N", "smallest lateral force of the rear shoe (yaw plane; to the right positive)", |l| {
+        wind(l, |w| w.min_lateral_1.value)
+    }),
+    derived("max_lateral_1", "N", "largest lateral force of the rear shoe (yaw plane)", |l| {
+        wind(l, |w| w.max_lateral_1.value)
+    }),
+    derived("min_lateral_2", "N", "smallest lateral force of the front shoe over the two-shoe phase (yaw plane)", |l| {
+        wind(l, |w| w.min_lateral_2.value)
+    }),
+    derived("max_lateral_2", "N", "largest lateral force of the front shoe over the two-shoe phase (yaw plane)", |l| {
+        wind(l, |w| w.max_lateral_2.value)
+    }),
 ];
+
+/// A wind quantity of the launch (`null` without aerodynamics).
+fn wind(l: &Launch, get: fn(&tipoff::WindSummary) -> f64) -> Json {
+    l.summary.wind.as_ref().map_or(Json::Null, |w| f(get(w)))
+}
 
 /// The summary fields no catalogue quantity tabulates, and why: the record keeps the
 /// take-off values and the t_F pitch; the rest is in a launch's history (`sweep launch`).

@@ -96,7 +96,7 @@ pub use kinematics::Kinematics;
 pub use modes::RootChoice;
 pub use output::{
     ContactEvent, ContactLog, Contacts, EventKind, Extremum, Phase, Sample, Shoe, Solution, Stats,
-    Summary,
+    Summary, WindSummary,
 };
 pub use param_error::Num;
 pub use params::{

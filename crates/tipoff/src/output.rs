@@ -440,6 +440,26 @@ impl WindSummary {
         self.yaw_at_t_r = Some(yaw.at_t_r);
     }
 
+    /// Every number of the wind summary with its name (the finite-output check of
+    /// [`crate::takeoff`] reads them), the yaw plane's sample aside.
+    pub fn fields(&self) -> impl Iterator<Item = (&'static str, f64)> {
+        [
+            ("airspeed at t_R", self.airspeed),
+            ("cross flow at t_R, pitch plane", self.cross_flow_pitch),
+            ("cross flow at t_R, yaw plane", self.cross_flow_yaw),
+            ("normal force at t_R, pitch plane", self.normal_force_pitch),
+            ("normal force at t_R, yaw plane", self.normal_force_yaw),
+            ("psi at t_R", self.psi),
+            ("psi_dot at t_R", self.psi_dot),
+            ("max |psi|", self.max_abs_psi.value),
+            ("min lateral_1", self.min_lateral_1.value),
+            ("max lateral_1", self.max_lateral_1.value),
+            ("min lateral_2", self.min_lateral_2.value),
+            ("max lateral_2", self.max_lateral_2.value),
+        ]
+        .into_iter()
+    }
+
     /// The angle of attack at take-off in the pitch plane, `atan2(w_y, U)`, rad.
     pub fn aoa_pitch(&self) -> f64 {
         self.cross_flow_pitch.atan2(self.airspeed)

@@ -310,6 +310,18 @@ fn with_yaw(params: &Params, pitch: Result<Summary, SolveError>) -> Result<Summa
         }
     }
     summary.wind = Some(wind);
+    if let Some((name, _)) = wind.fields().find(|(_, v)| !v.is_finite()) {
+        let v = Violation {
+            check: Check::NonFinite,
+            value: f64::NAN,
+            limit: f64::NAN,
+            at: Instant::Summary,
+            x: None,
+            detail: Detail::Output(name.to_string()),
+            yaw: false,
+        };
+        return Err(out_of_regime(v, Some(summary), None));
+    }
     let aoa = wind.aoa();
     let limit = params.regime.max_aoa;
     if aoa.is_nan() || aoa > limit {
