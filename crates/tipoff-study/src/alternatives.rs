@@ -43,7 +43,7 @@ pub struct Alternative {
 }
 
 /// Every alternative input key.
-pub const ALTERNATIVES: [Alternative; 5] = [
+pub const ALTERNATIVES: [Alternative; 7] = [
     Alternative {
         key: "m_v",
         field: "rho_v_a_v",
@@ -75,6 +75,20 @@ pub const ALTERNATIVES: [Alternative; 5] = [
     Alternative {
         key: "regime.max_abs_theta_deg",
         field: "regime.max_abs_theta",
+        unit: "deg",
+        conversion: Conversion::Degrees,
+        takes_inf: true,
+    },
+    Alternative {
+        key: "wind_from_deg",
+        field: "wind_from",
+        unit: "deg",
+        conversion: Conversion::Degrees,
+        takes_inf: false,
+    },
+    Alternative {
+        key: "regime.max_aoa_deg",
+        field: "regime.max_aoa",
         unit: "deg",
         conversion: Conversion::Degrees,
         takes_inf: true,
@@ -127,6 +141,8 @@ impl Alternative {
             "heading_deg" => p.heading.to_degrees(),
             "regime.max_slope_deg" => p.regime.max_slope.to_degrees(),
             "regime.max_abs_theta_deg" => p.regime.max_abs_theta.to_degrees(),
+            "wind_from_deg" => p.wind_from.to_degrees(),
+            "regime.max_aoa_deg" => p.regime.max_aoa.to_degrees(),
             other => unreachable!("no alternative `{other}`"),
         }
     }
@@ -159,6 +175,8 @@ mod tests {
                 "heading" => p.heading,
                 "regime.max_slope" => p.regime.max_slope,
                 "regime.max_abs_theta" => p.regime.max_abs_theta,
+                "wind_from" => p.wind_from,
+                "regime.max_aoa" => p.regime.max_aoa,
                 f => panic!("{f}"),
             };
             assert!(

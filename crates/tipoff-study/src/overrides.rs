@@ -66,6 +66,72 @@ fn optional_defaults() -> [(&'static str, Json); 7] {
     ]
 }
 
+/// The wind's parameters (issue 25), which the solver leaves out of its JSON without
+/// aerodynamics, with their defaults: an override table may set them, and a study's tables
+/// list them only if one of its points sets one ([`has_wind`]), so that the tables of every
+/// study without wind stay as they were. `aero` is a table of three numbers or nothing
+/// ([`AERO_FIELDS`]).
+fn wind_defaults() -> [(&'static str, Json); 5] {
+    [
+        (AERO_KEY, Json::Null),
+        ("wind_speed", Json::from(0.0)),
+        ("wind_from", Json::from(0.0)),
+        ("air_density", Json::from(tipoff::aero::DEFAULT_AIR_DENSITY)),
+        ("e_g_i_g_lateral", Json::Null),
+    ]
+}
+
+/// The aerodynamics' key and its fields, all three required when it is given.
+pub const AERO_KEY: &str = "aero";
+/// See [`AERO_KEY`].
+pub const AERO_FIELDS: [&str; 3] = ["ref_area", "c_n_alpha", "cp_from_nose"];
+
+/// `aero` as a table of its fields, each `null` (unset), where it was `null` (no
+/// aerodynamics): what an override table of `aero.*` keys is merged into.
+fn open_aero(obj: &mut Map<String, Json>) {
+    if let Some(slot @ Json::Null) = obj.get_mut(AERO_KEY) {
+        *slot = Json::Object(
+            AERO_FIELDS
+                .iter()
+                .map(|f| (f.to_string(), Json::Null))
+                .collect(),
+        );
+    }
+}
+
+/// An `aero` table missing one of its fields: refused naming it (the solver's serde would say
+/// "invalid type: null").
+fn check_aero(json: &Json, prefix: &str) -> Result<(), KeyError> {
+    let Some(Json::Object(a)) = json.get(AERO_KEY) else {
+        return Ok(());
+    };
+    match AERO_FIELDS.iter().find(|f| a.get(**f).is_none_or(Json::is_null)) {
+        Some(f) => Err(KeyError::new(
+            join(prefix, &format!("{AERO_KEY}.{f}")),
+            format!(
+                "the aerodynamics need all of aero.ref_area (m^2), aero.c_n_alpha (1/rad) and aero.cp_from_nose (m); `{f}` is not set"
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Whether a parameter set holds any of the [`wind_defaults`] (or `regime.max_aoa`) away
+/// from its default.
+pub(crate) fn has_wind(p: &Params) -> bool {
+    p.aero.is_some()
+        || p.wind_speed != 0.0
+        || p.wind_from != 0.0
+        || p.air_density != tipoff::aero::DEFAULT_AIR_DENSITY
+        || p.e_g_i_g_lateral.is_some()
+        || p.regime.max_aoa != tipoff::regime::DEFAULT_MAX_AOA
+}
+
+/// The `regime.*` limits the solver leaves out of its JSON at their defaults.
+fn optional_regime_defaults() -> [(&'static str, Json); 1] {
+    [("max_aoa", Json::from(tipoff::regime::DEFAULT_MAX_AOA))]
+}
+
 /// The `solver.*` options the solver leaves out of its JSON at their defaults.
 fn optional_solver_defaults() -> [(&'static str, Json); 2] {
     [
@@ -138,12 +204,17 @@ fn shoes_value(v: &toml::Value, key: &str, current: &Json) -> Result<Json, KeyEr
 /// Add the [`optional_defaults`] (and [`optional_solver_defaults`]) a JSON object of
 /// parameters leaves out.
 fn with_optional(obj: &mut Map<String, Json>) {
-    for (k, v) in optional_defaults() {
+    for (k, v) in optional_defaults().into_iter().chain(wind_defaults()) {
         obj.entry(k).or_insert(v);
     }
     if let Some(Json::Object(s)) = obj.get_mut("solver") {
         for (k, v) in optional_solver_defaults() {
             s.entry(k).or_insert(v);
+        }
+    }
+    if let Some(Json::Object(r)) = obj.get_mut("regime") {
+        for (k, v) in optional_regime_defaults() {
+            r.entry(k).or_insert(v);
         }
     }
 }
@@ -210,6 +281,25 @@ pub(crate) fn table_json(p: &Params) -> Json {
     j
 }
 
+/// The wind's parameters ([`wind_defaults`], `regime.max_aoa`) moved to the end of a table's
+/// JSON of parameters (`regime.max_aoa` to the end of `regime`), at their defaults where a
+/// point leaves them, `aero` as its three fields (empty cells without aerodynamics): every
+/// point of a study with wind has the same quantities.
+pub(crate) fn wind_columns(j: &mut Json) {
+    let obj = j.as_object_mut().expect("Params is a JSON object");
+    for (k, default) in wind_defaults() {
+        let v = obj.shift_remove(k).unwrap_or(default);
+        obj.insert(k.into(), v);
+    }
+    open_aero(obj);
+    if let Some(Json::Object(r)) = obj.get_mut("regime") {
+        for (k, default) in optional_regime_defaults() {
+            let v = r.shift_remove(k).unwrap_or(default);
+            r.insert(k.into(), v);
+        }
+    }
+}
+
 /// JSON of `Params::default()` with every optional parameter, the reference for key names and
 /// types.
 pub(crate) fn default_json() -> &'static Json {
@@ -228,6 +318,7 @@ fn input_json() -> &'static Json {
     static D: OnceLock<Json> = OnceLock::new();
     D.get_or_init(|| {
         let mut j = default_json().clone();
+        open_aero(j.as_object_mut().expect("Params is a JSON object"));
         let p = Params::default();
         for a in &alternatives::ALTERNATIVES {
             let x = a.value_of(&p);
@@ -404,6 +495,9 @@ fn merge(
             let current = obj.get(k).cloned().unwrap_or(Json::Null);
             obj.insert(k.clone(), shoes_value(v, &key, &current)?);
             continue;
+        }
+        if top && k == AERO_KEY && v.is_table() {
+            open_aero(obj);
         }
         let dotted = join(path, k);
         if let Some(a) = alternatives::by_key(&dotted) {
@@ -603,11 +697,12 @@ pub(crate) const DERIVED: [(&str, &str, &str); 3] = [
 
 /// The parameters that take `inf`: the regime limits, where it switches the check off
 /// (docs/REGIME.md). Every other number must be finite.
-pub(crate) const INF_PARAMS: [&str; 4] = [
+pub(crate) const INF_PARAMS: [&str; 5] = [
     "regime.max_deflection_ratio",
     "regime.max_slope",
     "regime.max_asin_argument",
     "regime.max_abs_theta",
+    "regime.max_aoa",
 ];
 
 /// The JSON of a single value for the parameter at dotted `path`: [`toml_to_json`], except
@@ -668,6 +763,9 @@ pub(crate) fn set_path(
     }
     if let Some(o) = json.as_object_mut() {
         with_optional(o);
+        if path.starts_with("aero.") {
+            open_aero(o);
+        }
         if path == SHOES_KEY {
             let current = o.get(path).cloned().unwrap_or(Json::Null);
             o.insert(path.into(), shoes_value(value, key, &current)?);
@@ -716,6 +814,7 @@ pub(crate) fn pending_json(base: &Params, table: &toml::Table) -> Json {
 /// converted first ([`finish`]).
 pub(crate) fn from_json(mut v: Json, prefix: &str) -> Result<Params, KeyError> {
     finish(&mut v)?;
+    check_aero(&v, prefix)?;
     serde_path_to_error::deserialize::<_, Params>(v).map_err(|e| {
         let path = e.path().to_string();
         KeyError::new(join(prefix, &path), e.into_inner().to_string())

@@ -43,6 +43,7 @@ const VEHICLE: &str = "Vehicle";
 const GUIDEWAY: &str = "Guideway";
 const LAUNCH: &str = "Launch: inclination, start, thrust";
 const SHOES: &str = "Shoes";
+const WIND: &str = "Wind and aerodynamics (docs/MODEL.md, \"Wind at the rail\")";
 const MODEL: &str = "Model options";
 const SOLVER: &str = "Integrator (`solver.*`)";
 const REGIME: &str = "Validity regime (`regime.*`, docs/REGIME.md)";
@@ -125,6 +126,14 @@ pub const PARAMETERS: &[Parameter] = &[
     p("rail_stop", LAUNCH, "", "", "hold the vehicle at zeta_r until the thrust exceeds m_v g sin(theta_e) (a launcher's detent), instead of letting it slide back", "true or false"),
     p("shoes", SHOES, "", "", "how the shoes hold the vehicle: one word for both, or `{ rear = ..., front = ... }`", "`captive` (two-sided, the paper's model) or `resting` (one-sided: lift-off, free motion, impact)"),
     p("restitution", SHOES, "e", "-", "Newton's coefficient of restitution of a resting shoe's impact (0 plastic)", "in [0, 1]"),
+    p("wind_speed", WIND, "W", "m/s", "horizontal wind speed at the rail (uniform, steady); acts through `aero.*`, which it needs", ">= 0"),
+    p("wind_from", WIND, "", "rad", "direction the wind blows from, clockwise from north (as weather reports give it); with `heading` it sets the head, tail and cross components (or give `wind_from_deg`)", "in [0, 2 pi)"),
+    p("wind_from_deg", WIND, "", "deg", "the wind's direction in degrees, in place of `wind_from`", "in [0, 360); not with `wind_from` in the same table"),
+    p("air_density", WIND, "rho", "kg/m^3", "density of the air", ">= 0"),
+    derived("aero.ref_area", WIND, "S", "m^2", "reference area of the normal-force coefficient (usually the body's cross-section); `aero.*` together give the vehicle aerodynamics: the normal force at the centre of pressure in the pitch and the yaw plane", "> 0; all three aero.* or none", "none: no aerodynamics"),
+    derived("aero.c_n_alpha", WIND, "C_N_alpha", "1/rad", "normal-force slope of the whole vehicle, referred to aero.ref_area (Barrowman's method gives it; a finned sounding rocket has about 8-12)", ">= 0; all three aero.* or none", "none: no aerodynamics"),
+    derived("aero.cp_from_nose", WIND, "x_cp", "m", "centre of pressure, measured from the nose (behind the centre of gravity: statically stable)", "in [0, l_v]; all three aero.* or none", "none: no aerodynamics"),
+    derived("e_g_i_g_lateral", WIND, "E_g I_g", "N m^2", "flexural rigidity of the guideway sideways (the yaw plane)", "> 0", "e_g_i_g"),
     p("roots", MODEL, "beta_j L_v", "", "free-free roots of the vehicle modes", "`paper` ((j + 1/2) pi, Eq. 2.10 as printed) or `exact` (cos cosh = 1)"),
     p("times", MODEL, "t_F, t_R", "", "switch-time convention (Eqs. 2.4-2.5)", "`paper` (as printed, reproduces 0.5136 / 0.6876 s) or `geometric` (the shoes reach the guideway end)"),
     p("vehicle_form", MODEL, "", "", "form of the vehicle's modal equation", "`galerkin` (Eq. 2.17a as printed) or `lagrangian`"),
@@ -144,10 +153,14 @@ pub const PARAMETERS: &[Parameter] = &[
     p("regime.max_asin_argument", REGIME, "", "-", "largest argument of the arcsines of the pitch formulations (Eq. 2.27, the guideway chord)", "in (0, 1]"),
     p("regime.max_abs_theta", REGIME, "|theta|", "rad", "largest pitch angle (Eq. 2.27) over the launch (or give `regime.max_abs_theta_deg`)", "> 0, or inf (check off)"),
     p("regime.max_abs_theta_deg", REGIME, "|theta|", "deg", "the pitch limit in degrees, in place of `regime.max_abs_theta`", "> 0, or inf; not with `max_abs_theta` in the same table"),
+    p("regime.max_aoa", REGIME, "alpha", "rad", "largest total angle of attack at take-off, with aero.* (or give `regime.max_aoa_deg`)", "> 0, or inf (check off)"),
+    p("regime.max_aoa_deg", REGIME, "alpha", "deg", "the angle-of-attack limit in degrees, in place of `regime.max_aoa`", "> 0, or inf; not with `max_aoa` in the same table"),
 ];
 
 /// The sections, in order.
-const GROUPS: [&str; 7] = [VEHICLE, GUIDEWAY, LAUNCH, SHOES, MODEL, SOLVER, REGIME];
+const GROUPS: [&str; 8] = [
+    VEHICLE, GUIDEWAY, LAUNCH, SHOES, WIND, MODEL, SOLVER, REGIME,
+];
 
 /// The reference row of `key`, if it is an input.
 pub fn find(key: &str) -> Option<&'static Parameter> {
@@ -352,12 +365,21 @@ mod tests {
         let sources = [
             include_str!("../../tipoff/src/params.rs"),
             include_str!("../../tipoff/src/regime.rs"),
+            include_str!("../../tipoff/src/aero.rs"),
         ];
         let mut docs: Vec<(String, String)> = Vec::new();
         for src in sources {
             let mut doc = String::new();
+            // Inside an attribute written over several lines (`#[cfg_attr(` ... `)]`).
+            let mut in_attribute = false;
             for line in src.lines().map(str::trim) {
-                if let Some(d) = line.strip_prefix("///") {
+                if in_attribute {
+                    in_attribute = line != ")]";
+                    continue;
+                }
+                if line.starts_with("#[") && !line.ends_with(']') {
+                    in_attribute = true;
+                } else if let Some(d) = line.strip_prefix("///") {
                     doc.push_str(d);
                     doc.push(' ');
                 } else if let Some(rest) = line.strip_prefix("pub ") {

@@ -75,7 +75,7 @@ pub struct Regime {
     /// angle). Default 15 deg (absent from the JSON then).
     #[cfg_attr(
         feature = "serde",
-        serde(with = "limit", skip_serializing_if = "is_default_aoa")
+        serde(with = "limit", skip_serializing_if = "is_aoa")
     )]
     pub max_aoa: f64,
 }
@@ -84,7 +84,7 @@ pub struct Regime {
 pub const DEFAULT_MAX_AOA: f64 = 0.2617993877991494;
 
 #[cfg(feature = "serde")]
-fn is_default_aoa(x: &f64) -> bool {
+fn is_aoa(x: &f64) -> bool {
     *x == DEFAULT_MAX_AOA
 }
 

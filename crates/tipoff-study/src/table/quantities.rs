@@ -16,12 +16,17 @@ use crate::text::join;
 /// it sets one.
 #[cfg(test)]
 pub(super) fn quantities(p: &Params) -> Vec<(String, Json)> {
-    quantities_as(p, crate::overrides::has_optional(p))
+    quantities_as(
+        p,
+        crate::overrides::has_optional(p),
+        crate::overrides::has_wind(p),
+    )
 }
 
 /// The quantities of `p` (module docs), with the optional parameters (thrust curve, ...) when `full`
-/// (`overrides::table_json`); a study has them at every point if it has them at one.
-pub(super) fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
+/// (`overrides::table_json`) and the wind's when `wind` (`overrides::wind_columns`); a study
+/// has them at every point if it has them at one.
+pub(super) fn quantities_as(p: &Params, full: bool, wind: bool) -> Vec<(String, Json)> {
     fn walk(prefix: &str, v: &Json, d: &Map<String, Json>, out: &mut Vec<(String, Json)>) {
         for (k, x) in v.as_object().expect("object") {
             let name = join(prefix, k);
@@ -36,24 +41,29 @@ pub(super) fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
     }
     let d = record::derived(p);
     let mut out = Vec::new();
-    walk("", &params_json(p, full), &d, &mut out);
+    walk("", &params_json(p, full, wind), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push((k.to_string(), d[k].clone()));
     }
     out
 }
 
-/// The JSON of a point's parameters the quantities walk (with the optional ones if `full`).
-fn params_json(p: &Params, full: bool) -> Json {
-    if full {
+/// The JSON of a point's parameters the quantities walk (with the optional ones if `full`,
+/// the wind's if `wind`).
+fn params_json(p: &Params, full: bool, wind: bool) -> Json {
+    let mut j = if full {
         crate::overrides::table_json(p)
     } else {
         to_json(p)
+    };
+    if wind {
+        crate::overrides::wind_columns(&mut j);
     }
+    j
 }
 
 /// The values of [`quantities_as`], without the names (same order).
-pub(super) fn quantity_values(p: &Params, full: bool) -> Vec<Json> {
+pub(super) fn quantity_values(p: &Params, full: bool, wind: bool) -> Vec<Json> {
     fn walk(top: bool, v: &Json, d: &Map<String, Json>, out: &mut Vec<Json>) {
         for (k, x) in v.as_object().expect("object") {
             if x.is_object() {
@@ -67,7 +77,7 @@ pub(super) fn quantity_values(p: &Params, full: bool) -> Vec<Json> {
     }
     let d = record::derived(p);
     let mut out = Vec::with_capacity(40);
-    walk(true, &params_json(p, full), &d, &mut out);
+    walk(true, &params_json(p, full, wind), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push(d[k].clone());
     }
@@ -97,14 +107,18 @@ impl Quantities {
             .points
             .iter()
             .any(|p| crate::overrides::has_optional(&p.params));
-        let first = quantities_as(&plan.points[0].params, full);
+        let wind = plan
+            .points
+            .iter()
+            .any(|p| crate::overrides::has_wind(&p.params));
+        let first = quantities_as(&plan.points[0].params, full, wind);
         let n = first.len();
         let varies = plan.points[1..]
             .par_iter()
             .fold(
                 || vec![false; n],
                 |mut varies, p| {
-                    for (i, v) in quantity_values(&p.params, full).iter().enumerate() {
+                    for (i, v) in quantity_values(&p.params, full, wind).iter().enumerate() {
                         varies[i] |= *v != first[i].1;
                     }
                     varies
@@ -122,7 +136,7 @@ impl Quantities {
             .points
             .par_iter()
             .map(|p| {
-                quantity_values(&p.params, full)
+                quantity_values(&p.params, full, wind)
                     .into_iter()
                     .zip(&varies)
                     .filter_map(|(v, keep)| keep.then_some(v))
@@ -164,7 +178,7 @@ mod tests {
     #[test]
     fn quantities_resolve_derived_defaults() {
         let q = quantities(&Params::default());
-        let values = quantity_values(&Params::default(), false);
+        let values = quantity_values(&Params::default(), false, false);
         assert_eq!(values, q.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>());
         let get = |n: &str| {
             q.iter()
@@ -190,7 +204,7 @@ mod tests {
             "only the varying ones"
         );
         for p in &plan.points {
-            let all = quantity_values(&p.params, false);
+            let all = quantity_values(&p.params, false, false);
             for (i, v) in all.iter().enumerate() {
                 assert_eq!(q.value(p.index, i), v, "point {}, quantity {i}", p.index);
             }
