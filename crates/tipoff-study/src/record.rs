@@ -52,6 +52,11 @@ pub struct SolverId {
     /// evaluator.
     #[serde(skip)]
     pub contact: String,
+    /// The same of a reference launch in a crosswind (the aerodynamic force in both planes):
+    /// part of the resume key of points with aerodynamics only ([`point_key_of`]). Empty for
+    /// another evaluator.
+    #[serde(skip)]
+    pub wind: String,
 }
 
 impl SolverId {
@@ -69,6 +74,7 @@ impl SolverId {
             version: version.into(),
             fingerprint: fingerprint.into(),
             contact: String::new(),
+            wind: String::new(),
         }
     }
 
@@ -109,7 +115,10 @@ pub fn solver_id() -> &'static SolverId {
         // the contact model, which the contact identity below covers.
         let mut text = String::new();
         for p in [rigid, elastic, soft] {
-            text.push_str(&captive_text(&format!("{:?}\n", tipoff::takeoff(&p))));
+            text.push_str(&windless_text(&captive_text(&format!(
+                "{:?}\n",
+                tipoff::takeoff(&p)
+            ))));
         }
         // Resting shoes on a heavy, stiff guideway (M_r = R_r = 0.1): the rear shoe lifts
         // off in tip-off, so the events, gaps and impacts enter this identity.
@@ -122,12 +131,28 @@ pub fn solver_id() -> &'static SolverId {
             e_g_i_g: 1.2e8,
             ..Params::default()
         };
-        let contact = format!("{:?}\n", tipoff::takeoff(&resting));
+        let contact = windless_text(&format!("{:?}\n", tipoff::takeoff(&resting)));
+        // A stable vehicle in a crosswind with a head component (both planes, the force at
+        // rest in the static start).
+        let windy = Params {
+            n_v: 2,
+            n_g: 2,
+            aero: Some(tipoff::Aero {
+                ref_area: 0.3,
+                c_n_alpha: 8.0,
+                cp_from_nose: 3.0,
+            }),
+            wind_speed: 4.0,
+            wind_from: 5.5,
+            ..Params::default()
+        };
+        let wind = format!("{:?}\n", tipoff::takeoff(&windy));
         SolverId {
             name: SOLVER_NAME.to_string(),
             version: SOLVER_VERSION.to_string(),
             fingerprint: sha256_hex(text.as_bytes())[..16].to_string(),
             contact: sha256_hex(contact.as_bytes())[..16].to_string(),
+            wind: sha256_hex(wind.as_bytes())[..16].to_string(),
         }
     })
 }
@@ -146,10 +171,20 @@ fn captive_text(outcome: &str) -> String {
     t
 }
 
+/// The debug text of a launch's outcome without the wind's fields, which a launch without
+/// aerodynamics has absent (`wind: None`, a violation's `yaw: false`): the fingerprint of
+/// such launches does not depend on the wind model, which the wind identity covers
+/// ([`SolverId::wind`]).
+fn windless_text(outcome: &str) -> String {
+    outcome
+        .replace(", wind: None", "")
+        .replace(", yaw: false", "")
+}
+
 /// The record format, in every resume key: raised when the output catalogue grows, so that
 /// records without the new outputs are recomputed (3: the catalogue with the take-off state
-/// in ENU and the contact log of resting shoes).
-pub const RECORDS: &str = "records/3";
+/// in ENU and the contact log of resting shoes; 4: the wind's outputs).
+pub const RECORDS: &str = "records/4";
 
 /// Resume key of a point: SHA-256 of the solver identity, the sweep version and the record
 /// format ([`RECORDS`]: a record made by another sweep build may lack outputs this one
@@ -169,12 +204,20 @@ pub fn point_key(id: &SolverId, params_sha256: &str) -> String {
 }
 
 /// Resume key of a point with parameters `p`: [`point_key`], and for resting shoes also the
-/// solver's contact identity ([`SolverId::contact`]).
+/// solver's contact identity ([`SolverId::contact`]), with aerodynamics its wind identity
+/// ([`SolverId::wind`]).
 pub fn point_key_of(id: &SolverId, p: &Params, params_sha256: &str) -> String {
+    let mut extra = String::new();
     if p.shoes.any_resting() {
-        point_key(id, &format!("{params_sha256}\ncontact {}", id.contact))
-    } else {
+        extra.push_str(&format!("\ncontact {}", id.contact));
+    }
+    if p.aero.is_some() {
+        extra.push_str(&format!("\nwind {}", id.wind));
+    }
+    if extra.is_empty() {
         point_key(id, params_sha256)
+    } else {
+        point_key(id, &format!("{params_sha256}{extra}"))
     }
 }
 
@@ -744,11 +787,22 @@ mod tests {
         };
         let other = SolverId {
             contact: "0".repeat(16),
+            wind: "0".repeat(16),
             ..id.clone()
         };
         assert_ne!(point_key_of(id, &r, &hp), point_key(id, &hp));
         assert_ne!(point_key_of(id, &r, &hp), point_key_of(&other, &r, &hp));
         assert_eq!(point_key_of(id, &p, &hp), point_key_of(&other, &p, &hp));
+        // Points with aerodynamics carry the wind identity.
+        let w = Params {
+            aero: Some(tipoff::Aero {
+                ref_area: 0.1,
+                c_n_alpha: 8.0,
+                cp_from_nose: 3.0,
+            }),
+            ..Params::default()
+        };
+        assert_ne!(point_key_of(id, &w, &hp), point_key_of(&other, &w, &hp));
         // JSON round trip gives back the same parameters, bit for bit.
         let back: Params = serde_json::from_str(&jq).unwrap();
         assert_eq!(back, q);
