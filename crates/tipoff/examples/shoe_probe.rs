@@ -126,14 +126,17 @@ fn draw(seed: u64, index: u64) -> (Params, Shoes) {
         let t2 = t1 + r.uniform(0.02, 0.5);
         let t3 = t2 + r.uniform(0.01, 0.5);
         let peak = r.uniform(2e4, 2e5);
-        p.thrust_curve = Some(ThrustCurve {
-            points: vec![
-                [0.0, 0.0],
-                [t1, peak],
-                [t2, peak * r.uniform(0.2, 1.0)],
-                [t3, 0.0],
-            ],
-        });
+        p.thrust_curve = Some(
+            ThrustCurve {
+                points: vec![
+                    [0.0, 0.0],
+                    [t1, peak],
+                    [t2, peak * r.uniform(0.2, 1.0)],
+                    [t3, 0.0],
+                ],
+            }
+            .into(),
+        );
     }
     let shoes = match r.u() {
         x if x < 0.15 => Shoes {
@@ -184,7 +187,7 @@ fn literal(p: &Params) -> String {
     if let Some(c) = &p.thrust_curve {
         let _ = write!(
             s,
-            "thrust_curve: Some(ThrustCurve {{ points: vec!{:?} }}), ",
+            "thrust_curve: Some(ThrustCurve {{ points: vec!{:?} }}.into()), ",
             c.points
         );
     }
@@ -960,9 +963,12 @@ fn burnouts() -> Vec<(String, Params)> {
     for (burn, e) in [(0.3, 0.0), (0.45, 0.5), (0.55, 1.0)] {
         let mut p = base(0.1, 0.1);
         p.restitution = e;
-        p.thrust_curve = Some(ThrustCurve {
-            points: vec![[0.0, 0.0], [0.1, 7e4], [burn - 0.01, 7e4], [burn, 0.0]],
-        });
+        p.thrust_curve = Some(
+            ThrustCurve {
+                points: vec![[0.0, 0.0], [0.1, 7e4], [burn - 0.01, 7e4], [burn, 0.0]],
+            }
+            .into(),
+        );
         let curve = p.thrust_curve.clone();
         v.push((format!("M_r=R_r=0.1 curve burnout {burn} s, e={e}"), p));
         let mut q = rigid.clone();

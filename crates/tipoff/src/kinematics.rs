@@ -630,7 +630,7 @@ mod tests {
                 ..Params::default()
             };
             let curve = Params {
-                thrust_curve: Some(ThrustCurve::ramp(ramp.t_b, ramp.p_max, 5.0)),
+                thrust_curve: Some(ThrustCurve::ramp(ramp.t_b, ramp.p_max, 5.0).into()),
                 ..ramp.clone()
             };
             curve.validate().unwrap();
@@ -742,9 +742,12 @@ mod tests {
                 let p = Params {
                     times,
                     rail_stop,
-                    thrust_curve: Some(ThrustCurve {
-                        points: test_curve(),
-                    }),
+                    thrust_curve: Some(
+                        ThrustCurve {
+                            points: test_curve(),
+                        }
+                        .into(),
+                    ),
                     ..Params::default()
                 };
                 p.validate().unwrap();
@@ -777,9 +780,12 @@ mod tests {
     #[test]
     fn curve_pieces_are_continuous_and_the_stop_holds() {
         let mut p = Params {
-            thrust_curve: Some(ThrustCurve {
-                points: test_curve(),
-            }),
+            thrust_curve: Some(
+                ThrustCurve {
+                    points: test_curve(),
+                }
+                .into(),
+            ),
             ..Params::default()
         };
         let k = Kinematics::new(&p);

@@ -9,6 +9,8 @@
 //! every equation. All quantities are SI. The rules a parameter set must keep are checked by
 //! [`Params::validate`] (module `validate`).
 
+use std::sync::Arc;
+
 use crate::modes::RootChoice;
 use crate::regime::Regime;
 
@@ -216,8 +218,10 @@ pub enum Rigid {
 /// last one (the motor's burnout), module [`crate::kinematics`]. Rules
 /// ([`Params::validate`]): at least two points, the first at `t = 0`, times strictly
 /// increasing, thrusts `>= 0`, finite numbers, and a thrust that somewhere exceeds the weight
-/// component `m_v g sin(theta_E)`. The points are the curve itself, so the parameters' JSON
-/// (and a sweep's resume key) carries them.
+/// component `m_v g sin(theta_E)`. [`Params::thrust_curve`] holds it behind an [`Arc`], so
+/// that the parameter sets of a study share one curve instead of a copy each. The points are
+/// the curve itself: the parameters' JSON carries them (the study engine's records name the
+/// curve by the SHA-256 of that JSON instead, `tipoff_study::curves`).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -363,6 +367,30 @@ impl From<Shoes> for ShoesRepr {
     }
 }
 
+/// The serde form of [`Params::thrust_curve`]: the curve itself (serde's own `Arc` support
+/// needs its `rc` feature, which the workspace does not enable).
+#[cfg(feature = "serde")]
+mod shared_curve {
+    use std::sync::Arc;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::ThrustCurve;
+
+    pub(super) fn serialize<S: Serializer>(
+        c: &Option<Arc<ThrustCurve>>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        c.as_deref().serialize(s)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<Arc<ThrustCurve>>, D::Error> {
+        Ok(Option::<ThrustCurve>::deserialize(d)?.map(Arc::new))
+    }
+}
+
 #[cfg(feature = "serde")]
 fn is_captive(s: &Shoes) -> bool {
     *s == Shoes::CAPTIVE
@@ -458,11 +486,16 @@ pub struct Params {
     pub t_b: f64,
     /// `P_max`: plateau thrust, N. Must exceed `m_v g sin(theta_E)`. Default 7.0e4.
     pub p_max: f64,
-    /// A thrust curve in place of the ramp ([`ThrustCurve`]). `None` (default): the paper's
-    /// ramp `t_b`, `p_max`. With a curve `t_b` and `p_max` are not used (the sweep refuses
-    /// them set together with one). Absent from the JSON when `None`.
-    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
-    pub thrust_curve: Option<ThrustCurve>,
+    /// A thrust curve in place of the ramp ([`ThrustCurve`]), shared: cloning the parameters
+    /// clones the [`Arc`], not the points (`Some(curve.into())` makes one from a
+    /// `ThrustCurve`). `None` (default): the paper's ramp `t_b`, `p_max`. With a curve `t_b`
+    /// and `p_max` are not used (the sweep refuses them set together with one). In the JSON
+    /// the curve itself, `{ "points": [[t, P], ...] }`; absent when `None`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", with = "shared_curve")
+    )]
+    pub thrust_curve: Option<Arc<ThrustCurve>>,
     /// A factor on the thrust (the curve's or the ramp's), > 0, for dispersion studies.
     /// Default 1 (absent from the JSON then).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_one"))]

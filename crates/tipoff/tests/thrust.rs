@@ -50,7 +50,7 @@ fn ramp_curve_launch_is_the_ramp_launch() {
         ("Yao-Zhang", yao),
     ] {
         let curve = Params {
-            thrust_curve: Some(ThrustCurve::ramp(ramp.t_b, ramp.p_max, 5.0)),
+            thrust_curve: Some(ThrustCurve::ramp(ramp.t_b, ramp.p_max, 5.0).into()),
             ..ramp.clone()
         };
         let (a, b) = (run(&ramp), run(&curve));
@@ -89,9 +89,12 @@ fn curve_thrust_drives_the_full_pivot_term() {
         [1.0, 30000.0],
     ];
     let mut p = Params::case3().with_model(Model::YaoZhang, Rigid::True);
-    p.thrust_curve = Some(ThrustCurve {
-        points: pts.clone(),
-    });
+    p.thrust_curve = Some(
+        ThrustCurve {
+            points: pts.clone(),
+        }
+        .into(),
+    );
     p.solver.rtol = 1e-9;
     p.solver.atol = 1e-11;
     let s = run(&p);
@@ -145,9 +148,12 @@ fn curve_thrust_drives_the_full_pivot_term() {
 #[test]
 fn burnt_out_motor_coasts_off() {
     let p = Params {
-        thrust_curve: Some(ThrustCurve {
-            points: vec![[0.0, 0.0], [0.05, 90000.0], [0.3, 90000.0], [0.35, 0.0]],
-        }),
+        thrust_curve: Some(
+            ThrustCurve {
+                points: vec![[0.0, 0.0], [0.05, 90000.0], [0.3, 90000.0], [0.35, 0.0]],
+            }
+            .into(),
+        ),
         ..Params::case3()
     };
     let s = run(&p);

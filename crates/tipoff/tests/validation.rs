@@ -734,7 +734,7 @@ fn shoes_at_the_vehicle_ends_launch() {
 
 fn with_curve(points: Vec<[f64; 2]>) -> Params {
     Params {
-        thrust_curve: Some(tipoff::ThrustCurve { points }),
+        thrust_curve: Some(tipoff::ThrustCurve { points }.into()),
         ..Params::default()
     }
 }
