@@ -138,11 +138,259 @@ fn a_study_compares_motors_and_resumes_by_curve() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     assert_eq!(points(), 3);
+    // The records name the new curve by its hash; curves.json holds its points, once.
     let records = fs::read_to_string(dir.path().join("res/points.jsonl")).unwrap();
-    assert!(
-        records.contains("[1.5,61000.0]"),
-        "the records carry the new curve"
+    let curves = fs::read_to_string(dir.path().join("res/curves.json")).unwrap();
+    assert!(curves.contains("[1.5,61000.0]"), "{curves}");
+    assert!(!records.contains("61000"), "{records}");
+    let c: Json = serde_json::from_str(&curves).unwrap();
+    for line in records.lines() {
+        let r: Json = serde_json::from_str(line).unwrap();
+        match r["params"]["thrust_curve"].as_str() {
+            Some(h) => assert!(c["curves"][h]["points"].is_array(), "{h} in curves.json"),
+            None => assert_eq!(r["axes"]["motor"], "ramp"),
+        }
+    }
+}
+
+/// The two shipped synthetic motors: the same impulse (113130 N s) and point count (9), so
+/// the cell of before, `9 points, 113130 N s`, was the same for both.
+const PROGRESSIVE: &str = include_str!("../../../motors/progressive.eng");
+const REGRESSIVE: &str = include_str!("../../../motors/regressive.eng");
+
+/// A motor study of four points: the two shipped motors, the ramp, and `extra` sets.
+fn motor_study(dir: &std::path::Path, extra: &str) -> std::path::PathBuf {
+    write(dir, "m/progressive.eng", PROGRESSIVE);
+    write(dir, "m/regressive.eng", REGRESSIVE);
+    write(
+        dir,
+        "s/motors.toml",
+        &format!("[base]\n{SMALL}\n[[axis]]\nname = \"motor\"\nsets = [\n  {{ label = \"p\", thrust_curve = \"../m/progressive.eng\" }},\n  {{ label = \"r\", thrust_curve = \"../m/regressive.eng\" }},\n  {{ label = \"ramp\" }},\n{extra}]\n"),
+    )
+}
+
+fn run_ok(dir: &std::path::Path, args: &[&str]) -> String {
+    let o = sweep(dir, args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+    text(&o.stderr)
+}
+
+/// Each motor is named in the tables by its file and its curve's hash, the ramp's `t_b` and
+/// `p_max` empty on its rows (a curve replaces the ramp) and the ramp row's kept: the column
+/// set is the study's.
+#[test]
+fn the_tables_name_each_motor_by_file_and_hash() {
+    let dir = TempDir::new().unwrap();
+    let study = motor_study(dir.path(), "");
+    run_ok(
+        dir.path(),
+        &["run", study.to_str().unwrap(), "--out", "res", "--quiet"],
     );
+    let mut rows = csv_rows(&dir.path().join("res/table.csv"));
+    let header = rows.remove(0);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (curve, p_max, t_b) = (col("thrust_curve"), col("p_max"), col("t_b"));
+    let curves: Json =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("res/curves.json")).unwrap())
+            .unwrap();
+    let hashes: Vec<&String> = curves["curves"].as_object().unwrap().keys().collect();
+    assert_eq!(hashes.len(), 2, "{curves}");
+    for (row, file, hash) in [
+        (&rows[0], "../m/progressive.eng", hashes[0]),
+        (&rows[1], "../m/regressive.eng", hashes[1]),
+    ] {
+        // `sha256:` and the first 16 hex digits of the curve's reference in curves.json.
+        assert_eq!(row[curve], format!("{file} ({})", &hash[..23]));
+        assert_eq!((row[p_max].as_str(), row[t_b].as_str()), ("", ""));
+        assert_eq!(curves["curves"][hash]["file"], file);
+    }
+    assert_ne!(rows[0][curve], rows[1][curve]);
+    assert_eq!(
+        (
+            rows[2][curve].as_str(),
+            rows[2][p_max].as_str(),
+            rows[2][t_b].as_str()
+        ),
+        ("", "70000.0", "0.1")
+    );
+    let j: Json =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("res/table.json")).unwrap())
+            .unwrap();
+    assert_eq!(j["rows"][0]["thrust_curve"], rows[0][curve].as_str());
+    assert!(j["rows"][0]["p_max"].is_null());
+}
+
+fn csv_rows(path: &std::path::Path) -> Vec<Vec<String>> {
+    fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+/// A record's size does not grow with the curve: a 3,001-point static-fire curve gives a
+/// record of about the size of a ramp record of the same study.
+///
+/// The bound: both records are `ok` with the same keys, the same-length labels, keys and
+/// checksums; they differ in their numbers and in the curve's field. Every number is written
+/// in its shortest round-trip form, 1 to 24 characters (`-1.2345678901234567e-308`), so each
+/// of the N numbers of a record may differ by at most 23 characters; the curve's field
+/// `,"thrust_curve":"sha256:<64 hex>"` is 89 characters the ramp's parameters lack. So
+/// `len(curve record) <= len(ramp record) + 89 + 23 N` (~1.5 KB here), where a record that
+/// carried the points would add at least 3,001 x 10 characters (`[0.001,6e4],` is 12).
+#[test]
+fn a_record_does_not_grow_with_the_curve() {
+    let dir = TempDir::new().unwrap();
+    // 1 kHz over 3 s: 60 kN with a ripple, then burnout.
+    let mut csv = String::from("time_s,thrust_n\n");
+    for i in 0..=3000 {
+        let thrust = if i == 3000 {
+            0.0
+        } else {
+            60000.0 + f64::from(i % 7) * 100.0
+        };
+        csv.push_str(&format!("{},{thrust}\n", f64::from(i) / 1000.0));
+    }
+    write(dir.path(), "m/static_fire.csv", &csv);
+    let study = write(
+        dir.path(),
+        "s.toml",
+        &format!("[base]\n{SMALL}\n[[axis]]\nname = \"m\"\nsets = [\n  {{ label = \"c\", thrust_curve = \"m/static_fire.csv\" }},\n  {{ label = \"r\", p_max = 60000.0 }},\n]\n"),
+    );
+    run_ok(
+        dir.path(),
+        &["run", study.to_str().unwrap(), "--out", "res", "--quiet"],
+    );
+    let records = fs::read_to_string(dir.path().join("res/points.jsonl")).unwrap();
+    let lines: Vec<&str> = records.lines().collect();
+    assert_eq!(lines.len(), 2);
+    let by_label = |l: &str| {
+        *lines
+            .iter()
+            .find(|r| r.contains(&format!("\"m\":\"{l}\"")))
+            .unwrap()
+    };
+    let (curve, ramp) = (by_label("c"), by_label("r"));
+    let rec: Json = serde_json::from_str(curve).unwrap();
+    assert_eq!(rec["status"], "ok", "{curve}");
+    assert!(rec["params"]["thrust_curve"]
+        .as_str()
+        .unwrap()
+        .starts_with("sha256:"));
+    fn numbers(v: &Json) -> usize {
+        match v {
+            Json::Number(_) => 1,
+            Json::Array(a) => a.iter().map(numbers).sum(),
+            Json::Object(o) => o.values().map(numbers).sum(),
+            _ => 0,
+        }
+    }
+    let n = numbers(&rec);
+    let bound = ramp.len() + 89 + 23 * n;
+    assert!(
+        curve.len() <= bound,
+        "{} bytes against the ramp record's {} (bound {bound}, {n} numbers)",
+        curve.len(),
+        ramp.len()
+    );
+    // The points are in curves.json, once.
+    let curves = fs::read_to_string(dir.path().join("res/curves.json")).unwrap();
+    assert!(curves.len() > 3001 * 10, "{} bytes", curves.len());
+    assert_eq!(curves.matches("[2.999,").count(), 1);
+}
+
+/// A motor study gives the same bytes whole, resumed after a partial run, on two threads,
+/// and sharded then merged: tables and curves.json.
+#[test]
+fn resume_and_merge_of_a_motor_study_are_byte_identical() {
+    let dir = TempDir::new().unwrap();
+    let extra = "  { label = \"rs\", thrust_curve = \"../m/regressive.eng\", rail_stop = true },\n";
+    let study = motor_study(dir.path(), extra);
+    let st = study.to_str().unwrap();
+    run_ok(
+        dir.path(),
+        &["run", st, "--out", "whole", "--quiet", "--jobs", "1"],
+    );
+    let files = ["table.csv", "table.json", "curves.json"];
+    let read = |d: &str, f: &str| fs::read(dir.path().join(d).join(f)).unwrap();
+    // Resumed: the first record kept, the rest launched again, on two threads.
+    run_ok(
+        dir.path(),
+        &["run", st, "--out", "resumed", "--quiet", "--jobs", "2"],
+    );
+    let points = dir.path().join("resumed/points.jsonl");
+    let first = fs::read_to_string(&points)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    fs::write(&points, format!("{first}\n")).unwrap();
+    for f in ["table.csv", "table.json", "curves.json"] {
+        fs::remove_file(dir.path().join("resumed").join(f)).unwrap();
+    }
+    let e = run_ok(dir.path(), &["run", st, "--out", "resumed", "--jobs", "2"]);
+    assert!(e.contains("1 already done, 3 to run"), "{e}");
+    // Sharded: two shards, then the merge.
+    for k in ["0/2", "1/2"] {
+        run_ok(
+            dir.path(),
+            &["run", st, "--out", "sharded", "--quiet", "--shard", k],
+        );
+    }
+    run_ok(dir.path(), &["merge", st, "--out", "sharded", "--quiet"]);
+    for d in ["resumed", "sharded"] {
+        for f in files {
+            assert!(
+                read("whole", f) == read(d, f),
+                "{d}/{f} differs from whole/{f}"
+            );
+        }
+    }
+}
+
+/// A record whose curve hash the study does not resolve (edited, its checksum removed so
+/// that it reads as an earlier build's) is refused: dropped, said so, its point run again,
+/// the tables those of an untouched run.
+#[test]
+fn a_tampered_curve_hash_is_refused() {
+    let dir = TempDir::new().unwrap();
+    let study = motor_study(dir.path(), "");
+    let st = study.to_str().unwrap();
+    run_ok(dir.path(), &["run", st, "--out", "res", "--quiet"]);
+    let table = fs::read(dir.path().join("res/table.csv")).unwrap();
+    let points = dir.path().join("res/points.jsonl");
+    let records = fs::read_to_string(&points).unwrap();
+    let mut edited = String::new();
+    let mut tampered = 0;
+    for line in records.lines() {
+        let mut r: Json = serde_json::from_str(line).unwrap();
+        if let Some(h) = r["params"]["thrust_curve"].as_str().map(String::from) {
+            if tampered == 0 {
+                // Another curve's hash: the last hex digit changed.
+                let last = if h.ends_with('0') { "1" } else { "0" };
+                let forged = format!("{}{last}", &h[..h.len() - 1]);
+                let params = r["params"].to_string().replace(&h, &forged);
+                r["params"] = serde_json::from_str(&params).unwrap();
+                r.as_object_mut().unwrap().remove("sum");
+                tampered += 1;
+            }
+        }
+        edited.push_str(&format!("{r}\n"));
+    }
+    assert_eq!(tampered, 1);
+    fs::write(&points, edited).unwrap();
+    let e = run_ok(dir.path(), &["run", st, "--out", "res"]);
+    assert!(
+        e.contains("1 record(s) read back") && e.contains("is not a curve of this study"),
+        "{e}"
+    );
+    assert!(e.contains("2 already done, 1 to run"), "{e}");
+    assert!(fs::read(dir.path().join("res/table.csv")).unwrap() == table);
+    let run: Json =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("res/run.json")).unwrap())
+            .unwrap();
+    assert_eq!(run["rejected_records"], 1, "{run}");
 }
 
 /// Exit 2, naming the TOML file, the key, the motor file and its line.

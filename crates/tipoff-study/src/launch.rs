@@ -526,7 +526,7 @@ fn history_json(input: &LaunchInput, sol: &Solution, rows: &[Vec<Cell>]) -> Json
             "columns": column_list,
             "event_columns": event_columns,
         },
-        "params": overrides::to_json(&input.params),
+        "params": overrides::inline_json(&input.params),
         "derived": record::derived(&input.params),
         "summary": sol.summary,
         "motor": input.motor.as_ref().map(|m| motor_json(m, &input.params, sol.summary.t_r)),

@@ -59,6 +59,7 @@ pub mod alternatives;
 pub mod atomic;
 mod axis;
 pub mod cell;
+pub mod curves;
 mod design;
 mod digest;
 pub mod error;

@@ -13,16 +13,20 @@
 //! times not increasing, fewer than two points; and, in the table naming the file, `p_max` or
 //! `t_b` (they describe the ramp a curve replaces); a file that is not a regular file (a FIFO,
 //! a device such as `/dev/zero` behind a symlink: [`crate::input`]), larger than
-//! [`MAX_MOTOR_BYTES`] or with more than [`MAX_MOTOR_POINTS`] points. The resolved table holds the curve itself
-//! (`thrust_curve = { points = [[t, P], ...] }`), so the parameters' JSON, and with it a
-//! sweep's resume key, changes when the file's curve does. The thrust factor
+//! [`MAX_MOTOR_BYTES`] or with more than [`MAX_MOTOR_POINTS`] points. The curve is read once
+//! and shared ([`crate::curves`]): the resolved table holds its reference
+//! (`thrust_curve = "sha256:<64 hex>"`, the hash of the points), so the parameters' JSON, and
+//! with it a sweep's resume key, changes when the file's curve does, and not when only its
+//! comments do. The thrust factor
 //! `thrust_scale` and the rail stop `rail_stop` are ordinary parameters
 //! (`tipoff::Params`).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use tipoff::{ParamError, Params, ThrustCurve};
 
+use crate::curves::{self, Curve};
 use crate::error::StudyError;
 use crate::text::join;
 
@@ -34,8 +38,9 @@ pub const KEY: &str = "thrust_curve";
 pub const MAX_MOTOR_BYTES: u64 = 1 << 20;
 
 /// The most points a motor curve may have: 10,000 (a 3,001-point static-fire curve, sampled
-/// at 1 kHz over 3 s, is the largest realistic one). Every point of a study carries the curve
-/// in its parameters, so the cap bounds what a study holds per point.
+/// at 1 kHz over 3 s, is the largest realistic one). The points of a study share one copy of
+/// the curve ([`crate::curves`]), so the cap bounds the work of a launch's thrust (its
+/// kinematics walk the pieces) and the size of `curves.json`, 160 KB of points at most.
 pub const MAX_MOTOR_POINTS: usize = 10_000;
 
 /// The RASP header of an `.eng` file.
@@ -68,8 +73,10 @@ pub struct Motor {
     pub sha256: String,
     /// The `.eng` header (`None` for `.csv`).
     pub header: Option<EngHeader>,
-    /// The curve, `(0, 0)` first.
-    pub curve: ThrustCurve,
+    /// The curve, `(0, 0)` first, shared ([`crate::curves::share`]).
+    pub curve: Arc<ThrustCurve>,
+    /// Its reference ([`crate::curves::content_reference`]).
+    pub reference: String,
     /// The file's line (from 1) of each point; 0 for an inserted `(0, 0)`.
     pub lines: Vec<usize>,
 }
@@ -282,14 +289,28 @@ pub fn load(given: &str, dir: &Path) -> Result<Motor, String> {
     let text = String::from_utf8_lossy(&bytes);
     let (header, points, lines) =
         parse(&text, eng).map_err(|e| located(&path, e.line, &e.reason))?;
+    let (reference, curve) = curves::share(Arc::new(ThrustCurve { points }));
     Ok(Motor {
         given: given.to_string(),
         path,
         sha256: crate::digest::sha256_hex(&bytes),
         header,
-        curve: ThrustCurve { points },
+        curve,
+        reference,
         lines,
     })
+}
+
+impl Motor {
+    /// The study's record of this motor's curve: reference, file as given, its bytes' hash.
+    pub fn as_curve(&self) -> Curve {
+        Curve {
+            reference: self.reference.clone(),
+            file: self.given.clone(),
+            file_sha256: self.sha256.clone(),
+            curve: Arc::clone(&self.curve),
+        }
+    }
 }
 
 /// `file line N: reason` (or `file: reason` for line 0).
@@ -301,8 +322,9 @@ fn located(path: &Path, line: usize, reason: &str) -> String {
     }
 }
 
-/// Replace `thrust_curve = "FILE"` in an override table by the curve it names (files relative
-/// to `dir`); `prefix` is the table's dotted location. Refuses `p_max`/`t_b` beside it.
+/// Replace `thrust_curve = "FILE"` in an override table by the reference of the curve it
+/// names (files relative to `dir`; the curve shared, [`crate::curves`]); `prefix` is the
+/// table's dotted location. Refuses `p_max`/`t_b` beside it.
 /// Returns the motor, if the table names one.
 pub fn resolve_table(
     table: &mut toml::Table,
@@ -325,33 +347,30 @@ pub fn resolve_table(
         }
     }
     let motor = load(given, dir).map_err(|e| (key.clone(), e))?;
-    table.insert(KEY.into(), inline(&motor.curve));
+    table.insert(KEY.into(), toml::Value::String(motor.reference.clone()));
     Ok(Some(motor))
-}
-
-/// The curve as the TOML table the solver's serde form reads.
-fn inline(c: &ThrustCurve) -> toml::Value {
-    let pts = c
-        .points
-        .iter()
-        .map(|&[t, f]| toml::Value::Array(vec![toml::Value::Float(t), toml::Value::Float(f)]))
-        .collect();
-    let mut t = toml::Table::new();
-    t.insert("points".into(), toml::Value::Array(pts));
-    toml::Value::Table(t)
 }
 
 /// Resolve the motor files of a study: `[base]` and every categorical set (relative to the
 /// study file's directory). A curve and the ramp's `p_max`/`t_b` may not meet in one point:
-/// refused between `[base]` and a set, and for an axis over `p_max` or `t_b`.
+/// refused between `[base]` and a set, and for an axis over `p_max` or `t_b`. Returns the
+/// study's curves, each once, in file order (the first file that gives a curve names it).
 pub fn resolve_study<'a>(
     path: &Path,
     base: &mut toml::Table,
     axes: impl IntoIterator<Item = (Option<&'a str>, Option<&'a mut Vec<toml::Table>>)>,
-) -> Result<(), StudyError> {
+) -> Result<Vec<Curve>, StudyError> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let key_err = |(k, r): (String, String)| StudyError::key(path, k, r);
-    let base_motor = resolve_table(base, dir, "base").map_err(key_err)?.is_some();
+    let mut curves: Vec<Curve> = Vec::new();
+    let mut keep = |m: Option<Motor>| {
+        let Some(m) = m else { return false };
+        if !curves.iter().any(|c| c.reference == m.reference) {
+            curves.push(m.as_curve());
+        }
+        true
+    };
+    let base_motor = keep(resolve_table(base, dir, "base").map_err(key_err)?);
     let base_ramp = ["p_max", "t_b"].into_iter().find(|k| base.contains_key(*k));
     let mut any_motor = base_motor;
     let mut ramp_axes = Vec::new();
@@ -361,7 +380,7 @@ pub fn resolve_study<'a>(
         }
         for (s, set) in sets.into_iter().flatten().enumerate() {
             let prefix = format!("axis[{a}].sets[{s}]");
-            let has = resolve_table(set, dir, &prefix).map_err(key_err)?.is_some();
+            let has = keep(resolve_table(set, dir, &prefix).map_err(key_err)?);
             any_motor |= has;
             let ramp = ["p_max", "t_b"].into_iter().find(|k| set.contains_key(*k));
             if let (true, Some(r)) = (base_motor, ramp) {
@@ -375,7 +394,7 @@ pub fn resolve_study<'a>(
     if let (true, Some((a, p))) = (any_motor, ramp_axes.first()) {
         return Err(StudyError::key(path, format!("axis[{a}].param"), format!("`{p}` describes the thrust ramp, and the study sets a `thrust_curve`: vary `thrust_scale` instead")));
     }
-    Ok(())
+    Ok(curves)
 }
 
 /// A [`ParamError`] on `thrust_curve` told in the motor file's lines (`point i` becomes its
@@ -509,9 +528,10 @@ mod tests {
             path: "m.eng".into(),
             sha256: String::new(),
             header: parse("M 1 1 0 2 3 x\n0 100\n1 100\n", true).unwrap().0,
-            curve: ThrustCurve {
+            curve: Arc::new(ThrustCurve {
                 points: vec![[0.0, 100.0], [1.0, 100.0]],
-            },
+            }),
+            reference: String::new(),
             lines: vec![2, 3],
         };
         assert_eq!(propellant_burnt(&m, 0.5), Some((1.0, 2.0)));

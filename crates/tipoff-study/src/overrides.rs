@@ -12,14 +12,19 @@
 //!
 //! The table is merged into the JSON form of the current parameters and deserialised back, so
 //! the solver's own serde definitions decide what a field accepts; unknown keys and wrong types
-//! are reported with the dotted key, unknown keys with the nearest valid name.
+//! are reported with the dotted key, unknown keys with the nearest valid name. In that JSON
+//! form ([`to_json`]) a thrust curve is its reference (`"sha256:<64 hex>"`, module
+//! [`crate::curves`]), resolved to the shared curve when the parameters are read back
+//! ([`from_json`]): the points are never copied per point.
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
+use serde::Deserialize;
 use serde_json::{Map, Value as Json};
-use tipoff::{Model, Params, Rigid};
+use tipoff::{Model, Params, Rigid, ThrustCurve};
 
 use crate::alternatives::{self, Alternative};
+use crate::curves::{self, Curve};
 use crate::text::{excerpt, join, num};
 
 /// Preset key: one of the paper's models.
@@ -45,9 +50,75 @@ impl KeyError {
     }
 }
 
-/// The JSON object form of a parameter set (field order as in the struct).
+/// The JSON object form of a parameter set (field order as in the struct), the thrust curve
+/// as its reference ([`crate::curves`]): what override tables are merged into and every
+/// table, record and hash of the engine reads.
 pub fn to_json(p: &Params) -> Json {
+    let Some(c) = &p.thrust_curve else {
+        return inline_json(p);
+    };
+    let mut j = inline_json(&without_points(p));
+    j[crate::motor::KEY] = Json::String(curves::reference(c));
+    j
+}
+
+/// The solver's own JSON of a parameter set: the thrust curve's points inline (what a launch
+/// file may give and `sweep launch` writes).
+pub(crate) fn inline_json(p: &Params) -> Json {
     serde_json::to_value(p).expect("Params serialises to JSON")
+}
+
+/// The canonical JSON of a point's parameters (a record's `params`, hashed into its resume
+/// key): the solver's serde form, byte for byte, with the thrust curve as its reference.
+pub(crate) fn canonical(p: &Params) -> String {
+    let Some(c) = &p.thrust_curve else {
+        return serde_json::to_string(p).expect("Params serialises");
+    };
+    let text = serde_json::to_string(&without_points(p)).expect("Params serialises");
+    let placeholder = format!("\"{}\":{{\"points\":[]}}", crate::motor::KEY);
+    let reference = format!("\"{}\":\"{}\"", crate::motor::KEY, curves::reference(c));
+    debug_assert_eq!(text.matches(&placeholder).count(), 1);
+    text.replacen(&placeholder, &reference, 1)
+}
+
+/// `p` with an empty curve in place of its curve: the JSON of the other fields, the curve's
+/// key in its place, without serialising the points.
+fn without_points(p: &Params) -> Params {
+    static EMPTY: OnceLock<Arc<ThrustCurve>> = OnceLock::new();
+    let empty = EMPTY.get_or_init(|| Arc::new(ThrustCurve { points: Vec::new() }));
+    Params {
+        thrust_curve: Some(Arc::clone(empty)),
+        ..p.clone()
+    }
+}
+
+/// Take a curve reference out of the JSON form of parameters (so that the solver's serde
+/// form reads the rest): the shared curve it names, or an error naming the key if this
+/// process has read no such curve. `None` if the JSON holds no reference.
+fn detach_curve(json: &mut Json, prefix: &str) -> Result<Option<Arc<ThrustCurve>>, KeyError> {
+    let key = crate::motor::KEY;
+    let Some(Json::String(r)) = json.get(key) else {
+        return Ok(None);
+    };
+    let Some(c) = curves::get(r) else {
+        return Err(KeyError::new(
+            join(prefix, key),
+            format!("`{r}` is not a thrust curve this study has read (a curve is named by a motor file, `thrust_curve = \"NAME.eng\"`)"),
+        ));
+    };
+    if let Some(o) = json.as_object_mut() {
+        o.insert(key.into(), Json::Null);
+    }
+    Ok(Some(c))
+}
+
+/// Put a detached curve back ([`detach_curve`]), or share an inline one read by serde.
+fn attach_curve(p: &mut Params, detached: Option<Arc<ThrustCurve>>) {
+    if detached.is_some() {
+        p.thrust_curve = detached;
+    } else if let Some(c) = p.thrust_curve.take() {
+        p.thrust_curve = Some(curves::share(c).1);
+    }
 }
 
 /// The parameters the solver leaves out of its JSON while they hold their defaults (so that
@@ -148,10 +219,11 @@ fn with_optional(obj: &mut Map<String, Json>) {
     }
 }
 
-/// The JSON object form of a parameter set with every parameter present: the
-/// [`optional_defaults`] it leaves out added at their defaults (last, in their order).
+/// The solver's JSON of a parameter set ([`inline_json`], the curve's points inline) with
+/// every parameter present: the [`optional_defaults`] it leaves out added at their defaults
+/// (last, in their order).
 pub(crate) fn full_json(p: &Params) -> Json {
-    let mut j = to_json(p);
+    let mut j = inline_json(p);
     with_optional(j.as_object_mut().expect("Params is a JSON object"));
     j
 }
@@ -183,11 +255,13 @@ pub(crate) fn shoes_text(s: &tipoff::Shoes) -> String {
 }
 
 /// The JSON of a parameter set for tables: every optional parameter present, the thrust
-/// curve as one value (`null`, or `"<n> points, <impulse> N s"`), the shoes as one word
-/// ([`shoes_text`]), so that every point of a study has the same quantities.
+/// curve as one value (`null`, or its motor file and short reference among the study's
+/// `curves`, `motors/NAME.eng (sha256:0123456789abcdef)`, [`crate::curves::label_of`]), the
+/// ramp's `t_b` and `p_max` `null` (an empty cell) where a curve replaces the ramp, the shoes
+/// as one word ([`shoes_text`]), so that every point of a study has the same quantities.
 /// The optional parameters come last, in the order of [`optional_defaults`], at every point
 /// (the optional `solver.*` ones last in `solver`).
-pub(crate) fn table_json(p: &Params) -> Json {
+pub(crate) fn table_json(p: &Params, curves: &[Curve]) -> Json {
     let mut j = to_json(p);
     let obj = j.as_object_mut().expect("Params is a JSON object");
     for (k, default) in optional_defaults() {
@@ -197,8 +271,11 @@ pub(crate) fn table_json(p: &Params) -> Json {
     if let Some(c) = &p.thrust_curve {
         obj.insert(
             crate::motor::KEY.into(),
-            Json::from(format!("{} points, {} N s", c.points.len(), c.impulse())),
+            Json::from(curves::label_of(c, curves)),
         );
+        for ramp in ["t_b", "p_max"] {
+            obj.insert(ramp.into(), Json::Null);
+        }
     }
     obj.insert(SHOES_KEY.into(), Json::from(shoes_text(&p.shoes)));
     if let Some(Json::Object(s)) = obj.get_mut("solver") {
@@ -389,7 +466,12 @@ fn merge(
         }
         let key = join(prefix, k);
         if top && k == crate::motor::KEY {
-            // A motor file's curve, resolved by `motor::resolve_table`, replaces any curve.
+            // A motor file's curve, resolved by `motor::resolve_table` to its reference,
+            // replaces any curve.
+            if let Some(r) = v.as_str().filter(|r| curves::get(r).is_some()) {
+                obj.insert(k.clone(), Json::from(r));
+                continue;
+            }
             if v.is_str() {
                 return Err(KeyError::new(
                     &key,
@@ -713,13 +795,26 @@ pub(crate) fn pending_json(base: &Params, table: &toml::Table) -> Json {
 }
 
 /// Deserialise parameters from JSON, naming the failing key; pending alternative inputs are
-/// converted first ([`finish`]).
+/// converted first ([`finish`]), a curve reference is resolved to the shared curve and an
+/// inline curve shared ([`crate::curves`]).
 pub(crate) fn from_json(mut v: Json, prefix: &str) -> Result<Params, KeyError> {
     finish(&mut v)?;
-    serde_path_to_error::deserialize::<_, Params>(v).map_err(|e| {
-        let path = e.path().to_string();
-        KeyError::new(join(prefix, &path), e.into_inner().to_string())
-    })
+    let curve = detach_curve(&mut v, prefix)?;
+    let mut p = match Params::deserialize(&v) {
+        Ok(p) => p,
+        Err(_) => serde_path_to_error::deserialize::<_, Params>(v).map_err(|e| {
+            let path = e.path().to_string();
+            KeyError::new(join(prefix, &path), e.into_inner().to_string())
+        })?,
+    };
+    attach_curve(&mut p, curve);
+    Ok(p)
+}
+
+/// Whether the JSON form of parameters reads back as parameters (pending alternatives
+/// converted, [`finish`]): the cheap check before [`from_json`]'s error path.
+pub(crate) fn reads_back(mut v: Json) -> bool {
+    finish(&mut v).is_ok() && detach_curve(&mut v, "").is_ok() && Params::deserialize(&v).is_ok()
 }
 
 /// Apply an override table: presets first, then every other key. `prefix` is the table's
@@ -995,13 +1090,16 @@ mod tests {
         );
         assert_eq!(default_at("solver.max_events"), Some(&Json::from(1000)));
         // Tables: the shoes as one cell, the optional solver options last in `solver`.
-        let j = table_json(&Params {
-            shoes: Shoes {
-                rear: ShoeKind::Resting,
-                front: ShoeKind::Captive,
+        let j = table_json(
+            &Params {
+                shoes: Shoes {
+                    rear: ShoeKind::Resting,
+                    front: ShoeKind::Captive,
+                },
+                ..Params::default()
             },
-            ..Params::default()
-        });
+            &[],
+        );
         assert_eq!(j["shoes"], "rear:resting front:captive");
         let solver: Vec<&String> = j["solver"].as_object().unwrap().keys().collect();
         assert_eq!(solver[solver.len() - 2..], ["max_events", "chatter_speed"]);

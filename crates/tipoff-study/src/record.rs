@@ -401,12 +401,57 @@ pub fn recheck(rec: &PointRecord, plan: &Plan) -> Option<String> {
     None
 }
 
-/// Records read back that fail [`recheck`]: how many, and the first one's reason.
+/// Why a record read back does not hold its point's thrust curve, if it does not: its
+/// `params.thrust_curve` must be the reference ([`crate::curves`]) of the curve the study
+/// gives point `index` (or absent, for a point without one). A reference the study does not
+/// resolve -- an edited one, or one of another study's curve -- is refused, naming it. Free
+/// for a study without curves (nothing is parsed).
+pub fn curve_mismatch(rec: &PointRecord, plan: &Plan) -> Option<String> {
+    if plan.curves.is_empty() {
+        return None;
+    }
+    #[derive(Deserialize)]
+    struct CurveOnly {
+        #[serde(default)]
+        thrust_curve: Option<Json>,
+    }
+    let found = match serde_json::from_str::<CurveOnly>(rec.params.get()) {
+        Ok(c) => c.thrust_curve.unwrap_or(Json::Null),
+        Err(e) => return Some(format!("its params are not a parameter set ({e})")),
+    };
+    let expected = plan
+        .points
+        .get(rec.index)
+        .and_then(|p| p.params.thrust_curve.as_ref())
+        .map(crate::curves::reference);
+    match (&found, &expected) {
+        (Json::Null, None) => None,
+        (Json::String(r), Some(e)) if r == e => None,
+        (Json::String(r), _) if !plan.curves.iter().any(|c| &c.reference == r) => Some(format!(
+            "its thrust_curve `{}` is not a curve of this study (its curves: {})",
+            crate::text::excerpt(r),
+            plan.curves
+                .iter()
+                .map(|c| c.label())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        _ => Some(format!(
+            "its thrust_curve {} is not point {}'s ({})",
+            crate::text::excerpt(&found.to_string()),
+            rec.index,
+            expected.as_deref().unwrap_or("none")
+        )),
+    }
+}
+
+/// Records read back that fail [`curve_mismatch`] or [`recheck`]: how many, and the first
+/// one's reason.
 #[derive(Clone, Debug, Default)]
 pub struct Rejected {
-    /// Whether records are re-checked at all: only those of the tipoff solver
-    /// ([`solver_id`]), whose regime the checks are; another evaluator's outputs follow its
-    /// own rules.
+    /// Whether records are re-checked against the model's rules ([`recheck`]): only those of
+    /// the tipoff solver ([`solver_id`]), whose regime the checks are; another evaluator's
+    /// outputs follow its own rules. The thrust curve ([`curve_mismatch`]) is checked always.
     pub checking: bool,
     /// How many.
     pub count: usize,
@@ -423,12 +468,12 @@ impl Rejected {
         }
     }
 
-    /// Whether `rec` passes [`recheck`] (always, when not `checking`); counted here if not.
+    /// Whether `rec` holds its point's curve ([`curve_mismatch`]) and passes [`recheck`]
+    /// (always, when not `checking`); counted here if not.
     pub fn passes(&mut self, rec: &PointRecord, plan: &Plan) -> bool {
-        if !self.checking {
-            return true;
-        }
-        let Some(why) = recheck(rec, plan) else {
+        let why = curve_mismatch(rec, plan)
+            .or_else(|| self.checking.then(|| recheck(rec, plan)).flatten());
+        let Some(why) = why else {
             return true;
         };
         self.count += 1;

@@ -98,6 +98,8 @@ pub fn run_with<E: Evaluate + ?Sized>(
     let run = PartRun::start(plan, opts, part, evaluator);
     run.clear()?;
     let mut found = run.resume()?;
+    // The records resumed are this plan's: its curves are the directory's.
+    files::write_curves(dir, plan)?;
     let work = run.work(&found.records)?;
     let meta = run.meta(&found, &work);
     if opts.verbose {

@@ -1,13 +1,15 @@
 //! The files of a results directory: the run loop's own (`points.jsonl`, `run.json`, the
-//! shards'), and those of the writers it calls, each asked for its own list (the tables
+//! shards', `curves.json`), and those of the writers it calls, each asked for its own list (the tables
 //! [`crate::table::files`], the exporters [`crate::export::files`]). What `--force` deletes and
 //! what a killed run may have left half-written follow from these lists.
 
 use std::path::Path;
 
 use super::shard;
-use crate::atomic::{is_temporary, remove_if_exists};
+use crate::atomic::{is_temporary, remove_if_exists, write_atomic};
+use crate::curves::{self, CURVES_FILE};
 use crate::error::RunError;
+use crate::study::Plan;
 use crate::{export, table};
 
 /// The record file.
@@ -15,14 +17,31 @@ pub const POINTS_FILE: &str = "points.jsonl";
 /// The run-specific metadata (dates, wall times, threads).
 pub const RUN_FILE: &str = "run.json";
 
-/// The files a run writes: records, run metadata, and every file the table writer and the
-/// exporters may write.
+/// The files a run writes: records, run metadata, the curves the records reference, and
+/// every file the table writer and the exporters may write.
 pub fn results_files() -> impl Iterator<Item = String> {
-    [POINTS_FILE, RUN_FILE]
+    [POINTS_FILE, RUN_FILE, CURVES_FILE]
         .into_iter()
         .map(String::from)
         .chain(table::files())
         .chain(export::files().map(String::from))
+}
+
+/// `curves.json` ([`crate::curves::file_bytes`]): the plan's thrust curves, once each, which
+/// its records reference (`"thrust_curve": "sha256:..."`); written before any record (so a
+/// killed run's records resolve too) by a run, a shard, a merge and a search, the same bytes
+/// for every part of one plan (an atomic replacement, so shards may write it at once).
+/// Deleted for a plan without curves, so that it never describes another study's records.
+pub(super) fn write_curves(dir: &Path, plan: &Plan) -> Result<(), RunError> {
+    let path = dir.join(CURVES_FILE);
+    if plan.curves.is_empty() {
+        return remove_if_exists(&path);
+    }
+    let bytes = curves::file_bytes(&plan.curves);
+    if std::fs::read(&path).is_ok_and(|old| old == bytes) {
+        return Ok(());
+    }
+    write_atomic(&path, &bytes)
 }
 
 /// `--force`: delete every file a run writes, the shards' included.
@@ -69,6 +88,7 @@ mod tests {
         for f in [
             "points.jsonl",
             "run.json",
+            "curves.json",
             "table.csv",
             "table.json",
             "theta_deg.csv",
@@ -82,7 +102,7 @@ mod tests {
         }
         assert_eq!(
             files.len(),
-            2 + 2 + crate::outputs::CATALOG.len() + 4,
+            3 + 2 + crate::outputs::CATALOG.len() + 4,
             "{files:?}"
         );
     }

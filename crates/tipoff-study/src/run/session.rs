@@ -74,6 +74,7 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
         let checking = evaluator.id() == record::solver_id();
         let (records, rejected, quarantined) =
             read_records(plan, &points_path, checking, opts.quarantine)?;
+        files::write_curves(dir, plan)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(opts.jobs)
             .build()?;

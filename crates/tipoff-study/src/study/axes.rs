@@ -2,7 +2,6 @@
 //! checked on `[base]`), or a parameter axis (a `Params` field, the `model` preset, or a
 //! derived ratio) with its values type-checked, and the fields each axis sets.
 
-use serde::Deserialize;
 use serde_json::Value as Json;
 use tipoff::Params;
 
@@ -260,8 +259,7 @@ impl Builder<'_> {
     ) -> Result<toml::Value, StudyError> {
         let mut j = base_json.clone();
         overrides::set_path(&mut j, p, v, key).map_err(|e| self.key_err(e))?;
-        let finished = overrides::finish(&mut j).is_ok();
-        if !finished || Params::deserialize(&j).is_err() {
+        if !overrides::reads_back(j) {
             let mut check = base.clone();
             overrides::apply_value(&mut check, p, v, key).map_err(|e| self.key_err(e))?;
         }

@@ -67,14 +67,16 @@ impl Plan {
             }
         };
         let mut file = file;
-        crate::motor::resolve_study(
+        let curves = crate::motor::resolve_study(
             path,
             &mut file.base,
             file.axis
                 .iter_mut()
                 .map(|a| (a.param.as_deref(), a.sets.as_mut())),
         )?;
-        Builder { path }.build(file, text)
+        let mut plan = Builder { path }.build(file, text)?;
+        plan.curves = curves;
+        Ok(plan)
     }
 }
 
@@ -170,6 +172,7 @@ impl Builder<'_> {
             sampling,
             limits,
             optimization: None,
+            curves: Vec::new(),
             points,
         })
     }

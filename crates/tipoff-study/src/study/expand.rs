@@ -4,7 +4,6 @@
 //! (`rho_g A_g = m_v / (M_r L_g)`, `E_g I_g = E_v I_v / R_r`, from the point's own `m_v`,
 //! `L_g`, `E_v I_v`); and the hashes that identify the plan and what may resume it.
 
-use serde::Deserialize;
 use serde_json::Value as Json;
 use sha2::{Digest, Sha256};
 use tipoff::Params;
@@ -54,7 +53,8 @@ impl Builder<'_> {
             grid_coords(grid, e.dims, &mut coords);
             let sampled = e.sampling.map(|sm| (sm, draws[row].as_slice()));
             let params = self.resolve(e, &base_json, &coords, sampled)?;
-            let params_json = serde_json::to_string(&params).expect("Params serialises");
+            // The solver's JSON, the thrust curve as its reference (`crate::curves`).
+            let params_json = overrides::canonical(&params);
             let params_sha256 = sha256_hex(params_json.as_bytes());
             plan_hasher.update(params_sha256.as_bytes());
             // The parameters' rules, then (resting shoes) the rule of the static start:
@@ -137,11 +137,7 @@ impl Builder<'_> {
                 }
             }
         }
-        overrides::finish(&mut json).map_err(|e| self.key_err(e))?;
-        let mut p = match Params::deserialize(&json) {
-            Ok(p) => p,
-            Err(_) => overrides::from_json(json, "").map_err(|e| self.key_err(e))?,
-        };
+        let mut p = overrides::from_json(json, "").map_err(|e| self.key_err(e))?;
         if couplings.r1_d == R1Coupling::FollowsD {
             p.r1_d = base.r1_d * (p.d / base.d);
         }

@@ -25,7 +25,8 @@ pub struct Point {
     pub coords: Vec<usize>,
     /// The resolved parameters.
     pub params: Params,
-    /// Their canonical JSON.
+    /// Their canonical JSON: the solver's serde form, a thrust curve as its reference
+    /// (`"thrust_curve": "sha256:<64 hex>"`, module [`crate::curves`]).
     pub params_json: String,
     /// SHA-256 of `params_json` (hex): the input of the plan hash and the point key.
     pub params_sha256: String,
@@ -89,6 +90,10 @@ pub struct Plan {
     /// (`sweep check` validates them); the designs a search proposes are
     /// [`Plan::design`]'s.
     pub optimization: Option<Optimization>,
+    /// The thrust curves of the motor files the study names, each once, in file order: what
+    /// the points' parameters share, the tables name (`file (sha256:...)`) and a run writes
+    /// to `curves.json` (module [`crate::curves`]).
+    pub curves: Vec<crate::curves::Curve>,
     /// Every point, in grid order (the sample rows of a grid point together).
     pub points: Vec<Point>,
 }

@@ -256,6 +256,7 @@ impl Plan {
                         sampling: sampling.cloned(),
                         limits: Vec::new(),
                         optimization: self.optimization.clone(),
+                        curves: self.curves.clone(),
                         points,
                     }
                 }),

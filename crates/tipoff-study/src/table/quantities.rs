@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use serde_json::{Map, Value as Json};
 use tipoff::Params;
 
+use crate::curves::Curve;
 use crate::overrides::to_json;
 use crate::record;
 use crate::study::Plan;
@@ -16,12 +17,13 @@ use crate::text::join;
 /// it sets one.
 #[cfg(test)]
 pub(super) fn quantities(p: &Params) -> Vec<(String, Json)> {
-    quantities_as(p, crate::overrides::has_optional(p))
+    quantities_as(p, crate::overrides::has_optional(p), &[])
 }
 
 /// The quantities of `p` (module docs), with the optional parameters (thrust curve, ...) when `full`
-/// (`overrides::table_json`); a study has them at every point if it has them at one.
-pub(super) fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
+/// (`overrides::table_json`, a curve named among the study's `curves`); a study has them at
+/// every point if it has them at one.
+pub(super) fn quantities_as(p: &Params, full: bool, curves: &[Curve]) -> Vec<(String, Json)> {
     fn walk(prefix: &str, v: &Json, d: &Map<String, Json>, out: &mut Vec<(String, Json)>) {
         for (k, x) in v.as_object().expect("object") {
             let name = join(prefix, k);
@@ -36,7 +38,7 @@ pub(super) fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
     }
     let d = record::derived(p);
     let mut out = Vec::new();
-    walk("", &params_json(p, full), &d, &mut out);
+    walk("", &params_json(p, full, curves), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push((k.to_string(), d[k].clone()));
     }
@@ -44,16 +46,16 @@ pub(super) fn quantities_as(p: &Params, full: bool) -> Vec<(String, Json)> {
 }
 
 /// The JSON of a point's parameters the quantities walk (with the optional ones if `full`).
-fn params_json(p: &Params, full: bool) -> Json {
+fn params_json(p: &Params, full: bool, curves: &[Curve]) -> Json {
     if full {
-        crate::overrides::table_json(p)
+        crate::overrides::table_json(p, curves)
     } else {
         to_json(p)
     }
 }
 
 /// The values of [`quantities_as`], without the names (same order).
-pub(super) fn quantity_values(p: &Params, full: bool) -> Vec<Json> {
+pub(super) fn quantity_values(p: &Params, full: bool, curves: &[Curve]) -> Vec<Json> {
     fn walk(top: bool, v: &Json, d: &Map<String, Json>, out: &mut Vec<Json>) {
         for (k, x) in v.as_object().expect("object") {
             if x.is_object() {
@@ -67,7 +69,7 @@ pub(super) fn quantity_values(p: &Params, full: bool) -> Vec<Json> {
     }
     let d = record::derived(p);
     let mut out = Vec::with_capacity(40);
-    walk(true, &params_json(p, full), &d, &mut out);
+    walk(true, &params_json(p, full, curves), &d, &mut out);
     for k in ["m_v", "m_g", "mass_ratio", "rigidity_ratio"] {
         out.push(d[k].clone());
     }
@@ -97,14 +99,17 @@ impl Quantities {
             .points
             .iter()
             .any(|p| crate::overrides::has_optional(&p.params));
-        let first = quantities_as(&plan.points[0].params, full);
+        let first = quantities_as(&plan.points[0].params, full, &plan.curves);
         let n = first.len();
         let varies = plan.points[1..]
             .par_iter()
             .fold(
                 || vec![false; n],
                 |mut varies, p| {
-                    for (i, v) in quantity_values(&p.params, full).iter().enumerate() {
+                    for (i, v) in quantity_values(&p.params, full, &plan.curves)
+                        .iter()
+                        .enumerate()
+                    {
                         varies[i] |= *v != first[i].1;
                     }
                     varies
@@ -122,7 +127,7 @@ impl Quantities {
             .points
             .par_iter()
             .map(|p| {
-                quantity_values(&p.params, full)
+                quantity_values(&p.params, full, &plan.curves)
                     .into_iter()
                     .zip(&varies)
                     .filter_map(|(v, keep)| keep.then_some(v))
@@ -164,7 +169,7 @@ mod tests {
     #[test]
     fn quantities_resolve_derived_defaults() {
         let q = quantities(&Params::default());
-        let values = quantity_values(&Params::default(), false);
+        let values = quantity_values(&Params::default(), false, &[]);
         assert_eq!(values, q.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>());
         let get = |n: &str| {
             q.iter()
@@ -190,7 +195,7 @@ mod tests {
             "only the varying ones"
         );
         for p in &plan.points {
-            let all = quantity_values(&p.params, false);
+            let all = quantity_values(&p.params, false, &plan.curves);
             for (i, v) in all.iter().enumerate() {
                 assert_eq!(q.value(p.index, i), v, "point {}, quantity {i}", p.index);
             }
