@@ -40,7 +40,8 @@ pub const MAX_MOTOR_BYTES: u64 = 1 << 20;
 /// The most points a motor curve may have: 10,000 (a 3,001-point static-fire curve, sampled
 /// at 1 kHz over 3 s, is the largest realistic one). The points of a study share one copy of
 /// the curve ([`crate::curves`]), so the cap bounds the work of a launch's thrust (its
-/// kinematics walk the pieces) and the size of `curves.json`, 160 KB of points at most.
+/// kinematics walk the pieces) and that one copy: 160 KB of `f64` pairs in memory, about
+/// 250 KB of text in `curves.json` (up to ~25 characters a point).
 pub const MAX_MOTOR_POINTS: usize = 10_000;
 
 /// The RASP header of an `.eng` file.

@@ -404,9 +404,11 @@ pub fn recheck(rec: &PointRecord, plan: &Plan) -> Option<String> {
 /// Why a record read back does not hold its point's thrust curve, if it does not: its
 /// `params.thrust_curve` must be the reference ([`crate::curves`]) of the curve the study
 /// gives point `index` (or absent, for a point without one). A reference the study does not
-/// resolve -- an edited one, or one of another study's curve -- is refused, naming it. Free
-/// for a study without curves (nothing is parsed).
-pub fn curve_mismatch(rec: &PointRecord, plan: &Plan) -> Option<String> {
+/// resolve -- an edited one, or one of another study's curve -- is refused, naming it. With
+/// `by_index` false (a search's records, whose indices are the designs', not the plan's
+/// points) any curve of the study, or none, passes. Free for a study without curves (nothing
+/// is parsed).
+pub fn curve_mismatch(rec: &PointRecord, plan: &Plan, by_index: bool) -> Option<String> {
     if plan.curves.is_empty() {
         return None;
     }
@@ -419,14 +421,11 @@ pub fn curve_mismatch(rec: &PointRecord, plan: &Plan) -> Option<String> {
         Ok(c) => c.thrust_curve.unwrap_or(Json::Null),
         Err(e) => return Some(format!("its params are not a parameter set ({e})")),
     };
-    let expected = plan
-        .points
-        .get(rec.index)
-        .and_then(|p| p.params.thrust_curve.as_ref())
-        .map(crate::curves::reference);
+    let point = plan.points.get(rec.index).filter(|_| by_index);
+    let expected = point.map(|p| p.params.thrust_curve.as_ref().map(crate::curves::reference));
     match (&found, &expected) {
-        (Json::Null, None) => None,
-        (Json::String(r), Some(e)) if r == e => None,
+        (Json::Null, Some(None) | None) => None,
+        (Json::String(r), Some(Some(e))) if r == e => None,
         (Json::String(r), _) if !plan.curves.iter().any(|c| &c.reference == r) => Some(format!(
             "its thrust_curve `{}` is not a curve of this study (its curves: {})",
             crate::text::excerpt(r),
@@ -436,11 +435,12 @@ pub fn curve_mismatch(rec: &PointRecord, plan: &Plan) -> Option<String> {
                 .collect::<Vec<_>>()
                 .join(", ")
         )),
+        (Json::String(_), None) => None,
         _ => Some(format!(
             "its thrust_curve {} is not point {}'s ({})",
             crate::text::excerpt(&found.to_string()),
             rec.index,
-            expected.as_deref().unwrap_or("none")
+            expected.flatten().as_deref().unwrap_or("none")
         )),
     }
 }
@@ -453,6 +453,9 @@ pub struct Rejected {
     /// the tipoff solver ([`solver_id`]), whose regime the checks are; another evaluator's
     /// outputs follow its own rules. The thrust curve ([`curve_mismatch`]) is checked always.
     pub checking: bool,
+    /// Whether a record's index is its plan point's (a run's records; not a search's, whose
+    /// indices are the designs'): [`curve_mismatch`]'s `by_index`.
+    pub by_index: bool,
     /// How many.
     pub count: usize,
     /// The first one: its grid index and why.
@@ -460,18 +463,27 @@ pub struct Rejected {
 }
 
 impl Rejected {
-    /// None yet; re-checking records when `checking`.
+    /// None yet; re-checking a run's records (indexed by plan point) when `checking`.
     pub fn new(checking: bool) -> Self {
         Rejected {
             checking,
+            by_index: true,
             ..Rejected::default()
+        }
+    }
+
+    /// [`Rejected::new`] for a search's records, whose indices are its designs'.
+    pub fn for_search(checking: bool) -> Self {
+        Rejected {
+            by_index: false,
+            ..Rejected::new(checking)
         }
     }
 
     /// Whether `rec` holds its point's curve ([`curve_mismatch`]) and passes [`recheck`]
     /// (always, when not `checking`); counted here if not.
     pub fn passes(&mut self, rec: &PointRecord, plan: &Plan) -> bool {
-        let why = curve_mismatch(rec, plan)
+        let why = curve_mismatch(rec, plan, self.by_index)
             .or_else(|| self.checking.then(|| recheck(rec, plan)).flatten());
         let Some(why) = why else {
             return true;
@@ -904,6 +916,56 @@ mod tests {
             Err(RunError::Corrupt { line, .. }) => assert_eq!(line, 2),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// A record holds its point's curve reference: another curve of the study, a reference
+    /// the study does not resolve, or a curve on a ramp point are refused; a search's record
+    /// (indices of designs) may hold any curve of the study.
+    #[test]
+    fn a_record_must_hold_its_points_curve() {
+        let dir = tempfile::tempdir().unwrap();
+        let eng = |p: u32| format!("M 1 1 0 1 2 x\n0.05 {p}\n1.5 {p}\n1.6 0\n");
+        std::fs::write(dir.path().join("a.eng"), eng(60000)).unwrap();
+        std::fs::write(dir.path().join("b.eng"), eng(61000)).unwrap();
+        let text = "[[axis]]\nname = \"m\"\nsets = [{ label = \"a\", thrust_curve = \"a.eng\" }, { label = \"b\", thrust_curve = \"b.eng\" }, { label = \"ramp\" }]\n";
+        let plan = Plan::from_str(text, &dir.path().join("s.toml")).unwrap();
+        let (ra, rb) = (&plan.curves[0].reference, &plan.curves[1].reference);
+        let rec = |index: usize, params: &str| PointRecord {
+            index,
+            params: RawValue::from_string(params.to_string()).unwrap(),
+            ..record(index)
+        };
+        let own = |i: usize| rec(i, &plan.points[i].params_json);
+        for i in 0..3 {
+            assert_eq!(curve_mismatch(&own(i), &plan, true), None, "point {i}");
+        }
+        let swapped = rec(0, &plan.points[0].params_json.replace(ra.as_str(), rb));
+        let why = curve_mismatch(&swapped, &plan, true).unwrap();
+        assert!(why.contains("is not point 0's"), "{why}");
+        assert_eq!(
+            curve_mismatch(&swapped, &plan, false),
+            None,
+            "a search's record"
+        );
+        let forged = format!("{}0", &ra[..ra.len() - 1]);
+        let forged = if &forged == ra {
+            format!("{}1", &ra[..ra.len() - 1])
+        } else {
+            forged
+        };
+        let unknown = rec(0, &plan.points[0].params_json.replace(ra.as_str(), &forged));
+        for by_index in [true, false] {
+            let why = curve_mismatch(&unknown, &plan, by_index).unwrap();
+            assert!(why.contains("is not a curve of this study"), "{why}");
+        }
+        let on_ramp = rec(2, &plan.points[0].params_json);
+        assert!(curve_mismatch(&on_ramp, &plan, true)
+            .unwrap()
+            .contains("is not point 2's"));
+        // The check is part of what a run's `Rejected` counts, for any evaluator.
+        let mut rejected = Rejected::new(false);
+        assert!(rejected.passes(&own(1), &plan) && !rejected.passes(&unknown, &plan));
+        assert_eq!(rejected.count, 1);
     }
 
     #[test]

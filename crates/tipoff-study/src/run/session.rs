@@ -161,7 +161,7 @@ fn read_records(
 ) -> Result<(HashMap<String, Kept>, Rejected, Quarantined), RunError> {
     let mut records = HashMap::new();
     let mut other: Option<(String, String)> = None;
-    let mut rejected = Rejected::new(checking);
+    let mut rejected = Rejected::for_search(checking);
     let damage = if quarantine {
         record::Damage::Skip
     } else {
