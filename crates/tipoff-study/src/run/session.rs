@@ -74,6 +74,7 @@ impl<'a, E: Evaluate + ?Sized> Session<'a, E> {
         let checking = evaluator.id() == record::solver_id();
         let (records, rejected, quarantined) =
             read_records(plan, &points_path, checking, opts.quarantine)?;
+        files::write_curves(dir, plan)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(opts.jobs)
             .build()?;
@@ -160,7 +161,7 @@ fn read_records(
 ) -> Result<(HashMap<String, Kept>, Rejected, Quarantined), RunError> {
     let mut records = HashMap::new();
     let mut other: Option<(String, String)> = None;
-    let mut rejected = Rejected::new(checking);
+    let mut rejected = Rejected::for_search(checking);
     let damage = if quarantine {
         record::Damage::Skip
     } else {
