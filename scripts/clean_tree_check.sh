@@ -19,6 +19,7 @@
 #   sweep run resting_shoes --plot, plot --compare           42.0 s + figures (6.5 s idle)
 #   sweep run motors, shortest_guideway, _scan               0.1 s, 0.5 s, 18.8 s
 #   sweep run sounding_rocket --plot                         0.3 s + figures
+#   sweep run wind --plot                                    1.3 s + figures
 #   sweep run dispersion --plot                              132 s (26.5 s idle)
 #   sweep run sensitivity --plot                             195 s (35.5 s idle)
 #   scripts/reproduce.sh (full): resumes the three Section 4 studies just run, so only the
@@ -59,7 +60,7 @@ for s in guideway_length shoe_distance mass_rigidity motors shortest_guideway_sc
   step "$sweep" run "studies/$s.toml" --quiet
 done
 # The studies whose figures are committed (their PNGs; .gitignore), drawn as the README does.
-for s in resting_shoes sounding_rocket dispersion sensitivity; do
+for s in resting_shoes sounding_rocket wind dispersion sensitivity; do
   step "$sweep" run "studies/$s.toml" --quiet --plot
 done
 step "$sweep" plot results/resting_shoes --compare results/mass_rigidity --quiet

@@ -186,3 +186,39 @@ fn launch_prints_the_wind_and_hands_on_the_yaw() {
     // The CG moved to the right (east: the rail heads north).
     assert!(sol[1] > 0.0, "{sol:?}");
 }
+
+/// A wind too strong for the take-off speed is out of regime (the angle of attack at take-off
+/// beyond 15 deg: Table 1 leaves at about 24 m/s, a 10 m/s crosswind gives about 23 deg): a
+/// finding (exit 0), its row and its matrix cell empty, the calm point's values there.
+#[test]
+fn a_large_angle_of_attack_is_a_finding_with_empty_cells() {
+    let t = TempDir::new().unwrap();
+    let study = write(
+        t.path(),
+        "strong.toml",
+        &format!("{BASE}\n[[axis]]\nparam = \"l_g\"\nvalues = [8.0]\n\n[[axis]]\nparam = \"wind_speed\"\nvalues = [0.0, 10.0]\n\n[outputs]\ncolumns = [\"aoa_t_r_deg\", \"psi_deg\"]\nmatrices = [\"aoa_t_r_deg\"]\n"),
+    );
+    let o = sweep(
+        t.path(),
+        &["run", study.to_str().unwrap(), "--out", "s", "--quiet"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let dir = t.path().join("s");
+    let (head, rows) = table(&dir);
+    let status = head.iter().position(|h| h == "status").unwrap();
+    let aoa = head.iter().position(|h| h == "aoa_t_r_deg").unwrap();
+    let error = head.iter().position(|h| h == "error").unwrap();
+    assert_eq!(rows[0][status], "ok");
+    assert_eq!(rows[1][status], "out_of_regime");
+    assert!(
+        rows[1][error].contains("regime.max_aoa"),
+        "{}",
+        rows[1][error]
+    );
+    assert_eq!(rows[1][aoa], "");
+    let matrix = read(&dir.join("aoa_t_r_deg.csv"));
+    let cells: Vec<&str> = matrix.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(cells.len(), 3, "{matrix}");
+    assert_eq!(cells[1], rows[0][aoa], "{matrix}");
+    assert_eq!(cells[2], "", "the out-of-regime point's cell: {matrix}");
+}

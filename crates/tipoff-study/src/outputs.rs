@@ -183,7 +183,7 @@ pub const CATALOG: &[Output] = &[
     derived("max_abs_psi_deg", "deg", "largest |yaw angle| over the launch", |l| {
         wind(l, |w| w.max_abs_psi.value.to_degrees())
     }),
-    derived("aoa_t_r_deg", "deg", "total angle of attack at t_R: between the vehicle's axis and the relative wind at the centre of pressure", |l| {
+    derived("aoa_t_r_deg", "deg", "total angle of attack at t_R (the axis to the relative wind)", |l| {
         wind(l, |w| w.aoa().to_degrees())
     }),
     derived("aoa_pitch_t_r_deg", "deg", "angle of attack at t_R in the pitch plane", |l| {

@@ -16,7 +16,7 @@ use crate::atomic::remove_if_exists;
 use crate::cell::cell;
 use crate::error::RunError;
 use crate::outputs::{self, Output};
-use crate::record::Kept;
+use crate::record::{Kept, Status};
 use crate::study::Plan;
 
 /// The outputs written as contour matrices: those of `[outputs] matrices` for a
@@ -68,7 +68,7 @@ pub(super) fn remove_stale_matrices(dir: &Path, current: &[&str]) -> Result<(), 
 }
 
 /// The contour matrix of output `o` of a two-dimensional study: first axis down, second
-/// across, an empty cell where the point has no value.
+/// across, an empty cell where the point has no value or is not `ok`.
 pub(super) fn matrix_csv(
     plan: &Plan,
     keys: &[String],
@@ -86,8 +86,11 @@ pub(super) fn matrix_csv(
         let mut line = vec![cell(&ra.values[r].label())];
         for c in 0..cd.len {
             let key = &keys[r * cd.len + c];
+            // Only an ok launch has results (as in table.csv): an out-of-regime one's values
+            // stay in its record.
             let v = records
                 .get(key)
+                .filter(|rec| rec.status == Status::Ok)
                 .and_then(|rec| rec.output(o.name))
                 .map(cell)
                 .unwrap_or_default();
