@@ -18,7 +18,14 @@ starts a `Flight` from our `rocketpy.initial_solution`. Checks (exit 1 if one fa
    and a thrust along its axis, so nothing but gravity's negligible gyroscopic coupling
    changes the rate over 10 ms);
 4. with zero tip-off our quaternion (`rail_quaternion`: theta_r = 0, rate 0) equals the one
-   RocketPy builds for its own rail at that inclination and heading (1e-12).
+   RocketPy builds for its own rail at that inclination and heading (1e-12);
+5. a second launch in a 4 m/s crosswind from the left (the vehicle with aerodynamics,
+   docs/MODEL.md "Wind at the rail"): RocketPy's first state is ours; the rocket's axis at t0
+   is the rail's axis pitched by theta_r and yawed right by psi_r (1e-9 in each component of
+   the unit vector); and the axis turns sideways at our yaw rate just after t0 (its component
+   along the rail's horizontal normal changes at psi_r' to 2 %: over 10 ms the rate itself
+   changes by a few per cent in RocketPy's moment-free flight through the pitch rate's
+   coupling, cos(psi) and gravity's turning of the path).
 
 The rocket: Table 1's vehicle (1600 kg at ignition, 4 m, pitch inertia m L^2 / 12 =
 2133.3 kg m^2 about the CG) as a 0.4 m diameter body of 1522 kg (without motor) plus a
@@ -62,6 +69,22 @@ def sweep_binary(args):
         return Path(args.sweep)
     subprocess.run(["cargo", "build", "--release", "--locked", "--bin", "sweep"], cwd=ROOT, check=True)
     return ROOT / "target" / "release" / "sweep"
+
+
+def crosswind_launch(sweep):
+    """`sweep launch` of the same launcher with aerodynamics (S = 0.3 m^2, C_N_alpha = 8, the
+    centre of pressure 1 m from the tail) in a 4 m/s wind from the left of the heading: its
+    take-off document."""
+    with tempfile.TemporaryDirectory() as tmp:
+        launch = Path(tmp) / "crosswind.toml"
+        launch.write_text(
+            f'thrust_curve = "{MOTOR}"\nheading = {math.radians(HEADING_DEG)!r}\n'
+            f'wind_speed = 4.0\nwind_from_deg = {HEADING_DEG - 90.0 + 360.0!r}\n'
+            'aero = { ref_area = 0.3, c_n_alpha = 8.0, cp_from_nose = 3.0 }\n'
+        )
+        out = Path(tmp) / "out" / "history.csv"
+        subprocess.run([str(sweep), "launch", str(launch), "--out", str(out), "--quiet"], check=True)
+        return json.loads((out.parent / "takeoff.json").read_text())
 
 
 def read_eng(path):
@@ -173,6 +196,34 @@ def main():
     diff = max(abs(a - b) for a, b in zip(q_rail, rp["rail_quaternion"]))
     check("zero tip-off: our quaternion is RocketPy's rail quaternion", diff < 1e-12,
           f"RocketPy {np.round(q_rail, 12).tolist()} vs ours {np.round(rp['rail_quaternion'], 12).tolist()}")
+    # 5. The crosswind: the yaw carried.
+    windy = crosswind_launch(sweep)
+    wrp = windy["rocketpy"]
+    wsol = wrp["initial_solution"]
+    wt0 = wsol[0]
+    wflight = Flight(
+        rocket, env, initial_solution=wsol, max_time=wt0 + 0.2, max_time_step=1e-3,
+        terminate_on_apogee=False, **common,
+    )
+    wfirst = list(wflight.solution[0])
+    check("crosswind: first state is ours", wfirst == wsol,
+          f"psi_r = {windy['yaw']['psi_r_deg']:.6f} deg, max |diff| = "
+          f"{max(abs(a - b) for a, b in zip(wfirst, wsol)):.3e}")
+    axes = windy["frames"]["axes_in_enu"]
+    th, ps = windy["attitude"]["theta_r_rad"], windy["yaw"]["psi_r_rad"]
+    want_axis = [math.cos(ps) * (math.cos(th) * axes["x"][i] + math.sin(th) * axes["y"][i])
+                 + math.sin(ps) * axes["z"][i] for i in range(3)]
+    def axis(t):
+        return [wflight.attitude_vector_x(t), wflight.attitude_vector_y(t), wflight.attitude_vector_z(t)]
+    got_axis = axis(wt0)
+    err = max(abs(a - b) for a, b in zip(got_axis, want_axis))
+    check("crosswind: the axis pitched by theta_r and yawed by psi_r", err < 1e-9,
+          f"max component error {err:.3e}")
+    side = lambda t: sum(a * z for a, z in zip(axis(t), axes["z"]))
+    side_rate = (side(wt0 + dt) - side(wt0)) / dt
+    want_side = windy["yaw"]["psi_r_dot_rad_s"] * math.cos(ps)
+    check("crosswind: yaw rate carried (w2)", abs(side_rate - want_side) < 0.02 * abs(want_side),
+          f"sideways turn of the axis over 10 ms {side_rate:.6f} rad/s vs psi_r' cos(psi_r) {want_side:.6f} rad/s")
     print(f"RocketPy {version('rocketpy')}; take-off speed {take['cg']['speed_m_s']:.3f} m/s; "
           f"after 1 s of flight: altitude {flight.z(t0 + 1.0):.2f} m, speed {flight.speed(t0 + 1.0):.2f} m/s")
     sys.exit(0 if all(checks) else 1)

@@ -321,3 +321,61 @@ fn the_yaw_plane_converges_in_modes() {
         assert_rel(a, b, 1e-3, &format!("rear shoe's lateral load, N = {n}"));
     }
 }
+
+/// The work of the aerodynamic force is the energy it adds: on a truly rigid vehicle on a
+/// truly rigid rail in tip-off, the only other forces are gravity across the rail (potential
+/// `m g cos(theta_E) y`), the printed pivot term (`m g sin(theta_E) r_1 d sin(theta)`, a
+/// moment with potential `m g sin(theta_E) r_1 d cos(theta)`) and the rear shoe, whose point
+/// does not move across the rigid rail (no work). So `T + V` changes from `t_F` to `t_R` by
+/// `int N (y' + l_a theta') dt`, `N = (rho S C_N_alpha / 2) |U| (W_y - y' - l_a theta' + U
+/// theta)` from the history's samples (`w_cg = y_r`, `theta_r`). The trapezoid rule on the
+/// 1e-5 s output grid is exact to `h^2 |f''| T / 12` ~ 1e-8 of the work; the constraint drift
+/// (Baumgarte, below 1e-9 m) does work of the same order: 1e-7 relative.
+#[test]
+fn the_aerodynamic_work_is_the_energy_added() {
+    let mut p = tight(windy(6.0, 20.0)).with_model(Model::RigidRigid, Rigid::True);
+    p.pivot = tipoff::PivotTerm::Printed;
+    p.output_dt = 1e-5;
+    let sol = tipoff::simulate(&p).expect("a launch");
+    let a = p.aero.unwrap();
+    let w = p.wind();
+    let (m, j) = (p.m_v(), p.j());
+    let lever = (p.l_v - a.cp_from_nose) - (p.d_r() + p.r1_d);
+    let k = 0.5 * p.air_density * a.ref_area * a.c_n_alpha;
+    let (g_n, g_s) = (p.g * p.theta_e.cos(), p.g * p.theta_e.sin());
+    let energy = |s: &tipoff::Sample| {
+        0.5 * m * s.w_cg_dot * s.w_cg_dot
+            + 0.5 * j * s.theta_r_dot * s.theta_r_dot
+            + m * g_n * s.w_cg
+            + m * g_s * p.r1_d * s.theta_r.cos()
+    };
+    let power = |s: &tipoff::Sample| {
+        let u = s.zeta_dot - w.along;
+        let y_cp_dot = s.w_cg_dot + lever * s.theta_r_dot;
+        k * u.abs() * (w.pitch - y_cp_dot + u * s.theta_r) * y_cp_dot
+    };
+    let tip_off: Vec<&tipoff::Sample> = sol
+        .history
+        .iter()
+        .filter(|s| s.t >= sol.summary.t_f)
+        .collect();
+    let work: f64 = tip_off
+        .windows(2)
+        .map(|x| 0.5 * (power(x[0]) + power(x[1])) * (x[1].t - x[0].t))
+        .sum();
+    let gained = energy(tip_off[tip_off.len() - 1]) - energy(tip_off[0]);
+    let last = tip_off[tip_off.len() - 1];
+    let kinetic = 0.5 * m * last.w_cg_dot.powi(2) + 0.5 * j * last.theta_r_dot.powi(2);
+    // Measured: -3.31 J of work (the force damps the tip-off) against 263 J of kinetic energy
+    // at take-off; the balance holds to 2e-10.
+    assert!(
+        work.abs() > 1e-3 * kinetic,
+        "the wind does work: {work} J of {kinetic} J"
+    );
+    assert_rel(
+        gained,
+        work,
+        1e-7,
+        "T + V gained in tip-off = the aerodynamic work",
+    );
+}
