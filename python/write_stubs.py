@@ -29,6 +29,8 @@ PARAM_TYPES = {
     "shoes": "Union[str, Dict[str, str]]",
     "solver": "Dict[str, Any]",
     "regime": "Dict[str, float]",
+    "aero": "Optional[Dict[str, float]]",
+    "e_g_i_g_lateral": "Optional[float]",
 }
 
 
@@ -41,7 +43,8 @@ def param_type(name: str, value) -> str:
 def output_type(name: str, unit: str, flag: bool, value) -> str:
     if flag:
         return "bool"
-    if name == "t_first_lift_off":
+    if name == "t_first_lift_off" or value is None:
+        # Empty for the launch sampled (the wind's outputs without aerodynamics).
         return "Optional[float]"
     return "int" if isinstance(value, int) else "float"
 

@@ -54,7 +54,7 @@ class Params:
     pivot: str  # default 'printed'
     output_dt: float  # default 0.0001
     solver: Dict[str, Any]  # default {'method': 'esdirk436', 'rtol': 1e-06, 'atol': 1e-08, 'max_steps': 50000, 'baumgarte': 200.0, 'damped_mode_horizon': 0.0, 'max_events': 1000, 'chatter_speed': 0.001}
-    regime: Dict[str, float]  # default {'max_deflection_ratio': 0.05, 'max_slope': 0.15, 'max_asin_argument': 0.15, 'max_abs_theta': 0.2617993877991494}
+    regime: Dict[str, float]  # default {'max_deflection_ratio': 0.05, 'max_slope': 0.15, 'max_asin_argument': 0.15, 'max_abs_theta': 0.2617993877991494, 'max_aoa': 0.2617993877991494}
     thrust_curve: Optional[Dict[str, List[List[float]]]]  # default None
     thrust_scale: float  # default 1.0
     rail_stop: bool  # default False
@@ -62,6 +62,11 @@ class Params:
     thrust_offset: float  # default 0.0
     shoes: Union[str, Dict[str, str]]  # default 'captive'
     restitution: float  # default 0.0
+    aero: Optional[Dict[str, float]]  # default None
+    wind_speed: float  # default 0.0
+    wind_from: float  # default 0.0
+    air_density: float  # default 1.225
+    e_g_i_g_lateral: Optional[float]  # default None
     def __init__(self, **params: Any) -> None: ...
     @classmethod
     def case1(cls) -> "Params": ...
@@ -123,6 +128,19 @@ class Takeoff:
     max_impact_impulse: float  # [N s] largest impact impulse of a resting shoe (0: none)
     time_off_rear: float  # [s] time the rear shoe spent off the guideway's surface before t_R
     time_off_front: float  # [s] time the front shoe spent off the guideway's surface before t_F
+    psi_deg: Optional[float]  # [deg] yaw angle at t_R (Eq. 2.27 in the yaw plane; to the right of the heading positive)
+    psi_dot_deg: Optional[float]  # [deg/s] yaw rate at t_R (Eq. 2.28 in the yaw plane)
+    max_abs_psi_deg: Optional[float]  # [deg] largest |yaw angle| over the launch
+    aoa_t_r_deg: Optional[float]  # [deg] total angle of attack at t_R (the axis to the relative wind)
+    aoa_pitch_t_r_deg: Optional[float]  # [deg] angle of attack at t_R in the pitch plane
+    aoa_yaw_t_r_deg: Optional[float]  # [deg] angle of attack at t_R in the yaw plane
+    airspeed_t_r: Optional[float]  # [m/s] axial airspeed at t_R, zeta' minus the wind along the rail
+    normal_force_pitch_t_r: Optional[float]  # [N] aerodynamic normal force at t_R in the pitch plane (away from the guideway positive)
+    normal_force_yaw_t_r: Optional[float]  # [N] aerodynamic normal force at t_R in the yaw plane (to the right positive)
+    min_lateral_1: Optional[float]  # [N] smallest lateral force of the rear shoe (yaw plane; to the right positive)
+    max_lateral_1: Optional[float]  # [N] largest lateral force of the rear shoe (yaw plane)
+    min_lateral_2: Optional[float]  # [N] smallest lateral force of the front shoe over the two-shoe phase (yaw plane)
+    max_lateral_2: Optional[float]  # [N] largest lateral force of the front shoe over the two-shoe phase (yaw plane)
     def __init__(self, values: Mapping[str, Any]) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
