@@ -15,7 +15,10 @@
    parallelism, file formats or user interface (rayon, toml, serde_json, csv, indicatif);
    egobox-ego (the optimizer's optional `ego` feature) is named only by `tipoff-optimize` and
    is in no crate's default build: the rules are checked on the default graph and on the
-   graph with `--features tipoff-optimize/ego`.
+   graph with `--features tipoff-optimize/ego`. And the features (`cargo tree`): `cargo run
+   --bin sweep`, maturin's build of tipoff-py and tipoff-optimize's `--features ego` build
+   (its packages shared with the default graph, but for EGO_OWN) resolve each package with
+   the features of `cargo test --workspace`, so none recompiles the solver's tree.
 3. No non-test function over MAX_LINES lines, counted from the line of its `fn` keyword to
    the line of its closing brace, both included (blank and comment lines inside count), in
    the crates' `src/`, `examples/`, `benches/` and `build.rs`; `tests/` and `#[cfg(test)]`
@@ -463,10 +466,34 @@ def feature_mismatches(workspace: Path) -> list[str]:
     tests = features_of(workspace, ["--workspace", "-e", "normal,build,dev"])
     # maturin builds the Python extension's crate alone (`--manifest-path`).
     wheel = features_of(workspace, ["-p", "tipoff-py", "-e", "normal,build"])
-    return [
+    out = [
         f"features: {pkg} is built with [{a[pkg]}] by {what} but [{tests[pkg]}] by `cargo test --workspace`"
         for a, what in [(main, "`cargo run --bin sweep`"), (wheel, "maturin (crates/tipoff-py alone)")]
         for pkg in sorted(a) if pkg in tests and a[pkg] != tests[pkg]
+    ]
+    return out + ego_mismatches(workspace, tests)
+
+
+# The packages the optimizer's `ego` build (.ci/run: `cargo test -p tipoff-optimize --features
+# ego`) may build with other features than the tests: the optimizer itself, and statrs's
+# `nalgebra,rand` (nalgebra 0.33 and rand 0.8 kept out of the default build) and rand_chacha's
+# `serde`, both below tipoff-stats, which that build compiles again with tipoff-study (nothing
+# of the solver's tree is above them).
+EGO_OWN = frozenset(["tipoff-optimize", "statrs", "rand_chacha"])
+
+
+def ego_mismatches(workspace: Path, tests: dict[str, str]) -> list[str]:
+    """Packages of tipoff-optimize's default graph built with other features by its `ego` test
+    build than by `cargo test --workspace` (except EGO_OWN): each would be compiled again, with
+    everything above it (root Cargo.toml, the alignment for `ego`)."""
+    command = ["-p", "tipoff-optimize", "-e", "normal,build,dev"]
+    shared = features_of(workspace, command)
+    ego = features_of(workspace, [*command, "--features", "ego"])
+    return [
+        f"features: {pkg} is built with [{ego[pkg]}] by `cargo test -p tipoff-optimize --features ego`"
+        f" but [{tests[pkg]}] by `cargo test --workspace`"
+        for pkg in sorted(shared)
+        if pkg.split(" ")[0] not in EGO_OWN and pkg in ego and pkg in tests and ego[pkg] != tests[pkg]
     ]
 
 
