@@ -379,3 +379,58 @@ fn the_aerodynamic_work_is_the_energy_added() {
         "T + V gained in tip-off = the aerodynamic work",
     );
 }
+
+/// The two planes are one model: without gravity (`g = 0`), the pitch plane of a head wind
+/// `W_h` (across the rail `W_y = W_h sin(theta_E)`) is the yaw plane of a wind with the same
+/// head component and a crosswind `W_c = W_h sin(theta_E)`: the same axial airspeed, the same
+/// wind across the rail, the same equations (the yaw plane is the pitch plane without gravity
+/// across the rail; `e_g_i_g_lateral` defaults to `e_g_i_g`). So `psi` of the second launch
+/// is `theta` of the first, to round-off of the two launches (1e-12 relative: the same
+/// arithmetic but for the wind components' trigonometry). Checks the yaw plane's wiring
+/// (its wind, its stiffness, its outputs) against the pitch plane's.
+#[test]
+fn without_gravity_the_yaw_plane_is_the_pitch_plane() {
+    let heading = 45f64.to_radians();
+    let base = Params {
+        g: 0.0,
+        aero: Some(AERO),
+        heading,
+        ..Params::default()
+    };
+    let w_h = 6.0;
+    let w_c = w_h * base.theta_e.sin();
+    // The wind of components (head w_h: blowing towards -heading; cross w_c: to the right).
+    let wind = |head: f64, cross: f64| {
+        let speed = head.hypot(cross);
+        // Blowing towards the azimuth of the vector -head e_h + cross e_r; from the opposite.
+        let toward = heading + cross.atan2(-head);
+        let from = (toward + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
+        Params {
+            wind_speed: speed,
+            wind_from: from,
+            ..base.clone()
+        }
+    };
+    let pitch = wind(w_h, 0.0);
+    let both = wind(w_h, w_c);
+    let (a, b) = (pitch.wind(), both.wind());
+    assert_rel(a.pitch, w_c, 1e-12, "the head wind across the rail");
+    assert_rel(b.yaw, w_c, 1e-12, "the crosswind");
+    assert_rel(b.along, a.along, 1e-12, "the same wind along the rail");
+    let sa = run(&pitch);
+    let sb = run(&both).wind.unwrap();
+    assert_rel(sb.psi, sa.at_t_r.theta, 1e-12, "psi = theta");
+    assert_rel(
+        sb.psi_dot,
+        sa.at_t_r.theta_dot,
+        1e-12,
+        "psi_dot = theta_dot",
+    );
+    assert_rel(
+        sb.min_lateral_1.value,
+        sa.min_lambda_1.value,
+        1e-12,
+        "lateral = normal rear-shoe force",
+    );
+    assert!(sa.at_t_r.theta.abs() > 1e-6, "the wind turns the vehicle");
+}
