@@ -156,12 +156,13 @@ fn tables_hold_the_evaluators_values() {
         let cells = ["l_g", "g", "status", "theta_deg", "t_r", "error"].map(|c| row[c].as_str());
         assert_eq!(cells, [l, g, status, theta, t_r, error], "{row:?}");
     }
-    // The matrix: first axis down, second across; an out-of-regime point has its value there
-    // (the record's), a failed one none.
+    // The matrix: first axis down, second across; only an ok point has its value there, as in
+    // table.csv (docs/REGIME.md): the failed and the out-of-regime one are blank (the latter's
+    // value, 100, stays in its record).
     let matrix = std::fs::read_to_string(dir.join("theta_deg.csv")).unwrap();
     assert_eq!(
         matrix,
-        "l_g\\g,9.0,10.0\n6.0,54.0,60.0\n8.0,72.0,80.0\n10.0,,100.0\n"
+        "l_g\\g,9.0,10.0\n6.0,54.0,60.0\n8.0,72.0,80.0\n10.0,,\n"
     );
     // The metadata names the evaluator as the solver.
     let doc: Json =
