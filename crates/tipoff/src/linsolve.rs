@@ -24,7 +24,8 @@
 //! Newton matrix (checked entry by entry to 1e-10 of each row's largest entry), the Schur
 //! complement `S = D_s - B W^T` (`D_s = I - c D_v - c^2 D_q`, `W = c L_v + c^2 L_q`) is solved
 //! by the Woodbury identity `S^-1 r = u + E K^-1 W^T u`, `u = D_s^-1 r`, `E = D_s^-1 B`,
-//! `K = I - W^T E` (r x r, r <= 2): O(r n) per solve instead of the O(n^2) of the LU. Otherwise
+//! `K = I - W^T E` (r x r, r <= 3: the shoes' terms and the aerodynamic force's, which adds a
+//! third, `b_a (dN/dz)^T`): O(r n) per solve instead of the O(n^2) of the LU. Otherwise
 //! (other factors, a near-singular `D_s` or `K`) the reduced LU above is used.
 
 use std::cell::RefCell;
@@ -36,15 +37,19 @@ use diffsol_la::{
 use nalgebra::{DMatrix, Dyn, LU};
 
 /// `A = [diag(dq), diag(dv)] + sum_k b[k] l[k]^T` for `k < rank` (module docs); `l[k]` has `2 nq`
-/// entries (`dlambda_k/dq`, then `dlambda_k/dv`).
+/// entries (`dlambda_k/dq`, then `dlambda_k/dv`). Rank at most [`MAX_RANK`]: the bearing shoes'
+/// terms, then the aerodynamic force's (`crate::aero`).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct LowRank {
     pub(crate) rank: usize,
     pub(crate) dq: Vec<f64>,
     pub(crate) dv: Vec<f64>,
-    pub(crate) b: [Vec<f64>; 2],
-    pub(crate) l: [Vec<f64>; 2],
+    pub(crate) b: [Vec<f64>; MAX_RANK],
+    pub(crate) l: [Vec<f64>; MAX_RANK],
 }
+
+/// The largest rank of [`LowRank`]: two shoes and the aerodynamic force.
+pub(crate) const MAX_RANK: usize = 3;
 
 thread_local! {
     /// The last published factors and their generation (bumped on every publication).
@@ -76,7 +81,7 @@ fn off_diagonal_match(
     col: &[f64],
     tol: &[f64],
     b: &[Vec<f64>],
-    [l0, l1]: [f64; 2],
+    [l0, l1, l2]: [f64; MAX_RANK],
     c: f64,
     rows: std::ops::Range<usize>,
 ) -> bool {
@@ -93,21 +98,30 @@ fn off_diagonal_match(
                 good &= (x - (0.0 + b0 * l0) * -c).abs() <= t;
             }
         }
-        [b0, b1, ..] => {
+        [b0, b1] => {
             let bs = b0[rows.clone()].iter().zip(&b1[rows]);
             for ((&x, &t), (&b0, &b1)) in col.iter().zip(tol).zip(bs) {
                 good &= (x - (0.0 + b0 * l0 + b1 * l1) * -c).abs() <= t;
+            }
+        }
+        [b0, b1, b2, ..] => {
+            let bs = b0[rows.clone()]
+                .iter()
+                .zip(&b1[rows.clone()])
+                .zip(&b2[rows]);
+            for ((&x, &t), ((&b0, &b1), &b2)) in col.iter().zip(tol).zip(bs) {
+                good &= (x - (0.0 + b0 * l0 + b1 * l1 + b2 * l2) * -c).abs() <= t;
             }
         }
     }
     good
 }
 
-/// Whether the factors have the shapes of a system with `nq` coordinates: rank at most 2,
+/// Whether the factors have the shapes of a system with `nq` coordinates: rank at most 3,
 /// `dq`, `dv` and each `b_k` of `nq` entries, each `l_k` of `2 nq`.
 fn fits(f: &LowRank, nq: usize) -> bool {
     let (n, r) = (2 * nq, f.rank);
-    r <= 2
+    r <= MAX_RANK
         && f.dq.len() == nq
         && f.dv.len() == nq
         && f.b[..r].iter().all(|b| b.len() == nq)
@@ -141,12 +155,12 @@ struct Woodbury {
     rank: usize,
     /// `c dq` (for `c A_q a`), `L_q`, `B`.
     c_dq: Vec<f64>,
-    lq: [Vec<f64>; 2],
-    b: [Vec<f64>; 2],
+    lq: [Vec<f64>; MAX_RANK],
+    b: [Vec<f64>; MAX_RANK],
     inv_ds: Vec<f64>,
-    e: [Vec<f64>; 2],
-    w: [Vec<f64>; 2],
-    k_inv: [[f64; 2]; 2],
+    e: [Vec<f64>; MAX_RANK],
+    w: [Vec<f64>; MAX_RANK],
+    k_inv: [[f64; MAX_RANK]; MAX_RANK],
     /// Per row: largest entry, then the check's tolerance.
     row_max: Vec<f64>,
 }
@@ -202,13 +216,15 @@ impl Woodbury {
         for j in 0..n {
             let l0 = if r > 0 { f.l[0][j] } else { 0.0 };
             let l1 = if r > 1 { f.l[1][j] } else { 0.0 };
+            let l2 = if r > 2 { f.l[2][j] } else { 0.0 };
             let col = &av[n * j + nq..n * (j + 1)];
             // The diagonal entry of this column (left or right block) is row `d`.
             let d = if j < nq { j } else { j - nq };
             let raw = match r {
                 0 => 0.0,
                 1 => 0.0 + f.b[0][d] * l0,
-                _ => 0.0 + f.b[0][d] * l0 + f.b[1][d] * l1,
+                2 => 0.0 + f.b[0][d] * l0 + f.b[1][d] * l1,
+                _ => 0.0 + f.b[0][d] * l0 + f.b[1][d] * l1 + f.b[2][d] * l2,
             };
             let diag = if j < nq {
                 -c * (raw + f.dq[d])
@@ -216,8 +232,8 @@ impl Woodbury {
                 1.0 - c * (raw + f.dv[d])
             };
             let good = (col[d] - diag).abs() <= tol[d]
-                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, 0..d)
-                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1], c, d + 1..nq);
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1, l2], c, 0..d)
+                && off_diagonal_match(col, tol, &f.b[..r], [l0, l1, l2], c, d + 1..nq);
             if !good {
                 return false;
             }
@@ -259,7 +275,7 @@ impl Woodbury {
 
     /// `K^-1`, `K = I - W^T E` (`r x r`); false if `K` is near singular.
     fn invert_k(&mut self, r: usize) -> bool {
-        let mut kk = [[0.0; 2]; 2];
+        let mut kk = [[0.0; MAX_RANK]; MAX_RANK];
         for (a, row) in kk.iter_mut().enumerate().take(r) {
             for (b, x) in row.iter_mut().enumerate().take(r) {
                 let dot: f64 = self.w[a].iter().zip(&self.e[b]).map(|(p, q)| p * q).sum();
@@ -267,24 +283,29 @@ impl Woodbury {
             }
         }
         self.k_inv = match r {
-            0 => [[0.0; 2]; 2],
+            0 => [[0.0; MAX_RANK]; MAX_RANK],
             1 => {
                 if !exceeds(kk[0][0], 1e-10) {
                     return false;
                 }
-                [[1.0 / kk[0][0], 0.0], [0.0, 0.0]]
+                [[1.0 / kk[0][0], 0.0, 0.0], [0.0; 3], [0.0; 3]]
             }
-            _ => {
+            2 => {
                 let det = kk[0][0] * kk[1][1] - kk[0][1] * kk[1][0];
                 let scale = (kk[0][0] * kk[1][1]).abs() + (kk[0][1] * kk[1][0]).abs();
                 if !exceeds(det, 1e-10 * scale) {
                     return false;
                 }
                 [
-                    [kk[1][1] / det, -kk[0][1] / det],
-                    [-kk[1][0] / det, kk[0][0] / det],
+                    [kk[1][1] / det, -kk[0][1] / det, 0.0],
+                    [-kk[1][0] / det, kk[0][0] / det, 0.0],
+                    [0.0; 3],
                 ]
             }
+            _ => match inverse3(&kk) {
+                Some(inv) => inv,
+                None => return false,
+            },
         };
         true
     }
@@ -327,7 +348,7 @@ impl Woodbury {
                     *x += c * *y;
                 }
             }
-            _ => {
+            2 => {
                 let (mut p0, mut p1) = (-0.0, -0.0);
                 let lq = self.lq[0].iter().zip(&self.lq[1]);
                 for ((&l0, &l1), &a) in lq.zip(top.iter()) {
@@ -355,8 +376,60 @@ impl Woodbury {
                     *x += c * *y;
                 }
             }
+            _ => self.solve_any_rank(c, top, bottom),
         }
     }
+
+    /// [`Woodbury::solve`] for any rank (the aerodynamic force's third term): the same
+    /// stages as the unrolled ranks, in loops over the rank.
+    fn solve_any_rank(&self, c: f64, top: &mut [f64], bottom: &mut [f64]) {
+        let r = self.rank;
+        let mut proj = [0.0; MAX_RANK];
+        for (k, p) in proj.iter_mut().enumerate().take(r) {
+            let dot: f64 = self.lq[k].iter().zip(top.iter()).map(|(l, a)| l * a).sum();
+            *p = c * dot;
+        }
+        let mut u = [0.0; MAX_RANK];
+        for (i, (y, &a)) in bottom.iter_mut().zip(top.iter()).enumerate() {
+            let mut x = *y + self.c_dq[i] * a;
+            for (k, p) in proj.iter().enumerate().take(r) {
+                x += self.b[k][i] * p;
+            }
+            *y = x * self.inv_ds[i];
+            for (k, uk) in u.iter_mut().enumerate().take(r) {
+                *uk += self.w[k][i] * *y;
+            }
+        }
+        let mut coef = [0.0; MAX_RANK];
+        for (a, ca) in coef.iter_mut().enumerate().take(r) {
+            *ca = (0..r).map(|b| self.k_inv[a][b] * u[b]).sum();
+        }
+        for (i, (y, x)) in bottom.iter_mut().zip(top.iter_mut()).enumerate() {
+            for (k, ck) in coef.iter().enumerate().take(r) {
+                *y += self.e[k][i] * ck;
+            }
+            *x += c * *y;
+        }
+    }
+}
+
+/// The inverse of a 3 x 3 matrix by cofactors, `None` if its determinant is below 1e-10 of
+/// the sum of the magnitudes of its terms (near singular, as the rank-2 test).
+fn inverse3(m: &[[f64; MAX_RANK]; MAX_RANK]) -> Option<[[f64; MAX_RANK]; MAX_RANK]> {
+    let cof = |i: usize, j: usize| {
+        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+        let (c, d) = ((j + 1) % 3, (j + 2) % 3);
+        m[a][c] * m[b][d] - m[a][d] * m[b][c]
+    };
+    let det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
+    let scale = (0..3).map(|j| (m[0][j] * cof(0, j)).abs()).sum::<f64>();
+    if !exceeds(det, 1e-10 * scale) {
+        return None;
+    }
+    // inv[j][i] = cof(i, j) / det (the adjugate is the cofactors' transpose).
+    Some(std::array::from_fn(|j| {
+        std::array::from_fn(|i| cof(i, j) / det)
+    }))
 }
 
 /// See the module docs.
@@ -651,7 +724,7 @@ mod tests {
         let nq = 6;
         let n = 2 * nq;
         let ctx = NalgebraContext::default();
-        for rank in [0, 1, 2] {
+        for rank in [0, 1, 2, 3] {
             let f = LowRank {
                 rank,
                 dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
@@ -659,10 +732,14 @@ mod tests {
                 b: [
                     (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
                     (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
+                    (0..nq).map(|i| 0.5 - (i as f64 * 0.3).sin()).collect(),
                 ],
                 l: [
                     (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
                     (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
+                    (0..n)
+                        .map(|j| 0.25 * (j as f64 * 1.7 + 0.2).cos())
+                        .collect(),
                 ],
             };
             let b: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).ln()).collect();

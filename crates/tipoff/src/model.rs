@@ -850,10 +850,6 @@ impl System {
             }
         }
         self.low_rank_factors(&terms, scratch);
-        if self.aero.is_some() {
-            // One rank more than the contacts' (linsolve.rs takes two): the reduced LU.
-            scratch.low_rank.rank = usize::MAX;
-        }
         true
     }
 
@@ -1124,7 +1120,12 @@ impl System {
     /// `l_k = dlambda_k/dz` per bearing shoe.
     fn low_rank_factors(&self, jt: &JacobianTerms, scratch: &mut Scratch) {
         let Scratch {
-            dr, psi, low_rank, ..
+            dr,
+            psi,
+            low_rank,
+            aero_b,
+            aero_grad,
+            ..
         } = scratch;
         let lr = low_rank;
         let mut d_th = jt.da0_th;
@@ -1140,6 +1141,13 @@ impl System {
             b.extend(psi[k].iter().map(|ps| -ps.f * self.inv_mass_g));
             b.extend([1.0 / self.m_v, lever * jt.cos / self.j]);
             lr.l[slot].clone_from(&dr[k]);
+        }
+        if self.aero.is_some() {
+            // The aerodynamic force's term `b_a (dN/dz)^T`, after the shoes'.
+            let slot = jt.count;
+            lr.b[slot].clone_from(aero_b);
+            lr.l[slot].clone_from(aero_grad);
+            lr.rank = jt.count + 1;
         }
     }
 
@@ -1575,13 +1583,10 @@ mod tests {
                 // rows (round-off: 1e-12 of the column's largest entry).
                 let lr = scratch.low_rank();
                 let nq = sys.nq();
-                if sys.aero.is_some() {
-                    // One rank more than the solver takes: none published (the reduced LU).
-                    assert_eq!(lr.rank, usize::MAX);
-                } else {
-                    assert_eq!(lr.rank, on.active().1);
-                }
-                for col in (0..n).filter(|_| sys.aero.is_none()) {
+                // The shoes' terms, then the aerodynamic force's.
+                let aero_rank = usize::from(sys.aero.is_some());
+                assert_eq!(lr.rank, on.active().1 + aero_rank);
+                for col in 0..n {
                     let column = &jac[col * n..(col + 1) * n];
                     let scale = column.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
                     for i in 0..nq {
