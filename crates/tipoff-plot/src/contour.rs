@@ -170,7 +170,7 @@ impl Figure for ContourFigure<'_> {
         outline(&main, &plot)?;
         if self.map.z.iter().flatten().any(|v| !v.is_finite()) {
             root.draw(&Text::new(
-                "blank: no ok result (out of regime, failed or missing)",
+                "blank: no value",
                 (plot.x.end - 4, plot.y.end + 44),
                 text(15.0).pos(Pos::new(HPos::Right, VPos::Center)),
             ))
