@@ -2,14 +2,13 @@
 //! beam against its captive twin, a `shoes` axis and set, `sweep launch`'s events, bad
 //! values, and 1 vs 2 threads.
 
-use std::fs;
 use std::path::Path;
 
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
 mod common;
-use common::{stderr, sweep, write};
+use common::{read, stderr, sweep, table, write};
 
 /// The grid: at M_r = 0.1 and 0.3 with R_r = 0.1 the captive rear shoe pulls in tip-off
 /// (min_lambda_1 ~ -1500 N), a resting one lifts off; at R_r = 10 the captive forces stay
@@ -42,22 +41,6 @@ fn run(dir: &Path, study: &Path, out: &str, jobs: &str) {
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-}
-
-fn read(path: &Path) -> String {
-    fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-/// table.csv as (header, rows).
-fn table(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = read(&dir.join("table.csv"));
-    let mut r = csv::Reader::from_reader(text.as_bytes());
-    let head = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(String::from).collect())
-        .collect();
-    (head, rows)
 }
 
 fn col(t: &(Vec<String>, Vec<Vec<String>>), name: &str) -> Vec<String> {

@@ -3,14 +3,11 @@
 //! lines and its take-off state with a yaw, and the tables of a study without wind untouched
 //! by the new keys.
 
-use std::fs;
-use std::path::Path;
-
 use serde_json::Value as Json;
 use tempfile::TempDir;
 
 mod common;
-use common::{stderr, sweep, write};
+use common::{read, stderr, sweep, table, write};
 
 /// Table 1 on four modes a beam, with a finned vehicle's aerodynamics (S = 0.3 m^2,
 /// C_N_alpha = 8, the centre of pressure 1 m from the tail: stable) and a wind from the west
@@ -23,22 +20,6 @@ heading_deg = 0.0
 wind_from_deg = 270.0
 aero = { ref_area = 0.3, c_n_alpha = 8.0, cp_from_nose = 3.0 }
 "#;
-
-fn read(path: &Path) -> String {
-    fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-/// `table.csv` as its header and rows.
-fn table(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = read(&dir.join("table.csv"));
-    let mut r = csv::Reader::from_reader(text.as_bytes());
-    let head = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(String::from).collect())
-        .collect();
-    (head, rows)
-}
 
 fn col(head: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
     let i = head.iter().position(|h| h == name).expect(name);

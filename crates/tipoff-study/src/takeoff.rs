@@ -104,22 +104,18 @@ fn yawed_initial_solution(p: &Params, s: &Sample, y: &Sample) -> [f64; 14] {
     let pos = enu3(&axes, [x, s.w_cg, y.w_cg]);
     let vel = enu3(&axes, [vx, s.w_cg_dot, y.w_cg_dot]);
     let e = rocketpy_attitude(p.theta_e, p.heading, s.theta_r, y.theta_r);
-    [
-        s.t,
-        pos[0],
-        pos[1],
-        pos[2],
-        vel[0],
-        vel[1],
-        vel[2],
-        e[0],
-        e[1],
-        e[2],
-        e[3],
-        td * cp,
-        pd,
-        td * sp,
-    ]
+    state(s.t, pos, vel, e, [td * cp, pd, td * sp])
+}
+
+/// RocketPy's state vector `[t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3]`.
+fn state(t: f64, pos: [f64; 3], vel: [f64; 3], e: [f64; 4], w: [f64; 3]) -> [f64; 14] {
+    let mut out = [0.0; 14];
+    out[0] = t;
+    out[1..4].copy_from_slice(&pos);
+    out[4..7].copy_from_slice(&vel);
+    out[7..11].copy_from_slice(&e);
+    out[11..].copy_from_slice(&w);
+    out
 }
 
 /// `a x + b y + c z` (guideway components) in ENU.
@@ -134,22 +130,7 @@ fn pitch_initial_solution(p: &Params, s: &Sample) -> [f64; 14] {
     let pos = enu(&axes, s.zeta + p.r1_d * cs, s.w_cg);
     let vel = enu(&axes, s.zeta_dot - p.r1_d * sn * s.theta_r_dot, s.w_cg_dot);
     let e = rocketpy_quaternion(p.theta_e, p.heading, s.theta_r);
-    [
-        s.t,
-        pos[0],
-        pos[1],
-        pos[2],
-        vel[0],
-        vel[1],
-        vel[2],
-        e[0],
-        e[1],
-        e[2],
-        e[3],
-        s.theta_r_dot,
-        0.0,
-        0.0,
-    ]
+    state(s.t, pos, vel, e, [s.theta_r_dot, 0.0, 0.0])
 }
 
 /// The document `takeoff.json` holds for the take-off of a launch with parameters `p` and

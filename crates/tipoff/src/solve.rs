@@ -268,16 +268,20 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
 pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     params.validate()?;
     let sys = System::new(params);
-    // Screening needs the step's dense output after the integrator has moved on: ours
-    // (module `grid`) for the methods that interpolate by Hermite, diffsol's own (TR-BDF2's
-    // continuous extension, BDF's Nordsieck polynomial) and no screening for the others.
-    // Without elastic modes (4 states) an exact evaluation costs about what screening a
-    // point does (truly rigid R.R.: 11.5 M instructions without, 13.0 M with, callgrind).
+    let pitch = run(params, &sys, &mut summary_recorder(params, &sys));
+    with_yaw(params, pitch)
+}
+
+/// The recorder of a summary-only launch of `sys`. Screening needs the step's dense output
+/// after the integrator has moved on: ours (module `grid`) for the methods that interpolate
+/// by Hermite, diffsol's own (TR-BDF2's continuous extension, BDF's Nordsieck polynomial) and
+/// no screening for the others. Without elastic modes (4 states) an exact evaluation costs
+/// about what screening a point does (truly rigid R.R.: 11.5 M instructions without, 13.0 M
+/// with, callgrind).
+fn summary_recorder(params: &Params, sys: &System) -> Recorder {
     let screen = (hermite_dense(params.solver.method) && sys.nstates() > 4)
         .then(|| Screen::new(sys.nstates()));
-    let mut rec = Recorder::new(None, screen, params.regime.max_abs_theta);
-    let pitch = run(params, &sys, &mut rec);
-    with_yaw(params, pitch)
+    Recorder::new(None, screen, params.regime.max_abs_theta)
 }
 
 /// The yaw plane beside the pitch plane's result (docs/MODEL.md, "Wind at the rail"): with a
@@ -311,16 +315,7 @@ fn with_yaw(params: &Params, pitch: Result<Summary, SolveError>) -> Result<Summa
     }
     summary.wind = Some(wind);
     if let Some((name, _)) = wind.fields().find(|(_, v)| !v.is_finite()) {
-        let v = Violation {
-            check: Check::NonFinite,
-            value: f64::NAN,
-            limit: f64::NAN,
-            at: Instant::Summary,
-            x: None,
-            detail: Detail::Output(name.to_string()),
-            yaw: false,
-        };
-        return Err(out_of_regime(v, Some(summary), None));
+        return Err(out_of_regime(non_finite(name), Some(summary), None));
     }
     let aoa = wind.aoa();
     let limit = params.regime.max_aoa;
@@ -349,10 +344,7 @@ fn yaw_plane(params: &Params) -> Result<Summary, SolveError> {
         ..params.clone()
     };
     let sys = System::new_in(&yaw, Plane::Yaw);
-    let screen =
-        (hermite_dense(yaw.solver.method) && sys.nstates() > 4).then(|| Screen::new(sys.nstates()));
-    let mut rec = Recorder::new(None, screen, yaw.regime.max_abs_theta);
-    run(&yaw, &sys, &mut rec)
+    run(&yaw, &sys, &mut summary_recorder(&yaw, &sys))
 }
 
 /// Whether a launch of `params` (valid: [`Params::validate`] passed) can start on its shoes:
@@ -939,15 +931,20 @@ fn static_start(sys: &System) -> Result<Vec<f64>, SolveError> {
 fn summary_violation(s: &Summary) -> Option<Violation> {
     s.fields()
         .find(|(_, v)| !v.is_finite())
-        .map(|(name, _)| Violation {
-            check: Check::NonFinite,
-            value: f64::NAN,
-            limit: f64::NAN,
-            at: Instant::Summary,
-            x: None,
-            detail: Detail::Output(name.to_string()),
-            yaw: false,
-        })
+        .map(|(name, _)| non_finite(name))
+}
+
+/// The violation of a summary's output `name` that is not finite.
+fn non_finite(name: &str) -> Violation {
+    Violation {
+        check: Check::NonFinite,
+        value: f64::NAN,
+        limit: f64::NAN,
+        at: Instant::Summary,
+        x: None,
+        detail: Detail::Output(name.to_string()),
+        yaw: false,
+    }
 }
 
 fn out_of_regime(v: Violation, summary: Option<Summary>, then: Option<SolveError>) -> SolveError {

@@ -33,3 +33,20 @@ pub fn sweep(cwd: &Path, args: &[&str]) -> Output {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// A file's text, panicking with its path.
+pub fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// `dir/table.csv` as its header and rows.
+pub fn table(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = read(&dir.join("table.csv"));
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let head = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(String::from).collect())
+        .collect();
+    (head, rows)
+}
