@@ -20,6 +20,8 @@ fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
     let m = match std::env::var("METHOD").as_deref() {
         Ok("34") => Method::Esdirk34,
         Ok("547") => Method::Esdirk547,
+        Ok("436f") => Method::Esdirk436Fresh,
+        Ok("547f") => Method::Esdirk547Fresh,
         Ok("trbdf2") => Method::TrBdf2,
         _ => Method::default(),
     };

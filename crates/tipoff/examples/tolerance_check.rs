@@ -3,7 +3,9 @@
 //! `1e-5` relative of the same launch at `rtol = 1e-10`, `atol = 1e-12`).
 //!
 //! `cargo run --release -p tipoff --example tolerance_check -- [--points 200] [--seed 22]
-//! [--jobs 1] [--show 5] [--strict]`
+//! [--jobs 1] [--show 5] [--strict] [--method M] [--reference M] [--tolscale F]`: `--method`
+//! (default: the default method) at `F` times the default tolerances against `--reference`
+//! (default: the default method) at the tight ones.
 //!
 //! Designs are drawn over the ranges of `scripts/probe.py` (E I 1e5-1e9 N m^2 both beams,
 //! log-uniform; rho A 100-1000 kg/m vehicle, 20-2000 kg/m guideway; damping 0-0.1; L_g 4-15 m;
@@ -25,7 +27,7 @@ use std::sync::Mutex;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng as _, SeedableRng};
 
-use tipoff::{takeoff, Params, SolverOptions, Summary};
+use tipoff::{takeoff, Method, Params, SolverOptions, Summary};
 
 /// The accuracy target of the check (relative, both take-off values).
 const TARGET: f64 = 1e-5;
@@ -77,10 +79,11 @@ fn draw(seed: u64, index: u64) -> Params {
     }
 }
 
-/// The same launch at `rtol = 1e-10`, `atol = 1e-12`.
-fn tight(p: &Params) -> Params {
+/// The same launch at `rtol = 1e-10`, `atol = 1e-12`, by `method`.
+fn tight(p: &Params, method: Method) -> Params {
     Params {
         solver: SolverOptions {
+            method,
             rtol: 1e-10,
             atol: 1e-12,
             max_steps: 5_000_000,
@@ -104,12 +107,16 @@ fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
-/// Launch draw `i` at both settings; `None` if either does not reach `t_R`.
-fn compare(seed: u64, i: u64) -> Option<Compared> {
-    let p = draw(seed, i);
+/// Launch draw `i` at the tested settings and the reference; `None` if either does not
+/// reach `t_R`.
+fn compare(a: &Args, i: u64) -> Option<Compared> {
+    let mut p = draw(a.seed, i);
     p.validate().ok()?;
+    let reference = takeoff(&tight(&p, a.reference)).ok()?;
+    p.solver.method = a.method;
+    p.solver.rtol *= a.tolscale;
+    p.solver.atol *= a.tolscale;
     let default = takeoff(&p).ok()?;
-    let reference = takeoff(&tight(&p)).ok()?;
     Some(Compared {
         draw: i,
         n: (p.n_v, p.n_g),
@@ -121,6 +128,11 @@ fn compare(seed: u64, i: u64) -> Option<Compared> {
 }
 
 struct Args {
+    /// The method tested (default: the default method) at `tolscale` times the default
+    /// tolerances, and the reference's method (default: the default method).
+    method: Method,
+    reference: Method,
+    tolscale: f64,
     points: usize,
     seed: u64,
     jobs: usize,
@@ -131,6 +143,9 @@ struct Args {
 impl Args {
     fn parse() -> Self {
         let mut a = Args {
+            method: Method::default(),
+            reference: Method::default(),
+            tolscale: 1.0,
             points: 200,
             seed: 22,
             jobs: 1,
@@ -145,7 +160,24 @@ impl Args {
                     .and_then(|v| v.parse().ok())
                     .unwrap_or_else(|| panic!("{name} needs a non-negative integer"))
             };
+            let method = |name: Option<&String>| match name.map(String::as_str) {
+                Some("esdirk34") => Method::Esdirk34,
+                Some("esdirk436") => Method::Esdirk436,
+                Some("esdirk547") => Method::Esdirk547,
+                Some("esdirk436_fresh") => Method::Esdirk436Fresh,
+                Some("esdirk547_fresh") => Method::Esdirk547Fresh,
+                Some("tr_bdf2") => Method::TrBdf2,
+                other => panic!("unknown method {other:?}"),
+            };
             match flag.as_str() {
+                "--method" => a.method = method(it.next()),
+                "--reference" => a.reference = method(it.next()),
+                "--tolscale" => {
+                    a.tolscale = it
+                        .next()
+                        .and_then(|v| v.parse().ok())
+                        .expect("--tolscale needs a number")
+                }
                 "--points" => a.points = value("--points"),
                 "--seed" => a.seed = value("--seed") as u64,
                 "--jobs" => a.jobs = value("--jobs").max(1),
@@ -168,7 +200,7 @@ fn run(a: &Args) -> (Vec<Compared>, usize) {
             sc.spawn(|| {
                 while done.load(Ordering::Relaxed) < a.points {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    let c = compare(a.seed, i as u64);
+                    let c = compare(a, i as u64);
                     if c.is_some() {
                         done.fetch_add(1, Ordering::Relaxed);
                     }

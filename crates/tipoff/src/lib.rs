@@ -75,6 +75,7 @@
 pub mod aero;
 mod contact;
 pub mod error;
+mod esdirk;
 pub mod fields;
 mod grid;
 pub mod kinematics;
@@ -87,6 +88,7 @@ pub mod params;
 pub mod reference;
 pub mod regime;
 mod solve;
+mod stepper;
 mod tableaus;
 mod validate;
 

@@ -181,15 +181,23 @@ impl Woodbury {
         } else {
             diagonals_match(f, av, nq, c)
         };
-        if !reproduced || !self.invert_ds(f, nq, c) {
+        reproduced && self.factor_trusted(f, nq, c)
+    }
+
+    /// Factors for `I - c J` straight from `f` (no matrix to check them against: the caller
+    /// formed `f` as the Jacobian's exact factors). False if `D_s` or `K` is near singular.
+    fn factor_trusted(&mut self, f: &LowRank, nq: usize, c: f64) -> bool {
+        if !fits(f, nq) || !self.invert_ds(f, nq, c) {
             return false;
         }
         self.take_factors(f, nq, c);
         if !self.invert_k(f.rank) {
             return false;
         }
-        self.c_dq.clear();
-        self.c_dq.extend(f.dq.iter().map(|d| c * d));
+        self.c_dq.resize(nq, 0.0);
+        for (x, &d) in self.c_dq.iter_mut().zip(&f.dq[..nq]) {
+            *x = c * d;
+        }
         self.rank = f.rank;
         true
     }
@@ -243,19 +251,22 @@ impl Woodbury {
 
     /// `D_s^-1`, `D_s = I - c D_v - c^2 D_q`; false if an entry is near zero.
     fn invert_ds(&mut self, f: &LowRank, nq: usize, c: f64) -> bool {
-        self.inv_ds.clear();
+        self.inv_ds.resize(nq, 0.0);
+        let (inv, dv, dq) = (&mut self.inv_ds[..nq], &f.dv[..nq], &f.dq[..nq]);
+        // Branch-free (it vectorises); one test of every entry after.
+        let mut good = true;
         for i in 0..nq {
-            let ds = 1.0 - c * f.dv[i] - c * c * f.dq[i];
-            if !exceeds(ds, 1e-8) {
-                return false;
-            }
-            self.inv_ds.push(1.0 / ds);
+            let ds = 1.0 - c * dv[i] - c * c * dq[i];
+            good &= exceeds(ds, 1e-8);
+            inv[i] = 1.0 / ds;
         }
-        true
+        good
     }
 
     /// `E = D_s^-1 B`, `W = c L_v + c^2 L_q`, and the `L_q`, `B` the solves use.
     fn take_factors(&mut self, f: &LowRank, nq: usize, c: f64) {
+        let c2 = c * c;
+        let inv_ds = &self.inv_ds[..nq];
         for k in 0..f.rank {
             let (e, w, lq, b) = (
                 &mut self.e[k],
@@ -263,13 +274,17 @@ impl Woodbury {
                 &mut self.lq[k],
                 &mut self.b[k],
             );
-            e.clear();
-            e.extend(f.b[k].iter().zip(&self.inv_ds).map(|(b, d)| b * d));
-            w.clear();
-            w.extend((0..nq).map(|i| c * f.l[k][nq + i] + c * c * f.l[k][i]));
-            lq.clear();
-            lq.extend_from_slice(&f.l[k][..nq]);
-            b.clone_from(&f.b[k]);
+            for v in [&mut *e, &mut *w, &mut *lq, &mut *b] {
+                v.resize(nq, 0.0);
+            }
+            let (fb, fl) = (&f.b[k][..nq], &f.l[k][..2 * nq]);
+            let (e, w, lq, b) = (&mut e[..nq], &mut w[..nq], &mut lq[..nq], &mut b[..nq]);
+            for i in 0..nq {
+                e[i] = fb[i] * inv_ds[i];
+                w[i] = c * fl[nq + i] + c2 * fl[i];
+                lq[i] = fl[i];
+                b[i] = fb[i];
+            }
         }
     }
 
@@ -430,6 +445,65 @@ fn inverse3(m: &[[f64; MAX_RANK]; MAX_RANK]) -> Option<[[f64; MAX_RANK]; MAX_RAN
     Some(std::array::from_fn(|j| {
         std::array::from_fn(|i| cof(i, j) / det)
     }))
+}
+
+/// The Newton matrices `I - c J` of the stage solves of [`crate::esdirk`], factorised from
+/// the Jacobian's diagonal-plus-low-rank factors directly (module docs; the model forms them
+/// without the `n x n` matrix): the Woodbury solve, or, where it does not apply (a near-singular
+/// `D_s` or `K`), a dense LU of the matrix the caller forms ([`StageSolver::factor_dense`]).
+#[derive(Default)]
+pub(crate) struct StageSolver {
+    woodbury: Woodbury,
+    /// `c` and `n/2` of the Woodbury factors.
+    c: f64,
+    nq: usize,
+    /// The dense LU in use instead of the Woodbury factors.
+    dense: Option<LU<f64, Dyn, Dyn>>,
+}
+
+impl StageSolver {
+    /// Factorise `I - c J` for `J` with the acceleration rows `f` (`n = 2 nq` states); false
+    /// where the Woodbury factors do not apply (then [`StageSolver::factor_dense`]).
+    pub(crate) fn factor(&mut self, f: &LowRank, nq: usize, c: f64) -> bool {
+        self.dense = None;
+        self.c = c;
+        self.nq = nq;
+        self.woodbury.factor_trusted(f, nq, c)
+    }
+
+    /// Factorise `I - c J` from the Jacobian `jac` (column-major `n x n`) by a dense LU;
+    /// false if the matrix is not finite or singular.
+    pub(crate) fn factor_dense(&mut self, jac: &[f64], n: usize, c: f64) -> bool {
+        let mut m = DMatrix::from_column_slice(n, n, jac);
+        m *= -c;
+        for i in 0..n {
+            m[(i, i)] += 1.0;
+        }
+        if !m.iter().all(|x| x.is_finite()) {
+            self.dense = None;
+            return false;
+        }
+        let lu = m.lu();
+        let ok = lu.is_invertible();
+        self.dense = ok.then_some(lu);
+        ok
+    }
+
+    /// `x <- (I - c J)^-1 x` with the last factorisation.
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        match &self.dense {
+            Some(lu) => {
+                let mut v = nalgebra::DVectorViewMut::from_slice(x, x.len());
+                if !lu.solve_mut(&mut v) {
+                    x.fill(f64::NAN);
+                }
+            }
+            None => {
+                let (top, bottom) = x.split_at_mut(self.nq);
+                self.woodbury.solve(self.c, top, bottom);
+            }
+        }
+    }
 }
 
 /// See the module docs.

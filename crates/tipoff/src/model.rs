@@ -190,10 +190,9 @@ struct Contact {
 /// The terms of the Jacobian at one state that all its parts share ([`System::jacobian`]).
 #[derive(Clone, Copy, Debug)]
 struct JacobianTerms {
-    /// `zeta'`, `zeta''`, `P(t)`.
+    /// `zeta'`, `zeta''`.
     zd: f64,
     zdd: f64,
-    thrust: f64,
     /// `sin(theta_r)`, `cos(theta_r)`, `theta_r'`.
     sin: f64,
     cos: f64,
@@ -267,6 +266,12 @@ impl Scratch {
     pub(crate) fn low_rank(&self) -> &LowRank {
         &self.low_rank
     }
+
+    /// The accelerations `q''` of the last [`System::solve_contacts`] (or
+    /// [`System::low_rank_jacobian`]).
+    pub(crate) fn accelerations(&self) -> &[f64] {
+        &self.acc
+    }
 }
 
 /// Everything in a right-hand side that depends on `t` (and the number of contacts) but not
@@ -279,6 +284,9 @@ struct TimeTerms {
     t: f64,
     contacts: usize,
     zeta: f64,
+    /// `zeta'` (m/s) and `zeta''` (m/s^2).
+    zeta_dot: f64,
+    zeta_ddot: f64,
     thrust: f64,
     /// Per vehicle mode: damping, stiffness, load ([`System::vehicle_coefficients`]).
     veh: Vec<(f64, f64, f64)>,
@@ -400,6 +408,11 @@ impl System {
         2 * self.nq()
     }
 
+    /// The scale of the contact forces in tolerances, N: the vehicle's weight at 9.81 m/s^2.
+    pub(crate) fn force_scale(&self) -> f64 {
+        self.m_v * 9.81
+    }
+
     /// A buffer of guideway mode values for [`System::theta_and_g`].
     pub(crate) fn psi_buffer(&self) -> Vec<f64> {
         vec![0.0; self.ng]
@@ -418,6 +431,8 @@ impl System {
                 t: f64::NAN,
                 contacts: 0,
                 zeta: 0.0,
+                zeta_dot: 0.0,
+                zeta_ddot: 0.0,
                 thrust: 0.0,
                 veh: vec![(0.0, 0.0, 0.0); self.nv],
                 gv: [vec![0.0; self.ng], vec![0.0; self.ng]],
@@ -465,6 +480,8 @@ impl System {
         let (zeta, zd, zdd) = self.kin.zeta(t);
         let thrust = self.kin.thrust(t);
         tt.zeta = zeta;
+        tt.zeta_dot = zd;
+        tt.zeta_ddot = zdd;
         tt.thrust = thrust;
         if let Some(a) = &self.aero {
             (tt.aero_u, tt.aero_c) = a.coefficients(zd);
@@ -560,31 +577,6 @@ impl System {
         let (u, c) = a.coefficients(self.kin.zeta(t).1);
         let w_n = a.cross_flow(u, q, v);
         Some((u, w_n, c * w_n))
-    }
-
-    /// Free accelerations `a_0` (all lambdas zero) into `acc`.
-    fn free_accelerations(&self, t: f64, z: &[f64], acc: &mut [f64]) {
-        let nq = self.nq();
-        let (q, v) = z.split_at(nq);
-        let (zeta_dot, zeta_ddot) = {
-            let (_, zd, zdd) = self.kin.zeta(t);
-            (zd, zdd)
-        };
-        let thrust = self.kin.thrust(t);
-        for (j, m) in self.veh.iter().enumerate() {
-            let (damp, stiff, load) = self.vehicle_coefficients(m, zeta_dot, zeta_ddot, thrust);
-            acc[j] = -(damp * v[j] + stiff * q[j] + load);
-        }
-        for j in 0..self.ng {
-            let i = self.nv + j;
-            acc[i] = -(self.damp_g[j] * v[i] + self.stiff_g[j] * q[i]);
-        }
-        acc[self.iy()] = -self.g_cos;
-        acc[self.ith()] = self.pitch_moment(thrust, q[self.ith()].sin()) / self.j;
-        if let Some(a) = &self.aero {
-            let (u, c) = a.coefficients(zeta_dot);
-            self.add_aero_force(u, c, z, acc);
-        }
     }
 
     /// Damping, stiffness and load coefficients of a vehicle mode's mass-normalised equation
@@ -829,16 +821,9 @@ impl System {
         scratch: &mut Scratch,
         jac: &mut [f64],
     ) -> bool {
-        let Some((lambda, _)) = self.solve_contacts(t, z, st, scratch) else {
+        let Some(terms) = self.jacobian_parts(t, z, st, scratch) else {
             return false;
         };
-        let terms = self.jacobian_terms(t, z, st, lambda, scratch);
-        for &k in terms.active() {
-            self.residual_gradient(k, &terms, scratch);
-        }
-        self.aero_gradients(&terms, scratch);
-        self.multiplier_gradients(&terms, scratch);
-        self.diagonal_part(&terms, &mut scratch.low_rank);
         for (j, col) in jac.chunks_exact_mut(self.nstates()).enumerate() {
             self.jacobian_column(&terms, scratch, j, col);
             if self.aero.is_some() {
@@ -851,6 +836,46 @@ impl System {
         }
         self.low_rank_factors(&terms, scratch);
         true
+    }
+
+    /// The Jacobian at `(t, z)` as its diagonal-plus-low-rank factors only
+    /// ([`Scratch::low_rank`]: the factors [`System::jacobian`] publishes, without forming
+    /// the `n x n` matrix), and the right-hand side there: `scratch` then holds the
+    /// accelerations `q''` ([`Scratch::accelerations`]). Returns false where the right-hand
+    /// side is undefined.
+    pub(crate) fn low_rank_jacobian(
+        &self,
+        t: f64,
+        z: &[f64],
+        st: Stage,
+        scratch: &mut Scratch,
+    ) -> bool {
+        let Some(terms) = self.jacobian_parts(t, z, st, scratch) else {
+            return false;
+        };
+        self.low_rank_factors(&terms, scratch);
+        true
+    }
+
+    /// The parts both forms of the Jacobian share: the multipliers, the shared terms,
+    /// `dlambda/dz` per bearing shoe (with the aerodynamic force's share) and the diagonal
+    /// part; `None` where the right-hand side is undefined.
+    fn jacobian_parts(
+        &self,
+        t: f64,
+        z: &[f64],
+        st: Stage,
+        scratch: &mut Scratch,
+    ) -> Option<JacobianTerms> {
+        let (lambda, _) = self.solve_contacts(t, z, st, scratch)?;
+        let terms = self.jacobian_terms(t, z, st, lambda, scratch);
+        for &k in terms.active() {
+            self.residual_gradient(k, &terms, scratch);
+        }
+        self.aero_gradients(&terms, scratch);
+        self.multiplier_gradients(&terms, scratch);
+        self.diagonal_part(&terms, &scratch.tt, &mut scratch.low_rank);
+        Some(terms)
     }
 
     /// With aerodynamics: `dN/dz` and `b_a = M^-1 [phi(x_cp), 0, 1, l_a]` into `scratch`, and
@@ -904,13 +929,15 @@ impl System {
     ) -> JacobianTerms {
         let nq = self.nq();
         let (q, v) = z.split_at(nq);
-        let (_, zd, zdd) = self.kin.zeta(t);
-        let thrust = self.kin.thrust(t);
+        // The time terms are those of `t`: the multipliers were just found there.
+        debug_assert_eq!(scratch.tt.t.to_bits(), t.to_bits());
+        let tt = &scratch.tt;
+        let (zd, zdd, thrust) = (tt.zeta_dot, tt.zeta_ddot, tt.thrust);
         let it = self.ith();
         let th = q[it];
         let th_dot = v[it];
         let (sin, cos) = th.sin_cos();
-        self.free_accelerations(t, z, &mut scratch.a0);
+        self.free_accelerations_at(tt, z, sin, &mut scratch.a0);
         let a0_th = scratch.a0[it];
         // d a0_theta / d theta.
         let da0_th = self.pivot_moment(thrust, cos) / self.j;
@@ -918,7 +945,6 @@ impl System {
         JacobianTerms {
             zd,
             zdd,
-            thrust,
             sin,
             cos,
             th_dot,
@@ -941,8 +967,7 @@ impl System {
         let (_, lever) = self.contact_geometry(k, 0.0);
         let dr = &mut scratch.dr[k];
         dr.fill(0.0);
-        for (j, m) in self.veh.iter().enumerate() {
-            let (damp, stiff, _) = self.vehicle_coefficients(m, zd, zdd, jt.thrust);
+        for (j, &(damp, stiff, _)) in scratch.tt.veh.iter().enumerate() {
             let phi = self.phi_at(k, j).f;
             // free: phi a0_j; G: phi q_j; G': phi v_j.
             dr[j] = -(phi * (-stiff) + alpha * alpha * phi);
@@ -1002,12 +1027,11 @@ impl System {
     /// same matrix as diagonal plus one rank-one term per contact (linsolve.rs); its diagonal
     /// is also the diagonal of `da0/dz` (except the `theta_r` entries, whose `dq` is set by
     /// [`System::low_rank_factors`]).
-    fn diagonal_part(&self, jt: &JacobianTerms, lr: &mut LowRank) {
+    fn diagonal_part(&self, jt: &JacobianTerms, tt: &TimeTerms, lr: &mut LowRank) {
         lr.rank = jt.count;
         lr.dq.clear();
         lr.dv.clear();
-        for m in &self.veh {
-            let (damp, stiff, _) = self.vehicle_coefficients(m, jt.zd, jt.zdd, jt.thrust);
+        for &(damp, stiff, _) in &tt.veh {
             lr.dq.push(-stiff);
             lr.dv.push(-damp);
         }

@@ -112,6 +112,11 @@ pub enum Method {
     /// ESDIRK5(4)7L\[2\]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 5
     /// (7 stages, embedded order 4).
     Esdirk547,
+    /// [`Method::Esdirk436`] by our own integrator (module `esdirk`): every stage solved with
+    /// a Newton matrix formed at that stage from the model's low-rank Jacobian.
+    Esdirk436Fresh,
+    /// [`Method::Esdirk547`] by our own integrator, as [`Method::Esdirk436Fresh`].
+    Esdirk547Fresh,
 }
 
 /// Integrator settings.

@@ -10,18 +10,18 @@
 //! straight into diffsol's matrix by our own equations type ([`Equations`]).
 
 use std::cell::{Cell, RefCell};
-use std::marker::PhantomData;
 use std::ops::Range;
 
 use diffsol::{
     ConstantOp, NalgebraMat, NonLinearOp, NonLinearOpJacobian, OdeBuilder, OdeEquations,
-    OdeEquationsImplicit, OdeEquationsRef, OdeSolverMethod, OdeSolverStopReason, Op, VectorCommon,
+    OdeEquationsRef, Op, VectorCommon,
 };
 use diffsol_la::{Matrix, Vector};
 
 use crate::aero::Plane;
 use crate::contact::{Found, ShoeLog, StepProbe, Watch, Watcher};
 use crate::error::{OutOfRegime, ParamError, SolveError};
+use crate::esdirk::Esdirk;
 use crate::grid::{self, Forces, GridPoints, Hermite, Screen};
 use crate::model::{Scratch, Stage, System};
 use crate::output::{
@@ -29,6 +29,7 @@ use crate::output::{
 };
 use crate::params::{Method, Params, Shoes};
 use crate::regime::{Check, Detail, Instant, Violation};
+use crate::stepper::{Diffsol, Stepper};
 use crate::tableaus;
 
 type M = NalgebraMat<f64>;
@@ -383,7 +384,11 @@ pub fn check_rest(params: &Params) -> Result<(), ParamError> {
 /// extension in the tableau), which module `grid` reproduces.
 fn hermite_dense(method: Method) -> bool {
     match method {
-        Method::Esdirk34 | Method::Esdirk436 | Method::Esdirk547 => true,
+        Method::Esdirk34
+        | Method::Esdirk436
+        | Method::Esdirk547
+        | Method::Esdirk436Fresh
+        | Method::Esdirk547Fresh => true,
         Method::Bdf | Method::TrBdf2 => false,
     }
 }
@@ -969,6 +974,13 @@ fn integrate(
     let sys = pr.sys;
     let phase = pr.stage.phase;
     let n = sys.nstates();
+    if let Method::Esdirk436Fresh | Method::Esdirk547Fresh = params.solver.method {
+        let co = tableaus::coefficients(params.solver.method).expect("a tableau of ours");
+        let tolerances = (params.solver.rtol, absolute_tolerances(params, sys));
+        let solver = Esdirk::new(sys, pr.stage, co, tolerances, t0, z0, pr.first_step);
+        let (z, stats, found) = drive(solver, pr, rec)?;
+        return Ok((z, stats, found));
+    }
     let eqn = Equations {
         sys,
         stage: pr.stage,
@@ -996,17 +1008,18 @@ fn integrate(
     }
     let map = |e: diffsol::error::DiffsolError| integration_error(t0, 0.0, 0, phase, e.to_string());
     let (z, mut stats, found) = match params.solver.method {
-        Method::Bdf => drive(problem.bdf::<Ls>().map_err(map)?, pr, rec),
-        Method::TrBdf2 => drive(problem.tr_bdf2::<Ls>().map_err(map)?, pr, rec),
-        Method::Esdirk34 => drive(problem.esdirk34::<Ls>().map_err(map)?, pr, rec),
-        Method::Esdirk436 | Method::Esdirk547 => {
+        Method::Bdf => drive(Diffsol::new(problem.bdf::<Ls>().map_err(map)?), pr, rec),
+        Method::TrBdf2 => drive(Diffsol::new(problem.tr_bdf2::<Ls>().map_err(map)?), pr, rec),
+        Method::Esdirk34 => drive(
+            Diffsol::new(problem.esdirk34::<Ls>().map_err(map)?),
+            pr,
+            rec,
+        ),
+        Method::Esdirk436 | Method::Esdirk547 | Method::Esdirk436Fresh | Method::Esdirk547Fresh => {
             let tab = tableaus::tableau(params.solver.method).expect("a tableau of ours");
             let state = problem.rk_state(&tab).map_err(map)?;
-            drive(
-                problem.sdirk_solver::<Ls, _>(state, tab).map_err(map)?,
-                pr,
-                rec,
-            )
+            let solver = problem.sdirk_solver::<Ls, _>(state, tab).map_err(map)?;
+            drive(Diffsol::new(solver), pr, rec)
         }
     }?;
     stats.rhs_evals = problem.eqn.rhs_evals.get();
@@ -1039,19 +1052,15 @@ thread_local! {
 /// own step size, which can differ in the last bits of `t` (measured: up to 6.5e-11 relative
 /// on the shortest steps right after `t_F`).
 #[cfg(test)]
-fn check_dense_output<'a, Eqn, S>(solver: &S, step: &Hermite<'_>)
-where
-    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
-    S: OdeSolverMethod<'a, Eqn>,
-{
+fn check_dense_output<S: Stepper>(solver: &S, step: &Hermite<'_>) {
     let n = step.data.len() / 4;
     let mut ours = vec![0.0; n];
-    let mut theirs = solver.state().y.clone();
+    let mut theirs = vec![0.0; n];
     for s in [0.1, 0.5, 0.9] {
         let t = step.t0 + s * (step.t1 - step.t0);
         step.eval(t, &mut ours);
-        solver.interpolate_inplace(t, &mut theirs).unwrap();
-        for (i, (a, b)) in ours.iter().zip(theirs.inner().as_slice()).enumerate() {
+        solver.interpolate(t, &mut theirs).unwrap();
+        for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
             // Per component: 1e-9 of the largest of its four Hermite data (end values and
             // h times the end slopes; 15x the largest difference measured, 6.5e-11), plus an absolute
             // 1e-18 for components that are zero throughout.
@@ -1078,20 +1087,13 @@ fn integration_error(t: f64, h: f64, steps: usize, phase: Phase, reason: String)
 /// step ([`Driver`]): take the step's Hermite data, scan it for a watched event, check the
 /// regime at its end, sample the output grid points it passes, move the stop time on, until
 /// the phase end or the event. Returns the state at the end, the statistics and the event.
-fn drive<'a, Eqn, S>(
+fn drive<S: Stepper>(
     solver: S,
     pr: &mut PhaseRun<'_>,
     rec: &mut Recorder,
-) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError>
-where
-    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
-    S: OdeSolverMethod<'a, Eqn>,
-{
+) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError> {
     let mut d = Driver::new(solver, pr, rec)?;
-    let mut buffer = {
-        let st = d.solver.state();
-        StepBuffer::new(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice())
-    };
+    let mut buffer = StepBuffer::new(d.solver.t(), d.solver.y(), d.solver.dy());
     let event = loop {
         let reason = d.step()?;
         let step = d.take_step(&mut buffer);
@@ -1109,7 +1111,7 @@ where
             break event;
         }
         // The end of this step starts the next.
-        buffer.advance(d.solver.state().dy.inner().as_slice());
+        buffer.advance(d.solver.dy());
         if d.next_stop(reason)? {
             break None;
         }
@@ -1177,7 +1179,7 @@ impl StepBuffer {
 
 /// One segment's integration ([`drive`]): the integrator, the phase run it advances, the
 /// recorder it samples into, and the work space of a step.
-struct Driver<'a, 'p, 's, Eqn, S> {
+struct Driver<'p, 's, S> {
     solver: S,
     pr: &'p mut PhaseRun<'s>,
     rec: &'p mut Recorder,
@@ -1188,21 +1190,14 @@ struct Driver<'a, 'p, 's, Eqn, S> {
     scratch: Scratch,
     /// Room for one state (interpolated states: event scan, grid samples).
     buf: Vec<f64>,
-    /// diffsol's dense output at one instant (methods we do not interpolate ourselves).
-    dense: diffsol::NalgebraVec<f64>,
     psi: Vec<f64>,
     /// Steps taken in the segment.
     steps: usize,
     /// The integrator's stop time: the next kink of the thrust, or the phase end.
     stop: f64,
-    eqn: PhantomData<&'a Eqn>,
 }
 
-impl<'a, 'p, 's, Eqn, S> Driver<'a, 'p, 's, Eqn, S>
-where
-    Eqn: OdeEquationsImplicit<T = f64, V = diffsol::NalgebraVec<f64>, M = M> + 'a,
-    S: OdeSolverMethod<'a, Eqn>,
-{
+impl<'p, 's, S: Stepper> Driver<'p, 's, S> {
     /// The first trial step set and the first stop time.
     fn new(
         mut solver: S,
@@ -1214,10 +1209,9 @@ where
         // weighted state norm exceeds 1e-5: with round-off-sized rigid-body states at t_F and
         // atol <= 1e-11 that is ~1e-17 s, below the minimum step. Start every phase from a
         // fixed trial step instead; the error control shrinks it where needed.
-        *solver.state_mut().h = pr.first_step;
+        solver.set_h(pr.first_step);
         let scratch = sys.scratch();
         let buf = vec![0.0; sys.nstates()];
-        let dense = solver.state().y.clone();
         let psi = sys.psi_buffer();
         let watcher = Watcher {
             stage: pr.stage,
@@ -1232,13 +1226,11 @@ where
             watcher,
             scratch,
             buf,
-            dense,
             psi,
             steps: 0,
             stop: f64::NAN,
-            eqn: PhantomData,
         };
-        d.stop = d.kink_after(d.solver.state().t);
+        d.stop = d.kink_after(d.solver.t());
         d.set_stop()?;
         Ok(d)
     }
@@ -1264,33 +1256,27 @@ where
     fn set_stop(&mut self) -> Result<(), SolveError> {
         let (phase, steps) = (self.stage.phase, self.steps);
         let solver = &mut self.solver;
-        solver.set_stop_time(self.stop).map_err(|e| {
-            integration_error(
-                solver.state().t,
-                solver.state().h,
-                steps,
-                phase,
-                e.to_string(),
-            )
-        })
+        solver
+            .set_stop_time(self.stop)
+            .map_err(|e| integration_error(solver.t(), solver.h(), steps, phase, e))
     }
 
     /// One integrator step.
-    fn step(&mut self) -> Result<OdeSolverStopReason<f64>, SolveError> {
+    /// One integrator step; true when it reached the stop time.
+    fn step(&mut self) -> Result<bool, SolveError> {
         let (phase, steps) = (self.stage.phase, self.steps);
         let solver = &mut self.solver;
-        let reason = solver.step().map_err(|e| {
-            let st = solver.state();
-            integration_error(st.t, st.h, steps, phase, e.to_string())
-        })?;
+        let reached = solver
+            .step()
+            .map_err(|e| integration_error(solver.t(), solver.h(), steps, phase, e))?;
         self.steps += 1;
-        Ok(reason)
+        Ok(reached)
     }
 
     /// The step just taken, into `buffer`; its size is the phase run's last step.
     fn take_step<'b>(&mut self, buffer: &'b mut StepBuffer) -> Hermite<'b> {
-        let st = self.solver.state();
-        let step = buffer.take(st.t, st.y.inner().as_slice(), st.dy.inner().as_slice());
+        let s = &self.solver;
+        let step = buffer.take(s.t(), s.y(), s.dy());
         self.pr.last_step = step.t1 - step.t0;
         step
     }
@@ -1302,13 +1288,11 @@ where
             return None;
         }
         let own_dense = self.pr.own_dense;
-        let (solver, dense) = (&self.solver, &mut self.dense);
+        let solver = &self.solver;
         let mut interp = |t: f64, out: &mut [f64]| {
             if own_dense {
                 step.eval(t, out);
-            } else if solver.interpolate_inplace(t, dense).is_ok() {
-                out.copy_from_slice(dense.inner().as_slice());
-            } else {
+            } else if solver.interpolate(t, out).is_err() {
                 out.fill(f64::NAN);
             }
         };
@@ -1316,7 +1300,7 @@ where
         let grid = (self.pr.next..)
             .map(|i| i as f64 * dt)
             .take_while(|&t| t < t1);
-        let y1 = solver.state().y.inner().as_slice();
+        let y1 = solver.y();
         let sys = self.pr.sys;
         let mut probe = StepProbe {
             sys,
@@ -1337,10 +1321,7 @@ where
     fn check_regime(&mut self, event: Option<&(Found, Vec<f64>)>) {
         let (t_cut, y_cut) = match event {
             Some((found, z)) => (found.t, z.as_slice()),
-            None => {
-                let st = self.solver.state();
-                (st.t, st.y.inner().as_slice())
-            }
+            None => (self.solver.t(), self.solver.y()),
         };
         if self.pr.violation.is_none() {
             let sys = self.pr.sys;
@@ -1453,11 +1434,8 @@ where
             } else {
                 let solver = &self.solver;
                 solver
-                    .interpolate_inplace(tg, &mut self.dense)
-                    .map_err(|e| {
-                        integration_error(tg, solver.state().h, steps, phase, e.to_string())
-                    })?;
-                self.buf.copy_from_slice(self.dense.inner().as_slice());
+                    .interpolate(tg, &mut self.buf)
+                    .map_err(|e| integration_error(tg, solver.h(), steps, phase, e))?;
             }
             self.rec
                 .record_state(sys, tg, &self.buf, stage, &mut self.scratch)?;
@@ -1466,8 +1444,8 @@ where
     }
 
     /// At a stop the integrator reached: true at the phase end, else the next stop set.
-    fn next_stop(&mut self, reason: OdeSolverStopReason<f64>) -> Result<bool, SolveError> {
-        if let OdeSolverStopReason::TstopReached = reason {
+    fn next_stop(&mut self, reached: bool) -> Result<bool, SolveError> {
+        if reached {
             if self.stop == self.pr.t_end {
                 return Ok(true);
             }
@@ -1480,10 +1458,9 @@ where
     /// The phase's step budget (`solver.max_steps`, over all its segments).
     fn check_budget(&self) -> Result<(), SolveError> {
         if self.pr.steps_before + self.steps >= self.pr.max_steps {
-            let st = self.solver.state();
             return Err(SolveError::StepBudget {
-                t: st.t,
-                h: st.h,
+                t: self.solver.t(),
+                h: self.solver.h(),
                 max_steps: self.pr.max_steps,
                 phase: self.stage.phase,
                 t_end: self.pr.t_end,
@@ -1500,22 +1477,10 @@ where
                 self.pr.next += 1;
             }
         }
-        let st = self.solver.get_statistics();
-        let stats = Stats {
-            steps: st.number_of_steps,
-            error_test_failures: st.number_of_error_test_failures,
-            newton_iterations: st.number_of_nonlinear_solver_iterations,
-            newton_failures: st.number_of_nonlinear_solver_fails,
-            linear_setups: st.number_of_linear_solver_setups,
-            rhs_evals: 0,
-        };
+        let stats = self.solver.stats();
         match event {
             Some((found, z)) => (z, stats, Some(found)),
-            None => (
-                self.solver.state().y.inner().as_slice().to_vec(),
-                stats,
-                None,
-            ),
+            None => (self.solver.y().to_vec(), stats, None),
         }
     }
 }

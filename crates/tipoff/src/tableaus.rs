@@ -154,8 +154,8 @@ fn esdirk547() -> Coefficients {
 /// The coefficients of one of this module's methods; `None` for diffsol's own.
 pub(crate) fn coefficients(method: Method) -> Option<Coefficients> {
     match method {
-        Method::Esdirk436 => Some(esdirk436()),
-        Method::Esdirk547 => Some(esdirk547()),
+        Method::Esdirk436 | Method::Esdirk436Fresh => Some(esdirk436()),
+        Method::Esdirk547 | Method::Esdirk547Fresh => Some(esdirk547()),
         Method::Bdf | Method::TrBdf2 | Method::Esdirk34 => None,
     }
 }

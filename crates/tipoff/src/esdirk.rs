@@ -1,0 +1,538 @@
+//! Our own ESDIRK integrator: the tableaus of [`crate::tableaus`], every implicit stage solved
+//! with a Newton matrix formed at that stage.
+//!
+//! The launch equations are linear in the state but for `theta_r` (the lever arms' `sin`,
+//! `cos` and the `theta_r'^2` term, module [`crate::model`]): their Jacobian changes with `t`
+//! (the shoes move along the guideway), hardly with `z`. diffsol's SDIRK driver keeps one
+//! Jacobian over many steps (modified Newton), so the moving contacts make it stale within
+//! a step or two: ~3 Newton iterations a stage and, on the pseudo-rigid cases, a convergence
+//! failure about every step (crates/tipoff/benches/README.md). Here each stage gets the
+//! Jacobian at its own time and predicted state, as the model's diagonal-plus-low-rank factors
+//! ([`System::low_rank_jacobian`], O(n)), factorised by the Woodbury identity
+//! ([`StageSolver`], O(n)): the first Newton correction is then exact up to the `theta_r`
+//! nonlinearity, and the second, which checks it, is ~1e-8 of the tolerance.
+//!
+//! # One step from `(t, y, y' = k_0)` with `h` (stiffly accurate, explicit first stage)
+//! For stages `i = 1..s`: `t_i = t + c_i h`, `base_i = y + h sum_{j<i} a_ij k_j`, and `Y_i`
+//! solves `Y_i = base_i + h gamma f(t_i, Y_i)` by Newton from `base_i + h gamma k_{i-1}`
+//! with `I - h gamma J(t_i, predictor)`, until a correction's weighted RMS norm is below
+//! [`NEWTON_TOL`]; `k_i = (Y_i - base_i) / (h gamma)`. Then `y_new = Y_s` (`b` is the last
+//! row of `A`), `y_new' = k_s`, and the local error estimate `h sum (b_j - b^_j) k_j`,
+//! filtered through the last stage's `(I - h gamma J)^-1` (Hairer & Wanner IV.8, as diffsol's
+//! SDIRK driver does), in the weighted RMS norm with weights
+//! `1 / (atol_i + rtol max(|y_i|, |y_new_i|))`; accepted at norm <= 1. The next step:
+//! `h_new = h 0.9 err^(-0.7/p) err_prev^(0.4/p)` (PI control, Gustafsson; `p` the
+//! method's order, the order of the estimate's leading term), clamped to [0.2, 5] (no growth
+//! after a rejection).
+
+use crate::linsolve::StageSolver;
+use crate::model::{Scratch, Stage, System};
+use crate::output::Stats;
+use crate::stepper::Stepper;
+use crate::tableaus::Coefficients;
+
+/// A Newton iteration has converged when its correction's weighted RMS norm (the local
+/// error test's weights) is below this: 1 % of the local error tolerance, so the stage
+/// equations' residual error stays well inside what the error control allows.
+pub(crate) const NEWTON_TOL: f64 = 0.01;
+
+/// The last stage's check correction (the second) below which the other stages' first
+/// corrections are taken as converged (fast mode, module docs): a tenth of [`NEWTON_TOL`],
+/// a margin for a stage whose predictor was further off than the last stage's.
+const FAST_CHECK_LIMIT: f64 = 0.1 * NEWTON_TOL;
+
+/// Newton iterations per stage before the step is retried with `h / 4`.
+const MAX_NEWTON_ITERATIONS: usize = 5;
+
+/// A correction no smaller than this fraction of the one before is divergence.
+const MAX_NEWTON_RATE: f64 = 0.5;
+
+/// The stage whose state checks the dense output's contact forces (`c_1 = 2 gamma`, near the
+/// step's middle in both tableaus).
+const FORCE_STAGE: usize = 1;
+
+/// The contact forces of the dense output are kept within `FORCE_TOL_FACTOR rtol (|lambda| +
+/// W)` (`W` the vehicle's weight, [`System::force_scale`]); module docs.
+pub(crate) const FORCE_TOL_FACTOR: f64 = 100.0;
+
+/// Safety factor and bounds of the step-size controller.
+const SAFETY: f64 = 0.9;
+const MAX_GROWTH: f64 = 5.0;
+const MIN_SHRINK: f64 = 0.2;
+/// PI controller exponents (Gustafsson), divided by the order.
+const PI_INTEGRAL: f64 = 0.7;
+const PI_PROPORTIONAL: f64 = 0.4;
+
+/// Shrink factor after a failed Newton iteration or an undefined right-hand side.
+const NEWTON_SHRINK: f64 = 0.25;
+
+/// The smallest step relative to `max(1, |t|)`: below it the step is a failure.
+const MIN_RELATIVE_STEP: f64 = 1e-14;
+
+/// Our ESDIRK integrator on one segment of a launch (one phase, one set of bearing shoes).
+pub(crate) struct Esdirk<'s> {
+    sys: &'s System,
+    stage: Stage,
+    co: Coefficients,
+    gamma: f64,
+    rtol: f64,
+    /// Per-state absolute tolerances.
+    atol: Vec<f64>,
+    n: usize,
+    t: f64,
+    h: f64,
+    y: Vec<f64>,
+    /// The stage derivatives `k_0..k_s` of the last attempt, stage after stage (`n` each);
+    /// `k_0` is `y'` at `t`.
+    k: Vec<f64>,
+    /// The state and derivative at the start of the last step, and its start (dense output).
+    y_old: Vec<f64>,
+    dy_old: Vec<f64>,
+    t_old: f64,
+    stop: Option<f64>,
+    prev_error: Option<f64>,
+    /// Every stage checked by a second Newton iteration (after a fast step's check failed).
+    careful: bool,
+    work: Work,
+    stats: Stats,
+}
+
+/// Buffers of one step.
+struct Work {
+    scratch: Scratch,
+    lu: StageSolver,
+    base: Vec<f64>,
+    /// The stage's state (the predictor, then the solution).
+    stage: Vec<f64>,
+    f: Vec<f64>,
+    delta: Vec<f64>,
+    /// The state of stage [`FORCE_STAGE`].
+    mid: Vec<f64>,
+    /// `1 / (atol + rtol |y|)` at the step start (Newton's norm).
+    weights: Vec<f64>,
+    /// A dense Jacobian (the fallback of a near-singular Woodbury factorisation).
+    jac: Vec<f64>,
+}
+
+/// Why a step attempt failed.
+enum Failure {
+    /// The Newton iteration did not converge or the right-hand side is undefined.
+    Newton,
+    /// A fast step's check found the stage equations more nonlinear than fast mode allows.
+    Careful,
+}
+
+/// The weighted RMS norm of `x` with weights `w`.
+fn wrms(x: &[f64], w: &[f64]) -> f64 {
+    let n = x.len();
+    let (x, w) = (&x[..n], &w[..n]);
+    let mut sum = 0.0;
+    for i in 0..n {
+        let e = x[i] * w[i];
+        sum += e * e;
+    }
+    (sum / n as f64).sqrt()
+}
+
+/// The cubic Hermite weights `(h00, h10, h01, h11)` at the fraction `s` of a step.
+fn hermite_weights(s: f64) -> [f64; 4] {
+    let r = 1.0 - s;
+    [
+        (1.0 + 2.0 * s) * r * r,
+        s * r * r,
+        s * s * (3.0 - 2.0 * s),
+        s * s * (s - 1.0),
+    ]
+}
+
+impl<'s> Esdirk<'s> {
+    /// At `(t0, y0)` of the segment with stage `stage`, trial step `h0`, the method `co`,
+    /// `tolerances` = `(rtol, per-state atol)`.
+    pub(crate) fn new(
+        sys: &'s System,
+        stage: Stage,
+        co: Coefficients,
+        tolerances: (f64, Vec<f64>),
+        t0: f64,
+        y0: &[f64],
+        h0: f64,
+    ) -> Self {
+        let n = y0.len();
+        let s = co.c.len();
+        let gamma = co.a[1][1];
+        let mut scratch = sys.scratch();
+        let mut k = vec![0.0; s * n];
+        sys.rhs(t0, y0, stage, &mut scratch, &mut k[..n]);
+        let (rtol, atol) = tolerances;
+        Self {
+            sys,
+            stage,
+            gamma,
+            rtol,
+            atol,
+            n,
+            t: t0,
+            h: h0,
+            y: y0.to_vec(),
+            y_old: y0.to_vec(),
+            dy_old: k[..n].to_vec(),
+            t_old: t0,
+            k,
+            co,
+            stop: None,
+            prev_error: None,
+            careful: false,
+            work: Work {
+                scratch,
+                lu: StageSolver::default(),
+                base: vec![0.0; n],
+                stage: vec![0.0; n],
+                f: vec![0.0; n],
+                delta: vec![0.0; n],
+                mid: vec![0.0; n],
+                weights: vec![0.0; n],
+                jac: Vec::new(),
+            },
+            stats: Stats {
+                rhs_evals: 1,
+                ..Stats::default()
+            },
+        }
+    }
+
+    /// One attempt of a step of size `h`: the stages into `self.k`, the new state into
+    /// `work.stage`; returns the error norm (the larger of the state's and the forces').
+    fn attempt(&mut self, h: f64) -> Result<f64, Failure> {
+        let (n, s) = (self.n, self.co.c.len());
+        let hg = h * self.gamma;
+        {
+            let (w, y, a) = (&mut self.work.weights[..n], &self.y[..n], &self.atol[..n]);
+            for i in 0..n {
+                w[i] = 1.0 / (a[i] + self.rtol * y[i].abs());
+            }
+        }
+        for i in 1..s {
+            self.predict(i, h);
+            let last = i == s - 1;
+            let check = self.solve_stage(self.t + self.co.c[i] * h, hg, self.careful || last)?;
+            if last && !self.careful && check > FAST_CHECK_LIMIT {
+                return Err(Failure::Careful);
+            }
+            if i == FORCE_STAGE {
+                self.work.mid.copy_from_slice(&self.work.stage);
+            }
+            let (k, base, y) = (
+                &mut self.k[i * n..(i + 1) * n],
+                &self.work.base[..n],
+                &self.work.stage[..n],
+            );
+            let inv = 1.0 / hg;
+            for x in 0..n {
+                k[x] = (y[x] - base[x]) * inv;
+            }
+        }
+        let state = self.state_error(h);
+        Ok(state.max(self.force_error(h)))
+    }
+
+    /// `base_i = y + h sum_{j<i} a_ij k_j` and the predictor `base_i + h gamma k_{i-1}`.
+    fn predict(&mut self, i: usize, h: f64) {
+        let n = self.n;
+        let hg = h * self.gamma;
+        let (base, stage) = (&mut self.work.base[..n], &mut self.work.stage[..n]);
+        base.copy_from_slice(&self.y);
+        for (j, kj) in self.k.chunks_exact(n).enumerate().take(i) {
+            let a = h * self.co.a[i][j];
+            if a != 0.0 {
+                let kj = &kj[..n];
+                for x in 0..n {
+                    base[x] += a * kj[x];
+                }
+            }
+        }
+        let prev = &self.k[(i - 1) * n..i * n];
+        for x in 0..n {
+            stage[x] = base[x] + hg * prev[x];
+        }
+    }
+
+    /// The weighted norm of the local error estimate `h sum (b - b^) k`, filtered by the
+    /// last stage's Newton matrix (module docs).
+    fn state_error(&mut self, h: f64) -> f64 {
+        let n = self.n;
+        let Work {
+            delta, stage, lu, ..
+        } = &mut self.work;
+        let e = &mut delta[..n];
+        e.fill(0.0);
+        for (j, kj) in self.k.chunks_exact(n).enumerate() {
+            let d = h * (self.co.b[j] - self.co.b_hat[j]);
+            if d != 0.0 {
+                let kj = &kj[..n];
+                for x in 0..n {
+                    e[x] += d * kj[x];
+                }
+            }
+        }
+        lu.solve(e);
+        let (y0, y1, a) = (&self.y[..n], &stage[..n], &self.atol[..n]);
+        let mut sum = 0.0;
+        for x in 0..n {
+            let r = e[x] / (a[x] + self.rtol * y0[x].abs().max(y1[x].abs()));
+            sum += r * r;
+        }
+        let norm = (sum / n as f64).sqrt();
+        if norm.is_nan() {
+            f64::INFINITY
+        } else {
+            norm
+        }
+    }
+
+    /// The dense output's error in the contact forces: the forces of the Hermite interpolant
+    /// at stage [`FORCE_STAGE`]'s time against those of the stage's own state, in units of
+    /// their tolerance (module docs).
+    fn force_error(&mut self, h: f64) -> f64 {
+        let (n, s) = (self.n, self.co.c.len());
+        let c = self.co.c[FORCE_STAGE];
+        let Work {
+            scratch,
+            stage,
+            mid,
+            delta,
+            ..
+        } = &mut self.work;
+        let [h00, h10, h01, h11] = hermite_weights(c);
+        let (y0, d0, y1, d1) = (
+            &self.y[..n],
+            &self.k[..n],
+            &stage[..n],
+            &self.k[(s - 1) * n..s * n],
+        );
+        let z = &mut delta[..n];
+        for x in 0..n {
+            z[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
+        }
+        let ti = self.t + c * h;
+        let forces = |z: &[f64], scratch: &mut Scratch| {
+            self.sys
+                .sample_extrema(ti, z, self.stage, scratch)
+                .map(|(_, lambda, _)| lambda)
+        };
+        let (Some(interp), Some(exact)) = (forces(z, scratch), forces(mid, scratch)) else {
+            return f64::INFINITY;
+        };
+        let (w, tol) = (self.sys.force_scale(), FORCE_TOL_FACTOR * self.rtol);
+        let worst = interp
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs() / (tol * (b.abs() + w)))
+            .fold(0.0, f64::max);
+        if worst.is_nan() {
+            f64::INFINITY
+        } else {
+            worst
+        }
+    }
+
+    /// Solve the stage equation `Y = base + hg f(ti, Y)` from the predictor in `work.stage`
+    /// (module docs). Without `check` the first correction is taken; with it, corrections
+    /// follow until one is below [`NEWTON_TOL`]. Returns the norm of the second correction
+    /// (0 without `check`).
+    fn solve_stage(&mut self, ti: f64, hg: f64, check: bool) -> Result<f64, Failure> {
+        let (sys, n) = (self.sys, self.n);
+        let nq = n / 2;
+        let Work {
+            scratch,
+            lu,
+            base,
+            stage,
+            f,
+            delta,
+            weights,
+            jac,
+            ..
+        } = &mut self.work;
+        if !sys.low_rank_jacobian(ti, stage, self.stage, scratch) {
+            return Err(Failure::Newton);
+        }
+        self.stats.linear_setups += 1;
+        self.stats.rhs_evals += 1;
+        f[..nq].copy_from_slice(&stage[nq..]);
+        f[nq..].copy_from_slice(scratch.accelerations());
+        if !lu.factor(scratch.low_rank(), nq, hg) {
+            jac.resize(n * n, 0.0);
+            let ok =
+                sys.jacobian(ti, stage, self.stage, scratch, jac) && lu.factor_dense(jac, n, hg);
+            if !ok {
+                return Err(Failure::Newton);
+            }
+        }
+        let mut previous = f64::INFINITY;
+        let mut second = 0.0;
+        for iteration in 0..MAX_NEWTON_ITERATIONS {
+            if iteration > 0 {
+                self.stats.rhs_evals += 1;
+                if !sys.rhs(ti, stage, self.stage, scratch, f) {
+                    return Err(Failure::Newton);
+                }
+            }
+            self.stats.newton_iterations += 1;
+            let (d, b, fx, y) = (&mut delta[..n], &base[..n], &f[..n], &mut stage[..n]);
+            for x in 0..n {
+                d[x] = b[x] + hg * fx[x] - y[x];
+            }
+            lu.solve(d);
+            for x in 0..n {
+                y[x] += d[x];
+            }
+            let norm = wrms(d, weights);
+            if iteration == 1 {
+                second = norm;
+            }
+            if norm.is_nan() {
+                return Err(Failure::Newton);
+            }
+            if !check || (iteration > 0 && norm <= NEWTON_TOL) {
+                return Ok(second);
+            }
+            if iteration > 0 && norm > MAX_NEWTON_RATE * previous {
+                return Err(Failure::Newton);
+            }
+            previous = norm;
+        }
+        Err(Failure::Newton)
+    }
+
+    /// The step-size factor after an attempt with error norm `err` (module docs).
+    fn factor(&self, err: f64, accepted: bool) -> f64 {
+        let p = self.co.order as f64;
+        let raw = match (accepted, self.prev_error) {
+            (true, Some(prev)) => err.powf(-PI_INTEGRAL / p) * prev.powf(PI_PROPORTIONAL / p),
+            _ => err.powf(-1.0 / p),
+        };
+        let f = SAFETY * raw;
+        let upper = if accepted { MAX_GROWTH } else { 1.0 };
+        if f.is_nan() {
+            MIN_SHRINK
+        } else {
+            f.clamp(MIN_SHRINK, upper)
+        }
+    }
+
+    /// Accept the attempt of size `h`: the new state and derivative, the old kept for the
+    /// dense output; `at_stop` lands exactly on the stop time.
+    fn accept(&mut self, h: f64, at_stop: bool) {
+        let (n, s) = (self.n, self.co.c.len());
+        std::mem::swap(&mut self.y_old, &mut self.y);
+        self.dy_old.copy_from_slice(&self.k[..n]);
+        self.y.copy_from_slice(&self.work.stage);
+        self.k.copy_within((s - 1) * n..s * n, 0);
+        self.t_old = self.t;
+        if at_stop {
+            self.t = self.stop.take().expect("a stop to reach");
+        } else {
+            self.t += h;
+        }
+        self.stats.steps += 1;
+    }
+}
+
+impl Stepper for Esdirk<'_> {
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn h(&self) -> f64 {
+        self.h
+    }
+
+    fn set_h(&mut self, h: f64) {
+        self.h = h;
+    }
+
+    fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    fn dy(&self) -> &[f64] {
+        &self.k[..self.n]
+    }
+
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), String> {
+        if t_stop <= self.t {
+            return Err(format!(
+                "stop time {t_stop} s is not after the current time {} s",
+                self.t
+            ));
+        }
+        self.stop = Some(t_stop);
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<bool, String> {
+        let mut h = self.h;
+        loop {
+            let to_stop = self.stop.map(|stop| stop - self.t);
+            // A step that would end within 1 % of h of the stop ends at it.
+            let reaches = to_stop.is_some_and(|d| h * 1.01 >= d);
+            if let (true, Some(d)) = (reaches, to_stop) {
+                h = d;
+            }
+            if h.abs() < MIN_RELATIVE_STEP * self.t.abs().max(1.0) {
+                return Err(format!("step size {h:e} s too small at t = {} s", self.t));
+            }
+            match self.attempt(h) {
+                Ok(err) if err <= 1.0 => {
+                    let proposal = h * self.factor(err, true);
+                    self.accept(h, reaches);
+                    self.prev_error = Some(err.max(1e-10));
+                    // A step shortened to end at the stop grows no further than the trial
+                    // step it replaced.
+                    self.h = if reaches {
+                        proposal.min(self.h.max(h))
+                    } else {
+                        proposal
+                    };
+                    return Ok(reaches);
+                }
+                Ok(err) => {
+                    self.stats.error_test_failures += 1;
+                    self.prev_error = None;
+                    h *= self.factor(err, false);
+                }
+                Err(Failure::Careful) => self.careful = true,
+                Err(Failure::Newton) => {
+                    self.stats.newton_failures += 1;
+                    self.prev_error = None;
+                    h *= NEWTON_SHRINK;
+                }
+            }
+        }
+    }
+
+    fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), String> {
+        let n = self.n;
+        let h = self.t - self.t_old;
+        if h <= 0.0 {
+            out.copy_from_slice(&self.y);
+            return Ok(());
+        }
+        let [h00, h10, h01, h11] = hermite_weights((t - self.t_old) / h);
+        let (y0, d0, y1, d1) = (
+            &self.y_old[..n],
+            &self.dy_old[..n],
+            &self.y[..n],
+            &self.k[..n],
+        );
+        let out = &mut out[..n];
+        for x in 0..n {
+            out[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
+        }
+        Ok(())
+    }
+
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+}
