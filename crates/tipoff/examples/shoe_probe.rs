@@ -118,7 +118,9 @@ fn draw(seed: u64, index: u64) -> (Params, Shoes) {
         x if x < 0.2 => Method::TrBdf2,
         x if x < 0.3 => Method::Esdirk34,
         x if x < 0.4 => Method::Esdirk547,
-        _ => Method::Esdirk436,
+        x if x < 0.5 => Method::Esdirk436,
+        x if x < 0.6 => Method::Esdirk436Fresh,
+        _ => Method::default(),
     };
     if r.chance(0.1) {
         // A motor: ramp up, a peak, then a tail that may burn out on the rail.
@@ -998,7 +1000,9 @@ fn solver_corners() -> Vec<(String, Params)> {
         Method::Bdf,
         Method::TrBdf2,
         Method::Esdirk34,
+        Method::Esdirk436,
         Method::Esdirk547,
+        Method::Esdirk436Fresh,
     ] {
         let mut p = base(0.1, 0.1);
         p.restitution = 0.7;
@@ -1443,6 +1447,8 @@ impl Report<'_> {
             Method::Esdirk34,
             Method::Esdirk436,
             Method::Esdirk547,
+            Method::Esdirk436Fresh,
+            Method::Esdirk547Fresh,
         ] {
             let of: Vec<&Outcome> = self
                 .results

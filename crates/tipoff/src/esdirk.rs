@@ -59,6 +59,14 @@ pub(crate) const FORCE_TOL_FACTOR: f64 = 100.0;
 const SAFETY: f64 = 0.9;
 const MAX_GROWTH: f64 = 5.0;
 const MIN_SHRINK: f64 = 0.2;
+/// The smallest error norm the controller acts on. Below it the estimate is round-off (the
+/// first steps of a phase: ~1e-14 in units of the tolerance, measured), whose noise would
+/// otherwise set the next step: two launches whose equations differ by round-off (the pitch
+/// and the yaw plane without gravity) took steps 1e-4 apart and ended 1e-9 apart.
+const CONTROL_FLOOR: f64 = 1e-8;
+/// Step-size factors are powers of `2^(1 / FACTOR_STEPS)` (4.4 % apart): round-off in the
+/// error estimate then rarely changes a step (module docs).
+const FACTOR_STEPS: f64 = 16.0;
 /// PI controller exponents (Gustafsson), divided by the order.
 const PI_INTEGRAL: f64 = 0.7;
 const PI_PROPORTIONAL: f64 = 0.4;
@@ -407,17 +415,20 @@ impl<'s> Esdirk<'s> {
     /// The step-size factor after an attempt with error norm `err` (module docs).
     fn factor(&self, err: f64, accepted: bool) -> f64 {
         let p = self.co.order as f64;
+        let err = err.max(CONTROL_FLOOR);
         let raw = match (accepted, self.prev_error) {
             (true, Some(prev)) => err.powf(-PI_INTEGRAL / p) * prev.powf(PI_PROPORTIONAL / p),
             _ => err.powf(-1.0 / p),
         };
-        let f = SAFETY * raw;
         let upper = if accepted { MAX_GROWTH } else { 1.0 };
+        let f = (SAFETY * raw).clamp(MIN_SHRINK, upper);
         if f.is_nan() {
-            MIN_SHRINK
-        } else {
-            f.clamp(MIN_SHRINK, upper)
+            return MIN_SHRINK;
         }
+        // Rounded to the nearest power of 2^(1/16): the error estimate's round-off (~1e-15 in
+        // units of the tolerance, measured) then moves the step only where it crosses a
+        // rounding boundary, not on every step (module docs).
+        ((f.log2() * FACTOR_STEPS).round() / FACTOR_STEPS).exp2()
     }
 
     /// Accept the attempt of size `h`: the new state and derivative, the old kept for the
@@ -486,7 +497,7 @@ impl Stepper for Esdirk<'_> {
                 Ok(err) if err <= 1.0 => {
                     let proposal = h * self.factor(err, true);
                     self.accept(h, reaches);
-                    self.prev_error = Some(err.max(1e-10));
+                    self.prev_error = Some(err.max(CONTROL_FLOOR));
                     // A step shortened to end at the stop grows no further than the trial
                     // step it replaced.
                     self.h = if reaches {

@@ -106,8 +106,7 @@ pub enum Method {
     /// ESDIRK34, L-stable, order 3.
     Esdirk34,
     /// ESDIRK4(3)6L\[2\]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 4
-    /// (6 stages, embedded order 3). Default: chosen by measurement, see ARCHITECTURE.md.
-    #[default]
+    /// (6 stages, embedded order 3), by diffsol's SDIRK driver (modified Newton).
     Esdirk436,
     /// ESDIRK5(4)7L\[2\]SA2 (Kennedy & Carpenter 2019), L-stable, stiffly accurate, order 5
     /// (7 stages, embedded order 4).
@@ -115,7 +114,9 @@ pub enum Method {
     /// [`Method::Esdirk436`] by our own integrator (module `esdirk`): every stage solved with
     /// a Newton matrix formed at that stage from the model's low-rank Jacobian.
     Esdirk436Fresh,
-    /// [`Method::Esdirk547`] by our own integrator, as [`Method::Esdirk436Fresh`].
+    /// [`Method::Esdirk547`] by our own integrator, as [`Method::Esdirk436Fresh`]. Default:
+    /// chosen by measurement (crates/tipoff/benches/README.md, "Our own ESDIRK").
+    #[default]
     Esdirk547Fresh,
 }
 
@@ -127,7 +128,7 @@ pub enum Method {
     serde(default, deny_unknown_fields)
 )]
 pub struct SolverOptions {
-    /// Integration method. Default [`Method::Esdirk436`].
+    /// Integration method. Default [`Method::Esdirk547Fresh`].
     pub method: Method,
     /// Relative tolerance of the local error test (-). Default 1e-6.
     pub rtol: f64,
