@@ -8,7 +8,8 @@
 //! solver's identity is its crate version and a fingerprint: the hash of the complete outcomes
 //! of three cheap reference launches (one truly rigid, one elastic with two modes per beam, one
 //! outside the validity regime), which changes whenever the solver's numbers or its regime
-//! verdicts change, version bump or not.
+//! verdicts change, version bump or not; two more launches give the contact model's and the
+//! wind model's identities ([`solver_id`]).
 //!
 //! Reading tolerates a last line without its newline (a run killed while writing it): that
 //! line is dropped and the file is cut back to the last complete line before appending.
@@ -90,25 +91,26 @@ impl SolverId {
 /// The solver's name in its identity.
 const SOLVER_NAME: &str = "tipoff";
 
-/// The solver's identity, computed once per process (two launches, ~5 ms).
+/// The solver's identity, computed once per process: five launches of ~15 M instructions in
+/// all (callgrind), a fraction of one Table 1 launch. Each is there for one concern, and each
+/// is small ([`reference`]: a short tip-off on a coarse output grid), since every `sweep run`
+/// pays for them before its first point.
 pub fn solver_id() -> &'static SolverId {
     static ID: OnceLock<SolverId> = OnceLock::new();
     ID.get_or_init(|| {
-        let rigid = Params::default().with_model(Model::YaoZhang, Rigid::True);
-        let elastic = Params {
-            n_v: 2,
-            n_g: 2,
-            ..Params::default()
-        };
-        // A third, outside the regime (a guideway soft enough to sag past the slope limit
-        // statically: no integration, ~0.1 ms), so that a change in how launches are judged
-        // (the regime's checks or messages) also changes the identity, and records judged
-        // by another build are recomputed, not resumed.
+        // Truly rigid R.R. with the full pivot term (0.8 M instructions): the rigid equations
+        // of both phases.
+        let rigid = reference().with_model(Model::YaoZhang, Rigid::True);
+        // E.E. with two modes per beam (4.3 M): the modal equations, their coupling through
+        // the shoes, the printed pivot term and the release of the front shoe.
+        let elastic = reference();
+        // Outside the regime (0.07 M): a guideway soft enough to sag past the slope limit
+        // statically, no integration, so that a change in how launches are judged (the
+        // regime's checks or messages) also changes the identity, and records judged by
+        // another build are recomputed, not resumed.
         let soft = Params {
             e_g_i_g: 1e5,
-            n_v: 2,
-            n_g: 2,
-            ..Params::default()
+            ..reference()
         };
         // The outcomes' text without the contact fields of these captive launches (always
         // quiet, [`captive_text`]): the fingerprint of captive launches does not depend on
@@ -120,23 +122,23 @@ pub fn solver_id() -> &'static SolverId {
                 tipoff::takeoff(&p)
             ))));
         }
-        // Resting shoes on a heavy, stiff guideway (M_r = R_r = 0.1): the rear shoe lifts
-        // off in tip-off, so the events, gaps and impacts enter this identity.
+        // Resting shoes on a heavy, stiff guideway (5.1 M): the rear shoe lifts off in
+        // tip-off, hits the guideway again and bounces twice (restitution 0.1) before it
+        // closes, so the events, gaps and impacts enter this identity.
         let resting = Params {
-            n_v: 2,
-            n_g: 2,
             shoes: tipoff::Shoes::RESTING,
-            restitution: 0.5,
+            restitution: 0.1,
             rho_g_a_g: 2000.0,
             e_g_i_g: 1.2e8,
-            ..Params::default()
+            ..reference()
         };
         let contact = windless_text(&format!("{:?}\n", tipoff::takeoff(&resting)));
-        // A stable vehicle in a crosswind with a head component (both planes, the force at
-        // rest in the static start).
+        // A stable vehicle in a crosswind with a head component (4.3 M): the aerodynamic
+        // force in both planes, from rest in the static start; one mode per beam, the modal
+        // coupling being the fingerprint's.
         let windy = Params {
-            n_v: 2,
-            n_g: 2,
+            n_v: 1,
+            n_g: 1,
             aero: Some(tipoff::Aero {
                 ref_area: 0.3,
                 c_n_alpha: 8.0,
@@ -144,7 +146,7 @@ pub fn solver_id() -> &'static SolverId {
             }),
             wind_speed: 4.0,
             wind_from: 5.5,
-            ..Params::default()
+            ..reference()
         };
         let wind = format!("{:?}\n", tipoff::takeoff(&windy));
         SolverId {
@@ -155,6 +157,40 @@ pub fn solver_id() -> &'static SolverId {
             wind: sha256_hex(wind.as_bytes())[..16].to_string(),
         }
     })
+}
+
+/// The launch the identity's launches vary: Table 1's vehicle and guideway made cheap to
+/// integrate, every part of a launch still on its path. What costs in a launch is its steps
+/// (set by the highest mode and by the length of the flight, the tip-off phase most) and its
+/// output grid; against Table 1 with two modes per beam on the 1e-4 s grid (26.3 M
+/// instructions, 6 876 grid samples, 107 + 257 steps) this launch is 4.3 M (13 samples,
+/// 36 + 69 steps):
+/// - `output_dt` 1e-2 s: the summary's extrema over 13 grid samples instead of the 1 238 of
+///   the 1e-4 s grid (Table 1 with two modes per beam: 26.3 M on the 1e-4 s grid, 15.7 M on
+///   this one; the integration does not depend on the grid);
+/// - the rear shoe at the vehicle's rear end (`d_R` = 0), the shoes 2.5 m apart with the
+///   centre of gravity 2.0 m ahead of the rear shoe (the beam's midpoint, so the default `J`
+///   is the one about it), a start 0.3 m short of the front shoe's release (`zeta_R` =
+///   2.6 m on the 8 m guideway): short phases, with a tip-off (the centre of gravity well
+///   ahead of the pivot, as in Table 1);
+/// - ten times the thrust (`P_max` = 7e5 N, built up in `t_b` = 0.02 s, so that the
+///   plateau is reached before release): a flight of 0.12 s instead of 0.69 s;
+/// - a vehicle ten times softer (`E_v I_v` = 1.2e6 N m^2): its second mode at 211 rad/s
+///   instead of 668, fewer steps.
+fn reference() -> Params {
+    Params {
+        output_dt: 1e-2,
+        d_r: Some(0.0),
+        d: 2.5,
+        r1_d: 2.0,
+        zeta_r: 2.6,
+        t_b: 0.02,
+        p_max: 7e5,
+        e_v_i_v: 1.2e6,
+        n_v: 2,
+        n_g: 2,
+        ..Params::default()
+    }
 }
 
 /// The debug text of a captive launch's outcome without its contact fields: the quiet contact
