@@ -125,7 +125,10 @@ fn two_axis_grid_gives_tables_matrices_and_records() {
     assert_eq!(j["metadata"]["totals"]["ok"], 6);
     assert_eq!(j["metadata"]["study_file"], "grid.toml");
     assert_eq!(j["metadata"]["solver"]["name"], "tipoff");
-    assert_eq!(j["metadata"]["model_options"]["solver.method"], "esdirk547_fresh");
+    assert_eq!(
+        j["metadata"]["model_options"]["solver.method"],
+        "esdirk547_fresh"
+    );
     assert!(j["metadata"]["fixed"]["l_v"].is_number());
     // table.csv is a plain CSV: the header on line 1, no metadata lines.
     let meta = read(&out, "table.csv");

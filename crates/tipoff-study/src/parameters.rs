@@ -354,7 +354,10 @@ mod tests {
             "15"
         );
         assert_eq!(find("theta_e_deg").unwrap().default_text(), "28.64789");
-        assert_eq!(find("solver.method").unwrap().default_text(), "esdirk547_fresh");
+        assert_eq!(
+            find("solver.method").unwrap().default_text(),
+            "esdirk547_fresh"
+        );
     }
 
     /// Each unit is the one the solver's own field docs state (crates/tipoff/src/params.rs and

@@ -5,7 +5,8 @@
 //! `cargo run --release -p tipoff --example tolerance_check -- [--points 200] [--seed 22]
 //! [--jobs 1] [--show 5] [--strict] [--method M] [--reference M] [--tolscale F]`: `--method`
 //! (default: the default method) at `F` times the default tolerances against `--reference`
-//! (default: the default method) at the tight ones.
+//! (default: `esdirk436`, diffsol's SDIRK driver: an implementation independent of ours) at
+//! the tight ones.
 //!
 //! Designs are drawn over the ranges of `scripts/probe.py` (E I 1e5-1e9 N m^2 both beams,
 //! log-uniform; rho A 100-1000 kg/m vehicle, 20-2000 kg/m guideway; damping 0-0.1; L_g 4-15 m;
@@ -129,7 +130,7 @@ fn compare(a: &Args, i: u64) -> Option<Compared> {
 
 struct Args {
     /// The method tested (default: the default method) at `tolscale` times the default
-    /// tolerances, and the reference's method (default: the default method).
+    /// tolerances, and the reference's method (default: diffsol's ESDIRK436).
     method: Method,
     reference: Method,
     tolscale: f64,
@@ -144,7 +145,8 @@ impl Args {
     fn parse() -> Self {
         let mut a = Args {
             method: Method::default(),
-            reference: Method::default(),
+            // An independent implementation: diffsol's SDIRK driver, not our own.
+            reference: Method::Esdirk436,
             tolscale: 1.0,
             points: 200,
             seed: 22,
