@@ -1,5 +1,5 @@
-//! Our own ESDIRK integrator: the tableaus of [`crate::tableaus`], every implicit stage solved
-//! with a Newton matrix formed at that stage.
+//! Our own ESDIRK integrator (the default method, `esdirk547_fresh`): the tableaus of
+//! [`crate::tableaus`], every implicit stage solved with a Newton matrix formed at that stage.
 //!
 //! The launch equations are linear in the state but for `theta_r` (the lever arms' `sin`,
 //! `cos` and the `theta_r'^2` term, module [`crate::model`]): their Jacobian changes with `t`
@@ -10,20 +10,39 @@
 //! Jacobian at its own time and predicted state, as the model's diagonal-plus-low-rank factors
 //! ([`System::low_rank_jacobian`], O(n)), factorised by the Woodbury identity
 //! ([`StageSolver`], O(n)): the first Newton correction is then exact up to the `theta_r`
-//! nonlinearity, and the second, which checks it, is ~1e-8 of the tolerance.
+//! nonlinearity.
 //!
 //! # One step from `(t, y, y' = k_0)` with `h` (stiffly accurate, explicit first stage)
-//! For stages `i = 1..s`: `t_i = t + c_i h`, `base_i = y + h sum_{j<i} a_ij k_j`, and `Y_i`
-//! solves `Y_i = base_i + h gamma f(t_i, Y_i)` by Newton from `base_i + h gamma k_{i-1}`
-//! with `I - h gamma J(t_i, predictor)`, until a correction's weighted RMS norm is below
-//! [`NEWTON_TOL`]; `k_i = (Y_i - base_i) / (h gamma)`. Then `y_new = Y_s` (`b` is the last
-//! row of `A`), `y_new' = k_s`, and the local error estimate `h sum (b_j - b^_j) k_j`,
-//! filtered through the last stage's `(I - h gamma J)^-1` (Hairer & Wanner IV.8, as diffsol's
-//! SDIRK driver does), in the weighted RMS norm with weights
-//! `1 / (atol_i + rtol max(|y_i|, |y_new_i|))`; accepted at norm <= 1. The next step:
-//! `h_new = h 0.9 err^(-0.7/p) err_prev^(0.4/p)` (PI control, Gustafsson; `p` the
-//! method's order, the order of the estimate's leading term), clamped to [0.2, 5] (no growth
-//! after a rejection).
+//! - Stages `i = 1..s`: `t_i = t + c_i h`, `base_i = y + h sum_{j<i} a_ij k_j`; `Y_i` solves
+//!   `Y_i = base_i + h gamma f(t_i, Y_i)` by Newton from `base_i + h gamma k_{i-1}` with
+//!   `I - h gamma J(t_i, predictor)`; `k_i = (Y_i - base_i) / (h gamma)`.
+//! - Fast mode: every stage but the last takes its first correction; the last iterates until
+//!   a correction's weighted RMS norm is below [`NEWTON_TOL`], and if its second correction
+//!   exceeds [`FAST_CHECK_LIMIT`] (the stage equations more nonlinear than the first
+//!   correction can take) the step is redone, and the segment continues, with every stage
+//!   iterated that way (measured on the four benchmark cases: second corrections at most
+//!   3e-7 of the tolerance on Case 3, 2e-4 on Case 1, 2.4e-2 on the truly rigid launch, whose
+//!   steps are 10x longer).
+//! - `y_new = Y_s` (`b` is the last row of `A`), `y_new' = k_s`. The local error estimate
+//!   `h sum (b_j - b^_j) k_j`, filtered through the last stage's `(I - h gamma J)^-1`
+//!   (Hairer & Wanner IV.8, as diffsol's SDIRK driver does), in the weighted RMS norm with
+//!   weights `1 / (atol_i + rtol max(|y_i|, |y_new_i|))`.
+//! - The dense output is the cubic Hermite of the step's end values and slopes (module
+//!   `grid`). Between step ends it is exact for no stiff mode: a pseudo-rigid beam's
+//!   quasi-static modes, at their static values at every stage, are off between them by the
+//!   Hermite's `h^4` error, which the shoe forces read multiplied by `m omega^2` (Case 1 with
+//!   steps of 0.2 s: the two-shoe rear force 4 467 N at every step end, 1 552 N between). So
+//!   the forces are error-controlled where the summary reads them: the Hermite's forces at
+//!   stage [`FORCE_STAGE`]'s time against those of that stage's own state, within
+//!   `FORCE_TOL_FACTOR rtol (|lambda| + W)` ([`FORCE_TOL_FACTOR`]). The step's error norm
+//!   is the larger of the two; accepted at <= 1.
+//! - The next step: `h_new = h 0.9 err^(-0.7/p) err_prev^(0.4/p)` (PI control, Gustafsson;
+//!   `p` the method's order, the order of the estimate's leading term), the norms floored at
+//!   [`CONTROL_FLOOR`], clamped to [0.2, 5] (no growth after a rejection) and rounded to a
+//!   power of `2^(1/16)` ([`FACTOR_STEPS`]): the error estimate's round-off then moves a step
+//!   only where it crosses a rounding boundary. (Without the rounding, the pitch and the yaw
+//!   plane of a launch without gravity, whose equations differ by round-off, took steps
+//!   5e-10 apart and ended 5e-12 apart.)
 
 use crate::linsolve::StageSolver;
 use crate::model::{Scratch, Stage, System};
@@ -52,7 +71,11 @@ const MAX_NEWTON_RATE: f64 = 0.5;
 const FORCE_STAGE: usize = 1;
 
 /// The contact forces of the dense output are kept within `FORCE_TOL_FACTOR rtol (|lambda| +
-/// W)` (`W` the vehicle's weight, [`System::force_scale`]); module docs.
+/// W)` (`W` the vehicle's weight, [`System::force_scale`]; module docs): 1e-4 at the default
+/// `rtol`, inside what diffsol's driver gave the summary's force extrema (2.2e-3 relative on
+/// Case 3, 2.7e-4 on Case 1, against rtol 1e-10). At `FORCE_TOL_FACTOR = 1` (the forces to
+/// `rtol` itself) ESDIRK436 took 1 449 steps on Case 3 instead of 604, and 3 364 instead of
+/// 731 on Case 1 (measured, `examples/accuracy.rs`).
 pub(crate) const FORCE_TOL_FACTOR: f64 = 100.0;
 
 /// Safety factor and bounds of the step-size controller.
