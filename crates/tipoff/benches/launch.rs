@@ -64,6 +64,8 @@ fn launches(c: &mut Criterion) {
     // default; BDF cannot do the pseudo-rigid cases at all, see ARCHITECTURE.md).
     let mut cases = Vec::new();
     for method in [
+        Method::Esdirk547Fresh,
+        Method::Esdirk436Fresh,
         Method::Esdirk436,
         Method::Esdirk547,
         Method::Esdirk34,
@@ -76,6 +78,8 @@ fn launches(c: &mut Criterion) {
         ));
     }
     for method in [
+        Method::Esdirk547Fresh,
+        Method::Esdirk436Fresh,
         Method::Esdirk436,
         Method::Esdirk547,
         Method::Esdirk34,

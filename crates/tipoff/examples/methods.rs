@@ -24,11 +24,13 @@ fn main() {
         ),
     ];
     println!(
-        "{:<24} {:<9} {:>10} {:>7} {:>8} {:>7} {:>12} {:>12}",
+        "{:<24} {:<14} {:>10} {:>7} {:>8} {:>7} {:>12} {:>12}",
         "case", "method", "ms/launch", "steps", "rhs", "rejects", "theta deg", "rate deg/s"
     );
     for (name, p) in &cases {
         for method in [
+            Method::Esdirk547Fresh,
+            Method::Esdirk436Fresh,
             Method::Esdirk436,
             Method::Esdirk547,
             Method::Esdirk34,
@@ -57,7 +59,7 @@ fn main() {
                 Ok(s) => {
                     let st = s.stats();
                     println!(
-                        "{name:<24} {:<9} {ms:>10.3} {:>7} {:>8} {:>7} {:>12.6} {:>12.5}",
+                        "{name:<24} {:<14} {ms:>10.3} {:>7} {:>8} {:>7} {:>12.6} {:>12.5}",
                         format!("{method:?}"),
                         st.steps,
                         st.rhs_evals,
@@ -67,7 +69,7 @@ fn main() {
                     );
                 }
                 Err(e) => println!(
-                    "{name:<24} {:<9} {ms:>10.3} failed: {e}",
+                    "{name:<24} {:<14} {ms:>10.3} failed: {e}",
                     format!("{method:?}")
                 ),
             }
