@@ -8,25 +8,34 @@
 //! interpolated after the integrator has moved on (tested against diffsol's own
 //! `interpolate_inplace`, `solve.rs`).
 //!
-//! **Screening** (summary-only launches). The summary's shoe-force extrema (`min`/`max` of
-//! `lambda_1`, `lambda_2`) are taken over the output grid, and evaluating the contact forces
-//! at each of a launch's ~7 000 grid points is a third of its work. The pitch and the
-//! constraint values need only the coordinates and stay exact at every grid point
-//! (`System::theta_and_g`; the drift is a small difference of large terms, which no
-//! interpolant follows to its own size). The shoe forces of a step with [`NODES`] or more grid
-//! points are screened instead: evaluated exactly at the [`NODES`] equispaced instants
-//! `s = 0, 1/4, .., 1` of the step and interpolated (degree 4) to its grid points.
+//! **Screening** (summary-only launches). The summary's extrema over the output grid -- the
+//! shoe forces' `min`/`max` of `lambda_1`, `lambda_2`, `max |theta|` and the drift
+//! `max |G_k|` -- and the regime's pitch check on the grid would need every grid point of a
+//! launch's ~7 000 evaluated: the forces were a third of a launch's work, and with them
+//! screened the pitch and the constraint values (`System::theta_and_g`) were still 7.6 of
+//! Case 3's 74 M instructions. Every step with [`NODES`] or more grid points is screened
+//! instead: the forces, the pitch and the constraint values are evaluated exactly at the
+//! [`NODES`] equispaced instants `s = 0, 1/4, .., 1` of the step and interpolated (degree 4)
+//! to its grid points. The pitch and the drift are screened only where every shoe in contact
+//! bears (a gap and its instant are recorded exactly), every node value and Hermite datum is
+//! finite and the pitch stays below the regime's `max_abs_theta` by the step's half-width
+//! (else they are evaluated at every grid point as the launch goes, so the pitch check's
+//! first violation is seen when it happens). Each extremum is a maximum of one or more
+//! screened quantities (`|theta|` of `theta` and `-theta`, the drift of `+-G_1`, `+-G_2`).
 //!
-//! *The bound.* For each screened step and force we take an error estimate `e`: how far each
-//! interior node lies from the cubic through the other four, the error of a degree-3
-//! interpolant there. Where the force is smooth on the step the degree-4 interpolant is better
-//! than that, so `w = e + MARGIN * scale` is taken as a bound of `|a - a~|` on the step's grid
-//! points (`a` the exact force or its negative, `a~` the interpolant). Then every step holds
-//! its grid maximum within `[max a~ - w, max a~ + w]`; `L`, the largest of the exact values and
-//! of the steps' lower ends, is at most the grid maximum `E`; and the step that holds `E` has
-//! `max a~ + w >= E >= L`. So evaluating exactly every step whose upper end reaches `L`, and
-//! taking the extremum over the exact values, gives the grid extremum itself: the same number
-//! at the same instant as evaluating everywhere.
+//! *The bound.* For each screened step and quantity we take an error estimate `e`: how far
+//! each interior node lies from the cubic through the other four, the error of a degree-3
+//! interpolant there. Where the quantity is smooth on the step the degree-4 interpolant is
+//! better than that, so `w = e + floor * scale` is taken as a bound of `|a - a~|` on the step's
+//! grid points (`a` the exact quantity, `a~` the interpolant; `floor` [`MARGIN`] for the
+//! forces, [`GEO_MARGIN`] for the pitch and the constraint values). Then every step holds its
+//! grid maximum within `[max a~ - w, max a~ + w]`; `L`, the largest of the exact values and of
+//! the steps' lower ends over the quantities of one extremum, is at most the grid extremum
+//! `E`; and the step that holds `E` has `max a~ + w >= E >= L`. So evaluating exactly every
+//! step whose upper end reaches `L` (or whose pitch interval reaches the limit), and taking
+//! the extremum over the exact values, gives the grid extremum itself: the same number at the
+//! same instant as evaluating everywhere. (The recorder takes the pitch's values in any order
+//! and keeps the earliest of equal ones and of violations, `solve.rs`.)
 //!
 //! *What it rests on, and how that is checked.* The forces must be smooth within a step: the
 //! state is a cubic in `s` (Hermite), the forces are affine in it with coefficients that vary
@@ -39,8 +48,10 @@
 //! a cubic state, possible in principle for a kink not among the stops) would escape both. The
 //! unit tests audit the bound at every grid point of every screened step on the benchmark
 //! cases (`solve.rs`, `screening_bound_holds_on_the_benchmark_cases`): the largest error is
-//! 0.18 of `w` (Case 1 with ESDIRK34), 1e-3 of `w` on Case 3. Without the stop at `t_b` the
-//! errors in the step over it reach 7x a fixed margin.
+//! 0.30 of `w` (Case 3 with ESDIRK547, the front shoe's `G_2` just before `t_F`; with the
+//! forces' floor of 1e-5 there it was 4.4 of `w`, hence the pitch's and drift's 1e-3), 0.15 of
+//! `w` on Case 3 (default method). Without the stop at `t_b` the errors in the step over it
+//! reach 7x a fixed margin.
 //!
 //! Where a force is flat to within `w` (the two-shoe phase of pseudo-rigid bodies), most
 //! steps are evaluated and the extremum, decided by round-off and stiff jitter, is still found
@@ -58,6 +69,17 @@ pub(crate) const NODES: usize = 5;
 /// round-off where the error estimate vanishes (a force that is exactly a low-degree
 /// polynomial on the step).
 pub(crate) const MARGIN: f64 = 1e-5;
+
+/// The same floor for the pitch and the constraint values (the drift is a small difference
+/// of large terms, and near the end of the guideway the front shoe's follows its modes
+/// vanishing at the end: the error estimate alone is 5x too small there, ESDIRK547,
+/// `solve.rs`' audit). Their extrema are single values at the end of a growth (the pitch
+/// at `t_R`, the drift where it peaks), so a wider floor marks only the few steps within
+/// it of the extremum.
+pub(crate) const GEO_MARGIN: f64 = 1e-3;
+
+/// The floor of each base quantity (`lambda_1`, `lambda_2`, `theta`, `G_1`, `G_2`).
+const FLOORS: [f64; 5] = [MARGIN, MARGIN, GEO_MARGIN, GEO_MARGIN, GEO_MARGIN];
 
 /// Cubic Hermite interpolant of one step `[t0, t1]`: `u0`, `u1` the states, `f0`, `f1` the
 /// derivatives times `t1 - t0`, stored one after the other (`4 n` values).
@@ -104,20 +126,66 @@ pub(crate) struct Forces {
     pub lambda: [f64; 2],
 }
 
-/// Number of screened quantities, each as a maximum: `-lambda_1`, `lambda_1`, `-lambda_2`,
-/// `lambda_2`.
-const Q: usize = 4;
+/// What the summary's grid extrema need at one instant, as [`crate::model::System`]'s
+/// `sample_extrema` gives it: `(theta, lambda, [G_1, G_2])`.
+pub(crate) type Exact = (f64, [f64; 2], [f64; 2]);
 
-/// The screened quantities as maxima; `lambda_2` only in the two-shoe phase (`-inf` in
-/// tip-off, where the summary ignores it).
-fn as_maxima(stage: Stage, lambda: [f64; 2]) -> [f64; Q] {
+/// Exact pitch and constraint values at one grid instant of a step whose pitch and drift
+/// were screened (evaluated in [`Screen::finish`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Geometry {
+    pub t: f64,
+    pub stage: Stage,
+    pub theta: f64,
+    pub g: [f64; 2],
+}
+
+/// Interpolated base quantities: `lambda_1`, `lambda_2`, `theta`, `G_1`, `G_2`.
+const BASES: usize = 5;
+
+/// Number of screened quantities, each as a maximum: `-lambda_1`, `lambda_1`, `-lambda_2`,
+/// `lambda_2` (the four force extrema), `theta`, `-theta` (their larger is `|theta|`),
+/// `G_1`, `-G_1`, `G_2`, `-G_2` (the largest is the drift). Quantity `q` interpolates base
+/// `q / 2`.
+const Q: usize = 10;
+
+/// The extrema the summary keeps: the four force extrema, `max |theta|`, the drift
+/// `max |G_k|`. Quantity `q` counts towards group [`group`]`(q)`.
+const GROUPS: usize = 6;
+
+/// The group of quantity `q` (the quantities of one group share one maximum).
+fn group(q: usize) -> usize {
+    match q {
+        0..=3 => q,
+        4 | 5 => 4,
+        _ => 5,
+    }
+}
+
+/// The screened quantities as maxima; `lambda_2` and `G_2` only in the two-shoe phase (`-inf`
+/// in tip-off, where the summary ignores the one and `G_2 = 0`), the pitch and the drift only
+/// where `geo` (the step screens them).
+fn as_maxima(stage: Stage, geo: bool, v: [f64; BASES]) -> [f64; Q] {
     let two = stage.phase == Phase::TwoShoe;
+    let ninf = f64::NEG_INFINITY;
+    let pick = |on: bool, x: f64| if on { x } else { ninf };
     [
-        -lambda[0],
-        lambda[0],
-        if two { -lambda[1] } else { f64::NEG_INFINITY },
-        if two { lambda[1] } else { f64::NEG_INFINITY },
+        -v[0],
+        v[0],
+        pick(two, -v[1]),
+        pick(two, v[1]),
+        pick(geo, v[2]),
+        pick(geo, -v[2]),
+        pick(geo, v[3]),
+        pick(geo, -v[3]),
+        pick(geo && two, v[4]),
+        pick(geo && two, -v[4]),
     ]
+}
+
+/// The base quantities of an exact evaluation.
+fn bases((theta, lambda, g): Exact) -> [f64; BASES] {
+    [lambda[0], lambda[1], theta, g[0], g[1]]
 }
 
 /// One screened step: where its Hermite data are, its grid points, its interpolated maxima.
@@ -125,6 +193,9 @@ struct Screened {
     t0: f64,
     t1: f64,
     stage: Stage,
+    /// The pitch and the constraint values are screened too (else they were recorded exactly
+    /// at every grid point as the launch went).
+    geo: bool,
     /// Offset of the step's `4 n` Hermite values in `Screen::hermite`.
     offset: usize,
     /// Its grid points `first * dt ..`, `count` of them.
@@ -132,10 +203,10 @@ struct Screened {
     count: usize,
     /// Interpolated maxima over its grid points.
     max: [f64; Q],
-    /// Estimated interpolation error of `lambda_1`, `lambda_2` in this step (module docs).
-    err: [f64; 2],
-    /// Offset of the interpolated `lambda` at its grid points (`2 * count` values) in
-    /// `Screen::interp`, for the error check.
+    /// Estimated interpolation error of each base quantity in this step (module docs).
+    err: [f64; BASES],
+    /// Offset of the interpolated base quantities at its grid points (`BASES * count`
+    /// values) in `Screen::interp`, for the error check.
     interp: usize,
 }
 
@@ -144,8 +215,10 @@ struct Screened {
 pub(crate) struct ScreenStats {
     /// Exact multiplier evaluations: nodes, unscreened and marked grid points.
     pub evaluations: usize,
-    /// Screened steps, and how many of them were evaluated exactly.
+    /// Screened steps, how many of them screened the pitch and the drift too, and how many
+    /// were evaluated exactly.
     pub screened: usize,
+    pub geo: usize,
     pub marked: usize,
     /// True if the error check failed and every screened step was evaluated exactly.
     pub fell_back: bool,
@@ -165,10 +238,11 @@ pub(crate) struct Screen {
     interp: Vec<f64>,
     steps: Vec<Screened>,
     exact: Vec<Forces>,
-    /// Largest exact value of each quantity, and its scale (largest magnitude of exact and
-    /// interpolated values).
-    best_exact: [f64; Q],
-    scale: [f64; Q],
+    /// Largest exact value of each force quantity (`q < 4`).
+    best_exact: [f64; 4],
+    /// Scale of each base quantity: its largest magnitude over the exact and interpolated
+    /// values.
+    scale: [f64; BASES],
     evaluations: usize,
 }
 
@@ -176,44 +250,50 @@ impl Screen {
     pub fn new(n: usize) -> Self {
         Self {
             n,
-            best_exact: [f64::NEG_INFINITY; Q],
+            best_exact: [f64::NEG_INFINITY; 4],
             ..Self::default()
         }
     }
 
     /// Record exact shoe forces.
     pub fn push_exact(&mut self, f: Forces) {
-        let m = as_maxima(f.stage, f.lambda);
+        let m = as_maxima(f.stage, false, [f.lambda[0], f.lambda[1], 0.0, 0.0, 0.0]);
         for (best, m) in self.best_exact.iter_mut().zip(m) {
             *best = best.max(m);
         }
-        self.note_scale(m);
+        self.note_scale(&f.lambda);
         self.exact.push(f);
     }
 
-    fn note_scale(&mut self, m: [f64; Q]) {
-        for (scale, m) in self.scale.iter_mut().zip(m) {
+    /// Widen the scales of the leading base quantities by the magnitudes `v`.
+    fn note_scale(&mut self, v: &[f64]) {
+        for (scale, m) in self.scale.iter_mut().zip(v) {
             if m.is_finite() {
                 *scale = scale.max(m.abs());
             }
         }
     }
 
-    /// Screen one step and its grid points `grid`: evaluate the shoe forces at the nodes,
-    /// interpolate them to the grid, keep the Hermite data for [`Screen::finish`]. `eval`
-    /// gives the exact forces at a state, or the error to return.
+    /// Screen one step and its grid points `grid`: evaluate the shoe forces (and the pitch and
+    /// the constraint values) at the nodes, interpolate them to the grid, keep the Hermite
+    /// data for [`Screen::finish`]. `eval` gives the exact values at a state, or the error to
+    /// return. With `geo = Some(limit)` (every shoe in contact bears; `limit` the regime's
+    /// `max_abs_theta`) the pitch and the drift are screened too, unless a node value is not
+    /// finite or the pitch could reach the limit on the step; returns whether they were (the
+    /// caller records them exactly at every grid point otherwise).
     pub fn screen_step<E, R>(
         &mut self,
         h: &Hermite<'_>,
         stage: Stage,
         grid: GridPoints,
         buf: &mut [f64],
+        geo: Option<f64>,
         mut eval: E,
-    ) -> Result<(), R>
+    ) -> Result<bool, R>
     where
-        E: FnMut(f64, &[f64]) -> Result<[f64; 2], R>,
+        E: FnMut(f64, &[f64]) -> Result<Exact, R>,
     {
-        let mut node = [[0.0; 2]; NODES];
+        let mut node = [[0.0; BASES]; NODES];
         for (k, v) in node.iter_mut().enumerate() {
             let t = if k == NODES - 1 {
                 h.t1
@@ -221,13 +301,13 @@ impl Screen {
                 h.t0 + (h.t1 - h.t0) * k as f64 / (NODES - 1) as f64
             };
             h.eval(t, buf);
-            *v = eval(t, buf)?;
+            *v = bases(eval(t, buf)?);
             self.evaluations += 1;
         }
         // Error estimate: how far each interior node lies from the cubic through the other
         // four, the error of a degree-3 interpolant on this step; the degree-4 one is better
-        // than that wherever the forces are smooth on the step (module docs).
-        let mut err = [0.0; 2];
+        // than that wherever the quantity is smooth on the step (module docs).
+        let mut err = [0.0; BASES];
         for (j, e) in err.iter_mut().enumerate() {
             let [v0, v1, v2, v3, v4] = [node[0][j], node[1][j], node[2][j], node[3][j], node[4][j]];
             let r1 = 0.25 * v0 + 1.5 * v2 - v3 + 0.25 * v4 - v1;
@@ -237,29 +317,56 @@ impl Screen {
         }
         let GridPoints { first, count, dt } = grid;
         let interp = self.interp.len();
-        let mut max = [f64::NEG_INFINITY; Q];
         for i in 0..count {
             let t = (first + i) as f64 * dt;
             let s = (t - h.t0) / (h.t1 - h.t0) * (NODES - 1) as f64;
             let w = lagrange_weights(s);
-            let mut v = [0.0; 2];
+            let mut v = [0.0; BASES];
             for (wk, nk) in w.iter().zip(&node) {
-                v[0] += wk * nk[0];
-                v[1] += wk * nk[1];
+                for (vb, nb) in v.iter_mut().zip(nk) {
+                    *vb += wk * nb;
+                }
             }
             self.interp.extend_from_slice(&v);
-            let m = as_maxima(stage, v);
+        }
+        let values = &self.interp[interp..];
+        let max_abs_theta = values
+            .chunks_exact(BASES)
+            .map(|v| v[2].abs())
+            .fold(0.0_f64, f64::max);
+        // The pitch and the drift are screened where every value is finite and the pitch
+        // stays below the limit with room to spare: the half-width with the margin taken of
+        // the limit, at least the scale any launch within the regime can reach. (A step
+        // within that room is still evaluated if the launch's final scale says otherwise,
+        // `Screen::finish`.)
+        let geo = geo.is_some_and(|limit| {
+            let finite = node.iter().flatten().all(|x| x.is_finite())
+                && h.data.iter().all(|x| x.is_finite());
+            let room = max_abs_theta.max(if limit.is_finite() { limit } else { 0.0 });
+            finite && !(max_abs_theta + err[2] + GEO_MARGIN * room >= limit)
+        });
+        let mut max = [f64::NEG_INFINITY; Q];
+        let mut scale = [0.0_f64; BASES];
+        for v in self.interp[interp..].chunks_exact(BASES) {
+            let v: [f64; BASES] = v.try_into().expect("BASES values");
+            let m = as_maxima(stage, geo, v);
             for (mx, m) in max.iter_mut().zip(m) {
                 *mx = mx.max(m);
             }
-            self.note_scale(m);
+            for (sc, x) in scale.iter_mut().zip(v) {
+                if x.is_finite() {
+                    *sc = sc.max(x.abs());
+                }
+            }
         }
+        self.note_scale(&scale[..if geo { BASES } else { 2 }]);
         let offset = self.hermite.len();
         self.hermite.extend_from_slice(h.data);
         self.steps.push(Screened {
             t0: h.t0,
             t1: h.t1,
             stage,
+            geo,
             offset,
             first,
             count,
@@ -267,38 +374,58 @@ impl Screen {
             err,
             interp,
         });
-        Ok(())
+        Ok(geo)
     }
 
     /// Evaluate exactly every screened step that may hold an extremum (all of them if the
-    /// interpolation error check fails) and return every exact shoe force in time order.
-    /// `eval` as for [`Screen::screen_step`], with the stage (phase and bearing shoes).
-    pub fn finish<E, R>(mut self, dt: f64, mut eval: E) -> Result<(Vec<Forces>, ScreenStats), R>
+    /// interpolation error check fails) and return every exact shoe force in time order,
+    /// and the exact pitch and constraint values of the evaluated steps that screened them.
+    /// `exact_geo` is the largest `|theta|` and the drift recorded exactly so far (lower
+    /// bounds of the summary's values), `limit` the regime's `max_abs_theta`; `eval` as for
+    /// [`Screen::screen_step`], with the stage (phase and bearing shoes).
+    pub fn finish<E, R>(
+        mut self,
+        dt: f64,
+        exact_geo: [f64; 2],
+        limit: f64,
+        mut eval: E,
+    ) -> Result<(Vec<Forces>, Vec<Geometry>, ScreenStats), R>
     where
-        E: FnMut(f64, Stage, &[f64]) -> Result<[f64; 2], R>,
+        E: FnMut(f64, Stage, &[f64]) -> Result<Exact, R>,
     {
-        let margin: [f64; Q] = std::array::from_fn(|q| MARGIN * self.scale[q]);
+        self.note_scale(&[0.0, 0.0, exact_geo[0], exact_geo[1], exact_geo[1]]);
+        let margin: [f64; BASES] = std::array::from_fn(|b| FLOORS[b] * self.scale[b]);
         // Half-width of a step's interval for quantity q: its error estimate plus the margin.
-        let width = |s: &Screened, q: usize| s.err[q / 2] + margin[q];
-        // A lower bound of each grid maximum: the best exact value, or the best interpolated
-        // maximum less its half-width.
-        let mut lower = self.best_exact;
+        let width = |s: &Screened, q: usize| s.err[q / 2] + margin[q / 2];
+        // A lower bound of each group's grid maximum: the best exact value, or the best
+        // interpolated maximum less its half-width.
+        let mut lower: [f64; GROUPS] = [
+            self.best_exact[0],
+            self.best_exact[1],
+            self.best_exact[2],
+            self.best_exact[3],
+            exact_geo[0],
+            exact_geo[1],
+        ];
         for s in &self.steps {
-            for (q, lo) in lower.iter_mut().enumerate() {
+            for q in 0..Q {
                 if s.max[q].is_finite() {
+                    let lo = &mut lower[group(q)];
                     *lo = lo.max(s.max[q] - width(s, q));
                 }
             }
         }
-        // A step may hold a maximum if its interval reaches that bound.
-        let marked: Vec<bool> = self
-            .steps
-            .iter()
-            .map(|s| (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + width(s, q) >= lower[q]))
-            .collect();
+        // A step may hold a maximum if its interval reaches that bound, and a violation of
+        // the pitch limit if its pitch interval reaches the limit.
+        let marks = |s: &Screened| {
+            (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + width(s, q) >= lower[group(q)])
+                || (s.geo && s.max[4].max(s.max[5]) + width(s, 4) >= limit)
+        };
+        let marked: Vec<bool> = self.steps.iter().map(marks).collect();
         let mut stats = ScreenStats {
             evaluations: self.evaluations,
             screened: self.steps.len(),
+            geo: self.steps.iter().filter(|s| s.geo).count(),
             marked: marked.iter().filter(|&&m| m).count(),
             fell_back: false,
             worst_ratio: 0.0,
@@ -306,11 +433,16 @@ impl Screen {
         };
         let mut buf = vec![0.0; self.n];
         let mut out = std::mem::take(&mut self.exact);
+        let mut geo_out = Vec::new();
         let n = self.n;
         let (hermite, interp) = (&self.hermite, &self.interp);
         // Evaluate one step's grid points exactly; with `check`, return the largest ratio of
         // the interpolation error to the step's half-width (the check needs it <= 1).
-        let mut evaluate = |s: &Screened, out: &mut Vec<Forces>, check: bool| -> Result<f64, R> {
+        let mut evaluate = |s: &Screened,
+                            out: &mut Vec<Forces>,
+                            geo_out: &mut Vec<Geometry>,
+                            check: bool|
+         -> Result<f64, R> {
             let h = Hermite {
                 t0: s.t0,
                 t1: s.t1,
@@ -320,10 +452,14 @@ impl Screen {
             for i in 0..s.count {
                 let t = (s.first + i) as f64 * dt;
                 h.eval(t, &mut buf);
-                let lambda = eval(t, s.stage, &buf)?;
+                let exact = eval(t, s.stage, &buf)?;
                 if check {
-                    let v = [interp[s.interp + 2 * i], interp[s.interp + 2 * i + 1]];
-                    let (exact, approx) = (as_maxima(s.stage, lambda), as_maxima(s.stage, v));
+                    let at = s.interp + BASES * i;
+                    let v: [f64; BASES] = interp[at..at + BASES].try_into().expect("BASES");
+                    let (exact, approx) = (
+                        as_maxima(s.stage, s.geo, bases(exact)),
+                        as_maxima(s.stage, s.geo, v),
+                    );
                     for q in 0..Q {
                         if exact[q].is_finite() {
                             let r = (exact[q] - approx[q]).abs() / width(s, q);
@@ -336,26 +472,35 @@ impl Screen {
                         }
                     }
                 }
+                let (theta, lambda, g) = exact;
                 out.push(Forces {
                     t,
                     stage: s.stage,
                     lambda,
                 });
+                if s.geo {
+                    geo_out.push(Geometry {
+                        t,
+                        stage: s.stage,
+                        theta,
+                        g,
+                    });
+                }
             }
             Ok(worst)
         };
         #[cfg(test)]
         {
-            let mut scratch_out = Vec::new();
+            let (mut scratch_out, mut scratch_geo) = (Vec::new(), Vec::new());
             let mut audit = 0.0_f64;
             for s in &self.steps {
-                audit = audit.max(evaluate(s, &mut scratch_out, true)?);
+                audit = audit.max(evaluate(s, &mut scratch_out, &mut scratch_geo, true)?);
             }
             stats.audit_ratio = audit;
         }
         for (s, &m) in self.steps.iter().zip(&marked) {
             if m {
-                let worst = evaluate(s, &mut out, true)?;
+                let worst = evaluate(s, &mut out, &mut geo_out, true)?;
                 stats.worst_ratio = stats.worst_ratio.max(worst);
                 stats.evaluations += s.count;
             }
@@ -364,13 +509,13 @@ impl Screen {
             stats.fell_back = true;
             for (s, &m) in self.steps.iter().zip(&marked) {
                 if !m {
-                    evaluate(s, &mut out, false)?;
+                    evaluate(s, &mut out, &mut geo_out, false)?;
                     stats.evaluations += s.count;
                 }
             }
         }
         out.sort_by(|a, b| a.t.total_cmp(&b.t));
-        Ok((out, stats))
+        Ok((out, geo_out, stats))
     }
 }
 
@@ -438,7 +583,8 @@ mod tests {
         let mut screen = Screen::new(1);
         let mut buf = [0.0];
         let mut brute = Vec::new();
-        let eval = |_t: f64, z: &[f64]| -> Result<[f64; 2], ()> { Ok([f(z[0]), 0.0]) };
+        let eval =
+            |_t: f64, z: &[f64]| -> Result<Exact, ()> { Ok((0.0, [f(z[0]), 0.0], [0.0; 2])) };
         for k in steps {
             let (t0, t1) = (k as f64, (k + 1) as f64);
             // u0, u1, h u0', h u1' of z = t: the Hermite interpolant is exact.
@@ -455,11 +601,25 @@ mod tests {
                 dt,
             };
             screen
-                .screen_step(&h, Stage::captive(Phase::TipOff), grid, &mut buf, eval)
+                .screen_step(
+                    &h,
+                    Stage::captive(Phase::TipOff),
+                    grid,
+                    &mut buf,
+                    None,
+                    eval,
+                )
                 .unwrap();
             brute.extend((first..first + 99).map(|i| (i as f64 * dt, f(i as f64 * dt))));
         }
-        let (forces, stats) = screen.finish(dt, |t, _phase, z| eval(t, z)).unwrap();
+        let (forces, _, stats) = screen
+            .finish(
+                dt,
+                [f64::NEG_INFINITY, 0.0],
+                f64::INFINITY,
+                |t, _phase, z| eval(t, z),
+            )
+            .unwrap();
         (forces, stats, brute)
     }
 
@@ -486,6 +646,97 @@ mod tests {
         assert!(forces.windows(2).all(|w| w[0].t < w[1].t), "time order");
         let got = extrema(forces.iter().map(|f| (f.t, f.lambda[0])));
         assert_eq!(got, extrema(brute.into_iter()));
+    }
+
+    #[test]
+    fn screening_the_pitch_and_drift_finds_their_extrema_and_keeps_the_limit() {
+        // theta = f(z), G_1 = 1e-10 g(z) on unit steps of z = t (two-shoe phase, both shoes
+        // bearing); brute force: every grid point. f' = 0.1 + 0.065 cos(1.3 z) > 0: the pitch
+        // grows to f(8) = 0.8 + 0.05 sin(10.4) = 0.759, below the limit 0.9, so every step
+        // screens it; its maximum is at the last grid point, the drift's at the first.
+        let f = |z: f64| 0.1 * z + 0.05 * (1.3 * z).sin();
+        let g = |z: f64| 1e-10 * (z - 2.345).powi(2) * (-z).exp();
+        let dt = 0.01;
+        let limit = 0.9;
+        let stage = Stage::captive(Phase::TwoShoe);
+        let mut screen = Screen::new(1);
+        let mut buf = [0.0];
+        let eval =
+            |_t: f64, z: &[f64]| -> Result<Exact, ()> { Ok((f(z[0]), [1.0, 2.0], [g(z[0]), 0.0])) };
+        let mut geo_steps = Vec::new();
+        for k in 0..8 {
+            let (t0, t1) = (k as f64, (k + 1) as f64);
+            let data = [t0, t1, 1.0, 1.0];
+            let h = Hermite {
+                t0,
+                t1,
+                data: &data,
+            };
+            let grid = GridPoints {
+                first: 100 * k + 1,
+                count: 99,
+                dt,
+            };
+            geo_steps.push(
+                screen
+                    .screen_step(&h, stage, grid, &mut buf, Some(limit), eval)
+                    .unwrap(),
+            );
+        }
+        assert!(geo_steps.iter().all(|&g| g), "{geo_steps:?}");
+        let (_, geometry, stats) = screen
+            .finish(dt, [f64::NEG_INFINITY, 0.0], limit, |t, _st, z| eval(t, z))
+            .unwrap();
+        assert!(!stats.fell_back && stats.geo == 8, "{stats:?}");
+        assert!(stats.marked <= 3, "{stats:?}");
+        let brute: Vec<f64> = (1..800)
+            .filter(|i| i % 100 != 0)
+            .map(|i| i as f64 * dt)
+            .collect();
+        let best = |v: &mut dyn Iterator<Item = (f64, f64)>| {
+            v.fold((f64::NAN, f64::NEG_INFINITY), |b, (t, x)| {
+                if x > b.1 {
+                    (t, x)
+                } else {
+                    b
+                }
+            })
+        };
+        let want_theta = best(&mut brute.iter().map(|&t| (t, f(t).abs())));
+        let got_theta = best(&mut geometry.iter().map(|x| (x.t, x.theta.abs())));
+        assert_eq!(got_theta, want_theta);
+        let want_drift = best(&mut brute.iter().map(|&t| (t, g(t).abs())));
+        let got_drift = best(&mut geometry.iter().map(|x| (x.t, x.g[0].abs())));
+        assert_eq!(got_drift.1, want_drift.1);
+
+        // With the limit at 0.5 the pitch reaches it in step 4 (f(4.9) = 0.494, f(4.95) =
+        // 0.503): that step is not screened (the caller records its pitch at every point as
+        // the launch goes), the ones before are.
+        let mut screen = Screen::new(1);
+        let screened: Vec<bool> = (0..8)
+            .map(|k| {
+                let (t0, t1) = (k as f64, (k + 1) as f64);
+                let data = [t0, t1, 1.0, 1.0];
+                let h = Hermite {
+                    t0,
+                    t1,
+                    data: &data,
+                };
+                let grid = GridPoints {
+                    first: 100 * k + 1,
+                    count: 99,
+                    dt,
+                };
+                screen
+                    .screen_step(&h, stage, grid, &mut buf, Some(0.5), eval)
+                    .unwrap()
+            })
+            .collect();
+        let first_out = brute.iter().position(|&t| f(t) > 0.5).unwrap();
+        let k_out = brute[first_out].floor() as usize;
+        assert_eq!(k_out, 4);
+        assert!(screened[..k_out].iter().all(|&g| g), "{screened:?}");
+        assert!(!screened[k_out], "{screened:?}");
     }
 
     #[test]

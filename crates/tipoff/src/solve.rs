@@ -394,6 +394,17 @@ fn expected_samples(params: &Params, sys: &System) -> usize {
     ((sys.kin.t_r() / params.output_dt).ceil() + 3.0) as usize
 }
 
+/// What [`Driver::screen_forces`] screened in a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Screening {
+    /// The shoe forces; the pitch and the constraint values are recorded at every point.
+    Forces,
+    /// The shoe forces, the pitch and the constraint values: nothing to record now.
+    All,
+    /// Nothing: a node could not be evaluated; every point is sampled exactly.
+    Failed,
+}
+
 /// Collects samples: the running extrema always, the history if asked for.
 struct Recorder {
     history: Option<Vec<Sample>>,
@@ -475,14 +486,19 @@ impl Recorder {
         self.update_lambda(t, stage.phase, lambda);
     }
 
-    /// The pitch, the drift of the bearing shoes and the gap of the others.
+    /// The pitch, the drift of the bearing shoes and the gap of the others. The result does
+    /// not depend on the order of the samples (the screened steps' are evaluated at the end,
+    /// `Recorder::finish`): of equal values and of violations the earliest is kept.
     fn update_theta_g(&mut self, t: f64, stage: Stage, theta: f64, g: [f64; 2]) {
         let phase = stage.phase;
         // A NaN pitch is out too (it is never an extremum below).
-        if self.theta_out.is_none() && !crate::regime::within(theta.abs(), self.theta_limit) {
+        if !crate::regime::within(theta.abs(), self.theta_limit)
+            && self.theta_out.is_none_or(|(t_out, ..)| t < t_out)
+        {
             self.theta_out = Some((t, phase, theta.abs()));
         }
-        if theta.abs() > self.max_abs_theta.value {
+        let best = self.max_abs_theta;
+        if theta.abs() > best.value || (theta.abs() == best.value && t < best.t) {
             self.max_abs_theta = Extremum {
                 value: theta.abs(),
                 t,
@@ -495,7 +511,7 @@ impl Recorder {
         for (k, &gk) in g.iter().enumerate().take(phase.contacts()) {
             if stage.on.on(k) {
                 self.max_drift = self.max_drift.max(gk.abs());
-            } else if gk > self.max_gap.value {
+            } else if gk > self.max_gap.value || (gk == self.max_gap.value && t < self.max_gap.t) {
                 self.max_gap = Extremum { value: gk, t };
             }
         }
@@ -565,16 +581,22 @@ impl Recorder {
         Ok(())
     }
 
-    /// Summary-only launches: evaluate the screened steps that may hold a shoe-force extremum
-    /// and take those extrema over every exact value, in time order (module `grid`).
+    /// Summary-only launches: evaluate the screened steps that may hold a shoe-force, pitch or
+    /// drift extremum (or a pitch beyond the limit), take the force extrema over every exact
+    /// value in time order and add the exact pitch and constraint values (module `grid`).
     fn finish(&mut self, sys: &System, dt: f64) -> Result<(), SolveError> {
         let Some(screen) = self.screen.take() else {
             return Ok(());
         };
         let mut scratch = sys.scratch();
-        let (forces, stats) = screen.finish(dt, |t, stage, z| {
-            extrema_or_err(sys, t, z, stage, &mut scratch).map(|(_, lambda, _)| lambda)
-        })?;
+        let exact_geo = [self.max_abs_theta.value, self.max_drift];
+        let (forces, geometry, stats) =
+            screen.finish(dt, exact_geo, self.theta_limit, |t, stage, z| {
+                extrema_or_err(sys, t, z, stage, &mut scratch)
+            })?;
+        for gm in geometry {
+            self.update_theta_g(gm.t, gm.stage, gm.theta, gm.g);
+        }
         #[cfg(test)]
         LAST_SCREEN.with(|c| c.set(Some(stats)));
         #[cfg(not(test))]
@@ -1376,23 +1398,25 @@ where
         cut: bool,
     ) -> Result<(), SolveError> {
         match self.screen_forces(step, &points, cut) {
-            Some(screened) => self.record_screened(step, points, screened),
+            Some(Screening::All) => Ok(()),
+            Some(screened) => self.record_screened(step, points, screened == Screening::Forces),
             None => self.sample_points(step, points),
         }
     }
 
-    /// Screen the shoe forces of the step's grid points (summary-only launches, module
-    /// `grid`): `None` where the launch keeps no screen, the step has fewer than
-    /// [`grid::NODES`] grid points or an event cuts it (the forces change their law at the
-    /// event); else whether its nodes could be evaluated (a step whose nodes cannot be -- a
-    /// non-finite state, a singular contact matrix -- is sampled exactly instead, which
-    /// fails where `simulate` would).
+    /// Screen the step's grid points (summary-only launches, module `grid`): `None` where the
+    /// launch keeps no screen, the step has fewer than [`grid::NODES`] grid points or an
+    /// event cuts it (the forces change their law at the event); else what was screened: the
+    /// shoe forces, and the pitch and the constraint values too where every shoe in contact
+    /// bears (no gap to date) and the pitch stays clear of the regime's limit. A step whose
+    /// nodes cannot be evaluated -- a non-finite state, a singular contact matrix -- is
+    /// sampled exactly instead ([`Screening::Failed`]), which fails where `simulate` would.
     fn screen_forces(
         &mut self,
         step: &Hermite<'_>,
         points: &Range<usize>,
         cut: bool,
-    ) -> Option<bool> {
+    ) -> Option<Screening> {
         let screen = self.rec.screen.as_mut()?;
         if points.len() < grid::NODES || cut {
             return None;
@@ -1403,17 +1427,21 @@ where
             count: points.len(),
             dt: self.pr.dt,
         };
+        let geo = (stage.on == Contacts::of(stage.phase)).then_some(self.rec.theta_limit);
         let scratch = &mut self.scratch;
-        let screened = screen
-            .screen_step(step, stage, grid, &mut self.buf, |t, z| {
-                extrema_or_err(sys, t, z, stage, scratch).map(|(_, lambda, _)| lambda)
-            })
-            .is_ok();
-        Some(screened)
+        let screened = screen.screen_step(step, stage, grid, &mut self.buf, geo, |t, z| {
+            extrema_or_err(sys, t, z, stage, scratch)
+        });
+        Some(match screened {
+            Ok(true) => Screening::All,
+            Ok(false) => Screening::Forces,
+            Err(_) => Screening::Failed,
+        })
     }
 
-    /// The grid points of a screened step: the pitch and the constraint values from the
-    /// coordinates alone (or every number, if the screening could not evaluate its nodes).
+    /// The grid points of a step whose forces alone were screened: the pitch and the
+    /// constraint values from the coordinates alone (or every number, if the screening could
+    /// not evaluate its nodes).
     fn record_screened(
         &mut self,
         step: &Hermite<'_>,
@@ -1524,6 +1552,39 @@ where
 mod tests {
     use super::*;
     use crate::params::{Model, Rigid};
+
+    /// The screened steps' pitch and constraint values reach the recorder after the rest
+    /// (`Recorder::finish`): the same extrema, first instants and first violation as in time
+    /// order.
+    #[test]
+    fn pitch_and_drift_updates_do_not_depend_on_the_order() {
+        let st = Stage::captive(Phase::TwoShoe);
+        // (t, theta, G_1): |theta| peaks at 0.3 twice (first at t = 0.2), beyond the limit
+        // 0.25 first at t = 0.2; the drift peaks at 4e-10.
+        let samples = [
+            (0.1, 0.1, 1e-10),
+            (0.2, -0.3, -4e-10),
+            (0.3, 0.3, 2e-10),
+            (0.4, 0.26, 0.0),
+        ];
+        let run = |order: &[usize]| {
+            let mut rec = Recorder::new(None, None, 0.25);
+            for &i in order {
+                let (t, theta, g) = samples[i];
+                rec.update_theta_g(t, st, theta, [g, 0.0]);
+            }
+            (
+                rec.max_abs_theta.value,
+                rec.max_abs_theta.t,
+                rec.max_drift,
+                rec.theta_out.map(|(t, _, v)| (t, v)),
+            )
+        };
+        let in_order = run(&[0, 1, 2, 3]);
+        assert_eq!(in_order, (0.3, 0.2, 4e-10, Some((0.2, 0.3))));
+        assert_eq!(run(&[3, 2, 0, 1]), in_order);
+        assert_eq!(run(&[2, 3, 1, 0]), in_order);
+    }
 
     /// The grid part of the pitch check: a NaN pitch on the output grid (an arcsine argument
     /// beyond 1 between two step ends, which no extremum update sees) and the first crossing
