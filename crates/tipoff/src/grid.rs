@@ -462,7 +462,9 @@ impl Screen {
                     );
                     for q in 0..Q {
                         if exact[q].is_finite() {
-                            let r = (exact[q] - approx[q]).abs() / width(s, q);
+                            let d = (exact[q] - approx[q]).abs();
+                            // (An exact interpolant of a zero quantity has zero width.)
+                            let r = if d == 0.0 { 0.0 } else { d / width(s, q) };
                             // A NaN interpolant fails the check.
                             worst = if r.is_nan() {
                                 f64::INFINITY
@@ -650,8 +652,8 @@ mod tests {
 
     #[test]
     fn screening_the_pitch_and_drift_finds_their_extrema_and_keeps_the_limit() {
-        // theta = f(z), G_1 = 1e-10 g(z) on unit steps of z = t (two-shoe phase, both shoes
-        // bearing); brute force: every grid point. f' = 0.1 + 0.065 cos(1.3 z) > 0: the pitch
+        // theta = f(z), G_1 = g(z), G_2 = -g(z) / 2 on unit steps of z = t (two-shoe phase,
+        // both shoes bearing; the forces linear in z); brute force: every grid point. f' = 0.1 + 0.065 cos(1.3 z) > 0: the pitch
         // grows to f(8) = 0.8 + 0.05 sin(10.4) = 0.759, below the limit 0.9, so every step
         // screens it; its maximum is at the last grid point, the drift's at the first.
         let f = |z: f64| 0.1 * z + 0.05 * (1.3 * z).sin();
@@ -661,8 +663,13 @@ mod tests {
         let stage = Stage::captive(Phase::TwoShoe);
         let mut screen = Screen::new(1);
         let mut buf = [0.0];
-        let eval =
-            |_t: f64, z: &[f64]| -> Result<Exact, ()> { Ok((f(z[0]), [1.0, 2.0], [g(z[0]), 0.0])) };
+        let eval = |_t: f64, z: &[f64]| -> Result<Exact, ()> {
+            Ok((
+                f(z[0]),
+                [1.0 + z[0], 2.0 - 0.1 * z[0]],
+                [g(z[0]), -0.5 * g(z[0])],
+            ))
+        };
         let mut geo_steps = Vec::new();
         for k in 0..8 {
             let (t0, t1) = (k as f64, (k + 1) as f64);
