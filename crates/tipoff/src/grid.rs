@@ -205,9 +205,8 @@ struct Screened {
     max: [f64; Q],
     /// Estimated interpolation error of each base quantity in this step (module docs).
     err: [f64; BASES],
-    /// Offset of the interpolated base quantities at its grid points (`BASES * count`
-    /// values) in `Screen::interp`, for the error check.
-    interp: usize,
+    /// The base quantities at the nodes (the interpolant, rebuilt for the error check).
+    node: [[f64; BASES]; NODES],
 }
 
 /// What [`Screen::finish`] did, for the record and the tests.
@@ -235,7 +234,6 @@ pub(crate) struct ScreenStats {
 pub(crate) struct Screen {
     n: usize,
     hermite: Vec<f64>,
-    interp: Vec<f64>,
     steps: Vec<Screened>,
     exact: Vec<Forces>,
     /// Largest exact value of each force quantity (`q < 4`).
@@ -294,7 +292,19 @@ impl Screen {
         E: FnMut(f64, &[f64]) -> Result<Exact, R>,
     {
         let mut node = [[0.0; BASES]; NODES];
+        // The first node is the last one of the step before when that one was screened too
+        // and ends where this one starts, with the same state and stage (the same values).
+        let n = self.n;
+        let reuse = self.steps.last().is_some_and(|p| {
+            p.t1.to_bits() == h.t0.to_bits()
+                && p.stage == stage
+                && self.hermite[p.offset + n..p.offset + 2 * n] == h.data[..n]
+        });
         for (k, v) in node.iter_mut().enumerate() {
+            if k == 0 && reuse {
+                *v = self.steps.last().expect("reuse").node[NODES - 1];
+                continue;
+            }
             let t = if k == NODES - 1 {
                 h.t1
             } else {
@@ -316,24 +326,21 @@ impl Screen {
             *e = r1.abs().max(r2.abs()).max(r3.abs());
         }
         let GridPoints { first, count, dt } = grid;
-        let interp = self.interp.len();
+        let newton = Newton::new(&node, h.t0, h.t1);
+        let mut max_abs_theta = 0.0_f64;
+        let mut max = [f64::NEG_INFINITY; Q];
+        let mut scale = [0.0_f64; BASES];
+        let mut values = Vec::new();
         for i in 0..count {
-            let t = (first + i) as f64 * dt;
-            let s = (t - h.t0) / (h.t1 - h.t0) * (NODES - 1) as f64;
-            let w = lagrange_weights(s);
-            let mut v = [0.0; BASES];
-            for (wk, nk) in w.iter().zip(&node) {
-                for (vb, nb) in v.iter_mut().zip(nk) {
-                    *vb += wk * nb;
+            let v = newton.at((first + i) as f64 * dt);
+            max_abs_theta = max_abs_theta.max(v[2].abs());
+            for (sc, x) in scale.iter_mut().zip(v) {
+                if x.is_finite() {
+                    *sc = sc.max(x.abs());
                 }
             }
-            self.interp.extend_from_slice(&v);
+            values.push(v);
         }
-        let values = &self.interp[interp..];
-        let max_abs_theta = values
-            .chunks_exact(BASES)
-            .map(|v| v[2].abs())
-            .fold(0.0_f64, f64::max);
         // The pitch and the drift are screened where every value is finite and the pitch
         // stays below the limit with room to spare: the half-width with the margin taken of
         // the limit, at least the scale any launch within the regime can reach. (A step
@@ -345,18 +352,10 @@ impl Screen {
             let room = max_abs_theta.max(if limit.is_finite() { limit } else { 0.0 });
             finite && !(max_abs_theta + err[2] + GEO_MARGIN * room >= limit)
         });
-        let mut max = [f64::NEG_INFINITY; Q];
-        let mut scale = [0.0_f64; BASES];
-        for v in self.interp[interp..].chunks_exact(BASES) {
-            let v: [f64; BASES] = v.try_into().expect("BASES values");
+        for v in values {
             let m = as_maxima(stage, geo, v);
             for (mx, m) in max.iter_mut().zip(m) {
                 *mx = mx.max(m);
-            }
-            for (sc, x) in scale.iter_mut().zip(v) {
-                if x.is_finite() {
-                    *sc = sc.max(x.abs());
-                }
             }
         }
         self.note_scale(&scale[..if geo { BASES } else { 2 }]);
@@ -372,7 +371,7 @@ impl Screen {
             count,
             max,
             err,
-            interp,
+            node,
         });
         Ok(geo)
     }
@@ -435,7 +434,7 @@ impl Screen {
         let mut out = std::mem::take(&mut self.exact);
         let mut geo_out = Vec::new();
         let n = self.n;
-        let (hermite, interp) = (&self.hermite, &self.interp);
+        let hermite = &self.hermite;
         // Evaluate one step's grid points exactly; with `check`, return the largest ratio of
         // the interpolation error to the step's half-width (the check needs it <= 1).
         let mut evaluate = |s: &Screened,
@@ -449,13 +448,13 @@ impl Screen {
                 data: &hermite[s.offset..s.offset + 4 * n],
             };
             let mut worst = 0.0_f64;
+            let newton = Newton::new(&s.node, s.t0, s.t1);
             for i in 0..s.count {
                 let t = (s.first + i) as f64 * dt;
                 h.eval(t, &mut buf);
                 let exact = eval(t, s.stage, &buf)?;
                 if check {
-                    let at = s.interp + BASES * i;
-                    let v: [f64; BASES] = interp[at..at + BASES].try_into().expect("BASES");
+                    let v = newton.at(t);
                     let (exact, approx) = (
                         as_maxima(s.stage, s.geo, bases(exact)),
                         as_maxima(s.stage, s.geo, v),
@@ -521,17 +520,45 @@ impl Screen {
     }
 }
 
-/// Lagrange weights of the [`NODES`] equispaced nodes `0, 1, .., NODES - 1` at `s`.
-fn lagrange_weights(s: f64) -> [f64; NODES] {
-    std::array::from_fn(|k| {
-        let mut w = 1.0;
-        for j in 0..NODES {
-            if j != k {
-                w *= (s - j as f64) / (k as f64 - j as f64);
+/// The degree-4 interpolant of the base quantities through a step's [`NODES`] equispaced
+/// nodes, in Newton's form: `p(x) = v_0 + x (D_1 + (x - 1)/2 (D_2 + (x - 2)/3 (D_3 + (x - 3)/4
+/// D_4)))`, `D_k` the `k`-th forward difference, `x = 4 (t - t0) / (t1 - t0)` the node
+/// coordinate. (Its values serve the bounds only, never a summary.)
+struct Newton {
+    t0: f64,
+    /// `4 / (t1 - t0)`.
+    per_s: f64,
+    /// `v_0` and the forward differences `D_1 .. D_4` of each base quantity.
+    diff: [[f64; BASES]; NODES],
+}
+
+impl Newton {
+    fn new(node: &[[f64; BASES]; NODES], t0: f64, t1: f64) -> Self {
+        let mut diff = *node;
+        for k in 1..NODES {
+            for j in (k..NODES).rev() {
+                for b in 0..BASES {
+                    diff[j][b] -= diff[j - 1][b];
+                }
             }
         }
-        w
-    })
+        Self {
+            t0,
+            per_s: (NODES - 1) as f64 / (t1 - t0),
+            diff,
+        }
+    }
+
+    /// The interpolated base quantities at `t`.
+    #[inline]
+    fn at(&self, t: f64) -> [f64; BASES] {
+        let x = (t - self.t0) * self.per_s;
+        let f = [x, 0.5 * (x - 1.0), (x - 2.0) / 3.0, 0.25 * (x - 3.0)];
+        let d = &self.diff;
+        std::array::from_fn(|b| {
+            d[0][b] + f[0] * (d[1][b] + f[1] * (d[2][b] + f[2] * (d[3][b] + f[3] * d[4][b])))
+        })
+    }
 }
 
 #[cfg(test)]
@@ -539,15 +566,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn lagrange_weights_reproduce_quartics_and_sum_to_one() {
-        // Degree-4 interpolation at 5 nodes is exact for polynomials up to degree 4.
-        let p = |s: f64| 1.0 - 2.0 * s + 0.5 * s.powi(3) - 0.25 * s.powi(4);
-        for &s in &[0.0, 0.3, 1.0, 2.5, 3.9, 4.0] {
-            let w = lagrange_weights(s);
-            let sum: f64 = w.iter().sum();
-            assert!((sum - 1.0).abs() < 1e-13, "sum {sum}");
-            let v: f64 = w.iter().enumerate().map(|(k, w)| w * p(k as f64)).sum();
-            assert!((v - p(s)).abs() < 1e-12, "s {s}: {v} vs {}", p(s));
+    fn newton_interpolant_reproduces_quartics() {
+        // Degree-4 interpolation at 5 nodes is exact for polynomials up to degree 4; the
+        // nodes of the step [2, 3] are t = 2, 2.25, .., 3.
+        let p = |t: f64| 1.0 - 2.0 * t + 0.5 * t.powi(3) - 0.25 * t.powi(4);
+        let node: [[f64; BASES]; NODES] =
+            std::array::from_fn(|k| [p(2.0 + 0.25 * k as f64), 1.0, 0.0, -1.0, 2.0]);
+        let newton = Newton::new(&node, 2.0, 3.0);
+        for &t in &[2.0, 2.1, 2.5, 2.77, 3.0] {
+            let v = newton.at(t);
+            assert!((v[0] - p(t)).abs() < 1e-12, "t {t}: {} vs {}", v[0], p(t));
+            assert_eq!(&v[1..], &[1.0, 0.0, -1.0, 2.0], "constants stay exact");
         }
     }
 

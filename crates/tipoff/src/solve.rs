@@ -259,12 +259,13 @@ pub fn simulate(params: &Params) -> Result<Solution, SolveError> {
 
 /// Run one launch and keep only the take-off summary (no time history is built).
 ///
-/// The summary is bit for bit the one [`simulate`] returns; the shoe-force extrema are found
-/// by screening the output grid (module `grid`), which keeps the dense output of the screened
-/// steps until the end of the launch (`4 n` values a step: ~0.4 MB for N = 10, ~3 MB for
-/// N = 50). On failure the two can differ in which error they report: a singular contact
-/// matrix at a grid point that the screening never evaluates is not seen here, and an error
-/// in the deferred evaluation of a two-shoe step is reported after the tip-off phase ran.
+/// The summary is bit for bit the one [`simulate`] returns; the shoe-force, pitch and drift
+/// extrema are found by screening the output grid (module `grid`), which keeps the dense
+/// output of the screened steps until the end of the launch (`4 n` values a step: ~0.4 MB
+/// for N = 10, ~3 MB for N = 50). On failure the two can differ in which error they report:
+/// a singular contact matrix or a non-finite state at a grid point that the screening never
+/// evaluates is not seen here, and an error in the deferred evaluation of a two-shoe step is
+/// reported after the tip-off phase ran.
 pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
     params.validate()?;
     let sys = System::new(params);
