@@ -327,20 +327,17 @@ impl Screen {
         }
         let GridPoints { first, count, dt } = grid;
         let newton = Newton::new(&node, h.t0, h.t1);
-        let mut max_abs_theta = 0.0_f64;
-        let mut max = [f64::NEG_INFINITY; Q];
-        let mut scale = [0.0_f64; BASES];
-        let mut values = Vec::new();
+        // The largest and smallest interpolated value of each base quantity over the grid
+        // points (NaNs ignored, as `f64::max` does).
+        let (mut hi, mut lo) = ([f64::NEG_INFINITY; BASES], [f64::INFINITY; BASES]);
         for i in 0..count {
             let v = newton.at((first + i) as f64 * dt);
-            max_abs_theta = max_abs_theta.max(v[2].abs());
-            for (sc, x) in scale.iter_mut().zip(v) {
-                if x.is_finite() {
-                    *sc = sc.max(x.abs());
-                }
+            for ((h, l), x) in hi.iter_mut().zip(lo.iter_mut()).zip(v) {
+                *h = h.max(x);
+                *l = l.min(x);
             }
-            values.push(v);
         }
+        let max_abs_theta = hi[2].abs().max(lo[2].abs());
         // The pitch and the drift are screened where every value is finite and the pitch
         // stays below the limit with room to spare: the half-width with the margin taken of
         // the limit, at least the scale any launch within the regime can reach. (A step
@@ -350,14 +347,20 @@ impl Screen {
             let finite = node.iter().flatten().all(|x| x.is_finite())
                 && h.data.iter().all(|x| x.is_finite());
             let room = max_abs_theta.max(if limit.is_finite() { limit } else { 0.0 });
-            finite && !(max_abs_theta + err[2] + GEO_MARGIN * room >= limit)
+            finite && max_abs_theta + err[2] + GEO_MARGIN * room < limit
         });
-        for v in values {
-            let m = as_maxima(stage, geo, v);
-            for (mx, m) in max.iter_mut().zip(m) {
-                *mx = mx.max(m);
+        // Each quantity is a base quantity or its negative: its maximum over the grid is the
+        // base's largest or the negative of its smallest.
+        let (at_hi, at_lo) = (as_maxima(stage, geo, hi), as_maxima(stage, geo, lo));
+        let max: [f64; Q] = std::array::from_fn(|q| at_hi[q].max(at_lo[q]));
+        let scale: [f64; BASES] = std::array::from_fn(|b| {
+            let m = hi[b].abs().max(lo[b].abs());
+            if m.is_finite() {
+                m
+            } else {
+                0.0
             }
-        }
+        });
         self.note_scale(&scale[..if geo { BASES } else { 2 }]);
         let offset = self.hermite.len();
         self.hermite.extend_from_slice(h.data);
@@ -394,33 +397,7 @@ impl Screen {
     {
         self.note_scale(&[0.0, 0.0, exact_geo[0], exact_geo[1], exact_geo[1]]);
         let margin: [f64; BASES] = std::array::from_fn(|b| FLOORS[b] * self.scale[b]);
-        // Half-width of a step's interval for quantity q: its error estimate plus the margin.
-        let width = |s: &Screened, q: usize| s.err[q / 2] + margin[q / 2];
-        // A lower bound of each group's grid maximum: the best exact value, or the best
-        // interpolated maximum less its half-width.
-        let mut lower: [f64; GROUPS] = [
-            self.best_exact[0],
-            self.best_exact[1],
-            self.best_exact[2],
-            self.best_exact[3],
-            exact_geo[0],
-            exact_geo[1],
-        ];
-        for s in &self.steps {
-            for q in 0..Q {
-                if s.max[q].is_finite() {
-                    let lo = &mut lower[group(q)];
-                    *lo = lo.max(s.max[q] - width(s, q));
-                }
-            }
-        }
-        // A step may hold a maximum if its interval reaches that bound, and a violation of
-        // the pitch limit if its pitch interval reaches the limit.
-        let marks = |s: &Screened| {
-            (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + width(s, q) >= lower[group(q)])
-                || (s.geo && s.max[4].max(s.max[5]) + width(s, 4) >= limit)
-        };
-        let marked: Vec<bool> = self.steps.iter().map(marks).collect();
+        let marked = self.marks(&margin, exact_geo, limit);
         let mut stats = ScreenStats {
             evaluations: self.evaluations,
             screened: self.steps.len(),
@@ -454,38 +431,13 @@ impl Screen {
                 h.eval(t, &mut buf);
                 let exact = eval(t, s.stage, &buf)?;
                 if check {
-                    let v = newton.at(t);
-                    let (exact, approx) = (
-                        as_maxima(s.stage, s.geo, bases(exact)),
-                        as_maxima(s.stage, s.geo, v),
-                    );
-                    for q in 0..Q {
-                        if exact[q].is_finite() {
-                            let d = (exact[q] - approx[q]).abs();
-                            // (An exact interpolant of a zero quantity has zero width.)
-                            let r = if d == 0.0 { 0.0 } else { d / width(s, q) };
-                            // A NaN interpolant fails the check.
-                            worst = if r.is_nan() {
-                                f64::INFINITY
-                            } else {
-                                worst.max(r)
-                            };
-                        }
-                    }
+                    worst = worst.max(s.ratio(&margin, exact, newton.at(t)));
                 }
                 let (theta, lambda, g) = exact;
-                out.push(Forces {
-                    t,
-                    stage: s.stage,
-                    lambda,
-                });
+                let stage = s.stage;
+                out.push(Forces { t, stage, lambda });
                 if s.geo {
-                    geo_out.push(Geometry {
-                        t,
-                        stage: s.stage,
-                        theta,
-                        g,
-                    });
+                    geo_out.push(Geometry { t, stage, theta, g });
                 }
             }
             Ok(worst)
@@ -518,6 +470,68 @@ impl Screen {
         out.sort_by(|a, b| a.t.total_cmp(&b.t));
         Ok((out, geo_out, stats))
     }
+
+    /// Which screened steps may hold an extremum (module docs), with the floors `margin`.
+    fn marks(&self, margin: &[f64; BASES], exact_geo: [f64; 2], limit: f64) -> Vec<bool> {
+        // A lower bound of each group's grid maximum: the best exact value, or the best
+        // interpolated maximum less its half-width.
+        let mut lower: [f64; GROUPS] = [
+            self.best_exact[0],
+            self.best_exact[1],
+            self.best_exact[2],
+            self.best_exact[3],
+            exact_geo[0],
+            exact_geo[1],
+        ];
+        for s in &self.steps {
+            for q in 0..Q {
+                if s.max[q].is_finite() {
+                    let lo = &mut lower[group(q)];
+                    *lo = lo.max(s.max[q] - s.width(margin, q));
+                }
+            }
+        }
+        // A step may hold a maximum if its interval reaches that bound, and a violation of
+        // the pitch limit if its pitch interval reaches the limit.
+        let marks = |s: &Screened| {
+            (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + s.width(margin, q) >= lower[group(q)])
+                || (s.geo && s.max[4].max(s.max[5]) + s.width(margin, 4) >= limit)
+        };
+        self.steps.iter().map(marks).collect()
+    }
+}
+
+impl Screened {
+    /// Half-width of the step's interval for quantity `q`: its error estimate plus the floor.
+    fn width(&self, margin: &[f64; BASES], q: usize) -> f64 {
+        self.err[q / 2] + margin[q / 2]
+    }
+
+    /// The largest ratio of the interpolation error to the half-width over the quantities at
+    /// one grid point (`exact` there, `approx` the interpolant; the check needs it <= 1).
+    fn ratio(&self, margin: &[f64; BASES], exact: Exact, approx: [f64; BASES]) -> f64 {
+        let exact = as_maxima(self.stage, self.geo, bases(exact));
+        let approx = as_maxima(self.stage, self.geo, approx);
+        let mut worst = 0.0_f64;
+        for q in 0..Q {
+            if exact[q].is_finite() {
+                let d = (exact[q] - approx[q]).abs();
+                // (An exact interpolant of a zero quantity has zero width.)
+                let r = if d == 0.0 {
+                    0.0
+                } else {
+                    d / self.width(margin, q)
+                };
+                // A NaN interpolant fails the check.
+                worst = if r.is_nan() {
+                    f64::INFINITY
+                } else {
+                    worst.max(r)
+                };
+            }
+        }
+        worst
+    }
 }
 
 /// The degree-4 interpolant of the base quantities through a step's [`NODES`] equispaced
@@ -537,8 +551,9 @@ impl Newton {
         let mut diff = *node;
         for k in 1..NODES {
             for j in (k..NODES).rev() {
-                for b in 0..BASES {
-                    diff[j][b] -= diff[j - 1][b];
+                let (before, from) = diff.split_at_mut(j);
+                for (x, y) in from[0].iter_mut().zip(&before[j - 1]) {
+                    *x -= y;
                 }
             }
         }

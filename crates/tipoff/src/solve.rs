@@ -278,7 +278,8 @@ pub fn takeoff(params: &Params) -> Result<Summary, SolveError> {
 /// by Hermite, diffsol's own (TR-BDF2's continuous extension, BDF's Nordsieck polynomial) and
 /// no screening for the others. Without elastic modes (4 states) an exact evaluation costs
 /// about what screening a point does (truly rigid R.R.: 11.5 M instructions without, 13.0 M
-/// with, callgrind).
+/// with the forces screened; 9.95 M without, 13.6 M with the pitch and the drift screened
+/// too, `examples/accuracy.rs once rigid`, callgrind).
 fn summary_recorder(params: &Params, sys: &System) -> Recorder {
     let screen = (hermite_dense(params.solver.method) && sys.nstates() > 4)
         .then(|| Screen::new(sys.nstates()));
