@@ -42,6 +42,11 @@
 //! smoothly with `t` and `theta_r` -- except at the end of the thrust ramp `t_b` (and at every
 //! point of a thrust curve, and the rail stop's release: `Kinematics::kinks`), where the
 //! thrust's slope jumps, so the integrator stops there (`solve.rs`) and no step straddles it.
+//! The pitch (Eq. 2.27) is the rigid pitch plus the arcsine of a combination of coordinates,
+//! smooth while that stays clear of +-1 (far beyond any regime limit); `G_k` is affine in the
+//! coordinates with the guideway's modes at the shoe, smooth while the shoe is on the
+//! guideway (`0 < x < L_g`: the phases end where a shoe leaves it; a vehicle sliding back
+//! behind the guideway's start would put a kink there, which the check would have to catch).
 //! At every point evaluated exactly in a screened step the error is measured against `w`, and
 //! if it exceeds it anywhere, every screened step is evaluated exactly ([`Screen::finish`]).
 //! A feature narrower than the node spacing that leaves no trace at the nodes (impossible for
@@ -57,7 +62,14 @@
 //! steps are evaluated and the extremum, decided by round-off and stiff jitter, is still found
 //! exactly. Tests: the screened summaries equal the full-history ones bit for bit on eleven
 //! cases (`tests/paper.rs`); here, a near-tie only the error estimate resolves, the fallback on
-//! a quantity the interpolant cannot follow, and the interpolation itself.
+//! a quantity the interpolant cannot follow, the pitch and drift extrema and the pitch limit,
+//! and the interpolation itself.
+//!
+//! *Deferred values.* The screened steps' pitch and drift reach the recorder at the end of the
+//! launch, after the rest (`Recorder::finish` in `solve.rs`, which keeps the earliest of equal
+//! values and of violations). A launch that fails before its end reports its error with the
+//! regime's violations seen so far; those exclude no violation of a deferred step only as far
+//! as the bound holds (the check that would have caught a failed bound runs at the end).
 
 use crate::model::Stage;
 use crate::output::Phase;

@@ -410,8 +410,9 @@ enum Screening {
 /// Collects samples: the running extrema always, the history if asked for.
 struct Recorder {
     history: Option<Vec<Sample>>,
-    /// Summary-only launches: the shoe-force screening (module `grid`); the shoe-force
-    /// extrema below are filled from it at the end (`Recorder::finish`).
+    /// Summary-only launches: the grid screening (module `grid`); the shoe-force extrema
+    /// below are filled from it at the end, and the pitch and drift completed with the
+    /// screened steps' values (`Recorder::finish`).
     screen: Option<Screen>,
     max_abs_theta: Extremum,
     min_l1: Extremum,
