@@ -221,10 +221,23 @@ struct Screened {
     node: [[f64; BASES]; NODES],
 }
 
+/// What [`Screen::finish`] evaluates exactly in a screened step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mark {
+    /// Nothing: the step holds no extremum.
+    No,
+    /// The pitch and the constraint values (the step may hold their extremum or a pitch
+    /// beyond the limit, no force extremum).
+    Geo,
+    /// Everything.
+    All,
+}
+
 /// What [`Screen::finish`] did, for the record and the tests.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct ScreenStats {
-    /// Exact multiplier evaluations: nodes, unscreened and marked grid points.
+    /// Exact multiplier evaluations: nodes, unscreened and marked grid points (not the
+    /// points of steps evaluated for their pitch and drift alone).
     pub evaluations: usize,
     /// Screened steps, how many of them screened the pitch and the drift too, and how many
     /// were evaluated exactly.
@@ -326,29 +339,9 @@ impl Screen {
             *v = bases(eval(t, buf)?);
             self.evaluations += 1;
         }
-        // Error estimate: how far each interior node lies from the cubic through the other
-        // four, the error of a degree-3 interpolant on this step; the degree-4 one is better
-        // than that wherever the quantity is smooth on the step (module docs).
-        let mut err = [0.0; BASES];
-        for (j, e) in err.iter_mut().enumerate() {
-            let [v0, v1, v2, v3, v4] = [node[0][j], node[1][j], node[2][j], node[3][j], node[4][j]];
-            let r1 = 0.25 * v0 + 1.5 * v2 - v3 + 0.25 * v4 - v1;
-            let r2 = -v0 / 6.0 + 2.0 / 3.0 * (v1 + v3) - v4 / 6.0 - v2;
-            let r3 = 0.25 * v0 - v1 + 1.5 * v2 + 0.25 * v4 - v3;
-            *e = r1.abs().max(r2.abs()).max(r3.abs());
-        }
-        let GridPoints { first, count, dt } = grid;
-        let newton = Newton::new(&node, h.t0, h.t1);
-        // The largest and smallest interpolated value of each base quantity over the grid
-        // points (NaNs ignored, as `f64::max` does).
-        let (mut hi, mut lo) = ([f64::NEG_INFINITY; BASES], [f64::INFINITY; BASES]);
-        for i in 0..count {
-            let v = newton.at((first + i) as f64 * dt);
-            for ((h, l), x) in hi.iter_mut().zip(lo.iter_mut()).zip(v) {
-                *h = h.max(x);
-                *l = l.min(x);
-            }
-        }
+        let err = error_estimate(&node);
+        let GridPoints { first, count, .. } = grid;
+        let (hi, lo) = Newton::new(&node, h.t0, h.t1).extremes(grid);
         let max_abs_theta = hi[2].abs().max(lo[2].abs());
         // The pitch and the drift are screened where every value is finite and the pitch
         // stays below the limit with room to spare: the half-width with the margin taken of
@@ -396,37 +389,35 @@ impl Screen {
     /// and the exact pitch and constraint values of the evaluated steps that screened them.
     /// `exact_geo` is the largest `|theta|` and the drift recorded exactly so far (lower
     /// bounds of the summary's values), `limit` the regime's `max_abs_theta`; `eval` as for
-    /// [`Screen::screen_step`], with the stage (phase and bearing shoes).
-    pub fn finish<E, R>(
+    /// [`Screen::screen_step`], with the stage (phase and bearing shoes); `eval_geo` the exact
+    /// `(theta, [G_1, G_2])` from the coordinates alone (the leading half of the state), for
+    /// the steps that may hold a pitch or drift extremum but no force extremum.
+    pub fn finish<E, G, R>(
         mut self,
         dt: f64,
         exact_geo: [f64; 2],
         limit: f64,
         mut eval: E,
+        mut eval_geo: G,
     ) -> Result<(Vec<Forces>, Vec<Geometry>, ScreenStats), R>
     where
         E: FnMut(f64, Stage, &[f64]) -> Result<Exact, R>,
+        G: FnMut(f64, Stage, &[f64]) -> Result<(f64, [f64; 2]), R>,
     {
         self.note_scale(&[0.0, 0.0, exact_geo[0], exact_geo[1], exact_geo[1]]);
         let margin: [f64; BASES] = std::array::from_fn(|b| FLOORS[b] * self.scale[b]);
         let marked = self.marks(&margin, exact_geo, limit);
-        let mut stats = ScreenStats {
-            evaluations: self.evaluations,
-            screened: self.steps.len(),
-            geo: self.steps.iter().filter(|s| s.geo).count(),
-            marked: marked.iter().filter(|&&m| m).count(),
-            fell_back: false,
-            worst_ratio: 0.0,
-            audit_ratio: f64::NAN,
-        };
+        let mut stats = self.stats(&marked);
         let mut buf = vec![0.0; self.n];
         let mut out = std::mem::take(&mut self.exact);
         let mut geo_out = Vec::new();
         let n = self.n;
         let hermite = &self.hermite;
-        // Evaluate one step's grid points exactly; with `check`, return the largest ratio of
-        // the interpolation error to the step's half-width (the check needs it <= 1).
+        // Evaluate one step's grid points exactly (everything, or with `Mark::Geo` the pitch
+        // and the constraint values only); with `check`, return the largest ratio of the
+        // interpolation error to the step's half-width (the check needs it <= 1).
         let mut evaluate = |s: &Screened,
+                            mark: Mark,
                             out: &mut Vec<Forces>,
                             geo_out: &mut Vec<Geometry>,
                             check: bool|
@@ -440,14 +431,29 @@ impl Screen {
             let newton = Newton::new(&s.node, s.t0, s.t1);
             for i in 0..s.count {
                 let t = (s.first + i) as f64 * dt;
-                h.eval(t, &mut buf);
-                let exact = eval(t, s.stage, &buf)?;
-                if check {
-                    worst = worst.max(s.ratio(&margin, exact, newton.at(t)));
-                }
-                let (theta, lambda, g) = exact;
                 let stage = s.stage;
-                out.push(Forces { t, stage, lambda });
+                let exact = if mark == Mark::Geo {
+                    h.eval(t, &mut buf[..n / 2]);
+                    let (theta, g) = eval_geo(t, stage, &buf[..n / 2])?;
+                    (theta, [f64::NAN; 2], g)
+                } else {
+                    h.eval(t, &mut buf);
+                    eval(t, stage, &buf)?
+                };
+                let (theta, lambda, g) = exact;
+                if check {
+                    let approx = newton.at(t);
+                    // The forces not evaluated (`Mark::Geo`) are not checked here.
+                    let lambda = if mark == Mark::Geo {
+                        [approx[0], approx[1]]
+                    } else {
+                        lambda
+                    };
+                    worst = worst.max(s.ratio(&margin, (theta, lambda, g), approx));
+                }
+                if mark != Mark::Geo {
+                    out.push(Forces { t, stage, lambda });
+                }
                 if s.geo {
                     geo_out.push(Geometry { t, stage, theta, g });
                 }
@@ -459,22 +465,25 @@ impl Screen {
             let (mut scratch_out, mut scratch_geo) = (Vec::new(), Vec::new());
             let mut audit = 0.0_f64;
             for s in &self.steps {
-                audit = audit.max(evaluate(s, &mut scratch_out, &mut scratch_geo, true)?);
+                let all = evaluate(s, Mark::All, &mut scratch_out, &mut scratch_geo, true)?;
+                audit = audit.max(all);
             }
             stats.audit_ratio = audit;
         }
         for (s, &m) in self.steps.iter().zip(&marked) {
-            if m {
-                let worst = evaluate(s, &mut out, &mut geo_out, true)?;
+            if m != Mark::No {
+                let worst = evaluate(s, m, &mut out, &mut geo_out, true)?;
                 stats.worst_ratio = stats.worst_ratio.max(worst);
-                stats.evaluations += s.count;
+                if m == Mark::All {
+                    stats.evaluations += s.count;
+                }
             }
         }
         if stats.worst_ratio > 1.0 {
             stats.fell_back = true;
             for (s, &m) in self.steps.iter().zip(&marked) {
-                if !m {
-                    evaluate(s, &mut out, &mut geo_out, false)?;
+                if m != Mark::All {
+                    evaluate(s, Mark::All, &mut out, &mut geo_out, false)?;
                     stats.evaluations += s.count;
                 }
             }
@@ -483,8 +492,21 @@ impl Screen {
         Ok((out, geo_out, stats))
     }
 
+    /// The statistics before the exact evaluations.
+    fn stats(&self, marked: &[Mark]) -> ScreenStats {
+        ScreenStats {
+            evaluations: self.evaluations,
+            screened: self.steps.len(),
+            geo: self.steps.iter().filter(|s| s.geo).count(),
+            marked: marked.iter().filter(|&&m| m != Mark::No).count(),
+            fell_back: false,
+            worst_ratio: 0.0,
+            audit_ratio: f64::NAN,
+        }
+    }
+
     /// Which screened steps may hold an extremum (module docs), with the floors `margin`.
-    fn marks(&self, margin: &[f64; BASES], exact_geo: [f64; 2], limit: f64) -> Vec<bool> {
+    fn marks(&self, margin: &[f64; BASES], exact_geo: [f64; 2], limit: f64) -> Vec<Mark> {
         // A lower bound of each group's grid maximum: the best exact value, or the best
         // interpolated maximum less its half-width.
         let mut lower: [f64; GROUPS] = [
@@ -505,9 +527,19 @@ impl Screen {
         }
         // A step may hold a maximum if its interval reaches that bound, and a violation of
         // the pitch limit if its pitch interval reaches the limit.
+        let reach = |s: &Screened, q: usize| {
+            s.max[q].is_finite() && s.max[q] + s.width(margin, q) >= lower[group(q)]
+        };
         let marks = |s: &Screened| {
-            (0..Q).any(|q| s.max[q].is_finite() && s.max[q] + s.width(margin, q) >= lower[group(q)])
+            if (0..4).any(|q| reach(s, q)) {
+                Mark::All
+            } else if (4..Q).any(|q| reach(s, q))
                 || (s.geo && s.max[4].max(s.max[5]) + s.width(margin, 4) >= limit)
+            {
+                Mark::Geo
+            } else {
+                Mark::No
+            }
         };
         self.steps.iter().map(marks).collect()
     }
@@ -546,6 +578,19 @@ impl Screened {
     }
 }
 
+/// Error estimate of each base quantity on a step: how far each interior node lies from the
+/// cubic through the other four, the error of a degree-3 interpolant on this step; the
+/// degree-4 one is better than that wherever the quantity is smooth on the step (module docs).
+fn error_estimate(node: &[[f64; BASES]; NODES]) -> [f64; BASES] {
+    std::array::from_fn(|j| {
+        let [v0, v1, v2, v3, v4] = [node[0][j], node[1][j], node[2][j], node[3][j], node[4][j]];
+        let r1 = 0.25 * v0 + 1.5 * v2 - v3 + 0.25 * v4 - v1;
+        let r2 = -v0 / 6.0 + 2.0 / 3.0 * (v1 + v3) - v4 / 6.0 - v2;
+        let r3 = 0.25 * v0 - v1 + 1.5 * v2 + 0.25 * v4 - v3;
+        r1.abs().max(r2.abs()).max(r3.abs())
+    })
+}
+
 /// The degree-4 interpolant of the base quantities through a step's [`NODES`] equispaced
 /// nodes, in Newton's form: `p(x) = v_0 + x (D_1 + (x - 1)/2 (D_2 + (x - 2)/3 (D_3 + (x - 3)/4
 /// D_4)))`, `D_k` the `k`-th forward difference, `x = 4 (t - t0) / (t1 - t0)` the node
@@ -574,6 +619,25 @@ impl Newton {
             per_s: (NODES - 1) as f64 / (t1 - t0),
             diff,
         }
+    }
+
+    /// The largest and the smallest interpolated value of each base quantity over the grid
+    /// points `grid` (NaNs ignored).
+    fn extremes(&self, grid: GridPoints) -> ([f64; BASES], [f64; BASES]) {
+        let (mut hi, mut lo) = ([f64::NEG_INFINITY; BASES], [f64::INFINITY; BASES]);
+        for i in 0..grid.count {
+            let v = self.at((grid.first + i) as f64 * grid.dt);
+            for ((h, l), x) in hi.iter_mut().zip(lo.iter_mut()).zip(v) {
+                // (A NaN compares false.)
+                if x > *h {
+                    *h = x;
+                }
+                if x < *l {
+                    *l = x;
+                }
+            }
+        }
+        (hi, lo)
     }
 
     /// The interpolated base quantities at `t`.
@@ -676,6 +740,7 @@ mod tests {
                 [f64::NEG_INFINITY, 0.0],
                 f64::INFINITY,
                 |t, _phase, z| eval(t, z),
+                |t, _phase, z| eval(t, z).map(|(theta, _, g)| (theta, g)),
             )
             .unwrap();
         (forces, stats, brute)
@@ -748,7 +813,13 @@ mod tests {
         }
         assert!(geo_steps.iter().all(|&g| g), "{geo_steps:?}");
         let (_, geometry, stats) = screen
-            .finish(dt, [f64::NEG_INFINITY, 0.0], limit, |t, _st, z| eval(t, z))
+            .finish(
+                dt,
+                [f64::NEG_INFINITY, 0.0],
+                limit,
+                |t, _st, z| eval(t, z),
+                |t, _st, z| eval(t, z).map(|(theta, _, g)| (theta, g)),
+            )
             .unwrap();
         assert!(!stats.fell_back && stats.geo == 8, "{stats:?}");
         assert!(stats.marked <= 3, "{stats:?}");

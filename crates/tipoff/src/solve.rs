@@ -592,11 +592,21 @@ impl Recorder {
             return Ok(());
         };
         let mut scratch = sys.scratch();
+        let mut psi = sys.psi_buffer();
         let exact_geo = [self.max_abs_theta.value, self.max_drift];
-        let (forces, geometry, stats) =
-            screen.finish(dt, exact_geo, self.theta_limit, |t, stage, z| {
-                extrema_or_err(sys, t, z, stage, &mut scratch)
-            })?;
+        let (forces, geometry, stats) = screen.finish(
+            dt,
+            exact_geo,
+            self.theta_limit,
+            |t, stage, z| extrema_or_err(sys, t, z, stage, &mut scratch),
+            |t, stage, q| {
+                if !q.iter().all(|x| x.is_finite()) {
+                    let phase = stage.phase;
+                    return Err(SolveError::NonFinite { t, phase });
+                }
+                Ok(sys.theta_and_g(t, q, stage.phase, &mut psi))
+            },
+        )?;
         for gm in geometry {
             self.update_theta_g(gm.t, gm.stage, gm.theta, gm.g);
         }
