@@ -53,7 +53,7 @@ class Params:
     vehicle_form: str  # default 'galerkin'
     pivot: str  # default 'printed'
     output_dt: float  # default 0.0001
-    solver: Dict[str, Any]  # default {'method': 'esdirk436', 'rtol': 1e-06, 'atol': 1e-08, 'max_steps': 50000, 'baumgarte': 200.0, 'damped_mode_horizon': 0.0, 'max_events': 1000, 'chatter_speed': 0.001}
+    solver: Dict[str, Any]  # default {'method': 'esdirk547_fresh', 'rtol': 1e-06, 'atol': 1e-08, 'max_steps': 50000, 'baumgarte': 200.0, 'damped_mode_horizon': 0.0, 'max_events': 1000, 'chatter_speed': 0.001}
     regime: Dict[str, float]  # default {'max_deflection_ratio': 0.05, 'max_slope': 0.15, 'max_asin_argument': 0.15, 'max_abs_theta': 0.2617993877991494, 'max_aoa': 0.2617993877991494}
     thrust_curve: Optional[Dict[str, List[List[float]]]]  # default None
     thrust_scale: float  # default 1.0
