@@ -852,4 +852,83 @@ mod tests {
             }
         }
     }
+
+    /// Our integrator's stage solver: the Woodbury factors taken straight from `LowRank`
+    /// (no matrix to check them against) and the dense LU of the fallback both solve the
+    /// Newton matrix `I - c J` to a residual below 1e-12 (O(1) well-conditioned matrices, as
+    /// above), for every rank; a `D_s` with a zero entry (`c` at `1 / dv_i` for a
+    /// stiffness-free row) is refused by the Woodbury path, whose dense fallback still solves
+    /// where the matrix is regular.
+    #[test]
+    fn stage_solver_solves_by_woodbury_and_dense_lu() {
+        let nq = 6;
+        let n = 2 * nq;
+        let ctx = NalgebraContext::default();
+        for rank in [0, 1, 2, 3] {
+            let mut f = LowRank {
+                rank,
+                dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
+                dv: (0..nq).map(|i| -0.1 * i as f64).collect(),
+                b: [
+                    (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
+                    (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
+                    (0..nq).map(|i| 0.5 - (i as f64 * 0.3).sin()).collect(),
+                ],
+                l: [
+                    (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
+                    (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
+                    (0..n)
+                        .map(|j| 0.25 * (j as f64 * 1.7 + 0.2).cos())
+                        .collect(),
+                ],
+            };
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).ln()).collect();
+            let check = |m: &DMatrix<f64>, x: &[f64], what: &str| {
+                let r = residual(m, &NalgebraVec::from_slice(x, ctx), &b);
+                assert!(r < 1e-12, "rank {rank}, {what}: residual {r:e}");
+            };
+            let c = 0.37;
+            let (m, _) = newton_matrix(&f, nq, c);
+            let mut ss = StageSolver::default();
+            assert!(ss.factor(&f, nq, c), "rank {rank}: Woodbury");
+            let mut x = b.clone();
+            ss.solve(&mut x);
+            check(&m, &x, "Woodbury");
+            // The dense path is given the Jacobian `J` itself (column-major), as the
+            // integrator forms it with `System::jacobian`.
+            let mut jac = vec![0.0; n * n];
+            for j in 0..n {
+                for i in 0..n {
+                    let identity = if i == j { 1.0 } else { 0.0 };
+                    jac[j * n + i] = (identity - m[(i, j)]) / c;
+                }
+            }
+            assert!(ss.factor_dense(&jac, n, c), "rank {rank}: dense LU");
+            let mut x = b.clone();
+            ss.solve(&mut x);
+            check(&m, &x, "dense LU");
+            // A row without stiffness or damping coupling makes `D_s = 1 - c dv` zero at
+            // `c = 1 / dv`.
+            f.dq[1] = 0.0;
+            f.dv[1] = 1.0 / c;
+            let (m, _) = newton_matrix(&f, nq, c);
+            assert!(!ss.factor(&f, nq, c), "rank {rank}: D_s singular refused");
+            for j in 0..n {
+                for i in 0..n {
+                    let identity = if i == j { 1.0 } else { 0.0 };
+                    jac[j * n + i] = (identity - m[(i, j)]) / c;
+                }
+            }
+            // Without low-rank terms the matrix itself is singular (its Schur complement is
+            // `D_s`); with them it is not here (rank 1: the determinant lemma gives
+            // `det(D_s - b w^T) = -b_1 w_1 prod_(i != 1) D_s,i != 0`; ranks 2 and 3 found
+            // regular by the LU), and the dense LU solves it.
+            assert_eq!(ss.factor_dense(&jac, n, c), rank > 0, "rank {rank}: dense LU");
+            if rank > 0 {
+                let mut x = b.clone();
+                ss.solve(&mut x);
+                check(&m, &x, "dense LU, D_s singular");
+            }
+        }
+    }
 }
