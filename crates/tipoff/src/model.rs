@@ -248,8 +248,6 @@ impl Stage {
 pub(crate) struct Scratch {
     psi: [Vec<ModeValue>; 2],
     acc: Vec<f64>,
-    /// Free accelerations `a_0` (Jacobian only).
-    a0: Vec<f64>,
     /// Gradients `dr_k/dz`, then `dlambda_k/dz` (Jacobian only).
     dr: [Vec<f64>; 2],
     /// The terms of one evaluation that depend on `t` only (reused across Newton iterations).
@@ -425,7 +423,6 @@ impl System {
                 vec![ModeValue::default(); self.ng],
             ],
             acc: vec![0.0; self.nq()],
-            a0: vec![0.0; self.nq()],
             dr: [vec![0.0; self.nstates()], vec![0.0; self.nstates()]],
             tt: TimeTerms {
                 t: f64::NAN,
@@ -541,6 +538,18 @@ impl System {
         acc[self.iy()] = -self.g_cos;
         acc[self.ith()] = self.pitch_moment(tt.thrust, sin) / self.j;
         self.add_aero_force(tt.aero_u, tt.aero_c, z, acc);
+    }
+
+    /// The free pitch acceleration `a0_theta`: the `theta_r` entry of
+    /// [`System::free_accelerations_at`], by the same operations (bit for bit).
+    fn free_pitch_acceleration(&self, tt: &TimeTerms, z: &[f64], sin: f64) -> f64 {
+        let mut a = self.pitch_moment(tt.thrust, sin) / self.j;
+        if let Some(aero) = &self.aero {
+            let (q, v) = z.split_at(self.nq());
+            let n = tt.aero_c * aero.cross_flow(tt.aero_u, q, v);
+            a += n * aero.lever / self.j;
+        }
+        a
     }
 
     /// Add the aerodynamic normal force's accelerations `N M^-1 dy_cp/dq` to `acc`
@@ -918,7 +927,7 @@ impl System {
     }
 
     /// The terms every part of the Jacobian at `(t, z)` shares, with the multipliers `lambda`
-    /// found there; `scratch.a0` then holds the free accelerations.
+    /// found there.
     fn jacobian_terms(
         &self,
         t: f64,
@@ -937,8 +946,7 @@ impl System {
         let th = q[it];
         let th_dot = v[it];
         let (sin, cos) = th.sin_cos();
-        self.free_accelerations_at(tt, z, sin, &mut scratch.a0);
-        let a0_th = scratch.a0[it];
+        let a0_th = self.free_pitch_acceleration(tt, z, sin);
         // d a0_theta / d theta.
         let da0_th = self.pivot_moment(thrust, cos) / self.j;
         let (active, count) = st.on.active();
@@ -965,8 +973,8 @@ impl System {
         let (zd, zdd, sin, cos, th_dot) = (jt.zd, jt.zdd, jt.sin, jt.cos, jt.th_dot);
         let alpha = self.baumgarte;
         let (_, lever) = self.contact_geometry(k, 0.0);
+        // Every entry is written below (vehicle and guideway modes, y_r, theta_r).
         let dr = &mut scratch.dr[k];
-        dr.fill(0.0);
         for (j, &(damp, stiff, _)) in scratch.tt.veh.iter().enumerate() {
             let phi = self.phi_at(k, j).f;
             // free: phi a0_j; G: phi q_j; G': phi v_j.
