@@ -923,7 +923,11 @@ mod tests {
             // `D_s`); with them it is not here (rank 1: the determinant lemma gives
             // `det(D_s - b w^T) = -b_1 w_1 prod_(i != 1) D_s,i != 0`; ranks 2 and 3 found
             // regular by the LU), and the dense LU solves it.
-            assert_eq!(ss.factor_dense(&jac, n, c), rank > 0, "rank {rank}: dense LU");
+            assert_eq!(
+                ss.factor_dense(&jac, n, c),
+                rank > 0,
+                "rank {rank}: dense LU"
+            );
             if rank > 0 {
                 let mut x = b.clone();
                 ss.solve(&mut x);
