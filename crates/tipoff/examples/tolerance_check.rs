@@ -3,10 +3,10 @@
 //! `1e-5` relative of the same launch at `rtol = 1e-10`, `atol = 1e-12`).
 //!
 //! `cargo run --release -p tipoff --example tolerance_check -- [--points 200] [--seed 22]
-//! [--jobs 1] [--show 5] [--strict] [--method M] [--reference M] [--tolscale F]`: `--method`
-//! (default: the default method) at `F` times the default tolerances against `--reference`
-//! (default: `esdirk436`, diffsol's SDIRK driver: an implementation independent of ours) at
-//! the tight ones.
+//! [--jobs 1] [--show 5] [--strict] [--method M] [--reference M] [--tolscale F] [--horizon T]`:
+//! `--method` (default: the default method) at `F` times the default tolerances, with
+//! `solver.damped_mode_horizon = T` (default 0), against `--reference` (default: `esdirk436`,
+//! diffsol's SDIRK driver: an implementation independent of ours) at the tight ones.
 //!
 //! Designs are drawn over the ranges of `scripts/probe.py` (E I 1e5-1e9 N m^2 both beams,
 //! log-uniform; rho A 100-1000 kg/m vehicle, 20-2000 kg/m guideway; damping 0-0.1; L_g 4-15 m;
@@ -115,6 +115,7 @@ fn compare(a: &Args, i: u64) -> Option<Compared> {
     p.validate().ok()?;
     let reference = takeoff(&tight(&p, a.reference)).ok()?;
     p.solver.method = a.method;
+    p.solver.damped_mode_horizon = a.horizon;
     p.solver.rtol *= a.tolscale;
     p.solver.atol *= a.tolscale;
     let default = takeoff(&p).ok()?;
@@ -134,6 +135,8 @@ struct Args {
     method: Method,
     reference: Method,
     tolscale: f64,
+    /// `solver.damped_mode_horizon` of the tested launches, s (default 0).
+    horizon: f64,
     points: usize,
     seed: u64,
     jobs: usize,
@@ -148,6 +151,7 @@ impl Args {
             // An independent implementation: diffsol's SDIRK driver, not our own.
             reference: Method::Esdirk436,
             tolscale: 1.0,
+            horizon: 0.0,
             points: 200,
             seed: 22,
             jobs: 1,
@@ -179,6 +183,12 @@ impl Args {
                         .next()
                         .and_then(|v| v.parse().ok())
                         .expect("--tolscale needs a number")
+                }
+                "--horizon" => {
+                    a.horizon = it
+                        .next()
+                        .and_then(|v| v.parse().ok())
+                        .expect("--horizon needs a number, s")
                 }
                 "--points" => a.points = value("--points"),
                 "--seed" => a.seed = value("--seed") as u64,

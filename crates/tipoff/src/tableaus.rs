@@ -1,5 +1,6 @@
-//! Butcher tableaus of the higher-order ESDIRK methods handed to diffsol's SDIRK driver
-//! (diffsol itself ships TR-BDF2 and ESDIRK34 only).
+//! Butcher tableaus of the higher-order ESDIRK methods: run by our own integrator
+//! ([`crate::esdirk`], the `_fresh` methods) or handed to diffsol's SDIRK driver (diffsol
+//! itself ships TR-BDF2 and ESDIRK34 only).
 //!
 //! Both are explicit-first-stage, singly diagonally implicit, stiffly accurate (`b` = last row
 //! of `A`, `c_s = 1`) and L-stable, from C. A. Kennedy and M. H. Carpenter, "Diagonally
