@@ -759,6 +759,29 @@ mod tests {
         }
     }
 
+    /// Diagonal-plus-low-rank factors of rank `rank` for `nq` coordinates: O(1) entries whose
+    /// Newton matrices are well conditioned at the `c` the tests use.
+    fn low_rank_fixture(rank: usize, nq: usize) -> LowRank {
+        let n = 2 * nq;
+        LowRank {
+            rank,
+            dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
+            dv: (0..nq).map(|i| -0.1 * i as f64).collect(),
+            b: [
+                (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
+                (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
+                (0..nq).map(|i| 0.5 - (i as f64 * 0.3).sin()).collect(),
+            ],
+            l: [
+                (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
+                (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
+                (0..n)
+                    .map(|j| 0.25 * (j as f64 * 1.7 + 0.2).cos())
+                    .collect(),
+            ],
+        }
+    }
+
     /// A `Fixed` op of the Newton matrix `I - c J` for `J = [[0, I], [A_q, A_v]]`, `A` from
     /// low-rank factors.
     fn newton_matrix(f: &LowRank, nq: usize, c: f64) -> (DMatrix<f64>, Fixed) {
@@ -799,23 +822,7 @@ mod tests {
         let n = 2 * nq;
         let ctx = NalgebraContext::default();
         for rank in [0, 1, 2, 3] {
-            let f = LowRank {
-                rank,
-                dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
-                dv: (0..nq).map(|i| -0.1 * i as f64).collect(),
-                b: [
-                    (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
-                    (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
-                    (0..nq).map(|i| 0.5 - (i as f64 * 0.3).sin()).collect(),
-                ],
-                l: [
-                    (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
-                    (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
-                    (0..n)
-                        .map(|j| 0.25 * (j as f64 * 1.7 + 0.2).cos())
-                        .collect(),
-                ],
-            };
+            let f = low_rank_fixture(rank, nq);
             let b: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).ln()).collect();
             let mut ls = SecondOrderLu::default();
             publish_low_rank(Some(&f));
@@ -865,23 +872,7 @@ mod tests {
         let n = 2 * nq;
         let ctx = NalgebraContext::default();
         for rank in [0, 1, 2, 3] {
-            let mut f = LowRank {
-                rank,
-                dq: (0..nq).map(|i| -(1.0 + i as f64)).collect(),
-                dv: (0..nq).map(|i| -0.1 * i as f64).collect(),
-                b: [
-                    (0..nq).map(|i| (i as f64 * 0.7).sin()).collect(),
-                    (0..nq).map(|i| (i as f64 * 1.3).cos()).collect(),
-                    (0..nq).map(|i| 0.5 - (i as f64 * 0.3).sin()).collect(),
-                ],
-                l: [
-                    (0..n).map(|j| 0.3 * (j as f64 * 0.9).cos()).collect(),
-                    (0..n).map(|j| 0.2 * (j as f64 * 0.4).sin()).collect(),
-                    (0..n)
-                        .map(|j| 0.25 * (j as f64 * 1.7 + 0.2).cos())
-                        .collect(),
-                ],
-            };
+            let mut f = low_rank_fixture(rank, nq);
             let b: Vec<f64> = (0..n).map(|i| (i as f64 + 1.0).ln()).collect();
             let check = |m: &DMatrix<f64>, x: &[f64], what: &str| {
                 let r = residual(m, &NalgebraVec::from_slice(x, ctx), &b);
