@@ -1006,16 +1006,32 @@ fn integrate(
     z0: &[f64],
     rec: &mut Recorder,
 ) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError> {
+    match params.solver.method {
+        Method::Esdirk436Fresh | Method::Esdirk547Fresh => {
+            let sys = pr.sys;
+            let co = tableaus::coefficients(params.solver.method).expect("a tableau of ours");
+            let tolerances = (params.solver.rtol, absolute_tolerances(params, sys));
+            let solver = Esdirk::new(sys, pr.stage, co, tolerances, t0, z0, pr.first_step);
+            drive(solver, pr, rec)
+        }
+        Method::Bdf | Method::TrBdf2 | Method::Esdirk34 | Method::Esdirk436 | Method::Esdirk547 => {
+            integrate_diffsol(params, pr, t0, z0, rec)
+        }
+    }
+}
+
+/// [`integrate`] by one of diffsol's solvers: the problem built from our [`Equations`], the
+/// solver behind [`Diffsol`].
+fn integrate_diffsol(
+    params: &Params,
+    pr: &mut PhaseRun<'_>,
+    t0: f64,
+    z0: &[f64],
+    rec: &mut Recorder,
+) -> Result<(Vec<f64>, Stats, Option<Found>), SolveError> {
     let sys = pr.sys;
     let phase = pr.stage.phase;
     let n = sys.nstates();
-    if let Method::Esdirk436Fresh | Method::Esdirk547Fresh = params.solver.method {
-        let co = tableaus::coefficients(params.solver.method).expect("a tableau of ours");
-        let tolerances = (params.solver.rtol, absolute_tolerances(params, sys));
-        let solver = Esdirk::new(sys, pr.stage, co, tolerances, t0, z0, pr.first_step);
-        let (z, stats, found) = drive(solver, pr, rec)?;
-        return Ok((z, stats, found));
-    }
     let eqn = Equations {
         sys,
         stage: pr.stage,
@@ -1050,11 +1066,14 @@ fn integrate(
             pr,
             rec,
         ),
-        Method::Esdirk436 | Method::Esdirk547 | Method::Esdirk436Fresh | Method::Esdirk547Fresh => {
+        Method::Esdirk436 | Method::Esdirk547 => {
             let tab = tableaus::tableau(params.solver.method).expect("a tableau of ours");
             let state = problem.rk_state(&tab).map_err(map)?;
             let solver = problem.sdirk_solver::<Ls, _>(state, tab).map_err(map)?;
             drive(Diffsol::new(solver), pr, rec)
+        }
+        Method::Esdirk436Fresh | Method::Esdirk547Fresh => {
+            unreachable!("our own methods are integrated by `integrate`")
         }
     }?;
     stats.rhs_evals = problem.eqn.rhs_evals.get();
