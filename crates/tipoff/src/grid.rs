@@ -782,8 +782,6 @@ mod tests {
         let dt = 0.01;
         let limit = 0.9;
         let stage = Stage::captive(Phase::TwoShoe);
-        let mut screen = Screen::new(1);
-        let mut buf = [0.0];
         let eval = |_t: f64, z: &[f64]| -> Result<Exact, ()> {
             Ok((
                 f(z[0]),
@@ -791,26 +789,33 @@ mod tests {
                 [g(z[0]), -0.5 * g(z[0])],
             ))
         };
-        let mut geo_steps = Vec::new();
-        for k in 0..8 {
-            let (t0, t1) = (k as f64, (k + 1) as f64);
-            let data = [t0, t1, 1.0, 1.0];
-            let h = Hermite {
-                t0,
-                t1,
-                data: &data,
-            };
-            let grid = GridPoints {
-                first: 100 * k + 1,
-                count: 99,
-                dt,
-            };
-            geo_steps.push(
-                screen
-                    .screen_step(&h, stage, grid, &mut buf, Some(limit), eval)
-                    .unwrap(),
-            );
-        }
+        // Eight unit steps of `z = t`, 99 grid points each, screened against the pitch limit
+        // `limit`: the screen and whether each step's pitch and drift were screened.
+        let screen_steps = |limit: f64| {
+            let mut screen = Screen::new(1);
+            let mut buf = [0.0];
+            let screened: Vec<bool> = (0..8)
+                .map(|k| {
+                    let (t0, t1) = (k as f64, (k + 1) as f64);
+                    let data = [t0, t1, 1.0, 1.0];
+                    let h = Hermite {
+                        t0,
+                        t1,
+                        data: &data,
+                    };
+                    let grid = GridPoints {
+                        first: 100 * k + 1,
+                        count: 99,
+                        dt,
+                    };
+                    screen
+                        .screen_step(&h, stage, grid, &mut buf, Some(limit), eval)
+                        .unwrap()
+                })
+                .collect();
+            (screen, screened)
+        };
+        let (screen, geo_steps) = screen_steps(limit);
         assert!(geo_steps.iter().all(|&g| g), "{geo_steps:?}");
         let (_, geometry, stats) = screen
             .finish(
@@ -846,26 +851,7 @@ mod tests {
         // With the limit at 0.5 the pitch reaches it in step 4 (f(4.9) = 0.494, f(4.95) =
         // 0.503): that step is not screened (the caller records its pitch at every point as
         // the launch goes), the ones before are.
-        let mut screen = Screen::new(1);
-        let screened: Vec<bool> = (0..8)
-            .map(|k| {
-                let (t0, t1) = (k as f64, (k + 1) as f64);
-                let data = [t0, t1, 1.0, 1.0];
-                let h = Hermite {
-                    t0,
-                    t1,
-                    data: &data,
-                };
-                let grid = GridPoints {
-                    first: 100 * k + 1,
-                    count: 99,
-                    dt,
-                };
-                screen
-                    .screen_step(&h, stage, grid, &mut buf, Some(0.5), eval)
-                    .unwrap()
-            })
-            .collect();
+        let (_, screened) = screen_steps(0.5);
         let first_out = brute.iter().position(|&t| f(t) > 0.5).unwrap();
         let k_out = brute[first_out].floor() as usize;
         assert_eq!(k_out, 4);
