@@ -139,7 +139,7 @@ pub const PARAMETERS: &[Parameter] = &[
     p("vehicle_form", MODEL, "", "", "form of the vehicle's modal equation", "`galerkin` (Eq. 2.17a as printed) or `lagrangian`"),
     p("pivot", MODEL, "", "", "gravity/thrust term of the pitch equation (Eq. 2.15c)", "`printed` or `full` (-P r_1 d sin theta)"),
     p("output_dt", SOLVER, "", "s", "spacing of the output grid (the histories and the summary's extrema; not the integration, which is adaptive)", "> 0; at most 20 000 000 samples up to t_R"),
-    p("solver.method", SOLVER, "", "", "time integrator (adaptive; `_fresh`: ours, a Newton matrix per stage; else diffsol's)", "`bdf`, `tr_bdf2`, `esdirk34`, `esdirk436`, `esdirk547`, `esdirk436_fresh`, `esdirk547_fresh`"),
+    p("solver.method", SOLVER, "", "", "time integrator (adaptive; `_fresh`: ours, a Newton matrix per stage; `rodas5p`: ours, Rosenbrock; else diffsol's)", "`bdf`, `tr_bdf2`, `esdirk34`, `esdirk436`, `esdirk547`, `esdirk436_fresh`, `esdirk547_fresh`, `rodas5p`"),
     p("solver.rtol", SOLVER, "", "-", "relative tolerance of the local error test", "in [1e-13, 1)"),
     p("solver.atol", SOLVER, "", "m, rad, m/s, rad/s", "absolute tolerance of the local error test, in state units", "> 0"),
     p("solver.max_steps", SOLVER, "", "-", "step budget per phase", "integer >= 1"),

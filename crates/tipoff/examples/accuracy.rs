@@ -23,6 +23,7 @@ fn cases(horizon: f64) -> Vec<(&'static str, Params)> {
         Ok("436f") => Method::Esdirk436Fresh,
         Ok("547f") => Method::Esdirk547Fresh,
         Ok("trbdf2") => Method::TrBdf2,
+        Ok("rodas") => Method::Rodas5p,
         _ => Method::default(),
     };
     for (_, p) in &mut cases {

@@ -173,6 +173,7 @@ impl Args {
                 Some("esdirk436_fresh") => Method::Esdirk436Fresh,
                 Some("esdirk547_fresh") => Method::Esdirk547Fresh,
                 Some("tr_bdf2") => Method::TrBdf2,
+                Some("rodas5p") => Method::Rodas5p,
                 other => panic!("unknown method {other:?}"),
             };
             match flag.as_str() {

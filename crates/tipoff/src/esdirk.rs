@@ -86,7 +86,7 @@ const MIN_SHRINK: f64 = 0.2;
 /// first steps of a phase: ~1e-14 in units of the tolerance, measured), whose noise would
 /// otherwise set the next step: two launches whose equations differ by round-off (the pitch
 /// and the yaw plane without gravity) took steps 1e-4 apart and ended 1e-9 apart.
-const CONTROL_FLOOR: f64 = 1e-8;
+pub(crate) const CONTROL_FLOOR: f64 = 1e-8;
 /// Step-size factors are powers of `2^(1 / FACTOR_STEPS)` (4.4 % apart): round-off in the
 /// error estimate then rarely changes a step (module docs).
 const FACTOR_STEPS: f64 = 16.0;
@@ -98,7 +98,7 @@ const PI_PROPORTIONAL: f64 = 0.4;
 const NEWTON_SHRINK: f64 = 0.25;
 
 /// The smallest step relative to `max(1, |t|)`: below it the step is a failure.
-const MIN_RELATIVE_STEP: f64 = 1e-14;
+pub(crate) const MIN_RELATIVE_STEP: f64 = 1e-14;
 
 /// Our ESDIRK integrator on one segment of a launch (one phase, one set of bearing shoes).
 pub(crate) struct Esdirk<'s> {
@@ -154,7 +154,7 @@ enum Failure {
 }
 
 /// The weighted RMS norm of `x` with weights `w`.
-fn wrms(x: &[f64], w: &[f64]) -> f64 {
+pub(crate) fn wrms(x: &[f64], w: &[f64]) -> f64 {
     let n = x.len();
     let (x, w) = (&x[..n], &w[..n]);
     let mut sum = 0.0;
@@ -166,7 +166,7 @@ fn wrms(x: &[f64], w: &[f64]) -> f64 {
 }
 
 /// The cubic Hermite weights `(h00, h10, h01, h11)` at the fraction `s` of a step.
-fn hermite_weights(s: f64) -> [f64; 4] {
+pub(crate) fn hermite_weights(s: f64) -> [f64; 4] {
     let r = 1.0 - s;
     [
         (1.0 + 2.0 * s) * r * r,
@@ -174,6 +174,26 @@ fn hermite_weights(s: f64) -> [f64; 4] {
         s * s * (3.0 - 2.0 * s),
         s * s * (s - 1.0),
     ]
+}
+
+/// The step-size factor after an attempt with error norm `err` by a method whose estimate's
+/// leading term has order `p`, `prev` the last accepted step's norm (module docs: PI control,
+/// clamped, rounded to a power of `2^(1/16)`).
+pub(crate) fn step_factor(p: f64, err: f64, prev: Option<f64>, accepted: bool) -> f64 {
+    let err = err.max(CONTROL_FLOOR);
+    let raw = match (accepted, prev) {
+        (true, Some(prev)) => err.powf(-PI_INTEGRAL / p) * prev.powf(PI_PROPORTIONAL / p),
+        _ => err.powf(-1.0 / p),
+    };
+    let upper = if accepted { MAX_GROWTH } else { 1.0 };
+    let f = (SAFETY * raw).clamp(MIN_SHRINK, upper);
+    if f.is_nan() {
+        return MIN_SHRINK;
+    }
+    // Rounded to the nearest power of 2^(1/16): the error estimate's round-off (~1e-15 in
+    // units of the tolerance, measured) then moves the step only where it crosses a
+    // rounding boundary, not on every step (module docs).
+    ((f.log2() * FACTOR_STEPS).round() / FACTOR_STEPS).exp2()
 }
 
 impl<'s> Esdirk<'s> {
@@ -437,21 +457,7 @@ impl<'s> Esdirk<'s> {
 
     /// The step-size factor after an attempt with error norm `err` (module docs).
     fn factor(&self, err: f64, accepted: bool) -> f64 {
-        let p = self.co.order as f64;
-        let err = err.max(CONTROL_FLOOR);
-        let raw = match (accepted, self.prev_error) {
-            (true, Some(prev)) => err.powf(-PI_INTEGRAL / p) * prev.powf(PI_PROPORTIONAL / p),
-            _ => err.powf(-1.0 / p),
-        };
-        let upper = if accepted { MAX_GROWTH } else { 1.0 };
-        let f = (SAFETY * raw).clamp(MIN_SHRINK, upper);
-        if f.is_nan() {
-            return MIN_SHRINK;
-        }
-        // Rounded to the nearest power of 2^(1/16): the error estimate's round-off (~1e-15 in
-        // units of the tolerance, measured) then moves the step only where it crosses a
-        // rounding boundary, not on every step (module docs).
-        ((f.log2() * FACTOR_STEPS).round() / FACTOR_STEPS).exp2()
+        step_factor(self.co.order as f64, err, self.prev_error, accepted)
     }
 
     /// Accept the attempt of size `h`: the new state and derivative, the old kept for the

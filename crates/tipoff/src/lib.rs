@@ -87,6 +87,7 @@ mod param_error;
 pub mod params;
 pub mod reference;
 pub mod regime;
+mod rosenbrock;
 mod solve;
 mod stepper;
 mod tableaus;

@@ -118,6 +118,10 @@ pub enum Method {
     /// chosen by measurement (crates/tipoff/benches/README.md, "Our own ESDIRK").
     #[default]
     Esdirk547Fresh,
+    /// Rodas5P (Steinebach 2023), a Rosenbrock method: order 5, embedded order 4, stiffly
+    /// accurate, L-stable; one Jacobian and one factorisation a step, no Newton iteration
+    /// (module `rosenbrock`).
+    Rodas5p,
 }
 
 /// Integrator settings.

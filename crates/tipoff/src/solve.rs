@@ -29,6 +29,7 @@ use crate::output::{
 };
 use crate::params::{Method, Params, Shoes};
 use crate::regime::{Check, Detail, Instant, Violation};
+use crate::rosenbrock::Rosenbrock;
 use crate::stepper::{Diffsol, Stepper};
 use crate::tableaus;
 
@@ -390,7 +391,8 @@ fn hermite_dense(method: Method) -> bool {
         | Method::Esdirk436
         | Method::Esdirk547
         | Method::Esdirk436Fresh
-        | Method::Esdirk547Fresh => true,
+        | Method::Esdirk547Fresh
+        | Method::Rodas5p => true,
         Method::Bdf | Method::TrBdf2 => false,
     }
 }
@@ -1014,6 +1016,12 @@ fn integrate(
             let solver = Esdirk::new(sys, pr.stage, co, tolerances, t0, z0, pr.first_step);
             drive(solver, pr, rec)
         }
+        Method::Rodas5p => {
+            let sys = pr.sys;
+            let tolerances = (params.solver.rtol, absolute_tolerances(params, sys));
+            let solver = Rosenbrock::new(sys, pr.stage, tolerances, t0, z0, pr.first_step);
+            drive(solver, pr, rec)
+        }
         Method::Bdf | Method::TrBdf2 | Method::Esdirk34 | Method::Esdirk436 | Method::Esdirk547 => {
             integrate_diffsol(params, pr, t0, z0, rec)
         }
@@ -1072,7 +1080,7 @@ fn integrate_diffsol(
             let solver = problem.sdirk_solver::<Ls, _>(state, tab).map_err(map)?;
             drive(Diffsol::new(solver), pr, rec)
         }
-        Method::Esdirk436Fresh | Method::Esdirk547Fresh => {
+        Method::Esdirk436Fresh | Method::Esdirk547Fresh | Method::Rodas5p => {
             unreachable!("our own methods are integrated by `integrate`")
         }
     }?;

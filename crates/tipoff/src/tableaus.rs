@@ -157,7 +157,7 @@ pub(crate) fn coefficients(method: Method) -> Option<Coefficients> {
     match method {
         Method::Esdirk436 | Method::Esdirk436Fresh => Some(esdirk436()),
         Method::Esdirk547 | Method::Esdirk547Fresh => Some(esdirk547()),
-        Method::Bdf | Method::TrBdf2 | Method::Esdirk34 => None,
+        Method::Bdf | Method::TrBdf2 | Method::Esdirk34 | Method::Rodas5p => None,
     }
 }
 
