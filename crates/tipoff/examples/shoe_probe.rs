@@ -120,6 +120,7 @@ fn draw(seed: u64, index: u64) -> (Params, Shoes) {
         x if x < 0.4 => Method::Esdirk547,
         x if x < 0.5 => Method::Esdirk436,
         x if x < 0.6 => Method::Esdirk436Fresh,
+        x if x < 0.7 => Method::Rodas5p,
         _ => Method::default(),
     };
     if r.chance(0.1) {
@@ -1003,6 +1004,7 @@ fn solver_corners() -> Vec<(String, Params)> {
         Method::Esdirk436,
         Method::Esdirk547,
         Method::Esdirk436Fresh,
+        Method::Rodas5p,
     ] {
         let mut p = base(0.1, 0.1);
         p.restitution = 0.7;
@@ -1449,6 +1451,7 @@ impl Report<'_> {
             Method::Esdirk547,
             Method::Esdirk436Fresh,
             Method::Esdirk547Fresh,
+            Method::Rodas5p,
         ] {
             let of: Vec<&Outcome> = self
                 .results

@@ -5,8 +5,12 @@
 //! `cargo run --release -p tipoff --example tolerance_check -- [--points 200] [--seed 22]
 //! [--jobs 1] [--show 5] [--strict] [--method M] [--reference M] [--tolscale F] [--horizon T]`:
 //! `--method` (default: the default method) at `F` times the default tolerances, with
-//! `solver.damped_mode_horizon = T` (default 0), against `--reference` (default: `esdirk436`,
-//! diffsol's SDIRK driver: an implementation independent of ours) at the tight ones.
+//! `solver.damped_mode_horizon = T` (default 0), against `--reference` (default: `rodas5p`,
+//! a Rosenbrock method without Newton iterations, independent of the default ESDIRK's stages
+//! and Newton) at the tight ones. (diffsol's `esdirk436`, the reference before, is not
+//! converged at `rtol = 1e-10` on every draw: on draw 62 its pitch rate is 5.1e-7 and its
+//! angle 4.4e-7 off the value that `esdirk547_fresh` and `rodas5p` agree on to 1e-12 at
+//! `rtol = 1e-12`, against 3.4e-9 for `rodas5p` at `1e-10`; crates/tipoff/benches/README.md.)
 //!
 //! Designs are drawn over the ranges of `scripts/probe.py` (E I 1e5-1e9 N m^2 both beams,
 //! log-uniform; rho A 100-1000 kg/m vehicle, 20-2000 kg/m guideway; damping 0-0.1; L_g 4-15 m;
@@ -131,7 +135,7 @@ fn compare(a: &Args, i: u64) -> Option<Compared> {
 
 struct Args {
     /// The method tested (default: the default method) at `tolscale` times the default
-    /// tolerances, and the reference's method (default: diffsol's ESDIRK436).
+    /// tolerances, and the reference's method (default: our Rodas5P, module docs).
     method: Method,
     reference: Method,
     tolscale: f64,
@@ -149,7 +153,7 @@ impl Args {
         let mut a = Args {
             method: Method::default(),
             // An independent implementation: diffsol's SDIRK driver, not our own.
-            reference: Method::Esdirk436,
+            reference: Method::Rodas5p,
             tolscale: 1.0,
             horizon: 0.0,
             points: 200,
