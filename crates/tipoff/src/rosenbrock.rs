@@ -30,8 +30,14 @@
 //!
 //! Coefficients: G. Steinebach, "Construction of Rosenbrock-Wanner method Rodas5P and
 //! numerical benchmarks within the Julia Differential Equations package", BIT 63 (2023) 27,
-//! as OrdinaryDiffEq.jl's `Rodas5PTableau` prints them. The tests check them by the order of
-//! convergence on problems with exact solutions, not by transcription.
+//! as OrdinaryDiffEq.jl's `Rodas5PTableau` prints them (compared number by number with it and
+//! with Steinebach's own fork). The tests check them by the orders of convergence of the
+//! solution (5), the dense output (local order 5) and the error estimate `k_8` (local order
+//! 5), against the same method at much finer steps.
+//!
+//! Statistics: `linear_setups` counts factorisations, `newton_iterations` is 0, and
+//! `newton_failures` counts attempts cut short by an undefined right-hand side or a singular
+//! `I - h gamma J`.
 
 use crate::esdirk::{hermite_weights, step_factor, FORCE_TOL_FACTOR, MIN_RELATIVE_STEP};
 use crate::linsolve::StageSolver;
@@ -198,8 +204,6 @@ pub(crate) struct Rosenbrock<'s> {
     here: Point,
     /// The same at the last attempt's end (the next step's `here` once accepted).
     next: Point,
-    /// Whether `next` is evaluated at the last attempt's end.
-    next_ok: bool,
     y_old: Vec<f64>,
     dy_old: Vec<f64>,
     t_old: f64,
@@ -216,6 +220,23 @@ pub(crate) struct Rosenbrock<'s> {
     scratch: Scratch,
     jac: Vec<f64>,
     stats: Stats,
+}
+
+/// Rodas5P's own dense output of a step from `y0` to `y1` with stages `k` at the fraction
+/// `theta` of the step, into `out`:
+/// `(1 - theta) y0 + theta (y1 + (1 - theta) (w1 + theta (w2 + theta w3)))`,
+/// `w_r = sum_i h_ri k_i` (the tableau's `dense` rows).
+fn dense_output(k: &[f64], y0: &[f64], y1: &[f64], theta: f64, out: &mut [f64]) {
+    let n = y0.len();
+    for x in 0..n {
+        let w = |r: usize| {
+            (0..S)
+                .map(|i| RODAS5P.dense[r][i] * k[i * n + x])
+                .sum::<f64>()
+        };
+        let tail = w(0) + theta * (w(1) + theta * w(2));
+        out[x] = (1.0 - theta) * y0[x] + theta * (y1[x] + (1.0 - theta) * tail);
+    }
 }
 
 /// Why an attempt failed.
@@ -253,7 +274,6 @@ impl<'s> Rosenbrock<'s> {
             y: y0.to_vec(),
             here: point(),
             next: point(),
-            next_ok: false,
             y_old: y0.to_vec(),
             dy_old: vec![0.0; n],
             t_old: t0,
@@ -270,7 +290,9 @@ impl<'s> Rosenbrock<'s> {
             stats: Stats::default(),
         };
         if !me.evaluate_point(false, t0, h0) {
-            // An undefined start: the slope is NaN and the first attempt fails cleanly.
+            // An undefined start: the slope is NaN, every attempt's error is infinite, and the
+            // steps shrink until the driver's "step size too small" ends the segment (as the
+            // ESDIRK's does).
             me.here.f.fill(f64::NAN);
         }
         me.dy_old.copy_from_slice(&me.here.f);
@@ -287,7 +309,6 @@ impl<'s> Rosenbrock<'s> {
         } else {
             (&mut self.here, &self.y)
         };
-        self.stats.linear_setups += 1;
         self.stats.rhs_evals += 2;
         if !sys.low_rank_jacobian(t, z, stage, &mut p.scratch) {
             return false;
@@ -327,6 +348,7 @@ impl<'s> Rosenbrock<'s> {
             }
         }
         self.lu_h = h;
+        self.stats.linear_setups += 1;
         Ok(())
     }
 
@@ -378,8 +400,11 @@ impl<'s> Rosenbrock<'s> {
             *y = u + k;
         }
         let state = self.state_error();
-        self.next_ok = self.evaluate_point(true, self.t + h, h);
-        if !self.next_ok {
+        if state > 1.0 {
+            // Rejected whatever the forces: the next point is not needed.
+            return Ok(state);
+        }
+        if !self.evaluate_point(true, self.t + h, h) {
             return Err(Failure::Undefined);
         }
         Ok(state.max(self.force_error(h)))
@@ -434,17 +459,7 @@ impl<'s> Rosenbrock<'s> {
         for x in 0..n {
             herm[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
         }
-        // y(theta) = (1 - theta) y0 + theta (y1 + (1 - theta) (w1 + theta (w2 + theta w3))).
-        let own = &mut self.r[..n];
-        for x in 0..n {
-            let w = |r: usize| {
-                (0..S)
-                    .map(|i| RODAS5P.dense[r][i] * self.k[i * n + x])
-                    .sum::<f64>()
-            };
-            let tail = w(0) + th * (w(1) + th * w(2));
-            own[x] = (1.0 - th) * y0[x] + th * (y1[x] + (1.0 - th) * tail);
-        }
+        dense_output(&self.k, &self.y, &self.y_new, th, &mut self.r);
         let ti = self.t + th * h;
         let (sys, stage) = (self.sys, self.stage);
         let forces = |z: &[f64], scratch: &mut Scratch| {
@@ -476,7 +491,6 @@ impl<'s> Rosenbrock<'s> {
         std::mem::swap(&mut self.y, &mut self.y_new);
         self.dy_old.copy_from_slice(&self.here.f);
         std::mem::swap(&mut self.here, &mut self.next);
-        self.next_ok = false;
         self.lu_h = f64::NAN;
         self.t_old = self.t;
         if at_stop {
@@ -610,10 +624,11 @@ mod tests {
     /// nonlinear: the vehicle pitches about the rear shoe) and an elastic one with two modes
     /// per beam, whose right-hand side depends on `t` (the guideway modes at the moving
     /// shoe). A wrong coefficient spoils the order: with `d_2`'s sign flipped the elastic
-    /// launch converges at order 1.0 (measured). Observed, `span / h` = 128 .. 1024 (rigid)
-    /// and 100 .. 800 (elastic): orders 4.53, 4.76, 4.91 and 6.03, 5.60, 5.65 (the elastic
+    /// launch converges at order 1.0 (measured). Observed, `span / h` = 64 .. 512 (rigid)
+    /// and 100 .. 800 (elastic): orders 4.06, 4.53, 4.76 and 6.03, 5.60, 5.65 (the elastic
     /// one above 5 while its damped modes' error still decays); asserted on the finest
-    /// halving within [4.6, 5.4] and [4.6, 6.2].
+    /// halving within [4.6, 5.4] and [4.6, 6.2]. (The rigid launch's errors at 1024 steps,
+    /// 1e-13, are at the reference's round-off: not used.)
     #[test]
     fn rodas5p_converges_at_order_five() {
         let rigid = Params::case3().with_model(crate::Model::RigidRigid, crate::Rigid::True);
@@ -623,7 +638,7 @@ mod tests {
             ..Params::case3()
         };
         for (name, p, t_end, k0, band) in [
-            ("rigid", rigid, 0.5, 128, 4.6..=5.4),
+            ("rigid", rigid, 0.5, 64, 4.6..=5.4),
             ("elastic", elastic, 0.2, 100, 4.6..=6.2),
         ] {
             let t0 = 0.1;
@@ -647,6 +662,72 @@ mod tests {
             assert!(
                 band.contains(&last),
                 "{name}: observed order {last:.2} (errors {errors:?}), expected 5 within {band:?}"
+            );
+        }
+    }
+
+    /// One attempt of size `h` from the static equilibrium at `t0` in tip-off: the new state,
+    /// the dense output at the step's middle and the error estimate `k_8`.
+    fn one_step(sys: &System, t0: f64, h: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (z0, _) = sys.static_equilibrium().expect("static equilibrium");
+        let n = z0.len();
+        let stage = Stage::captive(Phase::TipOff);
+        let mut r = Rosenbrock::new(sys, stage, (1.0, vec![1.0; n]), t0, &z0, h);
+        assert!(r.attempt(h).is_ok());
+        let mut mid = vec![0.0; n];
+        dense_output(&r.k, &r.y, &r.y_new, 0.5, &mut mid);
+        let estimate = r.k[(S - 1) * n..].to_vec();
+        (r.y_new.clone(), mid, estimate)
+    }
+
+    /// The local orders of one step (the elastic launch of the test above, `h` = 2e-3 ..
+    /// 6.25e-5 s, absolute errors against 128x finer steps): the step's error, at least `h^6`
+    /// (a method of order 5; observed `h^7`, the start from rest); the error estimate `k_8`,
+    /// `h^5` (the embedded method's order 4); the dense output at the step's middle, `h^5`
+    /// (Rodas5P's continuous extension has order 4: with one `dense` entry 0.1 % off the
+    /// dense output converges at order 1.0, measured).
+    /// Observed (this test's print), halving 2.5e-4 -> 1.25e-4 s: 6.88, 5.04, 5.02 (the next
+    /// halving's step errors, 1e-17 m, near round-off, are not used); asserted: at least 5.6,
+    /// and within 0.3 of 5, 5.
+    #[test]
+    fn rodas5p_local_orders_of_step_estimate_and_dense_output() {
+        let p = Params {
+            n_v: 2,
+            n_g: 2,
+            ..Params::case3()
+        };
+        let sys = System::new(&p);
+        let t0 = 0.1;
+        // Absolute errors (m, rad and their rates): a relative error would divide by the
+        // velocities, which grow from rest like `h`, and lose one order.
+        let max_abs = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let (mut step, mut est, mut dense) = (Vec::new(), Vec::new(), Vec::new());
+        for h in [2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5] {
+            let (y1, mid, k8) = one_step(&sys, t0, h);
+            let end = fixed_steps(&p, t0, h / 128.0, 128);
+            let half = fixed_steps(&p, t0, h / 128.0, 64);
+            step.push(max_abs(&y1, &end));
+            dense.push(max_abs(&mid, &half));
+            est.push(k8.iter().map(|e| e.abs()).fold(0.0, f64::max));
+        }
+        let orders =
+            |e: &[f64]| -> Vec<f64> { e.windows(2).map(|w| (w[0] / w[1]).log2()).collect() };
+        for (what, e, band) in [
+            ("step", &step, 5.6..=8.0),
+            ("estimate", &est, 4.7..=5.3),
+            ("dense", &dense, 4.7..=5.3),
+        ] {
+            let o = orders(e);
+            println!("{what}: errors {e:?}, orders {o:.2?}");
+            let order = o[3];
+            assert!(
+                band.contains(&order),
+                "{what}: local order {order:.2} at h = 2.5e-4 -> 1.25e-4 s (errors {e:?}), expected {band:?}"
             );
         }
     }
