@@ -66,6 +66,7 @@ fn launches(c: &mut Criterion) {
     for method in [
         Method::Esdirk547Fresh,
         Method::Esdirk436Fresh,
+        Method::Rodas5p,
         Method::Esdirk436,
         Method::Esdirk547,
         Method::Esdirk34,
@@ -80,6 +81,7 @@ fn launches(c: &mut Criterion) {
     for method in [
         Method::Esdirk547Fresh,
         Method::Esdirk436Fresh,
+        Method::Rodas5p,
         Method::Esdirk436,
         Method::Esdirk547,
         Method::Esdirk34,

@@ -31,6 +31,7 @@ fn main() {
         for method in [
             Method::Esdirk547Fresh,
             Method::Esdirk436Fresh,
+            Method::Rodas5p,
             Method::Esdirk436,
             Method::Esdirk547,
             Method::Esdirk34,
