@@ -23,9 +23,10 @@
 //! - The dense output is the cubic Hermite of the step's end values and slopes (module `grid`),
 //!   as for the ESDIRK, so the new point's `f` and Jacobian are evaluated before the step is
 //!   accepted (they are the next step's). The contact forces of that Hermite are error
-//!   controlled against those of Rodas5P's own dense output (order 4, built from the stages,
-//!   stiffly accurate: the pseudo-rigid beams' quasi-static modes are right in it) at the
-//!   step's middle, within [`crate::esdirk::FORCE_TOL_FACTOR`]` rtol (|lambda| + W)`.
+//!   controlled against those of Rodas5P's own dense output (order 4, built from the stages)
+//!   at the step's middle, within [`crate::esdirk::FORCE_TOL_FACTOR`]` rtol (|lambda| + W)`:
+//!   two interpolants of different construction, whose difference bounds the Hermite's error
+//!   where the forces read it (the pseudo-rigid beams' quasi-static modes).
 //! - Step-size control as the ESDIRK's ([`crate::esdirk::step_factor`]).
 //!
 //! Coefficients: G. Steinebach, "Construction of Rosenbrock-Wanner method Rodas5P and
