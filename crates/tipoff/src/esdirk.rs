@@ -47,7 +47,7 @@
 use crate::linsolve::StageSolver;
 use crate::model::{Scratch, Stage, System};
 use crate::output::Stats;
-use crate::stepper::Stepper;
+use crate::stepper::{hermite_between, hermite_weights, landing, next_trial, stop_after, Stepper};
 use crate::tableaus::Coefficients;
 
 /// A Newton iteration has converged when its correction's weighted RMS norm (the local
@@ -96,9 +96,6 @@ const PI_PROPORTIONAL: f64 = 0.4;
 
 /// Shrink factor after a failed Newton iteration or an undefined right-hand side.
 const NEWTON_SHRINK: f64 = 0.25;
-
-/// The smallest step relative to `max(1, |t|)`: below it the step is a failure.
-pub(crate) const MIN_RELATIVE_STEP: f64 = 1e-14;
 
 /// Our ESDIRK integrator on one segment of a launch (one phase, one set of bearing shoes).
 pub(crate) struct Esdirk<'s> {
@@ -163,17 +160,6 @@ pub(crate) fn wrms(x: &[f64], w: &[f64]) -> f64 {
         sum += e * e;
     }
     (sum / n as f64).sqrt()
-}
-
-/// The cubic Hermite weights `(h00, h10, h01, h11)` at the fraction `s` of a step.
-pub(crate) fn hermite_weights(s: f64) -> [f64; 4] {
-    let r = 1.0 - s;
-    [
-        (1.0 + 2.0 * s) * r * r,
-        s * r * r,
-        s * s * (3.0 - 2.0 * s),
-        s * s * (s - 1.0),
-    ]
 }
 
 /// The step-size factor after an attempt with error norm `err` by a method whose estimate's
@@ -500,40 +486,21 @@ impl Stepper for Esdirk<'_> {
     }
 
     fn set_stop_time(&mut self, t_stop: f64) -> Result<(), String> {
-        if t_stop <= self.t {
-            return Err(format!(
-                "stop time {t_stop} s is not after the current time {} s",
-                self.t
-            ));
-        }
-        self.stop = Some(t_stop);
+        self.stop = Some(stop_after(self.t, t_stop)?);
         Ok(())
     }
 
     fn step(&mut self) -> Result<bool, String> {
         let mut h = self.h;
         loop {
-            let to_stop = self.stop.map(|stop| stop - self.t);
-            // A step that would end within 1 % of h of the stop ends at it.
-            let reaches = to_stop.is_some_and(|d| h * 1.01 >= d);
-            if let (true, Some(d)) = (reaches, to_stop) {
-                h = d;
-            }
-            if h.abs() < MIN_RELATIVE_STEP * self.t.abs().max(1.0) {
-                return Err(format!("step size {h:e} s too small at t = {} s", self.t));
-            }
+            let reaches;
+            (h, reaches) = landing(self.t, h, self.stop)?;
             match self.attempt(h) {
                 Ok(err) if err <= 1.0 => {
                     let proposal = h * self.factor(err, true);
                     self.accept(h, reaches);
                     self.prev_error = Some(err.max(CONTROL_FLOOR));
-                    // A step shortened to end at the stop grows no further than the trial
-                    // step it replaced.
-                    self.h = if reaches {
-                        proposal.min(self.h.max(h))
-                    } else {
-                        proposal
-                    };
+                    self.h = next_trial(proposal, reaches, self.h, h);
                     return Ok(reaches);
                 }
                 Ok(err) => {
@@ -552,23 +519,8 @@ impl Stepper for Esdirk<'_> {
     }
 
     fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), String> {
-        let n = self.n;
-        let h = self.t - self.t_old;
-        if h <= 0.0 {
-            out.copy_from_slice(&self.y);
-            return Ok(());
-        }
-        let [h00, h10, h01, h11] = hermite_weights((t - self.t_old) / h);
-        let (y0, d0, y1, d1) = (
-            &self.y_old[..n],
-            &self.dy_old[..n],
-            &self.y[..n],
-            &self.k[..n],
-        );
-        let out = &mut out[..n];
-        for x in 0..n {
-            out[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
-        }
+        let start = (self.t_old, &self.y_old[..], &self.dy_old[..]);
+        hermite_between(start, (self.t, &self.y, &self.k[..self.n]), t, out);
         Ok(())
     }
 

@@ -40,11 +40,11 @@
 //! `newton_failures` counts attempts cut short by an undefined right-hand side or a singular
 //! `I - h gamma J`.
 
-use crate::esdirk::{hermite_weights, step_factor, FORCE_TOL_FACTOR, MIN_RELATIVE_STEP};
+use crate::esdirk::{step_factor, FORCE_TOL_FACTOR};
 use crate::linsolve::StageSolver;
 use crate::model::{Scratch, Stage, System};
 use crate::output::Stats;
-use crate::stepper::Stepper;
+use crate::stepper::{hermite_between, hermite_weights, landing, next_trial, stop_after, Stepper};
 
 /// Stages of Rodas5P.
 const S: usize = 8;
@@ -525,13 +525,7 @@ impl Stepper for Rosenbrock<'_> {
     }
 
     fn set_stop_time(&mut self, t_stop: f64) -> Result<(), String> {
-        if t_stop <= self.t {
-            return Err(format!(
-                "stop time {t_stop} s is not after the current time {} s",
-                self.t
-            ));
-        }
-        self.stop = Some(t_stop);
+        self.stop = Some(stop_after(self.t, t_stop)?);
         Ok(())
     }
 
@@ -539,24 +533,14 @@ impl Stepper for Rosenbrock<'_> {
         let mut h = self.h;
         let order = 5.0;
         loop {
-            let to_stop = self.stop.map(|stop| stop - self.t);
-            let reaches = to_stop.is_some_and(|d| h * 1.01 >= d);
-            if let (true, Some(d)) = (reaches, to_stop) {
-                h = d;
-            }
-            if h.abs() < MIN_RELATIVE_STEP * self.t.abs().max(1.0) {
-                return Err(format!("step size {h:e} s too small at t = {} s", self.t));
-            }
+            let reaches;
+            (h, reaches) = landing(self.t, h, self.stop)?;
             match self.attempt(h) {
                 Ok(err) if err <= 1.0 => {
                     let proposal = h * step_factor(order, err, self.prev_error, true);
                     self.accept(h, reaches);
                     self.prev_error = Some(err.max(crate::esdirk::CONTROL_FLOOR));
-                    self.h = if reaches {
-                        proposal.min(self.h.max(h))
-                    } else {
-                        proposal
-                    };
+                    self.h = next_trial(proposal, reaches, self.h, h);
                     return Ok(reaches);
                 }
                 Ok(err) => {
@@ -574,23 +558,8 @@ impl Stepper for Rosenbrock<'_> {
     }
 
     fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), String> {
-        let n = self.n;
-        let h = self.t - self.t_old;
-        if h <= 0.0 {
-            out.copy_from_slice(&self.y);
-            return Ok(());
-        }
-        let [h00, h10, h01, h11] = hermite_weights((t - self.t_old) / h);
-        let (y0, d0, y1, d1) = (
-            &self.y_old[..n],
-            &self.dy_old[..n],
-            &self.y[..n],
-            &self.here.f[..n],
-        );
-        let out = &mut out[..n];
-        for x in 0..n {
-            out[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
-        }
+        let start = (self.t_old, &self.y_old[..], &self.dy_old[..]);
+        hermite_between(start, (self.t, &self.y, &self.here.f), t, out);
         Ok(())
     }
 

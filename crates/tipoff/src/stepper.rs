@@ -1,5 +1,7 @@
-//! The one-step interface the phase driver (`solve.rs`) integrates a segment through, and its
-//! implementation for diffsol's solvers.
+//! The one-step interface the phase driver (`solve.rs`) integrates a segment through, its
+//! implementation for diffsol's solvers, and what our own integrators (`esdirk.rs`,
+//! `rosenbrock.rs`) share in implementing it: the stop-time landing, the minimum step, the
+//! trial step after a landing, and their cubic Hermite.
 //!
 //! A segment is integrated step by step: the driver takes each accepted step's end state
 //! `(t, y, y')` for its Hermite dense output, scans it for events, samples the output grid,
@@ -17,6 +19,80 @@ use diffsol::{
 };
 
 use crate::output::Stats;
+
+/// The smallest step of our integrators relative to `max(1, |t|)`: below it the step is a
+/// failure.
+pub(crate) const MIN_RELATIVE_STEP: f64 = 1e-14;
+
+/// `t_stop` as the stop time of an integrator at `t`, or why it cannot be.
+pub(crate) fn stop_after(t: f64, t_stop: f64) -> Result<f64, String> {
+    if t_stop <= t {
+        return Err(format!(
+            "stop time {t_stop} s is not after the current time {t} s"
+        ));
+    }
+    Ok(t_stop)
+}
+
+/// The attempt of a trial step `h` from `t` of our integrators: a step that would end within
+/// 1 % of `h` of the stop ends at it (`true`). Fails below [`MIN_RELATIVE_STEP`].
+pub(crate) fn landing(t: f64, h: f64, stop: Option<f64>) -> Result<(f64, bool), String> {
+    let to_stop = stop.map(|stop| stop - t);
+    let reaches = to_stop.is_some_and(|d| h * 1.01 >= d);
+    let h = match (reaches, to_stop) {
+        (true, Some(d)) => d,
+        _ => h,
+    };
+    if h.abs() < MIN_RELATIVE_STEP * t.abs().max(1.0) {
+        return Err(format!("step size {h:e} s too small at t = {t} s"));
+    }
+    Ok((h, reaches))
+}
+
+/// The next trial step after an accepted step `h` whose controller proposes `proposal`: a
+/// step shortened to end at the stop (`reached`) grows no further than the `trial` step it
+/// replaced.
+pub(crate) fn next_trial(proposal: f64, reached: bool, trial: f64, h: f64) -> f64 {
+    if reached {
+        proposal.min(trial.max(h))
+    } else {
+        proposal
+    }
+}
+
+/// The cubic Hermite weights `(h00, h10, h01, h11)` at the fraction `s` of a step.
+pub(crate) fn hermite_weights(s: f64) -> [f64; 4] {
+    let r = 1.0 - s;
+    [
+        (1.0 + 2.0 * s) * r * r,
+        s * r * r,
+        s * s * (3.0 - 2.0 * s),
+        s * s * (s - 1.0),
+    ]
+}
+
+/// The cubic Hermite of our integrators' last step, from `(t0, y0, y0')` to `(t1, y1, y1')`,
+/// at `t` into `out` (`y1` itself for an empty step). The driver interpolates with its own
+/// copy of diffsol's formula (module `grid`); this one serves [`Stepper::interpolate`].
+pub(crate) fn hermite_between(
+    (t0, y0, d0): (f64, &[f64], &[f64]),
+    (t1, y1, d1): (f64, &[f64], &[f64]),
+    t: f64,
+    out: &mut [f64],
+) {
+    let n = y1.len();
+    let h = t1 - t0;
+    if h <= 0.0 {
+        out.copy_from_slice(y1);
+        return;
+    }
+    let [h00, h10, h01, h11] = hermite_weights((t - t0) / h);
+    let (y0, d0, y1, d1) = (&y0[..n], &d0[..n], &y1[..n], &d1[..n]);
+    let out = &mut out[..n];
+    for x in 0..n {
+        out[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
+    }
+}
 
 /// An integrator at the end of its last accepted step.
 pub(crate) trait Stepper {
