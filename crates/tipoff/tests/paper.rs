@@ -166,6 +166,84 @@ fn pseudo_rigid_rigid_two_shoe_pitch_is_zero() {
     );
 }
 
+/// The shoe forces the summary reads off the dense output, on the pseudo-rigid R.R. (Case 1)
+/// at the default settings. In the two-shoe phase rigid bodies carry their weight across the
+/// rail by the lever rule (the thrust is along the rail; the pivot moment vanishes at
+/// `theta_r = 0`): `lambda_1 = m_v g cos(theta_E) r_2`, `lambda_2 = m_v g cos(theta_E) r_1`
+/// (4467.417 N, 9307.119 N); the pseudo-rigid bodies' static sag (~1e-12 m) and the guideway
+/// modes' response to the moving load change that by < 1e-7 relative (a solve at rtol 1e-10:
+/// 4467.4173 N, 9307.1186 N). The largest rear and the smallest and largest front force fall in
+/// the two-shoe phase. Their error is what the integrators' force check allows,
+/// `FORCE_TOL_FACTOR rtol (|lambda| + m_v g)` = 1e-4 (|lambda| + 15 696 N) (`esdirk.rs`):
+/// measured 1.2, 1.8 and 1.5 N against 2.0, 2.5 and 2.5 N. Without the check the stiff
+/// modes' Hermite error puts them 7 400-13 600 N off (`crates/tipoff/benches/README.md`).
+#[test]
+fn pseudo_rigid_shoe_forces_follow_the_lever_rule() {
+    let p = Params::case1();
+    let s = run(&p);
+    let w_n = p.m_v() * p.g * p.theta_e.cos();
+    let r_1 = p.r1_d / p.d;
+    let (rear, front) = (w_n * (1.0 - r_1), w_n * r_1);
+    let tol = |lambda: f64| 1e-4 * (lambda + p.m_v() * 9.81);
+    for (what, got, expected) in [
+        ("max lambda_1", s.max_lambda_1.value, rear),
+        ("min lambda_2", s.min_lambda_2.value, front),
+        ("max lambda_2", s.max_lambda_2.value, front),
+    ] {
+        println!("{what}: {got} N, lever rule {expected} N");
+        assert_abs(got, expected, tol(expected), what);
+    }
+    assert!(
+        s.max_lambda_1.t < s.t_f && s.min_lambda_2.t < s.t_f,
+        "the extrema are the two-shoe phase's"
+    );
+}
+
+/// The shoe forces ring after `t_F`: the front shoe's release excites the pseudo-rigid modes
+/// (EI = 1.2e15, ~2.4e6 rad/s, damped within ~1e-4 s), and on the 5.6 m guideway of Table 2's
+/// EI03 (`studies/guideway_length.toml`) the launch's smallest rear force is a grid point
+/// inside that ringing. The summary has it right only if the integrator resolves the ringing
+/// in every step up to that grid point, also in the steps between grid points: a force check
+/// left out of those steps (measured, not kept: crates/tipoff/benches/README.md) put it at
+/// 236 N instead of 654 N. Reference: the same launch at rtol 1e-10 (2 961-14 200 steps; at
+/// 1e-8 it is within 6e-4 N of it). Tolerance: the force check's `1e-4 (|lambda| + m_v g)`,
+/// 1.6 N (measured: 0.93 N off).
+#[test]
+fn release_ringing_forces_on_the_grid_are_resolved() {
+    let p = Params {
+        l_g: 5.6,
+        e_v_i_v: 1.2e15,
+        e_g_i_g: 1.2e15,
+        ..Params::case3()
+    };
+    let tight = Params {
+        solver: SolverOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 2_000_000,
+            ..SolverOptions::default()
+        },
+        ..p.clone()
+    };
+    let (s, r) = (run(&p), run(&tight));
+    println!(
+        "min lambda_1: {} N at {} s; tight {} N at {} s; t_F = {} s",
+        s.min_lambda_1.value, s.min_lambda_1.t, r.min_lambda_1.value, r.min_lambda_1.t, s.t_f
+    );
+    assert!(
+        r.min_lambda_1.t > r.t_f && r.min_lambda_1.t - r.t_f < 1e-3,
+        "the smallest rear force is in the ringing after t_F"
+    );
+    assert_eq!(s.min_lambda_1.t, r.min_lambda_1.t, "at the same grid point");
+    let tol = 1e-4 * (r.min_lambda_1.value.abs() + p.m_v() * 9.81);
+    assert_abs(
+        s.min_lambda_1.value,
+        r.min_lambda_1.value,
+        tol,
+        "min lambda_1",
+    );
+}
+
 /// docs/MODEL.md: truly rigid bodies agree with EI = 1.2e15 to 5e-7 deg. Physically the
 /// stiffness ratio is 1e8, so the static deflections differ by ~1e-8 relative; we allow
 /// 1e-5 deg (4e-6 of the take-off angle) and 1e-4 deg/s. This tests the model, so the
