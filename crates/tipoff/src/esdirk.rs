@@ -136,6 +136,12 @@ struct Work {
     delta: Vec<f64>,
     /// The state of stage [`FORCE_STAGE`].
     mid: Vec<f64>,
+    /// Its predictor, where its Newton matrix was formed.
+    mid_predictor: Vec<f64>,
+    /// The contact forces at that predictor and their gradients there
+    /// ([`System::force_linearisation`]).
+    mid_lambda: [f64; 2],
+    mid_grad: [Vec<f64>; 2],
     /// `1 / (atol + rtol |y|)` at the step start (Newton's norm).
     weights: Vec<f64>,
     /// A dense Jacobian (the fallback of a near-singular Woodbury factorisation).
@@ -227,6 +233,9 @@ impl<'s> Esdirk<'s> {
                 f: vec![0.0; n],
                 delta: vec![0.0; n],
                 mid: vec![0.0; n],
+                mid_predictor: vec![0.0; n],
+                mid_lambda: [0.0; 2],
+                mid_grad: [vec![0.0; n], vec![0.0; n]],
                 weights: vec![0.0; n],
                 jac: Vec::new(),
             },
@@ -251,12 +260,22 @@ impl<'s> Esdirk<'s> {
         for i in 1..s {
             self.predict(i, h);
             let last = i == s - 1;
+            if i == FORCE_STAGE {
+                self.work.mid_predictor.copy_from_slice(&self.work.stage);
+            }
             let check = self.solve_stage(self.t + self.co.c[i] * h, hg, self.careful || last)?;
             if last && !self.careful && check > FAST_CHECK_LIMIT {
                 return Err(Failure::Careful);
             }
             if i == FORCE_STAGE {
-                self.work.mid.copy_from_slice(&self.work.stage);
+                let w = &mut self.work;
+                w.mid.copy_from_slice(&w.stage);
+                self.sys.force_linearisation(
+                    self.stage,
+                    &w.scratch,
+                    &mut w.mid_lambda,
+                    &mut w.mid_grad,
+                );
             }
             let (k, base, y) = (
                 &mut self.k[i * n..(i + 1) * n],
@@ -328,14 +347,19 @@ impl<'s> Esdirk<'s> {
 
     /// The dense output's error in the contact forces: the forces of the Hermite interpolant
     /// at stage [`FORCE_STAGE`]'s time against those of the stage's own state, in units of
-    /// their tolerance (module docs).
+    /// their tolerance (module docs). Both from the forces and their gradients at the stage's
+    /// predictor, where its Newton matrix was formed ([`System::force_linearisation`]): the
+    /// forces are affine in the state but for the pitch, which the three states share to
+    /// well within the tolerance's reach of the second-order term.
     fn force_error(&mut self, h: f64) -> f64 {
         let (n, s) = (self.n, self.co.c.len());
         let c = self.co.c[FORCE_STAGE];
         let Work {
-            scratch,
             stage,
             mid,
+            mid_predictor,
+            mid_lambda,
+            mid_grad,
             delta,
             ..
         } = &mut self.work;
@@ -350,26 +374,24 @@ impl<'s> Esdirk<'s> {
         for x in 0..n {
             z[x] = h00 * y0[x] + h10 * h * d0[x] + h01 * y1[x] + h11 * h * d1[x];
         }
-        let ti = self.t + c * h;
-        let forces = |z: &[f64], scratch: &mut Scratch| {
-            self.sys
-                .sample_extrema(ti, z, self.stage, scratch)
-                .map(|(_, lambda, _)| lambda)
-        };
-        let (Some(interp), Some(exact)) = (forces(z, scratch), forces(mid, scratch)) else {
-            return f64::INFINITY;
-        };
         let (w, tol) = (self.sys.force_scale(), FORCE_TOL_FACTOR * self.rtol);
-        let worst = interp
-            .iter()
-            .zip(&exact)
-            .map(|(a, b)| (a - b).abs() / (tol * (b.abs() + w)))
-            .fold(0.0, f64::max);
-        if worst.is_nan() {
-            f64::INFINITY
-        } else {
-            worst
+        let (mid, pred) = (&mid[..n], &mid_predictor[..n]);
+        let mut worst = 0.0_f64;
+        for (lambda, g) in mid_lambda.iter().zip(mid_grad.iter()) {
+            let g = &g[..n];
+            // The stage's force, and the Hermite's less it.
+            let (mut exact, mut diff) = (*lambda, 0.0);
+            for x in 0..n {
+                exact += g[x] * (mid[x] - pred[x]);
+                diff += g[x] * (z[x] - mid[x]);
+            }
+            let ratio = diff.abs() / (tol * (exact.abs() + w));
+            if ratio.is_nan() {
+                return f64::INFINITY;
+            }
+            worst = worst.max(ratio);
         }
+        worst
     }
 
     /// Solve the stage equation `Y = base + hg f(ti, Y)` from the predictor in `work.stage`

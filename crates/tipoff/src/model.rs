@@ -250,6 +250,8 @@ pub(crate) struct Scratch {
     acc: Vec<f64>,
     /// Gradients `dr_k/dz`, then `dlambda_k/dz` (Jacobian only).
     dr: [Vec<f64>; 2],
+    /// The multipliers where the last Jacobian was formed (Jacobian only).
+    lambda: [f64; 2],
     /// The terms of one evaluation that depend on `t` only (reused across Newton iterations).
     tt: TimeTerms,
     /// The last Jacobian's acceleration rows as diagonal plus low rank (Jacobian only).
@@ -424,6 +426,7 @@ impl System {
             ],
             acc: vec![0.0; self.nq()],
             dr: [vec![0.0; self.nstates()], vec![0.0; self.nstates()]],
+            lambda: [0.0; 2],
             tt: TimeTerms {
                 t: f64::NAN,
                 contacts: 0,
@@ -866,6 +869,32 @@ impl System {
         true
     }
 
+    /// The contact forces where the last [`System::low_rank_jacobian`] (or
+    /// [`System::jacobian`]) was formed, and their gradients `dlambda_k/dz` there, into
+    /// `lambda` and `grad` (rear, front; a shoe that does not bear has force and gradient 0).
+    /// The forces are affine in the state but for `theta_r` and `theta_r'` (the lever arms
+    /// and the `theta_r'^2` term), so `lambda + grad (z - z_J)` is the forces at a nearby state
+    /// `z` to second order in its pitch's distance from `z_J`'s.
+    pub(crate) fn force_linearisation(
+        &self,
+        st: Stage,
+        scratch: &Scratch,
+        lambda: &mut [f64; 2],
+        grad: &mut [Vec<f64>; 2],
+    ) {
+        let (active, count) = st.on.active();
+        for k in 0..2 {
+            let bears = active[..count].contains(&k);
+            lambda[k] = if bears { scratch.lambda[k] } else { 0.0 };
+            if bears {
+                grad[k].clone_from(&scratch.dr[k]);
+            } else {
+                grad[k].clear();
+                grad[k].resize(self.nstates(), 0.0);
+            }
+        }
+    }
+
     /// The parts both forms of the Jacobian share: the multipliers, the shared terms,
     /// `dlambda/dz` per bearing shoe (with the aerodynamic force's share) and the diagonal
     /// part; `None` where the right-hand side is undefined.
@@ -877,6 +906,7 @@ impl System {
         scratch: &mut Scratch,
     ) -> Option<JacobianTerms> {
         let (lambda, _) = self.solve_contacts(t, z, st, scratch)?;
+        scratch.lambda = lambda;
         let terms = self.jacobian_terms(t, z, st, lambda, scratch);
         for &k in terms.active() {
             self.residual_gradient(k, &terms, scratch);
