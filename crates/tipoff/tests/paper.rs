@@ -177,25 +177,91 @@ fn pseudo_rigid_rigid_two_shoe_pitch_is_zero() {
 /// `FORCE_TOL_FACTOR rtol (|lambda| + m_v g)` = 1e-4 (|lambda| + 15 696 N) (`esdirk.rs`):
 /// measured 1.2, 1.8 and 1.5 N against 2.0, 2.5 and 2.5 N. Without the check the stiff
 /// modes' Hermite error puts them 7 400-13 600 N off (`crates/tipoff/benches/README.md`).
+///
+/// The same with a coarse output grid (`output_dt` = 0.01 s, 0.005 s: 51 and 103 two-shoe
+/// grid points), whose points fall in long steps: the grid's forces are the dense output's
+/// all the same, to the same tolerance (review of session 14: the force check in the steps
+/// holding a grid point, or near a zero, put `max lambda_2` 8.5 N = 3.4x the tolerance off
+/// (9 315.6 N) and `min lambda_2` 2.6 N (9 304.5 N) at 0.01 s, `max lambda_2` 7.3 N off
+/// (9 314.4 N) at 0.005 s; the check in every step: 1.4 N, 1.1 N and 1.4 N).
 #[test]
 fn pseudo_rigid_shoe_forces_follow_the_lever_rule() {
-    let p = Params::case1();
-    let s = run(&p);
-    let w_n = p.m_v() * p.g * p.theta_e.cos();
-    let r_1 = p.r1_d / p.d;
-    let (rear, front) = (w_n * (1.0 - r_1), w_n * r_1);
-    let tol = |lambda: f64| 1e-4 * (lambda + p.m_v() * 9.81);
-    for (what, got, expected) in [
-        ("max lambda_1", s.max_lambda_1.value, rear),
-        ("min lambda_2", s.min_lambda_2.value, front),
-        ("max lambda_2", s.max_lambda_2.value, front),
-    ] {
-        println!("{what}: {got} N, lever rule {expected} N");
-        assert_abs(got, expected, tol(expected), what);
+    for dt in [Params::case1().output_dt, 1e-2, 5e-3] {
+        let p = Params {
+            output_dt: dt,
+            ..Params::case1()
+        };
+        let s = run(&p);
+        let w_n = p.m_v() * p.g * p.theta_e.cos();
+        let r_1 = p.r1_d / p.d;
+        let (rear, front) = (w_n * (1.0 - r_1), w_n * r_1);
+        let tol = |lambda: f64| 1e-4 * (lambda + p.m_v() * 9.81);
+        for (what, got, expected) in [
+            ("max lambda_1", s.max_lambda_1.value, rear),
+            ("min lambda_2", s.min_lambda_2.value, front),
+            ("max lambda_2", s.max_lambda_2.value, front),
+        ] {
+            println!("output_dt {dt}: {what}: {got} N, lever rule {expected} N");
+            assert_abs(
+                got,
+                expected,
+                tol(expected),
+                &format!("output_dt {dt}: {what}"),
+            );
+        }
+        assert!(
+            s.max_lambda_1.t < s.t_f && s.min_lambda_2.t < s.t_f,
+            "the extrema are the two-shoe phase's"
+        );
     }
+}
+
+/// Case 1's full history of shoe forces (every output grid point, both phases) within the
+/// force check's tolerance 1e-4 (|lambda| + m_v g) (`esdirk.rs`) of the same launch at
+/// rtol 1e-10, atol 1e-12 (same grid; its own force error, 1e-8 relative, negligible).
+/// Measured with the check in every step: 0.71x the tolerance at worst (two-shoe phase),
+/// 0.62x in the tip-off phase. Checking it only in the steps holding a grid point, or near
+/// a zero (review of session 14): 17x in the tip-off phase (2 460.6 N against 2 429.4 N at
+/// 0.5139 s): the release at `t_F` rings the stiff modes, and the unchecked steps between the
+/// grid points carry a force error at their ends that no check at a grid point sees.
+#[test]
+fn pseudo_rigid_history_forces_match_a_tight_solve() {
+    let p = Params::case1();
+    let tight = Params {
+        solver: SolverOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 1_000_000,
+            ..p.solver.clone()
+        },
+        ..p.clone()
+    };
+    let (h, r) = (simulate(&p).unwrap(), simulate(&tight).unwrap());
+    assert_eq!(h.history.len(), r.history.len(), "the same grid");
+    let w = p.m_v() * p.g;
+    let mut worst = (0.0, 0.0, 0);
+    for (a, b) in h.history.iter().zip(&r.history) {
+        assert_eq!(a.t, b.t, "the same grid");
+        for (k, (x, y)) in [(a.lambda_1, b.lambda_1), (a.lambda_2, b.lambda_2)]
+            .into_iter()
+            .enumerate()
+        {
+            let ratio = (x - y).abs() / (1e-4 * (y.abs() + w));
+            if ratio > worst.0 {
+                worst = (ratio, a.t, k + 1);
+            }
+        }
+    }
+    println!(
+        "worst: {:.2}x the tolerance, lambda_{} at t = {} s",
+        worst.0, worst.2, worst.1
+    );
     assert!(
-        s.max_lambda_1.t < s.t_f && s.min_lambda_2.t < s.t_f,
-        "the extrema are the two-shoe phase's"
+        worst.0 <= 1.0,
+        "lambda_{} at t = {} s: {:.2}x the tolerance 1e-4 (|lambda| + m_v g)",
+        worst.2,
+        worst.1,
+        worst.0
     );
 }
 
@@ -242,6 +308,76 @@ fn release_ringing_forces_on_the_grid_are_resolved() {
         tol,
         "min lambda_1",
     );
+}
+
+/// The tip-off phase's largest rear-shoe force on pseudo-rigid R.R. vehicles whose largest
+/// rear force falls at the first output grid point after `t_F`, where the release's ringing
+/// of the stiff modes (~1e6 rad/s) has not yet died out: within the force check's tolerance
+/// `FORCE_TOL_FACTOR rtol (|lambda| + m_v g)` = 1e-4 (|lambda| + m_v g) (`esdirk.rs`) of the
+/// same launch at rtol 1e-10, atol 1e-12 (whose own force error, 1e-8 relative, is
+/// negligible). Two designs drawn by the review of session 14 (`tolerance_check`'s ranges,
+/// seed 5, draws 156 and 141): rtol 1e-10 gives 203.2 N and 1 070.8 N; the force check in
+/// every step 203.2 N and 1 070.1 N; checking it only in the steps holding a grid point (or
+/// near a zero) 213.4 N (12x the tolerance) and 1 054.7 N (13x): the steps between `t_F`
+/// and that grid point are left free to grow, and the force's error at the grid point is
+/// then more than its check at one instant of the grid point's step bounds.
+#[test]
+fn pseudo_rigid_tip_off_forces_match_a_tight_solve() {
+    let designs = [
+        Params {
+            rho_v_a_v: 204.15223984237403,
+            xi_v: 0.02157521073057266,
+            rho_g_a_g: 1580.38290457814,
+            xi_g: 0.07817046925412022,
+            l_g: 11.757228748374839,
+            theta_e: 1.370205820596531,
+            d: 3.1780556145525374,
+            r1_d: 3.0247577448010072,
+            t_b: 0.18537948708323188,
+            p_max: 188297.60664900957,
+            n_v: 10,
+            n_g: 15,
+            ..Params::default()
+        },
+        Params {
+            rho_v_a_v: 282.05974544375067,
+            xi_v: 0.08675741790440028,
+            rho_g_a_g: 1614.8786561016298,
+            xi_g: 0.02180151727846885,
+            l_g: 4.865700033894809,
+            theta_e: 1.3802532074995406,
+            d: 2.0997987130592497,
+            r1_d: 1.1492530246582946,
+            t_b: 0.05646839602049662,
+            p_max: 147771.6682141319,
+            n_v: 16,
+            n_g: 10,
+            ..Params::default()
+        },
+    ];
+    for (i, p) in designs.into_iter().enumerate() {
+        let p = p.with_model(Model::RigidRigid, Rigid::Pseudo);
+        let tight = Params {
+            solver: SolverOptions {
+                rtol: 1e-10,
+                atol: 1e-12,
+                max_steps: 1_000_000,
+                ..p.solver.clone()
+            },
+            ..p.clone()
+        };
+        let (s, r) = (run(&p), run(&tight));
+        assert!(
+            r.max_lambda_1.t > r.t_f && r.max_lambda_1.t < r.t_f + 2.0 * p.output_dt,
+            "design {i}: the precondition, the largest rear force right after t_F: {:?}, t_F {}",
+            r.max_lambda_1,
+            r.t_f
+        );
+        let (got, expected) = (s.max_lambda_1.value, r.max_lambda_1.value);
+        let tol = 1e-4 * (expected.abs() + p.m_v() * p.g);
+        println!("design {i}: max lambda_1 {got} N, rtol 1e-10: {expected} N, tolerance {tol} N");
+        assert_abs(got, expected, tol, &format!("design {i}: max lambda_1"));
+    }
 }
 
 /// docs/MODEL.md: truly rigid bodies agree with EI = 1.2e15 to 5e-7 deg. Physically the

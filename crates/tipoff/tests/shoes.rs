@@ -35,12 +35,18 @@ fn resting(p: &Params) -> Params {
 /// smallest rear-shoe force 160 N), the pseudo-rigid R.E. of Case 2 and the truly rigid
 /// R.R. with the printed pivot term; the full histories too. (Not Yao & Zhang's R.R.: with the
 /// full pivot term its captive rear shoe is pulled with 137 N just before `t_R`, and a resting
-/// one lifts off at 0.6831 s.)
+/// one lifts off at 0.6831 s.) And the pseudo-rigid R.R. of Case 1, whose release at `t_F`
+/// rings the stiff modes at ~2.4e6 rad/s: its rear force stays above 2 165 N (at rtol 1e-10,
+/// resting shoes, no lift-off); a force check only in the steps holding a grid point, or
+/// near a zero, let the dense output's rear force go negative there (review of session 14:
+/// ten spurious lift-offs and closures between 0.513635 and 0.513645 s, gaps below 1e-16 m,
+/// smallest rear force 0 instead of 2 165.5 N).
 #[test]
 fn resting_shoes_that_never_unload_are_captive_shoes() {
     for (name, p) in [
         ("Case 3", Params::case3()),
         ("Case 2", Params::case2()),
+        ("Case 1", Params::case1()),
         (
             "R.R.",
             Params::case3().with_model(Model::RigidRigid, Rigid::True),
