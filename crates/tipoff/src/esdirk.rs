@@ -33,7 +33,8 @@
 //!   Hermite's `h^4` error, which the shoe forces read multiplied by `m omega^2` (Case 1 with
 //!   steps of 0.2 s: the two-shoe rear force 4 467 N at every step end, 1 552 N between). So
 //!   the forces are error-controlled where the summary reads them: the Hermite's forces at
-//!   stage [`FORCE_STAGE`]'s time against those of that stage's own state, within
+//!   stage [`FORCE_STAGE`]'s time against those of that stage's own state (both from the
+//!   forces' linearisation where that stage's Newton matrix was formed), within
 //!   `FORCE_TOL_FACTOR rtol (|lambda| + W)` ([`FORCE_TOL_FACTOR`]). The step's error norm
 //!   is the larger of the two; accepted at <= 1.
 //! - The next step: `h_new = h 0.9 err^(-0.7/p) err_prev^(0.4/p)` (PI control, Gustafsson;
