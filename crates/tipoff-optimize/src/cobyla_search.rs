@@ -10,7 +10,10 @@
 //! logarithm's); the objective is scaled to that of the start design (a variable: its unit
 //! coordinate), each constraint's excess to its limit (1 for a zero limit), searched
 //! [`CONSTRAINT_MARGIN`] inside it. A design that cannot be assessed is infeasible by 10
-//! limits, and its objective the worst seen.
+//! limits, and its objective the worst seen (unless the objective is a variable: then the
+//! variable, known without a launch). A problem without constraints is searched with one:
+//! that the design can be assessed (0 when it can, violated by 10 limits when not), or its
+//! search would see the designs it cannot launch as feasible and converge onto them.
 
 use std::cell::RefCell;
 
@@ -49,9 +52,17 @@ pub fn search(o: &Optimization, eval: &mut Evaluator<'_>) -> Result<String, Opti
     let bounds = vec![(0.0, 1.0); o.variables.len()];
     let st = &state;
     let objective = |u: &[f64], _: &mut ()| st.borrow_mut().objective(o, u);
-    let constraints: Vec<_> = (0..o.constraints.len())
-        .map(|j| move |u: &[f64], _: &mut ()| -> f64 { st.borrow_mut().constraint(o, u, j) })
+    type Constraint<'c> = Box<dyn Fn(&[f64], &mut ()) -> f64 + 'c>;
+    let mut constraints: Vec<Constraint<'_>> = (0..o.constraints.len())
+        .map(|j| -> Constraint<'_> {
+            Box::new(move |u: &[f64], _: &mut ()| st.borrow_mut().constraint(o, u, j))
+        })
         .collect();
+    if constraints.is_empty() {
+        // No constraint carries the violation of a design that cannot be assessed: one that
+        // does, met by every design that can (module docs).
+        constraints.push(Box::new(|u: &[f64], _: &mut ()| st.borrow_mut().assessed(o, u)));
+    }
     let cons: Vec<&dyn Func<()>> = constraints.iter().map(|c| c as &dyn Func<()>).collect();
     let stop = StopTols {
         xtol_abs: vec![RHO_END; o.variables.len()],
@@ -142,6 +153,16 @@ impl State<'_, '_> {
         let f = sign * raw / scale;
         self.worst = self.worst.max(f);
         f
+    }
+
+    /// Whether the design at `u` could be assessed, as a constraint COBYLA's way: 0 (met) if
+    /// it could, violated by [`UNASSESSED`] limits if not. Searched in place of the study's
+    /// constraints when it has none, so that such a design is infeasible there too.
+    fn assessed(&mut self, o: &Optimization, u: &[f64]) -> f64 {
+        match self.at(o, u) {
+            Some(a) if a.reason.is_some() => -UNASSESSED,
+            _ => 0.0,
+        }
     }
 
     /// Constraint `j` at `u`, COBYLA's way: `>= 0` within.

@@ -225,3 +225,32 @@ fn the_random_baseline_finds_the_stratum_above_the_boundary() {
         "cobyla {lc}, random {l}"
     );
 }
+
+/// Minimise l_g on [4, 14] with no constraint, where every design below l_g = 8 cannot be
+/// launched (a failed launch, as a design out of the model's regime is): the optimum is the
+/// region's edge, l_g = 8 in closed form. With no constraint to carry the violation of a
+/// design that cannot be assessed, the search used to see l_g = 4 as the best design (the
+/// objective is the variable, known without a launch), converge onto it, and report the start
+/// design (l_g = 9, the box's middle, its only feasible one) as a converged optimum. The
+/// search's stop is 1e-4 of the range (1e-3 m) around the edge; its iterates that cross it
+/// are infeasible, so the best feasible one lies in [8, 8 + 1e-2).
+#[test]
+fn an_unconstrained_search_ends_at_the_edge_of_the_designs_it_can_assess() {
+    let text = "[study]\ndesign = \"optimize\"\nmax_evaluations = 60\n\
+        [[variable]]\nparam = \"l_g\"\nlow = 4.0\nhigh = 14.0\n\
+        [objective]\nminimize = \"l_g\"\n";
+    let plan = Plan::from_str(text, Path::new("edge.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let e = Analytic {
+        id: SolverId::new("edge", "1", "fails below l_g = 8"),
+        f: |p| match p.params.l_g < 8.0 {
+            true => Err(format!("l_g = {} below 8", p.params.l_g)),
+            false => Ok(monotone(p)),
+        },
+    };
+    let r = optimize(&plan, &options(dir.path(), 1), &e).unwrap();
+    let l = r.designs[r.best.unwrap()].values[0];
+    assert!((8.0..8.01).contains(&l), "l_g = {l}, expected in [8, 8.01)");
+    assert!(r.designs.iter().all(|d| d.feasible == d.reason.is_none()));
+    assert_eq!(optimum(dir.path())["design"]["l_g"], json!(l));
+}
