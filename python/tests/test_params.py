@@ -126,6 +126,33 @@ def test_thrust_curve_from_arrays_and_from_a_motor_file(tmp_path):
         tipoff.Params(thrust_curve=str(tmp_path / "missing.eng"))
 
 
+def test_the_ramp_beside_a_curve_is_refused_as_a_parameter_file_refuses_it(tmp_path):
+    # The curve replaces the ramp: p_max and t_b beside it used to be taken and ignored (the
+    # launch the curve's alone), where `sweep launch` refuses them.
+    pts = [(0.0, 0.0), (0.1, 1.0e5), (1.0, 1.0e5), (1.1, 0.0)]
+    for ramp in ("p_max", "t_b"):
+        with pytest.raises(ValueError) as e:
+            tipoff.Params(thrust_curve=pts, **{ramp: 0.3 if ramp == "t_b" else 8.0e4})
+        assert str(e.value).startswith(f"`{ramp}`: `{ramp}` describes the paper's thrust ramp")
+        with pytest.raises(ValueError, match=f"`{ramp}`"):
+            tipoff.Params(thrust_curve=pts).replace(**{ramp: 0.3 if ramp == "t_b" else 8.0e4})
+    (tmp_path / "c.csv").write_text("time_s,thrust_n\n0,0\n0.1,100000\n1,100000\n1.1,0\n")
+    msg = _cli_message(tmp_path, 'thrust_curve = "c.csv"\np_max = 80000.0\n')
+    assert "`p_max`: `p_max` describes the paper's thrust ramp" in msg, msg
+    # The round trip (to_dict gives p_max and t_b beside the curve) and the ramp's keys
+    # where no curve is: unchanged.
+    c = tipoff.Params(thrust_curve=pts)
+    assert tipoff.Params.from_dict(c.to_dict()) == c
+    assert tipoff.Params(thrust_curve=pts, p_max=None).p_max == 7.0e4
+    assert tipoff.Params(p_max=8.0e4).replace(thrust_curve=pts).p_max == 8.0e4
+
+
+def test_an_inline_curve_breaking_a_rule_is_not_called_a_default():
+    with pytest.raises(ValueError) as e:
+        tipoff.Params(thrust_curve=[(0.0, 1.0e5)])
+    assert "at least 2 points (it has 1)" in str(e.value) and "not set" not in str(e.value)
+
+
 def _cli_message(tmp_path, text):
     f = tmp_path / "bad.toml"
     f.write_text(text)

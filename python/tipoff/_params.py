@@ -49,6 +49,27 @@ def _prepare(changes: Mapping[str, Any]) -> Dict[str, Any]:
     return out
 
 
+_RAMP = ("p_max", "t_b")
+
+
+def _no_ramp_beside_a_curve(changes: Mapping[str, Any], base: Any, native: Any) -> None:
+    """Refuse ``p_max``/``t_b`` changed from ``base``'s value (Table 1's for the constructor)
+    where the resolved parameters ``native`` launch on a thrust curve: the curve replaces
+    the ramp they describe, so the change would be ignored. A parameter file and a study
+    refuse them with this message (``tipoff_study::motor``). The value ``base`` holds is no
+    change: what :meth:`Params.to_dict` gives reads back."""
+    fields = native.to_dict()
+    if fields.get("thrust_curve") is None:
+        return
+    before = base.to_dict()
+    for ramp in _RAMP:
+        if changes.get(ramp) is not None and fields[ramp] != before[ramp]:
+            raise ValueError(
+                f"`{ramp}`: `{ramp}` describes the paper's thrust ramp, which `thrust_curve` "
+                "replaces: set one or the other"
+            )
+
+
 class Params:
     """One launch's parameters: Table 1 of Chou, Cheng & Huang (2013) unless changed.
 
@@ -63,7 +84,8 @@ class Params:
     both spellings at once; every key is listed in docs/PARAMETERS.md (``sweep params``).
 
     Invalid values raise ``ValueError`` naming the key, the value and the rule, with the
-    message a parameter file gets from ``sweep launch``. Instances are immutable, compare
+    message a parameter file gets from ``sweep launch`` (``p_max`` or ``t_b`` changed where the
+    launch is on a thrust curve too: the curve replaces the ramp they describe). Instances are immutable, compare
     equal field by field, pickle, and read every parameter as an attribute (``p.l_g``,
     ``p.solver["rtol"]``); the resolved optional ones (``d_r``, ``j``, ``zeta_f``), the masses
     and the ratios are in :attr:`derived`.
@@ -73,6 +95,7 @@ class Params:
 
     def __init__(self, **params: Any) -> None:
         native = _native.resolve(_prepare(params), None, os.getcwd())
+        _no_ramp_beside_a_curve(params, _native.resolve({}, None, os.getcwd()), native)
         object.__setattr__(self, "_native", native)
         object.__setattr__(self, "_dict", None)
 
@@ -101,13 +124,16 @@ class Params:
     @classmethod
     def from_dict(cls, params: Mapping[str, Any]) -> "Params":
         """Parameters from a mapping of study-file keys (what :meth:`to_dict` gives, or any
-        part of it): ``Params.from_dict(p.to_dict()) == p``."""
-        return cls(**dict(params))
+        part of it): ``Params.from_dict(p.to_dict()) == p``. Unlike the constructor it takes
+        any ``p_max`` and ``t_b`` beside a thrust curve, as :meth:`to_dict` gives them."""
+        return cls._wrap(_native.resolve(_prepare(dict(params)), None, os.getcwd()))
 
     def replace(self, **changes: Any) -> "Params":
         """A copy with ``changes`` applied over these parameters (the same keywords as the
         constructor; a preset applies to these parameters, then the other keys)."""
-        return Params._wrap(_native.resolve(_prepare(changes), self._native, os.getcwd()))
+        native = _native.resolve(_prepare(changes), self._native, os.getcwd())
+        _no_ramp_beside_a_curve(changes, self._native, native)
+        return Params._wrap(native)
 
     def to_dict(self) -> Dict[str, Any]:
         """Every parameter by its study-file key (``solver`` and ``regime`` as nested dicts,

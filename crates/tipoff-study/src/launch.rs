@@ -110,7 +110,10 @@ fn validated(
         if let (Some(m), motor::KEY) = (motor, e.field) {
             return Err((e.field.to_string(), motor::explain(&e, m)));
         }
-        let set = overrides::fields_set_by(table, &[]).contains(&e.field.to_string());
+        // A field the table gives at its top level is set, whatever its form (an inline
+        // thrust curve is a table, whose own keys are not fields).
+        let set = table.contains_key(e.field)
+            || overrides::fields_set_by(table, &[]).contains(&e.field.to_string());
         return Err((
             e.field.to_string(),
             format!(
@@ -751,6 +754,17 @@ mod tests {
             StudyError::Key { key, .. } => assert_eq!(key, "base"),
             e => panic!("{e:?}"),
         }
+    }
+
+    #[test]
+    fn an_inline_curve_that_breaks_a_rule_is_named_as_set() {
+        // The Python binding's form of a curve, `{points = [...]}`: one point is too few
+        // (Params::validate), and the message must not call the curve a default.
+        let t: toml::Table = toml::from_str("thrust_curve = { points = [[0.0, 1e5]] }").unwrap();
+        let (key, reason) = resolve(Params::default(), &t, Path::new(".")).unwrap_err();
+        assert_eq!(key, "thrust_curve");
+        assert!(reason.contains("at least 2 points (it has 1)"), "{reason}");
+        assert!(!reason.contains("not set"), "{reason}");
     }
 
     #[test]
