@@ -61,7 +61,9 @@ pub fn search(o: &Optimization, eval: &mut Evaluator<'_>) -> Result<String, Opti
     if constraints.is_empty() {
         // No constraint carries the violation of a design that cannot be assessed: one that
         // does, met by every design that can (module docs).
-        constraints.push(Box::new(|u: &[f64], _: &mut ()| st.borrow_mut().assessed(o, u)));
+        constraints.push(Box::new(|u: &[f64], _: &mut ()| {
+            st.borrow_mut().assessed(o, u)
+        }));
     }
     let cons: Vec<&dyn Func<()>> = constraints.iter().map(|c| c as &dyn Func<()>).collect();
     let stop = StopTols {
