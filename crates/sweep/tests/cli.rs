@@ -648,6 +648,7 @@ fn every_class_of_bad_input_exits_2_naming_the_key() {
         ("set_and_axis_one_field", "[[axis]]\nparam = \"l_g\"\nvalues = [6, 7]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"long\", l_g = 9 }]\n", &["`axis[1].sets[0].l_g`: `l_g` is set by two axes, axis[0] `l_g` and axis[1] `s`"]),
         ("huge_number", "[[axis]]\nparam = \"mass_ratio\"\nfrom = -1e308\nto = 1.0\nsteps = 2\nscale = \"log\"\n", &["`axis[0].from`: a log range needs both ends > 0, not -1e308"]),
         ("bad_name", "[study]\nname = \"a/b\"\n", &["`study.name`", "`a/b` must be letters, digits"]),
+        ("axis_named_after_a_varied_field", "[[axis]]\nparam = \"l_g\"\nname = \"d\"\nvalues = [8.0, 9.0]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"A\", d = 3.0 }, { label = \"B\", d = 3.5 }]\n", &["`axis[0].name`: `d` is a parameter that varies over the points without this axis setting it (3.0 at point 0, 3.5 at point 1)"]),
     ];
     for (name, text, needles) in cases {
         let file = format!("{name}.toml");

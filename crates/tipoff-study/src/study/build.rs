@@ -139,6 +139,7 @@ impl Builder<'_> {
             sampling: sampling.as_ref(),
         };
         let (points, plan_sha256) = self.expand(&expansion, total)?;
+        self.axis_names_hide_no_quantity(&axes, &points)?;
         if let Some(sm) = &sampling {
             self.no_ramp_under_a_curve(sm, &points)?;
         }

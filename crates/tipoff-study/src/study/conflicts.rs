@@ -316,6 +316,72 @@ impl Builder<'_> {
         }
         Ok(())
     }
+
+    /// An axis named after a quantity that varies over `points` while the axis does not set
+    /// it (`name = "d"` on an axis over `l_g`, beside a set that varies `d`): the tables have
+    /// one column by that name, the axis's, so the quantity's values would be missing and
+    /// the column would read as them (`table::columns` leaves out a quantity an axis is named
+    /// after). A fixed quantity of that name is left alone (it is in `metadata.fixed`).
+    pub(super) fn axis_names_hide_no_quantity(
+        &self,
+        axes: &[Axis],
+        points: &[Point],
+    ) -> Result<(), StudyError> {
+        let Some(first) = points.first() else {
+            return Ok(());
+        };
+        for (a, ax) in axes.iter().enumerate() {
+            let own = match &ax.kind {
+                AxisKind::Param(p) => p.as_str(),
+                AxisKind::MassRatio => super::names::MASS_RATIO,
+                AxisKind::RigidityRatio => super::names::RIGIDITY_RATIO,
+                AxisKind::Sets => "",
+            };
+            if own == ax.name {
+                continue;
+            }
+            let Some(v0) = quantity(&first.params, &ax.name) else {
+                continue;
+            };
+            let other = points.iter().find_map(|pt| {
+                quantity(&pt.params, &ax.name)
+                    .filter(|v| *v != v0)
+                    .map(|v| (pt.index, v))
+            });
+            if let Some((i, v)) = other {
+                let name = excerpt(&ax.name);
+                return Err(self.err(
+                    format!("axis[{a}].name"),
+                    format!("`{name}` is a parameter that varies over the points without this axis setting it ({} at point {}, {} at point {i}): the tables' one column `{name}` would show this axis's values, not it; name the axis otherwise", excerpt(&v0.to_string()), first.index, excerpt(&v.to_string())),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The value of quantity `name` of `p` as the tables' columns give it (`table::quantities`):
+/// a derived one (`d_r`, `j`, `zeta_f`, the masses and ratios) or a parameter by its dotted
+/// key, every optional one included; `None` if `name` is none of them.
+fn quantity(p: &tipoff::Params, name: &str) -> Option<serde_json::Value> {
+    let derived = match name {
+        "d_r" => Some(p.d_r()),
+        "j" => Some(p.j()),
+        "zeta_f" => Some(p.zeta_f()),
+        "m_v" => Some(p.m_v()),
+        "m_g" => Some(p.m_g()),
+        "mass_ratio" => Some(p.mass_ratio()),
+        "rigidity_ratio" => Some(p.rigidity_ratio()),
+        _ => None,
+    };
+    if let Some(v) = derived {
+        return Some(serde_json::Value::from(v));
+    }
+    let json = crate::overrides::full_json(p);
+    name.split('.')
+        .try_fold(&json, |v, k| v.get(k))
+        .filter(|v| !v.is_object())
+        .cloned()
 }
 
 #[cfg(test)]
@@ -422,6 +488,17 @@ mod tests {
         // So do the fields of a `model` preset.
         let e = plan("[[axis]]\nparam = \"model\"\nvalues = [\"elastic_elastic\", \"rigid_elastic\"]\n[[axis]]\nname = \"ei\"\nsets = [{ label = \"soft\", e_v_i_v = 1.2e6 }]\n").unwrap_err();
         assert_eq!(key_of(e).0, "axis[1].sets[0].e_v_i_v");
+        // An axis named after a field another axis varies would take its column: refused.
+        let hides = "[[axis]]\nparam = \"l_g\"\nname = \"d\"\nvalues = [8.0, 9.0]\n[[axis]]\nname = \"s\"\nsets = [{ label = \"A\", d = 3.0 }, { label = \"B\", d = 3.5 }]\n";
+        let (k, r) = key_of(plan(hides).unwrap_err());
+        assert_eq!(k, "axis[0].name");
+        assert!(r.contains("(3.0 at point 0, 3.5 at point 1)"), "{r}");
+        // ... or a derived quantity that varies (m_g = rho_g_a_g l_g with l_g on the axis).
+        let derived = "[[axis]]\nparam = \"l_g\"\nname = \"m_g\"\nvalues = [8.0, 9.0]\n";
+        assert_eq!(key_of(plan(derived).unwrap_err()).0, "axis[0].name");
+        // A fixed quantity of that name is no column, and an axis's own name is its column.
+        assert!(plan("[[axis]]\nparam = \"l_g\"\nname = \"d\"\nvalues = [8.0, 9.0]\n").is_ok());
+        assert!(plan("[[axis]]\nparam = \"m_v\"\nvalues = [800.0, 1600.0]\n").is_ok());
         // Different fields, or [base] and an axis, are fine.
         assert!(plan(&format!("[base]\nl_g = 10.0\n{l_g}[[axis]]\nname = \"s\"\nsets = [{{ label = \"x\", d = 3.0 }}]\n")).is_ok());
     }
