@@ -287,8 +287,9 @@ pub struct MergeArgs {
 pub struct LaunchArgs {
     /// Parameter file (TOML: overrides of Table 1 at the top level).
     pub params: PathBuf,
-    /// History CSV file; the JSON goes beside it with extension .json
-    /// (default: results/<file stem>/history.csv).
+    /// History CSV file; the JSON goes beside it with extension .json, and events.csv and
+    /// takeoff.json into its directory under those names (another launch there replaces
+    /// them) (default: results/<file stem>/history.csv).
     #[arg(short, long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Do not print the summary.
