@@ -186,6 +186,9 @@ fn bad_optimization_input_exits_2_naming_the_key() {
         (format!("{head}[[variable]]\nparam = \"l_g\"\nlow = 14.0\nhigh = 4.0\n{obj}"), "`variable[0].high`: must exceed low"),
         (format!("{head}{var}{obj}[[constraint]]\noutput = \"theta_dot_deg\"\nabs_max = 25.0\nprobability_max = 0.001\n"), "`constraint[0].probability_max`: a probability is over [[uncertain]] samples"),
         (format!("{head}{var}[objective]\nminimize = \"contact_pulled\"\n"), "`objective.minimize`: `contact_pulled` is a flag"),
+        // A bound outside its own parameter's domain (was a recorded row, a search among
+        // invalid designs, "no feasible design", exit 1).
+        (format!("{head}[[variable]]\nparam = \"l_g\"\nlow = -1.0\nhigh = 4.0\n{obj}"), "`variable[0].low`: invalid parameter `l_g` = -1: a length must be > 0: the bound breaks a rule of `l_g` by itself"),
     ];
     for (i, (text, part)) in cases.iter().enumerate() {
         let f = write(dir.path(), &format!("bad{i}.toml"), text);

@@ -99,6 +99,7 @@ impl Builder<'_> {
         let mut plan = self
             .build_plan(file, text, true)
             .map_err(as_variable_error)?;
+        self.bounds_break_no_rule_alone(&plan, &optimization)?;
         plan.resume_sha256 = optimization_sha256(&plan, &optimization);
         for o in optimization.outputs() {
             if !plan.columns.contains(&o) {

@@ -818,6 +818,33 @@ mod tests {
     }
 
     #[test]
+    fn a_bound_that_breaks_its_own_rule_is_refused_and_one_between_parameters_is_a_row() {
+        // l_g = -1: "a length must be > 0", whatever else the design is.
+        let (key, reason) = key_of(plan(&SHORTEST.replace("low = 4.0", "low = -1.0")).unwrap_err());
+        assert_eq!(key, "variable[0].low");
+        assert!(
+            reason.contains("`l_g` = -1: a length must be > 0"),
+            "{reason}"
+        );
+        let (key, _) = key_of(
+            plan(
+                &SHORTEST
+                    .replace("high = 14.0", "high = -1.0")
+                    .replace("low = 4.0", "low = -2.0"),
+            )
+            .unwrap_err(),
+        );
+        assert_eq!(key, "variable[0].low");
+        // l_g = 3 breaks zeta_r + d < l_g (3.8 with Table 1), a rule between parameters:
+        // the corner is a recorded invalid row, the rest of the box is searched.
+        let p = plan(&SHORTEST.replace("low = 4.0", "low = 3.0")).unwrap();
+        assert_eq!(
+            p.points[0].invalid.as_ref().map(|e| e.field),
+            Some("zeta_r")
+        );
+    }
+
+    #[test]
     fn under_uncertainty_each_design_runs_the_same_inner_samples() {
         let text = format!(
             "{}probability_max = 0.01\n[[uncertain]]\nparam = \"p_max\"\ntolerance = 0.05\n",

@@ -18,6 +18,45 @@ use crate::outputs::Output;
 use crate::overrides;
 
 impl Builder<'_> {
+    /// Refuse a bound that breaks a rule of its own parameter alone (`l_g = -1`: a length
+    /// must be > 0; `xi_v = 1.5`): a box corner that is invalid by it (`plan`'s points are
+    /// the corners, all low then all high) is recorded as a row like any invalid point, and
+    /// the search then spends its designs there and may report no feasible design (exit 1)
+    /// for what is bad input. "Alone": the corner's rule is reported on the variable's own
+    /// field, and set on Table 1 by itself the bound breaks the same rule. A corner invalid
+    /// by a rule reported on another field (`l_g` below `zeta_r + d`: on `zeta_r`) stays a
+    /// row: the rest of the box may hold designs.
+    pub(super) fn bounds_break_no_rule_alone(
+        &self,
+        plan: &Plan,
+        o: &Optimization,
+    ) -> Result<(), StudyError> {
+        for pt in &plan.points {
+            let Some(e) = &pt.invalid else { continue };
+            let end = if pt.coords.first() == Some(&0) {
+                "low"
+            } else {
+                "high"
+            };
+            for (j, v) in o.variables.iter().enumerate() {
+                let value = if end == "low" { v.low } else { v.high };
+                let Some(alone) = alone_on_table_1(v, value) else {
+                    continue;
+                };
+                let own = crate::alternatives::field_of(&v.param);
+                if let Err(a) = alone.validate() {
+                    if a.field == own && a.field == e.field && a.rule == e.rule {
+                        return Err(self.err(
+                            format!("variable[{j}].{end}"),
+                            format!("{e}: the bound breaks a rule of `{}` by itself, so the box holds no design at that end; move the bound inside the rule", v.param),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The optimization problem of `file`, and `file` rewritten for the common checks: the
     /// variables as zipped axes of their bounds; with `[[uncertain]]`, a Monte Carlo design of
     /// `samples` rows (the same rows, common random numbers, at every design).
@@ -165,6 +204,27 @@ pub(super) fn as_variable_error(e: StudyError) -> StudyError {
         key,
         reason: reason.replace("axis[", "variable["),
     }
+}
+
+/// Table 1 with variable `v`'s parameter alone set to `value` (nested for a dotted key), if
+/// it is a parameter (not a derived ratio) and takes the value.
+fn alone_on_table_1(v: &Variable, value: f64) -> Option<tipoff::Params> {
+    let leaf = if v.integer {
+        toml::Value::Integer(value as i64)
+    } else {
+        toml::Value::Float(value)
+    };
+    let mut keys = v.param.rsplit('.');
+    let mut table = toml::Table::new();
+    table.insert(keys.next()?.to_string(), leaf);
+    for k in keys {
+        let mut outer = toml::Table::new();
+        outer.insert(k.to_string(), toml::Value::Table(table));
+        table = outer;
+    }
+    let mut p = tipoff::Params::default();
+    overrides::apply_table(&mut p, &table, "", &[]).ok()?;
+    Some(p)
 }
 
 /// What the records of an optimization's results directory must carry: `[base]` resolved,
