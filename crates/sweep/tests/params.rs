@@ -149,6 +149,10 @@ fn both_spellings_and_derived_names_are_refused_clearly() {
         ("[[axis]]\nname = \"s\"\nsets = [{ label = \"a\", heading = 1.0, heading_deg = 90 }]\n", "axis[0].sets[0].heading_deg"),
         ("[base]\nm_g = 900\n", "`m_g` is derived (m_g = rho_g_a_g * l_g), not an input"),
         ("[base]\nshoe_spacing = 2.0\n", "docs/PARAMETERS.md (`sweep params`)"),
+        // A rule broken through a designer's key names the key and value as written (it
+        // said `set by base.theta_e`, a key the file does not have, and only 1.745 rad).
+        ("[base]\ntheta_e_deg = 100\n", "(`theta_e` set by base.theta_e_deg = 100: theta_e = theta_e_deg in radians)"),
+        ("m_v = -5\n", "`m_v`: invalid parameter `rho_v_a_v` = -1.25: a mass per unit length must be > 0 (given as `m_v` = -5: rho_v_a_v = m_v / l_v)"),
     ] {
         let f = write(t.path(), "s.toml", text);
         let o = sweep(t.path(), &["check", f.to_str().unwrap()]);

@@ -110,6 +110,27 @@ pub fn field_of(key: &str) -> &str {
     by_key(key).map_or(key, |a| a.field)
 }
 
+/// The alternative of `field` as `table` spells it (nested or dotted) and its value, if the
+/// table gives the field that way: what a message about the field should name.
+pub fn spelled_in<'t>(
+    table: &'t toml::Table,
+    field: &str,
+) -> Option<(&'static Alternative, &'t toml::Value)> {
+    let alt = of_field(field)?;
+    let nested = alt
+        .key
+        .split('.')
+        .try_fold(None, |at: Option<&toml::Value>, k| {
+            match at {
+                None => table.get(k),
+                Some(v) => v.as_table()?.get(k),
+            }
+            .map(Some)
+        });
+    let value = nested.flatten().or_else(|| table.get(alt.key))?;
+    Some((alt, value))
+}
+
 impl Alternative {
     /// The last segment of the key (`max_slope_deg`), as a table spells it.
     pub fn leaf(&self) -> &'static str {

@@ -110,6 +110,13 @@ fn validated(
         if let (Some(m), motor::KEY) = (motor, e.field) {
             return Err((e.field.to_string(), motor::explain(&e, m)));
         }
+        if let Some((alt, v)) = crate::alternatives::spelled_in(table, e.field) {
+            // Given in a designer's unit (`theta_e_deg = 100`): name that key and value.
+            return Err((
+                alt.key.to_string(),
+                format!("{e} (given as `{}` = {v}: {})", alt.key, alt.relation()),
+            ));
+        }
         // A field the table gives at its top level is set, whatever its form (an inline
         // thrust curve is a table, whose own keys are not fields).
         let set = table.contains_key(e.field)
@@ -754,6 +761,24 @@ mod tests {
             StudyError::Key { key, .. } => assert_eq!(key, "base"),
             e => panic!("{e:?}"),
         }
+    }
+
+    #[test]
+    fn a_rule_broken_through_a_designers_key_names_that_key() {
+        let t: toml::Table = toml::from_str("theta_e_deg = 100.0").unwrap();
+        let (key, reason) = resolve(Params::default(), &t, Path::new(".")).unwrap_err();
+        assert_eq!(key, "theta_e_deg");
+        assert!(
+            reason.ends_with("(given as `theta_e_deg` = 100.0: theta_e = theta_e_deg in radians)"),
+            "{reason}"
+        );
+        let t: toml::Table = toml::from_str("regime.max_slope_deg = -3.0").unwrap();
+        assert_eq!(
+            resolve(Params::default(), &t, Path::new("."))
+                .unwrap_err()
+                .0,
+            "regime.max_slope_deg"
+        );
     }
 
     #[test]

@@ -147,7 +147,14 @@ impl Builder<'_> {
         let resume_sha256 = resume_sha256(sampling.as_ref(), &points, &plan_sha256);
         let on_invalid = on_invalid(file.study.on_invalid, sampling.is_some());
         if on_invalid == OnInvalid::Error {
-            self.refuse_invalid(&points, &axes, &base_fields, file.couplings, &base)?;
+            self.refuse_invalid(
+                &points,
+                &axes,
+                &base_fields,
+                file.couplings,
+                &base,
+                &file.base,
+            )?;
         }
         let path = self.path;
         Ok(Plan {

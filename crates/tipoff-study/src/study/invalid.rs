@@ -28,6 +28,7 @@ impl Builder<'_> {
         base_fields: &[String],
         couplings: Couplings,
         base: &tipoff::Params,
+        base_table: &toml::Table,
     ) -> Result<(), StudyError> {
         let mut invalid = points
             .iter()
@@ -36,6 +37,18 @@ impl Builder<'_> {
             return Ok(());
         };
         let set_by = match source_of(e.field, axes, &p.coords, base_fields, couplings) {
+            // [base] in a designer's unit (`theta_e_deg = 100`): the key and value as given.
+            Some(s) if s == format!("base.{}", e.field) => {
+                match crate::alternatives::spelled_in(base_table, e.field) {
+                    Some((alt, v)) => format!(
+                        " (`{}` set by base.{} = {v}: {})",
+                        e.field,
+                        alt.key,
+                        alt.relation()
+                    ),
+                    None => format!(" (`{}` set by {s})", e.field),
+                }
+            }
             Some(s) => format!(" (`{}` set by {s})", e.field),
             None => format!(
                 " ({}{})",
@@ -132,6 +145,14 @@ mod tests {
         let p = plan(&format!("[study]\non_invalid = \"record\"\n{text}")).unwrap();
         assert_eq!(p.invalid_count(), 1);
         assert!(p.points[1].invalid.is_none());
+        // [base] in a designer's unit: the key and value as written, not the radian field's.
+        match plan("[base]\ntheta_e_deg = 100.0\n").unwrap_err() {
+            StudyError::InvalidPoint { set_by, .. } => assert_eq!(
+                set_by,
+                " (`theta_e` set by base.theta_e_deg = 100.0: theta_e = theta_e_deg in radians)"
+            ),
+            e => panic!("{e:?}"),
+        }
         // A Table 1 default that breaks a rule says so, and how to fix it.
         match plan("[[axis]]\nparam = \"d\"\nvalues = [2.0, 3.0]\n").unwrap_err() {
             StudyError::InvalidPoint { set_by, .. } => assert_eq!(
