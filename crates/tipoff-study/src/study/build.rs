@@ -99,6 +99,7 @@ impl Builder<'_> {
         let mut plan = self
             .build_plan(file, text, true)
             .map_err(as_variable_error)?;
+        self.bounds_break_no_rule_alone(&plan, &optimization)?;
         plan.resume_sha256 = optimization_sha256(&plan, &optimization);
         for o in optimization.outputs() {
             if !plan.columns.contains(&o) {
@@ -139,13 +140,21 @@ impl Builder<'_> {
             sampling: sampling.as_ref(),
         };
         let (points, plan_sha256) = self.expand(&expansion, total)?;
+        self.axis_names_hide_no_quantity(&axes, &points)?;
         if let Some(sm) = &sampling {
             self.no_ramp_under_a_curve(sm, &points)?;
         }
         let resume_sha256 = resume_sha256(sampling.as_ref(), &points, &plan_sha256);
         let on_invalid = on_invalid(file.study.on_invalid, sampling.is_some());
         if on_invalid == OnInvalid::Error {
-            self.refuse_invalid(&points, &axes, &base_fields, file.couplings, &base)?;
+            self.refuse_invalid(
+                &points,
+                &axes,
+                &base_fields,
+                file.couplings,
+                &base,
+                &file.base,
+            )?;
         }
         let path = self.path;
         Ok(Plan {
