@@ -31,6 +31,20 @@ fn run(p: &Params) -> Summary {
     takeoff(p).unwrap_or_else(|e| panic!("launch failed: {e}"))
 }
 
+/// `p` solved tightly, the reference of the force tests: rtol 1e-10, atol 1e-12 with the same
+/// method, and a step budget for it (up to ~15 000 steps on the pseudo-rigid launches here).
+fn tight(p: &Params) -> Params {
+    Params {
+        solver: SolverOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 2_000_000,
+            ..p.solver.clone()
+        },
+        ..p.clone()
+    }
+}
+
 /// Sec. 3.3: t_F = 0.5136 s, t_R = 0.6876 s, printed to 1e-4 s (half a unit of rounding).
 #[test]
 fn case3_switch_times() {
@@ -227,15 +241,7 @@ fn pseudo_rigid_shoe_forces_follow_the_lever_rule() {
 #[test]
 fn pseudo_rigid_history_forces_match_a_tight_solve() {
     let p = Params::case1();
-    let tight = Params {
-        solver: SolverOptions {
-            rtol: 1e-10,
-            atol: 1e-12,
-            max_steps: 1_000_000,
-            ..p.solver.clone()
-        },
-        ..p.clone()
-    };
+    let tight = tight(&p);
     let (h, r) = (simulate(&p).unwrap(), simulate(&tight).unwrap());
     assert_eq!(h.history.len(), r.history.len(), "the same grid");
     let w = p.m_v() * p.g;
@@ -282,15 +288,7 @@ fn release_ringing_forces_on_the_grid_are_resolved() {
         e_g_i_g: 1.2e15,
         ..Params::case3()
     };
-    let tight = Params {
-        solver: SolverOptions {
-            rtol: 1e-10,
-            atol: 1e-12,
-            max_steps: 2_000_000,
-            ..SolverOptions::default()
-        },
-        ..p.clone()
-    };
+    let tight = tight(&p);
     let (s, r) = (run(&p), run(&tight));
     println!(
         "min lambda_1: {} N at {} s; tight {} N at {} s; t_F = {} s",
@@ -357,15 +355,7 @@ fn pseudo_rigid_tip_off_forces_match_a_tight_solve() {
     ];
     for (i, p) in designs.into_iter().enumerate() {
         let p = p.with_model(Model::RigidRigid, Rigid::Pseudo);
-        let tight = Params {
-            solver: SolverOptions {
-                rtol: 1e-10,
-                atol: 1e-12,
-                max_steps: 1_000_000,
-                ..p.solver.clone()
-            },
-            ..p.clone()
-        };
+        let tight = tight(&p);
         let (s, r) = (run(&p), run(&tight));
         assert!(
             r.max_lambda_1.t > r.t_f && r.max_lambda_1.t < r.t_f + 2.0 * p.output_dt,
